@@ -1,0 +1,62 @@
+cmake_minimum_required(VERSION 3.20)
+project(stagesep VERSION 0.1.0 LANGUAGES C)
+
+set(CMAKE_C_STANDARD 11)
+set(CMAKE_C_STANDARD_REQUIRED ON)
+set(CMAKE_C_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "" FORCE)
+endif()
+
+option(STAGESEP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(STAGESEP_TESTS "Build the test suite" ON)
+option(STAGESEP_MPI "Build the MPI campaign driver when OpenMPI is found" ON)
+
+include(GNUInstallDirs)
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/StagesepWarnings.cmake)
+
+# One layout for the build tree and the install tree, so the tool finds its plugins
+# relative to its own executable in both: bin/stagesep and lib/stagesep/plugins/*.so
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(STAGESEP_PLUGIN_SUBDIR ${CMAKE_INSTALL_LIBDIR}/stagesep/plugins)
+set(STAGESEP_BUILD_PLUGIN_DIR ${CMAKE_BINARY_DIR}/${STAGESEP_PLUGIN_SUBDIR})
+file(MAKE_DIRECTORY ${STAGESEP_BUILD_PLUGIN_DIR})
+
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FYAML REQUIRED IMPORTED_TARGET libfyaml)
+pkg_check_modules(ODE REQUIRED IMPORTED_TARGET ode)
+pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
+find_path(UDUNITS2_INCLUDE_DIR udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
+find_library(UDUNITS2_LIBRARY udunits2 REQUIRED)
+find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+if(STAGESEP_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/StagesepPlugin.cmake)
+
+add_subdirectory(core)
+add_subdirectory(plugins)
+add_subdirectory(bench)
+if(STAGESEP_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+# --- package for out-of-tree plugins -------------------------------------------------
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/stagesepConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/stagesepConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stagesep)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/stagesepConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/stagesepConfig.cmake ${CMAKE_BINARY_DIR}/stagesepConfigVersion.cmake
+  cmake/StagesepPlugin.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stagesep)
+configure_file(cmake/stagesep.pc.in ${CMAKE_BINARY_DIR}/stagesep.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/stagesep.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(DIRECTORY core/include/stagesep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(DIRECTORY schemas/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stagesep/schemas)

@@ -1,0 +1,20 @@
+# The public headers: all a plugin needs.
+add_library(stagesep_headers INTERFACE)
+target_include_directories(stagesep_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+
+# The core library: every .c under src/ except the command-line front end.
+file(GLOB_RECURSE core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
+list(FILTER core_sources EXCLUDE REGEX "/src/cli/")
+add_library(stagesep_core STATIC ${core_sources})
+target_include_directories(stagesep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src
+  ${UDUNITS2_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR})
+target_link_libraries(stagesep_core PUBLIC PkgConfig::FYAML PkgConfig::ODE PkgConfig::CCD ${UDUNITS2_LIBRARY} dl m)
+target_compile_definitions(stagesep_core PUBLIC
+  SS_VERSION="${PROJECT_VERSION}"
+  SS_PLUGIN_SUBDIR="${STAGESEP_PLUGIN_SUBDIR}"
+  _XOPEN_SOURCE=700 _DEFAULT_SOURCE)
+
+file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.c)
+add_executable(stagesep ${cli_sources})
+target_link_libraries(stagesep PRIVATE stagesep_core)
+install(TARGETS stagesep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,84 @@
+#include "body/rigidbody.h"
+
+#include <math.h>
+
+void ssQuat_ToDcm(const double qIn[4], double m[3][3])
+{
+	double n = sqrt(qIn[0] * qIn[0] + qIn[1] * qIn[1] + qIn[2] * qIn[2] + qIn[3] * qIn[3]);
+	double w = qIn[0] / n, x = qIn[1] / n, y = qIn[2] / n, z = qIn[3] / n;
+	m[0][0] = 1 - 2 * (y * y + z * z);
+	m[0][1] = 2 * (x * y - w * z);
+	m[0][2] = 2 * (x * z + w * y);
+	m[1][0] = 2 * (x * y + w * z);
+	m[1][1] = 1 - 2 * (x * x + z * z);
+	m[1][2] = 2 * (y * z - w * x);
+	m[2][0] = 2 * (x * z - w * y);
+	m[2][1] = 2 * (y * z + w * x);
+	m[2][2] = 1 - 2 * (x * x + y * y);
+}
+
+void ssQuat_FromEuler(const double e[3], double q[4])
+{
+	double cf = cos(0.5 * e[0]), sf = sin(0.5 * e[0]);
+	double ct = cos(0.5 * e[1]), st = sin(0.5 * e[1]);
+	double cp = cos(0.5 * e[2]), sp = sin(0.5 * e[2]);
+	q[0] = cf * ct * cp + sf * st * sp;
+	q[1] = sf * ct * cp - cf * st * sp;
+	q[2] = cf * st * cp + sf * ct * sp;
+	q[3] = cf * ct * sp - sf * st * cp;
+}
+
+void ssDcm_ToEuler(const double m[3][3], double e[3])
+{
+	double s = -m[2][0];
+	if (s > 1) s = 1;
+	if (s < -1) s = -1;
+	e[0] = atan2(m[2][1], m[2][2]);
+	e[1] = asin(s);
+	e[2] = atan2(m[1][0], m[0][0]);
+}
+
+void ssQuat_Rate(const double q[4], const double w[3], double d[4])
+{
+	d[0] = -0.5 * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2]);
+	d[1] = 0.5 * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
+	d[2] = 0.5 * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]);
+	d[3] = 0.5 * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
+}
+
+void ssInertia_Tensor(const double c[6], double I[3][3])
+{
+	I[0][0] = c[0];
+	I[1][1] = c[1];
+	I[2][2] = c[2];
+	I[0][1] = I[1][0] = -c[3];
+	I[0][2] = I[2][0] = -c[4];
+	I[1][2] = I[2][1] = -c[5];
+}
+
+int ssMat3_InverseSym(const double A[3][3], double inv[3][3])
+{
+	double c00 = A[1][1] * A[2][2] - A[1][2] * A[2][1];
+	double c01 = A[1][2] * A[2][0] - A[1][0] * A[2][2];
+	double c02 = A[1][0] * A[2][1] - A[1][1] * A[2][0];
+	double det = A[0][0] * c00 + A[0][1] * c01 + A[0][2] * c02;
+	if (!(fabs(det) > 0) || !isfinite(det)) return -1;
+	double r = 1.0 / det;
+	inv[0][0] = c00 * r;
+	inv[1][0] = c01 * r;
+	inv[2][0] = c02 * r;
+	inv[0][1] = (A[0][2] * A[2][1] - A[0][1] * A[2][2]) * r;
+	inv[1][1] = (A[0][0] * A[2][2] - A[0][2] * A[2][0]) * r;
+	inv[2][1] = (A[0][1] * A[2][0] - A[0][0] * A[2][1]) * r;
+	inv[0][2] = (A[0][1] * A[1][2] - A[0][2] * A[1][1]) * r;
+	inv[1][2] = (A[0][2] * A[1][0] - A[0][0] * A[1][2]) * r;
+	inv[2][2] = (A[0][0] * A[1][1] - A[0][1] * A[1][0]) * r;
+	return 0;
+}
+
+double ssTipoffRate(const double w[3]) { return sqrt(w[1] * w[1] + w[2] * w[2]); }
+
+double ssConingAngle(const double w[3], double Ix, double Iy)
+{
+	return atan2(Iy * ssTipoffRate(w), Ix * fabs(w[0]));
+}

@@ -1,0 +1,91 @@
+/* stagesep plugins [--describe NAME] */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/commands.h"
+#include "plugin/registry.h"
+
+static const char *kindName(ssPluginKind k)
+{
+	return k == SS_PLUGIN_MECHANISM ? "mechanism" : k == SS_PLUGIN_FORCE ? "force" : k == SS_PLUGIN_INTEGRATOR ? "integrator" : "?";
+}
+
+static const char *typeName(ssParamType t)
+{
+	static const char *n[] = {"?", "real", "int", "bool", "string", "body", "table", "vector3"};
+	return (t >= 1 && t <= 7) ? n[t] : "?";
+}
+
+static void bound(char *buf, size_t n, double v)
+{
+	if (isinf(v)) snprintf(buf, n, "%s", v < 0 ? "-inf" : "inf");
+	else snprintf(buf, n, "%g", v);
+}
+
+static void describe(const ssLoadedPlugin *p)
+{
+	const ssPluginDescriptor *d = p->desc;
+	printf("%s %s (%s)\n  %s\n  file: %s\n", d->name, d->version, kindName(d->kind), d->summary ? d->summary : "", p->file);
+	if (d->maxCopies > 1) printf("  replicable: count 1..%d around the body x axis\n", d->maxCopies);
+	printf("  parameters:\n");
+	for (int i = 0; i < d->paramCount; ++i) {
+		const ssParamDef *q = &d->params[i];
+		char lo[32], hi[32], def[64];
+		bound(lo, sizeof lo, q->minValue);
+		bound(hi, sizeof hi, q->maxValue);
+		if (q->flags & SS_PARAM_REQUIRED) snprintf(def, sizeof def, "required");
+		else if (q->type == SS_PARAM_STRING || q->type == SS_PARAM_BODY) snprintf(def, sizeof def, "default %s", q->defaultText ? q->defaultText : "none");
+		else if (q->type == SS_PARAM_TABLE) snprintf(def, sizeof def, "optional");
+		else snprintf(def, sizeof def, "default %g", q->defaultValue);
+		printf("    %-16s %-8s [%s] %s", q->name, typeName(q->type), q->unit ? q->unit : "", def);
+		if (q->type == SS_PARAM_REAL || q->type == SS_PARAM_INT || q->type == SS_PARAM_VECTOR3) printf(", bounds [%s, %s]", lo, hi);
+		if (q->flags & SS_PARAM_AZIMUTH) printf(", azimuth per copy");
+		else if (q->flags & SS_PARAM_PER_COPY) printf(", per copy");
+		if (q->flags & SS_PARAM_NO_DISPERSION) printf(", not dispersible");
+		printf("\n      %s\n", q->doc ? q->doc : "");
+	}
+}
+
+int ssCmd_Plugins(int argc, char **argv)
+{
+	const char *name = NULL;
+	for (int i = 1; i < argc; ++i) {
+		if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+			printf("usage: stagesep plugins [--describe NAME]\n"
+			       "  Lists the plugins found in STAGESEP_PLUGIN_PATH and the build/install plugin folder,\n"
+			       "  or describes one plugin's parameters (unit, default, bounds, doc).\n");
+			return SS_EXIT_OK;
+		} else if (!strcmp(argv[i], "--describe") && i + 1 < argc) {
+			name = argv[++i];
+		} else {
+			fprintf(stderr, "stagesep plugins: unknown argument '%s'\n", argv[i]);
+			return SS_EXIT_INPUT;
+		}
+	}
+	ssDiag diag;
+	ssDiag_Init(&diag);
+	ssRegistry *reg = ssCreateRegistry(1);
+	ssRegistry_LoadAll(reg, &diag);
+	int status = SS_EXIT_OK;
+	if (name) {
+		const ssLoadedPlugin *p = ssRegistry_Find(reg, name, &diag);
+		if (p) {
+			describe(p);
+		} else {
+			fprintf(stderr, "stagesep plugins: no plugin named '%s'\n", name);
+			status = SS_EXIT_INPUT;
+		}
+	} else {
+		for (int i = 0; i < ssRegistry_Count(reg); ++i) {
+			const ssLoadedPlugin *p = ssRegistry_At(reg, i);
+			printf("%-16s %-10s %-8s %s\n", p->desc->name, kindName(p->desc->kind), p->desc->version,
+			       p->desc->summary ? p->desc->summary : "");
+		}
+	}
+	ssDiag_Print(&diag, stderr); /* refused files, each with its reason */
+	ssDiag_Free(&diag);
+	ssRegistry_Destroy(reg);
+	return status;
+}

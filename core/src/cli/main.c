@@ -1,0 +1,63 @@
+/* stagesep: command-line front end. One tool, subcommands (docs/cli.md). */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/commands.h"
+
+/* Commands still being written are weak until they land (TODO: remove before release). */
+#pragma weak ssCmd_Mc
+#pragma weak ssCmd_Compare
+#pragma weak ssCmd_Validate
+#pragma weak ssCmd_Schema
+#pragma weak ssCmd_Plot
+
+typedef struct Command {
+	const char *name;
+	int (*fn)(int, char **);
+	const char *summary;
+} Command;
+
+static const Command commands[] = {
+	{"run", ssCmd_Run, "one run of a scenario (nominal, or Monte Carlo sample I)"},
+	{"mc", ssCmd_Mc, "Monte Carlo campaign over the scenario's dispersions"},
+	{"compare", ssCmd_Compare, "several scenarios (mechanisms) side by side"},
+	{"validate", ssCmd_Validate, "check scenario files and print every problem"},
+	{"plugins", ssCmd_Plugins, "list the installed plugins, or describe one"},
+	{"schema", ssCmd_Schema, "print the JSON Schema of the scenario format"},
+	{"plot", ssCmd_Plot, "render figures and report.md from a result folder"},
+};
+
+static void usage(FILE *out)
+{
+	fprintf(out, "usage: stagesep <command> [options]   (stagesep <command> --help for each)\n\ncommands:\n");
+	for (size_t i = 0; i < sizeof commands / sizeof *commands; ++i)
+		fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].summary);
+	fprintf(out, "\nexit status: 0 success, 1 requirements not met, 2 bad input, 3 internal or plugin failure\n");
+}
+
+int main(int argc, char **argv)
+{
+	if (argc < 2) {
+		usage(stderr);
+		return SS_EXIT_INPUT;
+	}
+	if (!strcmp(argv[1], "--help") || !strcmp(argv[1], "-h") || !strcmp(argv[1], "help")) {
+		usage(stdout);
+		return SS_EXIT_OK;
+	}
+	if (!strcmp(argv[1], "--version") || !strcmp(argv[1], "version")) {
+		printf("stagesep %s (plugin ABI %u)\n", SS_VERSION, 1u);
+		return SS_EXIT_OK;
+	}
+	for (size_t i = 0; i < sizeof commands / sizeof *commands; ++i)
+		if (!strcmp(argv[1], commands[i].name)) {
+			if (!commands[i].fn) {
+				fprintf(stderr, "stagesep: command '%s' is not built in this version\n", argv[1]);
+				return SS_EXIT_INTERNAL;
+			}
+			return commands[i].fn(argc - 1, argv + 1);
+		}
+	fprintf(stderr, "stagesep: unknown command '%s'\n", argv[1]);
+	usage(stderr);
+	return SS_EXIT_INPUT;
+}

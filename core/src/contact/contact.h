@@ -1,0 +1,57 @@
+/*
+ * Stage geometry, contacts and clearance (issue 4). Built once per run from the scenario's
+ * body geometry; queried at any body poses.
+ */
+#ifndef SS_CONTACT_H
+#define SS_CONTACT_H
+
+#include "scenario/scenario.h"
+
+typedef struct ssGeometry ssGeometry;
+
+typedef struct ssClearance {
+	double distance;       /**< signed minimum distance, m: > 0 gap, < 0 penetration depth */
+	int bodyA, bodyB;      /**< the body pair that reached it */
+	int partA, partB;      /**< part indices within those bodies */
+	double pointA[3];      /**< nearest (or deepest) point on A, m, E */
+	double pointB[3];      /**< on B, m, E */
+	double normal[3];      /**< unit, E, from A to B */
+} ssClearance;
+
+/** Builds the geometry of every body; NULL with a diag message on failure (STL unreadable).
+ *  Returns NULL without a message when no body has geometry. Call ssContact_InitThread first. */
+ssGeometry *ssCreateGeometry(const ssScenario *s, ssDiag *diag);
+void ssGeometry_Destroy(ssGeometry *g);
+
+/** Once per process (dInitODE2) and once per thread that collides (dAllocateODEDataForThread). */
+void ssContact_InitProcess(void);
+void ssContact_InitThread(void);
+
+/**
+ * Clearance between bodies at poses: position[b] (m, E) and dcm[b] (B to E). Over every body
+ * pair that both have geometry. Fills *out. When contacts is non-NULL and the bodies overlap,
+ * also fills up to maxContacts contacts (ODE's point, normal, depth); returns their count.
+ */
+int ssGeometry_Query(ssGeometry *g, const double (*position)[3], const double (*dcm)[3][3],
+                     ssClearance *out, ssContact *contacts, int maxContacts);
+
+/* ---- appended by issue 4 (contact owner) ---------------------------------------------- */
+
+/** Loads an STL file, ASCII or binary (told apart by the binary size rule 84 + 50 n).
+ *  Coordinates are metres in the part frame. Returns the triangle count and a new array
+ *  *tris of 9 doubles per triangle (caller frees), or -1 with a message in err. */
+int ssContact_LoadStl(const char *path, double **tris, char *err, size_t errSize);
+
+/** Number of meridian samples of the tube search and wedge pieces of a tube-tube pair. */
+#define SS_TUBE_SAMPLES 36
+#define SS_TUBE_PIECES 64
+
+/** Query statistics since creation (for benchmarks): GJK and libccd calls. */
+typedef struct ssGeometryStats {
+	long queries;
+	long gjkCalls;
+	long penetrationCalls;
+} ssGeometryStats;
+void ssGeometry_Stats(const ssGeometry *g, ssGeometryStats *out);
+
+#endif

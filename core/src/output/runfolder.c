@@ -1,0 +1,199 @@
+#include "output/runfolder.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "util/fsutil.h"
+
+static int csvHeader(void *context, int n, const char *const *cols)
+{
+	ssCsvRecorder *r = context;
+	r->columns = n;
+	for (int i = 0; i < n; ++i) fprintf(r->fp, "%s%s", i ? "," : "", cols[i]);
+	fputc('\n', r->fp);
+	return 0;
+}
+
+static int csvRow(void *context, const double *v)
+{
+	ssCsvRecorder *r = context;
+	for (int i = 0; i < r->columns; ++i) fprintf(r->fp, "%s%.*g", i ? "," : "", r->digits, v[i] == 0 ? 0.0 : v[i]);
+	if (fputc('\n', r->fp) == EOF) r->failed = 1;
+	return 0;
+}
+
+ssRecorder ssCsvRecorder_Make(ssCsvRecorder *r, FILE *fp, int digits)
+{
+	memset(r, 0, sizeof *r);
+	r->fp = fp;
+	r->digits = digits;
+	ssRecorder rec = {.context = r, .header = csvHeader, .row = csvRow};
+	return rec;
+}
+
+static ssJsonNode *vec3(ssJson *j, const double v[3])
+{
+	ssJsonNode *a = ssJson_Array(j);
+	for (int k = 0; k < 3; ++k) ssJson_PushNumber(j, a, v[k]);
+	return a;
+}
+
+static const char *reqKindName(ssReqKind k)
+{
+	switch (k) {
+	case SS_REQ_MIN_CLEARANCE: return "min_clearance";
+	case SS_REQ_MAX_TIPOFF: return "max_tipoff_rate";
+	case SS_REQ_MAX_CONING: return "max_coning";
+	case SS_REQ_MIN_DISTANCE: return "min_distance";
+	case SS_REQ_NO_CONTACT: return "no_contact";
+	}
+	return "?";
+}
+
+ssJsonNode *ssPluginsToJson(ssJson *j, const ssScenario *s)
+{
+	ssJsonNode *arr = ssJson_Array(j);
+	for (int i = -1; i < s->modelCount; ++i) {
+		const ssPluginUse *u = i < 0 ? &s->integrator : &s->models[i];
+		if (!u->plugin) continue;
+		ssJsonNode *o = ssJson_Object(j);
+		ssJson_SetString(j, o, "instance", u->name);
+		ssJson_SetString(j, o, "plugin", u->plugin->desc->name);
+		ssJson_SetString(j, o, "version", u->plugin->desc->version);
+		ssJson_SetString(j, o, "file", u->plugin->file);
+		ssJson_Push(j, arr, o);
+	}
+	return arr;
+}
+
+void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssRunOutcome *out)
+{
+	ssJson_SetString(j, root, "status", out->status == SS_RUN_OK ? "ok" : "failed");
+	ssJson_SetString(j, root, "message", out->message);
+	ssJson_SetNumber(j, root, "t_final", out->tFinal);
+	ssJsonNode *fin = ssJson_Object(j), *ext = ssJson_Object(j);
+	static const char *names[12] = {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"};
+	for (int b = 0; b < out->bodyCount; ++b) {
+		const ssBodyFinal *f = &out->final[b];
+		const double *vals[4] = {f->position, f->euler, f->velocity, f->rate};
+		ssJsonNode *o = ssJson_Object(j);
+		for (int k = 0; k < 12; ++k) ssJson_SetNumber(j, o, names[k], vals[k / 3][k % 3]);
+		ssJson_Set(j, fin, s->bodies[b].name, o);
+		ssJsonNode *e = ssJson_Object(j);
+		ssJson_SetNumber(j, e, "max_tipoff", out->maxTipoff[b]);
+		ssJson_SetNumber(j, e, "t_max_tipoff", out->tMaxTipoff[b]);
+		ssJson_SetNumber(j, e, "max_coning", out->maxConing[b]);
+		ssJson_SetNumber(j, e, "t_max_coning", out->tMaxConing[b]);
+		ssJson_Set(j, ext, s->bodies[b].name, e);
+	}
+	ssJson_Set(j, root, "final", fin);
+	ssJson_Set(j, root, "extremes", ext);
+	ssJsonNode *rel = ssJson_Object(j);
+	ssJson_SetString(j, rel, "body_a", s->bodies[s->relA].name);
+	ssJson_SetString(j, rel, "body_b", s->bodyCount > 1 ? s->bodies[s->relB].name : s->bodies[s->relA].name);
+	ssJson_SetNumber(j, rel, "final_distance", out->finalDistance);
+	ssJson_SetNumber(j, rel, "final_speed", out->finalRelSpeed);
+	ssJson_SetNumber(j, rel, "final_axial_velocity", out->finalAxialVelocity);
+	ssJson_SetNumber(j, rel, "separation_time", out->separationTime);
+	ssJson_Set(j, root, "relative", rel);
+	if (out->hasGeometry) {
+		ssJsonNode *c = ssJson_Object(j);
+		ssJson_SetNumber(j, c, "min", out->minClearance);
+		ssJson_SetNumber(j, c, "t_min", out->tMinClearance);
+		ssJson_SetString(j, c, "part_a", out->minPartA);
+		ssJson_SetString(j, c, "part_b", out->minPartB);
+		ssJson_Set(j, c, "point_a", vec3(j, out->nearestA));
+		ssJson_Set(j, c, "point_b", vec3(j, out->nearestB));
+		ssJson_Set(j, root, "clearance", c);
+	} else {
+		ssJson_Set(j, root, "clearance", ssJson_String(j, NULL));
+	}
+	if (out->contact) {
+		ssJsonNode *c = ssJson_Object(j);
+		ssJson_SetNumber(j, c, "time", out->tContact);
+		ssJson_Set(j, c, "point", vec3(j, out->contactPoint));
+		ssJson_SetNumber(j, c, "normal_velocity", out->contactNormalVelocity);
+		ssJson_SetNumber(j, c, "energy", out->contactEnergy);
+		ssJson_Set(j, root, "contact", c);
+	} else {
+		ssJson_Set(j, root, "contact", ssJson_String(j, NULL));
+	}
+	ssJsonNode *reqs = ssJson_Array(j);
+	for (int r = 0; r < out->requirementCount; ++r) {
+		const ssRequirement *q = &s->requirements[r];
+		ssJsonNode *o = ssJson_Object(j);
+		ssJson_SetString(j, o, "name", q->name);
+		ssJson_SetString(j, o, "kind", reqKindName(q->kind));
+		ssJson_SetNumber(j, o, "limit", q->limit);
+		ssJson_SetNumber(j, o, "value", out->requirementValue[r]);
+		ssJson_SetBool(j, o, "pass", out->requirementPass[r]);
+		ssJson_Push(j, reqs, o);
+	}
+	ssJson_Set(j, root, "requirements", reqs);
+	ssJsonNode *st = ssJson_Object(j);
+	ssJson_SetString(j, st, "name", s->integrator.plugin ? s->integrator.plugin->desc->name : "?");
+	ssJson_SetInt(j, st, "steps", out->stats.steps);
+	ssJson_SetInt(j, st, "rejected", out->stats.rejected);
+	ssJson_SetInt(j, st, "evaluations", out->stats.evaluations);
+	ssJson_Set(j, root, "integrator", st);
+}
+
+int ssWriteRunFolder(const ssScenario *s, const char *dir, const ssRunOptions *opt, long sampleIndex, uint64_t seed,
+                     ssRunOutcome *out, ssDiag *diag)
+{
+	if (ssMkdirP(dir) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, dir, 0, 0, NULL, "cannot create the output folder: %s", strerror(errno));
+		return -1;
+	}
+	char *histPath = ssPathJoin(dir, "history.csv"), *sumPath = ssPathJoin(dir, "summary.json");
+	ssAtomicFile af;
+	FILE *fp = ssAtomic_Open(&af, histPath);
+	if (!fp) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, histPath, 0, 0, NULL, "cannot write: %s", strerror(errno));
+		free(histPath);
+		free(sumPath);
+		return -1;
+	}
+	ssCsvRecorder csv;
+	ssRecorder rec = ssCsvRecorder_Make(&csv, fp, 12);
+	int rc = ssSimulate(s, opt, &rec, out, diag);
+	if (rc != 0) {
+		ssAtomic_Abort(&af);
+		free(histPath);
+		free(sumPath);
+		return -1;
+	}
+	/* A failed run's history is kept too: it shows how far the run got. */
+	if (csv.failed || ssAtomic_Commit(&af) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, histPath, 0, 0, NULL, "cannot write: %s", strerror(errno));
+		if (csv.failed) ssAtomic_Abort(&af);
+		free(histPath);
+		free(sumPath);
+		return -1;
+	}
+	ssJson *j = ssJson_Create();
+	ssJsonNode *root = ssJson_Object(j);
+	ssJson_SetString(j, root, "stagesep_version", SS_VERSION);
+	ssJsonNode *sc = ssJson_Object(j);
+	ssJson_SetString(j, sc, "path", s->path);
+	ssJson_SetString(j, sc, "name", s->name);
+	ssJson_SetString(j, sc, "hash", s->hash);
+	ssJson_Set(j, root, "scenario", sc);
+	if (sampleIndex >= 0) {
+		ssJsonNode *smp = ssJson_Object(j);
+		ssJson_SetInt(j, smp, "index", sampleIndex);
+		ssJson_SetInt(j, smp, "seed", (int64_t)seed);
+		ssJson_Set(j, root, "sample", smp);
+	}
+	ssJson_Set(j, root, "plugins", ssPluginsToJson(j, s));
+	ssOutcomeToJson(j, root, s, out);
+	ssJson_SetRoot(j, root);
+	rc = ssJson_WriteFile(j, sumPath);
+	if (rc != 0) ssDiag_Add(diag, SS_DIAG_ERROR, sumPath, 0, 0, NULL, "cannot write: %s", strerror(errno));
+	ssJson_Destroy(j);
+	free(histPath);
+	free(sumPath);
+	return rc;
+}

@@ -1,0 +1,33 @@
+/*
+ * A single run's result folder: history.csv (streamed to a temporary name, renamed when
+ * complete) and summary.json. Used by `stagesep run`, and by `compare` for each scenario.
+ */
+#ifndef SS_RUNFOLDER_H
+#define SS_RUNFOLDER_H
+
+#include "sim/sim.h"
+#include "util/json.h"
+
+/** Runs the scenario and writes DIR/history.csv and DIR/summary.json. Returns 0 when the
+ *  folder was written (out->status tells whether the run succeeded), -1 on a setup or I/O
+ *  error (in diag). sampleIndex/seed are recorded in summary.json when sampleIndex >= 0. */
+int ssWriteRunFolder(const ssScenario *s, const char *dir, const ssRunOptions *opt, long sampleIndex,
+                     uint64_t seed, ssRunOutcome *out, ssDiag *diag);
+
+/** Adds the outcome's members ("status", "final", "extremes", "relative", "clearance",
+ *  "contact", "requirements", "integrator") to the JSON object obj. */
+void ssOutcomeToJson(ssJson *j, ssJsonNode *obj, const ssScenario *s, const ssRunOutcome *out);
+
+/** The versions block: stagesep and each plugin the scenario uses (name, version, file). */
+ssJsonNode *ssPluginsToJson(ssJson *j, const ssScenario *s);
+
+/** A CSV recorder writing to fp with %.*g at `digits` significant digits. */
+typedef struct ssCsvRecorder {
+	FILE *fp;
+	int digits;
+	int columns;
+	int failed;
+} ssCsvRecorder;
+ssRecorder ssCsvRecorder_Make(ssCsvRecorder *r, FILE *fp, int digits);
+
+#endif

@@ -1,0 +1,345 @@
+#include "plugin/registry.h"
+
+#include <dirent.h>
+#include <dlfcn.h>
+#include <errno.h>
+#include <limits.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+struct ssRegistry {
+	int count, capacity;
+	ssLoadedPlugin *plugins;
+	int folderCount;
+	char **folders;
+	int defaultsAdded;
+	int searchDefault;
+	int scanned; /* all folders scanned (LoadAll) */
+};
+
+static char defaultFolder[PATH_MAX];
+
+const char *ssDefaultPluginFolder(void)
+{
+	if (defaultFolder[0]) return defaultFolder;
+	char exe[PATH_MAX];
+	ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+	if (n <= 0) return NULL;
+	exe[n] = 0;
+	char *slash = strrchr(exe, '/');
+	if (!slash) return NULL;
+	*slash = 0; /* .../bin */
+	slash = strrchr(exe, '/');
+	if (slash) *slash = 0; /* prefix */
+	if (strlen(exe) + strlen(SS_PLUGIN_SUBDIR) + 2 > sizeof defaultFolder) return NULL;
+	memcpy(defaultFolder, exe, strlen(exe) + 1);
+	strcat(defaultFolder, "/");
+	strcat(defaultFolder, SS_PLUGIN_SUBDIR);
+	return defaultFolder;
+}
+
+ssRegistry *ssCreateRegistry(int searchDefault)
+{
+	ssRegistry *r = calloc(1, sizeof *r);
+	if (r) r->searchDefault = searchDefault;
+	return r;
+}
+
+void ssRegistry_Destroy(ssRegistry *reg)
+{
+	if (!reg) return;
+	for (int i = 0; i < reg->count; ++i) {
+		free(reg->plugins[i].file);
+		/* Handles stay open until exit: instances or descriptors may still be referenced,
+		 * and unloading code that registered atexit handlers is unsafe. */
+	}
+	free(reg->plugins);
+	for (int i = 0; i < reg->folderCount; ++i) free(reg->folders[i]);
+	free(reg->folders);
+	free(reg);
+}
+
+static void addFolderAt(ssRegistry *reg, const char *folder, int front)
+{
+	char real[PATH_MAX];
+	const char *f = realpath(folder, real) ? real : folder;
+	for (int i = 0; i < reg->folderCount; ++i)
+		if (strcmp(reg->folders[i], f) == 0) return;
+	char **nf = realloc(reg->folders, (size_t)(reg->folderCount + 1) * sizeof *nf);
+	if (!nf) return;
+	reg->folders = nf;
+	if (front) {
+		memmove(reg->folders + 1, reg->folders, (size_t)reg->folderCount * sizeof *nf);
+		reg->folders[0] = strdup(f);
+	} else {
+		reg->folders[reg->folderCount] = strdup(f);
+	}
+	reg->folderCount++;
+	reg->scanned = 0;
+}
+
+/* Scenario folders first, then STAGESEP_PLUGIN_PATH, then the build/install folder. */
+static void addDefaults(ssRegistry *reg)
+{
+	if (reg->defaultsAdded || !reg->searchDefault) return;
+	reg->defaultsAdded = 1;
+	const char *env = getenv("STAGESEP_PLUGIN_PATH");
+	if (env && *env) {
+		char *copy = strdup(env);
+		for (char *save = NULL, *tok = strtok_r(copy, ":", &save); tok; tok = strtok_r(NULL, ":", &save))
+			if (*tok) addFolderAt(reg, tok, 0);
+		free(copy);
+	}
+	const char *def = ssDefaultPluginFolder();
+	if (def) addFolderAt(reg, def, 0);
+}
+
+void ssRegistry_AddFolder(ssRegistry *reg, const char *folder) { addFolderAt(reg, folder, 1); }
+
+int ssValidateDescriptor(const ssPluginDescriptor *d, char *why, size_t whySize)
+{
+	if (d->structSize < offsetof(ssPluginDescriptor, integrator) + sizeof(void *)) {
+		snprintf(why, whySize, "descriptor structSize %u is smaller than ABI 1's", d->structSize);
+		return -1;
+	}
+	if (!d->name || !*d->name) {
+		snprintf(why, whySize, "descriptor has no name");
+		return -1;
+	}
+	for (const char *c = d->name; *c; ++c)
+		if (!((*c >= 'a' && *c <= 'z') || (*c >= '0' && *c <= '9') || *c == '_')) {
+			snprintf(why, whySize, "plugin name '%s' must use only [a-z0-9_]", d->name);
+			return -1;
+		}
+	if (!d->version) {
+		snprintf(why, whySize, "plugin '%s' has no version", d->name);
+		return -1;
+	}
+	if (d->paramCount < 0 || (d->paramCount > 0 && !d->params)) {
+		snprintf(why, whySize, "plugin '%s' declares %d parameters but no table", d->name, d->paramCount);
+		return -1;
+	}
+	switch (d->kind) {
+	case SS_PLUGIN_MECHANISM:
+	case SS_PLUGIN_FORCE: {
+		const ssModelVTable *m = d->model;
+		const char *missing = !m ? "model" : !m->create ? "model->create" : !m->destroy ? "model->destroy" : !m->evaluate ? "model->evaluate" : NULL;
+		if (missing) {
+			snprintf(why, whySize, "plugin '%s' is a %s but its required callback %s is NULL", d->name,
+			         d->kind == SS_PLUGIN_MECHANISM ? "mechanism" : "force", missing);
+			return -1;
+		}
+		break;
+	}
+	case SS_PLUGIN_INTEGRATOR: {
+		const ssIntegratorVTable *v = d->integrator;
+		const char *missing = !v ? "integrator" : !v->create ? "integrator->create" : !v->destroy ? "integrator->destroy"
+		                      : !v->start ? "integrator->start" : !v->step ? "integrator->step"
+		                      : !v->interpolate ? "integrator->interpolate" : !v->stats ? "integrator->stats" : NULL;
+		if (missing) {
+			snprintf(why, whySize, "plugin '%s' is an integrator but its required callback %s is NULL", d->name, missing);
+			return -1;
+		}
+		break;
+	}
+	default:
+		snprintf(why, whySize, "plugin '%s' has unknown kind %d", d->name, (int)d->kind);
+		return -1;
+	}
+	for (int i = 0; i < d->paramCount; ++i) {
+		const ssParamDef *p = &d->params[i];
+		if (!p->name || !*p->name) {
+			snprintf(why, whySize, "plugin '%s': parameter %d has no name", d->name, i);
+			return -1;
+		}
+		for (int k = 0; k < i; ++k)
+			if (strcmp(d->params[k].name, p->name) == 0) {
+				snprintf(why, whySize, "plugin '%s': parameter '%s' is declared twice", d->name, p->name);
+				return -1;
+			}
+		if (p->type < SS_PARAM_REAL || p->type > SS_PARAM_VECTOR3) {
+			snprintf(why, whySize, "plugin '%s': parameter '%s' has unknown type %d", d->name, p->name, (int)p->type);
+			return -1;
+		}
+		int numeric = p->type == SS_PARAM_REAL || p->type == SS_PARAM_INT || p->type == SS_PARAM_BOOL ||
+		              p->type == SS_PARAM_VECTOR3;
+		if (numeric && (isnan(p->minValue) || isnan(p->maxValue) || p->minValue > p->maxValue)) {
+			snprintf(why, whySize, "plugin '%s': parameter '%s' has bounds [%g, %g] that are empty", d->name,
+			         p->name, p->minValue, p->maxValue);
+			return -1;
+		}
+		if (numeric && !(p->flags & SS_PARAM_REQUIRED) &&
+		    (p->defaultValue < p->minValue || p->defaultValue > p->maxValue || isnan(p->defaultValue))) {
+			snprintf(why, whySize, "plugin '%s': parameter '%s' has default %g outside its own bounds [%g, %g]",
+			         d->name, p->name, p->defaultValue, p->minValue, p->maxValue);
+			return -1;
+		}
+	}
+	return 0;
+}
+
+static const ssLoadedPlugin *findLoaded(const ssRegistry *reg, const char *name)
+{
+	for (int i = 0; i < reg->count; ++i)
+		if (strcmp(reg->plugins[i].desc->name, name) == 0) return &reg->plugins[i];
+	return NULL;
+}
+
+const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssDiag *diag)
+{
+	char real[PATH_MAX];
+	if (!realpath(file, real)) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, file, 0, 0, NULL, "cannot open plugin: %s", strerror(errno));
+		return NULL;
+	}
+	for (int i = 0; i < reg->count; ++i)
+		if (strcmp(reg->plugins[i].file, real) == 0) return &reg->plugins[i];
+
+	dlerror();
+	void *h = dlopen(real, RTLD_NOW | RTLD_LOCAL);
+	if (!h) {
+		const char *e = dlerror();
+		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "not a loadable shared object: %s", e ? e : "unknown dlopen error");
+		return NULL;
+	}
+	dlerror();
+	void *sym = dlsym(h, SS_ENTRY_SYMBOL);
+	const char *e = dlerror();
+	if (e || !sym) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "no entry symbol '%s': %s", SS_ENTRY_SYMBOL,
+		           e ? e : "symbol is NULL");
+		dlclose(h);
+		return NULL;
+	}
+	ssPluginEntryFn entry;
+	memcpy(&entry, &sym, sizeof entry); /* object pointer to function pointer (POSIX) */
+	const ssPluginDescriptor *d = entry();
+	if (!d) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "entry symbol '%s' returned NULL", SS_ENTRY_SYMBOL);
+		dlclose(h);
+		return NULL;
+	}
+	/* The ABI version is read before anything else in the descriptor. */
+	if (d->abiVersion != SS_ABI_VERSION) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL,
+		           "ABI version mismatch: plugin was built for ABI %u, this stagesep has ABI %u; rebuild the plugin",
+		           d->abiVersion, SS_ABI_VERSION);
+		dlclose(h);
+		return NULL;
+	}
+	char why[512];
+	if (ssValidateDescriptor(d, why, sizeof why) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "bad descriptor: %s", why);
+		dlclose(h);
+		return NULL;
+	}
+	const ssLoadedPlugin *dup = findLoaded(reg, d->name);
+	if (dup) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "duplicate plugin name '%s': already loaded from %s",
+		           d->name, dup->file);
+		dlclose(h);
+		return NULL;
+	}
+	if (reg->count == reg->capacity) {
+		int cap = reg->capacity ? 2 * reg->capacity : 16;
+		ssLoadedPlugin *np = realloc(reg->plugins, (size_t)cap * sizeof *np);
+		if (!np) {
+			dlclose(h);
+			return NULL;
+		}
+		reg->plugins = np;
+		reg->capacity = cap;
+	}
+	ssLoadedPlugin *lp = &reg->plugins[reg->count++];
+	lp->desc = d;
+	lp->file = strdup(real);
+	lp->handle = h;
+	return lp;
+}
+
+static int endsWithSo(const char *n)
+{
+	size_t l = strlen(n);
+	return l > 3 && strcmp(n + l - 3, ".so") == 0;
+}
+
+static int cmpStr(const void *a, const void *b) { return strcmp(*(char *const *)a, *(char *const *)b); }
+
+/* Loads every *.so of one folder, in name order so results do not depend on readdir. */
+static int scanFolder(ssRegistry *reg, const char *folder, ssDiag *diag, const char *onlyStem)
+{
+	DIR *dir = opendir(folder);
+	if (!dir) return 0;
+	char **names = NULL;
+	int n = 0, cap = 0;
+	for (struct dirent *de; (de = readdir(dir));) {
+		if (!endsWithSo(de->d_name)) continue;
+		if (onlyStem) {
+			size_t l = strlen(onlyStem);
+			if (strncmp(de->d_name, onlyStem, l) != 0 || strcmp(de->d_name + l, ".so") != 0) continue;
+		}
+		if (n == cap) {
+			cap = cap ? 2 * cap : 16;
+			char **nn = realloc(names, (size_t)cap * sizeof *nn);
+			if (!nn) break;
+			names = nn;
+		}
+		names[n++] = strdup(de->d_name);
+	}
+	closedir(dir);
+	qsort(names, (size_t)n, sizeof *names, cmpStr);
+	int loaded = 0;
+	for (int i = 0; i < n; ++i) {
+		char *path = malloc(strlen(folder) + strlen(names[i]) + 2);
+		sprintf(path, "%s/%s", folder, names[i]);
+		/* A file already loaded under the same path is fine; a second file with the same
+		 * plugin name is refused with both paths named. */
+		if (ssRegistry_LoadFile(reg, path, diag)) loaded++;
+		free(path);
+		free(names[i]);
+	}
+	free(names);
+	return loaded;
+}
+
+int ssRegistry_LoadAll(ssRegistry *reg, ssDiag *diag)
+{
+	addDefaults(reg);
+	int total = 0;
+	for (int i = 0; i < reg->folderCount; ++i) total += scanFolder(reg, reg->folders[i], diag, NULL);
+	reg->scanned = 1;
+	return total;
+}
+
+const ssLoadedPlugin *ssRegistry_Find(ssRegistry *reg, const char *name, ssDiag *diag)
+{
+	const ssLoadedPlugin *p = findLoaded(reg, name);
+	if (p) return p;
+	addDefaults(reg);
+	/* Conventional file name first (<name>.so), in path order, then a full scan: a plugin's
+	 * file need not be named after it. Problems with other files matter only when the
+	 * plugin is not found; then they may explain why. */
+	ssDiag local;
+	ssDiag_Init(&local);
+	for (int i = 0; i < reg->folderCount && !p; ++i) {
+		scanFolder(reg, reg->folders[i], &local, name);
+		p = findLoaded(reg, name);
+	}
+	if (!p && !reg->scanned) {
+		ssRegistry_LoadAll(reg, &local);
+		p = findLoaded(reg, name);
+	}
+	if (!p && diag)
+		for (int i = 0; i < local.count; ++i) {
+			const ssDiagItem *it = &local.items[i];
+			ssDiag_Add(diag, SS_DIAG_WARNING, it->file, it->line, it->column, it->path, "%s", it->message);
+		}
+	ssDiag_Free(&local);
+	return p;
+}
+
+int ssRegistry_Count(const ssRegistry *reg) { return reg->count; }
+const ssLoadedPlugin *ssRegistry_At(const ssRegistry *reg, int i) { return &reg->plugins[i]; }

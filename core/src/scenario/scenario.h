@@ -1,0 +1,167 @@
+/*
+ * The parsed scenario: everything a run needs, in SI, with the source location of each
+ * value kept for error messages. Parsed once; a Monte Carlo campaign rewrites only the
+ * dispersed values (through ssDispersion.target) before each run.
+ */
+#ifndef SS_SCENARIO_H
+#define SS_SCENARIO_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "stagesep/plugin.h"
+#include "plugin/registry.h"
+#include "util/diag.h"
+
+typedef struct ssSourceLoc {
+	int line;   /**< 1-based, 0 when unknown */
+	int column; /**< 1-based */
+} ssSourceLoc;
+
+/** Geometry primitive kinds (issue 4). */
+typedef enum ssShapeKind {
+	SS_SHAPE_SPHERE = 1,  /**< dims[0] radius */
+	SS_SHAPE_BOX,         /**< dims[0..2] full lengths along part x, y, z */
+	SS_SHAPE_CAPSULE,     /**< dims[0] radius, dims[1] length of the axis segment (part x) */
+	SS_SHAPE_CYLINDER,    /**< dims[0] radius, dims[1] length along part x */
+	SS_SHAPE_FRUSTUM,     /**< dims[0] radius at x = -len/2, dims[1] radius at +len/2, dims[2] length; cone: one radius 0 */
+	SS_SHAPE_TUBE,        /**< dims[0] inner radius, dims[1] outer radius, dims[2] length along part x */
+	SS_SHAPE_HULL,        /**< points: pointCount x 3, part frame */
+	SS_SHAPE_MESH,        /**< triangle mesh from an STL file */
+} ssShapeKind;
+
+typedef struct ssGeomPart {
+	char *name;
+	ssShapeKind kind;
+	double dims[4];      /**< see ssShapeKind, m */
+	double position[3];  /**< part origin in the body frame, m */
+	double euler[3];     /**< part orientation in the body frame, 3-2-1 (roll, pitch, yaw), rad */
+	int pointCount;      /**< HULL: points; MESH: after loading, vertices */
+	double *points;      /**< HULL points (part frame, m) */
+	char *file;          /**< MESH: STL path, resolved against the scenario folder */
+	ssSourceLoc loc;
+} ssGeomPart;
+
+typedef struct ssBodyDef {
+	char *name;
+	double mass;          /**< kg */
+	double inertia[6];    /**< Ix, Iy, Iz, Ixy, Ixz, Iyz about the CG in B, kg m^2; Ixy = +sum m x y */
+	double position[3];   /**< initial CG position in E, m */
+	double velocity[3];   /**< initial CG velocity in E, m/s */
+	double euler[3];      /**< initial attitude, 3-2-1 Euler angles (roll phi, pitch theta, yaw psi), rad */
+	double rate[3];       /**< initial body rate (p, q, r) in B, rad/s */
+	int partCount;
+	ssGeomPart *parts;
+	ssSourceLoc loc;
+} ssBodyDef;
+
+/** One use of a mechanism, force or integrator plugin, with its parsed parameters. */
+typedef struct ssPluginUse {
+	const ssLoadedPlugin *plugin;
+	char *name;             /**< instance name (defaults to the plugin name, made unique) */
+	int copies;
+	/* per parameter i of plugin->desc->params: */
+	double **real;          /**< values, count realCount[i] */
+	int *realCount;
+	char **text;
+	ssTable *tables;
+	double **tableData;     /**< owned storage behind tables[i].data */
+	uint8_t *given;
+	ssSourceLoc *paramLoc;  /**< where each given parameter was written */
+	ssSourceLoc loc;
+} ssPluginUse;
+
+typedef enum ssDistKind {
+	SS_DIST_NORMAL = 1,     /**< nominal + sd * N(0,1), sd = tolerance / sigma level */
+	SS_DIST_UNIFORM,        /**< nominal + U(-halfWidth, +halfWidth) */
+	SS_DIST_TRUNCNORMAL,    /**< normal, truncated to [lo, hi] */
+	SS_DIST_FIXED,          /**< no variation (kept for the record) */
+} ssDistKind;
+
+typedef enum ssSampling { SS_SAMPLING_MC = 0, SS_SAMPLING_LHS = 1 } ssSampling;
+
+/** One dispersed number. */
+typedef struct ssDispersion {
+	double *target;     /**< the scenario value it writes before each run */
+	double nominal;     /**< SI */
+	ssDistKind kind;
+	double sd;          /**< SI standard deviation (NORMAL, TRUNCNORMAL) */
+	double halfWidth;   /**< SI (UNIFORM) */
+	double lo, hi;      /**< SI truncation bounds (TRUNCNORMAL) */
+	double minValue, maxValue; /**< the parameter's own bounds: a draw outside is clamped? no: refused as a failed run */
+	char *path;         /**< "bodies.lower.mass", "mechanisms.springs.stiffness[2]": column name in runs.csv */
+	uint64_t streamId;  /**< hash of the path without the copy index: the parameter's identity */
+	int copy;           /**< copy index used in the stream key (0 when copies share one draw) */
+	char *group;        /**< correlation group name or NULL */
+	double rho;         /**< correlation with the group's common factor */
+	ssSourceLoc loc;
+} ssDispersion;
+
+typedef enum ssReqKind {
+	SS_REQ_MIN_CLEARANCE = 1,  /**< minimum clearance >= limit (m) */
+	SS_REQ_MAX_TIPOFF,         /**< max tip-off rate of body <= limit (rad/s) */
+	SS_REQ_MAX_CONING,         /**< max coning angle of body <= limit (rad) */
+	SS_REQ_MIN_DISTANCE,       /**< relative distance at time `at` >= limit (m) */
+	SS_REQ_NO_CONTACT,         /**< no contact at all */
+} ssReqKind;
+
+typedef struct ssRequirement {
+	char *name;
+	ssReqKind kind;
+	int body;      /**< for tip-off and coning; -1: every body */
+	double limit;  /**< SI */
+	double at;     /**< s, for MIN_DISTANCE */
+	ssSourceLoc loc;
+} ssRequirement;
+
+typedef enum ssContactMode {
+	SS_CONTACT_NONE = 0,   /**< no geometry or contact handling */
+	SS_CONTACT_STOP,       /**< end the run at first contact */
+	SS_CONTACT_RECORD,     /**< record the first contact and pass through */
+	SS_CONTACT_FORCE,      /**< a contact force plugin responds */
+} ssContactMode;
+
+typedef struct ssScenario {
+	char *path;             /**< as given */
+	char *dir;              /**< its folder, for relative paths */
+	char hash[65];          /**< SHA-256 of the file bytes, hex */
+	char *name;
+	char *description;
+	double tEnd;            /**< s */
+	double outputStep;      /**< s, history sampling */
+	int bodyCount;
+	ssBodyDef *bodies;
+	int relA, relB;         /**< the pair for relative outputs (default 0 and 1) */
+	ssPluginUse integrator;
+	int modelCount;         /**< mechanisms then forces, in file order */
+	ssPluginUse *models;
+	int pluginPathCount;
+	char **pluginPaths;     /**< absolute folders named by the scenario */
+	ssContactMode contactMode;
+	int dispersionCount;
+	ssDispersion *dispersions;
+	int requirementCount;
+	ssRequirement *requirements;
+	/* monte_carlo: block defaults (the command line overrides) */
+	int mcRuns;
+	uint64_t mcSeed;
+	ssSampling mcSampling;
+	double mcRunTimeout;    /**< s of wall time per run before a worker is killed */
+	ssRegistry *registry;   /**< not owned */
+} ssScenario;
+
+/**
+ * Parses and validates a scenario file. Loads the plugins it names through reg (adding the
+ * scenario's plugin_paths first). Every problem goes to diag with file:line:column and the
+ * key path; returns NULL when there was any error.
+ */
+ssScenario *ssLoadScenario(const char *path, ssRegistry *reg, ssDiag *diag);
+void ssScenario_Destroy(ssScenario *s);
+
+/** Finds a model use by instance name, or NULL. */
+const ssPluginUse *ssScenario_FindModel(const ssScenario *s, const char *name);
+
+/** Finds a body by name: its index or -1. */
+int ssScenario_FindBody(const ssScenario *s, const char *name);
+
+#endif

@@ -1,0 +1,966 @@
+/*
+ * The simulation loop: state vector, 6-DOF equations (PHYSICS.md 2), plugin dispatch,
+ * constraint forces, breakpoints, event location with dense output, history recording.
+ *
+ * State vector layout: per body 13 numbers
+ *   [0..2]  CG position in E, m
+ *   [3..6]  attitude quaternion (w, x, y, z), B to E (normalised where used, not in the state:
+ *           re-normalising would break the integrators' FSAL and error estimates)
+ *   [7..9]  CG velocity in B (u, v, w), m/s
+ *   [10..12] body rate in B (p, q, r), rad/s
+ * followed by the plugins' continuous states in scenario order.
+ */
+#include "sim/sim.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "body/rigidbody.h"
+#include "contact/contact.h"
+#include "sim/constraints.h"
+
+#define BODY_STATES 13
+#define MAX_CONTACTS 16
+/* Event times are located on the integrator's dense output to this width (s). */
+#define EVENT_TIME_TOL 1e-13
+
+typedef struct Instance {
+	const ssPluginUse *use;
+	const ssModelVTable *vt;
+	void *handle;
+	ssInstanceInfo info;
+	ssInstanceConfig cfg;
+	int stateOffset;
+	int eventOffset;
+	int channelOffset;
+	int rowOffset;
+	int isMechanism;
+} Instance;
+
+typedef struct Sim {
+	const ssScenario *s;
+	const ssRunOptions *opt;
+	int bodyCount;
+	int size; /* state vector length */
+	int instanceCount;
+	Instance *inst;
+	ssBodyState bodies[SS_MAX_BODIES];
+	double inertiaRate[SS_MAX_BODIES][3][3];
+	ssWrench wrench[SS_MAX_BODIES];
+	int eventCount;      /* plugin events + clearance */
+	int clearanceEvent;  /* index of the clearance event, -1 when none */
+	double *g, *gPrev, *gScratch;
+	int channelCount;
+	double *channels;
+	int maxRows;
+	ssConstraintRow *rows;
+	int massCount;
+	int *massInst;
+	ssGeometry *geom;
+	ssContact contacts[MAX_CONTACTS];
+	ssContactSet contactSet;
+	ssClearance clearance; /* of the last query */
+	ssHost host;
+	double *scratchRates; /* for channel evaluations */
+	char failure[400];
+	long derivFailures;
+} Sim;
+
+ssRunOptions ssDefaultRunOptions(void)
+{
+	ssRunOptions o;
+	memset(&o, 0, sizeof o);
+	o.recordChannels = 1;
+	return o;
+}
+
+/* ---------------- host services ---------------- */
+
+static void hostLog(void *context, ssLogLevel level, const char *instanceName, const char *message)
+{
+	Sim *sim = context;
+	if (sim->opt->quiet && level < SS_LOG_ERROR) return;
+	static const char *names[] = {"debug", "info", "warning", "error"};
+	fprintf(stderr, "%s: %s: %s\n", instanceName ? instanceName : "plugin",
+	        names[level >= 0 && level <= 3 ? level : 1], message);
+}
+
+static int hostLookupReal(void *context, const char *instanceName, const char *paramName, int copy,
+                          double *value)
+{
+	Sim *sim = context;
+	const ssPluginUse *u = ssScenario_FindModel(sim->s, instanceName);
+	if (!u) return -1;
+	const ssPluginDescriptor *d = u->plugin->desc;
+	for (int i = 0; i < d->paramCount; ++i) {
+		if (strcmp(d->params[i].name, paramName) != 0) continue;
+		if (!u->real || !u->real[i] || copy < 0 || copy >= u->realCount[i]) return -1;
+		*value = u->real[i][copy];
+		return 0;
+	}
+	return -1;
+}
+
+static const char *hostResolvePath(void *context, const char *path, char *buf, size_t bufSize)
+{
+	Sim *sim = context;
+	if (!path) return NULL;
+	int n;
+	if (path[0] == '/' || !sim->s->dir)
+		n = snprintf(buf, bufSize, "%s", path);
+	else
+		n = snprintf(buf, bufSize, "%s/%s", sim->s->dir, path);
+	return (n < 0 || (size_t)n >= bufSize) ? NULL : buf;
+}
+
+/* ---------------- kinematics and dynamics ---------------- */
+
+static void computeBodies(Sim *sim, double t, const double *y)
+{
+	const ssScenario *s = sim->s;
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const double *yb = y + BODY_STATES * b;
+		ssBodyState *bs = &sim->bodies[b];
+		memcpy(bs->position, yb, 3 * sizeof(double));
+		double qn = sqrt(yb[3] * yb[3] + yb[4] * yb[4] + yb[5] * yb[5] + yb[6] * yb[6]);
+		for (int k = 0; k < 4; ++k) bs->quat[k] = yb[3 + k] / qn;
+		memcpy(bs->velocity, yb + 7, 3 * sizeof(double));
+		memcpy(bs->rate, yb + 10, 3 * sizeof(double));
+		ssQuat_ToDcm(bs->quat, bs->dcm);
+		ssBody_ToInertial(bs, bs->velocity, bs->velocityE);
+		double mp[6];
+		memcpy(mp, s->bodies[b].inertia, sizeof mp);
+		double mass = s->bodies[b].mass, irate[6] = {0};
+		for (int k = 0; k < sim->massCount; ++k) {
+			Instance *in = &sim->inst[sim->massInst[k]];
+			ssMassChange mc;
+			memset(&mc, 0, sizeof mc);
+			if (in->vt->massChange(in->handle, b, t, &mc)) {
+				mass += mc.mass;
+				for (int j = 0; j < 6; ++j) {
+					mp[j] += mc.inertia[j];
+					irate[j] += mc.inertiaRate[j];
+				}
+			}
+		}
+		bs->mass = mass;
+		ssInertia_Tensor(mp, bs->inertia);
+		ssInertia_Tensor(irate, sim->inertiaRate[b]);
+	}
+}
+
+static void fillContext(Sim *sim, Instance *in, ssEvalContext *ctx, double t, const double *y, double *dydt,
+                        double *channels)
+{
+	ctx->structSize = sizeof *ctx;
+	ctx->t = t;
+	ctx->bodyCount = sim->bodyCount;
+	ctx->bodies = sim->bodies;
+	ctx->states = y + in->stateOffset;
+	ctx->stateRates = dydt ? dydt + in->stateOffset : NULL;
+	ctx->wrenches = sim->wrench;
+	ctx->channels = channels ? channels + in->channelOffset : NULL;
+	ctx->contacts = sim->geom ? &sim->contactSet : NULL;
+}
+
+static void queryContacts(Sim *sim)
+{
+	double pos[SS_MAX_BODIES][3], dcm[SS_MAX_BODIES][3][3];
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		memcpy(pos[b], sim->bodies[b].position, sizeof pos[b]);
+		memcpy(dcm[b], sim->bodies[b].dcm, sizeof dcm[b]);
+	}
+	int want = sim->s->contactMode == SS_CONTACT_FORCE;
+	int n = ssGeometry_Query(sim->geom, (const double(*)[3])pos, (const double(*)[3][3])dcm, &sim->clearance,
+	                         want ? sim->contacts : NULL, want ? MAX_CONTACTS : 0);
+	sim->contactSet.count = n < 0 ? 0 : n;
+	sim->contactSet.contacts = sim->contacts;
+	sim->contactSet.clearance = sim->clearance.distance;
+}
+
+static void cross3(const double a[3], const double b[3], double c[3])
+{
+	c[0] = a[1] * b[2] - a[2] * b[1];
+	c[1] = a[2] * b[0] - a[0] * b[2];
+	c[2] = a[0] * b[1] - a[1] * b[0];
+}
+
+static void mat3Vec(const double m[3][3], const double v[3], double o[3])
+{
+	for (int i = 0; i < 3; ++i) o[i] = m[i][0] * v[0] + m[i][1] * v[1] + m[i][2] * v[2];
+}
+
+/* Evaluates all plugins at (t, y) into the wrenches; dydt receives plugin state rates. */
+static int evaluatePlugins(Sim *sim, double t, const double *y, double *dydt, double *channels)
+{
+	memset(sim->wrench, 0, sizeof(ssWrench) * (size_t)sim->bodyCount);
+	if (sim->geom && sim->s->contactMode == SS_CONTACT_FORCE) queryContacts(sim);
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		ssEvalContext ctx;
+		fillContext(sim, in, &ctx, t, y, dydt, channels);
+		if (in->vt->evaluate(in->handle, &ctx) != 0) {
+			snprintf(sim->failure, sizeof sim->failure, "plugin instance '%s' failed to evaluate at t = %.9g s",
+			         in->use->name, t);
+			return -1;
+		}
+	}
+	return 0;
+}
+
+static int derivative(void *context, double t, const double *y, double *dydt)
+{
+	Sim *sim = context;
+	for (int i = 0; i < sim->size; ++i)
+		if (!isfinite(y[i])) {
+			snprintf(sim->failure, sizeof sim->failure, "state became non-finite at t = %.9g s (component %d)", t, i);
+			return -1;
+		}
+	computeBodies(sim, t, y);
+	if (evaluatePlugins(sim, t, y, dydt, NULL) != 0) return -1;
+
+	double accLin[SS_MAX_BODIES][3], accAng[SS_MAX_BODIES][3];
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const ssBodyState *bs = &sim->bodies[b];
+		const double *yb = y + BODY_STATES * b;
+		double *d = dydt + BODY_STATES * b;
+		const double *v = bs->velocity, *w = bs->rate;
+		/* position: r' = C v */
+		mat3Vec(bs->dcm, v, d);
+		ssQuat_Rate(yb + 3, w, d + 3);
+		/* translation (eq 2): m (v' + w x v) = F */
+		double wxv[3];
+		cross3(w, v, wxv);
+		for (int k = 0; k < 3; ++k) d[7 + k] = sim->wrench[b].force[k] / bs->mass - wxv[k];
+		/* rotation (eqs 3-5): I w' = M - I' w - w x (I w) */
+		double Iw[3], wxIw[3], Idw[3], h[3], Iinv[3][3];
+		mat3Vec(bs->inertia, w, Iw);
+		cross3(w, Iw, wxIw);
+		mat3Vec(sim->inertiaRate[b], w, Idw);
+		for (int k = 0; k < 3; ++k) h[k] = sim->wrench[b].moment[k] - Idw[k] - wxIw[k];
+		if (ssMat3_InverseSym(bs->inertia, Iinv) != 0) {
+			snprintf(sim->failure, sizeof sim->failure, "inertia tensor of body '%s' is singular at t = %.9g s",
+			         sim->s->bodies[b].name, t);
+			return -1;
+		}
+		mat3Vec(Iinv, h, d + 10);
+		if (sim->maxRows > 0) {
+			double aB[3];
+			for (int k = 0; k < 3; ++k) aB[k] = d[7 + k] + wxv[k];
+			mat3Vec(bs->dcm, aB, accLin[b]);
+			mat3Vec(bs->dcm, d + 10, accAng[b]);
+		}
+	}
+	if (sim->maxRows > 0) {
+		int nrows = 0;
+		for (int i = 0; i < sim->instanceCount; ++i) {
+			Instance *in = &sim->inst[i];
+			if (!in->vt->constraints || in->info.constraintRows <= 0) continue;
+			ssEvalContext ctx;
+			fillContext(sim, in, &ctx, t, y, dydt, NULL);
+			int n = in->vt->constraints(in->handle, &ctx, sim->rows + nrows);
+			if (n < 0 || n > in->info.constraintRows) {
+				snprintf(sim->failure, sizeof sim->failure,
+				         "plugin instance '%s' returned %d constraint rows (at most %d) at t = %.9g s", in->use->name, n,
+				         in->info.constraintRows, t);
+				return -1;
+			}
+			nrows += n;
+		}
+		if (nrows > 0) {
+			if (ssConstraints_Solve(sim->bodyCount, sim->bodies, sim->rows, nrows, accLin, accAng, NULL) != 0) {
+				snprintf(sim->failure, sizeof sim->failure, "constraint system is singular at t = %.9g s", t);
+				return -1;
+			}
+			for (int b = 0; b < sim->bodyCount; ++b) {
+				const ssBodyState *bs = &sim->bodies[b];
+				double *d = dydt + BODY_STATES * b;
+				double aB[3], wxv[3];
+				ssBody_ToBody(bs, accLin[b], aB);
+				cross3(bs->rate, bs->velocity, wxv);
+				for (int k = 0; k < 3; ++k) d[7 + k] = aB[k] - wxv[k];
+				ssBody_ToBody(bs, accAng[b], d + 10);
+			}
+		}
+	}
+	return 0;
+}
+
+/* ---------------- events ---------------- */
+
+static void computeEvents(Sim *sim, double t, const double *y, double *g)
+{
+	computeBodies(sim, t, y);
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		if (in->info.eventCount <= 0) continue;
+		ssEvalContext ctx;
+		fillContext(sim, in, &ctx, t, y, NULL, NULL);
+		in->vt->events(in->handle, &ctx, g + in->eventOffset);
+	}
+	if (sim->geom) {
+		queryContacts(sim);
+		if (sim->clearanceEvent >= 0) g[sim->clearanceEvent] = sim->clearance.distance;
+	}
+}
+
+static int sgn(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
+
+/* Locates the zero of event i in [a, b] on the dense output (Illinois method). Returns the
+ * time of the crossing; *gAfter gets the event value just past it. */
+static double locateEvent(Sim *sim, const ssIntegratorVTable *iv, void *integ, int i, double a, double ga,
+                          double b, double gb, double *yTmp, double *gAfter)
+{
+	int side = 0;
+	for (int it = 0; it < 200 && (b - a) > EVENT_TIME_TOL; ++it) {
+		double c = (a * gb - b * ga) / (gb - ga);
+		if (!(c > a && c < b)) c = 0.5 * (a + b);
+		iv->interpolate(integ, c, yTmp);
+		computeEvents(sim, c, yTmp, sim->gScratch);
+		double gc = sim->gScratch[i];
+		if (sgn(gc) == sgn(ga) && gc != 0) {
+			a = c;
+			ga = gc;
+			if (side == -1) gb *= 0.5;
+			side = -1;
+		} else {
+			b = c;
+			gb = gc;
+			if (side == 1) ga *= 0.5;
+			side = 1;
+			if (gc == 0) break;
+		}
+	}
+	*gAfter = gb;
+	return b;
+}
+
+/* ---------------- recording ---------------- */
+
+typedef struct History {
+	int columns;
+	char **names;
+	double *row;
+} History;
+
+static char *joinName(const char *a, const char *b)
+{
+	char buf[256];
+	snprintf(buf, sizeof buf, "%s.%s", a, b);
+	return strdup(buf);
+}
+
+static void buildColumns(Sim *sim, History *h)
+{
+	int cap = 1 + sim->bodyCount * 16 + 12 + 1 + sim->channelCount;
+	h->names = calloc((size_t)cap, sizeof *h->names);
+	h->row = calloc((size_t)cap, sizeof *h->row);
+	int c = 0;
+	h->names[c++] = strdup("time[s]");
+	static const char *bodyCols[] = {"x[m]", "y[m]", "z[m]", "phi[rad]", "theta[rad]", "psi[rad]",
+	                                 "u[m/s]", "v[m/s]", "w[m/s]", "p[rad/s]", "q[rad/s]", "r[rad/s]",
+	                                 "mass[kg]", "tipoff[rad/s]", "coning[rad]"};
+	for (int b = 0; b < sim->bodyCount; ++b)
+		for (size_t k = 0; k < sizeof bodyCols / sizeof *bodyCols; ++k)
+			h->names[c++] = joinName(sim->s->bodies[b].name, bodyCols[k]);
+	if (sim->bodyCount >= 2) {
+		static const char *relCols[] = {"rel.dx[m]", "rel.dy[m]", "rel.dz[m]", "rel.distance[m]", "rel.axial[m]",
+		                                "rel.dvx[m/s]", "rel.dvy[m/s]", "rel.dvz[m/s]", "rel.speed[m/s]",
+		                                "rel.axial_velocity[m/s]"};
+		for (size_t k = 0; k < sizeof relCols / sizeof *relCols; ++k) h->names[c++] = strdup(relCols[k]);
+	}
+	if (sim->geom) h->names[c++] = strdup("clearance[m]");
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		for (int k = 0; k < in->info.channelCount; ++k) {
+			char buf[256];
+			const char *unit = in->info.channelUnits ? in->info.channelUnits[k] : "1";
+			snprintf(buf, sizeof buf, "%s.%s[%s]", in->use->name, in->info.channelNames[k], unit ? unit : "1");
+			h->names[c++] = strdup(buf);
+		}
+	}
+	h->columns = c;
+}
+
+static void freeColumns(History *h)
+{
+	if (h->names)
+		for (int i = 0; i < h->columns; ++i) free(h->names[i]);
+	free(h->names);
+	free(h->row);
+}
+
+typedef struct Relative {
+	double d[3], distance, axial, dv[3], speed, axialVelocity;
+} Relative;
+
+static void relativeMotion(const Sim *sim, Relative *r)
+{
+	const ssBodyState *A = &sim->bodies[sim->s->relA], *B = &sim->bodies[sim->s->relB];
+	double axis[3] = {A->dcm[0][0], A->dcm[1][0], A->dcm[2][0]};
+	double wE[3], wxa[3];
+	ssBody_ToInertial(A, A->rate, wE);
+	cross3(wE, axis, wxa);
+	r->distance = r->speed = r->axial = r->axialVelocity = 0;
+	for (int k = 0; k < 3; ++k) {
+		r->d[k] = B->position[k] - A->position[k];
+		r->dv[k] = B->velocityE[k] - A->velocityE[k];
+		r->distance += r->d[k] * r->d[k];
+		r->speed += r->dv[k] * r->dv[k];
+		r->axial += axis[k] * r->d[k];
+		r->axialVelocity += axis[k] * r->dv[k] + wxa[k] * r->d[k];
+	}
+	r->distance = sqrt(r->distance);
+	r->speed = sqrt(r->speed);
+}
+
+static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
+{
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const ssBodyState *bs = &sim->bodies[b];
+		double tip = ssTipoffRate(bs->rate);
+		double con = ssConingAngle(bs->rate, bs->inertia[0][0], bs->inertia[1][1]);
+		if (tip > out->maxTipoff[b]) {
+			out->maxTipoff[b] = tip;
+			out->tMaxTipoff[b] = t;
+		}
+		if (con > out->maxConing[b]) {
+			out->maxConing[b] = con;
+			out->tMaxConing[b] = t;
+		}
+	}
+}
+
+static void trackClearance(Sim *sim, double t, ssRunOutcome *out)
+{
+	if (!sim->geom || sim->clearance.distance >= out->minClearance) return;
+	const ssClearance *c = &sim->clearance;
+	out->minClearance = c->distance;
+	out->tMinClearance = t;
+	const ssBodyDef *A = &sim->s->bodies[c->bodyA], *B = &sim->s->bodies[c->bodyB];
+	snprintf(out->minPartA, sizeof out->minPartA, "%s.%s", A->name,
+	         (c->partA >= 0 && c->partA < A->partCount && A->parts[c->partA].name) ? A->parts[c->partA].name : "?");
+	snprintf(out->minPartB, sizeof out->minPartB, "%s.%s", B->name,
+	         (c->partB >= 0 && c->partB < B->partCount && B->parts[c->partB].name) ? B->parts[c->partB].name : "?");
+	memcpy(out->nearestA, c->pointA, sizeof out->nearestA);
+	memcpy(out->nearestB, c->pointB, sizeof out->nearestB);
+}
+
+/* Computes kinematics at (t, y), the channels if wanted, the row, and tracks extremes. */
+static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, const double *y, ssRunOutcome *out)
+{
+	computeBodies(sim, t, y);
+	trackExtremes(sim, t, out);
+	if (sim->geom) {
+		queryContacts(sim);
+		trackClearance(sim, t, out);
+	}
+	if (!rec || !rec->row) return 0;
+	if (sim->channelCount > 0 && sim->opt->recordChannels) {
+		memset(sim->channels, 0, sizeof(double) * (size_t)sim->channelCount);
+		if (evaluatePlugins(sim, t, y, sim->scratchRates, sim->channels) != 0) return -1;
+	}
+	int c = 0;
+	double *row = h->row;
+	row[c++] = t;
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const ssBodyState *bs = &sim->bodies[b];
+		double e[3];
+		ssDcm_ToEuler(bs->dcm, e);
+		for (int k = 0; k < 3; ++k) row[c++] = bs->position[k];
+		for (int k = 0; k < 3; ++k) row[c++] = e[k];
+		for (int k = 0; k < 3; ++k) row[c++] = bs->velocity[k];
+		for (int k = 0; k < 3; ++k) row[c++] = bs->rate[k];
+		row[c++] = bs->mass;
+		row[c++] = ssTipoffRate(bs->rate);
+		row[c++] = ssConingAngle(bs->rate, bs->inertia[0][0], bs->inertia[1][1]);
+	}
+	if (sim->bodyCount >= 2) {
+		Relative r;
+		relativeMotion(sim, &r);
+		for (int k = 0; k < 3; ++k) row[c++] = r.d[k];
+		row[c++] = r.distance;
+		row[c++] = r.axial;
+		for (int k = 0; k < 3; ++k) row[c++] = r.dv[k];
+		row[c++] = r.speed;
+		row[c++] = r.axialVelocity;
+	}
+	if (sim->geom) row[c++] = sim->clearance.distance;
+	for (int k = 0; k < sim->channelCount; ++k) row[c++] = sim->opt->recordChannels ? sim->channels[k] : 0.0;
+	return rec->row(rec->context, row);
+}
+
+/* ---------------- setup ---------------- */
+
+static void destroySim(Sim *sim)
+{
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		if (sim->inst[i].handle) sim->inst[i].vt->destroy(sim->inst[i].handle);
+		free((void *)sim->inst[i].cfg.bodyNames);
+	}
+	free(sim->inst);
+	free(sim->g);
+	free(sim->gPrev);
+	free(sim->gScratch);
+	free(sim->channels);
+	free(sim->rows);
+	free(sim->massInst);
+	free(sim->scratchRates);
+	if (sim->geom) ssGeometry_Destroy(sim->geom);
+}
+
+static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDiag *diag)
+{
+	memset(sim, 0, sizeof *sim);
+	sim->s = s;
+	sim->opt = opt;
+	sim->clearanceEvent = -1;
+	if (s->bodyCount < 1 || s->bodyCount > SS_MAX_BODIES) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "bodies", "a scenario needs 1 to %d bodies, it has %d",
+		           SS_MAX_BODIES, s->bodyCount);
+		return -1;
+	}
+	sim->bodyCount = s->bodyCount;
+	sim->host.structSize = sizeof sim->host;
+	sim->host.context = sim;
+	sim->host.log = hostLog;
+	sim->host.lookupReal = hostLookupReal;
+	sim->host.resolvePath = hostResolvePath;
+
+	int hasGeometry = 0;
+	for (int b = 0; b < s->bodyCount; ++b) hasGeometry |= s->bodies[b].partCount > 0;
+	if (hasGeometry) {
+		ssContact_InitProcess();
+		ssContact_InitThread();
+		sim->geom = ssCreateGeometry(s, diag);
+		if (!sim->geom && ssDiag_HasErrors(diag)) return -1;
+	}
+
+	sim->inst = calloc((size_t)(s->modelCount > 0 ? s->modelCount : 1), sizeof *sim->inst);
+	sim->massInst = calloc((size_t)(s->modelCount > 0 ? s->modelCount : 1), sizeof *sim->massInst);
+	if (!sim->inst || !sim->massInst) return -1;
+	int off = BODY_STATES * s->bodyCount;
+	for (int i = 0; i < s->modelCount; ++i) {
+		const ssPluginUse *u = &s->models[i];
+		Instance *in = &sim->inst[sim->instanceCount];
+		in->use = u;
+		in->vt = u->plugin->desc->model;
+		in->isMechanism = u->plugin->desc->kind == SS_PLUGIN_MECHANISM;
+		in->cfg.structSize = sizeof in->cfg;
+		in->cfg.instanceName = u->name;
+		in->cfg.copies = u->copies;
+		in->cfg.paramCount = u->plugin->desc->paramCount;
+		in->cfg.real = (const double *const *)u->real;
+		in->cfg.text = (const char *const *)u->text;
+		in->cfg.tables = u->tables;
+		in->cfg.given = u->given;
+		in->cfg.bodyCount = s->bodyCount;
+		const char **bn = calloc((size_t)s->bodyCount, sizeof *bn); /* freed in destroySim */
+		if (!bn) return -1;
+		for (int b = 0; b < s->bodyCount; ++b) bn[b] = s->bodies[b].name;
+		in->cfg.bodyNames = bn;
+		in->info.structSize = sizeof in->info;
+		char err[512] = "";
+		in->handle = in->vt->create(&in->cfg, &sim->host, &in->info, err, sizeof err);
+		if (!in->handle) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, s->path, u->loc.line, u->loc.column, u->name, "plugin '%s' refused: %s",
+			           u->plugin->desc->name, err[0] ? err : "create failed (no reason given)");
+			free(bn);
+			in->cfg.bodyNames = NULL;
+			return -1;
+		}
+		sim->instanceCount++;
+		if (in->info.eventCount > 0 && !in->vt->events) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, u->plugin->file, 0, 0, u->name,
+			           "plugin declares %d events but has no events callback", in->info.eventCount);
+			return -1;
+		}
+		if (in->info.stateCount < 0 || in->info.channelCount < 0 || in->info.constraintRows < 0 ||
+		    (in->info.channelCount > 0 && !in->info.channelNames)) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, u->plugin->file, 0, 0, u->name, "plugin filled an invalid ssInstanceInfo");
+			return -1;
+		}
+		in->stateOffset = off;
+		off += in->info.stateCount;
+		in->eventOffset = sim->eventCount;
+		sim->eventCount += in->info.eventCount;
+		in->channelOffset = sim->channelCount;
+		sim->channelCount += in->info.channelCount;
+		in->rowOffset = sim->maxRows;
+		if (in->vt->constraints) sim->maxRows += in->info.constraintRows;
+		if (in->vt->massChange) sim->massInst[sim->massCount++] = sim->instanceCount - 1;
+	}
+	sim->size = off;
+	if (sim->geom && s->contactMode != SS_CONTACT_NONE) sim->clearanceEvent = sim->eventCount++;
+	int ne = sim->eventCount > 0 ? sim->eventCount : 1;
+	sim->g = calloc((size_t)ne, sizeof(double));
+	sim->gPrev = calloc((size_t)ne, sizeof(double));
+	sim->gScratch = calloc((size_t)ne, sizeof(double));
+	sim->channels = calloc((size_t)(sim->channelCount + 1), sizeof(double));
+	sim->rows = calloc((size_t)(sim->maxRows + 1), sizeof *sim->rows);
+	sim->scratchRates = calloc((size_t)sim->size, sizeof(double));
+	if (!sim->g || !sim->gPrev || !sim->gScratch || !sim->channels || !sim->rows || !sim->scratchRates) return -1;
+	return 0;
+}
+
+static void initialState(Sim *sim, double *y)
+{
+	const ssScenario *s = sim->s;
+	for (int b = 0; b < s->bodyCount; ++b) {
+		const ssBodyDef *bd = &s->bodies[b];
+		double *yb = y + BODY_STATES * b;
+		memcpy(yb, bd->position, 3 * sizeof(double));
+		ssQuat_FromEuler(bd->euler, yb + 3);
+		double dcm[3][3];
+		ssQuat_ToDcm(yb + 3, dcm);
+		/* the scenario gives the initial velocity in E; the state holds it in B */
+		for (int k = 0; k < 3; ++k) yb[7 + k] = dcm[0][k] * bd->velocity[0] + dcm[1][k] * bd->velocity[1] + dcm[2][k] * bd->velocity[2];
+		memcpy(yb + 10, bd->rate, 3 * sizeof(double));
+	}
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		if (in->info.stateCount > 0 && in->vt->initialStates) in->vt->initialStates(in->handle, y + in->stateOffset);
+	}
+}
+
+static int cmpDouble(const void *a, const void *b)
+{
+	double x = *(const double *)a, z = *(const double *)b;
+	return (x > z) - (x < z);
+}
+
+/* Collects the plugins' breakpoints in (0, tEnd), sorted and unique. */
+static int collectBreakpoints(Sim *sim, double tEnd, double **outTimes)
+{
+	int cap = 64, n = 0;
+	double *bp = malloc((size_t)cap * sizeof *bp);
+	for (int i = 0; i < sim->instanceCount && bp; ++i) {
+		Instance *in = &sim->inst[i];
+		if (!in->vt->breakpoints) continue;
+		for (;;) {
+			int got = in->vt->breakpoints(in->handle, bp + n, cap - n);
+			if (got < cap - n) {
+				n += got > 0 ? got : 0;
+				break;
+			}
+			/* it may have more: grow and ask again */
+			cap *= 2;
+			double *nb = realloc(bp, (size_t)cap * sizeof *nb);
+			if (!nb) break;
+			bp = nb;
+		}
+	}
+	int m = 0;
+	qsort(bp, (size_t)n, sizeof *bp, cmpDouble);
+	for (int i = 0; i < n; ++i) {
+		if (!(bp[i] > 0 && bp[i] < tEnd) || !isfinite(bp[i])) continue;
+		if (m > 0 && bp[i] == bp[m - 1]) continue;
+		bp[m++] = bp[i];
+	}
+	*outTimes = bp;
+	return m;
+}
+
+/* ---------------- requirements ---------------- */
+
+static void evaluateRequirements(const ssScenario *s, ssRunOutcome *out, const double *distanceAt)
+{
+	out->requirementCount = s->requirementCount < SS_MAX_REQUIREMENTS ? s->requirementCount : SS_MAX_REQUIREMENTS;
+	for (int r = 0; r < out->requirementCount; ++r) {
+		const ssRequirement *q = &s->requirements[r];
+		double v = NAN;
+		int pass = 0;
+		switch (q->kind) {
+		case SS_REQ_MIN_CLEARANCE:
+			v = out->hasGeometry ? out->minClearance : NAN;
+			pass = out->hasGeometry && v >= q->limit;
+			break;
+		case SS_REQ_MAX_TIPOFF:
+		case SS_REQ_MAX_CONING: {
+			const double *m = q->kind == SS_REQ_MAX_TIPOFF ? out->maxTipoff : out->maxConing;
+			v = 0;
+			for (int b = 0; b < out->bodyCount; ++b)
+				if (q->body < 0 || q->body == b) v = fmax(v, m[b]);
+			pass = v <= q->limit;
+			break;
+		}
+		case SS_REQ_MIN_DISTANCE:
+			v = distanceAt[r];
+			if (isnan(v) && q->at >= out->tFinal) v = out->finalDistance; /* run ended before `at` */
+			pass = v >= q->limit;
+			break;
+		case SS_REQ_NO_CONTACT:
+			v = out->contact;
+			pass = !out->contact;
+			break;
+		}
+		if (out->status != SS_RUN_OK) pass = 0;
+		out->requirementValue[r] = v;
+		out->requirementPass[r] = pass;
+	}
+}
+
+/* ---------------- the run ---------------- */
+
+int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder *rec, ssRunOutcome *out,
+               ssDiag *diag)
+{
+	ssRunOptions defaults = ssDefaultRunOptions();
+	const ssRunOptions *opt = optIn ? optIn : &defaults;
+	memset(out, 0, sizeof *out);
+	out->separationTime = -1;
+	out->minClearance = HUGE_VAL;
+	out->tContact = -1;
+
+	Sim sim;
+	if (setupSim(&sim, s, opt, diag) != 0) {
+		destroySim(&sim);
+		return -1;
+	}
+	const ssPluginUse *iu = &s->integrator;
+	const ssIntegratorVTable *iv = iu->plugin->desc->integrator;
+	ssInstanceConfig icfg = {.structSize = sizeof icfg,
+	                         .instanceName = iu->name,
+	                         .copies = 1,
+	                         .paramCount = iu->plugin->desc->paramCount,
+	                         .real = (const double *const *)iu->real,
+	                         .text = (const char *const *)iu->text,
+	                         .tables = iu->tables,
+	                         .given = iu->given,
+	                         .bodyCount = s->bodyCount};
+	char err[512] = "";
+	void *integ = iv->create(&icfg, &sim.host, sim.size, err, sizeof err);
+	if (!integ) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, iu->loc.line, iu->loc.column, "integrator", "integrator '%s' refused: %s",
+		           iu->plugin->desc->name, err[0] ? err : "create failed");
+		destroySim(&sim);
+		return -1;
+	}
+
+	History hist;
+	memset(&hist, 0, sizeof hist);
+	buildColumns(&sim, &hist);
+	if (rec && rec->header) rec->header(rec->context, hist.columns, (const char *const *)hist.names);
+
+	double *y = calloc((size_t)sim.size, sizeof *y);
+	double *yTmp = calloc((size_t)sim.size, sizeof *yTmp);
+	double *bps = NULL;
+	int nbp = collectBreakpoints(&sim, s->tEnd, &bps), ibp = 0;
+	ssOdeSystem sys = {.size = sim.size, .context = &sim, .derivative = derivative};
+	double t = 0.0, dtOut = opt->outputStep > 0 ? opt->outputStep : s->outputStep;
+	if (!(dtOut > 0)) dtOut = s->tEnd > 0 ? s->tEnd / 1000 : 1e-3;
+	long nextSample = 1;
+	int stopped = 0, failed = 0, contactSeen = 0;
+	double lastMechanismEvent = -1;
+
+	initialState(&sim, y);
+	if (iv->start(integ, &sys, t, y) != 0) {
+		failed = 1;
+		if (!sim.failure[0]) snprintf(sim.failure, sizeof sim.failure, "integrator failed to start at t = 0 s");
+	}
+	if (!failed) {
+		computeEvents(&sim, t, y, sim.gPrev);
+		if (sim.geom) trackClearance(&sim, t, out);
+		if (recordSample(&sim, rec, &hist, t, y, out) != 0) failed = 1;
+	}
+	double lastRecorded = 0.0;
+	double distanceAt[SS_MAX_REQUIREMENTS];
+	for (int r = 0; r < SS_MAX_REQUIREMENTS; ++r) distanceAt[r] = NAN;
+
+	while (!failed && !stopped && t < s->tEnd) {
+		double tLimit = (ibp < nbp && bps[ibp] < s->tEnd) ? bps[ibp] : s->tEnd;
+		double tOld = t;
+		if (iv->step(integ, &sys, tLimit, &t, y) != 0) {
+			failed = 1;
+			if (!sim.failure[0]) snprintf(sim.failure, sizeof sim.failure, "integrator step failed at t = %.9g s", tOld);
+			break;
+		}
+		int bad = 0;
+		for (int i = 0; i < sim.size; ++i) bad |= !isfinite(y[i]);
+		if (bad) {
+			failed = 1;
+			snprintf(sim.failure, sizeof sim.failure, "state became non-finite at t = %.9g s", t);
+			break;
+		}
+		/* events: earliest crossing in (tOld, t] */
+		int fired = -1;
+		double tEvent = t, gAfter = 0;
+		if (sim.eventCount > 0) {
+			computeEvents(&sim, t, y, sim.g);
+			for (int i = 0; i < sim.eventCount; ++i) {
+				int s0 = sgn(sim.gPrev[i]), s1 = sgn(sim.g[i]);
+				if (s0 == 0 || s0 == s1) continue;
+				double ga;
+				double te = locateEvent(&sim, iv, integ, i, tOld, sim.gPrev[i], t, sim.g[i], yTmp, &ga);
+				if (fired < 0 || te < tEvent) {
+					fired = i;
+					tEvent = te;
+					gAfter = ga;
+				}
+			}
+			if (sim.geom && fired < 0) trackClearance(&sim, t, out);
+		}
+		double tSeg = fired >= 0 ? tEvent : t;
+		/* minimum clearance inside the step (golden section on the dense output) */
+		if (sim.geom) {
+			double a = tOld, b = tSeg, gr = 0.5 * (sqrt(5.0) - 1.0);
+			double c = b - gr * (b - a), d = a + gr * (b - a), fc, fd;
+			iv->interpolate(integ, c, yTmp);
+			computeEvents(&sim, c, yTmp, sim.gScratch);
+			fc = sim.clearance.distance;
+			iv->interpolate(integ, d, yTmp);
+			computeEvents(&sim, d, yTmp, sim.gScratch);
+			fd = sim.clearance.distance;
+			if (fc < out->minClearance || fd < out->minClearance) {
+				for (int it = 0; it < 60 && (b - a) > 1e-12; ++it) {
+					if (fc < fd) {
+						b = d;
+						d = c;
+						fd = fc;
+						c = b - gr * (b - a);
+						iv->interpolate(integ, c, yTmp);
+						computeEvents(&sim, c, yTmp, sim.gScratch);
+						fc = sim.clearance.distance;
+					} else {
+						a = c;
+						c = d;
+						fc = fd;
+						d = a + gr * (b - a);
+						iv->interpolate(integ, d, yTmp);
+						computeEvents(&sim, d, yTmp, sim.gScratch);
+						fd = sim.clearance.distance;
+					}
+				}
+				double tm = 0.5 * (a + b);
+				iv->interpolate(integ, tm, yTmp);
+				computeEvents(&sim, tm, yTmp, sim.gScratch);
+				trackClearance(&sim, tm, out);
+			}
+		}
+		/* relative distance at the times requirements ask for */
+		for (int r = 0; r < s->requirementCount && r < SS_MAX_REQUIREMENTS; ++r) {
+			const ssRequirement *q = &s->requirements[r];
+			if (q->kind != SS_REQ_MIN_DISTANCE || !(q->at > tOld && q->at <= tSeg) || sim.bodyCount < 2) continue;
+			iv->interpolate(integ, q->at, yTmp);
+			computeBodies(&sim, q->at, yTmp);
+			Relative rm;
+			relativeMotion(&sim, &rm);
+			distanceAt[r] = rm.distance;
+		}
+		/* output samples up to the end of this (possibly truncated) step */
+		for (;;) {
+			double ts = (double)nextSample * dtOut;
+			if (ts > tSeg * (1 + 1e-15) || ts > s->tEnd) break;
+			if (ts > tSeg) ts = tSeg;
+			iv->interpolate(integ, ts, yTmp);
+			if (recordSample(&sim, rec, &hist, ts, yTmp, out) != 0) {
+				failed = 1;
+				break;
+			}
+			lastRecorded = ts;
+			nextSample++;
+		}
+		if (failed) break;
+		if (fired >= 0) {
+			t = tEvent;
+			iv->interpolate(integ, t, y);
+			computeBodies(&sim, t, y);
+			trackExtremes(&sim, t, out);
+			/* which source fired */
+			if (fired == sim.clearanceEvent) {
+				if (!contactSeen && gAfter < 0) {
+					contactSeen = 1;
+					computeEvents(&sim, t, y, sim.gScratch);
+					const ssClearance *c = &sim.clearance;
+					out->contact = 1;
+					out->tContact = t;
+					double vA[3], vB[3], rA[3], rB[3], vn = 0;
+					const ssBodyState *A = &sim.bodies[c->bodyA], *B = &sim.bodies[c->bodyB];
+					for (int k = 0; k < 3; ++k) {
+						out->contactPoint[k] = 0.5 * (c->pointA[k] + c->pointB[k]);
+						rA[k] = out->contactPoint[k] - A->position[k];
+						rB[k] = out->contactPoint[k] - B->position[k];
+					}
+					double rAB[3], rBB[3];
+					ssBody_ToBody(A, rA, rAB);
+					ssBody_ToBody(B, rB, rBB);
+					ssBody_PointVelocity(A, rAB, vA);
+					ssBody_PointVelocity(B, rBB, vB);
+					for (int k = 0; k < 3; ++k) vn += (vB[k] - vA[k]) * c->normal[k];
+					out->contactNormalVelocity = -vn; /* closing speed, > 0 when approaching */
+					double mu = A->mass * B->mass / (A->mass + B->mass);
+					out->contactEnergy = 0.5 * mu * vn * vn;
+					if (s->contactMode == SS_CONTACT_STOP) stopped = 1;
+				}
+			} else {
+				for (int i = 0; i < sim.instanceCount; ++i) {
+					Instance *in = &sim.inst[i];
+					if (fired < in->eventOffset || fired >= in->eventOffset + in->info.eventCount) continue;
+					if (in->isMechanism) lastMechanismEvent = t;
+					if (in->vt->onEvent) {
+						ssEvalContext ctx;
+						fillContext(&sim, in, &ctx, t, y, NULL, NULL);
+						if (in->vt->onEvent(in->handle, fired - in->eventOffset, &ctx) == SS_EVENT_STOP) stopped = 1;
+					}
+				}
+			}
+			computeEvents(&sim, t, y, sim.gPrev);
+			sim.gPrev[fired] = gAfter; /* the side it crossed to, so it does not fire again at once */
+			if (!stopped && iv->start(integ, &sys, t, y) != 0) {
+				failed = 1;
+				snprintf(sim.failure, sizeof sim.failure, "integrator failed to restart at t = %.9g s", t);
+			}
+			continue;
+		}
+		if (sim.eventCount > 0) memcpy(sim.gPrev, sim.g, sizeof(double) * (size_t)sim.eventCount);
+		computeBodies(&sim, t, y);
+		trackExtremes(&sim, t, out);
+		if (ibp < nbp && t >= bps[ibp]) {
+			lastMechanismEvent = t;
+			while (ibp < nbp && bps[ibp] <= t) ibp++;
+			if (iv->start(integ, &sys, t, y) != 0) {
+				failed = 1;
+				snprintf(sim.failure, sizeof sim.failure, "integrator failed to restart at t = %.9g s", t);
+			}
+		}
+	}
+	/* the final state is always in the history, even when the run stopped early */
+	if (!failed && t > lastRecorded) {
+		if (recordSample(&sim, rec, &hist, t, y, out) != 0) failed = 1;
+	}
+
+	out->tFinal = t;
+	out->bodyCount = sim.bodyCount;
+	out->status = failed ? SS_RUN_FAILED : SS_RUN_OK;
+	if (failed) snprintf(out->message, sizeof out->message, "%s", sim.failure[0] ? sim.failure : "run failed");
+	computeBodies(&sim, t, y);
+	for (int b = 0; b < sim.bodyCount; ++b) {
+		const ssBodyState *bs = &sim.bodies[b];
+		ssBodyFinal *f = &out->final[b];
+		memcpy(f->position, bs->position, sizeof f->position);
+		ssDcm_ToEuler(bs->dcm, f->euler);
+		memcpy(f->velocity, bs->velocity, sizeof f->velocity);
+		memcpy(f->rate, bs->rate, sizeof f->rate);
+	}
+	if (sim.bodyCount >= 2) {
+		Relative r;
+		relativeMotion(&sim, &r);
+		out->finalDistance = r.distance;
+		out->finalRelSpeed = r.speed;
+		out->finalAxialVelocity = r.axialVelocity;
+	}
+	out->separationTime = lastMechanismEvent;
+	out->hasGeometry = sim.geom != NULL;
+	if (!sim.geom) out->minClearance = 0;
+	iv->stats(integ, &out->stats);
+	evaluateRequirements(s, out, distanceAt);
+
+	iv->destroy(integ);
+	free(y);
+	free(yTmp);
+	free(bps);
+	freeColumns(&hist);
+	destroySim(&sim);
+	return 0;
+}

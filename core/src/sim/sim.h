@@ -1,0 +1,81 @@
+/*
+ * One simulation run: builds the state vector from a scenario, instantiates its plugins,
+ * integrates the bodies' 6-DOF motion with the scenario's integrator, steps onto every
+ * breakpoint, locates events (plugin events, first contact) with dense output, records the
+ * history and returns the run's outcome.
+ */
+#ifndef SS_SIM_H
+#define SS_SIM_H
+
+#include "scenario/scenario.h"
+
+#define SS_MAX_BODIES 8
+#define SS_MAX_REQUIREMENTS 32
+
+/** Final state of one body: the 12 reported states. */
+typedef struct ssBodyFinal {
+	double position[3]; /**< m, E */
+	double euler[3];    /**< phi, theta, psi (3-2-1), rad */
+	double velocity[3]; /**< u, v, w in B, m/s */
+	double rate[3];     /**< p, q, r in B, rad/s */
+} ssBodyFinal;
+
+typedef enum ssRunStatus {
+	SS_RUN_OK = 0,
+	SS_RUN_FAILED = 1,   /**< non-finite state, integrator failure, plugin failure */
+} ssRunStatus;
+
+typedef struct ssRunOutcome {
+	ssRunStatus status;
+	char message[512];          /**< why it failed (names the time) */
+	double tFinal;              /**< s */
+	int bodyCount;
+	ssBodyFinal final[SS_MAX_BODIES];
+	double maxTipoff[SS_MAX_BODIES];     /**< rad/s, eq 29, over output samples and steps */
+	double tMaxTipoff[SS_MAX_BODIES];
+	double maxConing[SS_MAX_BODIES];     /**< rad, eq 30 */
+	double tMaxConing[SS_MAX_BODIES];
+	double finalDistance;       /**< m, |r_B - r_A| at the end */
+	double finalRelSpeed;       /**< m/s, |v_B - v_A| (E) at the end */
+	double finalAxialVelocity;  /**< m/s, relative velocity along A's x axis at the end */
+	double separationTime;      /**< s: first time the relative axial velocity levels (no more mechanism force), -1 if none */
+	/* clearance and contact (hasGeometry == 0: none of these are meaningful) */
+	int hasGeometry;
+	double minClearance;        /**< m, signed */
+	double tMinClearance;       /**< s */
+	char minPartA[64], minPartB[64];
+	double nearestA[3], nearestB[3]; /**< m, E, at the minimum */
+	int contact;                /**< 1 when the stages touched */
+	double tContact;            /**< s, located to 1e-9 s */
+	double contactPoint[3];     /**< m, E */
+	double contactNormalVelocity; /**< m/s, closing speed along the normal */
+	double contactEnergy;       /**< J, 0.5 mu vn^2 */
+	ssIntegratorStats stats;
+	/* requirements of the scenario, in its order (ssScenario.requirements) */
+	int requirementCount;
+	double requirementValue[SS_MAX_REQUIREMENTS]; /**< the measured quantity, SI */
+	int requirementPass[SS_MAX_REQUIREMENTS];     /**< 1 met, 0 not met (a failed run meets none) */
+} ssRunOutcome;
+
+/** Receives the history rows at the output times. Either callback may be NULL. */
+typedef struct ssRecorder {
+	void *context;
+	/** Column names "name[unit]", called once before the first row. */
+	int (*header)(void *context, int columnCount, const char *const *columns);
+	int (*row)(void *context, const double *values);
+} ssRecorder;
+
+typedef struct ssRunOptions {
+	int recordChannels;  /**< evaluate plugin channels at output times (default 1) */
+	double outputStep;   /**< s; <= 0: the scenario's */
+	int quiet;
+} ssRunOptions;
+
+ssRunOptions ssDefaultRunOptions(void);
+
+/** Runs the scenario with its current (possibly dispersed) values. Returns 0 when the run
+ *  finished (out->status says whether it succeeded); -1 on a setup error (written to diag). */
+int ssSimulate(const ssScenario *s, const ssRunOptions *opt, const ssRecorder *rec,
+               ssRunOutcome *out, ssDiag *diag);
+
+#endif

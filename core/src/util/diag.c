@@ -1,0 +1,62 @@
+#include "util/diag.h"
+
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+static char *dupOrNull(const char *s) { return s ? strdup(s) : NULL; }
+
+void ssDiag_Init(ssDiag *d) { memset(d, 0, sizeof *d); }
+
+void ssDiag_Free(ssDiag *d)
+{
+	for (int i = 0; i < d->count; ++i) {
+		free(d->items[i].file);
+		free(d->items[i].path);
+		free(d->items[i].message);
+	}
+	free(d->items);
+	memset(d, 0, sizeof *d);
+}
+
+void ssDiag_Add(ssDiag *d, ssDiagLevel level, const char *file, int line, int column,
+                const char *path, const char *fmt, ...)
+{
+	if (!d) return;
+	if (d->count == d->capacity) {
+		int cap = d->capacity ? 2 * d->capacity : 8;
+		ssDiagItem *items = realloc(d->items, (size_t)cap * sizeof *items);
+		if (!items) return; /* out of memory: drop the message rather than crash */
+		d->items = items;
+		d->capacity = cap;
+	}
+	char buf[1024];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	ssDiagItem *it = &d->items[d->count++];
+	it->level = level;
+	it->file = dupOrNull(file);
+	it->line = line;
+	it->column = column;
+	it->path = dupOrNull(path);
+	it->message = strdup(buf);
+	if (level == SS_DIAG_ERROR) d->errors++;
+}
+
+void ssDiag_Print(const ssDiag *d, FILE *out)
+{
+	for (int i = 0; i < d->count; ++i) {
+		const ssDiagItem *it = &d->items[i];
+		if (it->file && it->line > 0)
+			fprintf(out, "%s:%d:%d: ", it->file, it->line, it->column);
+		else if (it->file)
+			fprintf(out, "%s: ", it->file);
+		fprintf(out, "%s: ", it->level == SS_DIAG_ERROR ? "error" : "warning");
+		if (it->path) fprintf(out, "%s: ", it->path);
+		fprintf(out, "%s\n", it->message);
+	}
+}
+
+int ssDiag_HasErrors(const ssDiag *d) { return d->errors > 0; }

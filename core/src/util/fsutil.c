@@ -1,0 +1,114 @@
+#include "util/fsutil.h"
+
+#include <errno.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+FILE *ssAtomic_Open(ssAtomicFile *af, const char *path)
+{
+	memset(af, 0, sizeof *af);
+	size_t n = strlen(path) + 32;
+	af->path = strdup(path);
+	af->tmpPath = malloc(n);
+	if (!af->path || !af->tmpPath) {
+		free(af->path);
+		free(af->tmpPath);
+		errno = ENOMEM;
+		return NULL;
+	}
+	snprintf(af->tmpPath, n, "%s.tmp.%ld", path, (long)getpid());
+	af->fp = fopen(af->tmpPath, "w");
+	if (!af->fp) {
+		int e = errno;
+		free(af->path);
+		free(af->tmpPath);
+		memset(af, 0, sizeof *af);
+		errno = e;
+	}
+	return af->fp;
+}
+
+int ssAtomic_Commit(ssAtomicFile *af)
+{
+	int rc = 0;
+	if (!af->fp) return -1;
+	if (fflush(af->fp) != 0 || fsync(fileno(af->fp)) != 0) rc = -1;
+	if (fclose(af->fp) != 0) rc = -1;
+	af->fp = NULL;
+	if (rc == 0 && rename(af->tmpPath, af->path) != 0) rc = -1;
+	if (rc != 0) unlink(af->tmpPath);
+	free(af->path);
+	free(af->tmpPath);
+	af->path = af->tmpPath = NULL;
+	return rc;
+}
+
+void ssAtomic_Abort(ssAtomicFile *af)
+{
+	if (af->fp) fclose(af->fp);
+	if (af->tmpPath) unlink(af->tmpPath);
+	free(af->path);
+	free(af->tmpPath);
+	memset(af, 0, sizeof *af);
+}
+
+int ssMkdirP(const char *path)
+{
+	char *p = strdup(path);
+	if (!p) return -1;
+	for (char *c = p + 1; *c; ++c) {
+		if (*c == '/') {
+			*c = 0;
+			if (mkdir(p, 0777) != 0 && errno != EEXIST) {
+				free(p);
+				return -1;
+			}
+			*c = '/';
+		}
+	}
+	int rc = (mkdir(p, 0777) != 0 && errno != EEXIST) ? -1 : 0;
+	free(p);
+	return rc;
+}
+
+char *ssPathJoin(const char *dir, const char *name)
+{
+	size_t n = strlen(dir) + strlen(name) + 2;
+	char *s = malloc(n);
+	if (s) snprintf(s, n, "%s/%s", dir, name);
+	return s;
+}
+
+char *ssReadFile(const char *path, size_t *size)
+{
+	FILE *fp = fopen(path, "rb");
+	if (!fp) return NULL;
+	size_t cap = 4096, len = 0;
+	char *buf = malloc(cap);
+	while (buf) {
+		size_t got = fread(buf + len, 1, cap - len - 1, fp);
+		len += got;
+		if (got == 0) break;
+		if (cap - len - 1 == 0) {
+			char *nb = realloc(buf, cap * 2);
+			if (!nb) {
+				free(buf);
+				buf = NULL;
+				break;
+			}
+			buf = nb;
+			cap *= 2;
+		}
+	}
+	int err = ferror(fp);
+	fclose(fp);
+	if (!buf || err) {
+		free(buf);
+		return NULL;
+	}
+	buf[len] = 0;
+	if (size) *size = len;
+	return buf;
+}

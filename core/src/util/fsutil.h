@@ -1,0 +1,30 @@
+/* Files written so that a crash never leaves a half file: write to "<path>.tmp.<pid>",
+ * flush, fsync, rename over the final name. */
+#ifndef SS_FSUTIL_H
+#define SS_FSUTIL_H
+
+#include <stdio.h>
+
+typedef struct ssAtomicFile {
+	FILE *fp;
+	char *path;
+	char *tmpPath;
+} ssAtomicFile;
+
+/** Opens the temporary file; returns its FILE* or NULL (errno set). */
+FILE *ssAtomic_Open(ssAtomicFile *af, const char *path);
+/** Flushes, syncs, closes and renames. Returns 0 or -1. */
+int ssAtomic_Commit(ssAtomicFile *af);
+/** Closes and removes the temporary file. */
+void ssAtomic_Abort(ssAtomicFile *af);
+
+/** mkdir -p; returns 0 or -1 (errno set). */
+int ssMkdirP(const char *path);
+
+/** Joins dir and name into a new string (caller frees). */
+char *ssPathJoin(const char *dir, const char *name);
+
+/** Reads a whole file into a new NUL-terminated buffer; *size gets its length. NULL on error. */
+char *ssReadFile(const char *path, size_t *size);
+
+#endif

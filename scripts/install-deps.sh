@@ -1,0 +1,28 @@
+#!/bin/sh
+# Installs the Debian 12 packages stagesep needs, only those that are missing.
+# As root it runs apt-get; otherwise it prints the exact command to run.
+# Usage: scripts/install-deps.sh [--with-mpi]
+set -eu
+pkgs="cmake gcc make pkg-config libode-dev libccd-dev libfyaml-dev libudunits2-dev \
+librandom123-dev libcmocka-dev gnuplot-nox"
+if [ "${1:-}" = "--with-mpi" ]; then pkgs="$pkgs libopenmpi-dev openmpi-bin"; fi
+missing=""
+for p in $pkgs; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing="$missing $p"
+  fi
+done
+if [ -z "$missing" ]; then
+  echo "install-deps: all packages present"
+  exit 0
+fi
+echo "install-deps: missing:$missing"
+if [ "$(id -u)" -eq 0 ]; then
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -q
+  apt-get install -y -q --no-install-recommends $missing
+else
+  echo "install-deps: not root; run:" >&2
+  echo "  sudo apt-get install -y --no-install-recommends$missing" >&2
+  exit 1
+fi

@@ -1,0 +1,37 @@
+# Tests, one folder per area (tests/<area>/CMakeLists.txt). ss_add_test() links the core
+# library and passes the folders tests need as compile definitions.
+set(STAGESEP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the shared verification data (verification/nesc)")
+get_filename_component(STAGESEP_SHARED_DIR "${STAGESEP_SHARED_DIR}" ABSOLUTE)
+
+find_library(CMOCKA_LIBRARY cmocka REQUIRED)
+
+function(ss_add_test name)
+  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE stagesep_core ${CMOCKA_LIBRARY} ${T_LIBRARIES})
+  target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
+  target_compile_definitions(${name} PRIVATE
+    SS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SS_BUILD_DIR="${CMAKE_BINARY_DIR}"
+    SS_SHARED_DIR="${STAGESEP_SHARED_DIR}"
+    SS_PLUGIN_DIR="${STAGESEP_BUILD_PLUGIN_DIR}"
+    SS_TOOL="$<TARGET_FILE:stagesep>")
+  add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  if(NOT T_TIMEOUT)
+    set(T_TIMEOUT 300)
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${T_TIMEOUT} SKIP_RETURN_CODE 77)
+  # plugins and the tool must be built before the tests run
+  add_dependencies(${name} stagesep)
+  if(TARGET stagesep_all_plugins)
+    add_dependencies(${name} stagesep_all_plugins)
+  endif()
+endfunction()
+
+file(GLOB areas LIST_DIRECTORIES true ${CMAKE_CURRENT_SOURCE_DIR}/*)
+foreach(a ${areas})
+  if(IS_DIRECTORY ${a} AND EXISTS ${a}/CMakeLists.txt)
+    add_subdirectory(${a})
+  endif()
+endforeach()
