@@ -56,6 +56,10 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/stagesepConfigVersion.cmake
 install(FILES ${CMAKE_BINARY_DIR}/stagesepConfig.cmake ${CMAKE_BINARY_DIR}/stagesepConfigVersion.cmake
   cmake/StagesepPlugin.cmake
   DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stagesep)
+# The .pc file derives its prefix from its own folder (<prefix>/<libdir>/pkgconfig), so the
+# install is relocatable (cmake --install --prefix X).
+file(RELATIVE_PATH STAGESEP_PC_PREFIX_REL "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig" "/p")
+string(REGEX REPLACE "/+$" "" STAGESEP_PC_PREFIX_REL "${STAGESEP_PC_PREFIX_REL}")
 configure_file(cmake/stagesep.pc.in ${CMAKE_BINARY_DIR}/stagesep.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/stagesep.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
 install(DIRECTORY core/include/stagesep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})

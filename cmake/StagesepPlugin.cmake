@@ -23,3 +23,4 @@ function(stagesep_add_plugin name)
     set_property(GLOBAL APPEND PROPERTY STAGESEP_PLUGIN_TARGETS ${name})
   endif()
 endfunction()
+

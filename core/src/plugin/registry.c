@@ -18,6 +18,8 @@ struct ssRegistry {
 	int defaultsAdded;
 	int searchDefault;
 	int scanned; /* all folders scanned (LoadAll) */
+	int dupCount;
+	char **dupNames; /* plugin names offered by more than one file: never used */
 };
 
 static char defaultFolder[PATH_MAX];
@@ -59,6 +61,8 @@ void ssRegistry_Destroy(ssRegistry *reg)
 	free(reg->plugins);
 	for (int i = 0; i < reg->folderCount; ++i) free(reg->folders[i]);
 	free(reg->folders);
+	for (int i = 0; i < reg->dupCount; ++i) free(reg->dupNames[i]);
+	free(reg->dupNames);
 	free(reg);
 }
 
@@ -238,6 +242,11 @@ const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssD
 	}
 	const ssLoadedPlugin *dup = findLoaded(reg, d->name);
 	if (dup) {
+		char **nd = realloc(reg->dupNames, (size_t)(reg->dupCount + 1) * sizeof *nd);
+		if (nd) {
+			reg->dupNames = nd;
+			reg->dupNames[reg->dupCount++] = strdup(d->name);
+		}
 		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "duplicate plugin name '%s': already loaded from %s",
 		           d->name, dup->file);
 		dlclose(h);
@@ -316,28 +325,29 @@ int ssRegistry_LoadAll(ssRegistry *reg, ssDiag *diag)
 
 const ssLoadedPlugin *ssRegistry_Find(ssRegistry *reg, const char *name, ssDiag *diag)
 {
-	const ssLoadedPlugin *p = findLoaded(reg, name);
-	if (p) return p;
-	addDefaults(reg);
-	/* Conventional file name first (<name>.so), in path order, then a full scan: a plugin's
-	 * file need not be named after it. Problems with other files matter only when the
-	 * plugin is not found; then they may explain why. */
+	/* Every folder is scanned once, so that two files offering the same plugin name are
+	 * found: the scenario is then refused rather than run with whichever came first.
+	 * Problems with unrelated files are warnings; they may explain a missing plugin. */
 	ssDiag local;
 	ssDiag_Init(&local);
-	for (int i = 0; i < reg->folderCount && !p; ++i) {
-		scanFolder(reg, reg->folders[i], &local, name);
-		p = findLoaded(reg, name);
+	if (!reg->scanned) ssRegistry_LoadAll(reg, &local);
+	const ssLoadedPlugin *p = findLoaded(reg, name);
+	char dupKey[300];
+	snprintf(dupKey, sizeof dupKey, "duplicate plugin name '%s'", name);
+	for (int i = 0; i < local.count; ++i) {
+		const ssDiagItem *it = &local.items[i];
+		int dup = strstr(it->message, dupKey) != NULL;
+		if (dup || !p)
+			ssDiag_Add(diag, dup ? SS_DIAG_ERROR : SS_DIAG_WARNING, it->file, it->line, it->column, it->path, "%s",
+			           it->message);
 	}
-	if (!p && !reg->scanned) {
-		ssRegistry_LoadAll(reg, &local);
-		p = findLoaded(reg, name);
-	}
-	if (!p && diag)
-		for (int i = 0; i < local.count; ++i) {
-			const ssDiagItem *it = &local.items[i];
-			ssDiag_Add(diag, SS_DIAG_WARNING, it->file, it->line, it->column, it->path, "%s", it->message);
-		}
 	ssDiag_Free(&local);
+	for (int i = 0; i < reg->dupCount; ++i)
+		if (!strcmp(reg->dupNames[i], name)) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, p ? p->file : NULL, 0, 0, NULL,
+			           "plugin '%s' is offered by more than one file on the plugin path; remove one", name);
+			return NULL;
+		}
 	return p;
 }
 

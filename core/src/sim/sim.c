@@ -64,7 +64,10 @@ typedef struct Sim {
 	ssHost host;
 	double *scratchRates; /* for channel evaluations */
 	char failure[400];
-	long derivFailures;
+	/* While stepping towards a breakpoint tb, plugins see times strictly below tb: the last
+	 * stage of a step that lands on tb is evaluated at tb itself, where a switched forcing
+	 * (t >= tb) would already be on. HUGE_VAL when the segment ends at no breakpoint. */
+	double segmentEnd;
 } Sim;
 
 ssRunOptions ssDefaultRunOptions(void)
@@ -218,7 +221,8 @@ static int derivative(void *context, double t, const double *y, double *dydt)
 			return -1;
 		}
 	computeBodies(sim, t, y);
-	if (evaluatePlugins(sim, t, y, dydt, NULL) != 0) return -1;
+	double tf = t >= sim->segmentEnd ? nextafter(sim->segmentEnd, -HUGE_VAL) : t;
+	if (evaluatePlugins(sim, tf, y, dydt, NULL) != 0) return -1;
 
 	double accLin[SS_MAX_BODIES][3], accAng[SS_MAX_BODIES][3];
 	for (int b = 0; b < sim->bodyCount; ++b) {
@@ -755,6 +759,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	double lastMechanismEvent = -1;
 
 	initialState(&sim, y);
+	sim.segmentEnd = HUGE_VAL;
 	if (iv->start(integ, &sys, t, y) != 0) {
 		failed = 1;
 		if (!sim.failure[0]) snprintf(sim.failure, sizeof sim.failure, "integrator failed to start at t = 0 s");
@@ -771,6 +776,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	while (!failed && !stopped && t < s->tEnd) {
 		double tLimit = (ibp < nbp && bps[ibp] < s->tEnd) ? bps[ibp] : s->tEnd;
 		double tOld = t;
+		sim.segmentEnd = tLimit < s->tEnd ? tLimit : HUGE_VAL;
 		if (iv->step(integ, &sys, tLimit, &t, y) != 0) {
 			failed = 1;
 			if (!sim.failure[0]) snprintf(sim.failure, sizeof sim.failure, "integrator step failed at t = %.9g s", tOld);
@@ -907,6 +913,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			}
 			computeEvents(&sim, t, y, sim.gPrev);
 			sim.gPrev[fired] = gAfter; /* the side it crossed to, so it does not fire again at once */
+			sim.segmentEnd = HUGE_VAL;
 			if (!stopped && iv->start(integ, &sys, t, y) != 0) {
 				failed = 1;
 				snprintf(sim.failure, sizeof sim.failure, "integrator failed to restart at t = %.9g s", t);
@@ -919,6 +926,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		if (ibp < nbp && t >= bps[ibp]) {
 			lastMechanismEvent = t;
 			while (ibp < nbp && bps[ibp] <= t) ibp++;
+			sim.segmentEnd = HUGE_VAL;
 			if (iv->start(integ, &sys, t, y) != 0) {
 				failed = 1;
 				snprintf(sim.failure, sizeof sim.failure, "integrator failed to restart at t = %.9g s", t);

@@ -69,8 +69,9 @@ ssJsonNode *ssJson_String(ssJson *j, const char *s)
 	}
 	*o++ = '"';
 	*o = 0;
-	ssJsonNode *node = fy_node_build_from_string(j->doc, q, (size_t)(o - q));
-	free(q);
+	/* the document keeps the text: hand the buffer over (freed with the document) */
+	ssJsonNode *node = fy_node_build_from_malloc_string(j->doc, q, (size_t)(o - q));
+	if (!node) free(q);
 	return node;
 }
 

@@ -1,0 +1,191 @@
+/* stagesep mc SCENARIO [-n N] [--seed S] [-j JOBS] [-o DIR] [--resume] ... (docs/montecarlo.md) */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "cli/cliutil.h"
+#include "cli/commands.h"
+#include "mc/mc.h"
+
+static void help(FILE *out)
+{
+	fprintf(out,
+	        "usage: stagesep mc SCENARIO [-n N] [--seed S] [-j JOBS] [-o DIR] [--resume]\n"
+	        "                   [--sampling mc|lhs] [--timeout SEC] [--overwrite] [--quiet]\n"
+	        "  Monte Carlo campaign over the scenario's dispersions. Writes DIR/runs.csv (one row\n"
+	        "  per run), DIR/envelope.csv (per output time statistics) and DIR/summary.json\n"
+	        "  (statistics, percentiles, requirement probabilities, the paper's Table 3), and\n"
+	        "  prints Table 3 (mean -3 sd / mean / mean +3 sd of the final states).\n"
+	        "  -n N            runs (default: monte_carlo.runs of the scenario, else 1000)\n"
+	        "  --seed S        seed of the random streams (default: monte_carlo.seed)\n"
+	        "  -j JOBS         worker processes (default: one per core); results never depend on it\n"
+	        "  -o DIR          result folder (default: <scenario name>.mc)\n"
+	        "  --sampling M    mc (plain Monte Carlo) or lhs (Latin hypercube)\n"
+	        "  --timeout SEC   wall time per run before its worker is killed (default:\n"
+	        "                  monte_carlo.run_timeout, else none)\n"
+	        "  --resume        continue an interrupted campaign in DIR (same scenario and settings)\n"
+	        "  --overwrite     replace a campaign already in DIR\n"
+	        "  --quiet         no table on stdout, no progress bar\n"
+	        "  Replay run I alone with: stagesep run SCENARIO --sample I --seed S [--runs N]\n"
+	        "exit status: 0 success, 1 a requirement failed in some run, 2 bad input,\n"
+	        "             3 runs failed (crash, timeout, non-finite state) or internal failure\n");
+}
+
+/* Reads the settings a campaign folder was started with (its checkpoint header). */
+typedef struct CkptPeek {
+	char magic[8];
+	uint64_t seed;
+	int64_t runs;
+	int32_t sampling;
+} CkptPeek;
+
+static int peekCampaign(const char *dir, CkptPeek *p)
+{
+	char path[4096];
+	snprintf(path, sizeof path, "%s/.envelope.ckpt", dir);
+	FILE *fp = fopen(path, "rb");
+	if (!fp) return -1;
+	int ok = fread(p, sizeof *p, 1, fp) == 1 && memcmp(p->magic, "SSMCENV2", 8) == 0;
+	fclose(fp);
+	return ok ? 0 : -1;
+}
+
+int ssCmd_Mc(int argc, char **argv)
+{
+	const char *path = NULL, *outDir = NULL, *samplingText = NULL;
+	long runs = -1, jobs = 0, stopAfter = 0;
+	uint64_t seed = 0;
+	double timeout = -1.0;
+	int haveSeed = 0, resume = 0, overwrite = 0, quiet = 0;
+	for (int i = 1; i < argc; ++i) {
+		const char *a = argv[i];
+		int more = i + 1 < argc;
+		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
+			help(stdout);
+			return SS_EXIT_OK;
+		} else if ((!strcmp(a, "-n") || !strcmp(a, "--runs")) && more) {
+			if (ssCli_ParseLong(argv[++i], &runs) != 0 || runs < 1) {
+				fprintf(stderr, "stagesep mc: -n needs a number of runs >= 1, not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
+		} else if (!strcmp(a, "--seed") && more) {
+			if (ssCli_ParseU64(argv[++i], &seed) != 0) {
+				fprintf(stderr, "stagesep mc: --seed needs an unsigned integer, not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
+			haveSeed = 1;
+		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
+			if (ssCli_ParseLong(argv[++i], &jobs) != 0 || jobs < 1 || jobs > 256) {
+				fprintf(stderr, "stagesep mc: -j needs a worker count in 1..256, not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
+		} else if (!strcmp(a, "-o") && more) {
+			outDir = argv[++i];
+		} else if (!strcmp(a, "--sampling") && more) {
+			samplingText = argv[++i];
+			if (strcmp(samplingText, "mc") && strcmp(samplingText, "lhs")) {
+				fprintf(stderr, "stagesep mc: --sampling is mc or lhs, not '%s'\n", samplingText);
+				return SS_EXIT_INPUT;
+			}
+		} else if (!strcmp(a, "--timeout") && more) {
+			char *end;
+			timeout = strtod(argv[++i], &end);
+			if (*end || !(timeout > 0.0)) {
+				fprintf(stderr, "stagesep mc: --timeout needs seconds > 0, not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
+		} else if (!strcmp(a, "--stop-after") && more) { /* testing: as if killed after K rows */
+			if (ssCli_ParseLong(argv[++i], &stopAfter) != 0 || stopAfter < 1) {
+				fprintf(stderr, "stagesep mc: --stop-after needs a row count >= 1\n");
+				return SS_EXIT_INPUT;
+			}
+		} else if (!strcmp(a, "--resume")) {
+			resume = 1;
+		} else if (!strcmp(a, "--overwrite")) {
+			overwrite = 1;
+		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
+			quiet = 1;
+		} else if (a[0] == '-' && a[1]) {
+			fprintf(stderr, "stagesep mc: unknown or incomplete option '%s' (see --help)\n", a);
+			return SS_EXIT_INPUT;
+		} else if (!path) {
+			path = a;
+		} else {
+			fprintf(stderr, "stagesep mc: one scenario only ('%s' is extra)\n", a);
+			return SS_EXIT_INPUT;
+		}
+	}
+	if (!path) {
+		help(stderr);
+		return SS_EXIT_INPUT;
+	}
+	if (resume && overwrite) {
+		fprintf(stderr, "stagesep mc: --resume and --overwrite exclude each other\n");
+		return SS_EXIT_INPUT;
+	}
+	ssDiag diag;
+	ssDiag_Init(&diag);
+	ssRegistry *reg = ssCreateRegistry(1);
+	ssScenario *s = ssLoadScenario(path, reg, &diag);
+	if (!s) {
+		ssDiag_Print(&diag, stderr);
+		ssDiag_Free(&diag);
+		ssRegistry_Destroy(reg);
+		return SS_EXIT_INPUT;
+	}
+	ssDiag_Print(&diag, stderr); /* warnings */
+	ssDiag_Free(&diag);
+	ssDiag_Init(&diag);
+	ssMcOptions opt;
+	ssMc_DefaultOptions(&opt, s);
+	char defaultDir[512];
+	if (!outDir) {
+		snprintf(defaultDir, sizeof defaultDir, "%s.mc", s->name ? s->name : "stagesep");
+		outDir = defaultDir;
+	}
+	opt.outDir = outDir;
+	CkptPeek peek;
+	if (resume && peekCampaign(outDir, &peek) == 0) {
+		/* settings not given again come from the campaign being resumed */
+		if (runs < 0) runs = (long)peek.runs;
+		if (!haveSeed) {
+			seed = peek.seed;
+			haveSeed = 1;
+		}
+		if (!samplingText) samplingText = peek.sampling == SS_SAMPLING_LHS ? "lhs" : "mc";
+	}
+	if (runs > 0) opt.runs = runs;
+	if (haveSeed) opt.seed = seed;
+	if (samplingText) opt.sampling = strcmp(samplingText, "lhs") ? SS_SAMPLING_MC : SS_SAMPLING_LHS;
+	if (timeout > 0.0) opt.runTimeout = timeout;
+	opt.jobs = (int)jobs;
+	opt.resume = resume;
+	opt.overwrite = overwrite;
+	opt.progress = quiet ? 0 : -1;
+	opt.report = quiet ? NULL : stdout;
+	opt.stopAfter = stopAfter;
+	if (s->dispersionCount == 0)
+		fprintf(stderr, "stagesep mc: warning: %s has no dispersions; every run is the nominal one\n",
+		        path);
+	ssMcResult res;
+	int rc = ssMc_RunCampaign(s, &opt, &res, &diag);
+	ssDiag_Print(&diag, stderr);
+	int status;
+	if (rc < 0)
+		status = ssDiag_HasErrors(&diag) ? SS_EXIT_INPUT : SS_EXIT_INTERNAL;
+	else if (rc > 0)
+		status = SS_EXIT_INTERNAL; /* stopped early on purpose */
+	else if (!res.requirementsMet)
+		status = SS_EXIT_REQUIREMENT;
+	else if (res.failed > 0)
+		status = SS_EXIT_INTERNAL;
+	else
+		status = SS_EXIT_OK;
+	if (rc == 0 && !quiet)
+		printf("\n%ld runs (%ld ok, %ld failed) in %.1f s; results in %s\n", res.runs, res.ok,
+		       res.failed, res.seconds, outDir);
+	ssDiag_Free(&diag);
+	ssScenario_Destroy(s);
+	ssRegistry_Destroy(reg);
+	return status;
+}

@@ -1,0 +1,63 @@
+/* stagesep validate FILE... : parse and check scenario files, print every problem. */
+#include <stdio.h>
+#include <string.h>
+
+#include "cli/commands.h"
+#include "plugin/registry.h"
+#include "scenario/scenario.h"
+
+static void usage(FILE *out)
+{
+	fprintf(out, "usage: stagesep validate FILE...\n"
+	             "  Parses each scenario file (YAML or JSON), loads the plugins it names and checks\n"
+	             "  every value: units, bounds, required parameters, body names, dispersions.\n"
+	             "  Prints every problem as FILE:LINE:COLUMN: error: KEY.PATH: message, and\n"
+	             "  \"FILE: ok\" for a file without errors (warnings may still be printed).\n"
+	             "  Exit status: 0 all files ok, 2 at least one file has errors.\n");
+}
+
+int ssCmd_Validate(int argc, char **argv)
+{
+	int files = 0, bad = 0;
+	for (int i = 1; i < argc; ++i) {
+		if (!strcmp(argv[i], "--help") || !strcmp(argv[i], "-h")) {
+			usage(stdout);
+			return SS_EXIT_OK;
+		}
+		if (argv[i][0] == '-' && argv[i][1] && strcmp(argv[i], "--") != 0) {
+			fprintf(stderr, "stagesep validate: unknown option '%s'\n", argv[i]);
+			usage(stderr);
+			return SS_EXIT_INPUT;
+		}
+	}
+	int afterDashes = 0;
+	for (int i = 1; i < argc; ++i) {
+		if (!afterDashes && !strcmp(argv[i], "--")) {
+			afterDashes = 1;
+			continue;
+		}
+		const char *path = argv[i];
+		++files;
+		ssDiag diag;
+		ssDiag_Init(&diag);
+		/* a registry per file: plugin_paths of one file must not leak into the next */
+		ssRegistry *reg = ssCreateRegistry(1);
+		ssScenario *s = ssLoadScenario(path, reg, &diag);
+		ssDiag_Print(&diag, stdout);
+		if (s && !ssDiag_HasErrors(&diag)) {
+			printf("%s: ok\n", path);
+		} else {
+			bad = 1;
+		}
+		ssScenario_Destroy(s);
+		ssRegistry_Destroy(reg);
+		ssDiag_Free(&diag);
+	}
+	fflush(stdout);
+	if (files == 0) {
+		fprintf(stderr, "stagesep validate: no scenario file given\n");
+		usage(stderr);
+		return SS_EXIT_INPUT;
+	}
+	return bad ? SS_EXIT_INPUT : SS_EXIT_OK;
+}

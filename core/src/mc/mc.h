@@ -1,0 +1,208 @@
+/*
+ * Monte Carlo campaigns (issue 5): random streams, sampling of the scenario's dispersions,
+ * the runs.csv row of one run, campaign statistics and the campaign driver.
+ *
+ * Streams: every sampled number of run i is an exact function of
+ *     Philox4x64-10(key = {seed, parameter identity}, counter = {i, copy, purpose, 0}),
+ * so run i can be replayed alone, the result does not depend on how a campaign is split
+ * over workers, and adding a parameter leaves the other parameters' draws unchanged.
+ * See docs/montecarlo.md for the whole design.
+ */
+#ifndef SS_MC_H
+#define SS_MC_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "scenario/scenario.h"
+#include "sim/sim.h"
+#include "util/diag.h"
+
+/* ------------------------------------------------------------------------------------ */
+/* Random streams and distributions (mc/random.c)                                       */
+/* ------------------------------------------------------------------------------------ */
+
+/** Stream purposes (third counter word), so that different uses never share a number. */
+enum {
+	SS_MC_PURPOSE_OWN = 0,       /**< the parameter's own draw */
+	SS_MC_PURPOSE_GROUP = 1,     /**< a correlation group's common factor */
+	SS_MC_PURPOSE_LHS_PERM = 2,  /**< rounds of the Latin-hypercube stratum permutation */
+};
+
+/** The four 64-bit words of Philox4x64-10 for key {seed, id} and counter {a, b, c, d}. */
+void ssMc_Philox(uint64_t seed, uint64_t id, uint64_t a, uint64_t b, uint64_t c, uint64_t d,
+                 uint64_t out[4]);
+/** A uniform number in the open interval (0, 1) from the top 52 bits of a word. */
+double ssMc_U01(uint64_t word);
+/** 64-bit FNV-1a hash of a string (parameter and group identities). */
+uint64_t ssMc_Hash(const char *text);
+/** Inverse of the standard normal CDF (Wichura 1988, AS241 PPND16, relative error ~1e-16).
+ *  p in (0, 1); returns -inf / +inf at 0 / 1 and NaN outside. */
+double ssMc_NormalQuantile(double p);
+/** Standard normal CDF. */
+double ssMc_NormalCdf(double z);
+/** The standard-normal quantile of the truncated normal on [a, b] (standardized) at u. */
+double ssMc_TruncNormalQuantile(double a, double b, double u);
+/** Element i of a pseudo-random permutation of {0 .. n-1} (an 8-round Feistel network on
+ *  Philox with cycle walking): a bijection computed for one index in O(1). */
+uint64_t ssMc_Permute(uint64_t seed, uint64_t id, uint64_t copy, uint64_t i, uint64_t n);
+
+/* ------------------------------------------------------------------------------------ */
+/* Sampling the scenario (mc/sample.c)                                                  */
+/* ------------------------------------------------------------------------------------ */
+
+/**
+ * The sampled values of run `index` of a campaign of `runs` runs (runs matters for Latin
+ * hypercube only): values[k] for dispersion k of s, in SI. Does not change s.
+ * Returns 0, or -1 with a message in diag (bad input, e.g. index outside [0, runs)).
+ */
+int ssMc_Draw(const ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+              double *values, ssDiag *diag);
+
+/**
+ * Writes run `index`'s draws into the dispersion targets of s (every target is written,
+ * so the previous run's values are always replaced; FIXED ones get their nominal).
+ * Returns 0; 1 when a drawn value lies outside the parameter's own bounds (the targets are
+ * still written; the run counts as failed; diag has the reason as an error); -1 on bad
+ * input (diag).
+ */
+int ssMc_ApplySample(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+                     ssDiag *diag);
+
+/** Writes the nominal values back into every dispersion target. */
+void ssMc_RestoreNominals(ssScenario *s);
+
+/* ------------------------------------------------------------------------------------ */
+/* The runs.csv row (mc/row.c)                                                          */
+/* ------------------------------------------------------------------------------------ */
+
+/** Verdicts of the scenario's requirements for one run (as the simulation judged them,
+ *  out->requirementPass): 1 pass, 0 fail, -1 no verdict (out NULL or the run failed). */
+void ssMc_EvaluateRequirements(const ssScenario *s, const ssRunOutcome *out, int *verdicts);
+
+/** Number of outcome columns of runs.csv for s (the layout depends on the scenario only). */
+int ssMc_OutcomeCount(const ssScenario *s);
+/** Name "quantity[unit]" of outcome column k (static storage until the next call). */
+const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSize);
+/** Outcome values of one run in column order (NaN where a value is not defined). */
+void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, double *values);
+
+/** The header line of runs.csv (ends with '\n'; caller frees). */
+char *ssMc_RunsHeader(const ssScenario *s);
+
+/**
+ * Formats the runs.csv row of one run (ends with '\n'; caller frees): index, status, the
+ * sampled values (`sampled`, dispersionCount of them, or NULL: read from the targets), the
+ * outcome values, the requirement verdicts and the message. out == NULL or
+ * out->status != SS_RUN_OK gives a failed row with `message` (or out->message). All numbers
+ * %.17g, so the text identifies the doubles bit for bit.
+ */
+char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
+                     const ssRunOutcome *out, const char *message);
+
+/**
+ * One Monte Carlo run as the campaign does it: applies sample `index`, simulates with
+ * ssDefaultRunOptions() (rec may be NULL or record the history), and returns its runs.csv
+ * row (caller frees) in *row. `run --sample I --seed S` can call this, so its row equals
+ * the campaign's bit for bit. A draw outside a parameter's bounds, a setup refusal of the
+ * run's values and a non-finite outcome all make a failed run (out->status, out->message).
+ * Returns 0 when a row was produced, -1 on bad input (index outside [0, runs): diag).
+ */
+int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+                const ssRecorder *rec, ssRunOutcome *out, char **row, ssDiag *diag);
+
+/* ------------------------------------------------------------------------------------ */
+/* Statistics (mc/stats.c)                                                              */
+/* ------------------------------------------------------------------------------------ */
+
+/** Running moments of one quantity (Welford), mergeable (Chan et al.). */
+typedef struct ssMoments {
+	long n;
+	double mean;
+	double m2;        /**< sum of squared deviations from the mean */
+	double min, max;
+	long minIndex, maxIndex; /**< run index of the first run that reached min / max */
+} ssMoments;
+
+void ssMoments_Init(ssMoments *m);
+/** Adds value x of run `index` (NaN values are ignored). */
+void ssMoments_Add(ssMoments *m, double x, long index);
+/** a = a merged with b, b's runs all coming after a's (Chan's parallel formula). */
+void ssMoments_Merge(ssMoments *a, const ssMoments *b);
+/** Sample standard deviation (n - 1 in the denominator); 0 for n < 2. */
+double ssMoments_Sd(const ssMoments *m);
+
+/** Run indices per reduction chunk: statistics are combined in these fixed chunks, in
+ *  chunk order, so they never depend on the workers. */
+#define SS_MC_CHUNK 64
+
+/** Regularized incomplete beta function I_x(a, b) (continued fraction, Lentz). */
+double ssMc_BetaInc(double a, double b, double x);
+/** x with I_x(a, b) = p (bisection to full double precision). */
+double ssMc_BetaIncInv(double a, double b, double p);
+/** Two-sided Clopper-Pearson interval for k failures in n trials at confidence conf
+ *  (0.95): lower = B^-1(alpha/2; k, n-k+1) (0 if k = 0), upper = B^-1(1-alpha/2; k+1, n-k)
+ *  (1 if k = n). */
+void ssMc_ClopperPearson(long k, long n, double conf, double *lower, double *upper);
+/** One-sided upper bound at confidence conf for zero failures in n: 1 - (1-conf)^(1/n). */
+double ssMc_ZeroFailureBound(long n, double conf);
+
+/** Percentile levels (percent) reported in summary.json. */
+#define SS_MC_PERCENTILE_COUNT 13
+extern const double ssMcPercentiles[SS_MC_PERCENTILE_COUNT];
+
+/**
+ * Exact percentiles (linear interpolation between order statistics, "type 7":
+ * h = (n-1) p/100) of `quantities` columns stored as records of `stride` doubles in a
+ * binary file (NaN = missing), by radix selection on the bit patterns: 8 passes over the
+ * file, memory independent of the number of records. out[q * levels + l].
+ * counts[q] = number of non-NaN values of column q. Returns 0 or -1 (I/O).
+ */
+int ssMc_FilePercentiles(const char *path, int stride, int quantities, const long *counts,
+                         const double *levels, int levelCount, double *out);
+
+/* ------------------------------------------------------------------------------------ */
+/* The campaign (mc/campaign.c)                                                         */
+/* ------------------------------------------------------------------------------------ */
+
+typedef struct ssMcOptions {
+	long runs;            /**< N (> 0) */
+	uint64_t seed;
+	ssSampling sampling;
+	int jobs;             /**< worker processes; <= 0: one per online core */
+	double runTimeout;    /**< s of wall time per run; <= 0: none */
+	const char *outDir;
+	int resume;           /**< continue the campaign in outDir */
+	int overwrite;        /**< replace an existing campaign in outDir */
+	int progress;         /**< 1 always, 0 never, -1 when stderr is a terminal */
+	FILE *report;         /**< where the Table 3 and requirement summary go (NULL: none) */
+	long stopAfter;       /**< testing: stop (as if killed) after this many rows; 0: never */
+} ssMcOptions;
+
+void ssMc_DefaultOptions(ssMcOptions *opt, const ssScenario *s);
+
+typedef struct ssMcResult {
+	long runs;
+	long ok;
+	long failed;
+	int requirementsMet;  /**< 1 when every requirement held in every run */
+	double seconds;       /**< wall time of this invocation */
+} ssMcResult;
+
+/**
+ * Runs (or resumes) a campaign: parallel worker processes (one fork per run), runs.csv,
+ * envelope.csv, summary.json in opt->outDir. Returns 0 when the campaign completed (runs
+ * may have failed: res), 1 when it stopped after opt->stopAfter rows (testing), -1 on bad
+ * input or I/O failure (diag).
+ */
+int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssDiag *diag);
+
+/**
+ * Computes summary.json from a complete runs.csv (the summary depends on runs.csv and the
+ * scenario only, which is why a resumed campaign ends with the same file). Also prints the
+ * Table 3 report to `report` when not NULL. Returns 0 or -1 (diag).
+ */
+int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *runsPath,
+                      const char *summaryPath, ssMcResult *res, ssDiag *diag);
+
+#endif

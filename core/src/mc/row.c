@@ -1,0 +1,295 @@
+/* The runs.csv layout: outcome columns, requirement verdicts, the row of one run, and one
+ * Monte Carlo run done exactly as the campaign does it (shared with `run --sample`). */
+#include "mc/mc.h"
+
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* ---- a growing string ------------------------------------------------------------- */
+
+typedef struct Str {
+	char *p;
+	size_t len, cap;
+} Str;
+
+static void strAppend(Str *s, const char *text, size_t n)
+{
+	if (s->len + n + 1 > s->cap) {
+		size_t cap = s->cap ? s->cap : 256;
+		while (cap < s->len + n + 1) cap *= 2;
+		char *p = realloc(s->p, cap);
+		if (!p) abort(); /* out of memory while formatting a row: nothing sane to do */
+		s->p = p;
+		s->cap = cap;
+	}
+	memcpy(s->p + s->len, text, n);
+	s->len += n;
+	s->p[s->len] = 0;
+}
+
+static void strPuts(Str *s, const char *text) { strAppend(s, text, strlen(text)); }
+
+static void strPrintf(Str *s, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void strPrintf(Str *s, const char *fmt, ...)
+{
+	char buf[128];
+	va_list ap;
+	va_start(ap, fmt);
+	int n = vsnprintf(buf, sizeof buf, fmt, ap);
+	va_end(ap);
+	if (n < 0) return;
+	if ((size_t)n < sizeof buf) {
+		strAppend(s, buf, (size_t)n);
+		return;
+	}
+	char *big = malloc((size_t)n + 1);
+	if (!big) abort();
+	va_start(ap, fmt);
+	vsnprintf(big, (size_t)n + 1, fmt, ap);
+	va_end(ap);
+	strAppend(s, big, (size_t)n);
+	free(big);
+}
+
+/* A number as %.17g (round-trips every double); NaN as an empty field. */
+static void strNumber(Str *s, double v)
+{
+	if (isnan(v)) return;
+	strPrintf(s, "%.17g", v);
+}
+
+/* ---- layout ------------------------------------------------------------------------ */
+
+enum { PER_BODY = 16 };
+static const char *const bodyCols[PER_BODY] = {
+	"x[m]",     "y[m]",     "z[m]",     "phi[rad]",        "theta[rad]", "psi[rad]",
+	"u[m/s]",   "v[m/s]",   "w[m/s]",   "p[rad/s]",        "q[rad/s]",   "r[rad/s]",
+	"max_tipoff[rad/s]", "t_max_tipoff[s]", "max_coning[rad]", "t_max_coning[s]"};
+enum { REL_COLS = 5 };
+static const char *const relCols[REL_COLS] = {"t_final[s]", "rel.final_distance[m]",
+                                              "rel.final_speed[m/s]",
+                                              "rel.final_axial_velocity[m/s]",
+                                              "separation_time[s]"};
+enum { GEOM_COLS = 4 };
+static const char *const geomCols[GEOM_COLS] = {"min_clearance[m]", "t_min_clearance[s]",
+                                                "contact[1]", "t_contact[s]"};
+
+static int hasGeometry(const ssScenario *s)
+{
+	int with = 0;
+	for (int b = 0; b < s->bodyCount; ++b) with += s->bodies[b].partCount > 0;
+	return with >= 2;
+}
+
+int ssMc_OutcomeCount(const ssScenario *s)
+{
+	return s->bodyCount * PER_BODY + REL_COLS + (hasGeometry(s) ? GEOM_COLS : 0);
+}
+
+const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSize)
+{
+	int nb = s->bodyCount * PER_BODY;
+	if (k < nb)
+		snprintf(buf, bufSize, "%s.%s", s->bodies[k / PER_BODY].name, bodyCols[k % PER_BODY]);
+	else if (k < nb + REL_COLS)
+		snprintf(buf, bufSize, "%s", relCols[k - nb]);
+	else
+		snprintf(buf, bufSize, "%s", geomCols[k - nb - REL_COLS]);
+	return buf;
+}
+
+void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, double *v)
+{
+	int k = 0;
+	for (int b = 0; b < s->bodyCount; ++b) {
+		int ok = b < out->bodyCount && b < SS_MAX_BODIES;
+		const ssBodyFinal *f = ok ? &out->final[b] : NULL;
+		for (int i = 0; i < 3; ++i) v[k++] = f ? f->position[i] : NAN;
+		for (int i = 0; i < 3; ++i) v[k++] = f ? f->euler[i] : NAN;
+		for (int i = 0; i < 3; ++i) v[k++] = f ? f->velocity[i] : NAN;
+		for (int i = 0; i < 3; ++i) v[k++] = f ? f->rate[i] : NAN;
+		v[k++] = ok ? out->maxTipoff[b] : NAN;
+		v[k++] = ok ? out->tMaxTipoff[b] : NAN;
+		v[k++] = ok ? out->maxConing[b] : NAN;
+		v[k++] = ok ? out->tMaxConing[b] : NAN;
+	}
+	v[k++] = out->tFinal;
+	v[k++] = out->finalDistance;
+	v[k++] = out->finalRelSpeed;
+	v[k++] = out->finalAxialVelocity;
+	v[k++] = out->separationTime >= 0.0 ? out->separationTime : NAN;
+	if (hasGeometry(s)) {
+		v[k++] = out->hasGeometry ? out->minClearance : NAN;
+		v[k++] = out->hasGeometry ? out->tMinClearance : NAN;
+		v[k++] = out->contact ? 1.0 : 0.0;
+		v[k++] = out->contact ? out->tContact : NAN;
+	}
+}
+
+void ssMc_EvaluateRequirements(const ssScenario *s, const ssRunOutcome *out, int *verdicts)
+{
+	/* the simulation judges each requirement (sim.c); a failed run has no verdict */
+	for (int r = 0; r < s->requirementCount; ++r)
+		verdicts[r] = (!out || out->status != SS_RUN_OK || r >= out->requirementCount)
+		                  ? -1
+		                  : (out->requirementPass[r] ? 1 : 0);
+}
+
+char *ssMc_RunsHeader(const ssScenario *s)
+{
+	Str h = {0};
+	strPuts(&h, "index,status");
+	for (int k = 0; k < s->dispersionCount; ++k) {
+		strPuts(&h, ",");
+		strPuts(&h, s->dispersions[k].path ? s->dispersions[k].path : "?");
+	}
+	char buf[256];
+	int no = ssMc_OutcomeCount(s);
+	for (int k = 0; k < no; ++k) {
+		strPuts(&h, ",");
+		strPuts(&h, ssMc_OutcomeName(s, k, buf, sizeof buf));
+	}
+	for (int r = 0; r < s->requirementCount; ++r) {
+		strPuts(&h, ",req.");
+		strPuts(&h, s->requirements[r].name ? s->requirements[r].name : "?");
+	}
+	strPuts(&h, ",message\n");
+	return h.p;
+}
+
+char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
+                     const ssRunOutcome *out, const char *message)
+{
+	Str r = {0};
+	int ok = out && out->status == SS_RUN_OK;
+	strPrintf(&r, "%ld,%s", index, ok ? "ok" : "failed");
+	for (int k = 0; k < s->dispersionCount; ++k) {
+		strPuts(&r, ",");
+		const ssDispersion *d = &s->dispersions[k];
+		strNumber(&r, sampled ? sampled[k] : (d->target ? *d->target : NAN));
+	}
+	int no = ssMc_OutcomeCount(s);
+	double *v = malloc((size_t)(no > 0 ? no : 1) * sizeof *v);
+	int *verdict = malloc((size_t)(s->requirementCount > 0 ? s->requirementCount : 1) * sizeof *verdict);
+	if (!v || !verdict) abort();
+	if (ok) ssMc_Outcomes(s, out, v);
+	for (int k = 0; k < no; ++k) {
+		strPuts(&r, ",");
+		if (ok) strNumber(&r, v[k]);
+	}
+	ssMc_EvaluateRequirements(s, ok ? out : NULL, verdict);
+	for (int q = 0; q < s->requirementCount; ++q)
+		strPuts(&r, verdict[q] < 0 ? "," : (verdict[q] ? ",pass" : ",fail"));
+	strPuts(&r, ",");
+	const char *msg = message ? message : (out && !ok ? out->message : "");
+	if (msg && msg[0]) {
+		strPuts(&r, "\"");
+		for (const char *c = msg; *c; ++c) {
+			if (*c == '"')
+				strPuts(&r, "\"\"");
+			else if (*c == '\n' || *c == '\r')
+				strPuts(&r, " ");
+			else
+				strAppend(&r, c, 1);
+		}
+		strPuts(&r, "\"");
+	}
+	strPuts(&r, "\n");
+	free(v);
+	free(verdict);
+	return r.p;
+}
+
+/* ---- one run ----------------------------------------------------------------------- */
+
+static void diagText(const ssDiag *d, char *buf, size_t size)
+{
+	buf[0] = 0;
+	size_t len = 0;
+	for (int i = 0; i < d->count && len + 1 < size; ++i) {
+		const ssDiagItem *it = &d->items[i];
+		int n = snprintf(buf + len, size - len, "%s%s%s%s", len ? "; " : "",
+		                 it->path ? it->path : "", it->path ? ": " : "",
+		                 it->message ? it->message : "");
+		if (n < 0) break;
+		len += (size_t)n;
+		if (len >= size) len = size - 1;
+	}
+}
+
+static int outcomeFinite(const ssScenario *s, const ssRunOutcome *out, char *name, size_t size)
+{
+	int no = ssMc_OutcomeCount(s);
+	double *v = malloc((size_t)no * sizeof *v);
+	if (!v) abort();
+	ssMc_Outcomes(s, out, v);
+	int ok = 1;
+	for (int k = 0; k < no && ok; ++k) {
+		/* NaN is the "not defined" mark of some columns; an infinity never is */
+		if (isinf(v[k])) {
+			ssMc_OutcomeName(s, k, name, size);
+			ok = 0;
+		}
+	}
+	for (int b = 0; b < s->bodyCount && b < out->bodyCount && ok; ++b) {
+		const double *f = &out->final[b].position[0];
+		for (int i = 0; i < 12 && ok; ++i)
+			if (!isfinite(f[i])) {
+				ssMc_OutcomeName(s, b * PER_BODY + i, name, size);
+				ok = 0;
+			}
+	}
+	if (ok && !(isfinite(out->finalDistance) && isfinite(out->finalRelSpeed))) {
+		snprintf(name, size, "relative motion");
+		ok = 0;
+	}
+	free(v);
+	return ok;
+}
+
+int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+                const ssRecorder *rec, ssRunOutcome *out, char **row, ssDiag *diag)
+{
+	*row = NULL;
+	memset(out, 0, sizeof *out);
+	ssDiag local;
+	ssDiag_Init(&local);
+	int a = ssMc_ApplySample(s, seed, index, runs, sampling, &local);
+	if (a < 0) {
+		for (int i = 0; i < local.count; ++i)
+			ssDiag_Add(diag, local.items[i].level, local.items[i].file, local.items[i].line,
+			           local.items[i].column, local.items[i].path, "%s", local.items[i].message);
+		ssDiag_Free(&local);
+		return -1;
+	}
+	if (a == 1) {
+		out->status = SS_RUN_FAILED;
+		diagText(&local, out->message, sizeof out->message);
+	} else {
+		ssRunOptions opt = ssDefaultRunOptions();
+		ssDiag simDiag;
+		ssDiag_Init(&simDiag);
+		int rc = ssSimulate(s, &opt, rec, out, &simDiag);
+		if (rc != 0) {
+			/* a setup problem caused by this run's values (a plugin refusing them) costs
+			 * this run only */
+			out->status = SS_RUN_FAILED;
+			char text[400];
+			diagText(&simDiag, text, sizeof text);
+			snprintf(out->message, sizeof out->message, "setup failed: %s", text);
+		} else if (out->status == SS_RUN_OK) {
+			char name[128];
+			if (!outcomeFinite(s, out, name, sizeof name)) {
+				out->status = SS_RUN_FAILED;
+				snprintf(out->message, sizeof out->message,
+				         "non-finite %s at t = %.9g s", name, out->tFinal);
+			}
+		}
+		ssDiag_Free(&simDiag);
+	}
+	ssDiag_Free(&local);
+	*row = ssMc_FormatRow(s, index, NULL, out, NULL);
+	return 0;
+}

@@ -1,0 +1,377 @@
+/*
+ * summary.json of a campaign, computed from runs.csv alone (so an interrupted and resumed
+ * campaign ends with the same file as an uninterrupted one): moments of every sampled value
+ * and outcome, combined in fixed chunks of SS_MC_CHUNK run indices merged in chunk order;
+ * exact percentiles by radix selection over a scratch binary file (memory independent of
+ * N); requirement failure probabilities with Clopper-Pearson intervals; the paper's Table 3.
+ */
+#include "mc/mc.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "output/runfolder.h"
+#include "util/json.h"
+
+#define MAX_LISTED_FAILURES 1000
+
+/* Splits a CSV line in place (quoted fields with "" escapes); returns the field count. */
+static int splitCsv(char *line, char **fields, int max)
+{
+	int n = 0;
+	char *p = line;
+	for (;;) {
+		if (n == max) return n + 1;
+		if (*p == '"') {
+			char *out = ++p;
+			fields[n++] = out;
+			for (;;) {
+				if (*p == 0) break;
+				if (*p == '"' && p[1] == '"') {
+					*out++ = '"';
+					p += 2;
+				} else if (*p == '"') {
+					++p;
+					break;
+				} else {
+					*out++ = *p++;
+				}
+			}
+			while (*p && *p != ',' && *p != '\n') ++p;
+			char sep = *p;
+			*out = 0;
+			if (sep != ',') return n;
+			++p;
+		} else {
+			fields[n++] = p;
+			while (*p && *p != ',' && *p != '\n' && *p != '\r') ++p;
+			char sep = *p;
+			*p = 0;
+			if (sep != ',') return n;
+			++p;
+		}
+	}
+}
+
+static double parseNumber(const char *f)
+{
+	if (!f[0]) return NAN;
+	char *end;
+	double v = strtod(f, &end);
+	return *end ? NAN : v;
+}
+
+static ssJsonNode *statsNode(ssJson *j, const ssMoments *m, const double *pct)
+{
+	ssJsonNode *o = ssJson_Object(j);
+	ssJson_SetInt(j, o, "n", m->n);
+	if (m->n == 0) return o;
+	double sd = ssMoments_Sd(m);
+	ssJson_SetNumber(j, o, "mean", m->mean);
+	ssJson_SetNumber(j, o, "sd", sd);
+	ssJson_SetNumber(j, o, "mean_minus_3sd", m->mean - 3.0 * sd);
+	ssJson_SetNumber(j, o, "mean_plus_3sd", m->mean + 3.0 * sd);
+	ssJson_SetNumber(j, o, "min", m->min);
+	ssJson_SetInt(j, o, "min_run", m->minIndex);
+	ssJson_SetNumber(j, o, "max", m->max);
+	ssJson_SetInt(j, o, "max_run", m->maxIndex);
+	ssJsonNode *p = ssJson_Object(j);
+	for (int l = 0; l < SS_MC_PERCENTILE_COUNT; ++l) {
+		char key[32];
+		snprintf(key, sizeof key, "%g", ssMcPercentiles[l]);
+		ssJson_SetNumber(j, p, key, pct[l]);
+	}
+	ssJson_Set(j, o, "percentiles", p);
+	return o;
+}
+
+static const char *reqKind(ssReqKind k)
+{
+	switch (k) {
+	case SS_REQ_MIN_CLEARANCE: return "min_clearance";
+	case SS_REQ_MAX_TIPOFF: return "max_tipoff_rate";
+	case SS_REQ_MAX_CONING: return "max_coning";
+	case SS_REQ_MIN_DISTANCE: return "min_distance";
+	case SS_REQ_NO_CONTACT: return "no_contact";
+	}
+	return "?";
+}
+
+typedef struct Failure {
+	long index;
+	char *message;
+} Failure;
+
+int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *runsPath,
+                      const char *summaryPath, ssMcResult *res, ssDiag *diag)
+{
+	const int D = s->dispersionCount, O = ssMc_OutcomeCount(s), R = s->requirementCount;
+	const int Q = D + O, F = 2 + D + O + R + 1;
+	int rc = -1;
+	FILE *fp = fopen(runsPath, "rb");
+	char *scratch = malloc(strlen(summaryPath) + 32);
+	FILE *sc = NULL;
+	char **fields = malloc((size_t)(F + 1) * sizeof *fields);
+	ssMoments *total = malloc((size_t)(Q + 1) * sizeof *total);
+	ssMoments *chunk = malloc((size_t)(Q + 1) * sizeof *chunk);
+	double *rec = malloc((size_t)(Q + 1) * sizeof *rec);
+	long *counts = malloc((size_t)(Q + 1) * sizeof *counts);
+	double *pct = malloc((size_t)(Q + 1) * SS_MC_PERCENTILE_COUNT * sizeof *pct);
+	long *reqRuns = calloc((size_t)R + 1, sizeof *reqRuns), *reqFail = calloc((size_t)R + 1, sizeof *reqFail);
+	Failure *fails = calloc(MAX_LISTED_FAILURES, sizeof *fails);
+	int nFails = 0;
+	char *line = NULL;
+	size_t cap = 0;
+	ssJson *j = NULL;
+	long rows = 0, ok = 0, failed = 0;
+	if (!fp) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, runsPath, 0, 0, NULL, "cannot read: %s", strerror(errno));
+		goto out;
+	}
+	if (!scratch || !fields || !total || !chunk || !rec || !counts || !pct || !reqRuns ||
+	    !reqFail || !fails)
+		goto oom;
+	snprintf(scratch, strlen(summaryPath) + 32, "%s.values.tmp", summaryPath);
+	sc = fopen(scratch, "wb");
+	if (!sc) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot write: %s", strerror(errno));
+		goto out;
+	}
+	for (int q = 0; q < Q; ++q) {
+		ssMoments_Init(&total[q]);
+		ssMoments_Init(&chunk[q]);
+	}
+	if (getline(&line, &cap, fp) < 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, runsPath, 1, 1, NULL, "empty file");
+		goto out;
+	}
+	ssize_t got;
+	while ((got = getline(&line, &cap, fp)) > 0) {
+		if (line[got - 1] != '\n') break; /* a partial row is not a row */
+		int nf = splitCsv(line, fields, F);
+		if (nf != F) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, runsPath, (int)(rows + 2), 1, NULL,
+			           "%d fields where %d are expected", nf, F);
+			goto out;
+		}
+		long index = strtol(fields[0], NULL, 10);
+		int isOk = strcmp(fields[1], "ok") == 0;
+		if (isOk)
+			ok++;
+		else {
+			failed++;
+			if (nFails < MAX_LISTED_FAILURES) {
+				fails[nFails].index = index;
+				fails[nFails].message = strdup(fields[F - 1]);
+				nFails++;
+			}
+		}
+		for (int q = 0; q < Q; ++q) {
+			rec[q] = parseNumber(fields[2 + q]);
+			if (q >= D && !isOk) rec[q] = NAN; /* statistics never see a failed run's outcome */
+			ssMoments_Add(&chunk[q], rec[q], index);
+		}
+		if (fwrite(rec, sizeof *rec, (size_t)Q, sc) != (size_t)Q) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot write: %s", strerror(errno));
+			goto out;
+		}
+		for (int r = 0; r < R; ++r) {
+			const char *v = fields[2 + Q + r];
+			if (!strcmp(v, "pass")) reqRuns[r]++;
+			if (!strcmp(v, "fail")) {
+				reqRuns[r]++;
+				reqFail[r]++;
+			}
+		}
+		rows++;
+		/* fixed reduction chunks by run index, merged in chunk order */
+		if ((index + 1) % SS_MC_CHUNK == 0) {
+			for (int q = 0; q < Q; ++q) {
+				ssMoments_Merge(&total[q], &chunk[q]);
+				ssMoments_Init(&chunk[q]);
+			}
+		}
+	}
+	for (int q = 0; q < Q; ++q) ssMoments_Merge(&total[q], &chunk[q]);
+	if (fclose(sc) != 0) {
+		sc = NULL;
+		goto out;
+	}
+	sc = NULL;
+	for (int q = 0; q < Q; ++q) counts[q] = total[q].n;
+	if (ssMc_FilePercentiles(scratch, Q, Q, counts, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, pct) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot read back the values");
+		goto out;
+	}
+	unlink(scratch);
+
+	res->runs = rows;
+	res->ok = ok;
+	res->failed = failed;
+	res->requirementsMet = 1;
+
+	j = ssJson_Create();
+	if (!j) goto oom;
+	ssJsonNode *root = ssJson_Object(j);
+	ssJson_SetRoot(j, root);
+	ssJson_SetString(j, root, "stagesep_version", SS_VERSION);
+	ssJson_SetString(j, root, "kind", "monte_carlo");
+	ssJsonNode *sn = ssJson_Object(j);
+	ssJson_SetString(j, sn, "path", s->path);
+	ssJson_SetString(j, sn, "hash", s->hash);
+	ssJson_SetString(j, sn, "name", s->name);
+	ssJson_Set(j, root, "scenario", sn);
+	ssJson_Set(j, root, "plugins", ssPluginsToJson(j, s));
+	ssJsonNode *cn = ssJson_Object(j);
+	ssJson_SetInt(j, cn, "runs", opt->runs);
+	if (opt->seed <= (uint64_t)INT64_MAX)
+		ssJson_SetInt(j, cn, "seed", (int64_t)opt->seed);
+	else {
+		char sb[32];
+		snprintf(sb, sizeof sb, "%llu", (unsigned long long)opt->seed);
+		ssJson_SetString(j, cn, "seed", sb);
+	}
+	ssJson_SetString(j, cn, "sampling", opt->sampling == SS_SAMPLING_LHS ? "lhs" : "mc");
+	ssJson_SetNumber(j, cn, "run_timeout", opt->runTimeout);
+	ssJson_SetInt(j, cn, "reduction_chunk", SS_MC_CHUNK);
+	ssJson_Set(j, root, "campaign", cn);
+
+	ssJsonNode *rn = ssJson_Object(j);
+	ssJson_SetInt(j, rn, "total", rows);
+	ssJson_SetInt(j, rn, "ok", ok);
+	ssJson_SetInt(j, rn, "failed", failed);
+	ssJsonNode *fl = ssJson_Array(j);
+	for (int i = 0; i < nFails; ++i) {
+		ssJsonNode *f = ssJson_Object(j);
+		ssJson_SetInt(j, f, "index", fails[i].index);
+		ssJson_SetString(j, f, "message", fails[i].message ? fails[i].message : "");
+		ssJson_Push(j, fl, f);
+	}
+	ssJson_Set(j, rn, "failures", fl);
+	ssJson_Set(j, root, "runs", rn);
+
+	ssJsonNode *sampled = ssJson_Object(j);
+	for (int q = 0; q < D; ++q)
+		ssJson_Set(j, sampled, s->dispersions[q].path ? s->dispersions[q].path : "?",
+		           statsNode(j, &total[q], pct + (size_t)q * SS_MC_PERCENTILE_COUNT));
+	ssJson_Set(j, root, "sampled", sampled);
+	ssJsonNode *outs = ssJson_Object(j);
+	char name[256];
+	for (int k = 0; k < O; ++k)
+		ssJson_Set(j, outs, ssMc_OutcomeName(s, k, name, sizeof name),
+		           statsNode(j, &total[D + k], pct + (size_t)(D + k) * SS_MC_PERCENTILE_COUNT));
+	ssJson_Set(j, root, "outcomes", outs);
+
+	/* Table 3 of the paper: the 12 states of each body at the end, mean -+ 3 sd, in m,
+	 * deg, m/s, deg/s */
+	static const char *const st[12] = {"x", "y", "z", "phi", "theta", "psi",
+	                                   "u", "v", "w", "p", "q", "r"};
+	static const char *const un[4] = {"m", "deg", "m/s", "deg/s"};
+	const double toDeg = 180.0 / 3.14159265358979323846;
+	ssJsonNode *t3 = ssJson_Object(j);
+	double tEndMean = total[D + s->bodyCount * 16].n ? total[D + s->bodyCount * 16].mean : s->tEnd;
+	ssJson_SetNumber(j, t3, "time", tEndMean);
+	ssJson_SetInt(j, t3, "runs", ok);
+	ssJsonNode *t3b = ssJson_Object(j);
+	FILE *rep = opt->report;
+	if (rep) {
+		fprintf(rep, "Table 3: states at t = %g s over %ld successful runs (of %ld)\n", tEndMean, ok,
+		        rows);
+		fprintf(rep, "%-12s %-6s %-6s %16s %16s %16s\n", "body", "state", "unit", "mean - 3 sd",
+		        "mean", "mean + 3 sd");
+	}
+	for (int b = 0; b < s->bodyCount; ++b) {
+		ssJsonNode *bn = ssJson_Object(j);
+		for (int i = 0; i < 12; ++i) {
+			const ssMoments *m = &total[D + b * 16 + i];
+			double f = (i >= 3 && i < 6) || i >= 9 ? toDeg : 1.0;
+			double sd = ssMoments_Sd(m);
+			double lo = (m->mean - 3.0 * sd) * f, mid = m->mean * f, hi = (m->mean + 3.0 * sd) * f;
+			ssJsonNode *e = ssJson_Object(j);
+			ssJson_SetString(j, e, "unit", un[i / 3]);
+			ssJson_SetNumber(j, e, "mean_minus_3sd", m->n ? lo : NAN);
+			ssJson_SetNumber(j, e, "mean", m->n ? mid : NAN);
+			ssJson_SetNumber(j, e, "mean_plus_3sd", m->n ? hi : NAN);
+			ssJson_Set(j, bn, st[i], e);
+			if (rep)
+				fprintf(rep, "%-12s %-6s %-6s %16.6g %16.6g %16.6g\n", s->bodies[b].name, st[i],
+				        un[i / 3], lo, mid, hi);
+		}
+		ssJson_Set(j, t3b, s->bodies[b].name, bn);
+	}
+	ssJson_Set(j, t3, "bodies", t3b);
+	ssJson_Set(j, root, "table3", t3);
+
+	ssJsonNode *reqs = ssJson_Array(j);
+	if (rep && R > 0) fprintf(rep, "\nRequirements (95 %% Clopper-Pearson intervals):\n");
+	for (int r = 0; r < R; ++r) {
+		const ssRequirement *q = &s->requirements[r];
+		double lo, hi;
+		ssMc_ClopperPearson(reqFail[r], reqRuns[r], 0.95, &lo, &hi);
+		int met = reqFail[r] == 0;
+		if (!met) res->requirementsMet = 0;
+		ssJsonNode *o = ssJson_Object(j);
+		ssJson_SetString(j, o, "name", q->name);
+		ssJson_SetString(j, o, "kind", reqKind(q->kind));
+		ssJson_SetNumber(j, o, "limit", q->limit);
+		if (q->kind == SS_REQ_MIN_DISTANCE) ssJson_SetNumber(j, o, "at", q->at);
+		if (q->kind == SS_REQ_MAX_TIPOFF || q->kind == SS_REQ_MAX_CONING)
+			ssJson_SetString(j, o, "body", q->body >= 0 && q->body < s->bodyCount ? s->bodies[q->body].name : "all");
+		ssJson_SetInt(j, o, "runs", reqRuns[r]);
+		ssJson_SetInt(j, o, "failures", reqFail[r]);
+		ssJson_SetNumber(j, o, "p_fail", reqRuns[r] ? (double)reqFail[r] / (double)reqRuns[r] : NAN);
+		ssJsonNode *ci = ssJson_Array(j);
+		ssJson_PushNumber(j, ci, lo);
+		ssJson_PushNumber(j, ci, hi);
+		ssJson_Set(j, o, "ci95", ci);
+		double bound = NAN;
+		if (reqFail[r] == 0 && reqRuns[r] > 0) {
+			bound = ssMc_ZeroFailureBound(reqRuns[r], 0.95);
+			ssJson_SetNumber(j, o, "p_fail_bound95", bound);
+		}
+		ssJson_SetBool(j, o, "met", met);
+		ssJson_Push(j, reqs, o);
+		if (rep) {
+			if (reqFail[r] == 0)
+				fprintf(rep, "  %-16s met in %ld runs: P(fail) <= %.3g at 95 %% confidence\n",
+				        q->name, reqRuns[r], bound);
+			else
+				fprintf(rep, "  %-16s NOT MET: %ld of %ld runs fail, P(fail) = %.3g, 95 %% CI [%.3g, %.3g]\n",
+				        q->name, reqFail[r], reqRuns[r], (double)reqFail[r] / (double)reqRuns[r], lo, hi);
+		}
+	}
+	ssJson_Set(j, root, "requirements", reqs);
+	if (rep && failed > 0) fprintf(rep, "\n%ld run(s) failed (listed in summary.json)\n", failed);
+	ssJson_SetString(j, root, "status", !res->requirementsMet ? "requirements_not_met"
+	                                    : failed > 0            ? "runs_failed"
+	                                                            : "ok");
+	if (ssJson_WriteFile(j, summaryPath) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, summaryPath, 0, 0, NULL, "cannot write: %s", strerror(errno));
+		goto out;
+	}
+	rc = 0;
+	goto out;
+oom:
+	ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
+out:
+	if (fp) fclose(fp);
+	if (sc) fclose(sc);
+	if (scratch) unlink(scratch);
+	free(scratch);
+	free(line);
+	free(fields);
+	free(total);
+	free(chunk);
+	free(rec);
+	free(counts);
+	free(pct);
+	free(reqRuns);
+	free(reqFail);
+	for (int i = 0; i < nFails; ++i) free(fails[i].message);
+	free(fails);
+	ssJson_Destroy(j);
+	return rc;
+}

@@ -1,0 +1,694 @@
+#include "report/compare.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdarg.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "mc/mc.h"
+#include "output/runfolder.h"
+#include "report/csvtable.h"
+#include "report/runstats.h"
+#include "sim/sim.h"
+#include "util/fsutil.h"
+
+static const double kDeg = 57.295779513082320876798; /* 180 / pi */
+
+/* snprintf that truncates silently (labels only). */
+static void sfmt(char *buf, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
+static void sfmt(char *buf, size_t n, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, n, fmt, ap);
+	va_end(ap);
+}
+
+/* ------------------------------------------------------------ vehicle check ---- */
+
+static int differs(double x, double y)
+{
+	double scale = fmax(fabs(x), fabs(y));
+	return fabs(x - y) > 1e-9 * (scale > 1e-12 ? scale : 1e-12);
+}
+
+typedef struct Diffs {
+	int count;
+	char *msg;
+	size_t size, len;
+} Diffs;
+
+static void note(Diffs *d, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
+static void note(Diffs *d, const char *fmt, ...)
+{
+	d->count++;
+	if (d->count > 6 || !d->msg || d->len + 8 >= d->size) {
+		if (d->count == 7 && d->msg && d->len + 8 < d->size) {
+			int n = snprintf(d->msg + d->len, d->size - d->len, "; ...");
+			if (n > 0) d->len += (size_t)n;
+		}
+		return;
+	}
+	if (d->len > 0) {
+		int n = snprintf(d->msg + d->len, d->size - d->len, "; ");
+		if (n > 0) d->len += (size_t)n;
+	}
+	va_list ap;
+	va_start(ap, fmt);
+	int n = vsnprintf(d->msg + d->len, d->size - d->len, fmt, ap);
+	va_end(ap);
+	if (n > 0) d->len += (size_t)n;
+	if (d->len >= d->size) d->len = d->size - 1;
+}
+
+int ssCompare_VehicleDiff(const ssScenario *a, const ssScenario *b, char *msg, size_t size)
+{
+	Diffs d = {0, msg, size, 0};
+	if (msg && size) msg[0] = 0;
+	if (a->bodyCount != b->bodyCount) {
+		note(&d, "%d bodies against %d", a->bodyCount, b->bodyCount);
+		return d.count;
+	}
+	static const char *const inertiaNames[6] = {"Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz"};
+	for (int i = 0; i < a->bodyCount; ++i) {
+		const ssBodyDef *x = &a->bodies[i], *y = &b->bodies[i];
+		const char *bn = x->name ? x->name : "?";
+		if (strcmp(x->name ? x->name : "", y->name ? y->name : "") != 0)
+			note(&d, "body %d is '%s' against '%s'", i + 1, bn, y->name ? y->name : "?");
+		if (differs(x->mass, y->mass)) note(&d, "%s mass %.6g kg against %.6g kg", bn, x->mass, y->mass);
+		for (int k = 0; k < 6; ++k)
+			if (differs(x->inertia[k], y->inertia[k]))
+				note(&d, "%s %s %.6g kg m^2 against %.6g kg m^2", bn, inertiaNames[k], x->inertia[k], y->inertia[k]);
+		if (x->partCount != y->partCount) {
+			note(&d, "%s has %d geometry parts against %d", bn, x->partCount, y->partCount);
+			continue;
+		}
+		for (int p = 0; p < x->partCount; ++p) {
+			const ssGeomPart *u = &x->parts[p], *v = &y->parts[p];
+			const char *pn = u->name ? u->name : "?";
+			if (u->kind != v->kind) {
+				note(&d, "%s part %s has another shape", bn, pn);
+				continue;
+			}
+			int dd = 0;
+			for (int k = 0; k < 4; ++k) dd |= differs(u->dims[k], v->dims[k]);
+			for (int k = 0; k < 3; ++k) dd |= differs(u->position[k], v->position[k]) | differs(u->euler[k], v->euler[k]);
+			if (u->kind == SS_SHAPE_HULL) {
+				if (u->pointCount != v->pointCount) dd = 1;
+				else
+					for (int k = 0; k < 3 * u->pointCount && !dd; ++k) dd |= differs(u->points[k], v->points[k]);
+			}
+			if (u->kind == SS_SHAPE_MESH && strcmp(u->file ? u->file : "", v->file ? v->file : "") != 0) dd = 1;
+			if (dd) note(&d, "%s part %s differs in size or placement", bn, pn);
+		}
+	}
+	return d.count;
+}
+
+/* ------------------------------------------------------------------ tables ---- */
+
+/* One CSV column (SI) and, separately, the display rows. */
+typedef struct Col {
+	char key[160];
+	double v[SS_COMPARE_MAX];
+	char text[SS_COMPARE_MAX][128];
+	int isText;
+} Col;
+
+typedef struct DRow {
+	char label[160];
+	char unit[16];
+	char cell[SS_COMPARE_MAX][96];
+	int section; /* 0 nominal, 1 Monte Carlo */
+} DRow;
+
+typedef struct Tables {
+	int n; /* scenarios */
+	Col *cols;
+	int ncols, capCols;
+	DRow *rows;
+	int nrows, capRows;
+} Tables;
+
+static Col *colGet(Tables *t, const char *key, int isText)
+{
+	for (int i = 0; i < t->ncols; ++i)
+		if (!strcmp(t->cols[i].key, key)) return &t->cols[i];
+	if (t->ncols == t->capCols) {
+		int cap = t->capCols ? 2 * t->capCols : 32;
+		Col *c = realloc(t->cols, (size_t)cap * sizeof *c);
+		if (!c) return NULL;
+		t->cols = c;
+		t->capCols = cap;
+	}
+	Col *c = &t->cols[t->ncols++];
+	memset(c, 0, sizeof *c);
+	sfmt(c->key, sizeof c->key, "%s", key);
+	c->isText = isText;
+	for (int i = 0; i < SS_COMPARE_MAX; ++i) c->v[i] = NAN;
+	return c;
+}
+
+static DRow *rowGet(Tables *t, const char *label, const char *unit, int section)
+{
+	for (int i = 0; i < t->nrows; ++i)
+		if (!strcmp(t->rows[i].label, label) && t->rows[i].section == section) return &t->rows[i];
+	if (t->nrows == t->capRows) {
+		int cap = t->capRows ? 2 * t->capRows : 32;
+		DRow *r = realloc(t->rows, (size_t)cap * sizeof *r);
+		if (!r) return NULL;
+		t->rows = r;
+		t->capRows = cap;
+	}
+	DRow *r = &t->rows[t->nrows++];
+	memset(r, 0, sizeof *r);
+	sfmt(r->label, sizeof r->label, "%s", label);
+	sfmt(r->unit, sizeof r->unit, "%s", unit);
+	r->section = section;
+	for (int i = 0; i < SS_COMPARE_MAX; ++i) sfmt(r->cell[i], sizeof r->cell[i], "-");
+	return r;
+}
+
+static void dispNum(char *out, size_t n, double v)
+{
+	if (!isfinite(v)) sfmt(out, n, "-");
+	else sfmt(out, n, "%.6g", v == 0 ? 0.0 : v);
+}
+
+/* A numeric quantity: CSV column key (SI) and a display row (value * scale, unit). */
+static void putNum(Tables *t, int i, const char *key, const char *label, const char *unit, double scale, double v,
+                   int section)
+{
+	Col *c = colGet(t, key, 0);
+	DRow *r = rowGet(t, label, unit, section);
+	if (!c || !r) return;
+	c->v[i] = v;
+	dispNum(r->cell[i], sizeof r->cell[i], v * scale);
+}
+
+static void putText(Tables *t, int i, const char *key, const char *label, const char *text, int section)
+{
+	Col *c = colGet(t, key, 1);
+	DRow *r = label ? rowGet(t, label, "", section) : NULL;
+	if (!c) return;
+	sfmt(c->text[i], sizeof c->text[i], "%s", text);
+	if (r) sfmt(r->cell[i], sizeof r->cell[i], "%s", text);
+}
+
+static void freeTables(Tables *t)
+{
+	free(t->cols);
+	free(t->rows);
+	memset(t, 0, sizeof *t);
+}
+
+/* ------------------------------------------------------------------ entries ---- */
+
+typedef struct Entry {
+	const char *path;
+	ssScenario *s;
+	char name[128];
+	char folder[160];
+	char *dir;   /* outDir/folder */
+	int ran;     /* nominal folder written */
+	ssRunOutcome out;
+	int mcDone;
+	ssCsvTable runs;
+} Entry;
+
+static void nameOf(const ssScenario *s, const char *path, char *out, size_t n)
+{
+	if (s->name && *s->name) {
+		sfmt(out, n, "%s", s->name);
+		return;
+	}
+	const char *b = strrchr(path, '/');
+	b = b ? b + 1 : path;
+	size_t l = strcspn(b, ".");
+	sfmt(out, n, "%.*s", (int)l, b);
+}
+
+static void folderOf(const char *name, char *out, size_t n)
+{
+	size_t o = 0;
+	for (const char *c = name; *c && o + 1 < n; ++c)
+		out[o++] = ((*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z') || (*c >= '0' && *c <= '9') || *c == '-' ||
+		            *c == '_' || *c == '.')
+		               ? *c
+		               : '_';
+	out[o] = 0;
+	if (o == 0 || !strcmp(out, ".") || !strcmp(out, "..") || !strcmp(out, "figures")) sfmt(out, n, "scenario_%s", name);
+}
+
+/* Monte Carlo statistics of one outcome column into the tables: mean, sd, mean -+ 3 sd. */
+static void putMc(Tables *t, int i, const ssCsvTable *runs, const char *column, const char *label, int preferCm)
+{
+	int ci = ssCsv_Find(runs, column);
+	if (ci < 0) return;
+	ssMoments m;
+	ssRunStats_Column(runs, ci, &m);
+	char name[160], unit[32];
+	ssCsv_SplitName(column, name, sizeof name, unit, sizeof unit);
+	double sd = ssMoments_Sd(&m);
+	double mean = m.n > 0 ? m.mean : NAN;
+	if (m.n == 0) sd = NAN;
+	char key[200];
+	sfmt(key, sizeof key, "mc.%s.mean[%s]", name, unit);
+	colGet(t, key, 0)->v[i] = mean;
+	sfmt(key, sizeof key, "mc.%s.sd[%s]", name, unit);
+	colGet(t, key, 0)->v[i] = sd;
+	sfmt(key, sizeof key, "mc.%s.mean-3sd[%s]", name, unit);
+	colGet(t, key, 0)->v[i] = mean - 3 * sd;
+	sfmt(key, sizeof key, "mc.%s.mean+3sd[%s]", name, unit);
+	colGet(t, key, 0)->v[i] = mean + 3 * sd;
+	const char *lab = unit;
+	double s = 1.0;
+	if (!strcmp(unit, "rad/s")) {
+		lab = "deg/s";
+		s = kDeg;
+	} else if (!strcmp(unit, "rad")) {
+		lab = "deg";
+		s = kDeg;
+	} else if (!strcmp(unit, "m") && preferCm) {
+		lab = "cm";
+		s = 100.0;
+	}
+	char l2[200];
+	sfmt(l2, sizeof l2, "%s, mean +- 3 sigma", label);
+	DRow *r = rowGet(t, l2, lab, 1);
+	if (!r) return;
+	if (m.n == 0) sfmt(r->cell[i], sizeof r->cell[i], "-");
+	else sfmt(r->cell[i], sizeof r->cell[i], "%.5g +- %.3g", mean * s, 3 * sd * s);
+}
+
+static void fillNominal(Tables *t, int i, const Entry *e, char bodies[][64], int nb, char reqs[][64], int nr)
+{
+	const ssRunOutcome *o = &e->out;
+	putText(t, i, "scenario", NULL, e->name, 0);
+	putText(t, i, "folder", NULL, e->folder, 0);
+	putText(t, i, "path", NULL, e->path, 0);
+	if (!e->ran) {
+		putText(t, i, "status", "status", "setup failed", 0);
+		return;
+	}
+	putText(t, i, "status", "status", o->status == SS_RUN_OK ? "ok" : "failed", 0);
+	putNum(t, i, "separation_time[s]", "separation time", "s", 1.0, o->separationTime >= 0 ? o->separationTime : NAN, 0);
+	putNum(t, i, "rel.final_distance[m]", "relative distance at the end", "m", 1.0, o->finalDistance, 0);
+	putNum(t, i, "rel.final_speed[m/s]", "relative speed at the end", "m/s", 1.0, o->finalRelSpeed, 0);
+	putNum(t, i, "rel.final_axial_velocity[m/s]", "relative axial velocity at the end", "m/s", 1.0,
+	       o->finalAxialVelocity, 0);
+	for (int b = 0; b < nb; ++b) {
+		int k = ssScenario_FindBody(e->s, bodies[b]);
+		double mt = NAN, tt = NAN, mc = NAN, tc = NAN;
+		if (k >= 0 && k < o->bodyCount) {
+			mt = o->maxTipoff[k];
+			tt = o->tMaxTipoff[k];
+			mc = o->maxConing[k];
+			tc = o->tMaxConing[k];
+		}
+		char key[160], label[160];
+		sfmt(key, sizeof key, "%s.max_tipoff[rad/s]", bodies[b]);
+		sfmt(label, sizeof label, "max tip-off rate, %s", bodies[b]);
+		putNum(t, i, key, label, "deg/s", kDeg, mt, 0);
+		sfmt(key, sizeof key, "%s.t_max_tipoff[s]", bodies[b]);
+		sfmt(label, sizeof label, "time of max tip-off rate, %s", bodies[b]);
+		putNum(t, i, key, label, "s", 1.0, tt, 0);
+		sfmt(key, sizeof key, "%s.max_coning[rad]", bodies[b]);
+		sfmt(label, sizeof label, "max coning angle, %s", bodies[b]);
+		putNum(t, i, key, label, "deg", kDeg, mc, 0);
+		sfmt(key, sizeof key, "%s.t_max_coning[s]", bodies[b]);
+		sfmt(label, sizeof label, "time of max coning angle, %s", bodies[b]);
+		putNum(t, i, key, label, "s", 1.0, tc, 0);
+	}
+	putNum(t, i, "min_clearance[m]", "minimum clearance", "cm", 100.0, o->hasGeometry ? o->minClearance : NAN, 0);
+	putNum(t, i, "t_min_clearance[s]", "time of minimum clearance", "s", 1.0, o->hasGeometry ? o->tMinClearance : NAN, 0);
+	char parts[160];
+	sfmt(parts, sizeof parts, "%s / %s", o->minPartA, o->minPartB);
+	putText(t, i, "min_clearance_parts", "parts at minimum clearance", o->hasGeometry ? parts : "-", 0);
+	putNum(t, i, "contact[1]", "contact (1 yes, 0 no)", "", 1.0, o->contact ? 1.0 : 0.0, 0);
+	putNum(t, i, "t_contact[s]", "first contact time", "s", 1.0, o->contact ? o->tContact : NAN, 0);
+	putNum(t, i, "contact_normal_velocity[m/s]", "closing speed at first contact", "m/s", 1.0,
+	       o->contact ? o->contactNormalVelocity : NAN, 0);
+	putNum(t, i, "contact_energy[J]", "contact energy", "J", 1.0, o->contact ? o->contactEnergy : NAN, 0);
+	for (int q = 0; q < nr; ++q) {
+		char key[160], label[160];
+		sfmt(key, sizeof key, "req.%s", reqs[q]);
+		sfmt(label, sizeof label, "requirement %s", reqs[q]);
+		const char *v = "-";
+		for (int r = 0; r < e->s->requirementCount && r < o->requirementCount; ++r)
+			if (e->s->requirements[r].name && !strcmp(e->s->requirements[r].name, reqs[q]))
+				v = o->status != SS_RUN_OK ? "no verdict" : (o->requirementPass[r] ? "pass" : "FAIL");
+		putText(t, i, key, label, v, 0);
+	}
+}
+
+static void fillMc(Tables *t, int i, const Entry *e, char bodies[][64], int nb)
+{
+	const ssCsvTable *r = &e->runs;
+	ssFailureStats f;
+	ssRunStats_Failures(r, -1, &f);
+	putNum(t, i, "mc.runs[1]", "runs", "", 1.0, (double)f.runs, 1);
+	putNum(t, i, "mc.failed_runs[1]", "runs that failed to finish", "", 1.0, (double)f.failedRuns, 1);
+	putNum(t, i, "mc.failures[1]", "failures (not finished or a requirement violated)", "", 1.0, (double)f.failures, 1);
+	colGet(t, "mc.p_failure[1]", 0)->v[i] = f.p;
+	colGet(t, "mc.p_failure.lo95[1]", 0)->v[i] = f.lo;
+	colGet(t, "mc.p_failure.hi95[1]", 0)->v[i] = f.hi;
+	DRow *row = rowGet(t, "failure probability [95 % interval]", "", 1);
+	if (row) sfmt(row->cell[i], sizeof row->cell[i], "%.4g [%.3g, %.3g]", f.p, f.lo, f.hi);
+	putMc(t, i, r, "separation_time[s]", "separation time", 0);
+	putMc(t, i, r, "rel.final_distance[m]", "relative distance at the end", 0);
+	putMc(t, i, r, "rel.final_speed[m/s]", "relative speed at the end", 0);
+	putMc(t, i, r, "rel.final_axial_velocity[m/s]", "relative axial velocity at the end", 0);
+	for (int b = 0; b < nb; ++b) {
+		char col[160], label[160];
+		sfmt(col, sizeof col, "%s.max_tipoff[rad/s]", bodies[b]);
+		sfmt(label, sizeof label, "max tip-off rate, %s", bodies[b]);
+		putMc(t, i, r, col, label, 0);
+		sfmt(col, sizeof col, "%s.max_coning[rad]", bodies[b]);
+		sfmt(label, sizeof label, "max coning angle, %s", bodies[b]);
+		putMc(t, i, r, col, label, 0);
+	}
+	putMc(t, i, r, "min_clearance[m]", "minimum clearance", 1);
+	int cc = ssCsv_Find(r, "contact[1]");
+	if (cc >= 0) {
+		long k = 0, n = 0;
+		for (int row2 = 0; row2 < r->rows; ++row2) {
+			if (!ssRunStats_RowOk(r, row2)) continue;
+			++n;
+			if (ssCsv_At(r, row2, cc) > 0.5) ++k;
+		}
+		double lo = NAN, hi = NAN;
+		if (n > 0) ssMc_ClopperPearson(k, n, 0.95, &lo, &hi);
+		double p = n > 0 ? (double)k / (double)n : NAN;
+		colGet(t, "mc.p_contact[1]", 0)->v[i] = p;
+		colGet(t, "mc.p_contact.lo95[1]", 0)->v[i] = lo;
+		colGet(t, "mc.p_contact.hi95[1]", 0)->v[i] = hi;
+		DRow *rr = rowGet(t, "collision probability [95 % interval]", "", 1);
+		if (rr) sfmt(rr->cell[i], sizeof rr->cell[i], "%.4g [%.3g, %.3g]", p, lo, hi);
+	}
+}
+
+/* ------------------------------------------------------------------ output ---- */
+
+static void csvCell(FILE *fp, const char *s)
+{
+	if (strpbrk(s, ",\"\n")) {
+		fputc('"', fp);
+		for (; *s; ++s) {
+			if (*s == '"') fputc('"', fp);
+			fputc(*s == '\n' ? ' ' : *s, fp);
+		}
+		fputc('"', fp);
+	} else {
+		fputs(s, fp);
+	}
+}
+
+static int writeCsv(const char *dir, const Tables *t, ssDiag *diag)
+{
+	char *p = ssPathJoin(dir, "compare.csv");
+	ssAtomicFile af;
+	FILE *fp = p ? ssAtomic_Open(&af, p) : NULL;
+	if (!fp) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s/compare.csv: cannot write: %s", dir, strerror(errno));
+		free(p);
+		return -1;
+	}
+	for (int c = 0; c < t->ncols; ++c) {
+		if (c) fputc(',', fp);
+		csvCell(fp, t->cols[c].key);
+	}
+	fputc('\n', fp);
+	for (int i = 0; i < t->n; ++i) {
+		for (int c = 0; c < t->ncols; ++c) {
+			const Col *col = &t->cols[c];
+			if (c) fputc(',', fp);
+			if (col->isText) csvCell(fp, col->text[i]);
+			else if (isfinite(col->v[i])) fprintf(fp, "%.17g", col->v[i] == 0 ? 0.0 : col->v[i]);
+		}
+		fputc('\n', fp);
+	}
+	int rc = ssAtomic_Commit(&af);
+	if (rc != 0) ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s: cannot write: %s", p, strerror(errno));
+	free(p);
+	return rc;
+}
+
+static void mdCell(FILE *fp, const char *s)
+{
+	for (; *s; ++s) {
+		if (*s == '|') fputs("\\|", fp);
+		else fputc(*s, fp);
+	}
+}
+
+static void mdTable(FILE *fp, const Tables *t, const Entry *e, int section)
+{
+	fprintf(fp, "| quantity | unit |");
+	for (int i = 0; i < t->n; ++i) {
+		fputc(' ', fp);
+		mdCell(fp, e[i].name);
+		fprintf(fp, " |");
+	}
+	fprintf(fp, "\n|---|---|");
+	for (int i = 0; i < t->n; ++i) fprintf(fp, "---:|");
+	fputc('\n', fp);
+	for (int r = 0; r < t->nrows; ++r) {
+		const DRow *row = &t->rows[r];
+		if (row->section != section) continue;
+		fprintf(fp, "| ");
+		mdCell(fp, row->label);
+		fprintf(fp, " | %s |", row->unit);
+		for (int i = 0; i < t->n; ++i) {
+			fputc(' ', fp);
+			mdCell(fp, row->cell[i]);
+			fprintf(fp, " |");
+		}
+		fputc('\n', fp);
+	}
+}
+
+static int writeMd(const char *dir, const Tables *t, const Entry *e, const ssCompareOptions *opt, char warn[][512],
+                   int nwarn, ssDiag *diag)
+{
+	char *p = ssPathJoin(dir, "compare.md");
+	ssAtomicFile af;
+	FILE *fp = p ? ssAtomic_Open(&af, p) : NULL;
+	if (!fp) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s/compare.md: cannot write: %s", dir, strerror(errno));
+		free(p);
+		return -1;
+	}
+	fprintf(fp, "# stagesep comparison\n\n| scenario | file | SHA-256 | run folder |\n|---|---|---|---|\n");
+	for (int i = 0; i < t->n; ++i) {
+		fprintf(fp, "| ");
+		mdCell(fp, e[i].name);
+		fprintf(fp, " | `%s` | `%.12s` | [%s](%s/) |\n", e[i].path, e[i].s ? e[i].s->hash : "?", e[i].folder,
+		        e[i].folder);
+	}
+	if (nwarn > 0) {
+		fprintf(fp, "\n**Warning: the vehicles differ.** The comparison is meant for mechanisms on one vehicle; "
+		            "these scenarios differ from the first one (%s) in mass properties or geometry:\n\n",
+		        e[0].name);
+		for (int w = 0; w < nwarn; ++w) fprintf(fp, "- %s\n", warn[w]);
+	}
+	fprintf(fp, "\n## Nominal runs\n\n");
+	mdTable(fp, t, e, 0);
+	if (opt->mcRuns > 0) {
+		fprintf(fp, "\n## Monte Carlo, %ld runs per scenario", opt->mcRuns);
+		if (opt->haveSeed) fprintf(fp, ", seed %llu", (unsigned long long)opt->seed);
+		fprintf(fp, "\n\nStatistics over the successful runs; failure = did not finish or violated a requirement; "
+		            "intervals two-sided 95 %% Clopper-Pearson. Each campaign is in `<run folder>/mc/`.\n\n");
+		mdTable(fp, t, e, 1);
+	}
+	fprintf(fp, "\nUnits: angles in deg, rates in deg/s, clearance in cm; compare.csv holds the same values in SI "
+	            "with full precision.\n");
+	int rc = ssAtomic_Commit(&af);
+	if (rc != 0) ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s: cannot write: %s", p, strerror(errno));
+	free(p);
+	return rc;
+}
+
+static void printTable(FILE *fp, const Tables *t, const Entry *e, long mcRuns)
+{
+	int wl = (int)strlen("quantity"), wu = 4;
+	int wc[SS_COMPARE_MAX];
+	for (int i = 0; i < t->n; ++i) wc[i] = (int)strlen(e[i].name);
+	for (int r = 0; r < t->nrows; ++r) {
+		const DRow *row = &t->rows[r];
+		if ((int)strlen(row->label) > wl) wl = (int)strlen(row->label);
+		if ((int)strlen(row->unit) > wu) wu = (int)strlen(row->unit);
+		for (int i = 0; i < t->n; ++i)
+			if ((int)strlen(row->cell[i]) > wc[i]) wc[i] = (int)strlen(row->cell[i]);
+	}
+	for (int section = 0; section < 2; ++section) {
+		if (section == 1) {
+			if (mcRuns <= 0) break;
+			fprintf(fp, "\nMonte Carlo, %ld runs per scenario:\n", mcRuns);
+		}
+		fprintf(fp, "%-*s  %-*s", wl, "quantity", wu, "unit");
+		for (int i = 0; i < t->n; ++i) fprintf(fp, "  %*s", wc[i], e[i].name);
+		fputc('\n', fp);
+		int total = wl + 2 + wu;
+		for (int i = 0; i < t->n; ++i) total += 2 + wc[i];
+		for (int k = 0; k < total; ++k) fputc('-', fp);
+		fputc('\n', fp);
+		for (int r = 0; r < t->nrows; ++r) {
+			const DRow *row = &t->rows[r];
+			if (row->section != section) continue;
+			fprintf(fp, "%-*s  %-*s", wl, row->label, wu, row->unit);
+			for (int i = 0; i < t->n; ++i) fprintf(fp, "  %*s", wc[i], row->cell[i]);
+			fputc('\n', fp);
+		}
+	}
+}
+
+/* ------------------------------------------------------------------- driver ---- */
+
+int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *diag)
+{
+	memset(res, 0, sizeof *res);
+	int n = opt->count;
+	if (n < 1 || n > SS_COMPARE_MAX) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "compare takes 1 to %d scenarios, not %d", SS_COMPARE_MAX, n);
+		return -1;
+	}
+	Entry *e = calloc((size_t)n, sizeof *e);
+	ssRegistry *reg = ssCreateRegistry(1);
+	int rc = -1;
+	Tables t;
+	memset(&t, 0, sizeof t);
+	char (*warn)[512] = calloc((size_t)n, sizeof *warn);
+	int nwarn = 0;
+	if (!e || !reg || !warn) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
+		goto out;
+	}
+	/* parse every scenario first, so that every input problem is reported at once */
+	int bad = 0;
+	for (int i = 0; i < n; ++i) {
+		e[i].path = opt->paths[i];
+		e[i].s = ssLoadScenario(opt->paths[i], reg, diag);
+		if (!e[i].s) bad = 1;
+	}
+	if (bad) goto out;
+	if (ssMkdirP(opt->outDir) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, opt->outDir, 0, 0, NULL, "cannot create the output folder: %s", strerror(errno));
+		goto out;
+	}
+	for (int i = 0; i < n; ++i) {
+		nameOf(e[i].s, e[i].path, e[i].name, sizeof e[i].name);
+		folderOf(e[i].name, e[i].folder, sizeof e[i].folder);
+		/* unique names and folders */
+		for (int k = 2;; ++k) {
+			int clash = 0;
+			for (int j = 0; j < i; ++j) clash |= !strcmp(e[j].folder, e[i].folder) || !strcmp(e[j].name, e[i].name);
+			if (!clash) break;
+			char base[128];
+			nameOf(e[i].s, e[i].path, base, sizeof base);
+			sfmt(e[i].name, sizeof e[i].name, "%s_%d", base, k);
+			folderOf(e[i].name, e[i].folder, sizeof e[i].folder);
+		}
+		e[i].dir = ssPathJoin(opt->outDir, e[i].folder);
+		if (i > 0) {
+			char msg[400];
+			if (ssCompare_VehicleDiff(e[0].s, e[i].s, msg, sizeof msg) > 0) {
+				sfmt(warn[nwarn++], sizeof warn[0], "%s: %s", e[i].name, msg);
+				res->vehicleDifferences++;
+				ssDiag_Add(diag, SS_DIAG_WARNING, e[i].path, 0, 0, NULL,
+				           "the vehicle differs from %s's (%s); compare is meant for mechanisms on one vehicle",
+				           e[0].name, msg);
+			}
+		}
+	}
+	res->scenarios = n;
+	for (int i = 0; i < n; ++i) {
+		if (opt->log) fprintf(opt->log, "compare: %s: nominal run -> %s\n", e[i].name, e[i].dir);
+		ssRunOptions ro = ssDefaultRunOptions();
+		ro.quiet = 1;
+		ssMc_RestoreNominals(e[i].s);
+		if (ssWriteRunFolder(e[i].s, e[i].dir, &ro, -1, 0, &e[i].out, diag) == 0) {
+			e[i].ran = 1;
+			if (e[i].out.status != SS_RUN_OK) res->failedRuns++;
+			int notMet = 0;
+			for (int r = 0; r < e[i].out.requirementCount; ++r) notMet |= !e[i].out.requirementPass[r];
+			if (notMet) res->requirementsNotMet++;
+		} else {
+			res->failedRuns++;
+		}
+		if (opt->mcRuns > 0) {
+			ssMcOptions mo;
+			ssMc_DefaultOptions(&mo, e[i].s);
+			mo.runs = opt->mcRuns;
+			if (opt->haveSeed) mo.seed = opt->seed;
+			mo.jobs = opt->jobs;
+			char *mcDir = ssPathJoin(e[i].dir, "mc");
+			mo.outDir = mcDir;
+			mo.overwrite = 1;
+			mo.progress = opt->log ? -1 : 0;
+			mo.report = NULL;
+			if (opt->log) fprintf(opt->log, "compare: %s: Monte Carlo, %ld runs -> %s\n", e[i].name, mo.runs, mcDir);
+			ssMcResult mr;
+			if (ssMc_RunCampaign(e[i].s, &mo, &mr, diag) == 0) {
+				char *rp = ssPathJoin(mcDir, "runs.csv");
+				char why[512];
+				if (rp && ssCsv_Read(rp, &e[i].runs, why, sizeof why) == 0) {
+					e[i].mcDone = 1;
+					if (!mr.requirementsMet) res->requirementsNotMet++;
+				} else {
+					ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s", rp ? why : "out of memory");
+					res->campaignsFailed++;
+				}
+				free(rp);
+			} else {
+				res->campaignsFailed++;
+			}
+			ssMc_RestoreNominals(e[i].s);
+			free(mcDir);
+		}
+	}
+	/* the union of body and requirement names, in order of appearance */
+	char bodies[SS_MAX_BODIES * 2][64], reqs[SS_MAX_REQUIREMENTS * 2][64];
+	int nb = 0, nr = 0;
+	for (int i = 0; i < n; ++i) {
+		for (int b = 0; b < e[i].s->bodyCount; ++b) {
+			const char *bn = e[i].s->bodies[b].name ? e[i].s->bodies[b].name : "?";
+			int k = 0;
+			while (k < nb && strcmp(bodies[k], bn)) ++k;
+			if (k == nb && nb < SS_MAX_BODIES * 2) sfmt(bodies[nb++], 64, "%s", bn);
+		}
+		for (int r = 0; r < e[i].s->requirementCount; ++r) {
+			const char *qn = e[i].s->requirements[r].name ? e[i].s->requirements[r].name : "?";
+			int k = 0;
+			while (k < nr && strcmp(reqs[k], qn)) ++k;
+			if (k == nr && nr < SS_MAX_REQUIREMENTS * 2) sfmt(reqs[nr++], 64, "%s", qn);
+		}
+	}
+	t.n = n;
+	for (int i = 0; i < n; ++i) fillNominal(&t, i, &e[i], bodies, nb, reqs, nr);
+	for (int i = 0; i < n; ++i)
+		if (e[i].mcDone) fillMc(&t, i, &e[i], bodies, nb);
+	if (writeCsv(opt->outDir, &t, diag) != 0) goto out;
+	if (writeMd(opt->outDir, &t, e, opt, warn, nwarn, diag) != 0) goto out;
+	if (opt->table) {
+		if (nwarn > 0) {
+			fprintf(opt->table, "warning: the vehicles differ (compare is meant for mechanisms on one vehicle):\n");
+			for (int w = 0; w < nwarn; ++w) fprintf(opt->table, "  %s\n", warn[w]);
+			fputc('\n', opt->table);
+		}
+		printTable(opt->table, &t, e, opt->mcRuns);
+	}
+	rc = 0;
+out:
+	for (int i = 0; e && i < n; ++i) {
+		if (e[i].s) ssScenario_Destroy(e[i].s);
+		free(e[i].dir);
+		if (e[i].mcDone) ssCsv_Free(&e[i].runs);
+	}
+	free(e);
+	free(warn);
+	freeTables(&t);
+	if (reg) ssRegistry_Destroy(reg);
+	return rc;
+}

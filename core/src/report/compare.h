@@ -1,0 +1,52 @@
+/*
+ * `stagesep compare`: several scenarios (mechanisms on one vehicle) side by side. Each
+ * scenario gets its own run folder DIR/<name>/ (history.csv, summary.json, written by
+ * ssWriteRunFolder exactly as `stagesep run` does) and, with a Monte Carlo size, its
+ * campaign in DIR/<name>/mc/ (ssMc_RunCampaign). The quantities are then tabulated:
+ * DIR/compare.csv (one row per scenario, SI, %.17g), DIR/compare.md and an aligned table on
+ * the terminal (paper units: deg, deg/s, cm).
+ */
+#ifndef SS_COMPARE_H
+#define SS_COMPARE_H
+
+#include <stdint.h>
+#include <stdio.h>
+
+#include "scenario/scenario.h"
+#include "util/diag.h"
+
+#define SS_COMPARE_MAX 16
+
+typedef struct ssCompareOptions {
+	int count;                 /**< scenarios (2 .. SS_COMPARE_MAX; 1 is allowed) */
+	const char *const *paths;  /**< scenario files */
+	const char *outDir;        /**< result folder */
+	long mcRuns;               /**< > 0: also a Monte Carlo campaign of this size per scenario */
+	int haveSeed;              /**< 1: seed below, else each scenario's monte_carlo.seed */
+	uint64_t seed;
+	int jobs;                  /**< campaign workers (<= 0: one per core) */
+	FILE *table;               /**< aligned table (NULL: none) */
+	FILE *log;                 /**< progress and warnings (NULL: none) */
+} ssCompareOptions;
+
+typedef struct ssCompareResult {
+	int scenarios;
+	int failedRuns;            /**< nominal runs that failed or could not start */
+	int requirementsNotMet;    /**< scenarios with a requirement not met (nominal or in a campaign) */
+	int vehicleDifferences;    /**< scenarios whose vehicle differs from the first one's */
+	int campaignsFailed;
+} ssCompareResult;
+
+/** Runs the comparison. Returns 0 when the tables were written, -1 on bad input or I/O
+ *  failure (diag; a scenario that does not parse is bad input). */
+int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *diag);
+
+/**
+ * Compares the vehicles of two scenarios: the bodies (count, names, mass, inertia tensor)
+ * and their geometry (parts: shape, dimensions, placement). Numbers are equal when they
+ * agree to 1e-9 relative (the same value written in other units converts with rounding).
+ * Returns the number of differences and describes the first ones in msg ("; "-separated).
+ */
+int ssCompare_VehicleDiff(const ssScenario *a, const ssScenario *b, char *msg, size_t size);
+
+#endif

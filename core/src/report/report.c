@@ -1,0 +1,445 @@
+#include "report/report.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "report/csvtable.h"
+#include "report/jsonread.h"
+#include "report/runstats.h"
+#include "util/fsutil.h"
+
+static const double kDeg = 57.295779513082320876798; /* 180 / pi */
+
+double ssReport_DisplayUnit(const char *unit, int preferCm, const char **label)
+{
+	if (!strcmp(unit, "rad/s")) {
+		*label = "deg/s";
+		return kDeg;
+	}
+	if (!strcmp(unit, "rad")) {
+		*label = "deg";
+		return kDeg;
+	}
+	if (!strcmp(unit, "m") && preferCm) {
+		*label = "cm";
+		return 100.0;
+	}
+	*label = unit;
+	return 1.0;
+}
+
+/* A number for a table: %.6g, "-" when not finite. */
+static const char *num(char *buf, size_t n, double v)
+{
+	if (!isfinite(v)) snprintf(buf, n, "-");
+	else snprintf(buf, n, "%.6g", v == 0 ? 0.0 : v);
+	return buf;
+}
+
+/* Markdown-safe text (| escaped). */
+static void mdText(FILE *fp, const char *s)
+{
+	for (; s && *s; ++s) {
+		if (*s == '|') fputs("\\|", fp);
+		else if (*s == '\n') fputc(' ', fp);
+		else fputc(*s, fp);
+	}
+}
+
+static void writeFigures(FILE *fp, const ssFigureList *figs)
+{
+	fprintf(fp, "\n## Figures\n\n");
+	int any = 0;
+	for (int i = 0; figs && i < figs->count; ++i) {
+		const ssFigure *f = &figs->items[i];
+		if (!f->rendered) continue;
+		fprintf(fp, "### ");
+		mdText(fp, f->title);
+		fprintf(fp, "\n\n![");
+		mdText(fp, f->title);
+		fprintf(fp, "](figures/%s.png)\n\n", f->name);
+		any = 1;
+	}
+	if (!any)
+		fprintf(fp, "No figures were rendered. The gnuplot scripts are in `figures/`; render them with "
+		            "`sh figures/render.sh` or `stagesep plot` once gnuplot is installed.\n");
+	else
+		fprintf(fp, "The gnuplot scripts beside the images (`figures/*.gp`) re-render them: `sh figures/render.sh`.\n");
+}
+
+/* "What was run" from a summary.json (single run or campaign). */
+static void writeProvenance(FILE *fp, struct fy_node *r)
+{
+	const char *name = ssJsonRead_String(r, "/scenario/name");
+	const char *path = ssJsonRead_String(r, "/scenario/path");
+	const char *hash = ssJsonRead_String(r, "/scenario/hash");
+	const char *ver = ssJsonRead_String(r, "/stagesep_version");
+	fprintf(fp, "## What was run\n\n");
+	fprintf(fp, "- scenario: **%s** (`%s`)\n", name ? name : "?", path ? path : "?");
+	if (hash) fprintf(fp, "- scenario SHA-256: `%s`\n", hash);
+	if (ver) fprintf(fp, "- stagesep %s\n", ver);
+	double v;
+	if (ssJsonRead_Number(r, "/sample/index", &v)) {
+		double seed = NAN;
+		ssJsonRead_Number(r, "/sample/seed", &seed);
+		fprintf(fp, "- Monte Carlo sample %.0f of seed %.0f\n", v, seed);
+	}
+	struct fy_node *pl = ssJsonRead_Node(r, "/plugins");
+	int n = ssJsonRead_Count(pl);
+	if (n > 0) {
+		fprintf(fp, "\n| instance | plugin | version | file |\n|---|---|---|---|\n");
+		for (int i = 0; i < n; ++i) {
+			struct fy_node *p = ssJsonRead_Item(pl, i);
+			const char *in = ssJsonRead_String(p, "/instance"), *pn = ssJsonRead_String(p, "/plugin");
+			if (!pn) pn = ssJsonRead_String(p, "/name");
+			const char *pv = ssJsonRead_String(p, "/version"), *pf = ssJsonRead_String(p, "/file");
+			fprintf(fp, "| %s | %s | %s | `%s` |\n", in ? in : "-", pn ? pn : "?", pv ? pv : "?", pf ? pf : "?");
+		}
+	}
+	fputc('\n', fp);
+}
+
+/* ------------------------------------------------------------------ single run ---- */
+
+static void writeSingle(FILE *fp, const char *dir)
+{
+	char *sp = ssPathJoin(dir, "summary.json");
+	struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
+	free(sp);
+	struct fy_node *r = ssJsonRead_Root(doc);
+	const char *name = ssJsonRead_String(r, "/scenario/name");
+	fprintf(fp, "# stagesep report: %s\n\nA single run (result folder `%s`).\n\n", name ? name : "run", dir);
+	if (!doc) {
+		fprintf(fp, "summary.json is missing or unreadable: only the figures are shown.\n");
+		return;
+	}
+	writeProvenance(fp, r);
+	const char *integ = ssJsonRead_String(r, "/integrator/name");
+	double steps = NAN, rej = NAN, ev = NAN, tf = NAN;
+	ssJsonRead_Number(r, "/integrator/steps", &steps);
+	ssJsonRead_Number(r, "/integrator/rejected", &rej);
+	ssJsonRead_Number(r, "/integrator/evaluations", &ev);
+	ssJsonRead_Number(r, "/t_final", &tf);
+	char b1[64], b2[64], b3[64], b4[64];
+	fprintf(fp, "- integrator: %s, %s steps (%s rejected), %s evaluations\n", integ ? integ : "?",
+	        num(b1, sizeof b1, steps), num(b2, sizeof b2, rej), num(b3, sizeof b3, ev));
+	const char *status = ssJsonRead_String(r, "/status"), *msg = ssJsonRead_String(r, "/message");
+	fprintf(fp, "- status: **%s**%s%s, final time %s s\n\n", status ? status : "?", msg && *msg ? ": " : "",
+	        msg && *msg ? msg : "", num(b1, sizeof b1, tf));
+
+	fprintf(fp, "## Results\n\n| quantity | value | unit |\n|---|---|---|\n");
+	double v = NAN;
+	ssJsonRead_Number(r, "/relative/separation_time", &v);
+	fprintf(fp, "| separation time (mechanism forces end) | %s | s |\n", num(b1, sizeof b1, v >= 0 ? v : NAN));
+	ssJsonRead_Number(r, "/relative/final_distance", &v);
+	fprintf(fp, "| relative distance at the end | %s | m |\n", num(b1, sizeof b1, v));
+	ssJsonRead_Number(r, "/relative/final_speed", &v);
+	fprintf(fp, "| relative speed at the end | %s | m/s |\n", num(b1, sizeof b1, v));
+	ssJsonRead_Number(r, "/relative/final_axial_velocity", &v);
+	fprintf(fp, "| relative axial velocity at the end | %s | m/s |\n", num(b1, sizeof b1, v));
+	struct fy_node *ext = ssJsonRead_Node(r, "/extremes");
+	void *it = NULL;
+	struct fy_node *bv = NULL;
+	const char *body;
+	while ((body = ssJsonRead_NextKey(ext, &it, &bv)) != NULL) {
+		double a = NAN, t = NAN;
+		ssJsonRead_Number(bv, "/max_tipoff", &a);
+		ssJsonRead_Number(bv, "/t_max_tipoff", &t);
+		fprintf(fp, "| maximum tip-off rate, %s (at t = %s s) | %s | deg/s |\n", body, num(b2, sizeof b2, t),
+		        num(b1, sizeof b1, a * kDeg));
+		ssJsonRead_Number(bv, "/max_coning", &a);
+		ssJsonRead_Number(bv, "/t_max_coning", &t);
+		fprintf(fp, "| maximum coning angle, %s (at t = %s s) | %s | deg |\n", body, num(b2, sizeof b2, t),
+		        num(b1, sizeof b1, a * kDeg));
+	}
+	if (ssJsonRead_IsObject(r, "/clearance")) {
+		double t = NAN;
+		ssJsonRead_Number(r, "/clearance/min", &v);
+		ssJsonRead_Number(r, "/clearance/t_min", &t);
+		const char *pa = ssJsonRead_String(r, "/clearance/part_a"), *pb = ssJsonRead_String(r, "/clearance/part_b");
+		fprintf(fp, "| minimum clearance (at t = %s s, %s / %s) | %s | cm |\n", num(b2, sizeof b2, t),
+		        pa ? pa : "?", pb ? pb : "?", num(b1, sizeof b1, v * 100.0));
+	} else {
+		fprintf(fp, "| minimum clearance | no geometry | |\n");
+	}
+	if (ssJsonRead_IsObject(r, "/contact")) {
+		double t = NAN, vn = NAN, en = NAN;
+		ssJsonRead_Number(r, "/contact/time", &t);
+		ssJsonRead_Number(r, "/contact/normal_velocity", &vn);
+		ssJsonRead_Number(r, "/contact/energy", &en);
+		fprintf(fp, "| **first contact** at | %s | s |\n| closing speed at contact | %s | m/s |\n"
+		            "| contact energy | %s | J |\n",
+		        num(b1, sizeof b1, t), num(b2, sizeof b2, vn), num(b3, sizeof b3, en));
+	} else {
+		fprintf(fp, "| first contact | none | |\n");
+	}
+
+	/* final state, 12 degrees of freedom (Table 3 quantities) */
+	struct fy_node *fin = ssJsonRead_Node(r, "/final");
+	if (fin) {
+		static const char *keys[12] = {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"};
+		static const char *units[12] = {"m", "m", "m", "deg", "deg", "deg", "m/s", "m/s", "m/s", "deg/s", "deg/s", "deg/s"};
+		fprintf(fp, "\n## Final state (12 degrees of freedom)\n\nPosition in E, 3-2-1 Euler angles, velocity and rate in B.\n\n| quantity |");
+		it = NULL;
+		int nb = 0;
+		while ((body = ssJsonRead_NextKey(fin, &it, &bv)) != NULL) {
+			fprintf(fp, " %s |", body);
+			++nb;
+		}
+		fprintf(fp, "\n|---|");
+		for (int b = 0; b < nb; ++b) fprintf(fp, "---|");
+		fputc('\n', fp);
+		for (int k = 0; k < 12; ++k) {
+			fprintf(fp, "| %s (%s) |", keys[k], units[k]);
+			it = NULL;
+			while ((body = ssJsonRead_NextKey(fin, &it, &bv)) != NULL) {
+				char p[8];
+				snprintf(p, sizeof p, "/%s", keys[k]);
+				ssJsonRead_Number(bv, p, &v);
+				fprintf(fp, " %s |", num(b1, sizeof b1, k >= 3 && k < 6 ? v * kDeg : (k >= 9 ? v * kDeg : v)));
+			}
+			fputc('\n', fp);
+		}
+	}
+
+	struct fy_node *reqs = ssJsonRead_Node(r, "/requirements");
+	int nr = ssJsonRead_Count(reqs);
+	fprintf(fp, "\n## Requirements\n\n");
+	if (nr == 0) fprintf(fp, "The scenario states no requirements.\n");
+	else fprintf(fp, "| requirement | kind | limit (SI) | value (SI) | verdict |\n|---|---|---|---|---|\n");
+	for (int i = 0; i < nr; ++i) {
+		struct fy_node *q = ssJsonRead_Item(reqs, i);
+		const char *qn = ssJsonRead_String(q, "/name"), *qk = ssJsonRead_String(q, "/kind");
+		const char *pass = ssJsonRead_String(q, "/pass");
+		double lim = NAN, val = NAN;
+		ssJsonRead_Number(q, "/limit", &lim);
+		ssJsonRead_Number(q, "/value", &val);
+		fprintf(fp, "| %s | %s | %s | %s | %s |\n", qn ? qn : "?", qk ? qk : "?", num(b1, sizeof b1, lim),
+		        num(b2, sizeof b2, val), pass && !strcmp(pass, "true") ? "met" : "**NOT MET**");
+	}
+	(void)b4;
+	ssJsonRead_Free(doc);
+}
+
+/* ----------------------------------------------------------------- Monte Carlo ---- */
+
+static void statsRow(FILE *fp, const char *label, const char *unit, const ssCsvTable *t, int col, int preferCm)
+{
+	ssMoments m;
+	ssRunStats_Column(t, col, &m);
+	if (m.n == 0) return;
+	const char *lab;
+	double s = ssReport_DisplayUnit(unit, preferCm, &lab);
+	double sd = ssMoments_Sd(&m);
+	char a[32], b[32], c[32], d[32], e[32], f[32];
+	fprintf(fp, "| %s (%s) | %s | %s | %s | %s | %s (run %ld) | %s (run %ld) |\n", label, lab, num(a, sizeof a, (m.mean - 3 * sd) * s),
+	        num(b, sizeof b, m.mean * s), num(c, sizeof c, (m.mean + 3 * sd) * s), num(d, sizeof d, sd * s),
+	        num(e, sizeof e, m.min * s), m.minIndex, num(f, sizeof f, m.max * s), m.maxIndex);
+}
+
+static const char kStatsHead[] =
+	"| quantity | mean - 3 sigma | mean | mean + 3 sigma | sigma | min | max |\n|---|---|---|---|---|---|---|\n";
+
+static void writeMc(FILE *fp, const char *dir)
+{
+	char *sp = ssPathJoin(dir, "summary.json");
+	struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
+	free(sp);
+	struct fy_node *r = ssJsonRead_Root(doc);
+	const char *name = ssJsonRead_String(r, "/scenario/name");
+	fprintf(fp, "# stagesep report: Monte Carlo campaign of %s\n\nResult folder `%s`.\n\n", name ? name : "?", dir);
+	if (doc) writeProvenance(fp, r);
+	double seed = NAN, nr = NAN;
+	if (ssJsonRead_Number(r, "/seed", &seed) || ssJsonRead_Number(r, "/campaign/seed", &seed))
+		fprintf(fp, "- seed: %.0f\n", seed);
+	const char *sampling = ssJsonRead_String(r, "/sampling");
+	if (!sampling) sampling = ssJsonRead_String(r, "/campaign/sampling");
+	if (sampling) fprintf(fp, "- sampling: %s\n", sampling);
+	if (ssJsonRead_Number(r, "/runs", &nr) || ssJsonRead_Number(r, "/campaign/runs", &nr))
+		fprintf(fp, "- runs requested: %.0f\n", nr);
+
+	ssCsvTable t;
+	char why[512];
+	char *rp = ssPathJoin(dir, "runs.csv");
+	int have = rp && ssCsv_Read(rp, &t, why, sizeof why) == 0;
+	free(rp);
+	if (!have) {
+		fprintf(fp, "\nruns.csv is missing or unreadable: no statistics.\n");
+		ssJsonRead_Free(doc);
+		return;
+	}
+	ssFailureStats fs;
+	ssRunStats_Failures(&t, -1, &fs);
+	fprintf(fp, "- runs in runs.csv: %ld, of which %ld failed to run (integrator or plugin failure)\n\n", fs.runs,
+	        fs.failedRuns);
+
+	/* Table 3: per body, the 12 degrees of freedom at the end, then the separation measures */
+	static const char *dof[12] = {"x", "y", "z", "phi", "theta", "psi", "u", "v", "w", "p", "q", "r"};
+	static const char *dofUnit[12] = {"m", "m", "m", "rad", "rad", "rad", "m/s", "m/s", "m/s", "rad/s", "rad/s", "rad/s"};
+	fprintf(fp, "## Statistics (Table 3 style)\n\nOver the %ld successful runs; final states at the end of each run "
+	            "(position in E, 3-2-1 Euler angles, velocity and rate in B).\n",
+	        fs.runs - fs.failedRuns);
+	/* bodies: columns "<b>.max_tipoff[rad/s]" */
+	for (int c = 0; c < t.cols; ++c) {
+		const char *suffix = ".max_tipoff[rad/s]";
+		size_t l = strlen(t.names[c]), lf = strlen(suffix);
+		if (l <= lf || strcmp(t.names[c] + l - lf, suffix) != 0) continue;
+		char body[96];
+		snprintf(body, sizeof body, "%.*s", (int)(l - lf), t.names[c]);
+		fprintf(fp, "\n### %s\n\n%s", body, kStatsHead);
+		for (int k = 0; k < 12; ++k) {
+			char col[160];
+			snprintf(col, sizeof col, "%s.%s[%s]", body, dof[k], dofUnit[k]);
+			int ci = ssCsv_Find(&t, col);
+			if (ci >= 0) statsRow(fp, dof[k], dofUnit[k], &t, ci, 0);
+		}
+		char col[160];
+		snprintf(col, sizeof col, "%s.max_tipoff[rad/s]", body);
+		statsRow(fp, "maximum tip-off rate", "rad/s", &t, ssCsv_Find(&t, col), 0);
+		snprintf(col, sizeof col, "%s.max_coning[rad]", body);
+		int ci = ssCsv_Find(&t, col);
+		if (ci >= 0) statsRow(fp, "maximum coning angle", "rad", &t, ci, 0);
+	}
+	fprintf(fp, "\n### Relative motion and clearance\n\n%s", kStatsHead);
+	static const char *relCols[][3] = {{"rel.final_distance[m]", "relative distance at the end", "m"},
+	                                   {"rel.final_speed[m/s]", "relative speed at the end", "m/s"},
+	                                   {"rel.final_axial_velocity[m/s]", "relative axial velocity at the end", "m/s"},
+	                                   {"separation_time[s]", "separation time", "s"},
+	                                   {"min_clearance[m]", "minimum clearance", "m"},
+	                                   {"t_min_clearance[s]", "time of the minimum clearance", "s"},
+	                                   {"t_contact[s]", "time of first contact (runs with contact)", "s"}};
+	for (size_t k = 0; k < sizeof relCols / sizeof relCols[0]; ++k) {
+		int ci = ssCsv_Find(&t, relCols[k][0]);
+		if (ci >= 0) statsRow(fp, relCols[k][1], relCols[k][2], &t, ci, 1);
+	}
+
+	/* probabilities */
+	char a[32], b[32], c[32];
+	fprintf(fp, "\n## Requirements and failure probability\n\n"
+	            "A run fails when it did not finish or violated a requirement. Intervals are two-sided 95 %% "
+	            "Clopper-Pearson.\n\n| criterion | failures / runs | probability | 95 %% interval | verdict |\n"
+	            "|---|---|---|---|---|\n");
+	int contactCol = ssCsv_Find(&t, "contact[1]");
+	if (contactCol >= 0) {
+		long k = 0, n = 0;
+		for (int row = 0; row < t.rows; ++row) {
+			if (!ssRunStats_RowOk(&t, row)) continue;
+			++n;
+			if (ssCsv_At(&t, row, contactCol) > 0.5) ++k;
+		}
+		double lo = NAN, hi = NAN;
+		if (n > 0) ssMc_ClopperPearson(k, n, 0.95, &lo, &hi);
+		fprintf(fp, "| collision (any contact) | %ld / %ld | %s | [%s, %s] | %s |\n", k, n,
+		        num(a, sizeof a, n ? (double)k / (double)n : NAN), num(b, sizeof b, lo), num(c, sizeof c, hi),
+		        k == 0 ? "none seen" : "**contact seen**");
+	}
+	for (int col = 0; col < t.cols; ++col) {
+		if (strncmp(t.names[col], "req.", 4) != 0) continue;
+		ssFailureStats q;
+		ssRunStats_Failures(&t, col, &q);
+		fprintf(fp, "| requirement %s | %ld / %ld | %s | [%s, %s] | %s |\n", t.names[col] + 4, q.failures, q.runs,
+		        num(a, sizeof a, q.p), num(b, sizeof b, q.lo), num(c, sizeof c, q.hi),
+		        q.failures == 0 ? "met in every run" : "**NOT MET**");
+	}
+	fprintf(fp, "| any failure | %ld / %ld | %s | [%s, %s] | %s |\n", fs.failures, fs.runs, num(a, sizeof a, fs.p),
+	        num(b, sizeof b, fs.lo), num(c, sizeof c, fs.hi), fs.failures == 0 ? "clean" : "**failures**");
+	if (fs.failures == 0 && fs.runs > 0)
+		fprintf(fp, "\nNo failure in %ld runs: the failure probability is below %s at 95 %% confidence (one-sided).\n",
+		        fs.runs, num(a, sizeof a, ssMc_ZeroFailureBound(fs.runs, 0.95)));
+
+	/* sampled parameters: the columns between status and the first outcome column */
+	int first = ssCsv_Find(&t, "status") + 1, last = t.cols;
+	for (int col = first; col < t.cols; ++col) {
+		const char *s = t.names[col];
+		size_t l = strlen(s);
+		if (l > 5 && strcmp(s + l - 5, ".x[m]") == 0) {
+			last = col;
+			break;
+		}
+	}
+	if (first > 0 && last > first) {
+		fprintf(fp, "\n## Sampled parameters\n\n| parameter (SI) | mean | sigma | min | max |\n|---|---|---|---|---|\n");
+		for (int col = first; col < last; ++col) {
+			ssMoments m;
+			ssMoments_Init(&m);
+			for (int row = 0; row < t.rows; ++row) ssMoments_Add(&m, ssCsv_At(&t, row, col), row);
+			char d[32];
+			fprintf(fp, "| `%s` | %s | %s | %s | %s |\n", t.names[col], num(a, sizeof a, m.mean),
+			        num(b, sizeof b, ssMoments_Sd(&m)), num(c, sizeof c, m.min), num(d, sizeof d, m.max));
+		}
+	}
+	ssCsv_Free(&t);
+	ssJsonRead_Free(doc);
+}
+
+/* -------------------------------------------------------------------- compare ---- */
+
+static void writeCompare(FILE *fp, const char *dir)
+{
+	char *mp = ssPathJoin(dir, "compare.md");
+	size_t sz = 0;
+	char *md = mp ? ssReadFile(mp, &sz) : NULL;
+	free(mp);
+	if (md) {
+		fputs(md, fp);
+		free(md);
+	} else {
+		fprintf(fp, "# stagesep report: comparison\n\ncompare.md is missing: see compare.csv.\n");
+	}
+	fprintf(fp, "\nEach scenario's own run folder (history.csv, summary.json) is a subfolder; `stagesep plot` on it "
+	            "gives its single-run figures and report.\n");
+}
+
+int ssReport_Write(const char *dir, ssResultKind kind, const ssFigureList *figs, ssDiag *diag)
+{
+	char *p = ssPathJoin(dir, "report.md");
+	if (!p) return -1;
+	ssAtomicFile af;
+	FILE *fp = ssAtomic_Open(&af, p);
+	if (!fp) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s: cannot write: %s", p, strerror(errno));
+		free(p);
+		return -1;
+	}
+	switch (kind) {
+	case SS_RESULT_SINGLE: writeSingle(fp, dir); break;
+	case SS_RESULT_MC: writeMc(fp, dir); break;
+	case SS_RESULT_COMPARE: writeCompare(fp, dir); break;
+	default: fprintf(fp, "# stagesep report\n\nNot a result folder.\n");
+	}
+	writeFigures(fp, figs);
+	fprintf(fp, "\n---\nUnits: the CSV and JSON files are SI (rad, rad/s, m); this report shows angles in deg, "
+	            "rates in deg/s and clearance in cm.\n");
+	int rc = ssAtomic_Commit(&af);
+	if (rc != 0) ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s: cannot write: %s", p, strerror(errno));
+	free(p);
+	return rc;
+}
+
+int ssReport_Make(const char *dir, const ssPlotOptions *opt, ssFigureList *figsOut, ssDiag *diag)
+{
+	ssPlotOptions def = ssDefaultPlotOptions();
+	if (!opt) opt = &def;
+	ssResultKind kind = ssResult_Detect(dir);
+	if (kind == SS_RESULT_UNKNOWN) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
+		           "%s: not a result folder (no history.csv, runs.csv, envelope.csv or compare.csv)", dir);
+		return SS_REPORT_NOT_RESULT;
+	}
+	ssFigureList local = {0};
+	ssFigureList *figs = figsOut ? figsOut : &local;
+	int status = SS_REPORT_OK;
+	if (ssPlot_WriteScripts(dir, kind, opt, figs, diag) < 0) status = SS_REPORT_FAILED;
+	if (opt->render && figs->count > 0) {
+		int r = ssPlot_Render(dir, opt, figs, diag);
+		if (r < 0) status = status ? status : SS_REPORT_NO_GNUPLOT;
+		else if (r < figs->count) status = SS_REPORT_FAILED;
+	}
+	if (ssReport_Write(dir, kind, figs, diag) != 0) status = SS_REPORT_FAILED;
+	if (!figsOut) ssFigureList_Free(&local);
+	return status;
+}

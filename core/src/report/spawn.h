@@ -1,0 +1,25 @@
+/* Running a helper program (gnuplot, the stagesep tool itself) as a child process with a
+ * wall-clock timeout. */
+#ifndef SS_SPAWN_H
+#define SS_SPAWN_H
+
+#include <stddef.h>
+
+typedef struct ssSpawnOptions {
+	const char *cwd;        /**< working folder of the child, NULL: ours */
+	const char *outPath;    /**< file receiving the child's stdout, NULL: /dev/null */
+	const char *errPath;    /**< file receiving the child's stderr, NULL: same as stdout */
+	double timeout;         /**< s of wall time before the child is killed; <= 0: none */
+} ssSpawnOptions;
+
+/**
+ * Runs argv[0] (searched on PATH when it has no '/') with argv. Returns the child's exit
+ * status (0..255), or -1 when it could not start, was killed by a signal or timed out; why
+ * then says which. The child gets no standard input.
+ */
+int ssSpawn_Run(const char *const *argv, const ssSpawnOptions *opt, char *why, size_t whySize);
+
+/** Finds a program on PATH (or checks a path with '/'); returns a new string or NULL. */
+char *ssSpawn_Which(const char *program);
+
+#endif

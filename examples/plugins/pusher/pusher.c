@@ -1,0 +1,131 @@
+/*
+ * pusher: an example mechanism plugin built out of tree (examples/plugins/pusher).
+ *
+ * A constant force of magnitude `force` (N) pushes two bodies apart along the inertial x axis
+ * (frame E) while t_on <= t < t_off (s): +force on body_b, -force on body_a, both applied at
+ * the body's CG (so no moment, and the pair conserves the total momentum). It is switched on
+ * and off exactly at t_on and t_off, which it declares as breakpoints so that the host steps
+ * onto them.
+ *
+ * Channel: "force" [N], the force on body_b along E x at the sample time.
+ * With both bodies at rest initially and nothing else acting, their relative velocity after
+ * t_off is force (t_off - t_on) (1/m_a + 1/m_b).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "stagesep/plugin.h"
+
+enum { P_BODY_A, P_BODY_B, P_FORCE, P_T_ON, P_T_OFF, P_COUNT };
+
+static const ssParamDef pusherParams[P_COUNT] = {
+	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	              "Body pushed towards -x of E (normally the lower stage).", NULL},
+	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	              "Body pushed towards +x of E (normally the upper stage).", NULL},
+	[P_FORCE] = {"force", SS_PARAM_REAL, "N", 1000.0, 0.0, HUGE_VAL, 0,
+	             "Magnitude of the push, N, along the x axis of E.", NULL},
+	[P_T_ON] = {"t_on", SS_PARAM_REAL, "s", 0.0, 0.0, HUGE_VAL, 0,
+	            "Time the push starts, s.", NULL},
+	[P_T_OFF] = {"t_off", SS_PARAM_REAL, "s", 0.1, 0.0, HUGE_VAL, 0,
+	             "Time the push ends, s (after t_on).", NULL},
+};
+
+static const char *const pusherChannelNames[1] = {"force"};
+static const char *const pusherChannelUnits[1] = {"N"};
+
+typedef struct Pusher {
+	int a, b;
+	double force; /* N */
+	double tOn, tOff; /* s */
+} Pusher;
+
+static void *pusherCreate(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
+                          char *err, size_t errSize)
+{
+	(void)host;
+	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
+	if (a < 0 || b < 0 || a >= cfg->bodyCount || b >= cfg->bodyCount || a == b) {
+		snprintf(err, errSize, "body_a and body_b must be two different bodies of the scenario");
+		return NULL;
+	}
+	double force = cfg->real[P_FORCE][0], tOn = cfg->real[P_T_ON][0], tOff = cfg->real[P_T_OFF][0];
+	if (!isfinite(force) || !isfinite(tOn) || !isfinite(tOff) || !(tOff > tOn)) {
+		snprintf(err, errSize, "t_off (%g s) must be after t_on (%g s), force finite", tOff, tOn);
+		return NULL;
+	}
+	Pusher *p = malloc(sizeof *p);
+	if (!p) {
+		snprintf(err, errSize, "out of memory");
+		return NULL;
+	}
+	p->a = a;
+	p->b = b;
+	p->force = force;
+	p->tOn = tOn;
+	p->tOff = tOff;
+	info->stateCount = 0;
+	info->stateNames = NULL;
+	info->eventCount = 0;
+	info->channelCount = 1;
+	info->channelNames = pusherChannelNames;
+	info->channelUnits = pusherChannelUnits;
+	info->constraintRows = 0;
+	return p;
+}
+
+static void pusherDestroy(void *instance)
+{
+	free(instance);
+}
+
+static int pusherEvaluate(void *instance, const ssEvalContext *ctx)
+{
+	const Pusher *p = instance;
+	const double f = (ctx->t >= p->tOn && ctx->t < p->tOff) ? p->force : 0.0;
+	if (f != 0.0) {
+		const double cg[3] = {0.0, 0.0, 0.0};
+		const double fb[3] = {f, 0.0, 0.0}, fa[3] = {-f, 0.0, 0.0};
+		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->b], &ctx->bodies[p->b], fb, cg);
+		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->a], &ctx->bodies[p->a], fa, cg);
+	}
+	if (ctx->channels)
+		ctx->channels[0] = f;
+	return 0;
+}
+
+static int pusherBreakpoints(void *instance, double *times, int capacity)
+{
+	const Pusher *p = instance;
+	int n = 0;
+	if (n < capacity)
+		times[n++] = p->tOn;
+	if (n < capacity)
+		times[n++] = p->tOff;
+	return n;
+}
+
+static const ssModelVTable pusherVTable = {
+	.structSize = sizeof(ssModelVTable),
+	.create = pusherCreate,
+	.destroy = pusherDestroy,
+	.evaluate = pusherEvaluate,
+	.breakpoints = pusherBreakpoints,
+};
+
+static const ssPluginDescriptor pusherDescriptor = {
+	.abiVersion = SS_ABI_VERSION,
+	.structSize = sizeof(ssPluginDescriptor),
+	.kind = SS_PLUGIN_MECHANISM,
+	.name = "pusher",
+	.version = "1.0.0",
+	.summary = "Constant push between two bodies along E x from t_on to t_off (out-of-tree example)",
+	.params = pusherParams,
+	.paramCount = P_COUNT,
+	.maxCopies = 1,
+	.model = &pusherVTable,
+	.integrator = NULL,
+};
+
+SS_DEFINE_PLUGIN(pusherDescriptor)

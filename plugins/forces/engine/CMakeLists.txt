@@ -1,0 +1,1 @@
+stagesep_add_plugin(engine SOURCES engine.c)

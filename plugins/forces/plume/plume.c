@@ -1,0 +1,502 @@
+/*
+ * plume: hot-separation gas dynamics between the stages (PHYSICS.md 5, eqs 15-21, 31).
+ *
+ * Reads the nozzle data of the `engine` instance it names through ssHost.lookupReal at
+ * create time and completes it with the engine's own rules (../engine/nozzle.h), so the
+ * data lives in one scenario entry.
+ *
+ * Geometry. X = axial distance from the lower stage's dome to the upper stage's nozzle exit
+ * plane, along the lower stage's x axis:
+ *     X = (P_nozzle - P_dome) . x_lower(E)
+ * with P_nozzle the point (nozzle_station, 0, 0) of the upper body and P_dome the point
+ * (dome_station, 0, 0) of the lower body. When mated, X = mated_distance (Xc). The gap
+ * opening is x = max(0, vent_gap + X - Xc) and the cavity volume VM = V0 + SM (X - Xc)
+ * (held at >= 1e-3 V0 if the stages close further than mated).
+ *
+ * Forces (n nozzles, engine level L(t) in [0, 1] scaling Pk and Pa):
+ *   F1x = L n F1x_eq15(X): on the lower stage along -x_lower at the dome point;
+ *   F1y = PM S1y, F1z = PM S1z: on the lower stage, +y/+z of its B frame, at the dome point;
+ *   F2x = PM (S2 - n Sa): on the upper stage along +x_upper at the nozzle station.
+ *
+ * Cavity gas: two continuous states PM (Pa) and TM (K) with the mass and energy balance of
+ * PHYSICS.md 5 (choked inflow L n kO Pk S* / sqrt(R Tk), choked outflow through the annular
+ * gap c kO PM pi (d1+d2)/2 x / sqrt(R TM), heat loss CT SCT (TM - TCT), volume growth).
+ *
+ * Nozzle flow cut-off (eq 31, read as the nozzle flowing full while
+ *     da/d* <= 1 + 0.33 k (Pk/PM - 1/f*)^0.6,   f* = (2/(k+1))^(k/(k-1)),
+ * with da/d* = sqrt(Sa/S*)), equivalently PM <= PM_crit = L Pk / (1/f* + ((da/d* - 1)/(0.33 k))^(5/3)).
+ * Checked while L >= cutoff_check_level. Channels pm_crit and cutoff_margin = 1 - PM/PM_crit,
+ * one event function (PM_crit - PM)/Pk whose sign change locates the first violation,
+ * logged with host->log; the minimum margin is logged when the instance is destroyed.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stagesep/plugin.h"
+#include "../engine/nozzle.h"
+
+#ifndef M_PI
+#define M_PI 3.14159265358979323846
+#endif
+
+enum {
+	P_ENGINE,
+	P_LOWER,
+	P_UPPER,
+	P_NOZZLE_STATION,
+	P_DOME_STATION,
+	P_MATED,
+	P_R1,
+	P_V0,
+	P_SM,
+	P_S2,
+	P_D1,
+	P_D2,
+	P_CD,
+	P_VENT,
+	P_CT,
+	P_SCT,
+	P_TCT,
+	P_PM0,
+	P_TM0,
+	P_S1Y,
+	P_S1Z,
+	P_CHECK,
+	P_COUNT
+};
+
+static const ssParamDef plumeParams[P_COUNT] = {
+	[P_ENGINE] = {"engine", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_REQUIRED,
+	              "instance name of the engine whose nozzle data this plume uses", NULL},
+	[P_LOWER] = {"lower", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED,
+	             "the spent (lower) stage, whose dome the plume impinges on", NULL},
+	[P_UPPER] = {"upper", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED,
+	             "the continuing (upper) stage carrying the engine", NULL},
+	[P_NOZZLE_STATION] = {"nozzle_station", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL,
+	                      SS_PARAM_REQUIRED, "x of the nozzle exit plane in the upper B frame, m", NULL},
+	[P_DOME_STATION] = {"dome_station", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL,
+	                    SS_PARAM_REQUIRED, "x of the lower stage dome apex in the lower B frame, m", NULL},
+	[P_MATED] = {"mated_distance", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
+	             "dome-to-nozzle-exit distance X when the stages are mated, m", NULL},
+	[P_R1] = {"dome_radius", SS_PARAM_REAL, "m", 0, 1e-6, HUGE_VAL, SS_PARAM_REQUIRED,
+	          "radius r1 of the lower stage dome (eq 17), m", NULL},
+	[P_V0] = {"initial_volume", SS_PARAM_REAL, "m^3", 0, 1e-9, HUGE_VAL, SS_PARAM_REQUIRED,
+	          "cavity volume V0 when mated, m^3", NULL},
+	[P_SM] = {"cavity_area", SS_PARAM_REAL, "m^2", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
+	          "cross-section SM of the cavity: dVM/dX, m^2", NULL},
+	[P_S2] = {"upper_aft_area", SS_PARAM_REAL, "m^2", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
+	          "aft area S2 of the upper stage exposed to PM (eq 21, nozzle exits excluded later), m^2",
+	          NULL},
+	[P_D1] = {"gap_d1", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
+	          "inner diameter d1 of the annular vent between the stages, m", NULL},
+	[P_D2] = {"gap_d2", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
+	          "outer diameter d2 of the annular vent between the stages, m", NULL},
+	[P_CD] = {"discharge_coefficient", SS_PARAM_REAL, "1", 1.0, 0, 2.0, 0,
+	          "discharge coefficient c of the vent outflow, 1", NULL},
+	[P_VENT] = {"vent_gap", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, 0,
+	            "axial vent opening already present when mated, m", NULL},
+	[P_CT] = {"heat_transfer_coefficient", SS_PARAM_REAL, "W/m^2/K", 0, 0, HUGE_VAL, 0,
+	          "heat transfer coefficient CT from the gas to the structure, W/(m^2 K)", NULL},
+	[P_SCT] = {"heat_area", SS_PARAM_REAL, "m^2", 0, 0, HUGE_VAL, 0,
+	           "wetted structure area SCT, m^2", NULL},
+	[P_TCT] = {"wall_temperature", SS_PARAM_REAL, "K", 300, 0, HUGE_VAL, 0,
+	           "structure temperature TCT, K", NULL},
+	[P_PM0] = {"initial_pressure", SS_PARAM_REAL, "Pa", 1000, 1e-6, HUGE_VAL, 0,
+	           "cavity gas pressure at t = 0, Pa", NULL},
+	[P_TM0] = {"initial_temperature", SS_PARAM_REAL, "K", 300, 1e-3, HUGE_VAL, 0,
+	           "cavity gas temperature at t = 0, K", NULL},
+	[P_S1Y] = {"lateral_area_y", SS_PARAM_REAL, "m^2", 0, -HUGE_VAL, HUGE_VAL, 0,
+	           "projected lateral area S1y of the lower cavity (eq 16), force PM S1y along +y_B, m^2",
+	           NULL},
+	[P_S1Z] = {"lateral_area_z", SS_PARAM_REAL, "m^2", 0, -HUGE_VAL, HUGE_VAL, 0,
+	           "projected lateral area S1z of the lower cavity (eq 16), force PM S1z along +z_B, m^2",
+	           NULL},
+	[P_CHECK] = {"cutoff_check_level", SS_PARAM_REAL, "1", 0.5, 0, 1, SS_PARAM_NO_DISPERSION,
+	             "engine level from which the cut-off criterion (eq 31) is checked, 1", NULL},
+};
+
+static const char *const plumeStates[] = {"PM", "TM"};
+enum { C_F1X, C_F2X, C_F1Y, C_F1Z, C_PM, C_TM, C_MIN, C_MOUT, C_X, C_VM, C_MASS, C_PMCRIT, C_MARGIN, C_COUNT };
+static const char *const plumeChannels[C_COUNT] = {"F1x", "F2x", "F1y", "F1z", "PM", "TM", "mdot_in",
+                                                    "mdot_out", "X", "volume", "gas_mass", "pm_crit",
+                                                    "cutoff_margin"};
+static const char *const plumeUnits[C_COUNT] = {"N", "N", "N", "N", "Pa", "K", "kg/s", "kg/s", "m",
+                                                 "m^3", "kg", "Pa", "1"};
+
+typedef struct ssPlume {
+	ssNozzle z;
+	int lower, upper;
+	double xn, xd, xc, r1, v0, sm, s2, dmean, cd, vent, ct, sct, tct, pm0, tm0, s1y, s1z, check;
+	double A;          /**< k (k-1) Ma^2 */
+	double ea, eb;     /**< exponents a, b of eq 17 */
+	double c1, c2;     /**< coefficients of (1 - f^a), (1 - f^b) in eq 15, over k Ma^2 Pa Sa */
+	double critDen;    /**< 1/f* + ((da/d* - 1)/(0.33 k))^(5/3) */
+	/* cut-off bookkeeping (changed only in events/onEvent, never in evaluate) */
+	int seen, violated;
+	double firstViolation; /**< s, -1 if none */
+	double minMargin, tMinMargin;
+	const ssHost *host;
+	const char *name;
+} ssPlume;
+
+/** F1x of eq 15 for one nozzle at full level, X >= 0 (m). f = X^2/(X^2 + r1^2) = 1/(1 + (r1/X)^2). */
+static double plume_F1x(const ssPlume *p, double X)
+{
+	if (X < 0.0)
+		X = 0.0;
+	double f = X * X / (X * X + p->r1 * p->r1);
+	double fa = f > 0.0 ? pow(f, p->ea) : 0.0;
+	double fb = f > 0.0 ? pow(f, p->eb) : 0.0;
+	return p->z.k * p->z.mach * p->z.mach * p->z.pa * p->z.sa * (p->c1 * (1.0 - fa) + p->c2 * (1.0 - fb));
+}
+
+static int plume_Lookup(const ssHost *host, const char *eng, const char *param, double *v, char *err,
+                        size_t errSize)
+{
+	if (host->lookupReal(host->context, eng, param, 0, v) != 0) {
+		snprintf(err, errSize, "engine '%s': parameter '%s' not found (is '%s' an engine instance?)",
+		         eng, param, eng);
+		return -1;
+	}
+	return 0;
+}
+
+static void plume_Destroy(void *inst)
+{
+	ssPlume *p = inst;
+	if (!p)
+		return;
+	if (p->host && p->host->log && p->seen) {
+		char msg[256];
+		if (p->firstViolation >= 0.0)
+			snprintf(msg, sizeof msg,
+			         "nozzle cut-off criterion (eq 31) violated, first at t = %.9g s; minimum margin "
+			         "1 - PM/PM_crit = %.6g at t = %.9g s",
+			         p->firstViolation, p->minMargin, p->tMinMargin);
+		else
+			snprintf(msg, sizeof msg,
+			         "nozzle cut-off criterion (eq 31) held; minimum margin 1 - PM/PM_crit = %.6g at "
+			         "t = %.9g s",
+			         p->minMargin, p->tMinMargin);
+		p->host->log(p->host->context, p->firstViolation >= 0.0 ? SS_LOG_WARN : SS_LOG_INFO, p->name, msg);
+	}
+	free(p);
+}
+
+static void *plume_Create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
+                          char *err, size_t errSize)
+{
+	const char *eng = cfg->text[P_ENGINE];
+	if (!host || !host->lookupReal || !eng || !eng[0]) {
+		snprintf(err, errSize, "the plume needs an `engine` instance name and the host's lookupReal");
+		return NULL;
+	}
+	ssPlume *p = calloc(1, sizeof *p);
+	if (!p) {
+		snprintf(err, errSize, "out of memory");
+		return NULL;
+	}
+	p->host = host;
+	p->name = cfg->instanceName;
+	double v[13];
+	static const char *const names[13] = {"k", "exit_mach", "chamber_pressure", "exit_pressure",
+	                                      "exit_area", "throat_area", "chamber_temperature",
+	                                      "gas_constant", "nozzles", "ignition_time", "ramp_time",
+	                                      "burn_time", "buildup_mode"};
+	for (int i = 0; i < 13; ++i)
+		if (plume_Lookup(host, eng, names[i], &v[i], err, errSize) != 0) {
+			free(p);
+			return NULL;
+		}
+	if (lround(v[12]) != 0) {
+		snprintf(err, errSize,
+		         "engine '%s' uses a buildup table (buildup_mode 1); the plume can read only REAL "
+		         "parameters, so it needs the engine's linear ramp (buildup_mode 0, ramp_time)", eng);
+		free(p);
+		return NULL;
+	}
+	p->z.k = v[0];
+	p->z.mach = v[1];
+	p->z.pk = v[2];
+	p->z.pa = v[3];
+	p->z.sa = v[4];
+	p->z.st = v[5];
+	p->z.tk = v[6];
+	p->z.rgas = v[7];
+	p->z.n = (int)lround(v[8]);
+	p->z.ignition = v[9];
+	p->z.ramp = v[10];
+	p->z.burn = v[11];
+	char why[256];
+	if (ssNozzle_Complete(&p->z, why, sizeof why) != 0) {
+		snprintf(err, errSize, "engine '%s': %s", eng, why);
+		free(p);
+		return NULL;
+	}
+	const double k = p->z.k, ma = p->z.mach;
+	p->A = k * (k - 1.0) * ma * ma;
+	p->ea = 0.5 * p->A + 1.0;
+	p->eb = 0.5 * p->A - 1.0;
+	if (!(p->eb > 0.0)) {
+		snprintf(err, errSize,
+		         "the analytic plume (eqs 15, 17) needs b = k(k-1)Ma^2/2 - 1 > 0, i.e. k(k-1)Ma^2 > 2; "
+		         "engine '%s' has k = %g, Ma = %g: k(k-1)Ma^2 = %g (b = %g), outside the model's range",
+		         eng, k, ma, p->A, p->eb);
+		free(p);
+		return NULL;
+	}
+	p->c1 = 1.0 + 1.0 / (k * ma * ma);
+	p->c2 = p->A / (p->A - 2.0) * sqrt(2.0 / (k + 1.0)) *
+	        sqrt(0.5 * (k - 1.0) + 2.0 / (ma * ma) + 2.0 / ((k - 1.0) * ma * ma * ma * ma));
+	double dRatio = sqrt(p->z.sa / p->z.st);
+	p->critDen = 1.0 / p->z.fstar + pow((dRatio - 1.0) / (0.33 * k), 1.0 / 0.6);
+
+	p->lower = (int)cfg->real[P_LOWER][0];
+	p->upper = (int)cfg->real[P_UPPER][0];
+	if (p->lower == p->upper) {
+		snprintf(err, errSize, "lower and upper must be two different bodies");
+		free(p);
+		return NULL;
+	}
+	p->xn = cfg->real[P_NOZZLE_STATION][0];
+	p->xd = cfg->real[P_DOME_STATION][0];
+	p->xc = cfg->real[P_MATED][0];
+	p->r1 = cfg->real[P_R1][0];
+	p->v0 = cfg->real[P_V0][0];
+	p->sm = cfg->real[P_SM][0];
+	p->s2 = cfg->real[P_S2][0];
+	p->dmean = 0.5 * (cfg->real[P_D1][0] + cfg->real[P_D2][0]);
+	p->cd = cfg->real[P_CD][0];
+	p->vent = cfg->real[P_VENT][0];
+	p->ct = cfg->real[P_CT][0];
+	p->sct = cfg->real[P_SCT][0];
+	p->tct = cfg->real[P_TCT][0];
+	p->pm0 = cfg->real[P_PM0][0];
+	p->tm0 = cfg->real[P_TM0][0];
+	p->s1y = cfg->real[P_S1Y][0];
+	p->s1z = cfg->real[P_S1Z][0];
+	p->check = cfg->real[P_CHECK][0];
+	if (p->s2 < p->z.n * p->z.sa) {
+		snprintf(err, errSize, "upper_aft_area %g m^2 is smaller than the nozzle exits n Sa = %g m^2",
+		         p->s2, p->z.n * p->z.sa);
+		free(p);
+		return NULL;
+	}
+	p->firstViolation = -1.0;
+	p->minMargin = HUGE_VAL;
+	p->tMinMargin = 0.0;
+
+	info->stateCount = 2;
+	info->stateNames = plumeStates;
+	info->eventCount = 1;
+	info->channelCount = C_COUNT;
+	info->channelNames = plumeChannels;
+	info->channelUnits = plumeUnits;
+	info->constraintRows = 0;
+	if (host->log) {
+		char msg[320];
+		snprintf(msg, sizeof msg,
+		         "engine '%s': n %d, Pk %.6g Pa, Pa %.6g Pa, Sa %.6g m^2, S* %.6g m^2, a %.6g, b %.6g, "
+		         "F1x(X=0) %.6g N, cut-off PM_crit at full level %.6g Pa",
+		         eng, p->z.n, p->z.pk, p->z.pa, p->z.sa, p->z.st, p->ea, p->eb, p->z.n * plume_F1x(p, 0.0),
+		         p->z.pk / p->critDen);
+		host->log(host->context, SS_LOG_INFO, cfg->instanceName, msg);
+	}
+	return p;
+}
+
+static void plume_InitialStates(void *inst, double *states)
+{
+	ssPlume *p = inst;
+	states[0] = p->pm0;
+	states[1] = p->tm0;
+}
+
+/** Gap X (m) and its rate (m/s) from the two bodies' states. */
+static void plume_Gap(const ssPlume *p, const ssBodyState *lo, const ssBodyState *up, double *X, double *Xdot)
+{
+	const double rn[3] = {p->xn, 0.0, 0.0}, rd[3] = {p->xd, 0.0, 0.0};
+	double pn[3], pd[3], vn[3], vd[3];
+	ssBody_PointPosition(up, rn, pn);
+	ssBody_PointPosition(lo, rd, pd);
+	ssBody_PointVelocity(up, rn, vn);
+	ssBody_PointVelocity(lo, rd, vd);
+	const double ex[3] = {lo->dcm[0][0], lo->dcm[1][0], lo->dcm[2][0]};
+	double wE[3];
+	ssBody_ToInertial(lo, lo->rate, wE);
+	const double dex[3] = {wE[1] * ex[2] - wE[2] * ex[1], wE[2] * ex[0] - wE[0] * ex[2],
+	                       wE[0] * ex[1] - wE[1] * ex[0]};
+	double x = 0.0, xd = 0.0;
+	for (int i = 0; i < 3; ++i) {
+		double d = pn[i] - pd[i];
+		x += d * ex[i];
+		xd += (vn[i] - vd[i]) * ex[i] + d * dex[i];
+	}
+	*X = x;
+	*Xdot = xd;
+}
+
+typedef struct ssPlumeEval {
+	double level, X, Xdot, vm, vmdot, opening, min, mout, q, pmCrit;
+} ssPlumeEval;
+
+static void plume_Compute(const ssPlume *p, const ssEvalContext *ctx, double pm, double tm, ssPlumeEval *e)
+{
+	const ssBodyState *lo = &ctx->bodies[p->lower], *up = &ctx->bodies[p->upper];
+	e->level = ssNozzle_RampLevel(&p->z, ctx->t);
+	plume_Gap(p, lo, up, &e->X, &e->Xdot);
+	double dX = e->X - p->xc;
+	e->vm = p->v0 + p->sm * dX;
+	e->vmdot = p->sm * e->Xdot;
+	if (e->vm < 1e-3 * p->v0) {
+		e->vm = 1e-3 * p->v0;
+		e->vmdot = 0.0;
+	}
+	e->opening = fmax(0.0, p->vent + dX);
+	const double kO = p->z.kO, R = p->z.rgas;
+	e->min = e->level * p->z.n * kO * p->z.pk * p->z.st / sqrt(R * p->z.tk);
+	e->mout = p->cd * kO * pm * M_PI * p->dmean * e->opening / sqrt(R * tm);
+	e->q = p->ct * p->sct * (tm - p->tct);
+	e->pmCrit = e->level * p->z.pk / p->critDen;
+}
+
+static int plume_Evaluate(void *inst, const ssEvalContext *ctx)
+{
+	ssPlume *p = inst;
+	if (p->lower >= ctx->bodyCount || p->upper >= ctx->bodyCount)
+		return 1;
+	double pm = ctx->states[0], tm = ctx->states[1];
+	if (!(pm > 0.0) || !(tm > 0.0) || !isfinite(pm) || !isfinite(tm))
+		return 1; /* the gas state left the physical range: the run cannot go on */
+	ssPlumeEval e;
+	plume_Compute(p, ctx, pm, tm, &e);
+	const double k = p->z.k, R = p->z.rgas, Tk = p->z.tk;
+	/* PHYSICS.md 5: mass and energy balance of the ideal gas in VM */
+	ctx->stateRates[0] = (k * R / e.vm) * (Tk * e.min - tm * e.mout) - (k - 1.0) * e.q / e.vm -
+	                     k * pm * e.vmdot / e.vm;
+	ctx->stateRates[1] = (R * tm / (pm * e.vm)) *
+	                             ((k * Tk - tm) * e.min - (k - 1.0) * tm * e.mout - (k - 1.0) * e.q / R) -
+	                     (k - 1.0) * tm * e.vmdot / e.vm;
+
+	double f1x = e.level * p->z.n * plume_F1x(p, e.X);
+	double f2x = pm * (p->s2 - p->z.n * p->z.sa);
+	const double rd[3] = {p->xd, 0.0, 0.0}, rn[3] = {p->xn, 0.0, 0.0};
+	const double fl[3] = {-f1x, pm * p->s1y, pm * p->s1z};
+	const double fu[3] = {f2x, 0.0, 0.0};
+	ssWrench_AddForceAtPoint(&ctx->wrenches[p->lower], fl, rd);
+	ssWrench_AddForceAtPoint(&ctx->wrenches[p->upper], fu, rn);
+	if (ctx->channels) {
+		double *c = ctx->channels;
+		c[C_F1X] = f1x;
+		c[C_F2X] = f2x;
+		c[C_F1Y] = fl[1];
+		c[C_F1Z] = fl[2];
+		c[C_PM] = pm;
+		c[C_TM] = tm;
+		c[C_MIN] = e.min;
+		c[C_MOUT] = e.mout;
+		c[C_X] = e.X;
+		c[C_VM] = e.vm;
+		c[C_MASS] = pm * e.vm / (R * tm);
+		c[C_PMCRIT] = e.pmCrit;
+		c[C_MARGIN] = (e.level >= p->check && e.pmCrit > 0.0) ? 1.0 - pm / e.pmCrit : 1.0;
+	}
+	return 0;
+}
+
+static void plume_Events(void *inst, const ssEvalContext *ctx, double *g)
+{
+	ssPlume *p = inst;
+	double pm = ctx->states[0], tm = ctx->states[1];
+	ssPlumeEval e;
+	plume_Compute(p, ctx, pm, tm, &e);
+	if (e.level >= p->check && e.pmCrit > 0.0) {
+		g[0] = (e.pmCrit - pm) / p->z.pk;
+		double margin = 1.0 - pm / e.pmCrit;
+		if (margin < p->minMargin) {
+			p->minMargin = margin;
+			p->tMinMargin = ctx->t;
+		}
+	} else {
+		g[0] = 1.0;
+	}
+	if (!p->seen) {
+		p->seen = 1;
+		if (g[0] < 0.0) {
+			p->violated = 1;
+			p->firstViolation = ctx->t;
+			if (p->host && p->host->log) {
+				char msg[200];
+				snprintf(msg, sizeof msg,
+				         "nozzle cut-off criterion (eq 31) violated from the start, t = %.9g s", ctx->t);
+				p->host->log(p->host->context, SS_LOG_WARN, p->name, msg);
+			}
+		}
+	}
+}
+
+static ssEventAction plume_OnEvent(void *inst, int index, const ssEvalContext *ctx)
+{
+	ssPlume *p = inst;
+	if (index != 0)
+		return SS_EVENT_CONTINUE;
+	p->violated = !p->violated;
+	ssPlumeEval e;
+	plume_Compute(p, ctx, ctx->states[0], ctx->states[1], &e);
+	if (p->violated && p->firstViolation < 0.0) {
+		p->firstViolation = ctx->t;
+		if (p->host && p->host->log) {
+			char msg[256];
+			snprintf(msg, sizeof msg,
+			         "nozzle cut-off criterion (eq 31) first violated at t = %.9g s: PM = %.6g Pa, "
+			         "PM_crit = %.6g Pa, X = %.6g m, cavity volume %.6g m^3",
+			         ctx->t, ctx->states[0], e.pmCrit, e.X, e.vm);
+			p->host->log(p->host->context, SS_LOG_WARN, p->name, msg);
+		}
+	}
+	return SS_EVENT_CONTINUE;
+}
+
+static int plume_Breakpoints(void *inst, double *times, int capacity)
+{
+	ssPlume *p = inst;
+	double b[3];
+	int n = 0;
+	b[n++] = p->z.ignition;
+	if (p->z.ramp > 0.0 && p->z.ramp < p->z.burn)
+		b[n++] = p->z.ignition + p->z.ramp;
+	if (p->z.burn < 1e6)
+		b[n++] = p->z.ignition + p->z.burn;
+	int m = n < capacity ? n : capacity;
+	for (int i = 0; i < m; ++i)
+		times[i] = b[i];
+	return m;
+}
+
+static const ssModelVTable plumeVTable = {
+	.structSize = sizeof(ssModelVTable),
+	.create = plume_Create,
+	.destroy = plume_Destroy,
+	.evaluate = plume_Evaluate,
+	.initialStates = plume_InitialStates,
+	.breakpoints = plume_Breakpoints,
+	.events = plume_Events,
+	.onEvent = plume_OnEvent,
+};
+
+static const ssPluginDescriptor plumeDescriptor = {
+	.abiVersion = SS_ABI_VERSION,
+	.structSize = sizeof(ssPluginDescriptor),
+	.kind = SS_PLUGIN_FORCE,
+	.name = "plume",
+	.version = "1.0.0",
+	.summary = "hot separation: plume impingement (eq 15), cavity gas PM/TM, nozzle cut-off (eq 31)",
+	.params = plumeParams,
+	.paramCount = P_COUNT,
+	.maxCopies = 1,
+	.model = &plumeVTable,
+};
+
+SS_DEFINE_PLUGIN(plumeDescriptor)

@@ -1,0 +1,1 @@
+stagesep_add_plugin(residual_thrust SOURCES residual_thrust.c)

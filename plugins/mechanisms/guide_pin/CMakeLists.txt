@@ -1,0 +1,1 @@
+stagesep_add_plugin(guide_pin SOURCES guide_pin.c)

@@ -1,0 +1,198 @@
+/*
+ * guide_pin: a prismatic joint between two stages (PHYSICS.md 3, paper eqs 8-10) while the
+ * guide pins (or rails) engage. One instance models the whole pin set between two bodies.
+ *
+ * Held (5 rows, Lagrange multipliers solved by the core, docs/constraints.md):
+ *   - the two lateral offsets of body_b's pin point from body_a's pin axis, the line through
+ *     body_a's pin point along body_a's x axis (components along body_a's y and z axes);
+ *   - the three relative rotations (body_b's frame stays parallel to body_a's, as at t = 0).
+ * Free: the axial sliding along body_a's x axis.
+ *
+ * The travel is the axial displacement of body_b's pin point relative to body_a's, along
+ * body_a's x axis, since t = 0; it is integrated as this instance's continuous state from its
+ * exact rate (as the spring plugin does), so the plugin needs no initial geometry. When it
+ * reaches `length` (event g = length - travel) the pin disengages: onEvent switches the
+ * instance to released, constraints() emits no rows from then on.
+ *
+ * Drift: Baumgarte stabilisation, the violation C of each row obeys
+ * C'' + 2 zeta w C' + w^2 C = (integration error); parameters `frequency` (w) and `damping`
+ * (zeta). Friction along the pin is not modelled (the lateral force is the multiplier of the
+ * lateral rows, which the ABI does not hand back to plugins; see docs/constraints.md).
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+
+#include "stagesep/plugin.h"
+#include "joint_rows.h"
+
+enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_LENGTH, P_FREQUENCY, P_DAMPING, P_COUNT };
+
+static const ssParamDef kParams[P_COUNT] = {
+	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	              "Body carrying the pin axis (normally the lower stage); the pin runs along its x axis.",
+	              NULL},
+	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	              "Body sliding along the pin (normally the upper stage).", NULL},
+	[P_POINT_A] = {"point_a", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
+	               "A point of the pin axis on body_a, m, body_a frame from its CG (default: the CG).",
+	               NULL},
+	[P_POINT_B] = {"point_b", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
+	               "Body_b's pin point, m, body_b frame from its CG, kept on the pin axis (default: the CG).",
+	               NULL},
+	[P_LENGTH] = {"length", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
+	              "Engaged length of the pin, m: it releases when the axial travel since t = 0 reaches it.",
+	              NULL},
+	[P_FREQUENCY] = {"frequency", SS_PARAM_REAL, "rad/s", 50.0, 0, 1e4, SS_PARAM_NO_DISPERSION,
+	                 "Baumgarte natural frequency of the drift correction, rad/s (0: none).", NULL},
+	[P_DAMPING] = {"damping", SS_PARAM_REAL, "1", 1.0, 0, 100, SS_PARAM_NO_DISPERSION,
+	               "Baumgarte damping ratio of the drift correction, dimensionless.", NULL},
+};
+
+enum { CH_TRAVEL, CH_LATERAL, CH_ANGLE, CH_ENGAGED, CH_RELEASE, CH_COUNT };
+static const char *const kChanNames[CH_COUNT] = {"travel", "lateral_error", "angle_error", "engaged",
+                                                 "release_time"};
+static const char *const kChanUnits[CH_COUNT] = {"m", "m", "rad", "1", "s"};
+static const char *const kStateNames[1] = {"travel"};
+
+typedef struct ssGuidePin {
+	int a, b;
+	double dA[3], dB[3];
+	double length;
+	double omega, zeta;
+	int released;
+	double tRelease; /* s, -1 while engaged */
+} ssGuidePin;
+
+static void pin_destroy(void *instance)
+{
+	free(instance);
+}
+
+static void *pin_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
+                        char *err, size_t errSize)
+{
+	(void)host;
+	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
+	if (a < 0 || b < 0 || a >= cfg->bodyCount || b >= cfg->bodyCount) {
+		snprintf(err, errSize, "body_a/body_b: body index out of range");
+		return NULL;
+	}
+	if (a == b) {
+		snprintf(err, errSize, "body_a and body_b must be two different bodies (both are '%s')",
+		         cfg->bodyNames ? cfg->bodyNames[a] : "?");
+		return NULL;
+	}
+	double length = cfg->real[P_LENGTH][0];
+	if (!(length > 0.0) || !isfinite(length)) {
+		snprintf(err, errSize, "length = %g m: must be finite and > 0", length);
+		return NULL;
+	}
+	ssGuidePin *p = calloc(1, sizeof *p);
+	if (!p) {
+		snprintf(err, errSize, "out of memory");
+		return NULL;
+	}
+	p->a = a;
+	p->b = b;
+	for (int k = 0; k < 3; ++k) {
+		p->dA[k] = cfg->real[P_POINT_A][k];
+		p->dB[k] = cfg->real[P_POINT_B][k];
+	}
+	p->length = length;
+	p->omega = cfg->real[P_FREQUENCY][0];
+	p->zeta = cfg->real[P_DAMPING][0];
+	p->released = 0;
+	p->tRelease = -1.0;
+	info->stateCount = 1;
+	info->stateNames = kStateNames;
+	info->eventCount = 1;
+	info->channelCount = CH_COUNT;
+	info->channelNames = kChanNames;
+	info->channelUnits = kChanUnits;
+	info->constraintRows = 5;
+	return p;
+}
+
+static void pin_initial(void *instance, double *states)
+{
+	(void)instance;
+	states[0] = 0.0;
+}
+
+static int pin_evaluate(void *instance, const ssEvalContext *ctx)
+{
+	const ssGuidePin *p = instance;
+	ssJointKin k;
+	ssJoint_Kinematics(&ctx->bodies[p->a], &ctx->bodies[p->b], p->dA, p->dB, &k);
+	/* travel rate: d/dt (n_x . e) = (wA x n_x) . e + n_x . edot */
+	double wn[3];
+	ssJ_Cross(k.wA, k.n[0], wn);
+	ctx->stateRates[0] = ssJ_Dot(wn, k.e) + ssJ_Dot(k.n[0], k.edot);
+	if (ctx->channels) {
+		double cy = ssJ_Dot(k.n[1], k.e), cz = ssJ_Dot(k.n[2], k.e);
+		ctx->channels[CH_TRAVEL] = ctx->states[0];
+		ctx->channels[CH_LATERAL] = sqrt(cy * cy + cz * cz);
+		ctx->channels[CH_ANGLE] = sqrt(ssJ_Dot(k.phi, k.phi));
+		ctx->channels[CH_ENGAGED] = p->released ? 0.0 : 1.0;
+		ctx->channels[CH_RELEASE] = p->tRelease;
+	}
+	return 0;
+}
+
+static void pin_events(void *instance, const ssEvalContext *ctx, double *g)
+{
+	const ssGuidePin *p = instance;
+	/* after the release the function stays negative: no further crossing */
+	g[0] = p->released ? -1.0 : p->length - ctx->states[0];
+}
+
+static ssEventAction pin_on_event(void *instance, int index, const ssEvalContext *ctx)
+{
+	ssGuidePin *p = instance;
+	if (index == 0 && !p->released) {
+		p->released = 1;
+		p->tRelease = ctx->t;
+	}
+	return SS_EVENT_CONTINUE;
+}
+
+static int pin_constraints(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows)
+{
+	const ssGuidePin *p = instance;
+	if (p->released)
+		return 0;
+	ssJointKin k;
+	ssJoint_Kinematics(&ctx->bodies[p->a], &ctx->bodies[p->b], p->dA, p->dB, &k);
+	ssJoint_TranslationRow(&k, 1, p->a, p->b, p->omega, p->zeta, &rows[0], NULL);
+	ssJoint_TranslationRow(&k, 2, p->a, p->b, p->omega, p->zeta, &rows[1], NULL);
+	for (int axis = 0; axis < 3; ++axis)
+		ssJoint_RotationRow(&k, axis, p->a, p->b, p->omega, p->zeta, &rows[2 + axis], NULL);
+	return 5;
+}
+
+static const ssModelVTable kVTable = {
+	.structSize = sizeof(ssModelVTable),
+	.create = pin_create,
+	.destroy = pin_destroy,
+	.evaluate = pin_evaluate,
+	.initialStates = pin_initial,
+	.events = pin_events,
+	.onEvent = pin_on_event,
+	.constraints = pin_constraints,
+};
+
+static const ssPluginDescriptor kDescriptor = {
+	.abiVersion = SS_ABI_VERSION,
+	.structSize = sizeof(ssPluginDescriptor),
+	.kind = SS_PLUGIN_MECHANISM,
+	.name = "guide_pin",
+	.version = "1.0.0",
+	.summary = "Guide pin / rail: prismatic joint along body_a's x axis until the travel reaches the pin length",
+	.params = kParams,
+	.paramCount = P_COUNT,
+	.maxCopies = 1,
+	.model = &kVTable,
+};
+
+SS_DEFINE_PLUGIN(kDescriptor)

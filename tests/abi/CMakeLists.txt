@@ -1,0 +1,26 @@
+# Plugin ABI refusals: each broken plugin in its own folder; the test runs the tool on a
+# scenario that names the folder and checks the message and the exit status.
+set(bad_root ${CMAKE_CURRENT_BINARY_DIR}/bad)
+set(bad_targets)
+foreach(case ABI NOENTRY NULLCB DEFAULT DUP_A DUP_B)
+  string(TOLOWER ${case} lc)
+  set(name bad_${lc})
+  set(folder ${bad_root}/${lc})
+  set(pname bad${lc})
+  if(case MATCHES "^DUP_")
+    set(folder ${bad_root}/dup)
+    set(pname baddup)
+  endif()
+  add_library(${name} MODULE bad/bad_plugins.c)
+  set_target_properties(${name} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${folder} C_VISIBILITY_PRESET hidden)
+  target_compile_definitions(${name} PRIVATE CASE_${case} PLUGIN_NAME="${pname}")
+  target_link_libraries(${name} PRIVATE stagesep_headers)
+  list(APPEND bad_targets ${name})
+endforeach()
+# not a shared object at all
+file(MAKE_DIRECTORY ${bad_root}/notso)
+file(WRITE ${bad_root}/notso/badnotso.so "this is a text file, not an ELF shared object\n")
+
+ss_add_test(abi_refusals SOURCES refusals.c)
+target_compile_definitions(abi_refusals PRIVATE SS_BAD_ROOT="${bad_root}")
+add_dependencies(abi_refusals ${bad_targets})

@@ -1,0 +1,145 @@
+/*
+ * Helpers for tests that run scenarios through the core: write a scenario from text, load
+ * it, run it into memory, read columns by name. Header-only (static functions), so each
+ * test executable takes what it uses.
+ */
+#ifndef SS_TEST_H
+#define SS_TEST_H
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <unistd.h>
+
+#include "scenario/scenario.h"
+#include "sim/sim.h"
+
+static int sst_failures;
+
+#define SST_CHECK(cond, ...)                                                         \
+	do {                                                                             \
+		if (!(cond)) {                                                               \
+			fprintf(stderr, "%s:%d: CHECK FAILED: %s: ", __FILE__, __LINE__, #cond); \
+			fprintf(stderr, __VA_ARGS__);                                            \
+			fprintf(stderr, "\n");                                                   \
+			sst_failures++;                                                          \
+		}                                                                            \
+	} while (0)
+
+/** Checks |got - want| <= tol and prints both either way (so the log shows the margin). */
+#define SST_NEAR(got, want, tol, what)                                                              \
+	do {                                                                                            \
+		double g_ = (got), w_ = (want), t_ = (tol);                                                 \
+		int ok_ = fabs(g_ - w_) <= t_;                                                              \
+		fprintf(ok_ ? stdout : stderr, "%s %s: got %.17g want %.17g |err| %.3g tol %.3g\n",          \
+		        ok_ ? "ok  " : "FAIL", what, g_, w_, fabs(g_ - w_), t_);                             \
+		if (!ok_) sst_failures++;                                                                   \
+	} while (0)
+
+typedef struct sstRun {
+	int cols;
+	char **names;
+	int rows, cap;
+	double *data;
+	ssRunOutcome out;
+} sstRun;
+
+static int sst_header(void *c, int n, const char *const *names)
+{
+	sstRun *r = c;
+	r->cols = n;
+	r->names = calloc((size_t)n, sizeof *r->names);
+	for (int i = 0; i < n; ++i) r->names[i] = strdup(names[i]);
+	return 0;
+}
+
+static int sst_row(void *c, const double *v)
+{
+	sstRun *r = c;
+	if (r->rows == r->cap) {
+		r->cap = r->cap ? 2 * r->cap : 256;
+		r->data = realloc(r->data, sizeof(double) * (size_t)r->cap * (size_t)r->cols);
+	}
+	memcpy(r->data + (size_t)r->rows * (size_t)r->cols, v, sizeof(double) * (size_t)r->cols);
+	r->rows++;
+	return 0;
+}
+
+static void sst_free(sstRun *r)
+{
+	for (int i = 0; i < r->cols; ++i) free(r->names[i]);
+	free(r->names);
+	free(r->data);
+	memset(r, 0, sizeof *r);
+}
+
+/** Column index by exact name ("lower.p[rad/s]"), -1 when absent. */
+static int sst_col(const sstRun *r, const char *name)
+{
+	for (int i = 0; i < r->cols; ++i)
+		if (!strcmp(r->names[i], name)) return i;
+	fprintf(stderr, "no column '%s'\n", name);
+	return -1;
+}
+
+static double sst_at(const sstRun *r, int row, int col) { return r->data[(size_t)row * (size_t)r->cols + (size_t)col]; }
+
+/** Writes text to a new temporary .yaml file; returns its path (static buffer per call site). */
+static char *sst_write_temp(const char *text)
+{
+	char *path = strdup("/tmp/sstest_XXXXXX.yaml");
+	int fd = mkstemps(path, 5);
+	if (fd < 0) return NULL;
+	size_t n = strlen(text);
+	if (write(fd, text, n) != (ssize_t)n) {
+		close(fd);
+		return NULL;
+	}
+	close(fd);
+	return path;
+}
+
+/** Loads a scenario, printing diagnostics; NULL on failure. */
+static ssScenario *sst_load(const char *path, ssRegistry *reg)
+{
+	ssDiag d;
+	ssDiag_Init(&d);
+	ssScenario *s = ssLoadScenario(path, reg, &d);
+	ssDiag_Print(&d, stderr);
+	ssDiag_Free(&d);
+	return s;
+}
+
+/** Runs s, keeping every output row. Returns 0 when the run succeeded. */
+static int sst_run(const ssScenario *s, sstRun *r)
+{
+	memset(r, 0, sizeof *r);
+	ssRecorder rec = {.context = r, .header = sst_header, .row = sst_row};
+	ssDiag d;
+	ssDiag_Init(&d);
+	ssRunOptions opt = ssDefaultRunOptions();
+	opt.quiet = 1;
+	int rc = ssSimulate(s, &opt, &rec, &r->out, &d);
+	ssDiag_Print(&d, stderr);
+	ssDiag_Free(&d);
+	if (rc != 0) return -1;
+	if (r->out.status != SS_RUN_OK) fprintf(stderr, "run failed: %s\n", r->out.message);
+	return r->out.status == SS_RUN_OK ? 0 : -1;
+}
+
+/** Overwrites value idx of parameter `param` of plugin use u (integrator or model). */
+static int sst_set(ssPluginUse *u, const char *param, int idx, double v)
+{
+	const ssPluginDescriptor *d = u->plugin->desc;
+	for (int i = 0; i < d->paramCount; ++i)
+		if (!strcmp(d->params[i].name, param) && idx < u->realCount[i]) {
+			u->real[i][idx] = v;
+			return 0;
+		}
+	fprintf(stderr, "no parameter %s[%d] in %s\n", param, idx, d->name);
+	sst_failures++;
+	return -1;
+}
+
+#endif

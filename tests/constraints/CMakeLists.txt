@@ -1,0 +1,36 @@
+# Constraint solver and the guide_pin / latch joints (issue 3).
+ss_add_test(constraints_solve SOURCES test_solve.c TIMEOUT 60)
+target_include_directories(constraints_solve PRIVATE ${CMAKE_SOURCE_DIR}/plugins/mechanisms/guide_pin)
+
+# A constant load (force at a point, moment) for the end-to-end tests: a test-only plugin,
+# built into a folder of its own that the generated test scenarios name in plugin_paths.
+add_library(ctest_load MODULE ctest_load.c)
+set_target_properties(ctest_load PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
+target_link_libraries(ctest_load PRIVATE stagesep_headers m)
+
+# The end-to-end tests need the scenario parser and the simulation; until both are in the
+# core library they are not built (so the rest of the tree keeps linking).
+set(ss_ctest_have_core OFF)
+file(GLOB ss_ctest_scen ${CMAKE_SOURCE_DIR}/core/src/scenario/*.c)
+set(ss_ctest_found_load OFF)
+foreach(f ${ss_ctest_scen})
+  file(STRINGS ${f} hit REGEX "^ssScenario \\*ssLoadScenario\\(")
+  if(hit)
+    set(ss_ctest_found_load ON)
+  endif()
+endforeach()
+if(ss_ctest_found_load AND EXISTS ${CMAKE_SOURCE_DIR}/core/src/sim/sim.c)
+  set(ss_ctest_have_core ON)
+else()
+  message(STATUS "tests/constraints: scenario parser or simulation not in the core yet; end-to-end tests skipped")
+endif()
+
+if(ss_ctest_have_core)
+foreach(t guided latch)
+  ss_add_test(constraints_${t} SOURCES test_${t}.c e2e_common.c TIMEOUT 120)
+  target_include_directories(constraints_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_definitions(constraints_${t} PRIVATE SS_CTEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+  add_dependencies(constraints_${t} ctest_load)
+endforeach()
+endif()

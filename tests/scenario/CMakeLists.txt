@@ -1,0 +1,17 @@
+# Scenario parser, units, validate and schema commands.
+#
+# Test plugins of this folder go to <build>/tests/scenario/plugins, not to the build's
+# plugin folder: they are not installed and do not appear in the generated schema. The test
+# scenarios name that folder in plugin_paths.
+foreach(kind mech force)
+  add_library(sstest_${kind} MODULE sstest_plugin.c)
+  set_target_properties(sstest_${kind} PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
+    LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/plugins)
+  target_link_libraries(sstest_${kind} PRIVATE stagesep_headers m)
+endforeach()
+target_compile_definitions(sstest_force PRIVATE SSTEST_FORCE)
+
+ss_add_test(scenario_units SOURCES test_units.c TIMEOUT 30)
+ss_add_test(scenario_parse SOURCES test_parse.c TIMEOUT 60)
+add_dependencies(scenario_parse sstest_mech sstest_force)
+ss_add_test(scenario_schema SOURCES test_schema.c TIMEOUT 30)
