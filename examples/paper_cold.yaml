@@ -18,9 +18,10 @@
 # (inner radius 0.6 m).
 name: paper_cold
 description: "Roshanian & Talebi 2008: cold separation, 6 pyro bolts, 2 retro rockets, 2 rolling rockets, vacuum, Tables 1-2"
-# 2 s: the span of Figs 10-17. Output every 0.5 ms: the bolt pulses last 0.5 ms (Fig 11)
-# and would vanish from the history at 1 ms; the integrator steps onto every kink anyway.
-time: {end: 2 s, output_step: 0.5 ms}
+# 2 s: the span of Figs 10-17. Output every 0.25 ms: the bolt pulses last 0.5 ms (2.0 to
+# 2.5 ms, Fig 11) and need a sample at their peak (2.25 ms) to show in the history; the
+# integrator steps onto every kink whatever the output step.
+time: {end: 2 s, output_step: 0.25 ms}
 integrator: {plugin: dopri5, rtol: 1e-9, atol: 1e-12}
 
 bodies:

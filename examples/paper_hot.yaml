@@ -5,7 +5,7 @@
 # near 7e5 Pa within 0.5 s (Fig. 19) and the axial gas-dynamic force on the lower stage is of
 # the order of 1e6 N (Fig. 18):
 #   engine: k 1.2, Ma 3.2, Pk 150 bar, one nozzle of exit area 0.14 m^2 (eq 18: Pa 2.18 bar,
-#           S* 0.01254 m^2), Tk 3400 K, R 330 J/(kg K): vacuum thrust 4.06e5 N, 143.8 kg/s;
+#           S* 0.01566 m^2), Tk 3400 K, R 330 J/(kg K): vacuum thrust 4.06e5 N, 143.8 kg/s;
 #           linear build-up over 0.3 s from ignition at t = 0.
 #   stages: held by a latch until 0.35 s (the fire-in-the-hole phase), then free.
 #   cavity: interstage of 1 m diameter (dome radius 0.5 m, SM = S2 = 0.785 m^2), nozzle exit

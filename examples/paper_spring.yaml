@@ -105,10 +105,14 @@ mechanisms:
 
 contact: {mode: record}
 
+# No tip-off-rate requirement here: with both stages spinning at 6 pi rad/s, any coning
+# theta shows in body axes as a transverse rate sqrt(q^2 + r^2) = theta p Ix / Iy (eq 30),
+# e.g. 1 deg of upper-stage coning is 4.7 deg/s. For a spinning stage the coning angle is
+# the quantity to bound.
 requirements:
   - {name: clearance, min_clearance: 5 cm}
-  - {name: tipoff, max_tipoff_rate: 2 deg/s, body: upper}
   - {name: coning, max_coning: 5 deg, body: lower}
+  - {name: coning, max_coning: 5 deg, body: upper}
   # CGs 3 m apart at t = 0; 0.75 m/s for ~1.9 s adds ~1.4 m
   - {name: distance, min_distance: 4 m, at: 2 s}
 

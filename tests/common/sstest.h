@@ -45,7 +45,7 @@ typedef struct sstRun {
 	ssRunOutcome out;
 } sstRun;
 
-static int sst_header(void *c, int n, const char *const *names)
+static inline int sst_header(void *c, int n, const char *const *names)
 {
 	sstRun *r = c;
 	r->cols = n;
@@ -54,7 +54,7 @@ static int sst_header(void *c, int n, const char *const *names)
 	return 0;
 }
 
-static int sst_row(void *c, const double *v)
+static inline int sst_row(void *c, const double *v)
 {
 	sstRun *r = c;
 	if (r->rows == r->cap) {
@@ -66,7 +66,7 @@ static int sst_row(void *c, const double *v)
 	return 0;
 }
 
-static void sst_free(sstRun *r)
+static inline void sst_free(sstRun *r)
 {
 	for (int i = 0; i < r->cols; ++i) free(r->names[i]);
 	free(r->names);
@@ -75,7 +75,7 @@ static void sst_free(sstRun *r)
 }
 
 /** Column index by exact name ("lower.p[rad/s]"), -1 when absent. */
-static int sst_col(const sstRun *r, const char *name)
+static inline int sst_col(const sstRun *r, const char *name)
 {
 	for (int i = 0; i < r->cols; ++i)
 		if (!strcmp(r->names[i], name)) return i;
@@ -83,10 +83,10 @@ static int sst_col(const sstRun *r, const char *name)
 	return -1;
 }
 
-static double sst_at(const sstRun *r, int row, int col) { return r->data[(size_t)row * (size_t)r->cols + (size_t)col]; }
+static inline double sst_at(const sstRun *r, int row, int col) { return r->data[(size_t)row * (size_t)r->cols + (size_t)col]; }
 
 /** Writes text to a new temporary .yaml file; returns its path (static buffer per call site). */
-static char *sst_write_temp(const char *text)
+static inline char *sst_write_temp(const char *text)
 {
 	char *path = strdup("/tmp/sstest_XXXXXX.yaml");
 	int fd = mkstemps(path, 5);
@@ -101,7 +101,7 @@ static char *sst_write_temp(const char *text)
 }
 
 /** Loads a scenario, printing diagnostics; NULL on failure. */
-static ssScenario *sst_load(const char *path, ssRegistry *reg)
+static inline ssScenario *sst_load(const char *path, ssRegistry *reg)
 {
 	ssDiag d;
 	ssDiag_Init(&d);
@@ -112,7 +112,7 @@ static ssScenario *sst_load(const char *path, ssRegistry *reg)
 }
 
 /** Runs s, keeping every output row. Returns 0 when the run succeeded. */
-static int sst_run(const ssScenario *s, sstRun *r)
+static inline int sst_run(const ssScenario *s, sstRun *r)
 {
 	memset(r, 0, sizeof *r);
 	ssRecorder rec = {.context = r, .header = sst_header, .row = sst_row};
@@ -129,7 +129,7 @@ static int sst_run(const ssScenario *s, sstRun *r)
 }
 
 /** Overwrites value idx of parameter `param` of plugin use u (integrator or model). */
-static int sst_set(ssPluginUse *u, const char *param, int idx, double v)
+static inline int sst_set(ssPluginUse *u, const char *param, int idx, double v)
 {
 	const ssPluginDescriptor *d = u->plugin->desc;
 	for (int i = 0; i < d->paramCount; ++i)

@@ -24,7 +24,7 @@ typedef struct gtScene {
 	double dcm[2][3][3];
 } gtScene;
 
-static ssGeomPart gt_part(ssShapeKind kind, double d0, double d1, double d2)
+static inline ssGeomPart gt_part(ssShapeKind kind, double d0, double d1, double d2)
 {
 	ssGeomPart p;
 	memset(&p, 0, sizeof p);
@@ -36,21 +36,22 @@ static ssGeomPart gt_part(ssShapeKind kind, double d0, double d1, double d2)
 	return p;
 }
 
-static void gt_eye(double R[3][3])
+static inline void gt_eye(double R[3][3])
 {
 	memset(R, 0, 9 * sizeof(double));
 	R[0][0] = R[1][1] = R[2][2] = 1;
 }
 
-static void gt_euler(const double e[3], double R[3][3])
+static inline void gt_euler(const double e[3], double R[3][3])
 {
-	double q[4];
+	double q[4], M[3][3];
 	ssQuat_FromEuler(e, q);
-	ssQuat_ToDcm(q, R);
+	ssQuat_ToDcm(q, M);
+	memcpy(R, M, sizeof M);
 }
 
 /** Rotation by angle about unit axis (Rodrigues). */
-static void gt_axis_angle(const double ax[3], double ang, double R[3][3])
+static inline void gt_axis_angle(const double ax[3], double ang, double R[3][3])
 {
 	double n = sqrt(ax[0] * ax[0] + ax[1] * ax[1] + ax[2] * ax[2]);
 	double x = ax[0] / n, y = ax[1] / n, z = ax[2] / n, c = cos(ang), s = sin(ang), t = 1 - c;
@@ -61,7 +62,7 @@ static void gt_axis_angle(const double ax[3], double ang, double R[3][3])
 }
 
 /** Two bodies with na and nb parts; body poses identity at the origin until set. */
-static gtScene *gt_scene(int na, const ssGeomPart *pa, int nb, const ssGeomPart *pb)
+static inline gtScene *gt_scene(int na, const ssGeomPart *pa, int nb, const ssGeomPart *pb)
 {
 	gtScene *t = calloc(1, sizeof *t);
 	t->s.path = (char *)"test.yaml";
@@ -92,7 +93,7 @@ static gtScene *gt_scene(int na, const ssGeomPart *pa, int nb, const ssGeomPart 
 	return t;
 }
 
-static void gt_free(gtScene *t)
+static inline void gt_free(gtScene *t)
 {
 	if (t) {
 		ssGeometry_Destroy(t->g);
@@ -100,7 +101,7 @@ static void gt_free(gtScene *t)
 	}
 }
 
-static double gt_query(gtScene *t, ssClearance *c)
+static inline double gt_query(gtScene *t, ssClearance *c)
 {
 	ssClearance tmp;
 	if (!c)
@@ -109,7 +110,7 @@ static double gt_query(gtScene *t, ssClearance *c)
 	return c->distance;
 }
 
-static void gt_set(gtScene *t, int b, double x, double y, double z)
+static inline void gt_set(gtScene *t, int b, double x, double y, double z)
 {
 	t->pos[b][0] = x;
 	t->pos[b][1] = y;

@@ -273,15 +273,16 @@ static void test_continuity(void **st)
 	ssGeomPart skirt = gt_part(SS_SHAPE_TUBE, ri, ro, L), s = gt_part(SS_SHAPE_SPHERE, rs, 0, 0);
 	gtScene *t = gt_scene(1, &skirt, 1, &s);
 	assert_non_null(t);
-	const double th = 0.37, ds = 2e-4;
+	const double th = 0.37, ds = 1e-4;
 	double prev = 0, maxErr = 0;
 	int signChanges = 0;
 	for (int k = 0; k <= 1000; ++k) {
-		double rc = 0.45 + k * ds; /* 0.45 .. 0.65: crosses contact at rc = ri - rs = 0.5 */
+		double rc = 0.45 + k * ds; /* 0.45 .. 0.55: crosses contact at rc = ri - rs = 0.5 */
 		gt_set(t, 1, 0.1, rc * cos(th), rc * sin(th));
 		double v = gt_query(t, NULL);
 		/* a sphere against the bore: the gap (or overshoot) is ri - rs - rc on both sides
-		 * while the overshoot is below the wall thickness */
+		 * while the overshoot (here <= 5 cm) is below the wall thickness (10 cm) and the
+		 * centre stays in the bore (docs/contact.md: deeper is not continuous) */
 		double ref = ri - rs - rc;
 		if (fabs(v - ref) > maxErr)
 			maxErr = fabs(v - ref);

@@ -1,3 +1,13 @@
 ss_add_test(mc_random SOURCES test_random.c TIMEOUT 60)
 ss_add_test(mc_stats SOURCES test_stats.c TIMEOUT 60)
 ss_add_test(mc_sampling SOURCES test_sampling.c TIMEOUT 60)
+
+# The test plugin that crashes or hangs on chosen samples: a MODULE without the lib prefix,
+# in a folder of its own that the test scenario names in plugin_paths (never installed).
+add_library(mc_probe MODULE mc_probe.c)
+set_target_properties(mc_probe PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
+                      LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/probe_plugins)
+target_link_libraries(mc_probe PRIVATE stagesep_headers m)
+ss_add_test(mc_campaign SOURCES test_campaign.c TIMEOUT 600)
+target_compile_definitions(mc_campaign PRIVATE MC_PROBE_DIR="${CMAKE_CURRENT_BINARY_DIR}/probe_plugins")
+add_dependencies(mc_campaign mc_probe)

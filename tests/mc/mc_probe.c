@@ -5,6 +5,7 @@
  * trigger < hang_below. The test picks the thresholds from the campaign's draws so that
  * exactly one run crashes and exactly one hangs.
  */
+#define _POSIX_C_SOURCE 200809L
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>

@@ -175,7 +175,9 @@ static void euler_dcm(double phi, double th, double psi, double R[3][3])
 }
 
 /* Total linear momentum P and angular momentum H about E's origin at history row i, plus
- * the scales S_P = sum m |v| and S_H = sum (|r x m v| + |I w|) the errors are relative to. */
+ * the scales the errors are relative to: S_P = sum m |v| and S_H = sum (|r| |m v| + |I w|).
+ * S_H bounds each term's magnitude, so a relative error e in the states gives an error of
+ * at most ~2 e S_H in H (even where r x m v itself vanishes, as for motion along the axis). */
 static void momentum(const History *h, int i, double P[3], double H[3], double *SP, double *SH)
 {
 	static const char *names[2] = {"lower", "upper"};
@@ -205,7 +207,8 @@ static void momentum(const History *h, int i, double P[3], double H[3], double *
 			H[k] += rxv[k] + hE[k];
 		}
 		*SP += m[b] * sqrt(vE[0] * vE[0] + vE[1] * vE[1] + vE[2] * vE[2]);
-		*SH += sqrt(rxv[0] * rxv[0] + rxv[1] * rxv[1] + rxv[2] * rxv[2]) +
+		*SH += sqrt(s[0] * s[0] + s[1] * s[1] + s[2] * s[2]) * m[b] *
+		           sqrt(vE[0] * vE[0] + vE[1] * vE[1] + vE[2] * vE[2]) +
 		       sqrt(hE[0] * hE[0] + hE[1] * hE[1] + hE[2] * hE[2]);
 	}
 }
@@ -323,12 +326,14 @@ static void test_spring_symmetric(void **state)
  * translate only, all springs extend together): mu s'' = K (s0 - s), K = sum k_i, so spring
  * i delivers J_i = k_i s0 sqrt(mu / K) over the quarter period T = (pi/2) sqrt(mu/K), and
  *     delta omega_b = I_b^-1 sum r_bi x (J_i x_hat),  delta omega_a = -I_a^-1 sum r_ai x (J_i x_hat).
- * What the estimate neglects: the bodies' rotation during the stroke changes each spring's
- * extension by ~ d theta; relative to the moment that drives it this is
- *     eps = d theta / (s0 dk/k) ~ d^2 k T^2 / (2 I) = pi^2 d^2 mu / (32 I)
- * (independent of k). With d = 0.1 m it is 6.2e-3 for the upper stage (I = 200) and 5e-5
- * for the lower. Tolerance: 3 eps relative (the neglected term, with a factor 3 for the
- * cruder parts of the order estimate), i.e. 1.9 % upper, 1.5e-4 lower. No spin here: spin
+ * What the estimate neglects: the RELATIVE rotation theta of the two bodies during the
+ * stroke changes each spring's extension by ~ d theta, and so the force difference that
+ * drives the rotation; relative to it this is
+ *     eps = d theta / (s0 dk/k) ~ d^2 k T^2 / 2 (1/I_a + 1/I_b) = pi^2 d^2 mu / 32 (1/I_a + 1/I_b)
+ * (independent of k). The springs are shared, so the same eps applies to both bodies' rates.
+ * With d = 0.1 m it is 6.2e-3 (the upper stage's I = 200 dominates). Tolerance: 3 eps
+ * relative (the neglected term, with a factor 3 for the cruder parts of the order
+ * estimate), i.e. 1.9 % for both bodies. No spin here: spin
  * would turn the tip-off into precession and the estimate is for the rates right after the
  * stroke. */
 static void test_spring_tipoff(void **state)
@@ -366,7 +371,7 @@ static void test_spring_tipoff(void **state)
 		Ma[1] -= rz * J, Ma[2] += ry * J;
 	}
 	double wb[2] = {Mb[1] / ItUp, Mb[2] / ItUp}, wa[2] = {Ma[1] / ItLo, Ma[2] / ItLo};
-	double epsU = PI * PI * d * d * mu / (32 * ItUp), epsL = PI * PI * d * d * mu / (32 * ItLo);
+	double epsU = PI * PI * d * d * mu / 32 * (1 / ItUp + 1 / ItLo), epsL = epsU;
 	const double *gb = &r.out.final[1].rate[1], *ga = &r.out.final[0].rate[1];
 	for (int k = 0; k < 2; ++k) {
 		printf("    upper %c: %.6e rad/s, estimate %.6e (rel %.2e, bound %.2e); lower %.6e vs %.6e (rel %.2e, bound "
@@ -483,12 +488,18 @@ static void test_bolts_symmetric(void **state)
 /* Bolt 5 late by 1 ms. Between the pulses (bolts 0-4 over 1.0-1.4 ms, bolt 5 over
  * 2.0-2.4 ms) each body carries the angular impulse of the five bolts, which is minus bolt
  * 5's: delta omega_b = -I_b^-1 r_b5 x (I x_hat), delta omega_a = +I_a^-1 r_a5 x (I x_hat),
- * magnitude d I / I_t = 0.3 rad/s for the upper stage. Tolerance 1e-6 relative: the force
- * stays on its line in E and the moment arm changes only at second order in the rotation
- * during the 0.4 ms pulse (theta ~ 0.3 x 4e-4 = 1.2e-4 rad -> 1.4e-8), plus the rtol 1e-10
- * global error. After bolt 5 fires, the angular impulses cancel again: the remaining tip-off
- * comes from the rotation over the 1 ms gap, first order in theta ~ 3e-4, so it must be below
- * 1e-3 of the mid-phase rate. */
+ * magnitude d I / I_t = 0.3 rad/s for the upper stage.
+ * Neglected: the force line is body a's (the bolt sits on a), so it follows a's rotation:
+ * (1) its tilt theta_a gives the force on b a lateral part theta_a F with the axial lever
+ * arm |x_b| from b's CG; (2) a's rotation moves the line's lateral position by |x_a|
+ * theta_a. Relative to the moment arm d this is at most (|x_a| + |x_b|) / d * theta_a with
+ * theta_a <= delta omega_a * duration = 1.95e-3 x 4e-4: 3.9e-6 for the upper stage (for a
+ * itself the force stays on its own x axis and point: exact). b's own rotation leaves the
+ * moment unchanged to first order (r and F rotate together, the axis is along M), second
+ * order is (0.3 x 4e-4)^2 ~ 1e-8, the rtol 1e-10 global error smaller still. Tolerance:
+ * 3 x 3.9e-6 = 1.2e-5 relative for the upper stage; 1e-8 for the lower (integration
+ * error only). After bolt 5 fires, the angular impulses cancel again up to the same
+ * first-order terms: the remaining tip-off must be below 1e-3 of the mid-phase rate. */
 static void test_bolt_late(void **state)
 {
 	(void)state;
@@ -511,8 +522,8 @@ static void test_bolt_late(void **state)
 	for (int k = 0; k < 2; ++k) {
 		printf("    t = 1.7 ms: upper %c %.10e (pred %.10e), lower %.10e (pred %.10e)\n", "qr"[k], gb[k], wb[k], ga[k],
 		       wa[k]);
-		assert_true(fabs(gb[k] - wb[k]) <= 1e-6 * nb);
-		assert_true(fabs(ga[k] - wa[k]) <= 1e-6 * na);
+		assert_true(fabs(gb[k] - wb[k]) <= 1.2e-5 * nb);
+		assert_true(fabs(ga[k] - wa[k]) <= 1e-8 * na);
 	}
 	double finU = hypot(r.out.final[1].rate[1], r.out.final[1].rate[2]);
 	double finL = hypot(r.out.final[0].rate[1], r.out.final[0].rate[2]);

@@ -10,19 +10,19 @@
  */
 #include "sstest.h"
 
-static const char *stepScenario =
-	"name: breakpoint\n"
-	"time: {end: 1 s, output_step: 0.5 s}\n"
-	"integrator: {plugin: %s}\n"
-	"bodies:\n"
-	"  - {name: block, mass: 10 kg, inertia: {Ix: 1, Iy: 1, Iz: 1}}\n"
-	"forces:\n"
-	"  - {plugin: testkit, body: block, force: [100, 0, 0], t_on: 0.123456 s, declare_breakpoint: %s}\n";
+#define STEPSCENARIO \
+	"name: breakpoint\n" \
+	"time: {end: 1 s, output_step: 0.5 s}\n" \
+	"integrator: {plugin: %s}\n" \
+	"bodies:\n" \
+	"  - {name: block, mass: 10 kg, inertia: {Ix: 1, Iy: 1, Iz: 1}}\n" \
+	"forces:\n" \
+	"  - {plugin: testkit, body: block, force: [100, 0, 0], t_on: 0.123456 s, declare_breakpoint: %s}\n"
 
 static double finalX(ssRegistry *reg, const char *integrator, const char *declare, double step)
 {
 	char text[2048];
-	snprintf(text, sizeof text, stepScenario, integrator, declare);
+	snprintf(text, sizeof text, STEPSCENARIO, integrator, declare);
 	char *path = sst_write_temp(text);
 	ssScenario *s = sst_load(path, reg);
 	double x = NAN;

@@ -12,20 +12,20 @@
 
 #include "body/rigidbody.h"
 
-static const char *axisymScenario =
-	"name: axisym\n"
-	"time: {end: 10 s, output_step: 10 ms}\n"
-	"integrator: {plugin: %s}\n"
-	"bodies:\n"
-	"  - name: lower\n"
-	"    mass: 2000 kg\n"
-	"    inertia: {Ix: 2500, Iy: 25000, Iz: 25000, Ixy: 0, Ixz: 0, Iyz: 0}\n"
-	"    initial: {rate: [18.84955592153876, 0.1, -0.05]}\n";
+#define AXISYMSCENARIO \
+	"name: axisym\n" \
+	"time: {end: 10 s, output_step: 10 ms}\n" \
+	"integrator: {plugin: %s}\n" \
+	"bodies:\n" \
+	"  - name: lower\n" \
+	"    mass: 2000 kg\n" \
+	"    inertia: {Ix: 2500, Iy: 25000, Iz: 25000, Ixy: 0, Ixz: 0, Iyz: 0}\n" \
+	"    initial: {rate: [18.84955592153876, 0.1, -0.05]}\n"
 
 static void axisymmetric(ssRegistry *reg, const char *integrator, double rtolOrStep, double tol)
 {
 	char text[2048];
-	snprintf(text, sizeof text, axisymScenario, integrator);
+	snprintf(text, sizeof text, AXISYMSCENARIO, integrator);
 	char *path = sst_write_temp(text);
 	ssScenario *s = sst_load(path, reg);
 	SST_CHECK(s != NULL, "scenario loads");
@@ -118,14 +118,20 @@ static void asymmetricProducts(ssRegistry *reg)
 int main(void)
 {
 	ssRegistry *reg = ssCreateRegistry(1);
-	/* Tolerances: dopri5 at rtol 1e-11 keeps the local error per step near 1e-11 of the rates
-	 * (0.1 rad/s); over ~27 precession cycles the global phase error stays under 1e-8 rad/s.
-	 * rk4 at h = 1 ms: the global error is ~ (lambda h)^4 / 120 * lambda t * |w_t| and the
-	 * spin p h = 0.019 rad per step dominates the quaternion part; the rates themselves stay
-	 * within 1e-9 rad/s (measured ~1e-11): 1e-8 leaves margin, but is 1e-7 of the rate and
-	 * would catch any O(h^2) or sign error at once. */
+	/* dopri5 at rtol 1e-11 keeps the local error per step near 1e-11 of the rates (0.1 rad/s);
+	 * over ~27 precession cycles the global phase error stays under 1e-8 rad/s (measured
+	 * 5e-11).
+	 * rk4 at h = 1 ms: for the linear rotation of the transverse rate at lambda, RK4's
+	 * amplification factor has the exact modulus to O(h^6) and a phase error of
+	 * (lambda h)^5 / 120 per step; over t / h steps the transverse rate |w_t| is off by
+	 * |w_t| (lambda h)^5 / 120 * t / h = 0.112 * 1.17e-11 * 1e4 = 1.3e-8 rad/s. The bound is
+	 * 1.5 times that prediction: a lower-order error (or a wrong sign in the gyroscopic
+	 * term) is orders of magnitude larger. */
+	const double lambda = (2500.0 - 25000.0) / 25000.0 * 18.84955592153876, h = 1e-3;
+	const double predicted = hypot(0.1, 0.05) * pow(fabs(lambda) * h, 5) / 120.0 * 10.0 / h;
+	printf("info rk4 predicted transverse-rate error %.3g rad/s\n", predicted);
 	axisymmetric(reg, "dopri5", 1e-11, 1e-8);
-	axisymmetric(reg, "rk4", 1e-3, 1e-8);
+	axisymmetric(reg, "rk4", h, 1.5 * predicted);
 	asymmetricProducts(reg);
 	ssRegistry_Destroy(reg);
 	if (sst_failures) fprintf(stderr, "%d failure(s)\n", sst_failures);

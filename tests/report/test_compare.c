@@ -120,9 +120,11 @@ static int tool(const char *cwd, const char *errFile, const char *const *args)
 	argv[n++] = SS_TOOL;
 	for (; *args && n < 15; ++args) argv[n++] = *args;
 	argv[n] = NULL;
-	ssSpawnOptions so = {cwd, NULL, errFile, 600};
+	char *errPath = ssPathJoin(cwd, errFile); /* opened before the child enters cwd */
+	ssSpawnOptions so = {cwd, NULL, errPath, 600};
 	char why[512];
 	int rc = ssSpawn_Run(argv, &so, why, sizeof why);
+	free(errPath);
 	if (rc < 0) fprintf(stderr, "%s: %s\n", SS_TOOL, why);
 	return rc;
 }

@@ -291,7 +291,9 @@ int main(void)
 	      "clearance not in cm");
 	CHECK(contains(run, "figures/relative_distance.gp", "time (s)"), "no time axis label");
 	/* the requirement lines come from summary.json: 3 cm clearance, 0.00436 rad/s = 0.2498 deg/s */
-	CHECK(contains(run, "figures/clearance.gp", "first 3 to graph 1"), "no clearance requirement line");
+	CHECK(contains(run, "figures/clearance.gp", "3 with lines lw 2 dt 2") &&
+	          contains(run, "figures/clearance.gp", "requirement 3 cm"),
+	      "no clearance requirement line");
 	CHECK(contains(run, "figures/tipoff.gp", "requirement 0.2498 deg/s"), "no tip-off requirement line");
 	/* report.md: what was run, the results, the verdicts, the figures */
 	CHECK(contains(run, "report.md", "springdemo") && contains(run, "report.md", "dopri5"), "report: what was run");

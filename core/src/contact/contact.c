@@ -341,19 +341,20 @@ static double brentMin(MerCtx *m, double a, double b, double tol, double *xmin)
 }
 
 /* Depth of S into the wedge W(theta): the smaller of libccd's refined penetration and the
- * radial separating-axis depth along e_theta (h_S(e_theta) - ri: the overshoot through the
- * bore wall). Both are upper bounds of the true depth. -1 when they do not intersect. */
+ * radial separating-axis depth along e_theta, h_S(e_theta) - ri (the overshoot through the
+ * bore wall). Both are upper bounds of the true depth. Where S misses W the radial value
+ * (<= 0) is returned, so the function stays continuous in theta for the search. */
 static double wedgeDepth(Ctx *c, const ssCvx *S, const Tube *T, double theta, double n[3], double pos[3])
 {
 	ssCvx w;
 	tubeWedge(T, theta, &w);
-	double d = -1;
-	if (penetrate(c, S, &w, &d, n, pos) != 0)
-		return -1;
 	double el[3] = {0, cos(theta), sin(theta)}, e[3], pa[3], pb[3];
 	matvec(T->R, el, e);
 	double hr = ssCvx_SepDepth(S, &w, e, pa, pb);
-	if (hr < d) {
+	double d = HUGE_VAL;
+	if (hr > 0 && penetrate(c, S, &w, &d, n, pos) != 0)
+		d = HUGE_VAL;
+	if (hr <= d) {
 		d = hr;
 		memcpy(n, e, sizeof e);
 		for (int k = 0; k < 3; ++k)
@@ -376,7 +377,7 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 		/* inside the bore: deepest tangent wedge over theta */
 		const int N = SS_TUBE_SAMPLES;
 		const double dth = 2 * SS_PI / N;
-		double bestTh = thetaHint, best = -1;
+		double bestTh = thetaHint, best = -HUGE_VAL;
 		for (int k = -1; k < N; ++k) {
 			if (k >= 0 && fs[k] > 0)
 				continue;
@@ -393,7 +394,7 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 		/* golden-section refinement of the maximum in [best - dth, best + dth] */
 		double a = bestTh - dth, b = bestTh + dth;
 		const double g = 0.6180339887498949;
-		for (int it = 0; it < 30 && best >= 0; ++it) {
+		for (int it = 0; it < 40; ++it) {
 			double x1 = b - g * (b - a), x2 = a + g * (b - a);
 			double n1[3], n2[3], p1[3], p2[3];
 			double f1 = wedgeDepth(c, S, T, x1, n1, p1), f2 = wedgeDepth(c, S, T, x2, n2, p2);

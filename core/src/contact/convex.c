@@ -306,6 +306,19 @@ static void closestTriangle(const Vert *va, const Vert *vb, const Vert *vc, Simp
 		out->lambda[1] = vb_ / den;
 		out->lambda[2] = vc_ / den;
 		out->lambda[0] = 1 - out->lambda[1] - out->lambda[2];
+		/* Interior: the barycentrics of a sliver triangle carry an error ~ eps / area^2,
+		 * far too much near contact; the projection onto the plane through the normal
+		 * (a cross product, accurate) gives the closest point itself to full precision. */
+		double n[3];
+		cross3(ab, ac, n);
+		double nn = dot3(n, n);
+		if (nn > 0) {
+			double k = dot3(n, a) / nn;
+			for (int q = 0; q < 3; ++q)
+				v[q] = k * n[q];
+			(void)bc;
+			return;
+		}
 	}
 done:
 	for (int k = 0; k < 3; ++k)

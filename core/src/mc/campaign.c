@@ -18,6 +18,9 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/stat.h>
+#ifdef __linux__
+#include <sys/prctl.h>
+#endif
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -326,6 +329,7 @@ static int startRun(Campaign *c, Slot *sl, long index)
 	if (pipe(p) != 0) return -1;
 	fflush(stdout);
 	fflush(stderr);
+	pid_t parent = getpid();
 	pid_t pid = fork();
 	if (pid < 0) {
 		close(p[0]);
@@ -333,6 +337,13 @@ static int startRun(Campaign *c, Slot *sl, long index)
 		return -1;
 	}
 	if (pid == 0) {
+#ifdef __linux__
+		/* a worker never outlives its driver (kill -9 of the driver, then --resume) */
+		prctl(PR_SET_PDEATHSIG, SIGKILL);
+		if (getppid() != parent) _exit(72);
+#else
+		(void)parent;
+#endif
 		close(p[0]);
 		if (c->runsFd >= 0) close(c->runsFd);
 		for (int j = 0; j < c->J; ++j)

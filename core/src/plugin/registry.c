@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <dlfcn.h>
+#include <stdarg.h>
 #include <errno.h>
 #include <limits.h>
 #include <math.h>
@@ -20,7 +21,26 @@ struct ssRegistry {
 	int scanned; /* all folders scanned (LoadAll) */
 	int dupCount;
 	char **dupNames; /* plugin names offered by more than one file: never used */
+	ssDiag refusals; /* every file refused so far, once each, with the reason */
 };
+
+/* A refusal goes to the caller's diag and is remembered, so a later lookup of a missing
+ * plugin can still say why a file on the path did not load. */
+__attribute__((format(printf, 4, 5))) static void refuse(ssRegistry *reg, ssDiag *diag, const char *file,
+                                                        const char *fmt, ...)
+{
+	char msg[1024];
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(msg, sizeof msg, fmt, ap);
+	va_end(ap);
+	ssDiag_Add(diag, SS_DIAG_ERROR, file, 0, 0, NULL, "%s", msg);
+	for (int i = 0; i < reg->refusals.count; ++i)
+		if (!strcmp(reg->refusals.items[i].message, msg) && reg->refusals.items[i].file &&
+		    !strcmp(reg->refusals.items[i].file, file))
+			return;
+	ssDiag_Add(&reg->refusals, SS_DIAG_ERROR, file, 0, 0, NULL, "%s", msg);
+}
 
 static char defaultFolder[PATH_MAX];
 
@@ -63,6 +83,7 @@ void ssRegistry_Destroy(ssRegistry *reg)
 	free(reg->folders);
 	for (int i = 0; i < reg->dupCount; ++i) free(reg->dupNames[i]);
 	free(reg->dupNames);
+	ssDiag_Free(&reg->refusals);
 	free(reg);
 }
 
@@ -196,7 +217,7 @@ const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssD
 {
 	char real[PATH_MAX];
 	if (!realpath(file, real)) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, file, 0, 0, NULL, "cannot open plugin: %s", strerror(errno));
+		refuse(reg, diag, file, "cannot open plugin: %s", strerror(errno));
 		return NULL;
 	}
 	for (int i = 0; i < reg->count; ++i)
@@ -206,14 +227,14 @@ const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssD
 	void *h = dlopen(real, RTLD_NOW | RTLD_LOCAL);
 	if (!h) {
 		const char *e = dlerror();
-		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "not a loadable shared object: %s", e ? e : "unknown dlopen error");
+		refuse(reg, diag, real, "not a loadable shared object: %s", e ? e : "unknown dlopen error");
 		return NULL;
 	}
 	dlerror();
 	void *sym = dlsym(h, SS_ENTRY_SYMBOL);
 	const char *e = dlerror();
 	if (e || !sym) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "no entry symbol '%s': %s", SS_ENTRY_SYMBOL,
+		refuse(reg, diag, real, "no entry symbol '%s': %s", SS_ENTRY_SYMBOL,
 		           e ? e : "symbol is NULL");
 		dlclose(h);
 		return NULL;
@@ -222,13 +243,13 @@ const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssD
 	memcpy(&entry, &sym, sizeof entry); /* object pointer to function pointer (POSIX) */
 	const ssPluginDescriptor *d = entry();
 	if (!d) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "entry symbol '%s' returned NULL", SS_ENTRY_SYMBOL);
+		refuse(reg, diag, real, "entry symbol '%s' returned NULL", SS_ENTRY_SYMBOL);
 		dlclose(h);
 		return NULL;
 	}
 	/* The ABI version is read before anything else in the descriptor. */
 	if (d->abiVersion != SS_ABI_VERSION) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL,
+		refuse(reg, diag, real,
 		           "ABI version mismatch: plugin was built for ABI %u, this stagesep has ABI %u; rebuild the plugin",
 		           d->abiVersion, SS_ABI_VERSION);
 		dlclose(h);
@@ -236,7 +257,7 @@ const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssD
 	}
 	char why[512];
 	if (ssValidateDescriptor(d, why, sizeof why) != 0) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "bad descriptor: %s", why);
+		refuse(reg, diag, real, "bad descriptor: %s", why);
 		dlclose(h);
 		return NULL;
 	}
@@ -247,7 +268,7 @@ const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssD
 			reg->dupNames = nd;
 			reg->dupNames[reg->dupCount++] = strdup(d->name);
 		}
-		ssDiag_Add(diag, SS_DIAG_ERROR, real, 0, 0, NULL, "duplicate plugin name '%s': already loaded from %s",
+		refuse(reg, diag, real, "duplicate plugin name '%s': already loaded from %s",
 		           d->name, dup->file);
 		dlclose(h);
 		return NULL;
@@ -325,28 +346,31 @@ int ssRegistry_LoadAll(ssRegistry *reg, ssDiag *diag)
 
 const ssLoadedPlugin *ssRegistry_Find(ssRegistry *reg, const char *name, ssDiag *diag)
 {
-	/* Every folder is scanned once, so that two files offering the same plugin name are
-	 * found: the scenario is then refused rather than run with whichever came first.
-	 * Problems with unrelated files are warnings; they may explain a missing plugin. */
-	ssDiag local;
-	ssDiag_Init(&local);
-	if (!reg->scanned) ssRegistry_LoadAll(reg, &local);
-	const ssLoadedPlugin *p = findLoaded(reg, name);
-	char dupKey[300];
-	snprintf(dupKey, sizeof dupKey, "duplicate plugin name '%s'", name);
-	for (int i = 0; i < local.count; ++i) {
-		const ssDiagItem *it = &local.items[i];
-		int dup = strstr(it->message, dupKey) != NULL;
-		if (dup || !p)
-			ssDiag_Add(diag, dup ? SS_DIAG_ERROR : SS_DIAG_WARNING, it->file, it->line, it->column, it->path, "%s",
-			           it->message);
+	/* Every folder is scanned (once), so that two files offering the same plugin name are
+	 * found: the scenario is then refused rather than run with whichever came first. */
+	if (!reg->scanned) {
+		ssDiag local;
+		ssDiag_Init(&local);
+		ssRegistry_LoadAll(reg, &local);
+		ssDiag_Free(&local); /* kept in reg->refusals */
 	}
-	ssDiag_Free(&local);
+	const ssLoadedPlugin *p = findLoaded(reg, name);
 	for (int i = 0; i < reg->dupCount; ++i)
 		if (!strcmp(reg->dupNames[i], name)) {
+			for (int k = 0; k < reg->refusals.count; ++k) {
+				const ssDiagItem *it = &reg->refusals.items[k];
+				char key[300];
+				snprintf(key, sizeof key, "duplicate plugin name '%s'", name);
+				if (strstr(it->message, key)) ssDiag_Add(diag, SS_DIAG_ERROR, it->file, 0, 0, NULL, "%s", it->message);
+			}
 			ssDiag_Add(diag, SS_DIAG_ERROR, p ? p->file : NULL, 0, 0, NULL,
 			           "plugin '%s' is offered by more than one file on the plugin path; remove one", name);
 			return NULL;
+		}
+	if (!p) /* the refused files may explain why it is missing */
+		for (int k = 0; k < reg->refusals.count; ++k) {
+			const ssDiagItem *it = &reg->refusals.items[k];
+			ssDiag_Add(diag, SS_DIAG_WARNING, it->file, 0, 0, NULL, "%s", it->message);
 		}
 	return p;
 }

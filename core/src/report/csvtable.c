@@ -49,6 +49,17 @@ static int splitLine(char *line, char **fields, int maxFields)
 	return n;
 }
 
+/* Number of fields of a line, without changing it (quotes respected). */
+static int countFields(const char *line)
+{
+	int n = 1, quoted = 0;
+	for (const char *p = line; *p; ++p) {
+		if (*p == '"') quoted = !quoted;
+		else if (*p == ',' && !quoted) ++n;
+	}
+	return n;
+}
+
 static char *trim(char *s)
 {
 	while (*s == ' ' || *s == '\t') ++s;
@@ -91,7 +102,7 @@ int ssCsv_Read(const char *path, ssCsvTable *t, char *why, size_t whySize)
 		free(buf);
 		return -1;
 	}
-	int nf = splitLine(line, NULL, 0);
+	int nf = countFields(line);
 	char **fields = calloc((size_t)nf + 1, sizeof *fields);
 	t->names = calloc((size_t)nf, sizeof *t->names);
 	if (!fields || !t->names) goto nomem;
@@ -110,7 +121,8 @@ int ssCsv_Read(const char *path, ssCsvTable *t, char *why, size_t whySize)
 		++lineNo;
 		char *l = trim(line);
 		if (!*l) continue;
-		int n = splitLine(l, fields, nf);
+		int n = countFields(l);
+		if (n == nf) splitLine(l, fields, nf);
 		if (n != nf) {
 			snprintf(why, whySize, "%s:%d: %d cells, the header has %d", path, lineNo, n, nf);
 			free(fields);

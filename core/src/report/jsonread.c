@@ -4,9 +4,11 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 struct fy_document *ssJsonRead_File(const char *path)
 {
+	if (access(path, R_OK) != 0) return NULL; /* libfyaml would print its own complaint */
 	struct fy_parse_cfg cfg;
 	memset(&cfg, 0, sizeof cfg);
 	cfg.flags = FYPCF_QUIET;

@@ -232,6 +232,7 @@ typedef struct GpClauses {
 	char *text;
 	size_t len, cap;
 	int count;
+	int nonData; /* clauses that are not data (requirement lines) */
 } GpClauses;
 
 static void clauseAdd(GpClauses *c, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -273,7 +274,7 @@ static void clauseFree(GpClauses *c)
  * data series is dropped (so every figure written has data). */
 static int gpEnd(Gp *g, GpClauses *c, ssFigureList *figs)
 {
-	if (c->count == 0) {
+	if (c->count - c->nonData <= 0) {
 		ssAtomic_Abort(&g->af);
 		clauseFree(c);
 		return 0;
@@ -358,19 +359,26 @@ static int series(GpClauses *c, const char *file, const ssCsvTable *t, const cha
 {
 	if (!hasData(t, col)) return 0;
 	char f[600], x[400], y[400], tt[300];
-	clauseAdd(c, "%s using %s:%s with lines lw 2 lc rgb \"%s\"%s title %s", gq(f, sizeof f, file),
-	          colx(x, sizeof x, "time[s]", ""), colx(y, sizeof y, col, cv->factor),
+	/* "axes x1y2" belongs before "with" (gnuplot reads it as a plot option, not a style) */
+	const char *axes = "";
+	if (extra && strncmp(extra, " axes x1y2", 10) == 0) {
+		axes = " axes x1y2";
+		extra += 10;
+	}
+	clauseAdd(c, "%s using %s:%s%s with lines lw 2 lc rgb \"%s\"%s title %s", gq(f, sizeof f, file),
+	          colx(x, sizeof x, "time[s]", ""), colx(y, sizeof y, col, cv->factor), axes,
 	          kPalette[colorIndex % PALETTE_N], extra ? extra : "", gq(tt, sizeof tt, title));
 	return 1;
 }
 
-static void limitLine(Gp *g, double limitSI, const Conv *cv, const char *label)
+/* A requirement as a horizontal line; plotted as a constant function, so that autoscaling
+ * keeps it in view. Not a data series. */
+static void limitLine(GpClauses *c, double limitSI, const Conv *cv, const char *label)
 {
 	if (!isfinite(limitSI)) return;
 	double v = limitSI * cv->scale;
-	gpSet(g, "set arrow from graph 0, first %.10g to graph 1, first %.10g nohead lw 2 lc rgb \"#e41a1c\" dt 2 front", v, v);
-	gpSet(g, "set label \"%s %.4g %s\" at graph 0.01, first %.10g offset 0,0.7 tc rgb \"#e41a1c\" front", label, v,
-	      cv->label, v);
+	clauseAdd(c, "%.10g with lines lw 2 dt 2 lc rgb \"#e41a1c\" title \"%s %.4g %s\"", v, label, v, cv->label);
+	c->nonData++;
 }
 
 static void vlimitLine(Gp *g, double limitSI, const Conv *cv, const char *label)
@@ -487,7 +495,7 @@ static void plotSingle(Ctx *x)
 			sfmt(col, sizeof col, "%s.tipoff[rad/s]", bodies[b]);
 			series(&c, file, &t, col, &ct, bodies[b], b, NULL);
 		}
-		limitLine(&g, lim.maxTipoff, &ct, "requirement");
+		limitLine(&c, lim.maxTipoff, &ct, "requirement");
 		finish(x, &g, &c);
 	}
 	if (begin(x, &g, "coning", "Coning angle per stage", "time (s)", "coning angle (deg)") == 0) {
@@ -496,7 +504,7 @@ static void plotSingle(Ctx *x)
 			sfmt(col, sizeof col, "%s.coning[rad]", bodies[b]);
 			series(&c, file, &t, col, &cc, bodies[b], b, NULL);
 		}
-		limitLine(&g, lim.maxConing, &cc, "requirement");
+		limitLine(&c, lim.maxConing, &cc, "requirement");
 		finish(x, &g, &c);
 	}
 	/* body rates and attitude per stage (Figs 13, 23; 14, 24-26) */
@@ -590,7 +598,7 @@ static void plotSingle(Ctx *x)
 			ssJsonRead_Number(r, "/clearance/min", &vmin);
 			ssJsonRead_Free(doc);
 		}
-		limitLine(&g, lim.minClearance, &ccl, "requirement");
+		limitLine(&c, lim.minClearance, &ccl, "requirement");
 		if (isfinite(tmin) && isfinite(vmin))
 			gpSet(&g, "set label \"min %.4g cm at %.4g s\" at first %.10g, first %.10g point pt 7 ps 1.5 lc rgb \"#000000\" offset 1,-1 front",
 			      vmin * 100.0, tmin, tmin, vmin * 100.0);
@@ -664,9 +672,9 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		}
 		clauseAdd(&c, "%s using %s:%s with lines lw 2 lc rgb \"#08306b\" title \"mean\"", f, tx,
 		          colx(m, sizeof m, cm, cv.factor));
-		if (isClear) limitLine(&g, lim->minClearance, &cv, "requirement");
-		else if (strstr(base, "tipoff")) limitLine(&g, lim->maxTipoff, &cv, "requirement");
-		else if (strstr(base, "coning")) limitLine(&g, lim->maxConing, &cv, "requirement");
+		if (isClear) limitLine(&c, lim->minClearance, &cv, "requirement");
+		else if (strstr(base, "tipoff")) limitLine(&c, lim->maxTipoff, &cv, "requirement");
+		else if (strstr(base, "coning")) limitLine(&c, lim->maxConing, &cv, "requirement");
 		finish(x, &g, &c);
 	}
 }
@@ -697,6 +705,14 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 	gpSet(&g, "set style fill solid 0.6 border -1");
 	gpSet(&g, "set yrange [0:*]");
 	vlimitLine(&g, limitSI, &cv, "requirement");
+	/* keep the requirement in view */
+	double xlo = lo, xhi = hi;
+	if (isfinite(limitSI)) {
+		xlo = fmin(xlo, limitSI);
+		xhi = fmax(xhi, limitSI);
+	}
+	double wSI = w / cv.scale;
+	gpSet(&g, "set xrange [%.10g:%.10g]", (xlo - 2 * wSI) * cv.scale, (xhi + 2 * wSI) * cv.scale);
 	char f[600], v[400];
 	clauseAdd(&c, "%s using (bin%s):(1.0) smooth frequency with boxes lc rgb \"#3182bd\" title %s", gq(f, sizeof f, file),
 	          colx(v, sizeof v, t->names[col], cv.factor), "\"runs\"");
@@ -776,6 +792,7 @@ static void plotCompare(Ctx *x)
 	char label[MAX_CMP][128], file[MAX_CMP][320], envFile[MAX_CMP][320];
 	ssCsvTable h[MAX_CMP], env[MAX_CMP];
 	int hasEnv[MAX_CMP];
+	char firstFolder[256] = "";
 	for (int r = 0; r < cmp.rows && n < MAX_CMP; ++r) {
 		const char *sc = ssCsv_Text(&cmp, r, cs), *fo = ssCsv_Text(&cmp, r, cf);
 		if (!sc || !fo) continue;
@@ -799,8 +816,13 @@ static void plotCompare(Ctx *x)
 		++n;
 	}
 	ssCsv_Free(&cmp);
+	/* requirement lines from the first scenario's run (the comparison has no summary.json) */
 	ssReqLimits lim;
-	ssReport_ReadLimits(x->dir, &lim);
+	{
+		char *fd = firstFolder[0] ? ssPathJoin(x->dir, firstFolder) : NULL;
+		ssReport_ReadLimits(fd ? fd : x->dir, &lim);
+		free(fd);
+	}
 	Gp g;
 	GpClauses c = {0};
 	double dmax = 0;
@@ -831,7 +853,7 @@ static void plotCompare(Ctx *x)
 				series(&c, file[i], &h[i], col, &ct, tt, i, dash[b % 4]);
 			}
 		}
-		limitLine(&g, lim.maxTipoff, &ct, "requirement");
+		limitLine(&c, lim.maxTipoff, &ct, "requirement");
 		finish(x, &g, &c);
 	}
 	if (begin(x, &g, "compare_coning", "Coning angle per stage, scenarios compared", "time (s)",
@@ -846,12 +868,12 @@ static void plotCompare(Ctx *x)
 				series(&c, file[i], &h[i], col, &cc, tt, i, dash[b % 4]);
 			}
 		}
-		limitLine(&g, lim.maxConing, &cc, "requirement");
+		limitLine(&c, lim.maxConing, &cc, "requirement");
 		finish(x, &g, &c);
 	}
 	if (begin(x, &g, "compare_clearance", "Clearance, scenarios compared", "time (s)", "clearance (cm)") == 0) {
 		for (int i = 0; i < n; ++i) series(&c, file[i], &h[i], "clearance[m]", &ccl, label[i], i, NULL);
-		limitLine(&g, lim.minClearance, &ccl, "requirement");
+		limitLine(&c, lim.minClearance, &ccl, "requirement");
 		finish(x, &g, &c);
 	}
 	/* Monte Carlo envelopes overlaid: mean line and +-3 sigma band of each scenario */

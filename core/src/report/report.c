@@ -314,7 +314,7 @@ static void writeMc(FILE *fp, const char *dir)
 	                                   {"t_contact[s]", "time of first contact (runs with contact)", "s"}};
 	for (size_t k = 0; k < sizeof relCols / sizeof relCols[0]; ++k) {
 		int ci = ssCsv_Find(&t, relCols[k][0]);
-		if (ci >= 0) statsRow(fp, relCols[k][1], relCols[k][2], &t, ci, 1);
+		if (ci >= 0) statsRow(fp, relCols[k][1], relCols[k][2], &t, ci, !strcmp(relCols[k][0], "min_clearance[m]"));
 	}
 
 	/* probabilities */
