@@ -4,7 +4,7 @@
 # Usage: scripts/install-deps.sh [--with-mpi]
 set -eu
 pkgs="cmake gcc make pkg-config libode-dev libccd-dev libfyaml-dev libudunits2-dev \
-librandom123-dev libcmocka-dev gnuplot-nox"
+librandom123-dev libcmocka-dev gnuplot-nox zlib1g-dev"
 if [ "${1:-}" = "--with-mpi" ]; then pkgs="$pkgs libopenmpi-dev openmpi-bin"; fi
 missing=""
 for p in $pkgs; do

@@ -61,7 +61,8 @@ static inline void gt_axis_angle(const double ax[3], double ang, double R[3][3])
 	memcpy(R, M, sizeof M);
 }
 
-/** Two bodies with na and nb parts; body poses identity at the origin until set. */
+/** Two bodies with na and nb parts; body poses identity at the origin until set. Aborts
+ *  when the geometry cannot be built. */
 static inline gtScene *gt_scene(int na, const ssGeomPart *pa, int nb, const ssGeomPart *pb)
 {
 	gtScene *t = calloc(1, sizeof *t);
@@ -87,8 +88,8 @@ static inline gtScene *gt_scene(int na, const ssGeomPart *pa, int nb, const ssGe
 	ssDiag_Print(&d, stderr);
 	ssDiag_Free(&d);
 	if (!t->g) {
-		free(t);
-		return NULL;
+		fprintf(stderr, "ssCreateGeometry failed\n");
+		abort();
 	}
 	return t;
 }

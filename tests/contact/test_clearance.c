@@ -354,13 +354,30 @@ static void test_contacts(void **st)
 	gt_free(t);
 }
 
+/* --- tube against tube: wedge pieces of the first, conservative by the tessellation bound */
+static void test_tube_tube(void **st)
+{
+	(void)st;
+	const double ri = 0.6, ro = 0.62, r2i = 0.3, r2o = 0.5;
+	ssGeomPart a = gt_part(SS_SHAPE_TUBE, ri, ro, 2.0), b = gt_part(SS_SHAPE_TUBE, r2i, r2o, 1.0);
+	gtScene *t = gt_scene(1, &a, 1, &b);
+	gt_set(t, 1, 0.2, 0.03, -0.04);
+	double exact = ri - r2o - 0.05;
+	/* bound (docs/contact.md): the first tube's pieces intrude by at most ri (1 - cos(pi/N)) */
+	double bound = ri * (1 - cos(GT_PI / SS_TUBE_PIECES));
+	double v = gt_query(t, NULL);
+	printf("tube-tube: got %.12f exact %.12f bound %.3g\n", v, exact, bound);
+	assert_true(v <= exact + 1e-9 && v >= exact - bound - 1e-9);
+	gt_free(t);
+}
+
 int main(void)
 {
 	const struct CMUnitTest tests[] = {
 		cmocka_unit_test(test_sphere_sphere), cmocka_unit_test(test_box_box),
 		cmocka_unit_test(test_cylinders),     cmocka_unit_test(test_frustum_in_tube),
 		cmocka_unit_test(test_tube_outside),  cmocka_unit_test(test_continuity),
-		cmocka_unit_test(test_contacts),
+		cmocka_unit_test(test_contacts),      cmocka_unit_test(test_tube_tube),
 	};
 	ssContact_InitProcess();
 	return cmocka_run_group_tests(tests, NULL, NULL);

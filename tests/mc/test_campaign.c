@@ -302,6 +302,17 @@ int main(void)
 	/* 7. an existing campaign is not overwritten by accident */
 	int rc4 = tool(NULL, (const char *[]){"mc", scen, "-n", n, "-o", A, "--quiet", NULL});
 	CHECK(rc4 == 2, "starting over an existing campaign must be refused (status %d)", rc4);
+	/* resuming with other settings than the campaign's is refused, and leaves it intact */
+	int rc5 = tool(NULL, (const char *[]){"mc", scen, "--seed", "78", "-o", A, "--resume", "--quiet", NULL});
+	CHECK(rc5 == 2, "resume with another seed must be refused (status %d)", rc5);
+	int rc6 = tool(NULL, (const char *[]){"mc", scen, "-n", "13", "-o", A, "--resume", "--quiet", NULL});
+	CHECK(rc6 == 2, "resume with another N must be refused (status %d)", rc6);
+	CHECK(sameFile(A, B, "runs.csv") && sameFile(A, B, "summary.json"), "a refused resume changed the campaign");
+	/* bad options */
+	int rc7 = tool(NULL, (const char *[]){"mc", scen, "-n", "0", "--quiet", NULL});
+	int rc8 = tool(NULL, (const char *[]){"mc", scen, "--sampling", "sobol", "--quiet", NULL});
+	int rc9 = tool(NULL, (const char *[]){"mc", scen, "-j", "0", "--quiet", NULL});
+	CHECK(rc7 == 2 && rc8 == 2 && rc9 == 2, "bad options: statuses %d %d %d, want 2", rc7, rc8, rc9);
 
 	free(runs);
 	ssScenario_Destroy(s);

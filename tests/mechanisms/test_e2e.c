@@ -381,7 +381,18 @@ static void test_spring_tipoff(void **state)
 		assert_true(fabs(gb[k] - wb[k]) <= 3 * epsU * fabs(wb[k]));
 		assert_true(fabs(ga[k] - wa[k]) <= 3 * epsL * fabs(wa[k]));
 	}
-	assert_true(fabs(r.out.final[1].rate[0]) < 1e-12);
+	/* Roll: the springs act along a's x axis, so in b's frame they have lateral parts only
+	 * through the relative tilt theta <= |delta omega_b| T; the roll moment they can make is
+	 * at most theta d sum F, so |p_b| <= theta d sum J_i / Ix_b (2.3e-4 rad/s here). A moment
+	 * bug (a wrong cross product) would give ~ d sum J / Ix = 0.6 rad/s. */
+	double sumJ = 0;
+	for (int i = 0; i < 4; ++i)
+		sumJ += k0 * fac[i] * s0 * sqrt(mu / K);
+	double T = PI / 2 * sqrt(mu / K), theta = hypot(wb[0], wb[1]) * T;
+	printf("    roll rates: upper %.3e lower %.3e rad/s (bound %.2e)\n", r.out.final[1].rate[0], r.out.final[0].rate[0],
+	       theta * d * sumJ / IxUp);
+	assert_true(fabs(r.out.final[1].rate[0]) <= theta * d * sumJ / IxUp);
+	assert_true(fabs(r.out.final[0].rate[0]) <= theta * d * sumJ / IxLo);
 	check_momentum(&r.h);
 	run_free(&r);
 }

@@ -250,7 +250,7 @@ static void defs(S *s, ssJsonNode *d)
 	ssJson *j = s->j;
 	/* a number: plain (SI) or "value unit" */
 	ssJsonNode *num = typed(s, "string", "a number followed by a UDUNITS-2 unit, e.g. \"10 ms\", \"0.5 degree\", \"2 kg m^2\"");
-	ssJson_SetString(j, num, "pattern", "^\\s*[-+]?(\\d+\\.?\\d*|\\.\\d+)([eE][-+]?\\d+)?\\s*\\S.*$|^\\s*[-+]?(\\d+\\.?\\d*|\\.\\d+)([eE][-+]?\\d+)?\\s*$");
+	ssJson_SetString(j, num, "pattern", "^\\s*[-+]?(\\d+\\.?\\d*|\\.\\d+)([eE][-+]?\\d+)?(\\s*\\S.*)?$");
 	ssJson_Set(j, d, "quantity", anyOf2(s, typed(s, "number", "a plain number, in SI units"), num,
 	                                    "a number in SI units, or a string \"value unit\" converted to SI"));
 

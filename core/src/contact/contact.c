@@ -225,6 +225,8 @@ static void tubeRect(const Tube *T, double theta, ssCvx *rect)
 	rect->a = T->ri;
 	rect->b = T->ro;
 	rect->c = theta;
+	rect->own[0] = cos(theta);
+	rect->own[1] = sin(theta);
 	rect->h = T->h;
 	ssCvx_SetPose(rect, T->R, T->p);
 }
@@ -259,6 +261,7 @@ typedef struct MerCtx {
 	double dir[3];
 	ssGjkResult last;
 	ssCvx lastRect;
+	int fast; /* coarse samples: no dual polish */
 } MerCtx;
 
 static double merDist(MerCtx *m, double theta)
@@ -266,7 +269,11 @@ static double merDist(MerCtx *m, double theta)
 	ssCvx rect;
 	tubeRect(m->T, theta, &rect);
 	ssGjkResult g;
-	gjk(m->c, m->S, &rect, norm3(m->dir) > 0 ? m->dir : NULL, &g);
+	m->c->st->gjkCalls++;
+	if (m->fast)
+		ssGjk_DistanceFast(m->S, &rect, norm3(m->dir) > 0 ? m->dir : NULL, &g);
+	else
+		ssGjk_Distance(m->S, &rect, norm3(m->dir) > 0 ? m->dir : NULL, &g);
 	if (!g.overlap)
 		for (int k = 0; k < 3; ++k)
 			m->dir[k] = g.pa[k] - g.pb[k];
@@ -450,11 +457,13 @@ static void cvxTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 	m.S = S;
 	m.T = T;
 	int kmin = 0;
+	m.fast = 1;
 	for (int k = 0; k < N; ++k) {
 		f[k] = merDist(&m, k * dth);
 		if (f[k] < f[kmin])
 			kmin = k;
 	}
+	m.fast = 0;
 	if (f[kmin] <= 0) {
 		tubeDepth(c, S, T, f, kmin * dth, r);
 		return;
@@ -477,7 +486,7 @@ static void cvxTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 	for (int i = 0; i < nc; ++i) {
 		double th;
 		memset(m.dir, 0, sizeof m.dir);
-		double fv = brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-10, &th);
+		double fv = brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-7, &th);
 		/* recompute at the minimiser to get its points */
 		fv = merDist(&m, th);
 		if (fv <= 0 || m.last.overlap) {

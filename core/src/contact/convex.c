@@ -90,7 +90,7 @@ static void supportLocal(const ssCvx *s, const double d[3], double o[3])
 		return;
 	}
 	case SS_CVX_RECT: {
-		double ey = cos(s->c), ez = sin(s->c);
+		double ey = s->own[0], ez = s->own[1]; /* cos c, sin c (ssCvx_MakeRect) */
 		double r = d[1] * ey + d[2] * ez >= 0 ? s->b : s->a;
 		o[0] = d[0] >= 0 ? s->h : -s->h;
 		o[1] = r * ey;
@@ -122,8 +122,8 @@ void ssCvx_Center(const ssCvx *s, double out[3])
 			cl[k] /= s->npts;
 	} else if (s->kind == SS_CVX_RECT) {
 		double r = 0.5 * (s->a + s->b);
-		cl[1] = r * cos(s->c);
-		cl[2] = r * sin(s->c);
+		cl[1] = r * s->own[0];
+		cl[2] = r * s->own[1];
 	}
 	for (int i = 0; i < 3; ++i)
 		out[i] = s->R[i][0] * cl[0] + s->R[i][1] * cl[1] + s->R[i][2] * cl[2] + s->p[i];
@@ -150,10 +150,10 @@ static void normalise(double v[3])
 
 /* Local minimisation of sepDepth over unit directions around n (curved shapes): pattern
  * search in the tangent plane with shrinking steps. Only ever accepts improvements. */
-static double refineDepth(const ssCvx *A, const ssCvx *B, double n[3], double h)
+static double refineDepth(const ssCvx *A, const ssCvx *B, double n[3], double h, double step0)
 {
 	double pa[3], pb[3];
-	for (double step = 3e-2; step > 1e-10; step *= 0.25) {
+	for (double step = step0; step > 1e-10; step *= 0.25) {
 		for (int rep = 0; rep < 8; ++rep) {
 			double t1[3], t2[3], ref[3] = {1, 0, 0};
 			if (fabs(n[0]) > 0.8) {
@@ -167,8 +167,12 @@ static double refineDepth(const ssCvx *A, const ssCvx *B, double n[3], double h)
 			double bestN[3];
 			/* h is only piecewise smooth (kinks where the supporting feature changes): a
 			 * pattern of two axes alone stalls on ridges, so 12 directions are tried */
+			static const double cs[12][2] = {{1, 0}, {0.8660254037844387, 0.5}, {0.5, 0.8660254037844387},
+			                                 {0, 1}, {-0.5, 0.8660254037844387}, {-0.8660254037844387, 0.5},
+			                                 {-1, 0}, {-0.8660254037844387, -0.5}, {-0.5, -0.8660254037844387},
+			                                 {0, -1}, {0.5, -0.8660254037844387}, {0.8660254037844387, -0.5}};
 			for (int k = 0; k < 12; ++k) { /* 12 directions, 30 deg apart */
-				double m[3], ca = cos(k * 0.5235987755982988), sa = sin(k * 0.5235987755982988);
+				double m[3], ca = cs[k][0], sa = cs[k][1];
 				for (int q = 0; q < 3; ++q)
 					m[q] = n[q] + step * (ca * t1[q] + sa * t2[q]);
 				normalise(m);
@@ -378,7 +382,7 @@ static void supportDiff(const ssCvx *A, const ssCvx *B, const double d[3], Vert 
 	sub3(out->a, out->b, out->w);
 }
 
-void ssGjk_Distance(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkResult *r)
+static void gjkImpl(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkResult *r, int polish)
 {
 	double v[3];
 	if (dir0 && dot3(dir0, dir0) > 0) {
@@ -463,7 +467,7 @@ void ssGjk_Distance(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkR
 	double dd[3];
 	sub3(pa, pb, dd);
 	r->distance = sqrt(dot3(dd, dd));
-	if (r->distance - lower > 1e-12 + 1e-12 * r->distance) {
+	if (polish && r->distance - lower > 1e-10 * (1 + r->distance)) {
 		/* Stalled before the bounds met: near contact along a long edge or face the simplex
 		 * becomes a sliver and the direction v is poor. Polish through the dual: the gap
 		 * g(n) = -(h_A(n) + h_B(-n)) is a lower bound of the distance for every unit n
@@ -472,12 +476,25 @@ void ssGjk_Distance(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkR
 		double n[3] = {-dd[0], -dd[1], -dd[2]}, qa[3], qb[3];
 		normalise(n);
 		double h = ssCvx_SepDepth(A, B, n, qa, qb);
-		h = refineDepth(A, B, n, h);
+		/* the direction error is of the order of the bound gap over the shape size (~1 m
+		 * here; the start step only sets the cost, a larger error is still found) */
+		double gap = r->distance - lower;
+		h = refineDepth(A, B, n, h, fmin(3e-2, fmax(1e-7, 10 * gap)));
 		if (-h > lower)
 			lower = -h;
 		if (lower < r->distance)
 			r->distance = lower > 0 ? lower : 0;
 	}
+}
+
+void ssGjk_Distance(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkResult *r)
+{
+	gjkImpl(A, B, dir0, r, 1);
+}
+
+void ssGjk_DistanceFast(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkResult *r)
+{
+	gjkImpl(A, B, dir0, r, 0);
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -517,10 +534,14 @@ int ssCvx_Penetration(const ssCvx *A, const ssCvx *B, double *depth, double dir[
 	ccd_real_t d1 = 0, d2 = 0;
 	ccd_vec3_t dir1, pos1, dir2, pos2;
 	int ok1 = ccdMPRPenetration(A, B, &ccd, &d1, &dir1, &pos1) == 0;
-	/* EPA gives the minimal translation for polytopes; on curved shapes it only converges
-	 * to its tolerance with many faces, so cap its iterations there */
-	if (A->curved || B->curved)
-		ccd.max_iterations = 200;
+	/* EPA gives the minimal translation for polytopes. On curved shapes it converges only
+	 * by adding many faces (milliseconds per call at tight tolerance), so there it is run
+	 * with a few iterations for a second starting direction only; the separating-axis
+	 * refinement below does the precision. */
+	if (A->curved || B->curved) {
+		ccd.max_iterations = 12;
+		ccd.epa_tolerance = 1e-4;
+	}
 	int ok2 = ccdGJKPenetration(A, B, &ccd, &d2, &dir2, &pos2) == 0;
 	if (!ok1 && !ok2)
 		return -1;
@@ -545,7 +566,7 @@ int ssCvx_Penetration(const ssCvx *A, const ssCvx *B, double *depth, double dir[
 	if (best == HUGE_VAL)
 		return -1;
 	if (A->curved || B->curved)
-		best = refineDepth(A, B, bn, best);
+		best = refineDepth(A, B, bn, best, 3e-2);
 	double pa[3], pb[3];
 	ssCvx_SepDepth(A, B, bn, pa, pb);
 	*depth = best > 0 ? best : 0;

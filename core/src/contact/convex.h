@@ -13,7 +13,8 @@ typedef enum ssCvxKind {
 	SS_CVX_CYLINDER,   /**< a = radius, h = half length */
 	SS_CVX_FRUSTUM,    /**< a = radius at x = -h, b = radius at x = +h, h = half length */
 	SS_CVX_POINTS,     /**< convex hull of pts[npts] (hull, convex mesh, triangle, wedge) */
-	SS_CVX_RECT,       /**< meridian rectangle of a tube: x in [-h, h], radius [a, b] at angle c */
+	SS_CVX_RECT,       /**< meridian rectangle of a tube: x in [-h, h], radius [a, b] at angle c;
+	                        own[0], own[1] must hold cos c, sin c */
 } ssCvxKind;
 
 typedef struct ssCvx {
@@ -44,6 +45,9 @@ typedef struct ssGjkResult {
  *  optional first search direction (A minus B); NULL: centre difference. Converges when the
  *  gap between the upper bound |v| and the lower bound v.w/|v| is below 1e-12 m + 1e-12 |v|. */
 void ssGjk_Distance(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkResult *r);
+/** The same without the dual polish when GJK stalls near a long edge or face: faster, error
+ *  up to ~1e-8 m there (used for the coarse samples of the tube search). */
+void ssGjk_DistanceFast(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkResult *r);
 
 /** Penetration of two intersecting shapes through libccd (MPR and EPA, the smaller depth).
  *  Returns 0 and fills depth (m, > 0), dir (unit, world: translating B by depth along dir

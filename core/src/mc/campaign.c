@@ -307,7 +307,7 @@ static void childRun(Campaign *c, long index, int fd)
 		ssDiag_Init(&tmp);
 		if (ssMc_Draw(c->s, c->opt->seed, index, c->N, c->opt->sampling, vals, &tmp) != 0)
 			for (int k = 0; k < c->s->dispersionCount; ++k) vals[k] = NAN;
-		row = ssMc_FormatRow(c->s, index, vals, NULL, msg);
+		row = ssMc_FormatRow(c->s, index, vals, NULL, NULL, msg);
 		out.status = SS_RUN_FAILED;
 	}
 	MsgHead h;
@@ -371,7 +371,7 @@ static char *failedRow(Campaign *c, long index, const char *why)
 	if (ssMc_Draw(c->s, c->opt->seed, index, c->N, c->opt->sampling, vals, &tmp) != 0)
 		for (int k = 0; k < c->s->dispersionCount; ++k) vals[k] = NAN;
 	ssDiag_Free(&tmp);
-	char *row = ssMc_FormatRow(c->s, index, vals, NULL, why);
+	char *row = ssMc_FormatRow(c->s, index, vals, NULL, NULL, why);
 	free(vals);
 	return row;
 }

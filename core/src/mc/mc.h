@@ -80,12 +80,29 @@ void ssMc_RestoreNominals(ssScenario *s);
  *  out->requirementPass): 1 pass, 0 fail, -1 no verdict (out NULL or the run failed). */
 void ssMc_EvaluateRequirements(const ssScenario *s, const ssRunOutcome *out, int *verdicts);
 
+/** Outcome columns per body: x y z phi theta psi u v w p q r (final, SI), max_tipoff,
+ *  t_max_tipoff, max_coning, t_max_coning, phi_unwrapped, psi_unwrapped. Then t_final,
+ *  rel.final_distance, rel.final_speed, rel.final_axial_velocity, separation_time, and with
+ *  geometry on two bodies: min_clearance, t_min_clearance, contact, t_contact. */
+#define SS_MC_BODY_COLUMNS 18
+enum { SS_MC_COL_PHI_UNWRAPPED = 16, SS_MC_COL_PSI_UNWRAPPED = 17 };
+
+/** What a run reports beyond ssRunOutcome: the final roll and yaw angles followed through
+ *  the output samples without the +-pi wrap (rad). */
+typedef struct ssMcExtras {
+	int valid;
+	double phiUnwrapped[SS_MAX_BODIES];
+	double psiUnwrapped[SS_MAX_BODIES];
+} ssMcExtras;
+
 /** Number of outcome columns of runs.csv for s (the layout depends on the scenario only). */
 int ssMc_OutcomeCount(const ssScenario *s);
 /** Name "quantity[unit]" of outcome column k (static storage until the next call). */
 const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSize);
-/** Outcome values of one run in column order (NaN where a value is not defined). */
-void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, double *values);
+/** Outcome values of one run in column order (NaN where a value is not defined); extras
+ *  NULL: the unwrapped angles repeat the wrapped ones. */
+void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, const ssMcExtras *extras,
+                   double *values);
 
 /** The header line of runs.csv (ends with '\n'; caller frees). */
 char *ssMc_RunsHeader(const ssScenario *s);
@@ -93,12 +110,13 @@ char *ssMc_RunsHeader(const ssScenario *s);
 /**
  * Formats the runs.csv row of one run (ends with '\n'; caller frees): index, status, the
  * sampled values (`sampled`, dispersionCount of them, or NULL: read from the targets), the
- * outcome values, the requirement verdicts and the message. out == NULL or
+ * outcome values (extras: see ssMc_Outcomes; ssMc_RunOne fills them, which is why a replay
+ * should go through ssMc_RunOne), the requirement verdicts and the message. out == NULL or
  * out->status != SS_RUN_OK gives a failed row with `message` (or out->message). All numbers
  * %.17g, so the text identifies the doubles bit for bit.
  */
 char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
-                     const ssRunOutcome *out, const char *message);
+                     const ssRunOutcome *out, const ssMcExtras *extras, const char *message);
 
 /**
  * One Monte Carlo run as the campaign does it: applies sample `index`, simulates with

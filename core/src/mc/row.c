@@ -62,11 +62,12 @@ static void strNumber(Str *s, double v)
 
 /* ---- layout ------------------------------------------------------------------------ */
 
-enum { PER_BODY = 16 };
+enum { PER_BODY = SS_MC_BODY_COLUMNS };
 static const char *const bodyCols[PER_BODY] = {
 	"x[m]",     "y[m]",     "z[m]",     "phi[rad]",        "theta[rad]", "psi[rad]",
 	"u[m/s]",   "v[m/s]",   "w[m/s]",   "p[rad/s]",        "q[rad/s]",   "r[rad/s]",
-	"max_tipoff[rad/s]", "t_max_tipoff[s]", "max_coning[rad]", "t_max_coning[s]"};
+	"max_tipoff[rad/s]", "t_max_tipoff[s]", "max_coning[rad]", "t_max_coning[s]",
+	"phi_unwrapped[rad]", "psi_unwrapped[rad]"};
 enum { REL_COLS = 5 };
 static const char *const relCols[REL_COLS] = {"t_final[s]", "rel.final_distance[m]",
                                               "rel.final_speed[m/s]",
@@ -100,7 +101,7 @@ const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSi
 	return buf;
 }
 
-void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, double *v)
+void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, const ssMcExtras *ex, double *v)
 {
 	int k = 0;
 	for (int b = 0; b < s->bodyCount; ++b) {
@@ -114,6 +115,9 @@ void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, double *v)
 		v[k++] = ok ? out->tMaxTipoff[b] : NAN;
 		v[k++] = ok ? out->maxConing[b] : NAN;
 		v[k++] = ok ? out->tMaxConing[b] : NAN;
+		int un = ok && ex && ex->valid;
+		v[k++] = un ? ex->phiUnwrapped[b] : (f ? f->euler[0] : NAN);
+		v[k++] = un ? ex->psiUnwrapped[b] : (f ? f->euler[2] : NAN);
 	}
 	v[k++] = out->tFinal;
 	v[k++] = out->finalDistance;
@@ -160,7 +164,7 @@ char *ssMc_RunsHeader(const ssScenario *s)
 }
 
 char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
-                     const ssRunOutcome *out, const char *message)
+                     const ssRunOutcome *out, const ssMcExtras *extras, const char *message)
 {
 	Str r = {0};
 	int ok = out && out->status == SS_RUN_OK;
@@ -174,7 +178,7 @@ char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
 	double *v = malloc((size_t)(no > 0 ? no : 1) * sizeof *v);
 	int *verdict = malloc((size_t)(s->requirementCount > 0 ? s->requirementCount : 1) * sizeof *verdict);
 	if (!v || !verdict) abort();
-	if (ok) ssMc_Outcomes(s, out, v);
+	if (ok) ssMc_Outcomes(s, out, extras, v);
 	for (int k = 0; k < no; ++k) {
 		strPuts(&r, ",");
 		if (ok) strNumber(&r, v[k]);
@@ -204,6 +208,52 @@ char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
 
 /* ---- one run ----------------------------------------------------------------------- */
 
+/* Wraps the caller's recorder: follows each body's roll and yaw angles through the output
+ * samples, so the final angles can be reported without the +-180 deg wrap (a spinning
+ * stage turns many times). Needs less than half a turn between output samples. */
+typedef struct Unwrap {
+	const ssScenario *s;
+	const ssRecorder *inner;
+	int col[SS_MAX_BODIES][2];
+	double raw[SS_MAX_BODIES][2], un[SS_MAX_BODIES][2];
+	long rows;
+} Unwrap;
+
+static int unwrapHeader(void *ctx, int n, const char *const *cols)
+{
+	Unwrap *u = ctx;
+	char want[2][160];
+	for (int b = 0; b < u->s->bodyCount && b < SS_MAX_BODIES; ++b) {
+		snprintf(want[0], sizeof want[0], "%s.phi[", u->s->bodies[b].name);
+		snprintf(want[1], sizeof want[1], "%s.psi[", u->s->bodies[b].name);
+		for (int a = 0; a < 2; ++a) {
+			u->col[b][a] = -1;
+			for (int i = 0; i < n; ++i)
+				if (!strncmp(cols[i], want[a], strlen(want[a]))) {
+					u->col[b][a] = i;
+					break;
+				}
+		}
+	}
+	if (u->inner && u->inner->header) return u->inner->header(u->inner->context, n, cols);
+	return 0;
+}
+
+static int unwrapRow(void *ctx, const double *values)
+{
+	Unwrap *u = ctx;
+	for (int b = 0; b < u->s->bodyCount && b < SS_MAX_BODIES; ++b)
+		for (int a = 0; a < 2; ++a) {
+			if (u->col[b][a] < 0) continue;
+			double v = values[u->col[b][a]];
+			u->un[b][a] = u->rows == 0 ? v : u->un[b][a] + remainder(v - u->raw[b][a], 2.0 * 3.14159265358979323846);
+			u->raw[b][a] = v;
+		}
+	u->rows++;
+	if (u->inner && u->inner->row) return u->inner->row(u->inner->context, values);
+	return 0;
+}
+
 static void diagText(const ssDiag *d, char *buf, size_t size)
 {
 	buf[0] = 0;
@@ -224,7 +274,7 @@ static int outcomeFinite(const ssScenario *s, const ssRunOutcome *out, char *nam
 	int no = ssMc_OutcomeCount(s);
 	double *v = malloc((size_t)no * sizeof *v);
 	if (!v) abort();
-	ssMc_Outcomes(s, out, v);
+	ssMc_Outcomes(s, out, NULL, v);
 	int ok = 1;
 	for (int k = 0; k < no && ok; ++k) {
 		/* NaN is the "not defined" mark of some columns; an infinity never is */
@@ -254,6 +304,9 @@ int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling 
 {
 	*row = NULL;
 	memset(out, 0, sizeof *out);
+	Unwrap uw;
+	ssMcExtras ex;
+	memset(&ex, 0, sizeof ex);
 	ssDiag local;
 	ssDiag_Init(&local);
 	int a = ssMc_ApplySample(s, seed, index, runs, sampling, &local);
@@ -271,7 +324,12 @@ int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling 
 		ssRunOptions opt = ssDefaultRunOptions();
 		ssDiag simDiag;
 		ssDiag_Init(&simDiag);
-		int rc = ssSimulate(s, &opt, rec, out, &simDiag);
+		memset(&uw, 0, sizeof uw);
+		uw.s = s;
+		uw.inner = rec;
+		for (int b = 0; b < SS_MAX_BODIES; ++b) uw.col[b][0] = uw.col[b][1] = -1;
+		ssRecorder wrapped = {&uw, unwrapHeader, unwrapRow};
+		int rc = ssSimulate(s, &opt, &wrapped, out, &simDiag);
 		if (rc != 0) {
 			/* a setup problem caused by this run's values (a plugin refusing them) costs
 			 * this run only */
@@ -280,6 +338,19 @@ int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling 
 			diagText(&simDiag, text, sizeof text);
 			snprintf(out->message, sizeof out->message, "setup failed: %s", text);
 		} else if (out->status == SS_RUN_OK) {
+			/* the final angles continue the unwrapped history (the last output sample is
+			 * the end of the run, or close to it) */
+			ex.valid = 1;
+			for (int b = 0; b < s->bodyCount && b < out->bodyCount && b < SS_MAX_BODIES; ++b) {
+				double fin[2] = {out->final[b].euler[0], out->final[b].euler[2]};
+				double un[2];
+				for (int e = 0; e < 2; ++e)
+					un[e] = (uw.rows > 0 && uw.col[b][e] >= 0)
+					            ? uw.un[b][e] + remainder(fin[e] - uw.raw[b][e], 2.0 * 3.14159265358979323846)
+					            : fin[e];
+				ex.phiUnwrapped[b] = un[0];
+				ex.psiUnwrapped[b] = un[1];
+			}
 			char name[128];
 			if (!outcomeFinite(s, out, name, sizeof name)) {
 				out->status = SS_RUN_FAILED;
@@ -290,6 +361,6 @@ int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling 
 		ssDiag_Free(&simDiag);
 	}
 	ssDiag_Free(&local);
-	*row = ssMc_FormatRow(s, index, NULL, out, NULL);
+	*row = ssMc_FormatRow(s, index, NULL, out, &ex, NULL);
 	return 0;
 }

@@ -272,7 +272,8 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 	static const char *const un[4] = {"m", "deg", "m/s", "deg/s"};
 	const double toDeg = 180.0 / 3.14159265358979323846;
 	ssJsonNode *t3 = ssJson_Object(j);
-	double tEndMean = total[D + s->bodyCount * 16].n ? total[D + s->bodyCount * 16].mean : s->tEnd;
+	const int tCol = D + s->bodyCount * SS_MC_BODY_COLUMNS;
+	double tEndMean = total[tCol].n ? total[tCol].mean : s->tEnd;
 	ssJson_SetNumber(j, t3, "time", tEndMean);
 	ssJson_SetInt(j, t3, "runs", ok);
 	ssJsonNode *t3b = ssJson_Object(j);
@@ -286,7 +287,9 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 	for (int b = 0; b < s->bodyCount; ++b) {
 		ssJsonNode *bn = ssJson_Object(j);
 		for (int i = 0; i < 12; ++i) {
-			const ssMoments *m = &total[D + b * 16 + i];
+			/* roll and yaw: the unwrapped angles (a spinning stage turns many times) */
+			int col = i == 3 ? SS_MC_COL_PHI_UNWRAPPED : (i == 5 ? SS_MC_COL_PSI_UNWRAPPED : i);
+			const ssMoments *m = &total[D + b * SS_MC_BODY_COLUMNS + col];
 			double f = (i >= 3 && i < 6) || i >= 9 ? toDeg : 1.0;
 			double sd = ssMoments_Sd(m);
 			double lo = (m->mean - 3.0 * sd) * f, mid = m->mean * f, hi = (m->mean + 3.0 * sd) * f;

@@ -659,9 +659,12 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		char f[600], tx[100], a[800], b[800], m[400];
 		gq(f, sizeof f, file);
 		colx(tx, sizeof tx, "time[s]", "");
-		if (hasData(t, cmin) && hasData(t, cmax))
-			clauseAdd(&c, "%s using %s:%s:%s with filledcurves fc rgb \"#bdbdbd\" title \"min / max\"", f, tx,
-			          colx(a, sizeof a, cmin, cv.factor), colx(b, sizeof b, cmax, cv.factor));
+		if (hasData(t, cmin) && hasData(t, cmax)) {
+			clauseAdd(&c, "%s using %s:%s:%s with filledcurves fc rgb \"#969696\" fs transparent solid 0.25 title \"min / max\"",
+			          f, tx, colx(a, sizeof a, cmin, cv.factor), colx(b, sizeof b, cmax, cv.factor));
+			clauseAdd(&c, "%s using %s:%s with lines lw 1 lc rgb \"#525252\" notitle", f, tx, a);
+			clauseAdd(&c, "%s using %s:%s with lines lw 1 lc rgb \"#525252\" notitle", f, tx, b);
+		}
 		if (hasData(t, csd)) {
 			char q1[300], q2[300];
 			sfmt(a, sizeof a, "((column(%s) - 3*column(%s))%s)", gq(q1, sizeof q1, cm), gq(q2, sizeof q2, csd),
@@ -704,6 +707,7 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 	gpSet(&g, "set boxwidth w*0.95");
 	gpSet(&g, "set style fill solid 0.6 border -1");
 	gpSet(&g, "set yrange [0:*]");
+	gpSet(&g, "set offsets 0, 0, graph 0.1, 0");
 	vlimitLine(&g, limitSI, &cv, "requirement");
 	/* keep the requirement in view */
 	double xlo = lo, xhi = hi;

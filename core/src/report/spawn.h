@@ -7,7 +7,7 @@
 
 typedef struct ssSpawnOptions {
 	const char *cwd;        /**< working folder of the child, NULL: ours */
-	const char *outPath;    /**< file receiving the child's stdout, NULL: /dev/null */
+	const char *outPath;    /**< file receiving the child's stdout, NULL: /dev/null (relative to the caller's folder, not cwd) */
 	const char *errPath;    /**< file receiving the child's stderr, NULL: same as stdout */
 	double timeout;         /**< s of wall time before the child is killed; <= 0: none */
 } ssSpawnOptions;

@@ -1119,7 +1119,8 @@ static const ssLoadedPlugin *findPlugin(P *p, ssYNode *v, const char *path, cons
 		if (!quietMissing) unknownPlugin(p, v, path, name, kind);
 	} else if (lp->desc->kind != kind) {
 		if (kind == SS_PLUGIN_INTEGRATOR || lp->desc->kind == SS_PLUGIN_INTEGRATOR)
-			perr(p, v, path, "plugin '%s' is a %s, not a %s", name, kindLabel(lp->desc->kind), kindLabel(kind));
+			perr(p, v, path, "plugin '%s' is a%s %s, not a%s %s", name, lp->desc->kind == SS_PLUGIN_INTEGRATOR ? "n" : "",
+			     kindLabel(lp->desc->kind), kind == SS_PLUGIN_INTEGRATOR ? "n" : "", kindLabel(kind));
 		else
 			perr(p, v, path, "plugin '%s' is a %s: list it under '%s:'", name, kindLabel(lp->desc->kind),
 			     kindList(lp->desc->kind));
@@ -1373,7 +1374,8 @@ static int parseTable(P *p, ssYNode *v, const char *path, const char *unit, ssTa
 }
 
 /* One value of a REAL/INT/BOOL parameter (no per-copy logic). */
-static int paramScalar(P *p, const ssParamDef *d, ssYNode *v, const char *ep, DispRule rule, double *out, Disp *disp)
+static int paramScalar(P *p, const ssParamDef *d, ssYNode *v, const char *ep, DispRule rule, const char *why,
+                       double *out, Disp *disp)
 {
 	memset(disp, 0, sizeof *disp);
 	const char *unit = d->unit && *d->unit ? d->unit : "1";
@@ -1399,7 +1401,7 @@ static int paramScalar(P *p, const ssParamDef *d, ssYNode *v, const char *ep, Di
 		}
 		return checkBounds(p, v, ep, d->name, *out, d->minValue, d->maxValue, 0, unit);
 	}
-	if (parseReal(p, v, ep, unit, rule, NULL, out, disp) != 0) return -1;
+	if (parseReal(p, v, ep, unit, rule, why, out, disp) != 0) return -1;
 	return checkBounds(p, v, ep, d->name, *out, d->minValue, d->maxValue, 0, unit);
 }
 
@@ -1488,7 +1490,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 				char cp[PATH_LEN], crp[PATH_LEN];
 				indexPath(cp, ep, c);
 				Disp disp;
-				if (paramScalar(p, d, v->items[c], cp, rule, &val[c], &disp) != 0) continue;
+				if (paramScalar(p, d, v->items[c], cp, rule, uc->noDispWhy, &val[c], &disp) != 0) continue;
 				if (disp.present) {
 					indexPath(crp, rp, c);
 					addDispersion(p, &disp, &val[c], val[c], crp, c, d->minValue, d->maxValue, cp, unit);
@@ -1498,7 +1500,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 		}
 		Disp disp;
 		double x;
-		if (paramScalar(p, d, v, ep, rule, &x, &disp) != 0) return;
+		if (paramScalar(p, d, v, ep, rule, uc->noDispWhy, &x, &disp) != 0) return;
 		for (int c = 0; c < k; ++c) {
 			double off = azimuth ? 2 * SS_PI * c / n : 0;
 			val[c] = x + off;
@@ -1551,7 +1553,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 				indexPath(elp, cp, e);
 				Disp disp;
 				double x;
-				if (parseReal(p, vec->items[e], elp, unit, rule, NULL, &x, &disp) != 0) continue;
+				if (parseReal(p, vec->items[e], elp, unit, rule, uc->noDispWhy, &x, &disp) != 0) continue;
 				if (checkBounds(p, vec->items[e], elp, d->name, x, d->minValue, d->maxValue, 0, unit) != 0) continue;
 				int c0 = listOfLists ? c : 0, c1 = listOfLists ? c + 1 : k;
 				for (int cc = c0; cc < c1; ++cc) {

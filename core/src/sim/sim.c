@@ -309,6 +309,15 @@ static void computeEvents(Sim *sim, double t, const double *y, double *g)
 	}
 }
 
+/* Clearance at time tq inside the last step (dense output); leaves sim->clearance set. */
+static double clearanceAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
+{
+	iv->interpolate(integ, tq, yTmp);
+	computeBodies(sim, tq, yTmp);
+	queryContacts(sim);
+	return sim->clearance.distance;
+}
+
 static int sgn(double x) { return x > 0 ? 1 : (x < 0 ? -1 : 0); }
 
 /* Locates the zero of event i in [a, b] on the dense output (Illinois method). Returns the
@@ -436,10 +445,9 @@ static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 	}
 }
 
-static void trackClearance(Sim *sim, double t, ssRunOutcome *out)
+static void trackClearanceOf(Sim *sim, const ssClearance *c, double t, ssRunOutcome *out)
 {
-	if (!sim->geom || sim->clearance.distance >= out->minClearance) return;
-	const ssClearance *c = &sim->clearance;
+	if (!sim->geom || c->distance >= out->minClearance) return;
 	out->minClearance = c->distance;
 	out->tMinClearance = t;
 	const ssBodyDef *A = &sim->s->bodies[c->bodyA], *B = &sim->s->bodies[c->bodyB];
@@ -450,6 +458,8 @@ static void trackClearance(Sim *sim, double t, ssRunOutcome *out)
 	memcpy(out->nearestA, c->pointA, sizeof out->nearestA);
 	memcpy(out->nearestB, c->pointB, sizeof out->nearestB);
 }
+
+static void trackClearance(Sim *sim, double t, ssRunOutcome *out) { trackClearanceOf(sim, &sim->clearance, t, out); }
 
 /* Computes kinematics at (t, y), the channels if wanted, the row, and tracks extremes. */
 static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, const double *y, ssRunOutcome *out)
@@ -723,6 +733,12 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		return -1;
 	}
 	const ssPluginUse *iu = &s->integrator;
+	if (!iu->plugin || !iu->plugin->desc->integrator) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, iu->loc.line, iu->loc.column, "integrator",
+		           "no integrator plugin is available (name one under 'integrator:', or install dopri5)");
+		destroySim(&sim);
+		return -1;
+	}
 	const ssIntegratorVTable *iv = iu->plugin->desc->integrator;
 	ssInstanceConfig icfg = {.structSize = sizeof icfg,
 	                         .instanceName = iu->name,
@@ -770,6 +786,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		if (recordSample(&sim, rec, &hist, t, y, out) != 0) failed = 1;
 	}
 	double lastRecorded = 0.0;
+	double prevClearance = sim.geom ? sim.clearance.distance : HUGE_VAL;
 	double distanceAt[SS_MAX_REQUIREMENTS];
 	for (int r = 0; r < SS_MAX_REQUIREMENTS; ++r) distanceAt[r] = NAN;
 
@@ -792,57 +809,64 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		/* events: earliest crossing in (tOld, t] */
 		int fired = -1;
 		double tEvent = t, gAfter = 0;
+		/* one clearance probe at mid-step: finds a local minimum inside the step and a grazing
+		 * contact whose both step ends are clear */
+		int haveMid = 0;
+		double midClearance = HUGE_VAL, tMid = 0.5 * (tOld + t), endClearance = HUGE_VAL;
+		if (sim.geom) {
+			midClearance = clearanceAt(&sim, iv, integ, tMid, yTmp);
+			haveMid = 1;
+		}
+		ssClearance endC;
+		memset(&endC, 0, sizeof endC);
 		if (sim.eventCount > 0) {
 			computeEvents(&sim, t, y, sim.g);
+			if (sim.geom) {
+				endC = sim.clearance;
+				endClearance = endC.distance;
+			}
 			for (int i = 0; i < sim.eventCount; ++i) {
 				int s0 = sgn(sim.gPrev[i]), s1 = sgn(sim.g[i]);
+				double tb = t, gb = sim.g[i];
+				if (i == sim.clearanceEvent && s0 > 0 && s1 > 0 && midClearance <= 0) {
+					tb = tMid; /* grazing: in and out within the step */
+					gb = midClearance;
+					s1 = sgn(gb);
+				}
 				if (s0 == 0 || s0 == s1) continue;
 				double ga;
-				double te = locateEvent(&sim, iv, integ, i, tOld, sim.gPrev[i], t, sim.g[i], yTmp, &ga);
+				double te = locateEvent(&sim, iv, integ, i, tOld, sim.gPrev[i], tb, gb, yTmp, &ga);
 				if (fired < 0 || te < tEvent) {
 					fired = i;
 					tEvent = te;
 					gAfter = ga;
 				}
 			}
-			if (sim.geom && fired < 0) trackClearance(&sim, t, out);
 		}
 		double tSeg = fired >= 0 ? tEvent : t;
-		/* minimum clearance inside the step (golden section on the dense output) */
-		if (sim.geom) {
+		/* minimum clearance inside the step: golden section on the dense output, only when
+		 * the midpoint probe shows a local minimum inside (each query costs microseconds) */
+		if (sim.geom && haveMid && fired < 0 && midClearance < fmin(prevClearance, endClearance)) {
 			double a = tOld, b = tSeg, gr = 0.5 * (sqrt(5.0) - 1.0);
-			double c = b - gr * (b - a), d = a + gr * (b - a), fc, fd;
-			iv->interpolate(integ, c, yTmp);
-			computeEvents(&sim, c, yTmp, sim.gScratch);
-			fc = sim.clearance.distance;
-			iv->interpolate(integ, d, yTmp);
-			computeEvents(&sim, d, yTmp, sim.gScratch);
-			fd = sim.clearance.distance;
-			if (fc < out->minClearance || fd < out->minClearance) {
-				for (int it = 0; it < 60 && (b - a) > 1e-12; ++it) {
-					if (fc < fd) {
-						b = d;
-						d = c;
-						fd = fc;
-						c = b - gr * (b - a);
-						iv->interpolate(integ, c, yTmp);
-						computeEvents(&sim, c, yTmp, sim.gScratch);
-						fc = sim.clearance.distance;
-					} else {
-						a = c;
-						c = d;
-						fc = fd;
-						d = a + gr * (b - a);
-						iv->interpolate(integ, d, yTmp);
-						computeEvents(&sim, d, yTmp, sim.gScratch);
-						fd = sim.clearance.distance;
-					}
+			double c = b - gr * (b - a), d = a + gr * (b - a);
+			double fc = clearanceAt(&sim, iv, integ, c, yTmp), fd = clearanceAt(&sim, iv, integ, d, yTmp);
+			for (int it = 0; it < 80 && (b - a) > 1e-12; ++it) {
+				if (fc < fd) {
+					b = d;
+					d = c;
+					fd = fc;
+					c = b - gr * (b - a);
+					fc = clearanceAt(&sim, iv, integ, c, yTmp);
+				} else {
+					a = c;
+					c = d;
+					fc = fd;
+					d = a + gr * (b - a);
+					fd = clearanceAt(&sim, iv, integ, d, yTmp);
 				}
-				double tm = 0.5 * (a + b);
-				iv->interpolate(integ, tm, yTmp);
-				computeEvents(&sim, tm, yTmp, sim.gScratch);
-				trackClearance(&sim, tm, out);
 			}
+			clearanceAt(&sim, iv, integ, 0.5 * (a + b), yTmp);
+			trackClearance(&sim, 0.5 * (a + b), out);
 		}
 		/* relative distance at the times requirements ask for */
 		for (int r = 0; r < s->requirementCount && r < SS_MAX_REQUIREMENTS; ++r) {
@@ -912,6 +936,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 				}
 			}
 			computeEvents(&sim, t, y, sim.gPrev);
+			if (sim.geom) prevClearance = sim.clearance.distance;
 			sim.gPrev[fired] = gAfter; /* the side it crossed to, so it does not fire again at once */
 			sim.segmentEnd = HUGE_VAL;
 			if (!stopped && iv->start(integ, &sys, t, y) != 0) {
@@ -921,6 +946,14 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			continue;
 		}
 		if (sim.eventCount > 0) memcpy(sim.gPrev, sim.g, sizeof(double) * (size_t)sim.eventCount);
+		if (sim.geom) {
+			if (endClearance == HUGE_VAL) {
+				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
+				endC = sim.clearance;
+			}
+			trackClearanceOf(&sim, &endC, t, out);
+			prevClearance = endClearance;
+		}
 		computeBodies(&sim, t, y);
 		trackExtremes(&sim, t, out);
 		if (ibp < nbp && t >= bps[ibp]) {

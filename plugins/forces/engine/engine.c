@@ -53,7 +53,7 @@ static const ssParamDef engineParams[P_COUNT] = {
 	            "the continuing (firing) stage", NULL},
 	[P_NOZZLES] = {"nozzles", SS_PARAM_INT, "1", 1, 1, 64, SS_PARAM_NO_DISPERSION,
 	               "number of identical nozzles n", NULL},
-	[P_K] = {"k", SS_PARAM_REAL, "1", 1.2, 1.0001, 2.0, 0,
+	[P_K] = {"k", SS_PARAM_REAL, "1", 0, 1.0001, 2.0, SS_PARAM_REQUIRED,
 	         "ratio of specific heats of the exhaust gas, 1", NULL},
 	[P_MACH] = {"exit_mach", SS_PARAM_REAL, "1", 0, 1.0001, 20.0, SS_PARAM_REQUIRED,
 	            "nozzle exit Mach number Ma, 1", NULL},

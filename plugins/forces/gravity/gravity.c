@@ -20,7 +20,7 @@
 enum { P_MODEL, P_G, P_MU, P_CENTER, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_MODEL] = {"model", SS_PARAM_STRING, "1", 0, 0, 0, SS_PARAM_NO_DISPERSION,
+	[P_MODEL] = {"model", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
 	             "uniform | central: constant field g, or point mass mu at center.", "uniform"},
 	[P_G] = {"g", SS_PARAM_VECTOR3, "m/s^2", 0, -HUGE_VAL, HUGE_VAL, 0,
 	         "Uniform gravitational acceleration in the inertial frame E, m/s^2 (model uniform).", NULL},

@@ -30,9 +30,9 @@
 enum { P_BODY, P_MODEL, P_F0, P_T0, P_TAU, P_TABLE, P_DIRECTION, P_POSITION, P_ISP, P_SCALE, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	[P_BODY] = {"body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
 	            "The spent stage whose engine tails off.", NULL},
-	[P_MODEL] = {"model", SS_PARAM_STRING, "1", 0, 0, 0, SS_PARAM_NO_DISPERSION,
+	[P_MODEL] = {"model", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
 	             "exponential | table (default: table when thrust_table is given, else exponential).", NULL},
 	[P_F0] = {"f0", SS_PARAM_REAL, "N", 0, 0, HUGE_VAL, 0, "Thrust at t0 of the exponential decay, N.", NULL},
 	[P_T0] = {"t0", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, 0,

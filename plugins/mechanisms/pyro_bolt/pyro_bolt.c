@@ -48,10 +48,10 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
 	              "Body pushed towards its -x (normally the lower stage); the force line is parallel to its x axis.",
 	              NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
 	              "Body pushed along body_a's +x (normally the upper stage).", NULL},
 	[P_IMPULSE] = {"impulse", SS_PARAM_REAL, "N s", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
 	               "Impulse I of each bolt (area of its force triangle), N s.", NULL},

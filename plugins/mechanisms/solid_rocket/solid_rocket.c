@@ -61,9 +61,9 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	[P_BODY] = {"body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
 	            "Body the motors are mounted on.", NULL},
-	[P_PRESET] = {"preset", SS_PARAM_STRING, "1", 0, 0, 0, SS_PARAM_NO_DISPERSION,
+	[P_PRESET] = {"preset", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
 	              "none | retro | ullage | rolling: defaults for direction, cant_plane and cant.", "none"},
 	[P_IMPULSE] = {"impulse", SS_PARAM_REAL, "N s", 0, 0, HUGE_VAL, SS_PARAM_PER_COPY,
 	               "Total impulse I of each motor, N s (area of the thrust curve; required for the trapezoid, "
@@ -95,10 +95,10 @@ static const ssParamDef kParams[P_COUNT] = {
 	               "Azimuth phi about body x, from body y towards body z, rad (eq 22).", NULL},
 	[P_CANT] = {"cant", SS_PARAM_REAL, "rad", 0, -3.141592653589793, 3.141592653589793, SS_PARAM_PER_COPY,
 	            "Cant angle delta of the thrust from the body x axis, rad (eq 22; preset rolling: pi/2).", NULL},
-	[P_CANT_PLANE] = {"cant_plane", SS_PARAM_STRING, "1", 0, 0, 0, SS_PARAM_NO_DISPERSION,
+	[P_CANT_PLANE] = {"cant_plane", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
 	                  "radial | tangential: the plane the cant tilts the thrust in (default from preset: radial).",
 	                  NULL},
-	[P_DIRECTION] = {"direction", SS_PARAM_STRING, "1", 0, 0, 0, SS_PARAM_NO_DISPERSION,
+	[P_DIRECTION] = {"direction", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
 	                 "forward | aft: sign of the axial thrust component (aft: eq 22 negated in x; default from "
 	                 "preset: forward).",
 	                 NULL},

@@ -43,10 +43,10 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
 	              "Body the springs are fixed to (normally the lower stage); it is pushed towards its -x.",
 	              NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
 	              "Body the springs push on (normally the upper stage); it is pushed along body_a's +x.",
 	              NULL},
 	[P_STIFFNESS] = {"stiffness", SS_PARAM_REAL, "N/m", 0, 0, HUGE_VAL,

@@ -1,0 +1,1 @@
+stagesep_add_plugin(contact SOURCES contact.c)

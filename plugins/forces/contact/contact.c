@@ -1,0 +1,152 @@
+/*
+ * contact: penalty contact force of Hunt-Crossley type between stage geometries (issue 4).
+ *
+ * For every contact the host passes in ctx->contacts (scenario `contact: {mode: force}`),
+ * with depth d > 0 (m), unit normal n (E, from body A towards body B) and point p (E):
+ *
+ *   penetration rate   d_dot = -(v_B(p) - v_A(p)) . n                      (m/s)
+ *   normal force       Fn = max(0, k d^e (1 + lambda d_dot))                (N)
+ *   friction           Ft = -mu Fn vt / sqrt(|vt|^2 + v_eps^2)              (N, regularised Coulomb)
+ *                      vt = tangential part of v_B(p) - v_A(p)
+ *   on B: F = Fn n + Ft at p; on A: -F at p (equal and opposite, at the same point).
+ *
+ * k is the stiffness in N/m^e (e the exponent; 1.5 is Hertz), lambda the Hunt-Crossley
+ * damping factor in s/m. For a collision at closing speed v0 the coefficient of restitution
+ * follows from lambda v0 alone (independent of k, e and the mass): with a = lambda v0 and
+ * b = lambda v_out, energy balance of m x'' = -k x^e (1 + lambda x') gives exactly
+ *     a - ln(1 + a) = -b - ln(1 - b),        e_r = b / a
+ * and for e_r near 1 the classic approximation lambda = 3 (1 - e_r) / (2 v0) (Hunt and
+ * Crossley 1975). docs/contact.md has the table.
+ */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "stagesep/plugin.h"
+
+enum { P_STIFFNESS, P_EXPONENT, P_DAMPING, P_MU, P_VEPS, P_COUNT };
+
+static const ssParamDef kParams[P_COUNT] = {
+	[P_STIFFNESS] = {"stiffness", SS_PARAM_REAL, "1", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
+	                 "Contact stiffness k in N/m^exponent (SI, give a plain number): Fn = k d^exponent (1 + damping d_dot).",
+	                 NULL},
+	[P_EXPONENT] = {"exponent", SS_PARAM_REAL, "1", 1.5, 1.0, 3.0, 0,
+	                "Force exponent e on the depth (1: linear spring, 1.5: Hertz sphere contact).", NULL},
+	[P_DAMPING] = {"damping", SS_PARAM_REAL, "s/m", 0, 0, HUGE_VAL, 0,
+	               "Hunt-Crossley damping factor lambda, s/m; restitution e_r ~ 1 - 2 lambda v0 / 3 at closing speed v0.",
+	               NULL},
+	[P_MU] = {"friction", SS_PARAM_REAL, "1", 0, 0, 10, 0,
+	          "Coulomb friction coefficient mu (regularised below friction_velocity).", NULL},
+	[P_VEPS] = {"friction_velocity", SS_PARAM_REAL, "m/s", 1e-3, 1e-9, HUGE_VAL, 0,
+	            "Sliding speed below which friction is regularised (Ft ~ mu Fn vt / v_eps), m/s.", NULL},
+};
+
+static const char *const kChannels[] = {"normal_force", "depth", "count"};
+static const char *const kUnits[] = {"N", "m", "1"};
+
+typedef struct ssContactForce {
+	double k, e, lambda, mu, veps;
+} ssContactForce;
+
+static void *contact_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
+                            size_t errSize)
+{
+	(void)host;
+	if (!(cfg->real[P_STIFFNESS][0] > 0)) {
+		snprintf(err, errSize, "stiffness must be > 0 (N/m^exponent)");
+		return NULL;
+	}
+	ssContactForce *c = calloc(1, sizeof *c);
+	if (!c) {
+		snprintf(err, errSize, "out of memory");
+		return NULL;
+	}
+	c->k = cfg->real[P_STIFFNESS][0];
+	c->e = cfg->real[P_EXPONENT][0];
+	c->lambda = cfg->real[P_DAMPING][0];
+	c->mu = cfg->real[P_MU][0];
+	c->veps = cfg->real[P_VEPS][0];
+	info->stateCount = 0;
+	info->eventCount = 0;
+	info->channelCount = 3;
+	info->channelNames = kChannels;
+	info->channelUnits = kUnits;
+	info->constraintRows = 0;
+	return c;
+}
+
+static void contact_destroy(void *instance) { free(instance); }
+
+static int contact_evaluate(void *instance, const ssEvalContext *ctx)
+{
+	const ssContactForce *c = instance;
+	double fnSum = 0, dMax = 0;
+	int count = 0;
+	if (ctx->contacts) {
+		for (int i = 0; i < ctx->contacts->count; ++i) {
+			const ssContact *k = &ctx->contacts->contacts[i];
+			if (!(k->depth > 0) || k->bodyA < 0 || k->bodyB < 0 || k->bodyA >= ctx->bodyCount ||
+			    k->bodyB >= ctx->bodyCount)
+				continue;
+			const ssBodyState *A = &ctx->bodies[k->bodyA], *B = &ctx->bodies[k->bodyB];
+			double rA[3], rB[3], dA[3], dB[3], vA[3], vB[3];
+			for (int q = 0; q < 3; ++q) {
+				dA[q] = k->point[q] - A->position[q];
+				dB[q] = k->point[q] - B->position[q];
+			}
+			ssBody_ToBody(A, dA, rA); /* rB = dcm^T (p - position) */
+			ssBody_ToBody(B, dB, rB);
+			ssBody_PointVelocity(A, rA, vA);
+			ssBody_PointVelocity(B, rB, vB);
+			double vr[3] = {vB[0] - vA[0], vB[1] - vA[1], vB[2] - vA[2]};
+			const double *n = k->normal;
+			double vn = vr[0] * n[0] + vr[1] * n[1] + vr[2] * n[2];
+			double ddot = -vn;
+			double fn = c->k * pow(k->depth, c->e) * (1 + c->lambda * ddot);
+			if (fn < 0)
+				fn = 0; /* no adhesion while the bodies part faster than the damping allows */
+			double vt[3] = {vr[0] - vn * n[0], vr[1] - vn * n[1], vr[2] - vn * n[2]};
+			double vts = sqrt(vt[0] * vt[0] + vt[1] * vt[1] + vt[2] * vt[2] + c->veps * c->veps);
+			double F[3], mF[3];
+			for (int q = 0; q < 3; ++q) {
+				F[q] = fn * n[q] - c->mu * fn * vt[q] / vts;
+				mF[q] = -F[q];
+			}
+			ssWrench_AddInertialForceAtPoint(&ctx->wrenches[k->bodyB], B, F, rB);
+			ssWrench_AddInertialForceAtPoint(&ctx->wrenches[k->bodyA], A, mF, rA);
+			fnSum += fn;
+			if (k->depth > dMax)
+				dMax = k->depth;
+			++count;
+		}
+	}
+	if (ctx->channels) {
+		ctx->channels[0] = fnSum;
+		ctx->channels[1] = dMax;
+		ctx->channels[2] = count;
+	}
+	return 0;
+}
+
+static const ssModelVTable kVTable = {
+	.structSize = sizeof(ssModelVTable),
+	.create = contact_create,
+	.destroy = contact_destroy,
+	.evaluate = contact_evaluate,
+};
+
+static const ssPluginDescriptor kDescriptor = {
+	.abiVersion = SS_ABI_VERSION,
+	.structSize = sizeof(ssPluginDescriptor),
+	.kind = SS_PLUGIN_FORCE,
+	.name = "contact",
+	.version = "1.0.0",
+	.summary = "Penalty contact force (Hunt-Crossley spring-damper, regularised Coulomb friction)",
+	.params = kParams,
+	.paramCount = P_COUNT,
+	.maxCopies = 1,
+	.model = &kVTable,
+};
+
+SS_DEFINE_PLUGIN(kDescriptor)

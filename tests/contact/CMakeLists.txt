@@ -1,0 +1,4 @@
+# Geometry, clearance and contact (issue 4): analytic distances, STL, penalty contact.
+ss_add_test(contact_clearance SOURCES test_clearance.c TIMEOUT 60)
+ss_add_test(contact_stl SOURCES test_stl.c TIMEOUT 60)
+ss_add_test(contact_force SOURCES test_force.c TIMEOUT 120)
