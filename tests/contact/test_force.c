@@ -103,7 +103,7 @@ static void test_plugin_unit(void **st)
 	val[paramIndex(d, "friction")] = mu;
 	val[paramIndex(d, "friction_velocity")] = veps;
 	const char *names[2] = {"lower", "upper"};
-	ssInstanceConfig cfg = {sizeof cfg, "contact", 1, 5, real, text, tables, given, 2, names};
+	ssInstanceConfig cfg = {sizeof cfg, "contact", 1, 5, real, text, tables, given, 2, names, NULL, NULL};
 	ssInstanceInfo info;
 	memset(&info, 0, sizeof info);
 	info.structSize = sizeof info;

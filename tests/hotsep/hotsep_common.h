@@ -67,6 +67,10 @@ static inline const ssPluginDescriptor *ht_load(const char *name)
 
 #define HT_MAXP 48
 
+/* t = 0 mass properties handed to plugins: Table 1 nominal stages, as the fake bodies use */
+static const double sstFakeMass[2] = {2000.0, 500.0};
+static const double sstFakeInertia[2][6] = {{2500.0, 25000.0, 25000.0, 0, 0, 0}, {50.0, 200.0, 200.0, 0, 0, 0}};
+
 typedef struct htConfig {
 	const ssPluginDescriptor *desc;
 	ssInstanceConfig cfg;
@@ -109,6 +113,8 @@ static inline void ht_config_init(htConfig *c, const ssPluginDescriptor *d, cons
 	c->cfg.given = c->given;
 	c->cfg.bodyCount = 2;
 	c->cfg.bodyNames = c->bodyNames;
+	c->cfg.bodyMass = sstFakeMass;
+	c->cfg.bodyInertia = sstFakeInertia;
 }
 
 static inline void ht_set(htConfig *c, const char *name, double v)

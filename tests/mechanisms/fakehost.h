@@ -18,6 +18,10 @@
 #define FH_MAXP 32
 #define FH_PI 3.14159265358979323846
 
+/* t = 0 mass properties handed to plugins: Table 1 nominal stages, as the fake bodies use */
+static const double sstFakeMass[2] = {2000.0, 500.0};
+static const double sstFakeInertia[2][6] = {{2500.0, 25000.0, 25000.0, 0, 0, 0}, {50.0, 200.0, 200.0, 0, 0, 0}};
+
 typedef struct fhConfig {
 	void *handle;
 	const ssPluginDescriptor *d;
@@ -153,6 +157,8 @@ static void *fh_create(fhConfig *f)
 	f->cfg.given = f->given;
 	f->cfg.bodyCount = 2;
 	f->cfg.bodyNames = f->bodyNames;
+	f->cfg.bodyMass = sstFakeMass;
+	f->cfg.bodyInertia = sstFakeInertia;
 	memset(&f->info, 0, sizeof f->info);
 	f->info.structSize = sizeof f->info;
 	f->err[0] = 0;

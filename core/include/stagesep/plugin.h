@@ -112,7 +112,13 @@ typedef struct ssInstanceConfig {
 	const uint8_t *given;     /**< given[i] != 0 when the scenario set parameter i */
 	int bodyCount;            /**< bodies in the scenario */
 	const char *const *bodyNames;
+	/* Read these only when structSize covers them (ABI 1 growth rule). */
+	const double *bodyMass;          /**< each body's mass at t = 0 (this run's value), kg */
+	const double (*bodyInertia)[6];  /**< each body's Ix, Iy, Iz, Ixy, Ixz, Iyz at t = 0, kg m^2, B */
 } ssInstanceConfig;
+
+/** True when the host's ssInstanceConfig carries field `f` (older hosts may not). */
+#define SS_CONFIG_HAS(cfg, f) ((cfg)->structSize >= offsetof(ssInstanceConfig, f) + sizeof((cfg)->f))
 
 /* ------------------------------------------------------------------------------------ */
 /* Host services                                                                        */

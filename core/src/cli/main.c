@@ -4,12 +4,6 @@
 
 #include "cli/commands.h"
 
-/* Commands still being written are weak until they land (TODO: remove before release). */
-#pragma weak ssCmd_Mc
-#pragma weak ssCmd_Compare
-#pragma weak ssCmd_Validate
-#pragma weak ssCmd_Schema
-#pragma weak ssCmd_Plot
 
 typedef struct Command {
 	const char *name;
@@ -51,10 +45,6 @@ int main(int argc, char **argv)
 	}
 	for (size_t i = 0; i < sizeof commands / sizeof *commands; ++i)
 		if (!strcmp(argv[1], commands[i].name)) {
-			if (!commands[i].fn) {
-				fprintf(stderr, "stagesep: command '%s' is not built in this version\n", argv[1]);
-				return SS_EXIT_INTERNAL;
-			}
 			return commands[i].fn(argc - 1, argv + 1);
 		}
 	fprintf(stderr, "stagesep: unknown command '%s'\n", argv[1]);

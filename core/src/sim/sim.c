@@ -68,6 +68,8 @@ typedef struct Sim {
 	 * stage of a step that lands on tb is evaluated at tb itself, where a switched forcing
 	 * (t >= tb) would already be on. HUGE_VAL when the segment ends at no breakpoint. */
 	double segmentEnd;
+	double bodyMass[SS_MAX_BODIES];       /* t = 0 mass properties handed to plugins */
+	double bodyInertia[SS_MAX_BODIES][6];
 } Sim;
 
 ssRunOptions ssDefaultRunOptions(void)
@@ -536,6 +538,10 @@ static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDi
 		return -1;
 	}
 	sim->bodyCount = s->bodyCount;
+	for (int b = 0; b < s->bodyCount; ++b) {
+		sim->bodyMass[b] = s->bodies[b].mass;
+		memcpy(sim->bodyInertia[b], s->bodies[b].inertia, sizeof sim->bodyInertia[b]);
+	}
 	sim->host.structSize = sizeof sim->host;
 	sim->host.context = sim;
 	sim->host.log = hostLog;
@@ -574,6 +580,8 @@ static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDi
 		if (!bn) return -1;
 		for (int b = 0; b < s->bodyCount; ++b) bn[b] = s->bodies[b].name;
 		in->cfg.bodyNames = bn;
+		in->cfg.bodyMass = sim->bodyMass;
+		in->cfg.bodyInertia = (const double(*)[6])sim->bodyInertia;
 		in->info.structSize = sizeof in->info;
 		char err[512] = "";
 		in->handle = in->vt->create(&in->cfg, &sim->host, &in->info, err, sizeof err);

@@ -10,8 +10,8 @@
  * Mass flow: mdot = L(t) n kO Pk S* / sqrt(R Tk) (PHYSICS.md 5), reported to the host through
  * massChange (the burnt mass, negative). Inertia: the stage's inertia is scaled with its mass
  * (dI = (I/m) dm, all six components) unless `inertia_per_mass` gives the burnt propellant's
- * (Ix/m, Iy/m, Iz/m) about the CG, m^2. The scaling reads I/m from the body state at the
- * first evaluation; I/m is invariant under this law, so any evaluation gives the same value.
+ * (Ix/m, Iy/m, Iz/m) about the CG, m^2. The scaling takes I/m from the body's mass
+ * properties at t = 0, which the host passes in ssInstanceConfig.
  *
  * The nozzle data (k, exit_mach, chamber/exit pressure, exit/throat area, chamber
  * temperature, gas constant, nozzles, ignition_time, ramp_time, burn_time, buildup_mode) is
@@ -248,6 +248,11 @@ static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 		e->ratioKnown = 1;
 	} else {
 		e->scaleInertia = 1;
+		if (SS_CONFIG_HAS(cfg, bodyInertia) && cfg->bodyMass && cfg->bodyInertia && cfg->bodyMass[e->body] > 0.0) {
+			for (int i = 0; i < 6; ++i)
+				e->ratio[i] = cfg->bodyInertia[e->body][i] / cfg->bodyMass[e->body];
+			e->ratioKnown = 1;
+		}
 	}
 	if (host && host->log) {
 		char msg[320];
@@ -272,18 +277,6 @@ static int engine_Evaluate(void *inst, const ssEvalContext *ctx)
 	ssEngine *e = inst;
 	if (e->body < 0 || e->body >= ctx->bodyCount)
 		return 1;
-	const ssBodyState *b = &ctx->bodies[e->body];
-	if (e->scaleInertia && !e->ratioKnown && b->mass > 0.0) {
-		/* Idempotent: I/m is invariant under dI = (I/m) dm, so every evaluation (also a
-		 * rejected trial) reads the same ratio. */
-		e->ratio[0] = b->inertia[0][0] / b->mass;
-		e->ratio[1] = b->inertia[1][1] / b->mass;
-		e->ratio[2] = b->inertia[2][2] / b->mass;
-		e->ratio[3] = -b->inertia[0][1] / b->mass; /* Ixy = -I[0][1] */
-		e->ratio[4] = -b->inertia[0][2] / b->mass;
-		e->ratio[5] = -b->inertia[1][2] / b->mass;
-		e->ratioKnown = 1;
-	}
 	double level = engine_Level(e, ctx->t);
 	double f[3] = {level * e->thrustFull, 0.0, 0.0};
 	if (f[0] != 0.0)
@@ -341,10 +334,10 @@ static int engine_MassChange(void *inst, int body, double t, ssMassChange *out)
 			out->inertiaRate[i] = -rate * e->ratio[i];
 		}
 	} else if (burnt > 0.0 && e->host && e->host->log) {
-		/* massChange asked for a burnt state before any evaluation showed the body's I/m:
-		 * the inertia change is left out here (documented in docs/hot_separation.md). */
+		/* a host too old to pass the body's mass properties: the inertia change is left out
+		 * (documented in docs/hot_separation.md). */
 		e->host->log(e->host->context, SS_LOG_WARN, e->name,
-		             "inertia scaling unknown before the first evaluation: inertia not reduced");
+		             "the host gives no body mass properties: inertia not reduced");
 	}
 	return 1;
 }

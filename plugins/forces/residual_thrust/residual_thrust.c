@@ -13,10 +13,9 @@
  * exp(-(t - t0)/tau)) / (isp g0), or the exact area of the piecewise-linear table).
  * Assumption: the propellant burnt is distributed like the stage itself, so the inertia
  * tensor scales with the mass, I(t) = I0 m(t) / m0, i.e. each kilogram burnt removes I0/m0
- * (the squared radii of gyration); the CG does not move. The plugin learns I0/m0 from the
- * body state at its first evaluation (the ratio is invariant under this assumption, so it
- * can be read at any time); it is exact when this plugin is the only one changing that
- * body's mass.
+ * (the squared radii of gyration); the CG does not move. I0/m0 comes from the body's mass
+ * properties at t = 0 in ssInstanceConfig; it is exact when this plugin is the only one
+ * changing that body's mass.
  */
 #include <math.h>
 #include <stdio.h>
@@ -220,21 +219,17 @@ static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ss
 	info->channelNames = kChanNames;
 	info->channelUnits = kChanUnits;
 	info->constraintRows = 0;
+	if (r->isp > 0 && SS_CONFIG_HAS(cfg, bodyInertia) && cfg->bodyMass && cfg->bodyInertia &&
+	    cfg->bodyMass[r->body] > 0) {
+		for (int k = 0; k < 6; ++k) r->gyration[k] = cfg->bodyInertia[r->body][k] / cfg->bodyMass[r->body];
+		r->haveGyration = 1;
+	}
 	return r;
 }
 
 static int residual_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	ssResidual *r = instance;
-	const ssBodyState *b = &ctx->bodies[r->body];
-	if (!r->haveGyration && r->isp > 0 && b->mass > 0) {
-		/* I/m is invariant under the proportional-scaling assumption (see the top). */
-		const double(*I)[3] = b->inertia;
-		double v[6] = {I[0][0], I[1][1], I[2][2], -I[0][1], -I[0][2], -I[1][2]};
-		for (int k = 0; k < 6; ++k)
-			r->gyration[k] = v[k] / b->mass;
-		r->haveGyration = 1;
-	}
 	double F = residual_thrust(r, ctx->t);
 	if (F != 0.0) {
 		double f[3] = {F * r->dir[0], F * r->dir[1], F * r->dir[2]};
