@@ -8,6 +8,7 @@
 #include "cli/cliutil.h"
 #include "mc/mc.h"
 #include "output/runfolder.h"
+#include "util/fsutil.h"
 
 static void help(FILE *out)
 {
@@ -20,6 +21,42 @@ static void help(FILE *out)
 	        "  --runs N     the campaign's size, needed to replay a Latin hypercube sample\n"
 	        "  --quiet      no summary on stdout\n"
 	        "exit status: 0 success, 1 a requirement not met, 2 bad input, 3 run or plugin failure\n");
+}
+
+/* Monte Carlo replay: the campaign's own per-run function, so the row is the campaign's. */
+typedef struct SampleRun {
+	ssScenario *s;
+	uint64_t seed;
+	long index, runs;
+	char *row;
+} SampleRun;
+
+static int sampleRun(void *context, const ssRecorder *rec, ssRunOutcome *out, ssDiag *diag)
+{
+	SampleRun *r = context;
+	return ssMc_RunOne(r->s, r->seed, r->index, r->runs, r->s->mcSampling, rec, out, &r->row, diag);
+}
+
+/* DIR/sample.csv: the runs.csv header and this run's row, to compare with the campaign. */
+static int writeSampleRow(const ssScenario *s, const char *dir, const char *row, ssDiag *diag)
+{
+	char *path = ssPathJoin(dir, "sample.csv"), *header = ssMc_RunsHeader(s);
+	ssAtomicFile af;
+	FILE *fp = ssAtomic_Open(&af, path);
+	int rc = -1;
+	if (fp && header) {
+		fputs(header, fp);
+		if (header[0] && header[strlen(header) - 1] != '\n') fputc('\n', fp);
+		fputs(row, fp);
+		if (row[0] && row[strlen(row) - 1] != '\n') fputc('\n', fp);
+		rc = ssAtomic_Commit(&af);
+	} else if (fp) {
+		ssAtomic_Abort(&af);
+	}
+	if (rc != 0) ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot write the sample row");
+	free(path);
+	free(header);
+	return rc;
 }
 
 int ssCmd_Run(int argc, char **argv)
@@ -81,9 +118,9 @@ int ssCmd_Run(int argc, char **argv)
 	if (sample >= 0) {
 		if (!haveSeed) seed = s->mcSeed;
 		if (runs < 0) runs = s->mcRuns > 0 ? s->mcRuns : 1;
-		if (ssMc_ApplySample(s, seed, sample, runs, s->mcSampling, &diag) != 0) {
-			ssDiag_Print(&diag, stderr);
-			ssDiag_Free(&diag);
+		if (sample >= runs) {
+			fprintf(stderr, "stagesep run: --sample %ld is outside the campaign's %ld runs (give --runs N)\n", sample,
+			        runs);
 			ssScenario_Destroy(s);
 			ssRegistry_Destroy(reg);
 			return SS_EXIT_INPUT;
@@ -97,7 +134,17 @@ int ssCmd_Run(int argc, char **argv)
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = quiet;
 	ssRunOutcome out;
-	int rc = ssWriteRunFolder(s, outDir, &opt, sample, seed, &out, &diag);
+	int rc;
+	char *row = NULL;
+	if (sample >= 0) {
+		SampleRun sr = {s, seed, sample, runs, NULL};
+		rc = ssWriteRunFolderWith(s, outDir, sampleRun, &sr, sample, seed, &out, &diag);
+		row = sr.row;
+		if (rc == 0 && row) rc = writeSampleRow(s, outDir, row, &diag);
+	} else {
+		rc = ssWriteRunFolder(s, outDir, &opt, -1, 0, &out, &diag);
+	}
+	free(row);
 	ssDiag_Print(&diag, stderr);
 	int status = SS_EXIT_OK;
 	if (rc != 0) {

@@ -140,8 +140,26 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 	ssJson_Set(j, root, "integrator", st);
 }
 
+typedef struct PlainRun {
+	const ssScenario *s;
+	const ssRunOptions *opt;
+} PlainRun;
+
+static int plainRun(void *context, const ssRecorder *rec, ssRunOutcome *out, ssDiag *diag)
+{
+	PlainRun *p = context;
+	return ssSimulate(p->s, p->opt, rec, out, diag);
+}
+
 int ssWriteRunFolder(const ssScenario *s, const char *dir, const ssRunOptions *opt, long sampleIndex, uint64_t seed,
                      ssRunOutcome *out, ssDiag *diag)
+{
+	PlainRun p = {s, opt};
+	return ssWriteRunFolderWith(s, dir, plainRun, &p, sampleIndex, seed, out, diag);
+}
+
+int ssWriteRunFolderWith(const ssScenario *s, const char *dir, ssRunFn fn, void *context, long sampleIndex,
+                         uint64_t seed, ssRunOutcome *out, ssDiag *diag)
 {
 	if (ssMkdirP(dir) != 0) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, dir, 0, 0, NULL, "cannot create the output folder: %s", strerror(errno));
@@ -158,7 +176,7 @@ int ssWriteRunFolder(const ssScenario *s, const char *dir, const ssRunOptions *o
 	}
 	ssCsvRecorder csv;
 	ssRecorder rec = ssCsvRecorder_Make(&csv, fp, 12);
-	int rc = ssSimulate(s, opt, &rec, out, diag);
+	int rc = fn(context, &rec, out, diag);
 	if (rc != 0) {
 		ssAtomic_Abort(&af);
 		free(histPath);

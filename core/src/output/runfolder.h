@@ -14,6 +14,15 @@
 int ssWriteRunFolder(const ssScenario *s, const char *dir, const ssRunOptions *opt, long sampleIndex,
                      uint64_t seed, ssRunOutcome *out, ssDiag *diag);
 
+/** The simulation step of a run folder: runs the scenario with the recorder, fills *out.
+ *  Returns 0 when a run happened (out->status tells how it ended), -1 on setup errors. */
+typedef int (*ssRunFn)(void *context, const ssRecorder *rec, ssRunOutcome *out, ssDiag *diag);
+
+/** Like ssWriteRunFolder, with the run done by fn (Monte Carlo replay uses the campaign's
+ *  own per-run function, so the replay is the campaign's run bit for bit). */
+int ssWriteRunFolderWith(const ssScenario *s, const char *dir, ssRunFn fn, void *context, long sampleIndex,
+                         uint64_t seed, ssRunOutcome *out, ssDiag *diag);
+
 /** Adds the outcome's members ("status", "final", "extremes", "relative", "clearance",
  *  "contact", "requirements", "integrator") to the JSON object obj. */
 void ssOutcomeToJson(ssJson *j, ssJsonNode *obj, const ssScenario *s, const ssRunOutcome *out);

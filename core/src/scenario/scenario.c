@@ -1815,14 +1815,43 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 	if ((v = mapGetValue(&m, "name")) == NULL) {
 		perr(p, m.node, kp, "missing 'name' (clearance, tipoff, coning, distance, no_contact)");
 	} else if (getString(p, v, kp, &name) == 0) {
+		/* The kind: `kind:` if given, else the name when it is a kind, else the one limit key
+		 * present; so names are free ("upper_tipoff") and two requirements may share a kind. */
+		ssYNode *kv = mapGetValue(&m, "kind");
+		const char *kindText = NULL;
+		char kkp[PATH_LEN];
+		joinPath(kkp, path, "kind");
+		if (kv && getString(p, kv, kkp, &kindText) != 0) kindText = NULL;
+		const char *probe = kindText ? kindText : name;
 		for (int i = 0; i < 5; ++i)
-			if (strcmp(name, kinds[i]) == 0) k = i;
-		if (k < 0) {
+			if (strcmp(probe, kinds[i]) == 0) k = i;
+		static const char *const keys[] = {"min_clearance", "max_tipoff_rate", "max_coning", "min_distance"};
+		if (k < 0 && !kindText)
+			for (int i = 0; i < 4; ++i)
+				if (mapGetValue(&m, keys[i])) {
+					if (k >= 0) {
+						perr(p, v, kp, "requirement '%s' has both '%s' and '%s': one limit per requirement", name,
+						     keys[k], keys[i]);
+						k = -2;
+						break;
+					}
+					k = i;
+				}
+		if (k == -2) {
+			k = -1;
+		} else if (k < 0 && kindText) {
+			const char *near = nearest(kindText, kinds, 5);
+			perr(p, kv, kkp, "unknown requirement kind '%s'%s%s%s (clearance, tipoff, coning, distance, no_contact)",
+			     kindText, near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
+		} else if (k < 0) {
 			const char *near = nearest(name, kinds, 5);
 			if (near)
-				perr(p, v, kp, "unknown requirement '%s'; did you mean '%s'?", name, near);
+				perr(p, v, kp, "requirement '%s' has no limit key and is not a kind; did you mean '%s'?", name, near);
 			else
-				perr(p, v, kp, "unknown requirement '%s' (clearance, tipoff, coning, distance, no_contact)", name);
+				perr(p, v, kp,
+				     "requirement '%s' has no limit: give one of min_clearance, max_tipoff_rate, max_coning, "
+				     "min_distance, or kind: no_contact",
+				     name);
 		}
 	}
 	r->name = xstrdup(name ? name : "?");
