@@ -172,7 +172,7 @@ int main(void)
 	History h = {0};
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = 1;
-	ssRecorder rec = {&h, hist_header, hist_row};
+	ssRecorder rec = {&h, hist_header, hist_row, 0};
 	ssRunOutcome out;
 	int rc = ssSimulate(s, &opt, &rec, &out, &diag);
 	if (rc != 0 || out.status != SS_RUN_OK) {

@@ -4,8 +4,14 @@
 
 void ssQuat_ToDcm(const double qIn[4], double m[3][3])
 {
-	double n = sqrt(qIn[0] * qIn[0] + qIn[1] * qIn[1] + qIn[2] * qIn[2] + qIn[3] * qIn[3]);
-	double w = qIn[0] / n, x = qIn[1] / n, y = qIn[2] / n, z = qIn[3] / n;
+	double inv = 1.0 / sqrt(qIn[0] * qIn[0] + qIn[1] * qIn[1] + qIn[2] * qIn[2] + qIn[3] * qIn[3]);
+	double q[4] = {qIn[0] * inv, qIn[1] * inv, qIn[2] * inv, qIn[3] * inv};
+	ssQuat_ToDcmUnit(q, m);
+}
+
+void ssQuat_ToDcmUnit(const double q[4], double m[3][3])
+{
+	double w = q[0], x = q[1], y = q[2], z = q[3];
 	m[0][0] = 1 - 2 * (y * y + z * z);
 	m[0][1] = 2 * (x * y - w * z);
 	m[0][2] = 2 * (x * z + w * y);

@@ -7,6 +7,8 @@
 
 /** B to E rotation matrix of a (not necessarily unit) quaternion; normalises first. */
 void ssQuat_ToDcm(const double q[4], double dcm[3][3]);
+/** B to E rotation matrix of a unit quaternion (no normalisation: the hot path). */
+void ssQuat_ToDcmUnit(const double q[4], double dcm[3][3]);
 /** Quaternion of 3-2-1 Euler angles (phi roll, theta pitch, psi yaw; rad), B to E. */
 void ssQuat_FromEuler(const double euler[3], double q[4]);
 /** 3-2-1 Euler angles (phi, theta, psi; rad) of a B to E matrix. */

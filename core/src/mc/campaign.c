@@ -291,7 +291,7 @@ static void childRun(Campaign *c, long index, int fd)
 	er.seen = calloc((size_t)e->T, 1);
 	if (!er.map || !er.data || !er.seen) _exit(70);
 	for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
-	ssRecorder rec = {&er, envHeader, envRow};
+	ssRecorder rec = {&er, envHeader, envRow, 1}; /* the envelope needs no plugin channels */
 	ssRunOutcome out;
 	char *row = NULL;
 	ssDiag d;

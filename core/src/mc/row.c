@@ -322,13 +322,14 @@ int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling 
 		diagText(&local, out->message, sizeof out->message);
 	} else {
 		ssRunOptions opt = ssDefaultRunOptions();
+		opt.recordChannels = !(rec && rec->skipChannels);
 		ssDiag simDiag;
 		ssDiag_Init(&simDiag);
 		memset(&uw, 0, sizeof uw);
 		uw.s = s;
 		uw.inner = rec;
 		for (int b = 0; b < SS_MAX_BODIES; ++b) uw.col[b][0] = uw.col[b][1] = -1;
-		ssRecorder wrapped = {&uw, unwrapHeader, unwrapRow};
+		ssRecorder wrapped = {&uw, unwrapHeader, unwrapRow, rec ? rec->skipChannels : 0};
 		int rc = ssSimulate(s, &opt, &wrapped, out, &simDiag);
 		if (rc != 0) {
 			/* a setup problem caused by this run's values (a plugin refusing them) costs

@@ -68,6 +68,9 @@ typedef struct Sim {
 	 * stage of a step that lands on tb is evaluated at tb itself, where a switched forcing
 	 * (t >= tb) would already be on. HUGE_VAL when the segment ends at no breakpoint. */
 	double segmentEnd;
+	double coningNum[SS_MAX_BODIES], coningDen[SS_MAX_BODIES]; /* the largest coning ratio so far */
+	double inertiaInv[SS_MAX_BODIES][3][3]; /* of bodies[b].inertia, valid when inertiaInvValid[b] */
+	int inertiaInvValid[SS_MAX_BODIES];
 	double bodyMass[SS_MAX_BODIES];       /* t = 0 mass properties handed to plugins */
 	double bodyInertia[SS_MAX_BODIES][6];
 } Sim;
@@ -128,12 +131,13 @@ static void computeBodies(Sim *sim, double t, const double *y)
 		const double *yb = y + BODY_STATES * b;
 		ssBodyState *bs = &sim->bodies[b];
 		memcpy(bs->position, yb, 3 * sizeof(double));
-		double qn = sqrt(yb[3] * yb[3] + yb[4] * yb[4] + yb[5] * yb[5] + yb[6] * yb[6]);
-		for (int k = 0; k < 4; ++k) bs->quat[k] = yb[3 + k] / qn;
+		double inv = 1.0 / sqrt(yb[3] * yb[3] + yb[4] * yb[4] + yb[5] * yb[5] + yb[6] * yb[6]);
+		for (int k = 0; k < 4; ++k) bs->quat[k] = yb[3 + k] * inv;
 		memcpy(bs->velocity, yb + 7, 3 * sizeof(double));
 		memcpy(bs->rate, yb + 10, 3 * sizeof(double));
-		ssQuat_ToDcm(bs->quat, bs->dcm);
+		ssQuat_ToDcmUnit(bs->quat, bs->dcm);
 		ssBody_ToInertial(bs, bs->velocity, bs->velocityE);
+		if (sim->massCount == 0) continue; /* constant mass properties: set once in setupSim */
 		double mp[6];
 		memcpy(mp, s->bodies[b].inertia, sizeof mp);
 		double mass = s->bodies[b].mass, irate[6] = {0};
@@ -152,6 +156,7 @@ static void computeBodies(Sim *sim, double t, const double *y)
 		bs->mass = mass;
 		ssInertia_Tensor(mp, bs->inertia);
 		ssInertia_Tensor(irate, sim->inertiaRate[b]);
+		sim->inertiaInvValid[b] = 0;
 	}
 }
 
@@ -240,17 +245,20 @@ static int derivative(void *context, double t, const double *y, double *dydt)
 		cross3(w, v, wxv);
 		for (int k = 0; k < 3; ++k) d[7 + k] = sim->wrench[b].force[k] / bs->mass - wxv[k];
 		/* rotation (eqs 3-5): I w' = M - I' w - w x (I w) */
-		double Iw[3], wxIw[3], Idw[3], h[3], Iinv[3][3];
+		double Iw[3], wxIw[3], Idw[3], h[3];
 		mat3Vec(bs->inertia, w, Iw);
 		cross3(w, Iw, wxIw);
 		mat3Vec(sim->inertiaRate[b], w, Idw);
 		for (int k = 0; k < 3; ++k) h[k] = sim->wrench[b].moment[k] - Idw[k] - wxIw[k];
-		if (ssMat3_InverseSym(bs->inertia, Iinv) != 0) {
-			snprintf(sim->failure, sizeof sim->failure, "inertia tensor of body '%s' is singular at t = %.9g s",
-			         sim->s->bodies[b].name, t);
-			return -1;
+		if (!sim->inertiaInvValid[b]) {
+			if (ssMat3_InverseSym(bs->inertia, sim->inertiaInv[b]) != 0) {
+				snprintf(sim->failure, sizeof sim->failure, "inertia tensor of body '%s' is singular at t = %.9g s",
+				         sim->s->bodies[b].name, t);
+				return -1;
+			}
+			sim->inertiaInvValid[b] = sim->massCount == 0; /* reused only while constant */
 		}
-		mat3Vec(Iinv, h, d + 10);
+		mat3Vec(sim->inertiaInv[b], h, d + 10);
 		if (sim->maxRows > 0) {
 			double aB[3];
 			for (int k = 0; k < 3; ++k) aB[k] = d[7 + k] + wxv[k];
@@ -430,18 +438,23 @@ static void relativeMotion(const Sim *sim, Relative *r)
 	r->speed = sqrt(r->speed);
 }
 
+/* Maximum tip-off rate and coning angle. The coning angle atan2(Iy wT, Ix |p|) is monotonic
+ * in its ratio, so the maximum is kept as the (numerator, denominator) pair and compared by
+ * cross-multiplication; atan2 runs only when a new maximum appears. */
 static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 {
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const ssBodyState *bs = &sim->bodies[b];
 		double tip = ssTipoffRate(bs->rate);
-		double con = ssConingAngle(bs->rate, bs->inertia[0][0], bs->inertia[1][1]);
 		if (tip > out->maxTipoff[b]) {
 			out->maxTipoff[b] = tip;
 			out->tMaxTipoff[b] = t;
 		}
-		if (con > out->maxConing[b]) {
-			out->maxConing[b] = con;
+		double num = bs->inertia[1][1] * tip, den = bs->inertia[0][0] * fabs(bs->rate[0]);
+		if (num * sim->coningDen[b] > sim->coningNum[b] * den) {
+			sim->coningNum[b] = num;
+			sim->coningDen[b] = den;
+			out->maxConing[b] = atan2(num, den);
 			out->tMaxConing[b] = t;
 		}
 	}
@@ -539,6 +552,8 @@ static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDi
 	}
 	sim->bodyCount = s->bodyCount;
 	for (int b = 0; b < s->bodyCount; ++b) {
+		sim->coningNum[b] = 0.0; /* 0/1: no coning */
+		sim->coningDen[b] = 1.0;
 		sim->bodyMass[b] = s->bodies[b].mass;
 		memcpy(sim->bodyInertia[b], s->bodies[b].inertia, sizeof sim->bodyInertia[b]);
 	}
@@ -614,6 +629,11 @@ static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDi
 		if (in->vt->massChange) sim->massInst[sim->massCount++] = sim->instanceCount - 1;
 	}
 	sim->size = off;
+	for (int b = 0; b < s->bodyCount; ++b) { /* constant unless a plugin changes them */
+		sim->bodies[b].mass = s->bodies[b].mass;
+		ssInertia_Tensor(s->bodies[b].inertia, sim->bodies[b].inertia);
+		memset(sim->inertiaRate[b], 0, sizeof sim->inertiaRate[b]);
+	}
 	if (sim->geom && s->contactMode != SS_CONTACT_NONE) sim->clearanceEvent = sim->eventCount++;
 	int ne = sim->eventCount > 0 ? sim->eventCount : 1;
 	sim->g = calloc((size_t)ne, sizeof(double));

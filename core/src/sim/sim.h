@@ -63,6 +63,9 @@ typedef struct ssRecorder {
 	/** Column names "name[unit]", called once before the first row. */
 	int (*header)(void *context, int columnCount, const char *const *columns);
 	int (*row)(void *context, const double *values);
+	/** 1 when the recorder ignores plugin channels: the run then skips evaluating the plugins
+	 *  at output times (channel columns hold 0). The outcome does not depend on it. */
+	int skipChannels;
 } ssRecorder;
 
 typedef struct ssRunOptions {
