@@ -9,19 +9,6 @@ void ssQuat_ToDcm(const double qIn[4], double m[3][3])
 	ssQuat_ToDcmUnit(q, m);
 }
 
-void ssQuat_ToDcmUnit(const double q[4], double m[3][3])
-{
-	double w = q[0], x = q[1], y = q[2], z = q[3];
-	m[0][0] = 1 - 2 * (y * y + z * z);
-	m[0][1] = 2 * (x * y - w * z);
-	m[0][2] = 2 * (x * z + w * y);
-	m[1][0] = 2 * (x * y + w * z);
-	m[1][1] = 1 - 2 * (x * x + z * z);
-	m[1][2] = 2 * (y * z - w * x);
-	m[2][0] = 2 * (x * z - w * y);
-	m[2][1] = 2 * (y * z + w * x);
-	m[2][2] = 1 - 2 * (x * x + y * y);
-}
 
 void ssQuat_FromEuler(const double e[3], double q[4])
 {
@@ -44,23 +31,7 @@ void ssDcm_ToEuler(const double m[3][3], double e[3])
 	e[2] = atan2(m[1][0], m[0][0]);
 }
 
-void ssQuat_Rate(const double q[4], const double w[3], double d[4])
-{
-	d[0] = -0.5 * (q[1] * w[0] + q[2] * w[1] + q[3] * w[2]);
-	d[1] = 0.5 * (q[0] * w[0] + q[2] * w[2] - q[3] * w[1]);
-	d[2] = 0.5 * (q[0] * w[1] + q[3] * w[0] - q[1] * w[2]);
-	d[3] = 0.5 * (q[0] * w[2] + q[1] * w[1] - q[2] * w[0]);
-}
 
-void ssInertia_Tensor(const double c[6], double I[3][3])
-{
-	I[0][0] = c[0];
-	I[1][1] = c[1];
-	I[2][2] = c[2];
-	I[0][1] = I[1][0] = -c[3];
-	I[0][2] = I[2][0] = -c[4];
-	I[1][2] = I[2][1] = -c[5];
-}
 
 int ssMat3_InverseSym(const double A[3][3], double inv[3][3])
 {

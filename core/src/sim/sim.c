@@ -222,11 +222,8 @@ static int evaluatePlugins(Sim *sim, double t, const double *y, double *dydt, do
 static int derivative(void *context, double t, const double *y, double *dydt)
 {
 	Sim *sim = context;
-	for (int i = 0; i < sim->size; ++i)
-		if (!isfinite(y[i])) {
-			snprintf(sim->failure, sizeof sim->failure, "state became non-finite at t = %.9g s (component %d)", t, i);
-			return -1;
-		}
+	/* No finiteness check here: the integrators refuse non-finite stages and the loop checks
+	 * every accepted state, naming the time. */
 	computeBodies(sim, t, y);
 	double tf = t >= sim->segmentEnd ? nextafter(sim->segmentEnd, -HUGE_VAL) : t;
 	if (evaluatePlugins(sim, tf, y, dydt, NULL) != 0) return -1;
@@ -243,13 +240,18 @@ static int derivative(void *context, double t, const double *y, double *dydt)
 		/* translation (eq 2): m (v' + w x v) = F */
 		double wxv[3];
 		cross3(w, v, wxv);
-		for (int k = 0; k < 3; ++k) d[7 + k] = sim->wrench[b].force[k] / bs->mass - wxv[k];
+		const double invMass = 1.0 / bs->mass;
+		for (int k = 0; k < 3; ++k) d[7 + k] = sim->wrench[b].force[k] * invMass - wxv[k];
 		/* rotation (eqs 3-5): I w' = M - I' w - w x (I w) */
-		double Iw[3], wxIw[3], Idw[3], h[3];
+		double Iw[3], wxIw[3], h[3];
 		mat3Vec(bs->inertia, w, Iw);
 		cross3(w, Iw, wxIw);
-		mat3Vec(sim->inertiaRate[b], w, Idw);
-		for (int k = 0; k < 3; ++k) h[k] = sim->wrench[b].moment[k] - Idw[k] - wxIw[k];
+		for (int k = 0; k < 3; ++k) h[k] = sim->wrench[b].moment[k] - wxIw[k];
+		if (sim->massCount > 0) { /* I' w: only when a plugin changes the mass properties */
+			double Idw[3];
+			mat3Vec(sim->inertiaRate[b], w, Idw);
+			for (int k = 0; k < 3; ++k) h[k] -= Idw[k];
+		}
 		if (!sim->inertiaInvValid[b]) {
 			if (ssMat3_InverseSym(bs->inertia, sim->inertiaInv[b]) != 0) {
 				snprintf(sim->failure, sizeof sim->failure, "inertia tensor of body '%s' is singular at t = %.9g s",
