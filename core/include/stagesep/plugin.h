@@ -256,6 +256,12 @@ typedef struct ssModelVTable {
 	int (*massChange)(void *instance, int body, double t, ssMassChange *out);
 	/** Emits the currently active constraint rows; returns how many (<= info.constraintRows). */
 	int (*constraints)(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows);
+	/** After the multipliers of this instance's rows are solved: lambda[i] for row i (the
+	 *  constraint force on body A is jacA^T lambda, on B jacB^T lambda; N or N m). May ADD
+	 *  forces that depend on them (friction on a pin's lateral load) to ctx->wrenches and
+	 *  return 1; the host then solves the constraints once more with them. Return 0 when it
+	 *  added nothing, -1 on failure. Same purity rule as evaluate. Optional. */
+	int (*constraintForces)(void *instance, const ssEvalContext *ctx, const double *lambda, int rowCount);
 } ssModelVTable;
 
 /* ------------------------------------------------------------------------------------ */

@@ -13,6 +13,7 @@
 #include "sim/sim.h"
 
 #include <math.h>
+#include <stddef.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -35,8 +36,12 @@ typedef struct Instance {
 	int eventOffset;
 	int channelOffset;
 	int rowOffset;
+	int rowStart, rowsNow; /* this evaluation's rows in Sim.rows */
 	int isMechanism;
 } Instance;
+
+/* An optional ssModelVTable field is usable when the plugin's table is long enough. */
+#define HAS_MODEL_FIELD(vt, f) ((vt)->structSize >= offsetof(ssModelVTable, f) + sizeof((vt)->f))
 
 typedef struct Sim {
 	const ssScenario *s;
@@ -55,6 +60,7 @@ typedef struct Sim {
 	double *channels;
 	int maxRows;
 	ssConstraintRow *rows;
+	double *lambda; /* multipliers of the rows, N or N m */
 	int massCount;
 	int *massInst;
 	ssGeometry *geom;
@@ -219,16 +225,10 @@ static int evaluatePlugins(Sim *sim, double t, const double *y, double *dydt, do
 	return 0;
 }
 
-static int derivative(void *context, double t, const double *y, double *dydt)
+/* The 6-DOF equations from the accumulated wrenches: writes each body's 13 state rates and,
+ * when there are constraints, the unconstrained accelerations in E. */
+static int bodyDynamics(Sim *sim, double t, const double *y, double *dydt, double (*accLin)[3], double (*accAng)[3])
 {
-	Sim *sim = context;
-	/* No finiteness check here: the integrators refuse non-finite stages and the loop checks
-	 * every accepted state, naming the time. */
-	computeBodies(sim, t, y);
-	double tf = t >= sim->segmentEnd ? nextafter(sim->segmentEnd, -HUGE_VAL) : t;
-	if (evaluatePlugins(sim, tf, y, dydt, NULL) != 0) return -1;
-
-	double accLin[SS_MAX_BODIES][3], accAng[SS_MAX_BODIES][3];
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const ssBodyState *bs = &sim->bodies[b];
 		const double *yb = y + BODY_STATES * b;
@@ -268,37 +268,76 @@ static int derivative(void *context, double t, const double *y, double *dydt)
 			mat3Vec(bs->dcm, d + 10, accAng[b]);
 		}
 	}
-	if (sim->maxRows > 0) {
-		int nrows = 0;
-		for (int i = 0; i < sim->instanceCount; ++i) {
-			Instance *in = &sim->inst[i];
-			if (!in->vt->constraints || in->info.constraintRows <= 0) continue;
-			ssEvalContext ctx;
-			fillContext(sim, in, &ctx, t, y, dydt, NULL);
-			int n = in->vt->constraints(in->handle, &ctx, sim->rows + nrows);
-			if (n < 0 || n > in->info.constraintRows) {
-				snprintf(sim->failure, sizeof sim->failure,
-				         "plugin instance '%s' returned %d constraint rows (at most %d) at t = %.9g s", in->use->name, n,
-				         in->info.constraintRows, t);
-				return -1;
-			}
-			nrows += n;
+	return 0;
+}
+
+static int derivative(void *context, double t, const double *y, double *dydt)
+{
+	Sim *sim = context;
+	/* No finiteness check here: the integrators refuse non-finite stages and the loop checks
+	 * every accepted state, naming the time. */
+	computeBodies(sim, t, y);
+	double tf = t >= sim->segmentEnd ? nextafter(sim->segmentEnd, -HUGE_VAL) : t;
+	if (evaluatePlugins(sim, tf, y, dydt, NULL) != 0) return -1;
+
+	double accLin[SS_MAX_BODIES][3], accAng[SS_MAX_BODIES][3];
+	if (bodyDynamics(sim, t, y, dydt, accLin, accAng) != 0) return -1;
+	if (sim->maxRows == 0) return 0;
+	int nrows = 0;
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		in->rowsNow = 0;
+		if (!in->vt->constraints || in->info.constraintRows <= 0) continue;
+		ssEvalContext ctx;
+		fillContext(sim, in, &ctx, t, y, dydt, NULL);
+		int n = in->vt->constraints(in->handle, &ctx, sim->rows + nrows);
+		if (n < 0 || n > in->info.constraintRows) {
+			snprintf(sim->failure, sizeof sim->failure,
+			         "plugin instance '%s' returned %d constraint rows (at most %d) at t = %.9g s", in->use->name, n,
+			         in->info.constraintRows, t);
+			return -1;
 		}
-		if (nrows > 0) {
-			if (ssConstraints_Solve(sim->bodyCount, sim->bodies, sim->rows, nrows, accLin, accAng, NULL) != 0) {
-				snprintf(sim->failure, sizeof sim->failure, "constraint system is singular at t = %.9g s", t);
-				return -1;
-			}
-			for (int b = 0; b < sim->bodyCount; ++b) {
-				const ssBodyState *bs = &sim->bodies[b];
-				double *d = dydt + BODY_STATES * b;
-				double aB[3], wxv[3];
-				ssBody_ToBody(bs, accLin[b], aB);
-				cross3(bs->rate, bs->velocity, wxv);
-				for (int k = 0; k < 3; ++k) d[7 + k] = aB[k] - wxv[k];
-				ssBody_ToBody(bs, accAng[b], d + 10);
-			}
+		in->rowStart = nrows;
+		in->rowsNow = n;
+		nrows += n;
+	}
+	if (nrows == 0) return 0;
+	if (ssConstraints_Solve(sim->bodyCount, sim->bodies, sim->rows, nrows, accLin, accAng, sim->lambda) != 0) {
+		snprintf(sim->failure, sizeof sim->failure, "constraint system is singular at t = %.9g s", t);
+		return -1;
+	}
+	/* Forces that depend on the multipliers (friction on a pin's lateral load): the plugins
+	 * add them, then the constraints are solved once more with those forces included. The
+	 * rows depend on the state only, so they are reused. */
+	int added = 0;
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		if (in->rowsNow <= 0 || !HAS_MODEL_FIELD(in->vt, constraintForces) || !in->vt->constraintForces) continue;
+		ssEvalContext ctx;
+		fillContext(sim, in, &ctx, t, y, dydt, NULL);
+		int rc = in->vt->constraintForces(in->handle, &ctx, sim->lambda + in->rowStart, in->rowsNow);
+		if (rc < 0) {
+			snprintf(sim->failure, sizeof sim->failure, "plugin instance '%s' failed in constraintForces at t = %.9g s",
+			         in->use->name, t);
+			return -1;
 		}
+		added |= rc > 0;
+	}
+	if (added) {
+		if (bodyDynamics(sim, t, y, dydt, accLin, accAng) != 0) return -1;
+		if (ssConstraints_Solve(sim->bodyCount, sim->bodies, sim->rows, nrows, accLin, accAng, sim->lambda) != 0) {
+			snprintf(sim->failure, sizeof sim->failure, "constraint system is singular at t = %.9g s", t);
+			return -1;
+		}
+	}
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const ssBodyState *bs = &sim->bodies[b];
+		double *d = dydt + BODY_STATES * b;
+		double aB[3], wxv[3];
+		ssBody_ToBody(bs, accLin[b], aB);
+		cross3(bs->rate, bs->velocity, wxv);
+		for (int k = 0; k < 3; ++k) d[7 + k] = aB[k] - wxv[k];
+		ssBody_ToBody(bs, accAng[b], d + 10);
 	}
 	return 0;
 }
@@ -536,6 +575,7 @@ static void destroySim(Sim *sim)
 	free(sim->gScratch);
 	free(sim->channels);
 	free(sim->rows);
+	free(sim->lambda);
 	free(sim->massInst);
 	free(sim->scratchRates);
 	if (sim->geom) ssGeometry_Destroy(sim->geom);
@@ -643,8 +683,10 @@ static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDi
 	sim->gScratch = calloc((size_t)ne, sizeof(double));
 	sim->channels = calloc((size_t)(sim->channelCount + 1), sizeof(double));
 	sim->rows = calloc((size_t)(sim->maxRows + 1), sizeof *sim->rows);
+	sim->lambda = calloc((size_t)(sim->maxRows + 1), sizeof *sim->lambda);
 	sim->scratchRates = calloc((size_t)sim->size, sizeof(double));
-	if (!sim->g || !sim->gPrev || !sim->gScratch || !sim->channels || !sim->rows || !sim->scratchRates) return -1;
+	if (!sim->g || !sim->gPrev || !sim->gScratch || !sim->channels || !sim->rows || !sim->lambda || !sim->scratchRates)
+		return -1;
 	return 0;
 }
 

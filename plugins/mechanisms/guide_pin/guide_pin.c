@@ -26,7 +26,7 @@
 #include "stagesep/plugin.h"
 #include "joint_rows.h"
 
-enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_LENGTH, P_FREQUENCY, P_DAMPING, P_COUNT };
+enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_LENGTH, P_FREQUENCY, P_DAMPING, P_FRICTION, P_FRICTION_V, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
 	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
@@ -47,6 +47,10 @@ static const ssParamDef kParams[P_COUNT] = {
 	                 "Baumgarte natural frequency of the drift correction, rad/s (0: none).", NULL},
 	[P_DAMPING] = {"damping", SS_PARAM_REAL, "1", 1.0, 0, 100, SS_PARAM_NO_DISPERSION,
 	               "Baumgarte damping ratio of the drift correction, dimensionless.", NULL},
+	[P_FRICTION] = {"friction", SS_PARAM_REAL, "1", 0.0, 0, 10, 0,
+	                "Coulomb friction coefficient mu on the pin's lateral load: axial force mu |F_lateral| against the sliding, 1", NULL},
+	[P_FRICTION_V] = {"friction_velocity", SS_PARAM_REAL, "m/s", 1e-3, 1e-9, 10, SS_PARAM_NO_DISPERSION,
+	                  "Sliding speed over which the friction force builds up (tanh regularisation), m/s", NULL},
 };
 
 enum { CH_TRAVEL, CH_LATERAL, CH_ANGLE, CH_ENGAGED, CH_RELEASE, CH_COUNT };
@@ -60,6 +64,7 @@ typedef struct ssGuidePin {
 	double dA[3], dB[3];
 	double length;
 	double omega, zeta;
+	double mu, vFriction;
 	int released;
 	double tRelease; /* s, -1 while engaged */
 } ssGuidePin;
@@ -102,6 +107,8 @@ static void *pin_create(const ssInstanceConfig *cfg, const ssHost *host, ssInsta
 	p->length = length;
 	p->omega = cfg->real[P_FREQUENCY][0];
 	p->zeta = cfg->real[P_DAMPING][0];
+	p->mu = cfg->real[P_FRICTION][0];
+	p->vFriction = cfg->real[P_FRICTION_V][0];
 	p->released = 0;
 	p->tRelease = -1.0;
 	info->stateCount = 1;
@@ -171,6 +178,30 @@ static int pin_constraints(void *instance, const ssEvalContext *ctx, ssConstrain
 	return 5;
 }
 
+/* Friction: the lateral rows' multipliers are the lateral force F on body B at its pin
+ * point (force on B = lambda_y n_y + lambda_z n_z). The pin resists the axial sliding with
+ * mu |F| tanh(v / v_f), equal and opposite on the two bodies at that point. The moment
+ * reaction (rotation rows) is a couple and is not turned into friction. */
+static int pin_constraint_forces(void *instance, const ssEvalContext *ctx, const double *lambda, int rows)
+{
+	const ssGuidePin *p = instance;
+	if (p->released || p->mu <= 0.0 || rows < 2) return 0;
+	const ssBodyState *A = &ctx->bodies[p->a], *B = &ctx->bodies[p->b];
+	ssJointKin k;
+	ssJoint_Kinematics(A, B, p->dA, p->dB, &k);
+	double wn[3];
+	ssJ_Cross(k.wA, k.n[0], wn);
+	double v = ssJ_Dot(wn, k.e) + ssJ_Dot(k.n[0], k.edot); /* axial sliding speed of B on A */
+	double lateral = sqrt(lambda[0] * lambda[0] + lambda[1] * lambda[1]);
+	double f = -p->mu * lateral * tanh(v / p->vFriction);
+	double fE[3] = {f * k.n[0][0], f * k.n[0][1], f * k.n[0][2]}, mfE[3] = {-fE[0], -fE[1], -fE[2]};
+	double onA[3]; /* the pin point of B in A's frame */
+	ssBody_ToBody(A, k.pBrA, onA);
+	ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->b], B, fE, p->dB);
+	ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->a], A, mfE, onA);
+	return 1;
+}
+
 static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
 	.create = pin_create,
@@ -180,6 +211,7 @@ static const ssModelVTable kVTable = {
 	.events = pin_events,
 	.onEvent = pin_on_event,
 	.constraints = pin_constraints,
+	.constraintForces = pin_constraint_forces,
 };
 
 static const ssPluginDescriptor kDescriptor = {
