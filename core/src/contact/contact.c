@@ -401,7 +401,7 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 		/* golden-section refinement of the maximum in [best - dth, best + dth] */
 		double a = bestTh - dth, b = bestTh + dth;
 		const double g = 0.6180339887498949;
-		for (int it = 0; it < 40; ++it) {
+		for (int it = 0; it < 25; ++it) { /* 0.35 rad * 0.618^25 = 2e-6 rad: ~1e-12 m */
 			double x1 = b - g * (b - a), x2 = a + g * (b - a);
 			double n1[3], n2[3], p1[3], p2[3];
 			double f1 = wedgeDepth(c, S, T, x1, n1, p1), f2 = wedgeDepth(c, S, T, x2, n2, p2);
@@ -486,9 +486,32 @@ static void cvxTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 	for (int i = 0; i < nc; ++i) {
 		double th;
 		memset(m.dir, 0, sizeof m.dir);
-		double fv = brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-7, &th);
-		/* recompute at the minimiser to get its points */
-		fv = merDist(&m, th);
+		/* Brent on the fast distance (no dual polish: values up to ~1e-8 m high near long
+		 * edges), then one parabola through three precise values 1e-3 rad apart: f is
+		 * smooth at its local minima (a minimum of one smooth feature-pair branch), so the
+		 * vertex is good to ~1e-9 rad, i.e. ~1e-13 m in f. */
+		m.fast = 1;
+		double fv = brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-6, &th);
+		m.fast = 0;
+		const double hp = 1e-3;
+		double fm = merDist(&m, th - hp), fp = merDist(&m, th + hp), f0 = merDist(&m, th);
+		double den = fp - 2 * f0 + fm;
+		double thv = th;
+		if (den > 0 && fm > 0 && fp > 0 && f0 > 0) {
+			thv = th - 0.5 * hp * (fp - fm) / den;
+			if (fabs(thv - th) > hp)
+				thv = th;
+		}
+		if (thv != th) {
+			fv = merDist(&m, thv);
+			if (!(fv <= f0)) {
+				th = thv = th;
+				fv = merDist(&m, th);
+			}
+		} else {
+			fv = f0;
+		}
+		th = thv;
 		if (fv <= 0 || m.last.overlap) {
 			tubeDepth(c, S, T, f, th, r);
 			return;

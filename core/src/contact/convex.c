@@ -153,8 +153,8 @@ static void normalise(double v[3])
 static double refineDepth(const ssCvx *A, const ssCvx *B, double n[3], double h, double step0)
 {
 	double pa[3], pb[3];
-	for (double step = step0; step > 1e-10; step *= 0.25) {
-		for (int rep = 0; rep < 8; ++rep) {
+	for (double step = step0; step > 1e-10; step *= 0.1) {
+		for (int rep = 0; rep < 12; ++rep) {
 			double t1[3], t2[3], ref[3] = {1, 0, 0};
 			if (fabs(n[0]) > 0.8) {
 				ref[0] = 0;
@@ -566,7 +566,7 @@ int ssCvx_Penetration(const ssCvx *A, const ssCvx *B, double *depth, double dir[
 	if (best == HUGE_VAL)
 		return -1;
 	if (A->curved || B->curved)
-		best = refineDepth(A, B, bn, best, 3e-2);
+		best = refineDepth(A, B, bn, best, 1e-2);
 	double pa[3], pb[3];
 	ssCvx_SepDepth(A, B, bn, pa, pb);
 	*depth = best > 0 ? best : 0;
