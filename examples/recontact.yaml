@@ -8,20 +8,21 @@
 #   gap, so the clearance starts positive).
 #   The separation mechanism has already acted: the upper stage leaves at 0.15 m/s (and a
 #   small pitch rate of 0.01 rad/s, so the impact is not perfectly flat).
-#   Residual thrust of the lower stage: exponential tail-off 800 N, tau 2 s: it adds up to
-#   f0 tau / m1 = 0.8 m/s to the lower stage, far more than 0.15 m/s, so the lower stage
-#   catches up: gap ~ 0.01 + 0.15 t - 0.2 t^2 (early), back to zero at about t = 0.8 s.
+#   Residual thrust of the lower stage: exponential tail-off 1500 N, tau 0.5 s: it adds up
+#   to f0 tau / m1 = 0.375 m/s to the lower stage, more than the 0.15 m/s lead, so the lower
+#   stage catches up: gap = 0.01 + 0.15 t - (f0 / m1) (tau t - tau^2 (1 - exp(-t / tau))),
+#   back to zero at about t = 0.8 s, while some 300 N of thrust still push.
 #   Geometry: the lower stage's skirt (tube, inner 0.6 m, outer 0.62 m) ends at the plane;
 #   the upper stage is a 0.61 m radius cylinder whose aft face sits on the plane, so the
 #   skirt's front rim (radii 0.6-0.61 m) strikes the upper stage's aft face, and the upper
 #   stage's nozzle (frustum) lies inside the skirt.
-#   Contact: stiffness 1e8 N/m^1.5 (Hertz exponent), damping lambda = 0.5 s/m: at a closing
+#   Contact: stiffness 1e7 N/m^1.5 (Hertz exponent), damping lambda = 0.5 s/m: at a closing
 #   speed of ~0.15 m/s that is a = lambda v0 = 0.075 and a restitution of about 0.95
 #   (docs/contact.md: a - ln(1 + a) = -b - ln(1 - b), e = b / a).
 # The requirement no_contact is expected to FAIL: the point of the example is the impact.
 name: recontact
 description: "Residual thrust of the spent stage catches the upper stage; penalty contact resolves the impact"
-time: {end: 4 s, output_step: 5 ms}
+time: {end: 1.5 s, output_step: 5 ms}
 integrator: {plugin: dopri5, rtol: 1e-9, atol: 1e-12}
 
 bodies:
@@ -48,11 +49,11 @@ forces:
     name: tailoff
     body: lower
     model: exponential
-    f0: 800 N
-    tau: 2 s
+    f0: 1500 N
+    tau: 0.5 s
   - plugin: contact
     name: impact
-    stiffness: 1.0e8       # N/m^1.5
+    stiffness: 1.0e7       # N/m^1.5
     exponent: 1.5
     damping: 0.5 s/m
     friction: 0.2

@@ -1,6 +1,12 @@
 # Tests, one folder per area (tests/<area>/CMakeLists.txt). ss_add_test() links the core
 # library and passes the folders tests need as compile definitions.
-set(STAGESEP_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+# The shared verification data lives beside the project (../shared), never inside it. A
+# clone elsewhere (CI's scratch folder) falls back to the workplace's copy when present.
+set(ss_shared_default "${CMAKE_SOURCE_DIR}/../shared")
+if(NOT EXISTS "${ss_shared_default}/verification/nesc" AND EXISTS "/work/shared/verification/nesc")
+  set(ss_shared_default "/work/shared")
+endif()
+set(STAGESEP_SHARED_DIR "${ss_shared_default}" CACHE PATH
     "Folder with the shared verification data (verification/nesc)")
 get_filename_component(STAGESEP_SHARED_DIR "${STAGESEP_SHARED_DIR}" ABSOLUTE)
 

@@ -347,25 +347,34 @@ static double brentMin(MerCtx *m, double a, double b, double tol, double *xmin)
 	return fx;
 }
 
-/* Depth of S into the wedge W(theta): the smaller of libccd's refined penetration and the
- * radial separating-axis depth along e_theta, h_S(e_theta) - ri (the overshoot through the
- * bore wall). Both are upper bounds of the true depth. Where S misses W the radial value
- * (<= 0) is returned, so the function stays continuous in theta for the search. */
-static double wedgeDepth(Ctx *c, const ssCvx *S, const Tube *T, double theta, double n[3], double pos[3])
+/* Depth of S into the wedge W(theta), scored by separating-axis depths (upper bounds of the
+ * true depth, 2 support calls each) along the three directions that resolve a contact with
+ * the tube material near theta: radially out through the bore wall (e_theta: the overshoot
+ * h_S(e_theta) - ri) and axially through either end face (+-x of the tube). With full != 0
+ * libccd's refined penetration is tried too and the smallest kept. Where S misses W the
+ * value is <= 0, so the function stays continuous in theta for the search. */
+static double wedgeDepth(Ctx *c, const ssCvx *S, const Tube *T, double theta, int full, double n[3], double pos[3])
 {
 	ssCvx w;
 	tubeWedge(T, theta, &w);
-	double el[3] = {0, cos(theta), sin(theta)}, e[3], pa[3], pb[3];
-	matvec(T->R, el, e);
-	double hr = ssCvx_SepDepth(S, &w, e, pa, pb);
+	double el[3][3] = {{0, cos(theta), sin(theta)}, {1, 0, 0}, {-1, 0, 0}};
 	double d = HUGE_VAL;
-	if (hr > 0 && penetrate(c, S, &w, &d, n, pos) != 0)
-		d = HUGE_VAL;
-	if (hr <= d) {
-		d = hr;
-		memcpy(n, e, sizeof e);
-		for (int k = 0; k < 3; ++k)
-			pos[k] = 0.5 * (pa[k] + pb[k]);
+	for (int k = 0; k < 3; ++k) {
+		double e[3], pa[3], pb[3];
+		matvec(T->R, el[k], e);
+		double hk = ssCvx_SepDepth(S, &w, e, pa, pb);
+		if (hk < d) {
+			d = hk;
+			memcpy(n, e, sizeof e);
+			for (int q = 0; q < 3; ++q)
+				pos[q] = 0.5 * (pa[q] + pb[q]);
+		}
+	}
+	double dp, np[3], pp[3];
+	if (full && d > 0 && penetrate(c, S, &w, &dp, np, pp) == 0 && dp < d) {
+		d = dp;
+		memcpy(n, np, sizeof np);
+		memcpy(pos, pp, sizeof pp);
 	}
 	return d;
 }
@@ -390,7 +399,7 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 				continue;
 			double th = k < 0 ? thetaHint : k * dth;
 			double nn[3], pp[3];
-			double d = wedgeDepth(c, S, T, th, nn, pp);
+			double d = wedgeDepth(c, S, T, th, 0, nn, pp);
 			if (d > best) {
 				best = d;
 				bestTh = th;
@@ -404,7 +413,11 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 		for (int it = 0; it < 25; ++it) { /* 0.35 rad * 0.618^25 = 2e-6 rad: ~1e-12 m */
 			double x1 = b - g * (b - a), x2 = a + g * (b - a);
 			double n1[3], n2[3], p1[3], p2[3];
-			double f1 = wedgeDepth(c, S, T, x1, n1, p1), f2 = wedgeDepth(c, S, T, x2, n2, p2);
+			double f1 = wedgeDepth(c, S, T, x1, 0, n1, p1), f2 = wedgeDepth(c, S, T, x2, 0, n2, p2);
+			if (f1 > best)
+				bestTh = x1;
+			if (f2 > best && f2 > f1)
+				bestTh = x2;
 			if (f1 > f2)
 				b = x2;
 			else
@@ -420,6 +433,9 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 				memcpy(pos, p2, sizeof pos);
 			}
 		}
+		/* at the deepest azimuth, libccd's penetration may find a still smaller escape */
+		if (best > 0)
+			best = wedgeDepth(c, S, T, bestTh, 1, n, pos);
 		depth = best > 0 ? best : 0;
 	} else {
 		/* outside the bore: the tube's outer cylinder is exact there */
