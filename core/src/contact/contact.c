@@ -389,7 +389,24 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 	double rc = hypot(cl[1], cl[2]);
 	double depth = 0, n[3] = {1, 0, 0}, pos[3];
 	memcpy(pos, cs, sizeof pos);
-	if (rc < T->ri) {
+	/* S is "in the bore" when its centre is and it does not reach past the inner radius
+	 * on every side (a part wider than the bore, e.g. a stage body resting on the skirt's
+	 * rim, cannot be inside it: the outer cylinder is exact for it) */
+	int inBore = rc < T->ri;
+	if (inBore) {
+		double minExt = HUGE_VAL;
+		for (int k = 0; k < SS_TUBE_SAMPLES; ++k) {
+			double th = 2 * SS_PI * k / SS_TUBE_SAMPLES, el[3] = {0, cos(th), sin(th)}, e[3], sp[3], spl[3];
+			matvec(T->R, el, e);
+			ssCvx_Support(S, e, sp);
+			toLocal(T->R, T->p, sp, spl);
+			double ext = spl[1] * el[1] + spl[2] * el[2];
+			if (ext < minExt)
+				minExt = ext;
+		}
+		inBore = minExt < T->ri;
+	}
+	if (inBore) {
 		/* inside the bore: deepest tangent wedge over theta */
 		const int N = SS_TUBE_SAMPLES;
 		const double dth = 2 * SS_PI / N;

@@ -452,6 +452,11 @@ static void gjkImpl(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkR
 		memcpy(v, nv, sizeof v);
 	}
 	r->iterations = it;
+	/* |v| at the tolerance floor: the origin is on (or, with lower clamped at 0, possibly
+	 * well inside) the Minkowski difference: report an overlap so that the caller measures
+	 * the depth (0 when merely touching) */
+	if (!r->overlap && dot3(v, v) <= 1e-22)
+		r->overlap = 1;
 	if (r->overlap) {
 		r->distance = 0;
 		return;

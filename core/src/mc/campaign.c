@@ -1,11 +1,13 @@
 /*
- * The Monte Carlo campaign driver. One forked worker process per run (at most `jobs` at a
- * time): the child applies run i's sample to its copy of the scenario, simulates, and sends
- * back over a pipe its runs.csv row and its envelope samples. The driver writes the rows in
+ * The Monte Carlo campaign driver. `jobs` forked worker processes, each kept for many runs
+ * (a fork per run cost more than a run): the driver sends a worker a run index over its
+ * command pipe; the worker applies run i's sample to its copy of the scenario, simulates,
+ * and sends back over its result pipe the runs.csv row and the envelope samples. The driver writes the rows in
  * index order (one write() per whole row, fsync per chunk of SS_MC_CHUNK rows), accumulates
  * the envelope in index order, and checkpoints the envelope atomically at every chunk
  * boundary, so a campaign killed at any moment resumes to the same files. A child that
- * crashes, exits early or exceeds the run timeout costs its run only (a failed row).
+ * crashes, exits early or exceeds the run timeout costs its run only (a failed row); a new
+ * worker takes its place.
  * summary.json is computed from runs.csv alone at the end (mc/summary.c).
  */
 #include "mc/mc.h"
@@ -40,9 +42,10 @@ typedef struct MsgHead {
 } MsgHead;
 
 typedef struct Slot {
-	int active;
-	pid_t pid;
-	int fd;
+	pid_t pid;   /* the worker, 0 when none */
+	int cmdFd;   /* driver -> worker: run indices (int64) */
+	int resFd;   /* worker -> driver: results */
+	int busy;    /* a run is in progress */
 	long index;
 	double start;
 	unsigned char *buf;
@@ -279,61 +282,91 @@ static void drawProgress(Campaign *c, int final)
 
 /* ---- workers ------------------------------------------------------------------------ */
 
-static void childRun(Campaign *c, long index, int fd)
+static int readAll(int fd, void *data, size_t n)
+{
+	unsigned char *p = data;
+	while (n > 0) {
+		ssize_t r = read(fd, p, n);
+		if (r < 0 && errno == EINTR) continue;
+		if (r <= 0) return -1;
+		p += r;
+		n -= (size_t)r;
+	}
+	return 0;
+}
+
+/* The worker: runs indices from cmdFd until EOF, one result message each on resFd. */
+static void workerLoop(Campaign *c, int cmdFd, int resFd)
 {
 	Envelope *e = &c->env;
 	size_t n = (size_t)e->T * (size_t)e->K;
 	EnvRec er;
 	er.e = e;
-	er.timeCol = -1;
 	er.map = malloc((size_t)e->K * sizeof *er.map);
 	er.data = malloc((n ? n : 1) * sizeof *er.data);
 	er.seen = calloc((size_t)e->T, 1);
 	if (!er.map || !er.data || !er.seen) _exit(70);
-	for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
-	ssRecorder rec = {&er, envHeader, envRow, 1}; /* the envelope needs no plugin channels */
-	ssRunOutcome out;
-	char *row = NULL;
-	ssDiag d;
-	ssDiag_Init(&d);
-	int rc = ssMc_RunOne(c->s, c->opt->seed, index, c->N, c->opt->sampling, &rec, &out, &row, &d);
-	if (rc != 0 || !row) {
-		char msg[512];
-		snprintf(msg, sizeof msg, "%s",
-		         d.count > 0 && d.items[0].message ? d.items[0].message : "run could not start");
-		double *vals = malloc((size_t)(c->s->dispersionCount + 1) * sizeof *vals);
-		if (!vals) _exit(70);
-		ssDiag tmp;
-		ssDiag_Init(&tmp);
-		if (ssMc_Draw(c->s, c->opt->seed, index, c->N, c->opt->sampling, vals, &tmp) != 0)
-			for (int k = 0; k < c->s->dispersionCount; ++k) vals[k] = NAN;
-		row = ssMc_FormatRow(c->s, index, vals, NULL, NULL, msg);
-		out.status = SS_RUN_FAILED;
+	int64_t index;
+	while (readAll(cmdFd, &index, sizeof index) == 0 && index >= 0) {
+		er.timeCol = -1;
+		for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
+		memset(er.seen, 0, (size_t)e->T);
+		ssRecorder rec = {&er, envHeader, envRow, 1}; /* the envelope needs no plugin channels */
+		ssRunOutcome out;
+		char *row = NULL;
+		ssDiag d;
+		ssDiag_Init(&d);
+		int rc = ssMc_RunOne(c->s, c->opt->seed, (long)index, c->N, c->opt->sampling, &rec, &out, &row, &d);
+		if (rc != 0 || !row) {
+			char msg[512];
+			snprintf(msg, sizeof msg, "%s",
+			         d.count > 0 && d.items[0].message ? d.items[0].message : "run could not start");
+			double *vals = malloc((size_t)(c->s->dispersionCount + 1) * sizeof *vals);
+			if (!vals) _exit(70);
+			ssDiag tmp;
+			ssDiag_Init(&tmp);
+			if (ssMc_Draw(c->s, c->opt->seed, (long)index, c->N, c->opt->sampling, vals, &tmp) != 0)
+				for (int k = 0; k < c->s->dispersionCount; ++k) vals[k] = NAN;
+			ssDiag_Free(&tmp);
+			free(row);
+			row = ssMc_FormatRow(c->s, (long)index, vals, NULL, NULL, msg);
+			free(vals);
+			out.status = SS_RUN_FAILED;
+		}
+		ssDiag_Free(&d);
+		MsgHead h;
+		memset(&h, 0, sizeof h);
+		h.magic = MSG_MAGIC;
+		h.index = index;
+		h.ok = out.status == SS_RUN_OK;
+		h.rowLen = (int32_t)strlen(row);
+		h.envCount = h.ok ? (int64_t)n : 0;
+		if (writeAll(resFd, &h, sizeof h) != 0 || writeAll(resFd, row, (size_t)h.rowLen) != 0 ||
+		    (h.envCount && writeAll(resFd, er.data, n * sizeof *er.data) != 0))
+			_exit(71);
+		free(row);
 	}
-	MsgHead h;
-	memset(&h, 0, sizeof h);
-	h.magic = MSG_MAGIC;
-	h.index = index;
-	h.ok = out.status == SS_RUN_OK;
-	h.rowLen = (int32_t)strlen(row);
-	h.envCount = h.ok ? (int64_t)n : 0;
-	if (writeAll(fd, &h, sizeof h) != 0 || writeAll(fd, row, (size_t)h.rowLen) != 0 ||
-	    (h.envCount && writeAll(fd, er.data, n * sizeof *er.data) != 0))
-		_exit(71);
 	_exit(0);
 }
 
-static int startRun(Campaign *c, Slot *sl, long index)
+static int spawnWorker(Campaign *c, Slot *sl)
 {
-	int p[2];
-	if (pipe(p) != 0) return -1;
+	int cmd[2], res[2];
+	if (pipe(cmd) != 0) return -1;
+	if (pipe(res) != 0) {
+		close(cmd[0]);
+		close(cmd[1]);
+		return -1;
+	}
 	fflush(stdout);
 	fflush(stderr);
 	pid_t parent = getpid();
 	pid_t pid = fork();
 	if (pid < 0) {
-		close(p[0]);
-		close(p[1]);
+		close(cmd[0]);
+		close(cmd[1]);
+		close(res[0]);
+		close(res[1]);
 		return -1;
 	}
 	if (pid == 0) {
@@ -344,22 +377,55 @@ static int startRun(Campaign *c, Slot *sl, long index)
 #else
 		(void)parent;
 #endif
-		close(p[0]);
+		close(cmd[1]);
+		close(res[0]);
 		if (c->runsFd >= 0) close(c->runsFd);
 		for (int j = 0; j < c->J; ++j)
-			if (c->slots[j].active) close(c->slots[j].fd);
+			if (c->slots[j].pid > 0) {
+				close(c->slots[j].cmdFd);
+				close(c->slots[j].resFd);
+			}
 		signal(SIGPIPE, SIG_DFL);
-		childRun(c, index, p[1]);
+		workerLoop(c, cmd[0], res[1]);
 		_exit(0);
 	}
-	close(p[1]);
-	sl->active = 1;
+	close(cmd[0]);
+	close(res[1]);
 	sl->pid = pid;
-	sl->fd = p[0];
-	sl->index = index;
-	sl->start = nowSeconds();
+	sl->cmdFd = cmd[1];
+	sl->resFd = res[0];
+	sl->busy = 0;
 	sl->len = 0;
 	return 0;
+}
+
+/* Reaps a worker that ended or was killed; returns its wait status. */
+static int reapWorker(Slot *sl)
+{
+	int status = 0;
+	while (waitpid(sl->pid, &status, 0) < 0 && errno == EINTR) {
+	}
+	close(sl->cmdFd);
+	close(sl->resFd);
+	sl->pid = 0;
+	return status;
+}
+
+static int startRun(Campaign *c, Slot *sl, long index)
+{
+	for (int attempt = 0; attempt < 2; ++attempt) {
+		if (sl->pid == 0 && spawnWorker(c, sl) != 0) return -1;
+		int64_t i64 = index;
+		if (writeAll(sl->cmdFd, &i64, sizeof i64) == 0) {
+			sl->busy = 1;
+			sl->index = index;
+			sl->start = nowSeconds();
+			sl->len = 0;
+			return 0;
+		}
+		reapWorker(sl); /* it died while idle: take a new one */
+	}
+	return -1;
 }
 
 static char *failedRow(Campaign *c, long index, const char *why)
@@ -376,14 +442,11 @@ static char *failedRow(Campaign *c, long index, const char *why)
 	return row;
 }
 
-/* A worker ended (EOF on its pipe) or was killed: turn what it sent into a pending result. */
-static void finishRun(Campaign *c, Slot *sl, const char *killedWhy)
+/* A run ended: its complete message arrived (status -1), or its worker died or was killed
+ * (status from waitpid, or killedWhy). Turns it into a pending result. */
+static void finishRun(Campaign *c, Slot *sl, int status, const char *killedWhy)
 {
-	int status = 0;
-	while (waitpid(sl->pid, &status, 0) < 0 && errno == EINTR) {
-	}
-	close(sl->fd);
-	sl->active = 0;
+	sl->busy = 0;
 	Pending *p = &c->pend[sl->index % c->W];
 	memset(p, 0, sizeof *p);
 	char why[256] = "";
@@ -392,10 +455,10 @@ static void finishRun(Campaign *c, Slot *sl, const char *killedWhy)
 	               sl->len == sizeof *h + (size_t)h->rowLen + (size_t)h->envCount * sizeof(double);
 	if (killedWhy)
 		snprintf(why, sizeof why, "%s", killedWhy);
-	else if (WIFSIGNALED(status))
+	else if (status >= 0 && WIFSIGNALED(status))
 		snprintf(why, sizeof why, "worker crashed: signal %d (%s)", WTERMSIG(status),
 		         strsignal(WTERMSIG(status)));
-	else if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+	else if (status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) != 0)
 		snprintf(why, sizeof why, "worker exited with status %d", WEXITSTATUS(status));
 	else if (!complete)
 		snprintf(why, sizeof why, "worker sent an incomplete result");
@@ -422,28 +485,34 @@ static void finishRun(Campaign *c, Slot *sl, const char *killedWhy)
 
 static int readSlot(Campaign *c, Slot *sl)
 {
-	for (;;) {
-		if (sl->cap - sl->len < 65536) {
-			size_t cap = sl->cap ? sl->cap * 2 : 262144;
-			unsigned char *b = realloc(sl->buf, cap);
-			if (!b) return -1;
-			sl->buf = b;
-			sl->cap = cap;
-		}
-		ssize_t r = read(sl->fd, sl->buf + sl->len, sl->cap - sl->len);
-		if (r < 0) {
-			if (errno == EINTR) continue;
-			if (errno == EAGAIN) return 0;
-			finishRun(c, sl, NULL);
-			return 0;
-		}
-		if (r == 0) {
-			finishRun(c, sl, NULL);
-			return 0;
-		}
-		sl->len += (size_t)r;
-		return 0; /* poll again before reading more: keeps every worker moving */
+	if (sl->cap - sl->len < 65536) {
+		size_t cap = sl->cap ? sl->cap * 2 : 262144;
+		unsigned char *b = realloc(sl->buf, cap);
+		if (!b) return -1;
+		sl->buf = b;
+		sl->cap = cap;
 	}
+	ssize_t r = read(sl->resFd, sl->buf + sl->len, sl->cap - sl->len);
+	if (r < 0 && (errno == EINTR || errno == EAGAIN)) return 0;
+	if (r <= 0) { /* the worker died: its run (if any) failed */
+		int status = reapWorker(sl);
+		if (sl->busy) finishRun(c, sl, status, NULL);
+		return 0;
+	}
+	sl->len += (size_t)r;
+	const MsgHead *h = (const MsgHead *)sl->buf;
+	if (sl->busy && sl->len >= sizeof *h) {
+		size_t need = sizeof *h + (size_t)(h->rowLen > 0 ? h->rowLen : 0) +
+		              (size_t)(h->envCount > 0 ? h->envCount : 0) * sizeof(double);
+		if (h->magic != MSG_MAGIC || sl->len > need) { /* garbage: stop this worker */
+			kill(sl->pid, SIGKILL);
+			reapWorker(sl);
+			finishRun(c, sl, -1, "worker sent a malformed result");
+		} else if (sl->len == need) {
+			finishRun(c, sl, -1, NULL);
+		}
+	}
+	return 0; /* poll again before reading more: keeps every worker moving */
 }
 
 /* Is a row a failed one? ("index,failed,...") */
@@ -506,12 +575,10 @@ static void killAll(Campaign *c)
 {
 	for (int j = 0; j < c->J; ++j) {
 		Slot *sl = &c->slots[j];
-		if (!sl->active) continue;
+		if (sl->pid <= 0) continue;
 		kill(sl->pid, SIGKILL);
-		while (waitpid(sl->pid, NULL, 0) < 0 && errno == EINTR) {
-		}
-		close(sl->fd);
-		sl->active = 0;
+		reapWorker(sl);
+		sl->busy = 0;
 	}
 }
 
@@ -529,7 +596,7 @@ static int runLoop(Campaign *c)
 		/* start runs on free slots, never more than W ahead of the next row to write */
 		for (int j = 0; j < c->J; ++j) {
 			Slot *sl = &c->slots[j];
-			if (sl->active || c->dispatch >= c->N || c->dispatch >= c->next + c->W) continue;
+			if (sl->busy || c->dispatch >= c->N || c->dispatch >= c->next + c->W) continue;
 			if (startRun(c, sl, c->dispatch) != 0) {
 				ssDiag_Add(c->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
 				           "cannot start a worker process: %s", strerror(errno));
@@ -549,12 +616,12 @@ static int runLoop(Campaign *c)
 		double now = nowSeconds(), wait = 0.25;
 		for (int j = 0; j < c->J; ++j) {
 			Slot *sl = &c->slots[j];
-			if (!sl->active) continue;
+			if (!sl->busy) continue;
 			if (c->opt->runTimeout > 0.0) {
 				double left = sl->start + c->opt->runTimeout - now;
 				if (left < wait) wait = left > 0.0 ? left : 0.0;
 			}
-			pfd[np].fd = sl->fd;
+			pfd[np].fd = sl->resFd;
 			pfd[np].events = POLLIN;
 			pfd[np].revents = 0;
 			who[np++] = j;
@@ -571,12 +638,13 @@ static int runLoop(Campaign *c)
 			now = nowSeconds();
 			for (int j = 0; j < c->J; ++j) {
 				Slot *sl = &c->slots[j];
-				if (!sl->active || now - sl->start <= c->opt->runTimeout) continue;
+				if (!sl->busy || now - sl->start <= c->opt->runTimeout) continue;
 				kill(sl->pid, SIGKILL);
+				reapWorker(sl);
 				char why[128];
 				snprintf(why, sizeof why, "timed out after %g s of wall time (worker killed)",
 				         c->opt->runTimeout);
-				finishRun(c, sl, why);
+				finishRun(c, sl, -1, why);
 			}
 		}
 	}
@@ -772,7 +840,10 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 		goto out;
 	}
 	c.t0 = nowSeconds();
+	/* a write to a worker that just died must fail with EPIPE, not kill the driver */
+	void (*oldPipe)(int) = signal(SIGPIPE, SIG_IGN);
 	int lr = runLoop(&c);
+	signal(SIGPIPE, oldPipe);
 	if (c.replayFp) fclose(c.replayFp);
 	c.replayFp = NULL;
 	if (fsync(c.runsFd) != 0) lr = -1;
