@@ -461,7 +461,33 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 		double d;
 		if (penetrate(c, S, &cyl, &d, n, pos) == 0)
 			depth = d;
+		else
+			depth = HUGE_VAL;
+		/* and the tube's own escape directions: axially out of either end face, radially
+		 * out through the outer wall at S's azimuth (upper bounds, exact for end-face and
+		 * outer-wall contacts) */
+		double el[3][3] = {{1, 0, 0}, {-1, 0, 0}, {0, rc > 0 ? cl[1] / rc : 1, rc > 0 ? cl[2] / rc : 0}};
+		for (int k = 0; k < 3; ++k) {
+			double e[3], pa[3], pb[3];
+			matvec(T->R, el[k], e);
+			if (k == 2)
+				for (int q = 0; q < 3; ++q)
+					e[q] = -e[q]; /* S outside: the tube lies towards the axis */
+			double hk = ssCvx_SepDepth(S, &cyl, e, pa, pb);
+			if (hk < depth) {
+				depth = hk;
+				memcpy(n, e, sizeof e);
+			}
+		}
+		if (depth < 0 || depth == HUGE_VAL)
+			depth = 0;
 	}
+	/* contact point: the deepest point of S (its support along the normal), moved back by
+	 * half the depth; the tube pieces' supports are corners of a flat face */
+	double sp[3];
+	ssCvx_Support(S, n, sp);
+	for (int k = 0; k < 3; ++k)
+		pos[k] = sp[k] - 0.5 * depth * n[k];
 	resFromDepth(depth, n, pos, r);
 }
 

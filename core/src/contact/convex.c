@@ -553,7 +553,7 @@ int ssCvx_Penetration(const ssCvx *A, const ssCvx *B, double *depth, double dir[
 	/* Both libccd depths come from polytopes inscribed in the Minkowski difference (lower
 	 * bounds on curved shapes). Score each direction by its exact separating-axis depth
 	 * (an upper bound) and keep the smaller; refine it on curved shapes. */
-	double best = HUGE_VAL, bn[3] = {1, 0, 0};
+	double best = HUGE_VAL, bn[3] = {1, 0, 0}, bp[3] = {0, 0, 0};
 	for (int c = 0; c < 2; ++c) {
 		if (!(c ? ok2 : ok1))
 			continue;
@@ -566,18 +566,40 @@ int ssCvx_Penetration(const ssCvx *A, const ssCvx *B, double *depth, double dir[
 		if (h < best) {
 			best = h;
 			memcpy(bn, n, sizeof bn);
+			const ccd_vec3_t *pv = c ? &pos2 : &pos1;
+			for (int k = 0; k < 3; ++k)
+				bp[k] = pv->v[k];
+		}
+	}
+	/* a third candidate, robust when libccd's portal or polytope is degenerate (parallel
+	 * faces barely touching): the centre-to-centre direction. Only as an extra: alone it is
+	 * a loose bound (at a mere touch libccd reports no overlap and the depth is 0). */
+	if (best < HUGE_VAL) {
+		double ca[3], cb[3], n[3], pa[3], pb[3];
+		ssCvx_Center(A, ca);
+		ssCvx_Center(B, cb);
+		sub3(cb, ca, n);
+		normalise(n);
+		if (dot3(n, n) > 0) {
+			double h = ssCvx_SepDepth(A, B, n, pa, pb);
+			if (h < best) {
+				best = h;
+				memcpy(bn, n, sizeof bn);
+				for (int k = 0; k < 3; ++k)
+					bp[k] = 0.5 * (pa[k] + pb[k]);
+			}
 		}
 	}
 	if (best == HUGE_VAL)
 		return -1;
 	if (A->curved || B->curved)
 		best = refineDepth(A, B, bn, best, 1e-2);
-	double pa[3], pb[3];
-	ssCvx_SepDepth(A, B, bn, pa, pb);
 	*depth = best > 0 ? best : 0;
+	/* the contact point is libccd's (from its portal or polytope face): the supporting
+	 * points themselves are arbitrary on a face (a box returns a corner) */
 	for (int k = 0; k < 3; ++k) {
 		dir[k] = bn[k];
-		pos[k] = 0.5 * (pa[k] + pb[k]);
+		pos[k] = bp[k];
 	}
 	return 0;
 }

@@ -12,6 +12,7 @@
  */
 #include "sim/sim.h"
 
+#include <float.h>
 #include <math.h>
 #include <stddef.h>
 #include <stdlib.h>
@@ -908,6 +909,8 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 				if (s0 == 0 || s0 == s1) continue;
 				double ga;
 				double te = locateEvent(&sim, iv, integ, i, tOld, sim.gPrev[i], tb, gb, yTmp, &ga);
+				/* the side it crossed to, never exactly 0 (a 0 would hide the next crossing) */
+				if (ga == 0.0) ga = -s0 * DBL_MIN;
 				if (fired < 0 || te < tEvent) {
 					fired = i;
 					tEvent = te;
@@ -971,7 +974,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			trackExtremes(&sim, t, out);
 			/* which source fired */
 			if (fired == sim.clearanceEvent) {
-				if (!contactSeen && gAfter < 0) {
+				if (!contactSeen && gAfter < 0) { /* closing: from clear to touching */
 					contactSeen = 1;
 					computeEvents(&sim, t, y, sim.gScratch);
 					const ssClearance *c = &sim.clearance;
