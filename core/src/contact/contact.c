@@ -492,8 +492,107 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 }
 
 /* Convex S against tube T (normal from S to T). */
+/* Fast exact path for a convex part inside a tube's bore (a nozzle in its skirt), the case a
+ * separation run queries thousands of times. When S lies axially within the tube and
+ * radially inside its bore, the nearest tube material is the bore wall, and
+ *   dist(S, T) = ri - max over theta of g(theta),  g(theta) = max_{x in S} (x - p) . u(theta)
+ * with u(theta) = cos(theta) e_y + sin(theta) e_z: g is the support function of S's
+ * projection on the tube's cross-section, so its maximum is S's largest distance from the
+ * axis (exact for convex S). g is sampled at 16 angles and its two best local maxima refined
+ * by golden section to 1e-10 rad (the error in g is then ~ r 1e-20). Returns 0 when S is not
+ * inside the bore: the general meridian search applies. */
+static double boreSupport(const ssCvx *S, const Tube *T, double theta, double x[3])
+{
+	double u[3];
+	for (int k = 0; k < 3; ++k) u[k] = cos(theta) * T->R[k][1] + sin(theta) * T->R[k][2];
+	ssCvx_Support(S, u, x);
+	return (x[0] - T->p[0]) * u[0] + (x[1] - T->p[1]) * u[1] + (x[2] - T->p[2]) * u[2];
+}
+
+__attribute__((noinline)) static int cvxTubeBore(const ssCvx *S, const Tube *T, PairRes *r)
+{
+	double a[3] = {T->R[0][0], T->R[1][0], T->R[2][0]}, x[3];
+	enum { N = 16 };
+	const double dth = 2 * SS_PI / N;
+	double g[N];
+	int best = 0, second = -1;
+	for (int k = 0; k < N; ++k) {
+		g[k] = boreSupport(S, T, k * dth, x);
+		if (g[k] > g[best]) best = k;
+	}
+	for (int k = 0; k < N; ++k) /* the next best local maximum */
+		if (k != best && g[k] >= g[(k + N - 1) % N] && g[k] >= g[(k + 1) % N] && (second < 0 || g[k] > g[second]))
+			second = k;
+	double gmax = -HUGE_VAL, thMax = 0;
+	for (int c = 0; c < 2; ++c) {
+		int k = c == 0 ? best : second;
+		if (k < 0) continue;
+		const double gr = 0.5 * (sqrt(5.0) - 1.0);
+		double lo = (k - 1) * dth, hi = (k + 1) * dth;
+		double t1 = hi - gr * (hi - lo), t2 = lo + gr * (hi - lo);
+		double f1 = boreSupport(S, T, t1, x), f2 = boreSupport(S, T, t2, x);
+		while (hi - lo > 1e-10) {
+			if (f1 > f2) {
+				hi = t2;
+				t2 = t1;
+				f2 = f1;
+				t1 = hi - gr * (hi - lo);
+				f1 = boreSupport(S, T, t1, x);
+			} else {
+				lo = t1;
+				t1 = t2;
+				f1 = f2;
+				t2 = lo + gr * (hi - lo);
+				f2 = boreSupport(S, T, t2, x);
+			}
+		}
+		double th = 0.5 * (lo + hi), gv = boreSupport(S, T, th, x);
+		if (g[k] > gv) { /* the sample itself (a kink exactly there) */
+			th = k * dth;
+			gv = g[k];
+		}
+		if (gv > gmax) {
+			gmax = gv;
+			thMax = th;
+		}
+	}
+	if (!(gmax < T->ri)) return 0; /* touching or through the wall: the general path */
+	/* Every point of S is within gmax of the axis, so none is nearer the wall than ri - gmax;
+	 * a point reaching gmax whose own wall point lies within the tube's length (|ax| <= h)
+	 * attains it: then that is the distance (S may stick out of the tube's end). On a tie
+	 * along the axis (a cylinder's side) the support is tilted by 1e-12 towards the tube's
+	 * middle to pick the tied point inside. */
+	double pS[3], qS[3], ax, rad[3], rn;
+	boreSupport(S, T, thMax, pS);
+	for (int k = 0; k < 3; ++k) qS[k] = pS[k] - T->p[k];
+	ax = dot3(qS, a);
+	if (fabs(ax) > T->h) {
+		double u[3], d[3], sg = ax > 0 ? 1.0 : -1.0;
+		for (int k = 0; k < 3; ++k) {
+			u[k] = cos(thMax) * T->R[k][1] + sin(thMax) * T->R[k][2];
+			d[k] = u[k] - 1e-12 * sg * a[k];
+		}
+		ssCvx_Support(S, d, pS);
+		for (int k = 0; k < 3; ++k) qS[k] = pS[k] - T->p[k];
+		ax = dot3(qS, a);
+		if (fabs(ax) > T->h || dot3(qS, u) < gmax - 1e-12 * (1.0 + gmax)) return 0;
+	}
+	for (int k = 0; k < 3; ++k) rad[k] = qS[k] - ax * a[k];
+	rn = norm3(rad);
+	if (!(rn > 0)) return 0;
+	r->dist = T->ri - gmax;
+	for (int k = 0; k < 3; ++k) {
+		r->n[k] = rad[k] / rn;
+		r->pa[k] = pS[k];
+		r->pb[k] = T->p[k] + ax * a[k] + T->ri * r->n[k];
+		r->pos[k] = 0.5 * (r->pa[k] + r->pb[k]);
+	}
+	return 1;
+}
+
 static void cvxTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 {
+	if (cvxTubeBore(S, T, r)) return;
 	ssCvx cyl;
 	tubeCylinder(T, &cyl);
 	ssGjkResult g;

@@ -519,13 +519,18 @@ static void trackClearanceOf(Sim *sim, const ssClearance *c, double t, ssRunOutc
 static void trackClearance(Sim *sim, double t, ssRunOutcome *out) { trackClearanceOf(sim, &sim->clearance, t, out); }
 
 /* Computes kinematics at (t, y), the channels if wanted, the row, and tracks extremes. */
-static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, const double *y, ssRunOutcome *out)
+/* clearance: the value for the history when already known (interpolated inside a step),
+ * NAN to query it here. */
+static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, const double *y, ssRunOutcome *out,
+                        double clearance)
 {
 	computeBodies(sim, t, y);
 	trackExtremes(sim, t, out);
-	if (sim->geom) {
+	if (sim->geom && isnan(clearance)) {
 		queryContacts(sim);
 		trackClearance(sim, t, out);
+	} else if (sim->geom) {
+		sim->clearance.distance = clearance;
 	}
 	if (!rec || !rec->row) return 0;
 	if (sim->channelCount > 0 && sim->opt->recordChannels) {
@@ -856,7 +861,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	if (!failed) {
 		computeEvents(&sim, t, y, sim.gPrev);
 		if (sim.geom) trackClearance(&sim, t, out);
-		if (recordSample(&sim, rec, &hist, t, y, out) != 0) failed = 1;
+		if (recordSample(&sim, rec, &hist, t, y, out, NAN) != 0) failed = 1;
 	}
 	double lastRecorded = 0.0;
 	double prevClearance = sim.geom ? sim.clearance.distance : HUGE_VAL;
@@ -953,13 +958,27 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			relativeMotion(&sim, &rm);
 			distanceAt[r] = rm.distance;
 		}
-		/* output samples up to the end of this (possibly truncated) step */
+		/* output samples up to the end of this (possibly truncated) step. Their clearance is
+		 * the quadratic through the step's start, middle and end values (a query costs
+		 * microseconds and there may be thousands of samples per run); the minimum and the
+		 * first contact are located on the dense output above, not from these samples. */
+		int interpClearance = sim.geom && haveMid && fired < 0;
+		if (interpClearance && endClearance == HUGE_VAL) {
+			endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
+			endC = sim.clearance;
+		}
 		for (;;) {
 			double ts = (double)nextSample * dtOut;
 			if (ts > tSeg * (1 + 1e-15) || ts > s->tEnd) break;
 			if (ts > tSeg) ts = tSeg;
 			iv->interpolate(integ, ts, yTmp);
-			if (recordSample(&sim, rec, &hist, ts, yTmp, out) != 0) {
+			double cl = NAN;
+			if (interpClearance && t > tOld) {
+				double u = (ts - tOld) / (t - tOld); /* Lagrange basis on 0, 1/2, 1 */
+				cl = prevClearance * 2 * (u - 0.5) * (u - 1) - midClearance * 4 * u * (u - 1) +
+				     endClearance * 2 * u * (u - 0.5);
+			}
+			if (recordSample(&sim, rec, &hist, ts, yTmp, out, cl) != 0) {
 				failed = 1;
 				break;
 			}
@@ -1043,7 +1062,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	}
 	/* the final state is always in the history, even when the run stopped early */
 	if (!failed && t > lastRecorded) {
-		if (recordSample(&sim, rec, &hist, t, y, out) != 0) failed = 1;
+		if (recordSample(&sim, rec, &hist, t, y, out, NAN) != 0) failed = 1;
 	}
 
 	out->tFinal = t;
