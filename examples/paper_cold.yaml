@@ -53,7 +53,8 @@ bodies:
       Iyz: {nominal: 0, tol: 1 kg m^2}
     initial: {position: [3, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [0, 0, 0]}
     geometry:
-      - {name: nozzle, shape: cylinder, radius: 0.45 m, length: 0.9 m,
+      # nozzle: a frustum, throat end forward (radius 0.25 m), exit 0.9 m aft (radius 0.45 m)
+      - {name: nozzle, shape: frustum, back_radius: 0.45 m, front_radius: 0.25 m, length: 0.9 m,
          position: [-0.95, 0, 0], euler: [0, 0, 0]}
 
 relative: [lower, upper]

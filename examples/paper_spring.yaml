@@ -78,8 +78,10 @@ bodies:
     initial: {position: [3, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0],
               rate: [18.84955592153876, 0, 0]}
     geometry:
-      # nozzle: a cylinder of the exit radius, from the plane (upper x = -0.5) 0.9 m aft
-      - {name: nozzle, shape: cylinder, radius: 0.45 m, length: 0.9 m,
+      # nozzle: a frustum from the throat end at the separation plane (upper x = -0.5 m,
+      # radius 0.25 m) to the exit 0.9 m aft (radius 0.45 m): 15 cm radial margin to the
+      # skirt's 0.6 m bore at the exit plane, where the gap is smallest.
+      - {name: nozzle, shape: frustum, back_radius: 0.45 m, front_radius: 0.25 m, length: 0.9 m,
          position: [-0.95, 0, 0], euler: [0, 0, 0]}
 
 relative: [lower, upper]

@@ -9,7 +9,7 @@ set_target_properties(ctest_load PROPERTIES PREFIX "" C_VISIBILITY_PRESET hidden
                       LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/test_plugins)
 target_link_libraries(ctest_load PRIVATE stagesep_headers m)
 
-foreach(t guided latch friction)
+foreach(t guided latch friction latch_after)
   ss_add_test(constraints_${t} SOURCES test_${t}.c e2e_common.c TIMEOUT 120)
   target_include_directories(constraints_${t} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
   target_compile_definitions(constraints_${t} PRIVATE SS_CTEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")

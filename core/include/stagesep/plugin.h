@@ -138,7 +138,14 @@ typedef struct ssHost {
 	                  double *value);
 	/** Resolves a path relative to the scenario file's folder into buf. Returns buf or NULL. */
 	const char *(*resolvePath)(void *context, const char *path, char *buf, size_t bufSize);
+	/** The breakpoints (s) of another instance created before the caller (listed earlier in
+	 *  the scenario): writes at most capacity, returns their count, or -1 when there is no
+	 *  such instance yet (a latch released when the bolts are done). Check structSize. */
+	int (*instanceBreakpoints)(void *context, const char *instanceName, double *times, int capacity);
 } ssHost;
+
+/** True when the host's ssHost carries service `f` (older hosts may not). */
+#define SS_HOST_HAS(host, f) ((host)->structSize >= offsetof(ssHost, f) + sizeof((host)->f) && (host)->f)
 
 /* ------------------------------------------------------------------------------------ */
 /* Mechanism and force plugins                                                          */

@@ -117,6 +117,17 @@ static int hostLookupReal(void *context, const char *instanceName, const char *p
 	return -1;
 }
 
+static int hostInstanceBreakpoints(void *context, const char *instanceName, double *times, int capacity)
+{
+	Sim *sim = context;
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		if (strcmp(in->use->name, instanceName) != 0) continue;
+		return in->vt->breakpoints ? in->vt->breakpoints(in->handle, times, capacity) : 0;
+	}
+	return -1;
+}
+
 static const char *hostResolvePath(void *context, const char *path, char *buf, size_t bufSize)
 {
 	Sim *sim = context;
@@ -610,6 +621,7 @@ static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDi
 	sim->host.log = hostLog;
 	sim->host.lookupReal = hostLookupReal;
 	sim->host.resolvePath = hostResolvePath;
+	sim->host.instanceBreakpoints = hostInstanceBreakpoints;
 
 	int hasGeometry = 0;
 	for (int b = 0; b < s->bodyCount; ++b) hasGeometry |= s->bodies[b].partCount > 0;

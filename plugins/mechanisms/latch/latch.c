@@ -27,7 +27,7 @@
 #include "stagesep/plugin.h"
 #include "../guide_pin/joint_rows.h"
 
-enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_T_RELEASE, P_FREQUENCY, P_DAMPING, P_COUNT };
+enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_T_RELEASE, P_AFTER, P_AFTER_DELAY, P_FREQUENCY, P_DAMPING, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
 	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
@@ -40,8 +40,14 @@ static const ssParamDef kParams[P_COUNT] = {
 	               "Latch point on body_b, m, body_b frame from its CG (default: the CG); on body_a's "
 	               "x axis line through point_a.",
 	               NULL},
-	[P_T_RELEASE] = {"t_release", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
-	                 "Release time, s (> 0): the bodies are free from then on.", NULL},
+	[P_T_RELEASE] = {"t_release", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
+	                 "Release time, s (> 0): the bodies are free from then on. Give this or 'after'.", NULL},
+	[P_AFTER] = {"after", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
+	             "Release when this instance's forcing is over (its last breakpoint, e.g. the last bolt "
+	             "fired); it must be listed before the latch. Give this or 't_release'.",
+	             NULL},
+	[P_AFTER_DELAY] = {"after_delay", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
+	                   "With 'after': the release comes this long after that instance's last breakpoint, s.", NULL},
 	[P_FREQUENCY] = {"frequency", SS_PARAM_REAL, "rad/s", 50.0, 0, 1e4, SS_PARAM_NO_DISPERSION,
 	                 "Baumgarte natural frequency of the drift correction, rad/s (0: none).", NULL},
 	[P_DAMPING] = {"damping", SS_PARAM_REAL, "1", 1.0, 0, 100, SS_PARAM_NO_DISPERSION,
@@ -71,7 +77,6 @@ static void latch_destroy(void *instance)
 static void *latch_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
                           char *err, size_t errSize)
 {
-	(void)host;
 	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
 	if (a < 0 || b < 0 || a >= cfg->bodyCount || b >= cfg->bodyCount) {
 		snprintf(err, errSize, "body_a/body_b: body index out of range");
@@ -83,6 +88,29 @@ static void *latch_create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 		return NULL;
 	}
 	double tRel = cfg->real[P_T_RELEASE][0];
+	const char *after = cfg->text[P_AFTER];
+	int haveAfter = cfg->given[P_AFTER] && after && *after;
+	if (haveAfter == (int)cfg->given[P_T_RELEASE]) {
+		snprintf(err, errSize, "give exactly one of t_release (a time) and after (an instance name)");
+		return NULL;
+	}
+	if (haveAfter) {
+		/* the release follows the named instance's last breakpoint (its forcing is over) */
+		double times[256];
+		int n = SS_HOST_HAS(host, instanceBreakpoints) ? host->instanceBreakpoints(host->context, after, times, 256) : -1;
+		if (n < 0) {
+			snprintf(err, errSize, "after: no instance '%s' listed before this latch", after);
+			return NULL;
+		}
+		if (n == 0) {
+			snprintf(err, errSize, "after: instance '%s' declares no breakpoints, so its end is unknown", after);
+			return NULL;
+		}
+		if (n > 256) n = 256;
+		tRel = times[0];
+		for (int i = 1; i < n; ++i) tRel = fmax(tRel, times[i]);
+		tRel += cfg->real[P_AFTER_DELAY][0];
+	}
 	if (!(tRel > 0.0) || !isfinite(tRel)) {
 		snprintf(err, errSize, "t_release = %g s: must be finite and > 0", tRel);
 		return NULL;
