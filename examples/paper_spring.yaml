@@ -113,8 +113,8 @@ contact: {mode: record}
 # the quantity to bound.
 requirements:
   - {name: clearance, min_clearance: 5 cm}
-  - {name: coning, max_coning: 5 deg, body: lower}
-  - {name: coning, max_coning: 5 deg, body: upper}
+  - {name: coning_lower, max_coning: 5 deg, body: lower}
+  - {name: coning_upper, max_coning: 5 deg, body: upper}
   # CGs 3 m apart at t = 0; 0.75 m/s for ~1.9 s adds ~1.4 m
   - {name: distance, min_distance: 4 m, at: 2 s}
 
