@@ -1024,7 +1024,10 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 					ssBody_PointVelocity(A, rAB, vA);
 					ssBody_PointVelocity(B, rBB, vB);
 					for (int k = 0; k < 3; ++k) vn += (vB[k] - vA[k]) * c->normal[k];
-					out->contactNormalVelocity = -vn; /* closing speed, > 0 when approaching */
+					/* closing speed: the clearance just crossed zero downwards, so the bodies
+					 * approach along the normal; the normal's orientation is not reliable at
+					 * exactly zero distance (coincident nearest points), its magnitude is */
+					out->contactNormalVelocity = fabs(vn);
 					double mu = A->mass * B->mass / (A->mass + B->mass);
 					out->contactEnergy = 0.5 * mu * vn * vn;
 					if (s->contactMode == SS_CONTACT_STOP) stopped = 1;
