@@ -394,12 +394,30 @@ static ssJsonNode *requirementsSchema(S *s)
 		{"no_contact", "no contact at all", NULL, NULL, 0, 0},
 	};
 	for (size_t k = 0; k < sizeof rs / sizeof rs[0]; ++k) {
+		/* the name is free; the kind comes from the limit key (or `kind:`, or a name that is
+		 * a kind: docs/scenario.md) */
 		const char *req[2] = {"name", rs[k].limit};
 		ssJsonNode *pp;
 		ssJsonNode *o = object(s, rs[k].doc, &pp, req, rs[k].limit ? 2 : 1);
+		ssJsonNode *nm = obj(s);
+		ssJson_SetString(j, nm, "type", "string");
+		ssJson_SetString(j, nm, "description", "the requirement's name (labels its verdict)");
+		ssJson_Set(j, pp, "name", nm);
 		ssJsonNode *c = obj(s);
 		ssJson_SetString(j, c, "const", rs[k].name);
-		ssJson_Set(j, pp, "name", c);
+		ssJson_Set(j, pp, "kind", c);
+		if (!rs[k].limit) { /* no limit key: the kind must be stated, by `kind:` or the name */
+			ssJsonNode *any = ssJson_Array(j), *byKind = obj(s), *byName = obj(s), *props = obj(s), *nc = obj(s);
+			ssJsonNode *rk = ssJson_Array(j);
+			ssJson_PushString(j, rk, "kind");
+			ssJson_Set(j, byKind, "required", rk);
+			ssJson_SetString(j, nc, "const", rs[k].name);
+			ssJson_Set(j, props, "name", nc);
+			ssJson_Set(j, byName, "properties", props);
+			ssJson_Push(j, any, byKind);
+			ssJson_Push(j, any, byName);
+			ssJson_Set(j, o, "anyOf", any);
+		}
 		if (rs[k].limit) ssJson_Set(j, pp, rs[k].limit, ref(s, "quantity", rs[k].ldoc));
 		if (rs[k].body) ssJson_Set(j, pp, "body", ref(s, "body_name", "body checked (default: every body)"));
 		if (rs[k].at) ssJson_Set(j, pp, "at", ref(s, "quantity", "time of the check [s] (default time.end)"));
