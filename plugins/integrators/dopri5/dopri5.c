@@ -76,6 +76,8 @@ typedef struct Dopri5 {
 	double *y1, *k1; /* current end state and its derivative (FSAL) */
 	double *k2, *k3, *k4, *k5, *k6, *k7, *ytmp, *ynew;
 	double *r1, *r2, *r3, *r4, *r5; /* dense output coefficients of the last step */
+	int denseValid;  /* r1..r5 are those of the last step (computed on the first interpolate) */
+	double *block;   /* the one allocation behind all the vectors (they are swapped) */
 	ssIntegratorStats stats;
 } Dopri5;
 
@@ -84,7 +86,7 @@ static void dpDestroy(void *instance)
 	Dopri5 *s = instance;
 	if (!s)
 		return;
-	free(s->y1);
+	free(s->block);
 	free(s);
 }
 
@@ -139,6 +141,7 @@ static void *dpCreate(const ssInstanceConfig *cfg, const ssHost *host, int size,
 	                  &s->ytmp, &s->ynew, &s->r1, &s->r2, &s->r3, &s->r4, &s->r5};
 	for (size_t i = 0; i < sizeof vec / sizeof vec[0]; ++i)
 		*vec[i] = block + i * n;
+	s->block = block;
 	return s;
 }
 
@@ -215,6 +218,7 @@ static int dpStart(void *instance, const ssOdeSystem *sys, double t, const doubl
 	memset(s->r3, 0, bytes);
 	memset(s->r4, 0, bytes);
 	memset(s->r5, 0, bytes);
+	s->denseValid = 1;
 	s->tBase = t;
 	s->kGrid = 0;
 	s->lastRejected = 0;
@@ -279,26 +283,38 @@ static double errorNorm(const Dopri5 *s, double h)
 	return sqrt(sum / s->n);
 }
 
-/* Accepts the trial step (t1 -> tNew): dense output coefficients, FSAL, state. */
+/* Accepts the trial step (t1 -> tNew): FSAL and state by swapping buffers. The dense
+ * output coefficients are computed only when interpolate asks (many steps are never
+ * interpolated): until the next trial step the previous state stays in ynew and the
+ * previous k1 in k7. */
 static void accept(Dopri5 *s, double h, double tNew)
 {
-	const int n = s->n;
-	for (int i = 0; i < n; ++i) {
-		double ydiff = s->ynew[i] - s->y1[i];
-		double bspl = h * s->k1[i] - ydiff;
-		s->r1[i] = s->y1[i];
-		s->r2[i] = ydiff;
-		s->r3[i] = bspl;
-		s->r4[i] = ydiff - h * s->k7[i] - bspl;
-		s->r5[i] = h * (d1 * s->k1[i] + d3 * s->k3[i] + d4 * s->k4[i] + d5 * s->k5[i] +
-		                d6 * s->k6[i] + d7 * s->k7[i]);
-	}
-	const size_t bytes = sizeof(double) * (size_t)n;
-	memcpy(s->y1, s->ynew, bytes);
-	memcpy(s->k1, s->k7, bytes);
+	(void)h;
+	double *t;
+	t = s->y1, s->y1 = s->ynew, s->ynew = t; /* y1: new state; ynew: the step's start */
+	t = s->k1, s->k1 = s->k7, s->k7 = t;     /* k1: f at the new state (FSAL); k7: old k1 */
+	s->denseValid = 0;
 	s->t0 = s->t1;
 	s->t1 = tNew;
 	s->stats.steps++;
+}
+
+/* Hairer's dense output coefficients of the last accepted step. */
+static void denseCoefficients(Dopri5 *s)
+{
+	const int n = s->n;
+	const double h = s->t1 - s->t0;
+	const double *yOld = s->ynew, *yNew = s->y1, *k1 = s->k7, *k7 = s->k1;
+	for (int i = 0; i < n; ++i) {
+		double ydiff = yNew[i] - yOld[i];
+		double bspl = h * k1[i] - ydiff;
+		s->r1[i] = yOld[i];
+		s->r2[i] = ydiff;
+		s->r3[i] = bspl;
+		s->r4[i] = ydiff - h * k7[i] - bspl;
+		s->r5[i] = h * (d1 * k1[i] + d3 * s->k3[i] + d4 * s->k4[i] + d5 * s->k5[i] + d6 * s->k6[i] + d7 * k7[i]);
+	}
+	s->denseValid = 1;
 }
 
 static int stepFixed(Dopri5 *s, const ssOdeSystem *sys, double tLimit)
@@ -403,8 +419,9 @@ static int dpStep(void *instance, const ssOdeSystem *sys, double tLimit, double 
 
 static void dpInterpolate(void *instance, double tq, double *yq)
 {
-	const Dopri5 *s = instance;
+	Dopri5 *s = instance;
 	const double h = s->t1 - s->t0;
+	if (h > 0.0 && !s->denseValid) denseCoefficients(s);
 	if (!(h > 0.0)) {
 		memcpy(yq, s->y1, sizeof(double) * (size_t)s->n);
 		return;
