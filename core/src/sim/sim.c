@@ -36,7 +36,6 @@ typedef struct Instance {
 	int stateOffset;
 	int eventOffset;
 	int channelOffset;
-	int rowOffset;
 	int rowStart, rowsNow; /* this evaluation's rows in Sim.rows */
 	int isMechanism;
 } Instance;
@@ -684,7 +683,6 @@ static int setupSim(Sim *sim, const ssScenario *s, const ssRunOptions *opt, ssDi
 		sim->eventCount += in->info.eventCount;
 		in->channelOffset = sim->channelCount;
 		sim->channelCount += in->info.channelCount;
-		in->rowOffset = sim->maxRows;
 		if (in->vt->constraints) sim->maxRows += in->info.constraintRows;
 		if (in->vt->massChange) sim->massInst[sim->massCount++] = sim->instanceCount - 1;
 	}
@@ -734,17 +732,21 @@ static int cmpDouble(const void *a, const void *b)
 	return (x > z) - (x < z);
 }
 
-/* Collects the plugins' breakpoints in (0, tEnd), sorted and unique. */
-static int collectBreakpoints(Sim *sim, double tEnd, double **outTimes)
+/* Collects the plugins' breakpoints in (0, tEnd), sorted and unique; *lastMechanism gets the
+ * latest one of a mechanism (the end of the mechanisms' forcing), -1 when none. */
+static int collectBreakpoints(Sim *sim, double tEnd, double **outTimes, double *lastMechanism)
 {
 	int cap = 64, n = 0;
 	double *bp = malloc((size_t)cap * sizeof *bp);
+	*lastMechanism = -1;
 	for (int i = 0; i < sim->instanceCount && bp; ++i) {
 		Instance *in = &sim->inst[i];
 		if (!in->vt->breakpoints) continue;
 		for (;;) {
 			int got = in->vt->breakpoints(in->handle, bp + n, cap - n);
 			if (got < cap - n) {
+				for (int k = n; in->isMechanism && k < n + (got > 0 ? got : 0); ++k)
+					if (bp[k] > 0 && bp[k] < tEnd && bp[k] > *lastMechanism) *lastMechanism = bp[k];
 				n += got > 0 ? got : 0;
 				break;
 			}
@@ -856,7 +858,8 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	double *y = calloc((size_t)sim.size, sizeof *y);
 	double *yTmp = calloc((size_t)sim.size, sizeof *yTmp);
 	double *bps = NULL;
-	int nbp = collectBreakpoints(&sim, s->tEnd, &bps), ibp = 0;
+	double lastMechanismBreakpoint;
+	int nbp = collectBreakpoints(&sim, s->tEnd, &bps, &lastMechanismBreakpoint), ibp = 0;
 	ssOdeSystem sys = {.size = sim.size, .context = &sim, .derivative = derivative};
 	double t = 0.0, dtOut = opt->outputStep > 0 ? opt->outputStep : s->outputStep;
 	if (!(dtOut > 0)) dtOut = s->tEnd > 0 ? s->tEnd / 1000 : 1e-3;
@@ -1066,7 +1069,6 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		computeBodies(&sim, t, y);
 		trackExtremes(&sim, t, out);
 		if (ibp < nbp && t >= bps[ibp]) {
-			lastMechanismEvent = t;
 			while (ibp < nbp && bps[ibp] <= t) ibp++;
 			sim.segmentEnd = HUGE_VAL;
 			if (iv->start(integ, &sys, t, y) != 0) {
@@ -1100,7 +1102,10 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		out->finalRelSpeed = r.speed;
 		out->finalAxialVelocity = r.axialVelocity;
 	}
+	/* the end of the mechanisms' action: their last event or last breakpoint reached */
 	out->separationTime = lastMechanismEvent;
+	if (lastMechanismBreakpoint <= t && lastMechanismBreakpoint > out->separationTime)
+		out->separationTime = lastMechanismBreakpoint;
 	out->hasGeometry = sim.geom != NULL;
 	if (!sim.geom) out->minClearance = 0;
 	iv->stats(integ, &out->stats);
