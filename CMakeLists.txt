@@ -15,6 +15,10 @@ option(STAGESEP_MPI "Build the MPI campaign driver when OpenMPI is found" ON)
 
 include(GNUInstallDirs)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/StagesepWarnings.cmake)
+# Optimised builds use -O3 (after CMake's -O2, so it wins): the integration loop and the
+# plugins' force evaluations are the hot path of every campaign (bench/core_overhead).
+# No -ffast-math: results stay IEEE-exact and reproducible across builds.
+add_compile_options($<$<CONFIG:RelWithDebInfo,Release>:-O3>)
 
 # One layout for the build tree and the install tree, so the tool finds its plugins
 # relative to its own executable in both: bin/stagesep and lib/stagesep/plugins/*.so
