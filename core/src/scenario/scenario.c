@@ -1861,6 +1861,9 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 	                                   SS_REQ_NO_CONTACT};
 	if (k >= 0) {
 		r->kind = kindOf[k];
+		if ((r->kind == SS_REQ_MIN_CLEARANCE || r->kind == SS_REQ_NO_CONTACT) && !p->anyGeometry)
+			pwarn(p, m.node, path, "requirement '%s' needs body geometry, and no body has any: it fails in every run",
+			      name ? name : "?");
 		if (limitKey[k]) {
 			joinPath(kp, path, limitKey[k]);
 			if ((v = mapGetValue(&m, limitKey[k])) == NULL)
