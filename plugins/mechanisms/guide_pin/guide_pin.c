@@ -133,14 +133,10 @@ static int pin_evaluate(void *instance, const ssEvalContext *ctx)
 	ssJointKin k;
 	ssJoint_Kinematics(&ctx->bodies[p->a], &ctx->bodies[p->b], p->dA, p->dB, &k);
 	/* travel rate: d/dt (n_x . e) = (wA x n_x) . e + n_x . edot */
-	double wn[3];
-	ssJ_Cross(k.wA, k.n[0], wn);
-	ctx->stateRates[0] = ssJ_Dot(wn, k.e) + ssJ_Dot(k.n[0], k.edot);
+	ctx->stateRates[0] = ssJoint_AxialRate(&k);
 	if (ctx->channels) {
-		double cy = ssJ_Dot(k.n[1], k.e), cz = ssJ_Dot(k.n[2], k.e);
 		ctx->channels[CH_TRAVEL] = ctx->states[0];
-		ctx->channels[CH_LATERAL] = sqrt(cy * cy + cz * cz);
-		ctx->channels[CH_ANGLE] = sqrt(ssJ_Dot(k.phi, k.phi));
+		ssJoint_Errors(&k, &ctx->channels[CH_LATERAL], &ctx->channels[CH_ANGLE]);
 		ctx->channels[CH_ENGAGED] = p->released ? 0.0 : 1.0;
 		ctx->channels[CH_RELEASE] = p->tRelease;
 	}
@@ -189,9 +185,7 @@ static int pin_constraint_forces(void *instance, const ssEvalContext *ctx, const
 	const ssBodyState *A = &ctx->bodies[p->a], *B = &ctx->bodies[p->b];
 	ssJointKin k;
 	ssJoint_Kinematics(A, B, p->dA, p->dB, &k);
-	double wn[3];
-	ssJ_Cross(k.wA, k.n[0], wn);
-	double v = ssJ_Dot(wn, k.e) + ssJ_Dot(k.n[0], k.edot); /* axial sliding speed of B on A */
+	double v = ssJoint_AxialRate(&k); /* axial sliding speed of B on A */
 	double lateral = sqrt(lambda[0] * lambda[0] + lambda[1] * lambda[1]);
 	double f = -p->mu * lateral * tanh(v / p->vFriction);
 	double fE[3] = {f * k.n[0][0], f * k.n[0][1], f * k.n[0][2]}, mfE[3] = {-fE[0], -fE[1], -fE[2]};

@@ -85,6 +85,22 @@ static inline void ssJoint_Kinematics(const ssBodyState *A, const ssBodyState *B
 		k->phi[i] = sgn * (a[0] * bv[i] + b[0] * av[i] + c[i]);
 }
 
+/** Axial sliding speed of B's joint point along A's x axis: d/dt (n_x . e), m/s. */
+static inline double ssJoint_AxialRate(const ssJointKin *k)
+{
+	double wn[3];
+	ssJ_Cross(k->wA, k->n[0], wn);
+	return ssJ_Dot(wn, k->e) + ssJ_Dot(k->n[0], k->edot);
+}
+
+/** The joint's errors for output channels: lateral offset (m) and rotation error (rad). */
+static inline void ssJoint_Errors(const ssJointKin *k, double *lateral, double *angle)
+{
+	double cy = ssJ_Dot(k->n[1], k->e), cz = ssJ_Dot(k->n[2], k->e);
+	*lateral = sqrt(cy * cy + cz * cz);
+	*angle = sqrt(ssJ_Dot(k->phi, k->phi));
+}
+
 /** Translation row along A's axis `axis`: fills row (jacobians, rhs); returns C, sets *cdot. */
 static inline double ssJoint_TranslationRow(const ssJointKin *k, int axis, int bodyA, int bodyB,
                                             double omega, double zeta, ssConstraintRow *row,

@@ -151,14 +151,10 @@ static int latch_evaluate(void *instance, const ssEvalContext *ctx)
 	const ssLatch *l = instance;
 	ssJointKin k;
 	ssJoint_Kinematics(&ctx->bodies[l->a], &ctx->bodies[l->b], l->dA, l->dB, &k);
-	double wn[3];
-	ssJ_Cross(k.wA, k.n[0], wn);
-	ctx->stateRates[0] = ssJ_Dot(wn, k.e) + ssJ_Dot(k.n[0], k.edot);
+	ctx->stateRates[0] = ssJoint_AxialRate(&k);
 	if (ctx->channels) {
-		double cy = ssJ_Dot(k.n[1], k.e), cz = ssJ_Dot(k.n[2], k.e);
 		ctx->channels[CH_TRAVEL] = ctx->states[0];
-		ctx->channels[CH_LATERAL] = sqrt(cy * cy + cz * cz);
-		ctx->channels[CH_ANGLE] = sqrt(ssJ_Dot(k.phi, k.phi));
+		ssJoint_Errors(&k, &ctx->channels[CH_LATERAL], &ctx->channels[CH_ANGLE]);
 		ctx->channels[CH_LATCHED] = l->released ? 0.0 : 1.0;
 		ctx->channels[CH_RELEASE] = l->tReleased;
 	}
