@@ -11,6 +11,8 @@
 
 #include "body/rigidbody.h"
 #include "contact/contact.h"
+#include "scenario/scenario.h"
+#include "sim/sim.h"
 
 static double now(void)
 {
@@ -92,5 +94,42 @@ int main(void)
 		       (double)(s1.gjkCalls - s0.gjkCalls) / reps, (double)(s1.penetrationCalls - s0.penetrationCalls) / reps);
 	}
 	ssGeometry_Destroy(g);
+	/* the clearance's share of a whole run: examples/paper_spring.yaml with its geometry,
+	 * against the same run with the geometry taken away (best of several, no recording) */
+	{
+		ssDiag d2;
+		ssDiag_Init(&d2);
+		ssRegistry *reg = ssCreateRegistry(1);
+		ssScenario *sc = ssLoadScenario(SS_SOURCE_DIR "/examples/paper_spring.yaml", reg, &d2);
+		if (sc) {
+			ssRunOptions opt = ssDefaultRunOptions();
+			opt.quiet = 1;
+			ssRunOutcome out;
+			double tGeo = 1e30, tNo = 1e30;
+			for (int rep = 0; rep < 20; ++rep) {
+				double t0 = now();
+				ssSimulate(sc, &opt, NULL, &out, &d2);
+				tGeo = fmin(tGeo, now() - t0);
+			}
+			int keep[SS_MAX_BODIES];
+			for (int b = 0; b < sc->bodyCount; ++b) {
+				keep[b] = sc->bodies[b].partCount;
+				sc->bodies[b].partCount = 0;
+			}
+			for (int rep = 0; rep < 20; ++rep) {
+				double t0 = now();
+				ssSimulate(sc, &opt, NULL, &out, &d2);
+				tNo = fmin(tNo, now() - t0);
+			}
+			for (int b = 0; b < sc->bodyCount; ++b) sc->bodies[b].partCount = keep[b];
+			printf("paper_spring run: %.2f ms with geometry, %.2f ms without: clearance is %.0f %% of the run\n",
+			       tGeo * 1e3, tNo * 1e3, 100.0 * (tGeo - tNo) / tGeo);
+			ssScenario_Destroy(sc);
+		} else {
+			ssDiag_Print(&d2, stderr);
+		}
+		ssRegistry_Destroy(reg);
+		ssDiag_Free(&d2);
+	}
 	return 0;
 }

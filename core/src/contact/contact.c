@@ -575,7 +575,32 @@ __attribute__((noinline)) static int cvxTubeBore(const ssCvx *S, const Tube *T, 
 		ssCvx_Support(S, d, pS);
 		for (int k = 0; k < 3; ++k) qS[k] = pS[k] - T->p[k];
 		ax = dot3(qS, a);
-		if (fabs(ax) > T->h || dot3(qS, u) < gmax - 1e-12 * (1.0 + gmax)) return 0;
+		if (dot3(qS, u) < gmax - 1e-12 * (1.0 + gmax)) return 0;
+		if (fabs(ax) > T->h) {
+			/* S's widest point is beyond the tube's end. If all of S is beyond that end
+			 * plane, every point x of S is at least sqrt((ri - rho(x))^2 + (z(x) - h)^2)
+			 * from the tube (its nearest material is the inner rim), which is at least
+			 * hypot(ri - gmax, zNear - h) with zNear the nearest axial extent of S; that
+			 * bound is attained when the widest point is also the nearest one (a nozzle's
+			 * exit rim, a cylinder's aft edge): then it is the distance. */
+			double toward[3] = {-sg * a[0], -sg * a[1], -sg * a[2]}, xn[3], qn[3];
+			ssCvx_Support(S, toward, xn);
+			for (int k = 0; k < 3; ++k) qn[k] = xn[k] - T->p[k];
+			double zNear = sg * dot3(qn, a), zWide = sg * ax;
+			if (!(zNear > T->h) || zWide - zNear > 1e-12 * (1.0 + fabs(zWide))) return 0;
+			for (int k = 0; k < 3; ++k) rad[k] = qS[k] - ax * a[k];
+			rn = norm3(rad);
+			if (!(rn > 0)) return 0;
+			double dr = T->ri - gmax, dz = zWide - T->h;
+			r->dist = hypot(dr, dz);
+			for (int k = 0; k < 3; ++k) {
+				r->pa[k] = pS[k];
+				r->pb[k] = T->p[k] + sg * T->h * a[k] + T->ri * rad[k] / rn;
+				r->n[k] = (r->pb[k] - r->pa[k]) / r->dist;
+				r->pos[k] = 0.5 * (r->pa[k] + r->pb[k]);
+			}
+			return 1;
+		}
 	}
 	for (int k = 0; k < 3; ++k) rad[k] = qS[k] - ax * a[k];
 	rn = norm3(rad);

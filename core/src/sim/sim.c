@@ -941,11 +941,23 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		double tSeg = fired >= 0 ? tEvent : t;
 		/* minimum clearance inside the step: golden section on the dense output, only when
 		 * the midpoint probe shows a local minimum inside (each query costs microseconds) */
+		int searchMin = 0;
 		if (sim.geom && haveMid && fired < 0 && midClearance < fmin(prevClearance, endClearance)) {
+			if (endClearance == HUGE_VAL) {
+				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
+				endC = sim.clearance;
+			}
+			/* only when the parabola through the three values dips below the minimum so far
+			 * (a flat clearance, a nozzle sliding coaxially, must not trigger 80 queries) */
+			double f0 = prevClearance, fm = midClearance, f1 = endClearance, curv = f0 - 2 * fm + f1;
+			double vertex = curv > 0 ? fm - (f1 - f0) * (f1 - f0) / (16 * curv) : fm;
+			searchMin = vertex < out->minClearance - 1e-12 * (1 + fabs(out->minClearance));
+		}
+		if (searchMin) {
 			double a = tOld, b = tSeg, gr = 0.5 * (sqrt(5.0) - 1.0);
 			double c = b - gr * (b - a), d = a + gr * (b - a);
 			double fc = clearanceAt(&sim, iv, integ, c, yTmp), fd = clearanceAt(&sim, iv, integ, d, yTmp);
-			for (int it = 0; it < 80 && (b - a) > 1e-12; ++it) {
+			for (int it = 0; it < 80 && (b - a) > 1e-10; ++it) {
 				if (fc < fd) {
 					b = d;
 					d = c;
