@@ -2,3 +2,4 @@
 ss_add_test(contact_clearance SOURCES test_clearance.c TIMEOUT 60)
 ss_add_test(contact_stl SOURCES test_stl.c TIMEOUT 60)
 ss_add_test(contact_force SOURCES test_force.c TIMEOUT 120)
+ss_add_test(contact_fastpaths SOURCES test_fastpaths.c TIMEOUT 120)

@@ -492,6 +492,27 @@ static void tubeDepth(Ctx *c, const ssCvx *S, const Tube *T, const double *fs, d
 }
 
 /* Convex S against tube T (normal from S to T). */
+/* The fast tube paths can be switched off (tests compare them with the general search). */
+static int gTubeFastPaths = 1;
+void ssContact_SetTubeFastPaths(int on) { gTubeFastPaths = on; }
+
+/* Distance from the rim point at angle theta (on the end at axial sg*h) to S. */
+static double rimDistance(const ssCvx *S, const Tube *T, double sg, double theta, int precise, ssGjkResult *g)
+{
+	double c[3], I[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+	for (int k = 0; k < 3; ++k)
+		c[k] = T->p[k] + sg * T->h * T->R[k][0] + T->ri * (cos(theta) * T->R[k][1] + sin(theta) * T->R[k][2]);
+	ssCvx pt;
+	memset(&pt, 0, sizeof pt);
+	pt.kind = SS_CVX_SPHERE; /* radius 0: a point */
+	ssCvx_SetPose(&pt, I, c);
+	if (precise)
+		ssGjk_Distance(S, &pt, NULL, g);
+	else
+		ssGjk_DistanceFast(S, &pt, NULL, g);
+	return g->overlap ? 0.0 : g->distance;
+}
+
 /* Fast exact path for a convex part inside a tube's bore (a nozzle in its skirt), the case a
  * separation run queries thousands of times. When S lies axially within the tube and
  * radially inside its bore, the nearest tube material is the bore wall, and
@@ -587,7 +608,62 @@ __attribute__((noinline)) static int cvxTubeBore(const ssCvx *S, const Tube *T, 
 			ssCvx_Support(S, toward, xn);
 			for (int k = 0; k < 3; ++k) qn[k] = xn[k] - T->p[k];
 			double zNear = sg * dot3(qn, a), zWide = sg * ax;
-			if (!(zNear > T->h) || zWide - zNear > 1e-12 * (1.0 + fabs(zWide))) return 0;
+			if (!(zNear > T->h)) return 0;
+			if (zWide - zNear > 1e-12 * (1.0 + fabs(zWide))) {
+				/* tilted: the nearest material is still the inner rim (S is wholly beyond
+				 * the end and inside the bore's radius), so dist = min over theta of the
+				 * distance from the rim point C(theta) to S. 24 samples, golden section on
+				 * the fast GJK around the best, then a parabola through three precise
+				 * values (smooth at the minimum), as in the general search. */
+				enum { M = 24 };
+				const double dt = 2 * SS_PI / M;
+				ssGjkResult gg;
+				int kb = 0;
+				double fb = HUGE_VAL;
+				for (int k = 0; k < M; ++k) {
+					double f = rimDistance(S, T, sg, k * dt, 0, &gg);
+					if (f < fb) fb = f, kb = k;
+				}
+				if (!(fb > 0)) return 0;
+				const double gr = 0.5 * (sqrt(5.0) - 1.0);
+				double lo = (kb - 1) * dt, hi = (kb + 1) * dt;
+				double t1 = hi - gr * (hi - lo), t2 = lo + gr * (hi - lo);
+				double f1 = rimDistance(S, T, sg, t1, 0, &gg), f2 = rimDistance(S, T, sg, t2, 0, &gg);
+				while (hi - lo > 1e-7) {
+					if (f1 < f2) {
+						hi = t2, t2 = t1, f2 = f1, t1 = hi - gr * (hi - lo);
+						f1 = rimDistance(S, T, sg, t1, 0, &gg);
+					} else {
+						lo = t1, t1 = t2, f1 = f2, t2 = lo + gr * (hi - lo);
+						f2 = rimDistance(S, T, sg, t2, 0, &gg);
+					}
+				}
+				double th = 0.5 * (lo + hi), hp = 1e-3;
+				double fm = rimDistance(S, T, sg, th - hp, 1, &gg), fp = rimDistance(S, T, sg, th + hp, 1, &gg);
+				double f0 = rimDistance(S, T, sg, th, 1, &gg), den = fp - 2 * f0 + fm;
+				if (den > 0) {
+					double tv = th - 0.5 * hp * (fp - fm) / den;
+					if (fabs(tv - th) <= hp) {
+						ssGjkResult gv;
+						double fv = rimDistance(S, T, sg, tv, 1, &gv);
+						if (fv <= f0) th = tv, f0 = fv, gg = gv;
+						else rimDistance(S, T, sg, th, 1, &gg);
+					} else {
+						rimDistance(S, T, sg, th, 1, &gg);
+					}
+				} else {
+					rimDistance(S, T, sg, th, 1, &gg);
+				}
+				if (!(f0 > 0) || gg.overlap) return 0;
+				r->dist = f0;
+				for (int k = 0; k < 3; ++k) {
+					r->pa[k] = gg.pa[k];
+					r->pb[k] = gg.pb[k];
+					r->n[k] = (gg.pb[k] - gg.pa[k]) / f0;
+					r->pos[k] = 0.5 * (gg.pa[k] + gg.pb[k]);
+				}
+				return 1;
+			}
 			for (int k = 0; k < 3; ++k) rad[k] = qS[k] - ax * a[k];
 			rn = norm3(rad);
 			if (!(rn > 0)) return 0;
@@ -617,7 +693,7 @@ __attribute__((noinline)) static int cvxTubeBore(const ssCvx *S, const Tube *T, 
 
 static void cvxTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 {
-	if (cvxTubeBore(S, T, r)) return;
+	if (gTubeFastPaths && cvxTubeBore(S, T, r)) return;
 	ssCvx cyl;
 	tubeCylinder(T, &cyl);
 	ssGjkResult g;

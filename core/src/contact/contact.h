@@ -54,4 +54,8 @@ typedef struct ssGeometryStats {
 } ssGeometryStats;
 void ssGeometry_Stats(const ssGeometry *g, ssGeometryStats *out);
 
+/** Switches the exact fast paths of convex-against-tube clearance on (default) or off, so a
+ *  test can compare them with the general meridian search. Process-wide. */
+void ssContact_SetTubeFastPaths(int on);
+
 #endif
