@@ -153,12 +153,12 @@ static int allFinite(const double *v, int n)
 	return 1;
 }
 
+/* A non-finite derivative needs no scan here: it propagates into the next stages, the new
+ * state (checked by trialStep) and the error norm (checked by the step), so the step fails. */
 static int eval(Dopri5 *s, const ssOdeSystem *sys, double t, const double *y, double *f)
 {
 	s->stats.evaluations++;
-	if (sys->derivative(sys->context, t, y, f) != 0)
-		return -1;
-	return allFinite(f, s->n) ? 0 : -1;
+	return sys->derivative(sys->context, t, y, f) != 0 ? -1 : 0;
 }
 
 static double scaleOf(const Dopri5 *s, double a, double b)
@@ -209,7 +209,7 @@ static int dpStart(void *instance, const ssOdeSystem *sys, double t, const doubl
 	if (!sys || sys->size != s->n || !isfinite(t) || !allFinite(y, s->n))
 		return -1;
 	memcpy(s->y1, y, bytes);
-	if (eval(s, sys, t, s->y1, s->k1) != 0)
+	if (eval(s, sys, t, s->y1, s->k1) != 0 || !allFinite(s->k1, s->n))
 		return -1;
 	s->t0 = s->t1 = t;
 	/* dense output of an empty step: the constant y */
