@@ -225,7 +225,7 @@ static int dpStart(void *instance, const ssOdeSystem *sys, double t, const doubl
 	s->facOld = 1e-4;
 	if (s->hFixed > 0.0) {
 		s->h = s->hFixed;
-	} else if (initialStep(s, sys, t, &s->h) != 0) {
+	} else if (!(s->started && s->h > 0.0) && initialStep(s, sys, t, &s->h) != 0) {
 		return -1;
 	}
 	s->started = 1;
