@@ -25,39 +25,11 @@
 #include "plugin/registry.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
+#include "sstest.h"
 #include "util/diag.h"
 
-typedef struct History {
-	int cols;
-	char **names;
-	int rows, cap;
-	double *v;
-} History;
-
-static int hist_header(void *ctx, int n, const char *const *cols)
-{
-	History *h = ctx;
-	h->cols = n;
-	h->names = calloc((size_t)n, sizeof *h->names);
-	for (int i = 0; i < n; ++i) {
-		size_t l = strlen(cols[i]) + 1;
-		h->names[i] = malloc(l);
-		memcpy(h->names[i], cols[i], l);
-	}
-	return 0;
-}
-
-static int hist_row(void *ctx, const double *values)
-{
-	History *h = ctx;
-	if (h->rows == h->cap) {
-		h->cap = h->cap ? 2 * h->cap : 1024;
-		h->v = realloc(h->v, (size_t)h->cap * (size_t)h->cols * sizeof(double));
-	}
-	memcpy(h->v + (size_t)h->rows * (size_t)h->cols, values, (size_t)h->cols * sizeof(double));
-	h->rows++;
-	return 0;
-}
+/* the in-memory history recorder of tests/common/sstest.h */
+typedef sstRun History;
 
 static int col(const History *h, const char *name)
 {
@@ -71,7 +43,7 @@ static int col(const History *h, const char *name)
 
 static double at(const History *h, int row, int c)
 {
-	return h->v[(size_t)row * (size_t)h->cols + (size_t)c];
+	return h->data[(size_t)row * (size_t)h->cols + (size_t)c];
 }
 
 static void euler_dcm(double phi, double th, double psi, double R[3][3])
@@ -172,7 +144,7 @@ int main(void)
 	History h = {0};
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = 1;
-	ssRecorder rec = {&h, hist_header, hist_row, 0};
+	ssRecorder rec = {&h, sst_header, sst_row, 0};
 	ssRunOutcome out;
 	int rc = ssSimulate(s, &opt, &rec, &out, &diag);
 	if (rc != 0 || out.status != SS_RUN_OK) {
@@ -259,10 +231,7 @@ int main(void)
 	free(F);
 	free(P);
 	free(Fabs);
-	for (int i = 0; i < h.cols; ++i)
-		free(h.names[i]);
-	free(h.names);
-	free(h.v);
+	sst_free(&h);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 	ssDiag_Free(&diag);

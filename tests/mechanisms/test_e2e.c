@@ -29,6 +29,7 @@
 #include "plugin/registry.h"
 #include "scenario/scenario.h"
 #include "sim/sim.h"
+#include "sstest.h"
 #include "util/diag.h"
 
 #define PI 3.14159265358979323846
@@ -39,46 +40,9 @@ static const double mUp = 500, IxUp = 50, ItUp = 200;
 
 /* ------------------------------------------------------------------ running */
 
-typedef struct History {
-	int cols;
-	char **names;
-	int rows, cap;
-	double *v;
-} History;
+/* the in-memory history recorder of tests/common/sstest.h */
+typedef sstRun History;
 
-static int hist_header(void *ctx, int n, const char *const *cols)
-{
-	History *h = ctx;
-	h->cols = n;
-	h->names = calloc((size_t)n, sizeof *h->names);
-	for (int i = 0; i < n; ++i) {
-		size_t l = strlen(cols[i]) + 1;
-		h->names[i] = malloc(l);
-		memcpy(h->names[i], cols[i], l);
-	}
-	return 0;
-}
-
-static int hist_row(void *ctx, const double *values)
-{
-	History *h = ctx;
-	if (h->rows == h->cap) {
-		h->cap = h->cap ? 2 * h->cap : 256;
-		h->v = realloc(h->v, (size_t)h->cap * (size_t)h->cols * sizeof(double));
-	}
-	memcpy(h->v + (size_t)h->rows * (size_t)h->cols, values, (size_t)h->cols * sizeof(double));
-	h->rows++;
-	return 0;
-}
-
-static void hist_free(History *h)
-{
-	for (int i = 0; i < h->cols; ++i)
-		free(h->names[i]);
-	free(h->names);
-	free(h->v);
-	memset(h, 0, sizeof *h);
-}
 
 /** Column index of a name without its unit ("upper.q"), or fails the test. */
 static int col(const History *h, const char *name)
@@ -91,7 +55,7 @@ static int col(const History *h, const char *name)
 	return -1;
 }
 
-static double at(const History *h, int row, int c) { return h->v[(size_t)row * (size_t)h->cols + (size_t)c]; }
+static double at(const History *h, int row, int c) { return h->data[(size_t)row * (size_t)h->cols + (size_t)c]; }
 
 /* The scenario text: a common head (bodies) and the test's mechanism block. */
 #define K_HEAD \
@@ -144,7 +108,7 @@ static int run_case(Run *r, const char *name, double tEnd, double dtOut, double 
 	}
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = 1;
-	ssRecorder rec = {&r->h, hist_header, hist_row, 0};
+	ssRecorder rec = {&r->h, sst_header, sst_row, 0};
 	int rc = ssSimulate(r->s, &opt, &rec, &r->out, &diag);
 	if (rc != 0 || r->out.status != SS_RUN_OK) {
 		ssDiag_Print(&diag, stderr);
@@ -157,7 +121,7 @@ static int run_case(Run *r, const char *name, double tEnd, double dtOut, double 
 
 static void run_free(Run *r)
 {
-	hist_free(&r->h);
+	sst_free(&r->h);
 	if (r->s)
 		ssScenario_Destroy(r->s);
 	if (r->reg)
