@@ -1,0 +1,163 @@
+/*
+ * The campaign's envelope: statistics of the history quantities on a fixed time grid
+ * (ssMc_EnvelopeStep), accumulated in run-index order; the recorder the workers sample
+ * their runs with, and envelope.csv.
+ */
+#include "mc/campaign.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "output/runfolder.h"
+#include "util/fsutil.h"
+
+/* ---- envelope ---------------------------------------------------------------------- */
+
+double ssMc_EnvelopeStep(const ssScenario *s)
+{
+	/* its own grid, coarser than the history's by default: the workers' per-sample work
+	 * (interpolation, kinematics, the message, the driver's accumulation) stays well below
+	 * the physics (docs/montecarlo.md) */
+	double dt = s->mcEnvelopeStep;
+	if (!(dt > 0.0)) dt = fmax(s->outputStep, s->tEnd / 100.0);
+	if (!(dt > 0.0) || !isfinite(dt)) dt = 1.0;
+	return dt;
+}
+
+int ssMcEnvelope_Init(Envelope *e, const ssScenario *s)
+{
+	memset(e, 0, sizeof *e);
+	e->dt = ssMc_EnvelopeStep(s);
+	double steps = floor(s->tEnd / e->dt + 0.5);
+	if (steps > 1e7) steps = 1e7; /* a bound on memory for absurd output steps */
+	e->T = (int)steps + 1;
+	int cap = 6 + 4 * s->bodyCount;
+	e->names = calloc((size_t)cap, sizeof *e->names);
+	if (!e->names) return -1;
+	char buf[256];
+	e->names[e->K++] = strdup("rel.distance[m]");
+	e->names[e->K++] = strdup("rel.speed[m/s]");
+	e->names[e->K++] = strdup("rel.axial_velocity[m/s]");
+	e->names[e->K++] = strdup("rel.gap[m]");
+	e->names[e->K++] = strdup("rel.axis_angle[rad]");
+	for (int b = 0; b < s->bodyCount; ++b) {
+		static const char *const perBody[] = {"tipoff[rad/s]", "coning[rad]", "angular_acceleration[rad/s^2]",
+		                                      "lateral_acceleration[m/s^2]"};
+		for (int q = 0; q < 4; ++q) {
+			snprintf(buf, sizeof buf, "%s.%s", s->bodies[b].name, perBody[q]);
+			e->names[e->K++] = strdup(buf);
+		}
+	}
+	int geom = 0;
+	for (int b = 0; b < s->bodyCount; ++b) geom += s->bodies[b].partCount > 0;
+	if (geom >= 2) e->names[e->K++] = strdup("clearance[m]");
+	e->acc = malloc((size_t)e->T * (size_t)e->K * sizeof *e->acc);
+	if (!e->acc) return -1;
+	for (long i = 0; i < (long)e->T * e->K; ++i) ssMoments_Init(&e->acc[i]);
+	return 0;
+}
+
+/* Quantities not defined in every run at every time (the coning angle of a body that does
+ * not spin, NaN then) get a count column: how many runs the statistics are over. */
+static int envCounted(const char *name) { return strstr(name, ".coning[") != NULL; }
+
+void ssMcEnvelope_Free(Envelope *e)
+{
+	for (int k = 0; k < e->K; ++k) free(e->names[k]);
+	free(e->names);
+	free(e->acc);
+	memset(e, 0, sizeof *e);
+}
+
+/* "rel.distance[m]" matches a header "rel.distance[...]" whatever the unit spelling */
+static int sameQuantity(const char *want, const char *have)
+{
+	size_t n = strcspn(want, "[");
+	return strncmp(want, have, n) == 0 && (have[n] == '[' || have[n] == 0);
+}
+
+int ssMcEnvelope_Header(void *ctx, int n, const char *const *cols)
+{
+	EnvRec *r = ctx;
+	r->timeCol = -1;
+	for (int i = 0; i < n; ++i)
+		if (sameQuantity("time[s]", cols[i])) {
+			r->timeCol = i;
+			break;
+		}
+	for (int k = 0; k < r->e->K; ++k) {
+		r->map[k] = -1;
+		for (int i = 0; i < n; ++i)
+			if (sameQuantity(r->e->names[k], cols[i])) {
+				r->map[k] = i;
+				break;
+			}
+	}
+	return 0;
+}
+
+int ssMcEnvelope_Row(void *ctx, const double *v)
+{
+	EnvRec *r = ctx;
+	if (r->timeCol < 0) return 0;
+	double t = v[r->timeCol];
+	double kk = floor(t / r->e->dt + 0.5);
+	if (!(kk >= 0.0 && kk < (double)r->e->T)) return 0;
+	long k = (long)kk;
+	/* several rows may round to one grid time (output windows, the final row): keep the
+	 * nearest; they are consecutive because rows come in time order */
+	double off = fabs(t - kk * r->e->dt);
+	if (r->seen[k] && !(k == r->lastK && off < r->lastOff)) return 0;
+	r->seen[k] = 1;
+	r->lastK = k;
+	r->lastOff = off;
+	for (int c = 0; c < r->e->K; ++c)
+		r->data[k * r->e->K + c] = r->map[c] >= 0 ? v[r->map[c]] : NAN;
+	return 0;
+}
+
+int ssMcEnvelope_WriteCsv(const Envelope *e, const ssScenario *s, const char *path, ssDiag *diag)
+{
+	ssAtomicFile af;
+	FILE *fp = ssAtomic_Open(&af, path);
+	if (!fp) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot write: %s", strerror(errno));
+		return -1;
+	}
+	fprintf(fp, "time[s],runs");
+	for (int k = 0; k < e->K; ++k) {
+		const char *nm = e->names[k];
+		int base = (int)strcspn(nm, "[");
+		const char *unit = nm + base;
+		fprintf(fp, ",%.*s.mean%s,%.*s.sd%s,%.*s.min%s,%.*s.max%s", base, nm, unit, base, nm,
+		        unit, base, nm, unit, base, nm, unit);
+		if (envCounted(nm)) fprintf(fp, ",%.*s.n[1]", base, nm);
+	}
+	fputc('\n', fp);
+	for (int t = 0; t < e->T; ++t) {
+		const ssMoments *m = &e->acc[(size_t)t * (size_t)e->K];
+		long n = 0;
+		for (int k = 0; k < e->K; ++k)
+			if (m[k].n > n) n = m[k].n;
+		if (n == 0) continue;
+		double time = (double)t * e->dt;
+		if (time > s->tEnd) time = s->tEnd;
+		fprintf(fp, "%.17g,%ld", time, n);
+		for (int k = 0; k < e->K; ++k) {
+			if (m[k].n == 0)
+				fprintf(fp, ",,,,");
+			else
+				fprintf(fp, ",%.17g,%.17g,%.17g,%.17g", m[k].mean, ssMoments_Sd(&m[k]),
+				        m[k].min, m[k].max);
+			if (envCounted(e->names[k])) fprintf(fp, ",%ld", m[k].n);
+		}
+		fputc('\n', fp);
+	}
+	if (ssAtomic_Commit(&af) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot write: %s", strerror(errno));
+		return -1;
+	}
+	return 0;
+}
