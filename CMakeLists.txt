@@ -11,7 +11,11 @@ endif()
 
 option(STAGESEP_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(STAGESEP_TESTS "Build the test suite" ON)
-option(STAGESEP_MPI "Build the MPI campaign driver when OpenMPI is found" ON)
+# The MPI campaign driver (issue 13, mc/campaign_ranks.c): AUTO builds it when an MPI C library
+# is found, ON requires it (a clear error when missing), OFF leaves it out. Without it
+# everything else builds and the MPI tests report themselves skipped.
+set(STAGESEP_MPI AUTO CACHE STRING "MPI campaign driver: AUTO (when MPI is found), ON (required) or OFF")
+set_property(CACHE STAGESEP_MPI PROPERTY STRINGS AUTO ON OFF)
 
 include(GNUInstallDirs)
 include(${CMAKE_CURRENT_SOURCE_DIR}/cmake/StagesepWarnings.cmake)
@@ -34,6 +38,24 @@ pkg_check_modules(CCD REQUIRED IMPORTED_TARGET ccd)
 find_path(UDUNITS2_INCLUDE_DIR udunits2.h PATH_SUFFIXES udunits2 REQUIRED)
 find_library(UDUNITS2_LIBRARY udunits2 REQUIRED)
 find_path(RANDOM123_INCLUDE_DIR Random123/philox.h REQUIRED)
+
+set(STAGESEP_HAVE_MPI OFF)
+if(NOT STAGESEP_MPI STREQUAL "AUTO" AND NOT STAGESEP_MPI)
+  message(STATUS "MPI campaign driver: off (STAGESEP_MPI=${STAGESEP_MPI})")
+else()
+  find_package(MPI COMPONENTS C QUIET)
+  if(MPI_C_FOUND AND MPIEXEC_EXECUTABLE)
+    set(STAGESEP_HAVE_MPI ON)
+    message(STATUS "MPI campaign driver: on (MPI ${MPI_C_VERSION}, ${MPIEXEC_EXECUTABLE})")
+  elseif(STAGESEP_MPI STREQUAL "AUTO")
+    message(STATUS "MPI campaign driver: off (no MPI C library and mpiexec found; "
+      "scripts/install-deps.sh installs libopenmpi-dev and openmpi-bin)")
+  else()
+    message(FATAL_ERROR "STAGESEP_MPI=${STAGESEP_MPI} asks for the MPI campaign driver, but no MPI C "
+      "library with its mpiexec was found. Install Debian's libopenmpi-dev and openmpi-bin "
+      "(scripts/install-deps.sh does), or configure with -DSTAGESEP_MPI=AUTO or OFF.")
+  endif()
+endif()
 
 if(STAGESEP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)

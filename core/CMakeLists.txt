@@ -14,6 +14,12 @@ set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/contact/contact.c PR
 target_include_directories(stagesep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${UDUNITS2_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(stagesep_core PUBLIC PkgConfig::FYAML PkgConfig::ODE PkgConfig::CCD ${UDUNITS2_LIBRARY} dl m)
+# MPI: only the ranks' file sees mpi.h (the fuzz build compiles the core without MPI)
+if(STAGESEP_HAVE_MPI)
+  target_link_libraries(stagesep_core PUBLIC MPI::MPI_C)
+  set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/mc/campaign_ranks.c APPEND PROPERTY
+    COMPILE_DEFINITIONS SS_HAVE_MPI=1)
+endif()
 target_compile_definitions(stagesep_core PUBLIC
   SS_VERSION="${PROJECT_VERSION}"
   SS_PLUGIN_SUBDIR="${STAGESEP_PLUGIN_SUBDIR}"

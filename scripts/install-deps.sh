@@ -1,17 +1,19 @@
 #!/bin/sh
 # Installs the Debian 12 packages stagesep needs, only those that are missing.
 # As root it runs apt-get; otherwise it prints the exact command to run.
-# Usage: scripts/install-deps.sh [--with-mpi]
+# Usage: scripts/install-deps.sh
 #
 # Every tool the scripts and tests use: cmake (and ctest), gcc, make, pkg-config (the
 # install test), the libraries, gnuplot (plot), python3 with jsonschema and yaml (the schema
 # tests check the examples against schemas/scenario.schema.json; without them those checks
-# are reported skipped). The scripts use only POSIX sh, coreutils (nproc, dirname, id),
-# grep and dpkg-query, all in every Debian base system; none uses git.
+# are reported skipped), OpenMPI (libopenmpi-dev, openmpi-bin: campaigns over MPI ranks, and
+# their tests; without it the build leaves the MPI driver out and those tests are skipped).
+# The scripts use only POSIX sh, coreutils (nproc, dirname, id), grep and dpkg-query, all
+# in every Debian base system; none uses git.
 set -eu
 pkgs="cmake gcc make pkg-config libode-dev libccd-dev libfyaml-dev libudunits2-dev \
-librandom123-dev libcmocka-dev gnuplot-nox zlib1g-dev python3 python3-jsonschema python3-yaml"
-if [ "${1:-}" = "--with-mpi" ]; then pkgs="$pkgs libopenmpi-dev openmpi-bin"; fi
+librandom123-dev libcmocka-dev gnuplot-nox zlib1g-dev python3 python3-jsonschema python3-yaml \
+libopenmpi-dev openmpi-bin"
 missing=""
 for p in $pkgs; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -13,3 +13,14 @@ target_compile_definitions(mc_campaign PRIVATE MC_PROBE_DIR="${CMAKE_CURRENT_BIN
 add_dependencies(mc_campaign mc_probe)
 ss_add_test(mc_sampling_grid SOURCES test_sampling_grid.c TIMEOUT 120)
 ss_add_test(mc_clearance_skip SOURCES test_clearance_skip.c TIMEOUT 300)
+ss_add_test(mc_points SOURCES test_points.c TIMEOUT 120)
+target_compile_definitions(mc_points PRIVATE MC_PROBE_DIR="${CMAKE_CURRENT_BINARY_DIR}/probe_plugins")
+add_dependencies(mc_points mc_probe)
+# Campaigns over MPI ranks (issue 13): mpirun -n 3 --oversubscribe on this machine; skipped
+# (exit 77) without MPI.
+ss_add_test(mc_mpi SOURCES test_mpi.c TIMEOUT 600)
+target_compile_definitions(mc_mpi PRIVATE MC_PROBE_DIR="${CMAKE_CURRENT_BINARY_DIR}/probe_plugins")
+if(STAGESEP_HAVE_MPI)
+  target_compile_definitions(mc_mpi PRIVATE SS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
+endif()
+add_dependencies(mc_mpi mc_probe)

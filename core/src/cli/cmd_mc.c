@@ -30,6 +30,8 @@ static void help(FILE *out)
 	        "                  and every run after the first of them (the envelope is a sum in\n"
 	        "                  run order); the results equal a campaign where they succeeded\n"
 	        "  --overwrite     replace a campaign already in DIR\n"
+	        "  --rank0-jobs K  under mpirun: rank 0's own worker processes (default: as -j; 0:\n"
+	        "                  none, rank 0 only hands out the runs and writes the results)\n"
 	        "  --quiet         no table on stdout, no progress bar\n"
 	        "  --strict-units  a dimensional value written as a bare number is an error\n"
 	        "                  (without it: a warning, the number taken as SI)\n"
@@ -37,6 +39,8 @@ static void help(FILE *out)
 	        "  done so far stay in DIR/runs.csv, checkpointed, and the command that resumes it\n"
 	        "  is printed (exit status 130, or 143 for SIGTERM).\n"
 	        "  Replay run I alone with: stagesep run SCENARIO --sample I --seed S [--runs N]\n"
+	        "  On a cluster: mpirun -n R stagesep mc ... (rank 0 writes DIR; every rank runs -j\n"
+	        "  workers; the files are identical to -j 1 on one machine; docs/montecarlo.md)\n"
 	        "exit status: 0 success, 1 a requirement failed in some run, 2 bad input or an output\n"
 	        "             folder that cannot be written or is in use,\n"
 	        "             3 runs failed (crash, timeout, non-finite state) or internal failure\n");
@@ -64,7 +68,7 @@ static int peekCampaign(const char *dir, CkptPeek *p)
 int ssCmd_Mc(int argc, char **argv)
 {
 	const char *path = NULL, *outDir = NULL, *samplingText = NULL;
-	long runs = -1, jobs = 0, stopAfter = 0;
+	long runs = -1, jobs = 0, stopAfter = 0, rank0Jobs = -1;
 	uint64_t seed = 0;
 	double timeout = -1.0;
 	int haveSeed = 0, resume = 0, overwrite = 0, quiet = 0, strictUnits = 0, retryFailed = 0;
@@ -90,6 +94,11 @@ int ssCmd_Mc(int argc, char **argv)
 			jobsText = argv[i + 1];
 			if (ssCli_ParseLong(argv[++i], &jobs) != 0 || jobs < 1 || jobs > 256) {
 				fprintf(stderr, "stagesep mc: -j needs a worker count in 1..256, not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
+		} else if (!strcmp(a, "--rank0-jobs") && more) {
+			if (ssCli_ParseLong(argv[++i], &rank0Jobs) != 0 || rank0Jobs < 0 || rank0Jobs > 256) {
+				fprintf(stderr, "stagesep mc: --rank0-jobs needs a worker count in 0..256, not '%s'\n", argv[i]);
 				return SS_EXIT_INPUT;
 			}
 		} else if (!strcmp(a, "-o") && more) {
@@ -184,6 +193,7 @@ int ssCmd_Mc(int argc, char **argv)
 	if (samplingText) opt.sampling = strcasecmp(samplingText, "lhs") ? SS_SAMPLING_MC : SS_SAMPLING_LHS;
 	if (timeout > 0.0) opt.runTimeout = timeout;
 	opt.jobs = (int)jobs;
+	opt.rootJobs = rank0Jobs < 0 ? 0 : rank0Jobs == 0 ? -1 : (int)rank0Jobs;
 	opt.resume = resume;
 	opt.retryFailed = retryFailed;
 	opt.overwrite = overwrite;
@@ -212,8 +222,10 @@ int ssCmd_Mc(int argc, char **argv)
 	if (rc == 2) {
 		fprintf(stderr,
 		        "\nstagesep mc: interrupted (%s) after %ld of %ld runs; they are in %s/runs.csv "
-		        "(checkpointed; no envelope.csv or summary.json yet)\nresume with:\n  stagesep mc ",
+		        "(checkpointed; no envelope.csv or summary.json yet)\nresume with:\n  ",
 		        res.interruptSignal == SIGTERM ? "SIGTERM" : "SIGINT", res.runs, opt.runs, outDir);
+		if (ssMc_DistributedRanks() > 1) fprintf(stderr, "mpirun -n %d ", ssMc_DistributedRanks());
+		fputs("stagesep mc ", stderr);
 		ssCli_PrintShellWord(stderr, path);
 		fputs(" -o ", stderr);
 		ssCli_PrintShellWord(stderr, outDir);
@@ -228,9 +240,12 @@ int ssCmd_Mc(int argc, char **argv)
 		}
 		fputc('\n', stderr);
 	}
-	if (rc == 0 && !quiet)
-		printf("\n%ld runs (%ld ok, %ld failed) in %.1f s; results in %s\n", res.runs, res.ok,
-		       res.failed, res.seconds, outDir);
+	if (rc == 0 && !quiet) {
+		int ranks = ssMc_DistributedRanks();
+		printf("\n%ld runs (%ld ok, %ld failed) in %.1f s", res.runs, res.ok, res.failed, res.seconds);
+		if (ranks > 1) printf(" over %d MPI ranks", ranks);
+		printf("; results in %s\n", outDir);
+	}
 	ssDiag_Free(&diag);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);

@@ -4,6 +4,7 @@
 
 #include "cli/cliutil.h"
 #include "cli/commands.h"
+#include "mc/mc.h"
 
 
 typedef struct Command {
@@ -31,7 +32,24 @@ static void usage(FILE *out)
 	fprintf(out, "\nexit status: 0 success, 1 requirements not met, 2 bad input, 3 internal or plugin failure\n");
 }
 
+static int runCommand(int argc, char **argv);
+
+/* Under mpirun/srun every rank starts here: rank 0 runs the command, the others serve its
+ * campaigns (mc/mc.h, Distribution) and never print or write results. */
 int main(int argc, char **argv)
+{
+	int rank = ssMc_DistributedInit(&argc, &argv);
+	if (rank < 0) {
+		fprintf(stderr, "stagesep: MPI_Init failed (started by mpirun/srun?)\n");
+		return SS_EXIT_INTERNAL;
+	}
+	if (rank > 0) return ssMc_DistributedServe();
+	int status = runCommand(argc, argv);
+	ssMc_DistributedFinish(status);
+	return status;
+}
+
+static int runCommand(int argc, char **argv)
 {
 	if (argc < 2) {
 		usage(stderr);

@@ -1,13 +1,13 @@
 /*
- * The Monte Carlo campaign driver. `jobs` forked worker processes, each kept for many runs
- * (a fork per run cost more than a run): the driver sends a worker a run index over its
- * command pipe; the worker applies run i's sample to its copy of the scenario, simulates,
- * and sends back over its result pipe the runs.csv row and the envelope samples. The driver writes the rows in
+ * The Monte Carlo campaign driver. Runs are tasks (mc/campaign_task.c) handed out by index,
+ * one at a time, to whichever has room: this process's `jobs` worker processes
+ * (mc/campaign_pool.c) and, under mpirun, the other ranks' workers (mc/campaign_ranks.c).
+ * Each result is the runs.csv row and the envelope samples. The driver writes the rows in
  * index order (one write() per whole row, fsync per chunk of SS_MC_CHUNK rows), accumulates
  * the envelope in index order, and checkpoints the envelope atomically at every chunk
- * boundary, so a campaign killed at any moment resumes to the same files. A child that
- * crashes, exits early or exceeds the run timeout costs its run only (a failed row); a new
- * worker takes its place.
+ * boundary, so a campaign killed at any moment resumes to the same files, and nothing
+ * depends on which worker or rank ran a run. A worker that crashes, exits early or exceeds
+ * the run timeout costs its run only (a failed row); a new worker takes its place.
  * summary.json is computed from runs.csv alone at the end (mc/summary.c).
  * The parts live in their own files (mc/campaign.h lists them).
  */
@@ -108,6 +108,45 @@ int ssMcCampaign_FlushReady(Campaign *c)
 	return 0;
 }
 
+/* Hands run indices to this process's workers and to the other ranks (dynamically: whoever
+ * has room takes the next index), never more than W ahead of the next row to write, and
+ * writes the rows in index order as they complete. 0 done, 1 stopped after opt->stopAfter
+ * rows, 2 interrupted, -1 failure (diag). */
+static int campaignLoop(Campaign *c)
+{
+	int rc = 0;
+	for (;;) {
+		while (c->dispatch < c->N && c->dispatch < c->next + c->W) {
+			int r;
+			if (c->pool && ssMcPool_Idle(c->pool) > 0)
+				r = ssMcPool_Start(c->pool, c->dispatch, NULL, 0);
+			else if (c->ranks && ssMcRanks_Idle(c->ranks) > 0)
+				r = ssMcRanks_Start(c->ranks, c->dispatch, NULL, 0);
+			else
+				break;
+			if (r != 0) {
+				ssDiag_Add(c->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "cannot start a worker process: %s",
+				           strerror(errno));
+				return -1;
+			}
+			c->dispatch++;
+		}
+		int f = ssMcCampaign_FlushReady(c);
+		if (f != 0) return f < 0 ? -1 : 1;
+		if (ssMcInterruptSignal) return 2;
+		ssMcProgress_Draw(c, 0);
+		if (c->next >= c->N) break;
+		int busy = c->pool ? ssMcPool_Busy(c->pool) : 0;
+		if (c->ranks && ssMcRanks_Wait(c->ranks, busy ? 0.0 : 0.25) != 0) return -1;
+		/* with ranks, the pipes are polled briefly so that their results keep flowing too */
+		if (busy && ssMcPool_Wait(c->pool, c->ranks ? 0.001 : 0.25) < 0) {
+			ssDiag_Add(c->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "waiting for the workers: %s", strerror(errno));
+			return -1;
+		}
+	}
+	return rc;
+}
+
 static int fileExists(const char *path)
 {
 	struct stat st;
@@ -149,7 +188,6 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 	long cores = sysconf(_SC_NPROCESSORS_ONLN);
 	c.J = opt->jobs > 0 ? opt->jobs : (cores > 0 ? (int)cores : 1);
 	if (c.J > 256) c.J = 256;
-	c.W = 4 * c.J + 16;
 	c.progress = opt->progress < 0 ? isatty(2) : opt->progress;
 	if (ssMkdirP(opt->outDir) != 0) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, opt->outDir, 0, 0, NULL, "cannot create the folder: %s",
@@ -163,12 +201,38 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 	c.ckptPath = ssPathJoin(opt->outDir, ".envelope.ckpt");
 	c.envPath = ssPathJoin(opt->outDir, "envelope.csv");
 	c.summaryPath = ssPathJoin(opt->outDir, "summary.json");
-	c.pend = calloc((size_t)c.W, sizeof *c.pend);
-	c.slots = calloc((size_t)c.J, sizeof *c.slots);
 	char *header = ssMc_RunsHeader(s);
 	int rc = -1;
-	if (!c.runsPath || !c.ckptPath || !c.envPath || !c.summaryPath || !c.pend || !c.slots ||
-	    !header || ssMcEnvelope_Init(&c.env, s) != 0) {
+	if (!c.runsPath || !c.ckptPath || !c.envPath || !c.summaryPath || !header ||
+	    ssMcEnvelope_Init(&c.env, s) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
+		goto out;
+	}
+	ssMcCampaign_TaskKind(&c, &c.kind);
+	/* under mpirun the other ranks serve this campaign (they load the scenario themselves) */
+	ssMcRanksBegin b;
+	memset(&b, 0, sizeof b);
+	b.type = SS_MC_TASK_RUN;
+	b.jobs = opt->jobs;
+	b.seed = opt->seed;
+	b.runs = c.N;
+	b.sampling = (int32_t)opt->sampling;
+	b.envT = c.env.T;
+	b.envK = c.env.K;
+	b.dispersions = s->dispersionCount;
+	b.runTimeout = opt->runTimeout;
+	memcpy(b.hash, s->hash, sizeof b.hash);
+	int refused = 0;
+	c.ranks = ssMcRanks_Begin(&b, s, ssMcCampaign_Accept, &c, &refused, diag);
+	if (refused) goto out;
+	int localJobs = c.J;
+	if (c.ranks) localJobs = opt->rootJobs > 0 ? opt->rootJobs : opt->rootJobs < 0 ? 0 : c.J;
+	if (localJobs > 256) localJobs = 256;
+	/* the window of runs started ahead of the next row to write: room for every worker */
+	c.W = 4 * localJobs + 2 * (c.ranks ? ssMcRanks_Idle(c.ranks) : 0) + 16;
+	c.pend = calloc((size_t)c.W, sizeof *c.pend);
+	if (localJobs > 0) c.pool = ssMcPool_Create(localJobs, opt->runTimeout, &c.kind, ssMcCampaign_Accept, &c);
+	if (!c.pend || (localJobs > 0 && !c.pool)) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
 		goto out;
 	}
@@ -207,7 +271,12 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 	sigemptyset(&onSig.sa_mask);
 	sigaction(SIGINT, &onSig, &oldInt);
 	sigaction(SIGTERM, &onSig, &oldTerm);
-	int lr = ssMcPool_Run(&c);
+	int lr = campaignLoop(&c);
+	/* the workers and ranks stop before the files are finished (nothing more to run) */
+	ssMcPool_Destroy(c.pool);
+	c.pool = NULL;
+	ssMcRanks_End(c.ranks);
+	c.ranks = NULL;
 	sigaction(SIGINT, &oldInt, NULL);
 	sigaction(SIGTERM, &oldTerm, NULL);
 	signal(SIGPIPE, oldPipe);
@@ -245,9 +314,9 @@ out:
 		free(c.pend[i].row);
 		free(c.pend[i].env);
 	}
-	for (int j = 0; c.slots && j < c.J; ++j) free(c.slots[j].buf);
+	ssMcPool_Destroy(c.pool);
+	ssMcRanks_End(c.ranks);
 	free(c.pend);
-	free(c.slots);
 	free(header);
 	ssMcEnvelope_Free(&c.env);
 	free(c.runsPath);

@@ -2,7 +2,10 @@
  * Private to the campaign driver (mc/campaign*.c): the state one ssMc_RunCampaign call
  * shares between its parts, one concept per file:
  *   campaign.c             the driver: options, setup, rows written in index order
- *   campaign_pool.c        the worker processes and the loop that hands them run indices
+ *   campaign_task.c        one run as a task: what a worker computes and sends back
+ *   campaign_pool.c        the worker processes (any kind of task)
+ *   campaign_ranks.c       the other MPI ranks as workers (rank 0 hands out, the others serve)
+ *   campaign_points.c      ssMc_RunPoints: analysis points over the same workers and ranks
  *   campaign_envelope.c    the envelope grid, the workers' recorder, envelope.csv
  *   campaign_checkpoint.c  the checkpoint and --resume (runs.csv read back)
  *   campaign_progress.c    the progress bar on stderr
@@ -21,6 +24,8 @@
 #define MSG_MAGIC 0x53534d4352554e31ull /* "SSMCRUN1" */
 #define CKPT_MAGIC "SSMCENV2"
 
+/* The result of one campaign run, as a worker sends it: this head, the row (rowLen bytes,
+ * no terminating 0), envCount envelope samples (T * K doubles, or 0 for a failed run). */
 typedef struct MsgHead {
 	uint64_t magic;
 	int64_t index;
@@ -28,17 +33,6 @@ typedef struct MsgHead {
 	int32_t rowLen;
 	int64_t envCount;
 } MsgHead;
-
-typedef struct Slot {
-	pid_t pid;   /* the worker, 0 when none */
-	int cmdFd;   /* driver -> worker: run indices (int64) */
-	int resFd;   /* worker -> driver: results */
-	int busy;    /* a run is in progress */
-	long index;
-	double start;
-	unsigned char *buf;
-	size_t len, cap;
-} Slot;
 
 typedef struct Pending {
 	int filled;
@@ -53,6 +47,75 @@ typedef struct Envelope {
 	char **names; /* history column names, "rel.distance[m]" */
 	ssMoments *acc; /* T * K */
 } Envelope;
+
+/* ---- tasks and the worker pool (campaign_pool.c) ------------------------------------ */
+
+/** What a worker computes. context is the caller's (inherited by the forked workers). */
+typedef struct ssMcTaskKind {
+	void *context;
+	/** In a worker: computes `task` from its input; *out is malloc'd (the caller frees it).
+	 *  Returns 0, or -1 when even a failed result cannot be made (the worker exits). */
+	int (*run)(void *context, int64_t task, const unsigned char *in, size_t inLen, unsigned char **out,
+	           size_t *outLen);
+	/** In the driver: the result that stands for a task whose worker crashed, timed out or
+	 *  sent garbage (why says which); malloc'd, NULL when out of memory. */
+	unsigned char *(*failed)(void *context, int64_t task, const unsigned char *in, size_t inLen,
+	                         const char *why, size_t *outLen);
+	/** In a new worker, first: closes the driver's files it must not hold (may be NULL). */
+	void (*inWorker)(void *context);
+} ssMcTaskKind;
+
+/** A finished task's result (the pool owns the bytes: copy what is kept). Nonzero stops
+ *  the caller (ssMcPool_Wait returns it). */
+typedef int (*ssMcPoolDone)(void *context, int64_t task, const unsigned char *out, size_t outLen);
+
+typedef struct ssMcPool ssMcPool;
+ssMcPool *ssMcPool_Create(int jobs, double runTimeout, const ssMcTaskKind *kind, ssMcPoolDone done,
+                          void *doneContext);
+int ssMcPool_Idle(const ssMcPool *p);
+int ssMcPool_Busy(const ssMcPool *p);
+/** Hands a task to an idle worker (forking one when needed). 0, or -1 (errno). */
+int ssMcPool_Start(ssMcPool *p, int64_t task, const void *in, size_t inLen);
+/** Waits up to maxWait s for results (done() is called for each, timeouts enforced).
+ *  Returns 0, the first nonzero done() return, or -1 (poll failed). */
+int ssMcPool_Wait(ssMcPool *p, double maxWait);
+/** Kills the workers (their tasks are dropped) and frees the pool. */
+void ssMcPool_Destroy(ssMcPool *p);
+
+/* ---- the other MPI ranks (campaign_ranks.c) ------------------------------------------ */
+
+enum { SS_MC_TASK_RUN = 1, SS_MC_TASK_POINT = 2 };
+
+/** What the serving ranks need to compute a kind of task: they load the scenario from
+ *  scenarioPath themselves and check its hash. */
+typedef struct ssMcRanksBegin {
+	int32_t type;        /* SS_MC_TASK_RUN or SS_MC_TASK_POINT */
+	int32_t jobs;        /* worker processes per rank (<= 0: one per core) */
+	uint64_t seed;
+	int64_t runs;
+	int32_t sampling;
+	int32_t envT, envK;  /* the envelope layout the ranks must agree with */
+	int32_t dispersions;
+	double runTimeout;
+	char hash[65];
+} ssMcRanksBegin;
+
+typedef struct ssMcRanks ssMcRanks;
+/** NULL when there are no other ranks (no MPI, or one rank), or when a rank refused (diag
+ *  has an error then: *failed = 1). */
+ssMcRanks *ssMcRanks_Begin(const ssMcRanksBegin *b, const ssScenario *s, ssMcPoolDone done,
+                           void *doneContext, int *failed, ssDiag *diag);
+/** How many more tasks the ranks take now. */
+int ssMcRanks_Idle(const ssMcRanks *r);
+/** Sends a task to the rank with the most room. 0 or -1. */
+int ssMcRanks_Start(ssMcRanks *r, int64_t task, const void *in, size_t inLen);
+/** Receives results for up to maxWait s (returns after the first burst); done() for each.
+ *  Returns 0 or the first nonzero done() return. */
+int ssMcRanks_Wait(ssMcRanks *r, double maxWait);
+/** Ends the kind of task on every rank (work in progress dropped) and frees r. */
+void ssMcRanks_End(ssMcRanks *r);
+
+/* ---- the campaign ------------------------------------------------------------------- */
 
 typedef struct Campaign {
 	ssScenario *s;
@@ -69,7 +132,9 @@ typedef struct Campaign {
 	FILE *replayFp;  /* reads runs.csv rows [next, replayEnd) for comparison */
 	long mismatches;
 	Pending *pend;
-	Slot *slots;
+	ssMcPool *pool;   /* this process's workers (NULL: none) */
+	ssMcRanks *ranks; /* the other MPI ranks (NULL: none) */
+	ssMcTaskKind kind;
 	long rowsThisRun, failedSoFar;
 	double t0, lastDraw;
 	int progress;
@@ -79,6 +144,10 @@ typedef struct Campaign {
  * checkpoints what it has, and says how to resume (cli/cmd_mc.c). Defined in campaign.c. */
 extern volatile sig_atomic_t ssMcInterruptSignal;
 
+/* campaign_points.c: the task kind "run at these values" (context allocated: free it) */
+int ssMc_PointTaskKind(ssScenario *s, ssMcTaskKind *kind);
+void ssMc_PointTaskKindFree(ssMcTaskKind *kind);
+
 /* campaign.c */
 double ssMcCampaign_Now(void);
 int ssMcCampaign_WriteAll(int fd, const void *data, size_t n);
@@ -87,6 +156,12 @@ int ssMcCampaign_ReadAll(int fd, void *data, size_t n);
 int ssMcCampaign_RowFailed(const char *row);
 /** Writes the pending rows that are next in index order; 1 after opt->stopAfter rows. */
 int ssMcCampaign_FlushReady(Campaign *c);
+
+/* campaign_task.c */
+/** The task kind "run index i of campaign c" (c->s, opt seed/sampling, N, env). */
+void ssMcCampaign_TaskKind(Campaign *c, ssMcTaskKind *kind);
+/** The driver's side: a run's result (from a worker or a rank) into c->pend. Returns 0. */
+int ssMcCampaign_Accept(void *campaign, int64_t index, const unsigned char *msg, size_t len);
 
 /* campaign_envelope.c */
 int ssMcEnvelope_Init(Envelope *e, const ssScenario *s);
@@ -127,10 +202,5 @@ int ssMcCheckpoint_Resume(Campaign *c, const char *header);
 
 /* campaign_progress.c */
 void ssMcProgress_Draw(Campaign *c, int final);
-
-/* campaign_pool.c */
-/** Runs the campaign's remaining indices over the worker processes. 0 done, 1 stopped after
- *  opt->stopAfter rows, 2 interrupted, -1 failure (diag). */
-int ssMcPool_Run(Campaign *c);
 
 #endif

@@ -1,15 +1,18 @@
 /*
- * The campaign's worker processes: `jobs` forked workers, each kept for many runs (a fork per
- * run cost more than a run). The driver sends a worker a run index over its command pipe; the
- * worker applies run i's sample to its copy of the scenario, simulates, and sends back over
- * its result pipe the runs.csv row and the envelope samples. A worker that crashes, exits
- * early or exceeds the run timeout costs its run only (a failed row); a new worker takes its
- * place.
+ * The worker processes of a campaign: `jobs` forked workers, each kept for many tasks (a fork
+ * per run cost more than a run). The driver sends a worker a task (its number and input
+ * bytes) over the worker's command pipe; the worker computes it (ssMcTaskKind.run) and sends
+ * the result bytes back over its result pipe. A worker that crashes, exits early, sends
+ * garbage or exceeds the run timeout costs its task only: the kind's failed() stands in for
+ * the result, and a new worker takes its place. The pool knows nothing of what a task is
+ * (a Monte Carlo run index, a point of an analysis, ...).
+ *
+ * Pipes: command {int64 task, int64 inLen, in bytes} (task < 0: exit); result
+ * {uint64 POOL_MAGIC, int64 task, int64 outLen, out bytes}.
  */
 #include "mc/campaign.h"
 
 #include <errno.h>
-#include <math.h>
 #include <poll.h>
 #include <signal.h>
 #include <stdlib.h>
@@ -20,6 +23,39 @@
 #include <sys/types.h>
 #include <sys/wait.h>
 #include <unistd.h>
+
+#define POOL_MAGIC 0x53534d43504f4f4cull /* "SSMCPOOL" */
+
+typedef struct ResultHead {
+	uint64_t magic;
+	int64_t task;
+	int64_t len;
+} ResultHead;
+
+typedef struct Slot {
+	pid_t pid;   /* the worker, 0 when none */
+	int cmdFd;   /* driver -> worker: tasks */
+	int resFd;   /* worker -> driver: results */
+	int busy;    /* a task is in progress */
+	int64_t task;
+	unsigned char *in; /* its input, kept for failed() */
+	size_t inLen;
+	double start;
+	unsigned char *buf;
+	size_t len, cap;
+} Slot;
+
+struct ssMcPool {
+	int J;
+	double runTimeout;
+	const ssMcTaskKind *kind;
+	ssMcPoolDone done;
+	void *doneContext;
+	Slot *slots;
+	struct pollfd *pfd;
+	int *who;
+	int doneRc; /* first nonzero return of done() */
+};
 
 int ssMcCampaign_ReadAll(int fd, void *data, size_t n)
 {
@@ -34,64 +70,33 @@ int ssMcCampaign_ReadAll(int fd, void *data, size_t n)
 	return 0;
 }
 
-/* The worker: runs indices from cmdFd until EOF, one result message each on resFd. */
-static void workerLoop(Campaign *c, int cmdFd, int resFd)
+/* The worker: computes tasks from cmdFd until EOF or a negative task, one result each. */
+static void workerLoop(const ssMcTaskKind *kind, int cmdFd, int resFd)
 {
-	Envelope *e = &c->env;
-	size_t n = (size_t)e->T * (size_t)e->K;
-	EnvRec er;
-	er.e = e;
-	er.map = malloc((size_t)e->K * sizeof *er.map);
-	er.data = malloc((n ? n : 1) * sizeof *er.data);
-	er.seen = calloc((size_t)e->T, 1);
-	if (!er.map || !er.data || !er.seen) _exit(70);
-	int64_t index;
-	while (ssMcCampaign_ReadAll(cmdFd, &index, sizeof index) == 0 && index >= 0) {
-		er.timeCol = -1;
-		er.lastK = -1;
-		er.lastOff = HUGE_VAL;
-		for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
-		memset(er.seen, 0, (size_t)e->T);
-		ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1}; /* the envelope needs no plugin channels */
-		ssRunOutcome out;
-		char *row = NULL;
-		ssDiag d;
-		ssDiag_Init(&d);
-		int rc = ssMc_RunOneSampled(c->s, c->opt->seed, (long)index, c->N, c->opt->sampling, &rec, e->dt, &out,
-		                            &row, &d);
-		if (rc != 0 || !row) {
-			char msg[512];
-			snprintf(msg, sizeof msg, "%s",
-			         d.count > 0 && d.items[0].message ? d.items[0].message : "run could not start");
-			double *vals = malloc((size_t)(c->s->dispersionCount + 1) * sizeof *vals);
-			if (!vals) _exit(70);
-			ssDiag tmp;
-			ssDiag_Init(&tmp);
-			if (ssMc_Draw(c->s, c->opt->seed, (long)index, c->N, c->opt->sampling, vals, &tmp) != 0)
-				for (int k = 0; k < c->s->dispersionCount; ++k) vals[k] = NAN;
-			ssDiag_Free(&tmp);
-			free(row);
-			row = ssMc_FormatRow(c->s, (long)index, vals, NULL, NULL, msg);
-			free(vals);
-			out.status = SS_RUN_FAILED;
+	int64_t head[2];
+	unsigned char *in = NULL;
+	size_t inCap = 0;
+	while (ssMcCampaign_ReadAll(cmdFd, head, sizeof head) == 0 && head[0] >= 0) {
+		size_t inLen = head[1] > 0 ? (size_t)head[1] : 0;
+		if (inLen > inCap) {
+			unsigned char *b = realloc(in, inLen);
+			if (!b) _exit(70);
+			in = b;
+			inCap = inLen;
 		}
-		ssDiag_Free(&d);
-		MsgHead h;
-		memset(&h, 0, sizeof h);
-		h.magic = MSG_MAGIC;
-		h.index = index;
-		h.ok = out.status == SS_RUN_OK;
-		h.rowLen = (int32_t)strlen(row);
-		h.envCount = h.ok ? (int64_t)n : 0;
-		if (ssMcCampaign_WriteAll(resFd, &h, sizeof h) != 0 || ssMcCampaign_WriteAll(resFd, row, (size_t)h.rowLen) != 0 ||
-		    (h.envCount && ssMcCampaign_WriteAll(resFd, er.data, n * sizeof *er.data) != 0))
+		if (inLen && ssMcCampaign_ReadAll(cmdFd, in, inLen) != 0) _exit(71);
+		unsigned char *out = NULL;
+		size_t outLen = 0;
+		if (kind->run(kind->context, head[0], in, inLen, &out, &outLen) != 0 || !out) _exit(70);
+		ResultHead h = {POOL_MAGIC, head[0], (int64_t)outLen};
+		if (ssMcCampaign_WriteAll(resFd, &h, sizeof h) != 0 || ssMcCampaign_WriteAll(resFd, out, outLen) != 0)
 			_exit(71);
-		free(row);
+		free(out);
 	}
 	_exit(0);
 }
 
-static int spawnWorker(Campaign *c, Slot *sl)
+static int spawnWorker(ssMcPool *p, Slot *sl)
 {
 	int cmd[2], res[2];
 	if (pipe(cmd) != 0) return -1;
@@ -121,17 +126,17 @@ static int spawnWorker(Campaign *c, Slot *sl)
 #endif
 		close(cmd[1]);
 		close(res[0]);
-		if (c->runsFd >= 0) close(c->runsFd);
-		for (int j = 0; j < c->J; ++j)
-			if (c->slots[j].pid > 0) {
-				close(c->slots[j].cmdFd);
-				close(c->slots[j].resFd);
+		if (p->kind->inWorker) p->kind->inWorker(p->kind->context);
+		for (int j = 0; j < p->J; ++j)
+			if (p->slots[j].pid > 0) {
+				close(p->slots[j].cmdFd);
+				close(p->slots[j].resFd);
 			}
 		signal(SIGPIPE, SIG_DFL);
 		/* Ctrl-C reaches the whole process group: the driver alone decides (it kills us) */
 		signal(SIGINT, SIG_IGN);
 		signal(SIGTERM, SIG_DFL);
-		workerLoop(c, cmd[0], res[1]);
+		workerLoop(p->kind, cmd[0], res[1]);
 		_exit(0);
 	}
 	close(cmd[0]);
@@ -156,79 +161,98 @@ static int reapWorker(Slot *sl)
 	return status;
 }
 
-static int startRun(Campaign *c, Slot *sl, long index)
+ssMcPool *ssMcPool_Create(int jobs, double runTimeout, const ssMcTaskKind *kind, ssMcPoolDone done,
+                          void *doneContext)
 {
+	ssMcPool *p = calloc(1, sizeof *p);
+	if (!p) return NULL;
+	p->J = jobs > 0 ? jobs : 1;
+	p->runTimeout = runTimeout;
+	p->kind = kind;
+	p->done = done;
+	p->doneContext = doneContext;
+	p->slots = calloc((size_t)p->J, sizeof *p->slots);
+	p->pfd = calloc((size_t)p->J, sizeof *p->pfd);
+	p->who = calloc((size_t)p->J, sizeof *p->who);
+	if (!p->slots || !p->pfd || !p->who) {
+		ssMcPool_Destroy(p);
+		return NULL;
+	}
+	return p;
+}
+
+int ssMcPool_Idle(const ssMcPool *p)
+{
+	int n = 0;
+	for (int j = 0; j < p->J; ++j) n += !p->slots[j].busy;
+	return n;
+}
+
+int ssMcPool_Busy(const ssMcPool *p) { return p->J - ssMcPool_Idle(p); }
+
+int ssMcPool_Start(ssMcPool *p, int64_t task, const void *in, size_t inLen)
+{
+	Slot *sl = NULL;
+	for (int j = 0; j < p->J && !sl; ++j)
+		if (!p->slots[j].busy) sl = &p->slots[j];
+	if (!sl) {
+		errno = EBUSY;
+		return -1;
+	}
+	unsigned char *copy = malloc(inLen ? inLen : 1);
+	if (!copy) return -1;
+	if (inLen) memcpy(copy, in, inLen);
 	for (int attempt = 0; attempt < 2; ++attempt) {
-		if (sl->pid == 0 && spawnWorker(c, sl) != 0) return -1;
-		int64_t i64 = index;
-		if (ssMcCampaign_WriteAll(sl->cmdFd, &i64, sizeof i64) == 0) {
+		if (sl->pid == 0 && spawnWorker(p, sl) != 0) break;
+		int64_t head[2] = {task, (int64_t)inLen};
+		if (ssMcCampaign_WriteAll(sl->cmdFd, head, sizeof head) == 0 &&
+		    (!inLen || ssMcCampaign_WriteAll(sl->cmdFd, in, inLen) == 0)) {
 			sl->busy = 1;
-			sl->index = index;
+			sl->task = task;
+			free(sl->in);
+			sl->in = copy;
+			sl->inLen = inLen;
 			sl->start = ssMcCampaign_Now();
 			sl->len = 0;
 			return 0;
 		}
 		reapWorker(sl); /* it died while idle: take a new one */
 	}
+	free(copy);
 	return -1;
 }
 
-static char *failedRow(Campaign *c, long index, const char *why)
-{
-	double *vals = malloc((size_t)(c->s->dispersionCount + 1) * sizeof *vals);
-	if (!vals) return NULL;
-	ssDiag tmp;
-	ssDiag_Init(&tmp);
-	if (ssMc_Draw(c->s, c->opt->seed, index, c->N, c->opt->sampling, vals, &tmp) != 0)
-		for (int k = 0; k < c->s->dispersionCount; ++k) vals[k] = NAN;
-	ssDiag_Free(&tmp);
-	char *row = ssMc_FormatRow(c->s, index, vals, NULL, NULL, why);
-	free(vals);
-	return row;
-}
-
-/* A run ended: its complete message arrived (status -1), or its worker died or was killed
- * (status from waitpid, or killedWhy). Turns it into a pending result. */
-static void finishRun(Campaign *c, Slot *sl, int status, const char *killedWhy)
+/* A task ended: its complete result arrived (why NULL), or its worker died or was killed. */
+static void finishTask(ssMcPool *p, Slot *sl, const char *why)
 {
 	sl->busy = 0;
-	Pending *p = &c->pend[sl->index % c->W];
-	memset(p, 0, sizeof *p);
-	char why[256] = "";
-	const MsgHead *h = (const MsgHead *)sl->buf;
-	int complete = sl->len >= sizeof *h && h->magic == MSG_MAGIC && h->index == sl->index &&
-	               sl->len == sizeof *h + (size_t)h->rowLen + (size_t)h->envCount * sizeof(double);
-	if (killedWhy)
-		snprintf(why, sizeof why, "%s", killedWhy);
-	else if (status >= 0 && WIFSIGNALED(status))
-		snprintf(why, sizeof why, "worker crashed: signal %d (%s)", WTERMSIG(status),
-		         strsignal(WTERMSIG(status)));
-	else if (status >= 0 && WIFEXITED(status) && WEXITSTATUS(status) != 0)
-		snprintf(why, sizeof why, "worker exited with status %d", WEXITSTATUS(status));
-	else if (!complete)
-		snprintf(why, sizeof why, "worker sent an incomplete result");
-	if (why[0]) {
-		p->row = failedRow(c, sl->index, why);
-		p->ok = 0;
+	const ResultHead *h = (const ResultHead *)sl->buf;
+	int rc;
+	if (why) {
+		size_t len = 0;
+		unsigned char *out = p->kind->failed(p->kind->context, sl->task, sl->in, sl->inLen, why, &len);
+		rc = p->done(p->doneContext, sl->task, out, len);
+		free(out);
 	} else {
-		p->row = malloc((size_t)h->rowLen + 1);
-		if (p->row) {
-			memcpy(p->row, sl->buf + sizeof *h, (size_t)h->rowLen);
-			p->row[h->rowLen] = 0;
-		}
-		p->ok = h->ok;
-		if (h->envCount == (int64_t)c->env.T * c->env.K && h->envCount > 0) {
-			p->env = malloc((size_t)h->envCount * sizeof(double));
-			if (p->env)
-				memcpy(p->env, sl->buf + sizeof *h + (size_t)h->rowLen,
-				       (size_t)h->envCount * sizeof(double));
-		}
+		rc = p->done(p->doneContext, sl->task, sl->buf + sizeof *h, (size_t)h->len);
 	}
-	p->filled = 1;
+	if (rc != 0 && p->doneRc == 0) p->doneRc = rc;
 	sl->len = 0;
 }
 
-static int readSlot(Campaign *c, Slot *sl)
+/* Why a worker that ended took its task with it (its wait status). */
+static void deathReason(int status, int gotAll, char *why, size_t size)
+{
+	if (WIFSIGNALED(status))
+		snprintf(why, size, "worker crashed: signal %d (%s)", WTERMSIG(status), strsignal(WTERMSIG(status)));
+	else if (WIFEXITED(status) && WEXITSTATUS(status) != 0)
+		snprintf(why, size, "worker exited with status %d", WEXITSTATUS(status));
+	else
+		snprintf(why, size, "worker sent an incomplete result");
+	(void)gotAll;
+}
+
+static int readSlot(ssMcPool *p, Slot *sl)
 {
 	if (sl->cap - sl->len < 65536) {
 		size_t cap = sl->cap ? sl->cap * 2 : 262144;
@@ -239,111 +263,83 @@ static int readSlot(Campaign *c, Slot *sl)
 	}
 	ssize_t r = read(sl->resFd, sl->buf + sl->len, sl->cap - sl->len);
 	if (r < 0 && (errno == EINTR || errno == EAGAIN)) return 0;
-	if (r <= 0) { /* the worker died: its run (if any) failed */
+	if (r <= 0) { /* the worker died: its task (if any) failed */
 		int status = reapWorker(sl);
-		if (sl->busy) finishRun(c, sl, status, NULL);
+		if (sl->busy) {
+			char why[256];
+			deathReason(status, 0, why, sizeof why);
+			finishTask(p, sl, why);
+		}
 		return 0;
 	}
 	sl->len += (size_t)r;
-	const MsgHead *h = (const MsgHead *)sl->buf;
+	const ResultHead *h = (const ResultHead *)sl->buf;
 	if (sl->busy && sl->len >= sizeof *h) {
-		size_t need = sizeof *h + (size_t)(h->rowLen > 0 ? h->rowLen : 0) +
-		              (size_t)(h->envCount > 0 ? h->envCount : 0) * sizeof(double);
-		if (h->magic != MSG_MAGIC || sl->len > need) { /* garbage: stop this worker */
+		size_t need = sizeof *h + (size_t)(h->len > 0 ? h->len : 0);
+		if (h->magic != POOL_MAGIC || h->task != sl->task || h->len < 0 || sl->len > need) {
+			/* garbage: stop this worker */
 			kill(sl->pid, SIGKILL);
 			reapWorker(sl);
-			finishRun(c, sl, -1, "worker sent a malformed result");
+			finishTask(p, sl, "worker sent a malformed result");
 		} else if (sl->len == need) {
-			finishRun(c, sl, -1, NULL);
+			finishTask(p, sl, NULL);
 		}
 	}
 	return 0; /* poll again before reading more: keeps every worker moving */
 }
 
-static void killAll(Campaign *c)
+int ssMcPool_Wait(ssMcPool *p, double maxWait)
 {
-	for (int j = 0; j < c->J; ++j) {
-		Slot *sl = &c->slots[j];
-		if (sl->pid <= 0) continue;
-		kill(sl->pid, SIGKILL);
-		reapWorker(sl);
-		sl->busy = 0;
+	int np = 0;
+	double now = ssMcCampaign_Now(), wait = maxWait;
+	for (int j = 0; j < p->J; ++j) {
+		Slot *sl = &p->slots[j];
+		if (!sl->busy) continue;
+		if (p->runTimeout > 0.0) {
+			double left = sl->start + p->runTimeout - now;
+			if (left < wait) wait = left > 0.0 ? left : 0.0;
+		}
+		p->pfd[np].fd = sl->resFd;
+		p->pfd[np].events = POLLIN;
+		p->pfd[np].revents = 0;
+		p->who[np++] = j;
 	}
+	if (np == 0) return 0;
+	int pr = poll(p->pfd, (nfds_t)np, (int)(wait * 1000.0) + (wait > 0.0));
+	if (pr < 0 && errno != EINTR) return -1;
+	for (int i = 0; i < np && pr > 0; ++i)
+		if (p->pfd[i].revents & (POLLIN | POLLHUP | POLLERR)) readSlot(p, &p->slots[p->who[i]]);
+	if (p->runTimeout > 0.0) {
+		now = ssMcCampaign_Now();
+		for (int j = 0; j < p->J; ++j) {
+			Slot *sl = &p->slots[j];
+			if (!sl->busy || now - sl->start <= p->runTimeout) continue;
+			kill(sl->pid, SIGKILL);
+			reapWorker(sl);
+			char why[128];
+			snprintf(why, sizeof why, "timed out after %g s of wall time (worker killed)", p->runTimeout);
+			finishTask(p, sl, why);
+		}
+	}
+	int rc = p->doneRc;
+	p->doneRc = 0;
+	return rc;
 }
 
-int ssMcPool_Run(Campaign *c)
+void ssMcPool_Destroy(ssMcPool *p)
 {
-	struct pollfd *pfd = calloc((size_t)c->J, sizeof *pfd);
-	int *who = calloc((size_t)c->J, sizeof *who);
-	if (!pfd || !who) {
-		free(pfd);
-		free(who);
-		return -1;
+	if (!p) return;
+	for (int j = 0; p->slots && j < p->J; ++j) {
+		Slot *sl = &p->slots[j];
+		if (sl->pid > 0) {
+			kill(sl->pid, SIGKILL);
+			reapWorker(sl);
+		}
+		free(sl->buf);
+		free(sl->in);
 	}
-	int rc = 0;
-	for (;;) {
-		/* start runs on free slots, never more than W ahead of the next row to write */
-		for (int j = 0; j < c->J; ++j) {
-			Slot *sl = &c->slots[j];
-			if (sl->busy || c->dispatch >= c->N || c->dispatch >= c->next + c->W) continue;
-			if (startRun(c, sl, c->dispatch) != 0) {
-				ssDiag_Add(c->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
-				           "cannot start a worker process: %s", strerror(errno));
-				rc = -1;
-				goto done;
-			}
-			c->dispatch++;
-		}
-		int f = ssMcCampaign_FlushReady(c);
-		if (f != 0) {
-			rc = f < 0 ? -1 : 1;
-			goto done;
-		}
-		if (ssMcInterruptSignal) {
-			rc = 2;
-			goto done;
-		}
-		ssMcProgress_Draw(c, 0);
-		if (c->next >= c->N) break;
-		int np = 0;
-		double now = ssMcCampaign_Now(), wait = 0.25;
-		for (int j = 0; j < c->J; ++j) {
-			Slot *sl = &c->slots[j];
-			if (!sl->busy) continue;
-			if (c->opt->runTimeout > 0.0) {
-				double left = sl->start + c->opt->runTimeout - now;
-				if (left < wait) wait = left > 0.0 ? left : 0.0;
-			}
-			pfd[np].fd = sl->resFd;
-			pfd[np].events = POLLIN;
-			pfd[np].revents = 0;
-			who[np++] = j;
-		}
-		if (np == 0) continue; /* results pending flush only: loop starts more */
-		int pr = poll(pfd, (nfds_t)np, (int)(wait * 1000.0) + 1);
-		if (pr < 0 && errno != EINTR) {
-			rc = -1;
-			goto done;
-		}
-		for (int i = 0; i < np && pr > 0; ++i)
-			if (pfd[i].revents & (POLLIN | POLLHUP | POLLERR)) readSlot(c, &c->slots[who[i]]);
-		if (c->opt->runTimeout > 0.0) {
-			now = ssMcCampaign_Now();
-			for (int j = 0; j < c->J; ++j) {
-				Slot *sl = &c->slots[j];
-				if (!sl->busy || now - sl->start <= c->opt->runTimeout) continue;
-				kill(sl->pid, SIGKILL);
-				reapWorker(sl);
-				char why[128];
-				snprintf(why, sizeof why, "timed out after %g s of wall time (worker killed)",
-				         c->opt->runTimeout);
-				finishRun(c, sl, -1, why);
-			}
-		}
-	}
-done:
-	killAll(c);
-	free(pfd);
-	free(who);
-	return rc;
+	free(p->slots);
+	free(p->pfd);
+	free(p->who);
+	free(p);
 }

@@ -222,6 +222,8 @@ typedef struct ssMcOptions {
 	int retryFailed;      /**< with resume: rerun from the first failed row on (crashed, timed
 	                           out, failed runs), so the campaign heals to what it would have
 	                           been had they succeeded */
+	int rootJobs;         /**< under mpirun with other ranks: rank 0's own worker processes;
+	                           0: as jobs, < 0: none (rank 0 only hands out and writes) */
 } ssMcOptions;
 
 void ssMc_DefaultOptions(ssMcOptions *opt, const ssScenario *s);
@@ -240,7 +242,8 @@ typedef struct ssMcResult {
 } ssMcResult;
 
 /**
- * Runs (or resumes) a campaign: parallel worker processes (one fork per run), runs.csv,
+ * Runs (or resumes) a campaign: parallel worker processes (kept for many runs) and, under
+ * mpirun, the other ranks' worker processes (see "Distribution" below); runs.csv,
  * envelope.csv, summary.json in opt->outDir. Returns 0 when the campaign completed (runs
  * may have failed: res), 1 when it stopped after opt->stopAfter rows (testing), 2 when
  * SIGINT or SIGTERM interrupted it (res->runs rows are in runs.csv and checkpointed:
@@ -257,5 +260,76 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
  */
 int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *runsPath,
                       const char *summaryPath, ssMcResult *res, ssDiag *diag);
+
+/* ------------------------------------------------------------------------------------ */
+/* Distribution: worker processes and MPI ranks (mc/campaign_points.c, campaign_ranks.c)   */
+/* ------------------------------------------------------------------------------------ */
+
+/*
+ * Every campaign of the tool runs its runs over the same workers: forked worker processes
+ * of this process (jobs of them, each kept for many runs; one that crashes or times out
+ * costs its run only) and, when the tool was started by mpirun/srun on R ranks, the worker
+ * processes of ranks 1..R-1 too. Rank 0 runs the command, hands the runs out one at a time
+ * to whichever worker or rank has room, and is the only process that writes files or
+ * prints; ranks 1..R-1 only compute (ssMc_DistributedServe). A run's result is a function
+ * of the scenario file and the run's inputs alone, so results never depend on jobs or R.
+ * The serving ranks load the scenario from its file (s->path, made absolute) and check its
+ * SHA-256 against rank 0's: every rank must see the same files (a shared file system), and
+ * a scenario changed in memory after loading is not what they run.
+ *
+ * Monte Carlo campaigns: ssMc_RunCampaign. Analysis campaigns (sensitivity, worst case,
+ * sweeps, Sobol' designs, rare-event levels): ssMc_RunPoints with their points.
+ */
+
+typedef struct ssMcPointsOptions {
+	int jobs;          /**< worker processes (per rank under MPI); <= 0: one per online core */
+	double runTimeout; /**< s of wall time per run before its worker is killed; <= 0: none */
+	int rootJobs;      /**< under mpirun: rank 0's own workers; 0: as jobs, < 0: none */
+} ssMcPointsOptions;
+
+/** All 0: one worker per core, no timeout. */
+void ssMc_DefaultPointsOptions(ssMcPointsOptions *opt);
+
+/**
+ * Runs the scenario at `count` points over the available workers and ranks: point i has
+ * values[i * s->dispersionCount + k] for dispersion k (SI), as ssMc_RunAtValues takes them.
+ * Fills outcomes[i * ssMc_OutcomeCount(s) + j] (runs.csv column order; all NaN for a failed
+ * run) and, when runs is not NULL, runs[i] (status, message, requirement values: what
+ * ssMc_RequirementValue reads). Each point's results are those of ssMc_RunAtValues in this
+ * process, bit for bit, whatever the jobs and ranks. A run whose worker crashes or exceeds
+ * opt->runTimeout fails alone (status SS_RUN_FAILED, the message says why). opt NULL: the
+ * defaults. Returns the number of failed runs (>= 0), or -1 when the workers could not run
+ * (diag: out of memory, no process could be started, a rank could not load the scenario).
+ * Under mpirun, every call is answered by the serving ranks; call it from rank 0 only (the
+ * command), as every ssMc_ function.
+ */
+long ssMc_RunPoints(ssScenario *s, const double *values, long count, const ssMcPointsOptions *opt,
+                    ssRunOutcome *runs, double *outcomes, ssDiag *diag);
+
+/**
+ * Call first in main(): when started by mpirun/srun (and built with MPI: STAGESEP_MPI),
+ * initialises MPI and returns this process's rank; otherwise (or single-process) returns 0
+ * without touching MPI. -1: MPI_Init failed.
+ */
+int ssMc_DistributedInit(int *argc, char ***argv);
+/** Ranks 1..R-1: serve rank 0's campaigns until it finishes, then finalise MPI. Returns the
+ *  exit status (0, or 3 when this rank could not serve). */
+int ssMc_DistributedServe(void);
+/** Rank 0, at the end of the command: releases the serving ranks and finalises MPI (after an
+ *  interrupted campaign: MPI_Abort, the ranks may be gone). No-op without MPI. */
+void ssMc_DistributedFinish(int exitStatus);
+/** R (1 without MPI or when not started by mpirun) and this process's rank. */
+int ssMc_DistributedRanks(void);
+int ssMc_DistributedRank(void);
+/** Rank 0: what it exchanged with the serving ranks since the process started (point to
+ *  point messages and their payload bytes; MPI's own headers not counted). */
+typedef struct ssMcTraffic {
+	double bytesSent, bytesReceived;
+	long messagesSent, messagesReceived;
+	long tasks; /**< runs or points handed to serving ranks */
+} ssMcTraffic;
+void ssMc_DistributedTraffic(ssMcTraffic *t);
+/** 1 when the tool was built with MPI support. */
+int ssMc_DistributedBuilt(void);
 
 #endif
