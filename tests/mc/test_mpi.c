@@ -50,10 +50,15 @@ int main(void)
 }
 #else
 
-/* Runs: 24 for the identity and crash checks (3 ranks, 2 reduction chunks are not needed
- * for identity: the order of accumulation is the index order whatever the chunking); 160
- * for the kill, so that mpirun dies with checkpointed chunks behind and runs ahead. */
+/* Runs: 24 for the identity and crash checks (about 8 per rank, handed out dynamically: out of
+ * index order); 160 for the kill, so that mpirun dies half-way with a checkpointed 64-run
+ * chunk behind and runs ahead. The sanitizer build (-O0 + ASan, several times slower)
+ * keeps every check with 12 runs for the first two (about 4 per rank). */
+#if defined(__SANITIZE_ADDRESS__)
+enum { N = 12, NKILL = 160 };
+#else
 enum { N = 24, NKILL = 160 };
+#endif
 static const char *kSeed = "91";
 static char dir[256];
 
