@@ -30,6 +30,15 @@
 #include "plugin/registry.h"
 #include "util/fsutil.h"
 
+#ifndef SS_MPIEXEC
+int main(void)
+{
+	printf("skipped: stagesep was built without MPI (STAGESEP_MPI: install libopenmpi-dev and "
+	       "openmpi-bin, scripts/install-deps.sh, and configure again)\n");
+	return 77;
+}
+#else
+
 static int failures;
 #define CHECK(cond, ...)                                                                      \
 	do {                                                                                      \
@@ -40,15 +49,6 @@ static int failures;
 			failures++;                                                                       \
 		}                                                                                     \
 	} while (0)
-
-#ifndef SS_MPIEXEC
-int main(void)
-{
-	printf("skipped: stagesep was built without MPI (STAGESEP_MPI: install libopenmpi-dev and "
-	       "openmpi-bin, scripts/install-deps.sh, and configure again)\n");
-	return 77;
-}
-#else
 
 /* Runs: 24 for the identity and crash checks (about 8 per rank, handed out dynamically: out of
  * index order); 160 for the kill, so that mpirun dies half-way with a checkpointed 64-run
