@@ -1,3 +1,7 @@
 # The partial-derivative error budget (stagesep sensitivity) against the analytic spring
 # separation, and the command's outputs and exit statuses.
 ss_add_test(analysis_sensitivity SOURCES test_sensitivity.c TIMEOUT 300)
+# Rare failure probabilities (stagesep rare, docs/rare_events.md): the standard normal map
+# of the dispersions, the estimators on analytic limit states.
+ss_add_test(analysis_rare_map SOURCES test_rare_map.c TIMEOUT 60)
+ss_add_test(analysis_rare_estimators SOURCES test_rare_estimators.c TIMEOUT 120)
