@@ -5,3 +5,4 @@ ss_add_test(analysis_sensitivity SOURCES test_sensitivity.c TIMEOUT 300)
 # of the dispersions, the estimators on analytic limit states.
 ss_add_test(analysis_rare_map SOURCES test_rare_map.c TIMEOUT 60)
 ss_add_test(analysis_rare_estimators SOURCES test_rare_estimators.c TIMEOUT 120)
+ss_add_test(analysis_rare_scenario SOURCES test_rare_scenario.c TIMEOUT 600)

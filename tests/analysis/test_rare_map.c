@@ -21,7 +21,8 @@
  *    quantiles (uniform lo + p width; normal nominal + sd z_p; truncated normal solved by
  *    bisection on its CDF written here from erfc);
  *  - the shared copy repeats its source, the fixed one keeps its nominal and is no variable;
- *  - a singular group (two members with rho = 1) is refused with a message naming it.
+ *  - a group with two members at rho = 1 (the scenario's default rho): the second takes no
+ *    variable and repeats the first's score; the other member keeps its correlation.
  */
 #include <math.h>
 #include <stdio.h>
@@ -246,7 +247,8 @@ int main(void)
 
 	ssStdNormal_Free(&map);
 
-	/* singular group */
+	/* a group with two |rho| = 1 members (the default rho is 1): both equal the common
+	 * factor, so the second takes no variable and repeats the first's score */
 	disp[7].kind = SS_DIST_NORMAL;
 	disp[7].sd = 1.0;
 	disp[6].rho = 1.0;
@@ -254,9 +256,37 @@ int main(void)
 	ssDiag_Free(&diag);
 	ssDiag_Init(&diag);
 	rc = ssStdNormal_Build(&scen, &map, &diag);
-	CHECK(rc == -1, "singular group accepted");
-	CHECK(diag.count > 0, "no message");
-	if (diag.count > 0) ssDiag_Print(&diag, stdout);
+	CHECK(rc == 0, "group with two rho = 1 refused");
+	if (rc == 0) {
+		CHECK(map.dim == 6, "dim %d (want 6: one variable fewer)", map.dim);
+		CHECK(map.variableOf[7] == -1, "the second rho = 1 member has variable %d", map.variableOf[7]);
+		double worst = 0.0, worstC2 = 0.0;
+		worstU = 0.0;
+		for (int i = 0; i < 200; ++i) {
+			for (int j = 0; j < map.dim; ++j) u[j] = sin(1.7 * i + 0.9 * j) * 2.5;
+			worst = fmax(worst, fabs(ssStdNormal_Score(&map, u, 7) - ssStdNormal_Score(&map, u, 6)));
+			ssStdNormal_ToValues(&map, u, values);
+			CHECK(ssStdNormal_FromValues(&map, values, back) == 0, "outside");
+			for (int j = 0; j < map.dim; ++j) worstU = fmax(worstU, fabs(back[j] - u[j]));
+		}
+		/* the third member keeps its correlation 1 x (-0.5) with the factor */
+		for (int a = 0; a < 3; ++a) {
+			double c = 0.0;
+			for (int mm = 0; mm < map.dim; ++mm) {
+				memset(u, 0, sizeof u);
+				u[mm] = 1.0;
+				c += ssStdNormal_Score(&map, u, 8) * ssStdNormal_Score(&map, u, member[a]);
+			}
+			double want = a == 2 ? 1.0 : -0.5;
+			worstC2 = fmax(worstC2, fabs(c - want));
+		}
+		printf("two rho = 1 members: |score difference| %.3g, round trip %.3g, correlation error %.3g\n",
+		       worst, worstU, worstC2);
+		CHECK(worst == 0.0, "scores differ by %.3g", worst);
+		CHECK(worstU <= 1e-12, "round trip %.3g", worstU);
+		CHECK(worstC2 <= 1e-14, "correlation %.3g", worstC2);
+		ssStdNormal_Free(&map);
+	}
 	ssDiag_Free(&diag);
 	if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
 	else printf("all checks passed\n");

@@ -13,5 +13,6 @@ int ssCmd_Mc(int argc, char **argv);
 int ssCmd_Compare(int argc, char **argv);
 int ssCmd_Plot(int argc, char **argv);
 int ssCmd_Sensitivity(int argc, char **argv);
+int ssCmd_Rare(int argc, char **argv);
 
 #endif

@@ -17,6 +17,7 @@ static const Command commands[] = {
 	{"run", ssCmd_Run, "one run of a scenario (nominal, or Monte Carlo sample I)"},
 	{"mc", ssCmd_Mc, "Monte Carlo campaign over the scenario's dispersions"},
 	{"sensitivity", ssCmd_Sensitivity, "partial-derivative error budget at the nominal point"},
+	{"rare", ssCmd_Rare, "rare failure probability: subset simulation, FORM, importance sampling"},
 	{"compare", ssCmd_Compare, "several scenarios (mechanisms) side by side"},
 	{"validate", ssCmd_Validate, "check scenario files and print every problem"},
 	{"plugins", ssCmd_Plugins, "list the installed plugins, or describe one"},

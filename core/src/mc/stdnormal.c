@@ -107,29 +107,35 @@ static int sameGroup(const ssDispersion *a, const ssDispersion *b)
 	return a->group && b->group && a->group[0] && !strcmp(a->group, b->group);
 }
 
+static double absRho(const ssDispersion *d) { return fabs(clampRho(d->rho)); }
+
 int ssStdNormal_Build(const ssScenario *s, ssStdNormalMap *map, ssDiag *diag)
 {
 	memset(map, 0, sizeof *map);
 	map->scenario = s;
 	int n = s->dispersionCount;
+	size_t cells = (size_t)(n > 0 ? n : 1);
 	map->dispersionCount = n;
-	map->variableOf = calloc((size_t)(n > 0 ? n : 1), sizeof *map->variableOf);
-	map->dispersionOf = calloc((size_t)(n > 0 ? n : 1), sizeof *map->dispersionOf);
-	map->groupStart = calloc((size_t)(n > 0 ? n : 1), sizeof *map->groupStart);
-	map->groupSize = calloc((size_t)(n > 0 ? n : 1), sizeof *map->groupSize);
-	map->cholesky = calloc((size_t)(n > 0 ? n : 1), sizeof *map->cholesky);
-	int *source = calloc((size_t)(n > 0 ? n : 1), sizeof *source);
-	int *placed = calloc((size_t)(n > 0 ? n : 1), sizeof *placed);
-	if (!map->variableOf || !map->dispersionOf || !map->groupStart || !map->groupSize ||
-	    !map->cholesky || !source || !placed) {
-		free(source);
-		free(placed);
-		ssStdNormal_Free(map);
-		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
-		return -1;
+	map->variableOf = calloc(cells, sizeof *map->variableOf);
+	map->dispersionOf = calloc(cells, sizeof *map->dispersionOf);
+	map->groupOf = calloc(cells, sizeof *map->groupOf);
+	map->memberOf = calloc(cells, sizeof *map->memberOf);
+	map->groupSize = calloc(cells, sizeof *map->groupSize);
+	map->groupMembers = calloc(cells, sizeof *map->groupMembers);
+	map->memberVar = calloc(cells, sizeof *map->memberVar);
+	map->cholesky = calloc(cells, sizeof *map->cholesky);
+	int *source = calloc(cells, sizeof *source);
+	int *placed = calloc(cells, sizeof *placed);
+	int rc = 0;
+	if (!map->variableOf || !map->dispersionOf || !map->groupOf || !map->memberOf ||
+	    !map->groupSize || !map->groupMembers || !map->memberVar || !map->cholesky || !source ||
+	    !placed) {
+		rc = -1;
+		goto done;
 	}
 	for (int k = 0; k < n; ++k) {
 		map->variableOf[k] = -1;
+		map->groupOf[k] = -1;
 		source[k] = s->dispersions[k].kind == SS_DIST_FIXED ? -2 : drawSource(s, k);
 	}
 	/* ungrouped draws first, in dispersion order */
@@ -140,93 +146,108 @@ int ssStdNormal_Build(const ssScenario *s, ssStdNormalMap *map, ssDiag *diag)
 		map->dispersionOf[map->dim++] = k;
 		placed[k] = 1;
 	}
-	/* then each group's draws together, groups in the order of their first member */
-	int rc = 0;
+	/* then each group, groups in the order of their first member */
 	for (int k = 0; k < n && rc == 0; ++k) {
 		const ssDispersion *d = &s->dispersions[k];
 		if (source[k] != -1 || placed[k]) continue;
 		int g = map->groupCount++;
-		map->groupStart[g] = map->dim;
-		for (int j = k; j < n; ++j) {
-			if (source[j] != -1 || placed[j] || !sameGroup(d, &s->dispersions[j])) continue;
-			map->variableOf[j] = map->dim;
-			map->dispersionOf[map->dim++] = j;
-			placed[j] = 1;
-		}
-		int m = map->groupSize[g] = map->dim - map->groupStart[g];
-		double *L = map->cholesky[g] = calloc((size_t)(m * m), sizeof *L);
-		if (!L) {
-			ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
+		int m = 0;
+		int *members = map->groupMembers[g] = calloc(cells, sizeof *members);
+		int *vars = map->memberVar[g] = calloc(cells, sizeof *vars);
+		if (!members || !vars) {
 			rc = -1;
 			break;
 		}
-		/* C_ij = rho_i rho_j (i != j), 1 on the diagonal; Cholesky-Banachiewicz */
-		for (int i = 0; i < m && rc == 0; ++i) {
-			double ri = clampRho(s->dispersions[map->dispersionOf[map->groupStart[g] + i]].rho);
+		for (int j = k; j < n; ++j) {
+			if (source[j] != -1 || placed[j] || !sameGroup(d, &s->dispersions[j])) continue;
+			/* insertion by |rho| descending (stable): the pivot order */
+			int at = m++;
+			while (at > 0 && absRho(&s->dispersions[members[at - 1]]) < absRho(&s->dispersions[j])) {
+				members[at] = members[at - 1];
+				--at;
+			}
+			members[at] = j;
+			placed[j] = 1;
+		}
+		map->groupSize[g] = m;
+		double *L = map->cholesky[g] = calloc((size_t)(m * m), sizeof *L);
+		if (!L) {
+			rc = -1;
+			break;
+		}
+		/* C_ij = rho_i rho_j (i != j), 1 on the diagonal; Cholesky-Banachiewicz. A pivot
+		 * that vanishes (a second |rho| = 1) leaves that member determined by the earlier
+		 * ones: its column stays zero and it takes no variable. */
+		for (int i = 0; i < m; ++i) {
+			double ri = clampRho(s->dispersions[members[i]].rho);
 			for (int j = 0; j <= i; ++j) {
-				double rj = clampRho(s->dispersions[map->dispersionOf[map->groupStart[g] + j]].rho);
+				double rj = clampRho(s->dispersions[members[j]].rho);
 				double c = i == j ? 1.0 : ri * rj;
 				for (int l = 0; l < j; ++l) c -= L[i * m + l] * L[j * m + l];
-				if (i == j) {
-					/* a pivot this small leaves the member determined by the others (two
-					 * |rho| = 1): no bijection with independent normals exists */
-					if (!(c > 1e-12)) {
-						const ssDispersion *e = &s->dispersions[map->dispersionOf[map->groupStart[g] + i]];
-						ssDiag_Add(diag, SS_DIAG_ERROR, s->path, e->loc.line, e->loc.column, e->path,
-						           "correlation group '%s' is singular (two members with |rho| = 1 "
-						           "or nearly): the rare-event methods need each member to keep an "
-						           "independent part; use |rho| < 1",
-						           d->group);
-						rc = -1;
-						break;
-					}
-					L[i * m + i] = sqrt(c);
-				} else {
-					L[i * m + j] = c / L[j * m + j];
-				}
+				if (i == j)
+					L[i * m + i] = c > 1e-12 ? sqrt(c) : 0.0;
+				else
+					L[i * m + j] = L[j * m + j] > 0.0 ? c / L[j * m + j] : 0.0;
+			}
+			vars[i] = L[i * m + i] > 0.0 ? map->dim : -1;
+			map->groupOf[members[i]] = g;
+			map->memberOf[members[i]] = i;
+			if (vars[i] >= 0) {
+				map->variableOf[members[i]] = map->dim;
+				map->dispersionOf[map->dim++] = members[i];
 			}
 		}
 	}
-	/* shared copies take their source's variable */
+	/* shared copies take their source's variable and group place */
 	for (int k = 0; k < n; ++k)
-		if (source[k] >= 0) map->variableOf[k] = map->variableOf[source[k]];
+		if (source[k] >= 0) {
+			map->variableOf[k] = map->variableOf[source[k]];
+			map->groupOf[k] = map->groupOf[source[k]];
+			map->memberOf[k] = map->memberOf[source[k]];
+		}
+done:
 	free(source);
 	free(placed);
-	if (rc != 0) ssStdNormal_Free(map);
+	if (rc != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
+		ssStdNormal_Free(map);
+	}
 	return rc;
 }
 
 void ssStdNormal_Free(ssStdNormalMap *map)
 {
-	if (map->cholesky)
-		for (int g = 0; g < map->groupCount; ++g) free(map->cholesky[g]);
+	for (int g = 0; g < map->groupCount; ++g) {
+		if (map->cholesky) free(map->cholesky[g]);
+		if (map->groupMembers) free(map->groupMembers[g]);
+		if (map->memberVar) free(map->memberVar[g]);
+	}
 	free(map->cholesky);
+	free(map->groupMembers);
+	free(map->memberVar);
 	free(map->variableOf);
 	free(map->dispersionOf);
-	free(map->groupStart);
+	free(map->groupOf);
+	free(map->memberOf);
 	free(map->groupSize);
 	memset(map, 0, sizeof *map);
 }
 
-/* The variable's normal score: u itself when ungrouped, row v of L u within a group. */
-static double variableScore(const ssStdNormalMap *map, const double *u, int v)
-{
-	for (int g = 0; g < map->groupCount; ++g) {
-		int start = map->groupStart[g], m = map->groupSize[g];
-		if (v < start || v >= start + m) continue;
-		int i = v - start;
-		const double *L = map->cholesky[g];
-		double z = 0.0;
-		for (int j = 0; j <= i; ++j) z += L[i * m + j] * u[start + j];
-		return z;
-	}
-	return u[v];
-}
-
+/* The normal score of dispersion k: u of its variable when ungrouped, row i of L u within
+ * a group (over the members that have variables). */
 double ssStdNormal_Score(const ssStdNormalMap *map, const double *u, int k)
 {
-	int v = map->variableOf[k];
-	return v < 0 ? 0.0 : variableScore(map, u, v);
+	int g = map->groupOf[k];
+	if (g < 0) {
+		int v = map->variableOf[k];
+		return v < 0 ? 0.0 : u[v];
+	}
+	int m = map->groupSize[g], i = map->memberOf[k];
+	const double *L = map->cholesky[g];
+	double z = 0.0;
+	for (int j = 0; j <= i; ++j)
+		if (map->memberVar[g][j] >= 0) z += L[i * m + j] * u[map->memberVar[g][j]];
+	return z;
 }
 
 void ssStdNormal_ToValues(const ssStdNormalMap *map, const double *u, double *values)
@@ -234,8 +255,7 @@ void ssStdNormal_ToValues(const ssStdNormalMap *map, const double *u, double *va
 	const ssScenario *s = map->scenario;
 	for (int k = 0; k < map->dispersionCount; ++k) {
 		const ssDispersion *d = &s->dispersions[k];
-		int v = map->variableOf[k];
-		values[k] = v < 0 ? d->nominal : marginalValue(d, variableScore(map, u, v));
+		values[k] = d->kind == SS_DIST_FIXED ? d->nominal : marginalValue(d, ssStdNormal_Score(map, u, k));
 	}
 }
 
@@ -247,14 +267,18 @@ int ssStdNormal_FromValues(const ssStdNormalMap *map, const double *values, doub
 		u[v] = marginalScore(&s->dispersions[k], values[k]);
 		if (!isfinite(u[v])) return -1;
 	}
-	/* the scores of each group are L u: forward substitution, in place */
+	/* each group's scores are L u: forward substitution over the members with variables
+	 * (in pivot order, so the earlier variables are already solved) */
 	for (int g = 0; g < map->groupCount; ++g) {
-		int start = map->groupStart[g], m = map->groupSize[g];
+		int m = map->groupSize[g];
 		const double *L = map->cholesky[g];
 		for (int i = 0; i < m; ++i) {
-			double z = u[start + i];
-			for (int j = 0; j < i; ++j) z -= L[i * m + j] * u[start + j];
-			u[start + i] = z / L[i * m + i];
+			int v = map->memberVar[g][i];
+			if (v < 0) continue;
+			double z = u[v];
+			for (int j = 0; j < i; ++j)
+				if (map->memberVar[g][j] >= 0) z -= L[i * m + j] * u[map->memberVar[g][j]];
+			u[v] = z / L[i * m + i];
 		}
 	}
 	return 0;

@@ -10,7 +10,8 @@
  * then nominal + sd z (normal), or the quantile of Phi(z) (uniform, truncated normal). The
  * map here gives the same joint distribution with as many variables as draws, which makes
  * it a bijection: per group, z = L u with L the Cholesky factor of the scores' correlation
- * matrix C (C_ii = 1, C_ij = rho_i rho_j). That is the Nataf transform with the scenario's
+ * matrix C (C_ii = 1, C_ij = rho_i rho_j); members with |rho| = 1 beyond the first are
+ * determined by it and take no variable. That is the Nataf transform with the scenario's
  * correlation already given in normal-score space, so no correction of the correlation is
  * needed. The sample it produces for a given u is not a campaign draw (a campaign has one
  * more normal per group); only the distribution is the same.
@@ -25,20 +26,29 @@ typedef struct ssStdNormalMap {
 	int dim;              /**< independent standard normal variables */
 	int dispersionCount;
 	int *variableOf;      /**< per dispersion: its variable (shared copies: their source's),
-	                           -1 for a fixed one */
+	                           -1 for a fixed one and for a group member its group's other
+	                           members determine (|rho| = 1 beside another |rho| = 1) */
 	int *dispersionOf;    /**< per variable: the dispersion that draws it */
-	/* correlation groups: variables groupStart[g] .. groupStart[g] + groupSize[g] - 1 */
+	int *groupOf;         /**< per dispersion: its correlation group or -1 (shared copies:
+	                           their source's) */
+	int *memberOf;        /**< per dispersion: its position in the group's member list */
+	/* correlation groups: members in pivot order (|rho| descending), L their Cholesky
+	 * factor (row-major size^2, zero columns for determined members), memberVar the
+	 * variable of each member or -1 */
 	int groupCount;
-	int *groupStart, *groupSize;
-	double **cholesky;    /**< per group: lower-triangular L, row-major groupSize^2 */
+	int *groupSize;
+	int **groupMembers;
+	int **memberVar;
+	double **cholesky;
 	const ssScenario *scenario;
 } ssStdNormalMap;
 
 /**
  * Builds the map of s's dispersions (s must outlive the map). Variables are numbered
- * ungrouped ones first in dispersion order, then each group's members together. Returns 0,
- * or -1 (diag: a group whose correlation matrix is singular, e.g. two members with
- * |rho| = 1; out of memory).
+ * ungrouped ones first in dispersion order, then each group's members together, those
+ * with the largest |rho| first. Members with |rho| = 1 all equal (up to sign) the group's
+ * common factor: the first of them carries it as a variable, the others are determined
+ * (the Cholesky factor of a singular C, pivoted). Returns 0, or -1 (out of memory: diag).
  */
 int ssStdNormal_Build(const ssScenario *s, ssStdNormalMap *map, ssDiag *diag);
 void ssStdNormal_Free(ssStdNormalMap *map);
