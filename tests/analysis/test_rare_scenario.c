@@ -22,8 +22,10 @@
  *    plain campaign on the same scenario is the benchmark's comparison (bench/rare.c): at
  *    ~12 ms per run it does not belong in the suite;
  *  - the command: rare.json, samples.csv, failures.csv, report.md and the figure's script;
+ *    -j 2 (forked workers per batch) and -j 1 write the same journal byte for byte;
  *    --resume after a journal cut mid-row reuses the finished runs and reproduces the
- *    result bit for bit; bad input exits 2 with a message.
+ *    result bit for bit; --replay reruns one journal run into a run folder with the
+ *    journal's margin bit for bit; bad input exits 2 with a message.
  * The sanitizer build runs N = 100 (same checks, wider CoVs).
  */
 #include <math.h>
@@ -234,10 +236,14 @@ int main(void)
 
 	/* the command: FORM (41 runs) for the files, the resume and the exit statuses */
 	char cmd[2048];
-	snprintf(cmd, sizeof cmd, "rm -rf cli_form && \"%s\" rare \"%s\" --method form -o cli_form --no-render > cli_form.txt",
+	snprintf(cmd, sizeof cmd, "rm -rf cli_form && \"%s\" rare \"%s\" --method form -j 2 -o cli_form --no-render > cli_form.txt",
 	         SS_TOOL, SCENARIO);
 	int st = run(cmd);
 	CHECK(st == 0, "rare --method form exit %d", st);
+	/* the same analysis in one process: the same journal, byte for byte */
+	snprintf(cmd, sizeof cmd, "rm -rf cli_form1 && \"%s\" rare \"%s\" --method form -j 1 -o cli_form1 --no-render > /dev/null && "
+	                          "cmp -s cli_form/samples.csv cli_form1/samples.csv", SS_TOOL, SCENARIO);
+	CHECK(run(cmd) == 0, "-j 1 and -j 2 give different samples.csv");
 	const char *files[] = {"rare.json", "samples.csv", "failures.csv", "report.md"};
 	for (size_t i = 0; i < sizeof files / sizeof *files; ++i)
 		CHECK(fileExists("cli_form", files[i]), "cli_form/%s missing", files[i]);
@@ -256,6 +262,13 @@ int main(void)
 	printf("resume: beta %.17g then %.17g, %g runs reused of %g\n", beta1, beta2, reused, runs1);
 	CHECK(beta1 == beta2, "resumed beta %.17g differs from %.17g", beta2, beta1);
 	CHECK(reused == 20, "reused %g runs (want the 20 whole rows)", reused);
+	/* a run of the journal replayed into a run folder gives the journal's margin bit for bit */
+	snprintf(cmd, sizeof cmd, "\"%s\" rare \"%s\" -o cli_form --replay F,1,-1,0 > cli_replay.txt; "
+	                          "test -s cli_form/replay/history.csv && "
+	                          "grep -q '^replay margin' cli_replay.txt && "
+	                          "awk '/^replay margin/ { exit !($3 == $5) }' cli_replay.txt",
+	         SS_TOOL, SCENARIO);
+	CHECK(run(cmd) == 0, "replay: no history, or its margin differs from the journal's (cli_replay.txt)");
 	/* a resume with other settings is refused */
 	snprintf(cmd, sizeof cmd, "\"%s\" rare \"%s\" --method form --seed 5 -o cli_form --resume 2>/dev/null >/dev/null",
 	         SS_TOOL, SCENARIO);

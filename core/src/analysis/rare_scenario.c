@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "mc/mc.h"
@@ -165,6 +166,7 @@ typedef struct Ctx {
 	long reused;
 	long done;
 	int progress;
+	int jobs;
 	double *values, *outcomes;
 	char journalError[256];
 } Ctx;
@@ -210,12 +212,90 @@ static const char *statusOf(double g)
 	return isnan(g) ? "failed" : (isinf(g) && g > 0.0 ? "n/a" : (g < 0.0 ? "fail" : "pass"));
 }
 
+/* The points of a batch not in the journal, evaluated by `jobs` forked workers (worker w
+ * takes the points w, w + jobs, ...; each sends back index and margin over a pipe), so a
+ * batch is spread over the cores; the parent alone writes the journal. Returns 0, or 1
+ * when interrupted (a worker stopped before its share). */
+static int evaluateParallel(Ctx *c, int count, int dim, const double *u, const int *todo,
+                            double *g, unsigned char *got)
+{
+	enum { MAX_JOBS = 64 };
+	int jobs = c->jobs < count ? c->jobs : count;
+	if (jobs > MAX_JOBS) jobs = MAX_JOBS;
+	int fds[MAX_JOBS];
+	pid_t pids[MAX_JOBS];
+	int started = 0;
+	fflush(NULL); /* a worker must not write the parent's buffers again */
+	for (int w = 0; w < jobs; ++w) {
+		int p[2];
+		if (pipe(p) != 0) break;
+		pid_t pid = fork();
+		if (pid < 0) {
+			close(p[0]);
+			close(p[1]);
+			break;
+		}
+		if (pid == 0) {
+			close(p[0]);
+			for (int t = w; t < count; t += jobs) {
+				if (interruptSignal) _exit(1);
+				int i = todo[t];
+				const char *status;
+				struct {
+					int index;
+					double g;
+				} msg = {i, margin(c, &u[(size_t)i * (size_t)dim], &status)};
+				if (write(p[1], &msg, sizeof msg) != (ssize_t)sizeof msg) _exit(2);
+			}
+			_exit(0);
+		}
+		close(p[1]);
+		fds[started] = p[0];
+		pids[started++] = pid;
+	}
+	for (int w = 0; w < started; ++w) {
+		struct {
+			int index;
+			double g;
+		} msg;
+		ssize_t n;
+		while ((n = read(fds[w], &msg, sizeof msg)) == (ssize_t)sizeof msg) {
+			g[msg.index] = msg.g;
+			for (int t = w; t < count; t += jobs)
+				if (todo[t] == msg.index) got[t] = 1;
+		}
+		close(fds[w]);
+		int st;
+		while (waitpid(pids[w], &st, 0) < 0 && errno == EINTR) {}
+	}
+	/* what the workers could not do (no fork, a crashed worker) is done here */
+	int rc = 0;
+	for (int t = 0; t < count; ++t) {
+		if (got[t]) continue;
+		if (interruptSignal) {
+			rc = 1;
+			break;
+		}
+		const char *status;
+		g[todo[t]] = margin(c, &u[(size_t)todo[t] * (size_t)dim], &status);
+		got[t] = 1;
+	}
+	return rc;
+}
+
 static int limitState(void *ctx, int count, int dim, const double *u, const ssRareTag *tags,
                       double *g)
 {
 	Ctx *c = ctx;
+	int *todo = malloc((size_t)count * sizeof *todo);
+	unsigned char *got = calloc((size_t)count + 1, 1);
+	if (!todo || !got) {
+		free(todo);
+		free(got);
+		return 1;
+	}
+	int n = 0;
 	for (int i = 0; i < count; ++i) {
-		if (interruptSignal) return 1;
 		const double *x = &u[(size_t)i * (size_t)dim];
 		Entry *e = journalFind(&c->journal, &tags[i]);
 		if (e) {
@@ -224,6 +304,8 @@ static int limitState(void *ctx, int count, int dim, const double *u, const ssRa
 				         "--resume: the journal's point %c/%d/%ld/%ld is not the one this analysis "
 				         "asks for (another seed, method, -n or scenario?)",
 				         tags[i].method, tags[i].level, tags[i].chain, tags[i].step);
+				free(todo);
+				free(got);
 				return 1;
 			}
 			g[i] = e->g;
@@ -231,15 +313,35 @@ static int limitState(void *ctx, int count, int dim, const double *u, const ssRa
 			++c->reused;
 			continue;
 		}
-		const char *status;
-		g[i] = margin(c, x, &status);
-		writeRow(c, &tags[i], status, g[i], x, c->values);
-		++c->done;
+		todo[n++] = i;
 	}
+	int rc = 0;
+	if (c->jobs > 1 && n > 1) {
+		rc = evaluateParallel(c, n, dim, u, todo, g, got);
+	} else {
+		for (int t = 0; t < n && !rc; ++t) {
+			if (interruptSignal) rc = 1;
+			else {
+				const char *status;
+				g[todo[t]] = margin(c, &u[(size_t)todo[t] * (size_t)dim], &status);
+				got[t] = 1;
+			}
+		}
+	}
+	/* every finished run goes to the journal, also when interrupted */
+	for (int t = 0; t < n; ++t)
+		if (got[t]) {
+			int i = todo[t];
+			ssStdNormal_ToValues(&c->map, &u[(size_t)i * (size_t)dim], c->values);
+			writeRow(c, &tags[i], statusOf(g[i]), g[i], &u[(size_t)i * (size_t)dim], c->values);
+			++c->done;
+		}
+	free(todo);
+	free(got);
 	fflush(c->samples);
 	if (c->progress)
 		fprintf(stderr, "\rstagesep rare: %ld runs (%ld from the journal)   ", c->done, c->reused);
-	return 0;
+	return rc;
 }
 
 /* ---- outputs ---------------------------------------------------------------------------- */
@@ -658,6 +760,7 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 	memset(&c, 0, sizeof c);
 	c.s = s;
 	c.progress = opt->progress;
+	c.jobs = opt->jobs > 0 ? opt->jobs : 1;
 	int r = findRequirement(s, opt->requirement, diag);
 	if (r < 0) return -1;
 	res->requirement = c.requirement = r;

@@ -8,13 +8,18 @@
 #include <unistd.h>
 
 #include "analysis/rare_scenario.h"
+#include "cli/cliutil.h"
 #include "cli/commands.h"
+#include "mc/mc.h"
+#include "mc/stdnormal.h"
+#include "output/runfolder.h"
+#include "util/fsutil.h"
 
 static void help(FILE *out)
 {
 	fprintf(out,
 	        "usage: stagesep rare SCENARIO [--requirement NAME] [--method subset|form|is] [-n N]\n"
-	        "                    [-o DIR] [--seed S] [--p0 P] [--resume] [--quiet]\n"
+	        "                    [-o DIR] [-j JOBS] [--seed S] [--p0 P] [--resume] [--quiet]\n"
 	        "  Probability that a requirement fails when it is far too rare for a plain Monte\n"
 	        "  Carlo campaign: the requirement's margin as a function of the dispersions mapped\n"
 	        "  to independent standard normals (docs/rare_events.md).\n"
@@ -27,10 +32,15 @@ static void help(FILE *out)
 	        "  -n N                samples per level (subset) or importance samples (default 1000)\n"
 	        "  --p0 P              subset level probability (default 0.1; N P and 1/P whole)\n"
 	        "  --seed S            random seed (default: the scenario's monte_carlo.seed, else 1)\n"
+	        "  -j JOBS             worker processes for each batch of runs (default: one per\n"
+	        "                      online core); the result does not depend on JOBS\n"
 	        "  -o DIR              result folder (default: <scenario name>.rare): rare.json,\n"
 	        "                      samples.csv (every run), failures.csv, levels.csv, report.md,\n"
 	        "                      figures/rare_levels.png\n"
 	        "  --resume            reuse the runs already in DIR/samples.csv (same settings)\n"
+	        "  --replay TAG        rerun one run of DIR/samples.csv (TAG: its first four fields,\n"
+	        "                      e.g. S,3,12,7 or F,2,-1,0) with history.csv and summary.json\n"
+	        "                      in DIR/replay (or --replay-dir OUT), as `run` writes them\n"
 	        "  --no-render         write the figure's gnuplot script without rendering it\n"
 	        "  --quiet             no progress and no summary on stdout\n"
 	        "  --strict-units      a dimensional value written as a bare number is an error\n"
@@ -49,10 +59,107 @@ static int parseLong(const char *text, long *out)
 	return 0;
 }
 
+/* Reruns the journal's run `tag` into a run folder (history.csv, summary.json), as `run`
+ * writes one, and prints its margin beside the journal's. */
+static int replay(ssScenario *s, const char *dir, const char *tag, const char *outDir, int quiet,
+                  const char *requirement)
+{
+	int req = -1; /* the analysed requirement: named, or the only one */
+	for (int r = 0; r < s->requirementCount; ++r)
+		if (requirement ? !strcmp(s->requirements[r].name, requirement) : s->requirementCount == 1) req = r;
+	char *samples = ssPathJoin(dir, "samples.csv");
+	size_t size = 0;
+	char *text = samples ? ssReadFile(samples, &size) : NULL;
+	if (!text) {
+		fprintf(stderr, "stagesep rare: --replay: cannot read %s: %s\n", samples ? samples : dir, strerror(errno));
+		free(samples);
+		return SS_EXIT_INPUT;
+	}
+	ssStdNormalMap map;
+	ssDiag diag;
+	ssDiag_Init(&diag);
+	if (ssStdNormal_Build(s, &map, &diag) != 0) {
+		ssDiag_Print(&diag, stderr);
+		ssDiag_Free(&diag);
+		free(text);
+		free(samples);
+		return SS_EXIT_INTERNAL;
+	}
+	size_t tagLen = strlen(tag);
+	char *row = NULL;
+	for (char *line = strchr(text, '\n'); line && line[1]; line = strchr(line + 1, '\n'))
+		if (!strncmp(line + 1, tag, tagLen) && line[1 + tagLen] == ',') {
+			row = line + 1;
+			break;
+		}
+	int status = SS_EXIT_INPUT;
+	double *values = calloc((size_t)s->dispersionCount + 1, sizeof *values);
+	if (!row) {
+		fprintf(stderr, "stagesep rare: --replay: no run tagged '%s' in %s (the first four fields of a row, "
+		                "e.g. S,0,17,0)\n", tag, samples);
+		goto done;
+	}
+	/* tag (4 fields), status, margin, dim coordinates, then the values */
+	char *p = row;
+	for (int f = 0; f < 5 && p; ++f) p = strchr(p, ',') ? strchr(p, ',') + 1 : NULL;
+	double journalMargin = p ? strtod(p, &p) : NAN;
+	for (int f = 0; f < map.dim && p; ++f) p = strchr(p, ',') ? strchr(p, ',') + 1 : NULL;
+	for (int k = 0; k < s->dispersionCount && p && values; ++k) {
+		p = strchr(p, ',');
+		if (!p) break;
+		values[k] = strtod(p + 1, &p);
+	}
+	if (!p || !values) {
+		fprintf(stderr, "stagesep rare: --replay: the row of '%s' in %s is not complete\n", tag, samples);
+		goto done;
+	}
+	for (int k = 0; k < s->dispersionCount; ++k)
+		if (s->dispersions[k].target) *s->dispersions[k].target = values[k];
+	if (ssMkdirP(outDir) != 0) {
+		fprintf(stderr, "stagesep rare: cannot create %s: %s\n", outDir, strerror(errno));
+		goto done;
+	}
+	ssRunOptions opt = ssDefaultRunOptions();
+	opt.quiet = 1;
+	ssRunOutcome out;
+	int rc = ssWriteRunFolder(s, outDir, &opt, -1, 0, &out, &diag);
+	ssDiag_Print(&diag, stderr);
+	ssMc_RestoreNominals(s);
+	if (rc != 0) {
+		status = rc == SS_RUNFOLDER_IO_ERROR ? SS_EXIT_INPUT : SS_EXIT_INTERNAL;
+		goto done;
+	}
+	if (!quiet) ssCli_PrintRunSummary(stdout, s, &out, outDir);
+	status = SS_EXIT_OK;
+	if (out.status != SS_RUN_OK) {
+		fprintf(stderr, "stagesep rare: the replayed run failed: %s\n", out.message);
+		status = SS_EXIT_INTERNAL;
+	} else {
+		for (int r = 0; r < out.requirementCount; ++r)
+			if (!out.requirementPass[r]) status = SS_EXIT_REQUIREMENT;
+		if (!quiet) {
+			printf("replay of %s: margins (SI) now", tag);
+			for (int r = 0; r < out.requirementCount; ++r)
+				printf(" %s %.17g", s->requirements[r].name, out.requirementMargin[r]);
+			printf("; the journal's margin %.17g\n", journalMargin);
+			if (req >= 0 && req < out.requirementCount)
+				printf("replay margin %.17g journal %.17g\n", out.requirementMargin[req], journalMargin);
+		}
+	}
+done:
+	free(values);
+	ssStdNormal_Free(&map);
+	ssDiag_Free(&diag);
+	free(text);
+	free(samples);
+	return status;
+}
+
 int ssCmd_Rare(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL, *requirement = NULL;
+	const char *path = NULL, *outDir = NULL, *requirement = NULL, *replayTag = NULL, *replayDir = NULL;
 	int quiet = 0, strictUnits = 0, resume = 0, render = 1, seedGiven = 0;
+	long jobs = sysconf(_SC_NPROCESSORS_ONLN);
 	ssRareOptions est;
 	ssRare_DefaultOptions(&est);
 	for (int i = 1; i < argc; ++i) {
@@ -97,6 +204,15 @@ int ssCmd_Rare(int argc, char **argv)
 			}
 			est.seed = (uint64_t)v;
 			seedGiven = 1;
+		} else if (!strcmp(a, "--replay") && more) {
+			replayTag = argv[++i];
+		} else if (!strcmp(a, "--replay-dir") && more) {
+			replayDir = argv[++i];
+		} else if (!strcmp(a, "-j") && more) {
+			if (parseLong(argv[++i], &jobs) != 0 || jobs < 1 || jobs > 64) {
+				fprintf(stderr, "stagesep rare: -j needs a number of worker processes in [1, 64], not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
 		} else if (!strcmp(a, "--resume")) {
 			resume = 1;
 		} else if (!strcmp(a, "--no-render")) {
@@ -147,6 +263,14 @@ int ssCmd_Rare(int argc, char **argv)
 		snprintf(defaultDir, sizeof defaultDir, "%s.rare", s->name ? s->name : "stagesep");
 		outDir = defaultDir;
 	}
+	if (replayTag) {
+		char out[1024];
+		snprintf(out, sizeof out, "%s/replay", outDir);
+		int st = replay(s, outDir, replayTag, replayDir ? replayDir : out, quiet, requirement);
+		ssScenario_Destroy(s);
+		ssRegistry_Destroy(reg);
+		return st;
+	}
 	ssRareScenarioOptions opt;
 	memset(&opt, 0, sizeof opt);
 	opt.requirement = requirement;
@@ -155,6 +279,7 @@ int ssCmd_Rare(int argc, char **argv)
 	opt.resume = resume;
 	opt.progress = !quiet && isatty(2);
 	opt.render = render;
+	opt.jobs = jobs > 0 ? (int)jobs : 1;
 	ssDiag_Init(&diag);
 	ssRareScenarioResult res;
 	int rc = ssRare_RunScenario(s, &opt, &res, &diag);
