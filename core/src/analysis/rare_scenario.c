@@ -512,8 +512,15 @@ static int writeLevels(const ssRareResult *e, const ssRequirement *q, const char
 		const ssRareLevel *L = &e->level[l];
 		double lo, hi;
 		band(L->estimate, L->estimateCov, &lo, &hi);
-		fprintf(f, "%d,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%.17g,%ld\n", l, L->threshold / scale,
-		        L->estimate, L->estimateCov, lo, hi, L->conditional, L->gamma, L->acceptance, L->runs);
+		/* an undefined number is an empty field, as in runs.csv */
+		double cols[8] = {L->threshold / scale, L->estimate, L->estimateCov, lo, hi, L->conditional,
+		                  L->gamma, L->acceptance};
+		fprintf(f, "%d", l);
+		for (int k = 0; k < 8; ++k) {
+			if (isfinite(cols[k])) fprintf(f, ",%.17g", cols[k]);
+			else fputc(',', f);
+		}
+		fprintf(f, ",%ld\n", L->runs);
 	}
 	return fclose(f);
 }
