@@ -3,7 +3,10 @@
  * examples/paper_cold.yaml, 48 runs, -j 1 per rank) with 1, 2 and 4 ranks under mpirun on
  * this machine, and what rank 0 exchanged with the serving ranks per run (messages, bytes
  * each way), the figures docs/montecarlo.md scales to 1000 ranks. Ranks beyond the online
- * cores are oversubscribed (said in the output). Without MPI it prints why and exits 0.
+ * cores are oversubscribed (said in the output). Also rank 0's own CPU time per run (its
+ * workers are child processes, not counted): handing out, receiving, writing the row and
+ * accumulating the envelope, the work that bounds how many ranks one rank 0 can feed.
+ * Without MPI it prints why and exits 0.
  *
  *   bench_mc_ranks [SCENARIO] [RUNS]
  * It starts itself under mpirun (--rank-child) for each rank count.
@@ -11,6 +14,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
@@ -49,15 +53,20 @@ static int rankChild(const char *scenario, long runs, const char *outDir)
 	opt.overwrite = 1;
 	opt.progress = 0;
 	ssMcResult res;
+	struct rusage r0, r1;
+	getrusage(RUSAGE_SELF, &r0);
 	double t0 = now();
 	int rc = ssMc_RunCampaign(s, &opt, &res, &d);
 	double wall = now() - t0;
+	getrusage(RUSAGE_SELF, &r1);
+	double cpu = (double)(r1.ru_utime.tv_sec - r0.ru_utime.tv_sec + r1.ru_stime.tv_sec - r0.ru_stime.tv_sec) +
+	             1e-6 * (double)(r1.ru_utime.tv_usec - r0.ru_utime.tv_usec + r1.ru_stime.tv_usec - r0.ru_stime.tv_usec);
 	ssMcTraffic tr;
 	ssMc_DistributedTraffic(&tr);
 	if (rc != 0) ssDiag_Print(&d, stderr);
 	/* figures: ranks wall runs failed tasks-to-ranks msgs-sent msgs-received bytes-sent bytes-received */
-	printf("FIGURES %d %.6f %ld %ld %ld %ld %ld %.0f %.0f\n", ssMc_DistributedRanks(), wall, res.runs, res.failed,
-	       tr.tasks, tr.messagesSent, tr.messagesReceived, tr.bytesSent, tr.bytesReceived);
+	printf("FIGURES %d %.6f %ld %ld %ld %ld %ld %.0f %.0f %.6f\n", ssMc_DistributedRanks(), wall, res.runs, res.failed,
+	       tr.tasks, tr.messagesSent, tr.messagesReceived, tr.bytesSent, tr.bytesReceived, cpu);
 	fflush(stdout);
 	ssDiag_Free(&d);
 	ssScenario_Destroy(s);
@@ -84,8 +93,8 @@ int main(int argc, char **argv)
 	if (!mkdtemp(outDir)) return 1;
 	printf("campaign of %ld runs of %s, -j 1 per rank (rank 0 runs a worker too), %ld online cores\n", runs, scenario,
 	       cores);
-	printf("%6s %10s %10s %12s %14s %14s %14s\n", "ranks", "wall [s]", "runs/s", "speed-up", "msgs/run", "B/run 0->r",
-	       "B/run r->0");
+	printf("%6s %10s %10s %10s %10s %12s %12s %14s %12s\n", "ranks", "wall [s]", "runs/s", "speed-up", "msgs/run",
+	       "B/run 0->r", "B/run r->0", "rank-0 CPU/run", "rank-0 load");
 	static const int rankCounts[] = {1, 2, 4};
 	double base = 0.0;
 	for (size_t i = 0; i < sizeof rankCounts / sizeof *rankCounts; ++i) {
@@ -96,12 +105,12 @@ int main(int argc, char **argv)
 		if (!p) return 1;
 		char line[512];
 		int ranks = 0;
-		double wall = 0, bs = 0, br = 0;
+		double wall = 0, bs = 0, br = 0, cpu = 0;
 		long done = 0, failed = 0, tasks = 0, ms = 0, mr = 0;
 		int got = 0;
 		while (fgets(line, sizeof line, p))
-			if (sscanf(line, "FIGURES %d %lf %ld %ld %ld %ld %ld %lf %lf", &ranks, &wall, &done, &failed, &tasks, &ms,
-			           &mr, &bs, &br) == 9)
+			if (sscanf(line, "FIGURES %d %lf %ld %ld %ld %ld %ld %lf %lf %lf", &ranks, &wall, &done, &failed, &tasks,
+			           &ms, &mr, &bs, &br, &cpu) == 10)
 				got = 1;
 		int st = pclose(p);
 		if (!got || st != 0) {
@@ -111,13 +120,18 @@ int main(int argc, char **argv)
 		double rate = (double)done / wall;
 		if (i == 0) base = rate;
 		double perTask = tasks > 0 ? 1.0 / (double)tasks : 0.0;
-		printf("%6d %10.2f %10.2f %12.2f %14.2f %14.1f %14.1f%s\n", ranks, wall, rate, base > 0 ? rate / base : 0.0,
-		       (double)(ms + mr) * perTask, bs * perTask, br * perTask,
+		printf("%6d %10.2f %10.2f %10.2f %10.2f %12.1f %12.1f %11.0f us %10.2f %%%s\n", ranks, wall, rate,
+		       base > 0 ? rate / base : 0.0, (double)(ms + mr) * perTask, bs * perTask, br * perTask,
+		       1e6 * cpu / (double)(done > 0 ? done : 1), 100.0 * cpu / wall,
 		       rankCounts[i] > cores ? "   (oversubscribed: more ranks than cores)" : "");
 		if (failed) printf("       %ld runs failed\n", failed);
 	}
 	printf("msgs/run and bytes/run count only the runs handed to serving ranks (rank 0's own\n"
-	       "worker runs cross no network); the BEGIN/READY/END handshake per campaign is included.\n");
+	       "worker runs cross no network); the BEGIN/READY/END handshake per campaign is included.\n"
+	       "rank-0 CPU/run: rank 0's own user+system time per run (setup and summary.json included),\n"
+	       "not its workers'; rank-0 load: that time over the wall time, in %% of one core (with\n"
+	       "serving ranks mostly its polling for results). Wall figures on a shared machine depend\n"
+	       "on its other load.\n");
 	char rm[256];
 	snprintf(rm, sizeof rm, "rm -rf '%s'", outDir);
 	if (system(rm) != 0) fprintf(stderr, "could not remove %s\n", outDir);
