@@ -24,6 +24,8 @@
 #include "plugin/registry.h"
 #include "util/fsutil.h"
 
+#include "probe_scenario.h"
+
 static int failures;
 #define CHECK(cond, ...)                                                                      \
 	do {                                                                                      \
@@ -41,48 +43,7 @@ static char dir[256];
 
 static void writeScenario(const char *path, double crashAbove, double hangBelow)
 {
-	FILE *fp = fopen(path, "w");
-	if (!fp) {
-		perror(path);
-		exit(1);
-	}
-	fprintf(fp,
-	        "name: mc_probe_test\n"
-	        "plugin_paths: [\"%s\"]\n"
-	        "time: {end: 0.2 s, output_step: 10 ms}\n"
-	        "integrator: {plugin: dopri5, rtol: 1e-8, atol: 1e-10}\n"
-	        "bodies:\n"
-	        "  - name: lower\n"
-	        "    mass: {nominal: 2000 kg, tol: 2 kg}\n"
-	        "    inertia: {Ix: 2500, Iy: 25000, Iz: 25000, Ixy: 0, Ixz: {nominal: 0, tol: 50}, Iyz: 0}\n"
-	        "    initial: {position: [0, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [1, 0, 0]}\n"
-	        "  - name: upper\n"
-	        "    mass: {nominal: 500 kg, tol: 2 kg}\n"
-	        "    inertia: {Ix: 50, Iy: 200, Iz: 200, Ixy: 0, Ixz: 0, Iyz: 0}\n"
-	        "    initial: {position: [3, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [1, 0, 0]}\n"
-	        "mechanisms:\n"
-	        "  - plugin: spring\n"
-	        "    name: springs\n"
-	        "    count: 4\n"
-	        "    body_a: lower\n"
-	        "    body_b: upper\n"
-	        "    stiffness: {nominal: 22500 N/m, tol: 5 %%, dist: uniform}\n"
-	        "    stroke: 5 cm\n"
-	        "    radius: 0.5 m\n"
-	        "    azimuth: 45 deg\n"
-	        "    x_a: 2.5 m\n"
-	        "    x_b: -0.5 m\n"
-	        "forces:\n"
-	        "  - plugin: mc_probe\n"
-	        "    name: probe\n"
-	        "    trigger: {nominal: 0, tol: 1, dist: uniform}\n"
-	        "    crash_above: %.17g\n"
-	        "    hang_below: %.17g\n"
-	        "requirements:\n"
-	        "  - {name: distance, min_distance: 3 m, at: 0.2 s}\n"
-	        "monte_carlo: {runs: %d, seed: 1, sampling: mc}\n",
-	        MC_PROBE_DIR, crashAbove, hangBelow, N);
-	fclose(fp);
+	writeProbeScenario(path, "mc_probe_test", crashAbove, hangBelow, N);
 }
 
 /* Runs the tool with arguments (NULL-terminated); returns its exit status. pid_out: when

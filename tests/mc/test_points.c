@@ -9,9 +9,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "mc/mc.h"
 #include "plugin/registry.h"
+
+#include "probe_scenario.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                      \
@@ -24,40 +27,6 @@ static int failures;
 		}                                                                                     \
 	} while (0)
 
-static const char *kScenario =
-    "name: points_test\n"
-    "plugin_paths: [\"" MC_PROBE_DIR "\"]\n"
-    "time: {end: 0.2 s, output_step: 10 ms}\n"
-    "integrator: {plugin: dopri5, rtol: 1e-8, atol: 1e-10}\n"
-    "bodies:\n"
-    "  - name: lower\n"
-    "    mass: {nominal: 2000 kg, tol: 2 kg}\n"
-    "    inertia: {Ix: 2500, Iy: 25000, Iz: 25000, Ixy: 0, Ixz: {nominal: 0, tol: 50}, Iyz: 0}\n"
-    "    initial: {position: [0, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [1, 0, 0]}\n"
-    "  - name: upper\n"
-    "    mass: {nominal: 500 kg, tol: 2 kg}\n"
-    "    inertia: {Ix: 50, Iy: 200, Iz: 200, Ixy: 0, Ixz: 0, Iyz: 0}\n"
-    "    initial: {position: [3, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [1, 0, 0]}\n"
-    "mechanisms:\n"
-    "  - plugin: spring\n"
-    "    name: springs\n"
-    "    count: 4\n"
-    "    body_a: lower\n"
-    "    body_b: upper\n"
-    "    stiffness: {nominal: 22500 N/m, tol: 5 %, dist: uniform}\n"
-    "    stroke: 5 cm\n"
-    "    radius: 0.5 m\n"
-    "    azimuth: 45 deg\n"
-    "    x_a: 2.5 m\n"
-    "    x_b: -0.5 m\n"
-    "forces:\n"
-    "  - plugin: mc_probe\n"
-    "    name: probe\n"
-    "    trigger: {nominal: 0, tol: 1, dist: uniform}\n"
-    "    crash_above: 5\n"
-    "    hang_below: -5\n"
-    "requirements:\n"
-    "  - {name: distance, min_distance: 3 m, at: 0.2 s}\n";
 
 int main(void)
 {
@@ -67,11 +36,12 @@ int main(void)
 	ssRegistry *reg = ssCreateRegistry(1);
 	char path[] = "/tmp/ss_points_XXXXXX.yaml";
 	int fd = mkstemps(path, 5);
-	FILE *fp = fd >= 0 ? fdopen(fd, "w") : NULL;
-	if (!fp || fputs(kScenario, fp) < 0 || fclose(fp) != 0) {
+	if (fd < 0) {
 		perror(path);
 		return 1;
 	}
+	close(fd);
+	writeProbeScenario(path, "points_test", 5.0, -5.0, 24);
 	ssScenario *s = ssLoadScenario(path, reg, &diag);
 	if (!s) {
 		ssDiag_Print(&diag, stderr);
