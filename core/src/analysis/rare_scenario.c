@@ -9,7 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "mc/mc.h"
@@ -181,8 +180,16 @@ static void writeRow(Ctx *c, const ssRareTag *t, const char *status, double g, c
 	fputc('\n', f);
 }
 
-/* g of one point: the requirement's margin (SI); NaN for a failed run, +inf where the
+/* g of a run: the requirement's margin (SI); NaN for a failed run, +inf where the
  * requirement does not apply (a coning limit on bodies that never spun: it holds) */
+static double outcomeMargin(const ssRunOutcome *out, int r)
+{
+	if (out->status != SS_RUN_OK || r >= out->requirementCount) return NAN;
+	if (!out->requirementApplicable[r]) return HUGE_VAL;
+	return out->requirementMargin[r];
+}
+
+/* g of one point, run in this process */
 static double margin(Ctx *c, const double *u, const char **status)
 {
 	ssStdNormal_ToValues(&c->map, u, c->values);
@@ -192,17 +199,8 @@ static double margin(Ctx *c, const double *u, const char **status)
 		return NAN;
 	}
 	int failed = ssMc_RunAtValues(c->s, c->values, out, c->outcomes);
-	double g;
-	if (failed) {
-		*status = "failed";
-		g = NAN;
-	} else if (!out->requirementApplicable[c->requirement]) {
-		*status = "n/a";
-		g = HUGE_VAL;
-	} else {
-		g = out->requirementMargin[c->requirement];
-		*status = isnan(g) ? "failed" : (g < 0.0 ? "fail" : "pass");
-	}
+	double g = failed ? NAN : outcomeMargin(out, c->requirement);
+	*status = "";
 	free(out);
 	return g;
 }
@@ -212,74 +210,48 @@ static const char *statusOf(double g)
 	return isnan(g) ? "failed" : (isinf(g) && g > 0.0 ? "n/a" : (g < 0.0 ? "fail" : "pass"));
 }
 
-/* The points of a batch not in the journal, evaluated by `jobs` forked workers (worker w
- * takes the points w, w + jobs, ...; each sends back index and margin over a pipe), so a
- * batch is spread over the cores; the parent alone writes the journal. Returns 0, or 1
- * when interrupted (a worker stopped before its share). */
-static int evaluateParallel(Ctx *c, int count, int dim, const double *u, const int *todo,
-                            double *g, unsigned char *got)
+/* The points of a batch not in the journal, run over the campaign's workers and MPI ranks
+ * (ssMc_RunPoints: each result is that of ssMc_RunAtValues in this process, bit for bit).
+ * Returns 0, or 1 when interrupted or the workers could not run (c->journalError). */
+static int evaluatePoints(Ctx *c, int count, int dim, const double *u, const int *todo,
+                          double *g, unsigned char *got)
 {
-	enum { MAX_JOBS = 64 };
-	int jobs = c->jobs < count ? c->jobs : count;
-	if (jobs > MAX_JOBS) jobs = MAX_JOBS;
-	int fds[MAX_JOBS];
-	pid_t pids[MAX_JOBS];
-	int started = 0;
-	fflush(NULL); /* a worker must not write the parent's buffers again */
-	for (int w = 0; w < jobs; ++w) {
-		int p[2];
-		if (pipe(p) != 0) break;
-		pid_t pid = fork();
-		if (pid < 0) {
-			close(p[0]);
-			close(p[1]);
-			break;
-		}
-		if (pid == 0) {
-			close(p[0]);
-			for (int t = w; t < count; t += jobs) {
-				if (interruptSignal) _exit(1);
-				int i = todo[t];
-				const char *status;
-				struct {
-					int index;
-					double g;
-				} msg = {i, margin(c, &u[(size_t)i * (size_t)dim], &status)};
-				if (write(p[1], &msg, sizeof msg) != (ssize_t)sizeof msg) _exit(2);
-			}
-			_exit(0);
-		}
-		close(p[1]);
-		fds[started] = p[0];
-		pids[started++] = pid;
-	}
-	for (int w = 0; w < started; ++w) {
-		struct {
-			int index;
-			double g;
-		} msg;
-		ssize_t n;
-		while ((n = read(fds[w], &msg, sizeof msg)) == (ssize_t)sizeof msg) {
-			g[msg.index] = msg.g;
-			for (int t = w; t < count; t += jobs)
-				if (todo[t] == msg.index) got[t] = 1;
-		}
-		close(fds[w]);
-		int st;
-		while (waitpid(pids[w], &st, 0) < 0 && errno == EINTR) {}
-	}
-	/* what the workers could not do (no fork, a crashed worker) is done here */
+	int nd = c->s->dispersionCount;
+	double *values = malloc((size_t)count * (size_t)(nd > 0 ? nd : 1) * sizeof *values);
+	double *outcomes = malloc((size_t)count * (size_t)(ssMc_OutcomeCount(c->s) + 1) * sizeof *outcomes);
+	ssRunOutcome *runs = calloc((size_t)count, sizeof *runs);
 	int rc = 0;
-	for (int t = 0; t < count; ++t) {
-		if (got[t]) continue;
-		if (interruptSignal) {
-			rc = 1;
-			break;
-		}
-		const char *status;
-		g[todo[t]] = margin(c, &u[(size_t)todo[t] * (size_t)dim], &status);
-		got[t] = 1;
+	if (!values || !outcomes || !runs) {
+		snprintf(c->journalError, sizeof c->journalError, "out of memory");
+		rc = 1;
+		goto done;
 	}
+	for (int t = 0; t < count; ++t)
+		ssStdNormal_ToValues(&c->map, &u[(size_t)todo[t] * (size_t)dim], &values[(size_t)t * (size_t)nd]);
+	ssMcPointsOptions po;
+	ssMc_DefaultPointsOptions(&po);
+	po.jobs = c->jobs;
+	po.runTimeout = c->s->mcRunTimeout;
+	ssDiag d;
+	ssDiag_Init(&d);
+	long failed = ssMc_RunPoints(c->s, values, count, &po, runs, outcomes, &d);
+	if (failed < 0) {
+		snprintf(c->journalError, sizeof c->journalError, "the workers could not run: %s",
+		         d.count > 0 ? d.items[0].message : "?");
+		rc = 1;
+	} else if (interruptSignal) {
+		rc = 1; /* runs cut short by the signal are not results */
+	} else {
+		for (int t = 0; t < count; ++t) {
+			g[todo[t]] = outcomeMargin(&runs[t], c->requirement);
+			got[t] = 1;
+		}
+	}
+	ssDiag_Free(&d);
+done:
+	free(values);
+	free(outcomes);
+	free(runs);
 	return rc;
 }
 
@@ -316,8 +288,8 @@ static int limitState(void *ctx, int count, int dim, const double *u, const ssRa
 		todo[n++] = i;
 	}
 	int rc = 0;
-	if (c->jobs > 1 && n > 1) {
-		rc = evaluateParallel(c, n, dim, u, todo, g, got);
+	if ((c->jobs > 1 || ssMc_DistributedRanks() > 1) && n > 1) {
+		rc = evaluatePoints(c, n, dim, u, todo, g, got);
 	} else {
 		for (int t = 0; t < n && !rc; ++t) {
 			if (interruptSignal) rc = 1;

@@ -24,7 +24,8 @@ typedef struct ssRareScenarioOptions {
 	                              scenario and requirement), run only the missing ones */
 	int progress;            /**< 1: a line per batch on stderr */
 	int render;              /**< render the figure with gnuplot (0: script only) */
-	int jobs;                /**< worker processes per batch of runs (<= 1: in this process) */
+	int jobs;                /**< workers for each batch of runs (ssMc_RunPoints, MPI ranks
+	                              included); 1 without MPI ranks: in this process */
 } ssRareScenarioOptions;
 
 typedef struct ssRareScenarioResult {
