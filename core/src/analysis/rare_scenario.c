@@ -239,13 +239,15 @@ static int evaluatePoints(Ctx *c, int count, int dim, const double *u, const int
 		snprintf(c->journalError, sizeof c->journalError, "the workers could not run: %s",
 		         d.count > 0 ? d.items[0].message : "?");
 		rc = 1;
-	} else if (interruptSignal) {
-		rc = 1; /* runs cut short by the signal are not results */
 	} else {
+		/* the workers ignore SIGINT (the driver decides), so a batch finishes whole and its
+		 * runs are results even when the signal came meanwhile: they go to the journal,
+		 * then the analysis stops */
 		for (int t = 0; t < count; ++t) {
 			g[todo[t]] = outcomeMargin(&runs[t], c->requirement);
 			got[t] = 1;
 		}
+		if (interruptSignal) rc = 1;
 	}
 	ssDiag_Free(&d);
 done:

@@ -288,8 +288,8 @@ int ssCmd_Rare(int argc, char **argv)
 	if (rc < 0) {
 		status = SS_EXIT_INPUT;
 	} else if (rc == 1) {
-		fprintf(stderr, "stagesep rare: interrupted after %ld runs; the finished runs are in %s/samples.csv "
-		                "(--resume continues)\n", res.estimate.runs, outDir);
+		fprintf(stderr, "stagesep rare: interrupted; every finished run is in %s/samples.csv "
+		                "(--resume continues from them)\n", outDir);
 		status = SS_EXIT_INTERNAL;
 	} else {
 		const ssRareResult *e = &res.estimate;
