@@ -6,10 +6,11 @@ target_include_directories(stagesep_headers INTERFACE ${CMAKE_CURRENT_SOURCE_DIR
 file(GLOB_RECURSE core_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.c)
 list(FILTER core_sources EXCLUDE REGEX "/src/cli/")
 add_library(stagesep_core STATIC ${core_sources})
-# GCC 12 at -O3 reports a false stringop-overflow/overread in contact.c: it loses track of
+# GCC 12 at -O3 reports a false stringop-overflow/overread in contact/: it loses track of
 # the Tube struct's 3x3 pose through inlined helpers (accessing 72 bytes "in a region of
 # size 24"); the accesses are in bounds (ASan-clean in the Debug sanitizer pass).
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/contact/contact.c PROPERTIES
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/contact/contact.c
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/tube.c ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/geometry.c PROPERTIES
   COMPILE_OPTIONS "-Wno-stringop-overflow;-Wno-stringop-overread")
 target_include_directories(stagesep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src
   ${UDUNITS2_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR})

@@ -1,5 +1,7 @@
 # Geometry, clearance and contact (issue 4): analytic distances, STL, penalty contact.
-ss_add_test(contact_clearance SOURCES test_clearance.c TIMEOUT 60)
+# contact_clearance takes ~8 s CPU (depth refinements); 300 s of wall time leaves room for the
+# shared, loaded build machine (it timed out at 60 s with a load average of 14 on 2 cores).
+ss_add_test(contact_clearance SOURCES test_clearance.c TIMEOUT 300)
 ss_add_test(contact_stl SOURCES test_stl.c TIMEOUT 60)
 ss_add_test(contact_force SOURCES test_force.c TIMEOUT 120)
 ss_add_test(contact_fastpaths SOURCES test_fastpaths.c TIMEOUT 120)

@@ -1,0 +1,996 @@
+/*
+ * Tube clearance mathematics (issues 4 and 12; docs/contact.md, "Tubes" and "Solids of
+ * revolution"): a convex part against a hollow cylinder, exact for every pose.
+ *   sorTube      solids of revolution (frustum, cone, cylinder): closed forms in the
+ *                meridian planes and 1-D searches on rim circles
+ *   cvxTubeBore  any convex part inside the bore or beyond an end
+ *   tubeGeneral  any convex part: min over theta of GJK against the meridian rectangles
+ *   escapeDepth  penetration depth as the shortest escape translation
+ *   ssTube_TubeClear  tube against tube through wedge pieces
+ */
+#include <math.h>
+#include <string.h>
+
+#include "contact/contact_internal.h"
+
+static void tubeCylinder(const Tube *T, ssCvx *cyl)
+{
+	memset(cyl, 0, sizeof *cyl);
+	cyl->kind = SS_CVX_CYLINDER;
+	cyl->a = T->ro;
+	cyl->h = T->h;
+	cyl->curved = 1;
+	ssCvx_SetPose(cyl, T->R, T->p);
+}
+
+static void tubeRect(const Tube *T, double theta, ssCvx *rect)
+{
+	memset(rect, 0, sizeof *rect);
+	rect->kind = SS_CVX_RECT;
+	rect->a = T->ri;
+	rect->b = T->ro;
+	rect->c = theta;
+	rect->own[0] = cos(theta);
+	rect->own[1] = sin(theta);
+	rect->h = T->h;
+	ssCvx_SetPose(rect, T->R, T->p);
+}
+
+typedef struct MerCtx {
+	Ctx *c;
+	const ssCvx *S;
+	const Tube *T;
+	double dir[3];
+	ssGjkResult last;
+	ssCvx lastRect;
+	int fast; /* coarse samples: no dual polish */
+} MerCtx;
+
+static double merDist(MerCtx *m, double theta)
+{
+	ssCvx rect;
+	tubeRect(m->T, theta, &rect);
+	ssGjkResult g;
+	m->c->st->gjkCalls++;
+	if (m->fast)
+		ssGjk_DistanceFast(m->S, &rect, norm3(m->dir) > 0 ? m->dir : NULL, &g);
+	else
+		ssGjk_Distance(m->S, &rect, norm3(m->dir) > 0 ? m->dir : NULL, &g);
+	if (!g.overlap)
+		for (int k = 0; k < 3; ++k)
+			m->dir[k] = g.pa[k] - g.pb[k];
+	m->last = g;
+	m->lastRect = rect;
+	return g.overlap ? 0.0 : g.distance;
+}
+
+/* Brent's minimisation of merDist on [a, b] (golden section with parabolic steps). */
+static double brentMin(MerCtx *m, double a, double b, double tol, double *xmin)
+{
+	const double cg = 0.3819660112501051;
+	double x = a + cg * (b - a), w = x, v = x;
+	double fx = merDist(m, x), fw = fx, fv = fx;
+	double d = 0, e = 0;
+	for (int it = 0; it < 60; ++it) {
+		double xm = 0.5 * (a + b), tol1 = tol * fabs(x) + 1e-12, tol2 = 2 * tol1;
+		if (fabs(x - xm) <= tol2 - 0.5 * (b - a) || fx == 0.0)
+			break;
+		int golden = 1;
+		if (fabs(e) > tol1) {
+			double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r;
+			q = 2 * (q - r);
+			if (q > 0)
+				p = -p;
+			q = fabs(q);
+			double et = e;
+			e = d;
+			if (fabs(p) < fabs(0.5 * q * et) && p > q * (a - x) && p < q * (b - x)) {
+				d = p / q;
+				double u = x + d;
+				if (u - a < tol2 || b - u < tol2)
+					d = xm >= x ? tol1 : -tol1;
+				golden = 0;
+			}
+		}
+		if (golden) {
+			e = (x >= xm ? a : b) - x;
+			d = cg * e;
+		}
+		double u = fabs(d) >= tol1 ? x + d : x + (d > 0 ? tol1 : -tol1);
+		double fu = merDist(m, u);
+		if (fu <= fx) {
+			if (u >= x)
+				a = x;
+			else
+				b = x;
+			v = w;
+			fv = fw;
+			w = x;
+			fw = fx;
+			x = u;
+			fx = fu;
+		} else {
+			if (u < x)
+				a = u;
+			else
+				b = u;
+			if (fu <= fw || w == x) {
+				v = w;
+				fv = fw;
+				w = u;
+				fw = fu;
+			} else if (fu <= fv || v == x || v == w) {
+				v = u;
+				fv = fu;
+			}
+		}
+	}
+	*xmin = x;
+	return fx;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Solids of revolution (frustum, cone, cylinder) against a tube: exact forms (issue 12)  */
+/* ------------------------------------------------------------------------------------ */
+
+static int isRevolution(const ssCvx *S) { return S->kind == SS_CVX_FRUSTUM || S->kind == SS_CVX_CYLINDER; }
+static double sorRadius(const ssCvx *S, int front) { return S->kind == SS_CVX_FRUSTUM && front ? S->b : S->a; }
+
+/* Signed distance from world point x to the solid of revolution S: the 2-D distance in S's
+ * meridian plane to its trapezoid (u axial, r radial), negative inside. esc (optional): the
+ * unit world vector from the nearest boundary point of S to x. */
+static double sorPointDist(const ssCvx *S, const double x[3], double esc[3])
+{
+	double l[3];
+	toLocal(S->R, S->p, x, l);
+	const double u = l[0], r = hypot(l[1], l[2]), h = S->h, rb = sorRadius(S, 0), rf = sorRadius(S, 1);
+	const double E[3][4] = {{-h, 0, -h, rb}, {-h, rb, h, rf}, {h, rf, h, 0}};
+	double best = HUGE_VAL, du = 0, dr = 0;
+	for (int e = 0; e < 3; ++e) {
+		double ex = E[e][2] - E[e][0], ey = E[e][3] - E[e][1], l2 = ex * ex + ey * ey;
+		double t = l2 > 0 ? ((u - E[e][0]) * ex + (r - E[e][1]) * ey) / l2 : 0;
+		t = t < 0 ? 0 : (t > 1 ? 1 : t);
+		double a = u - (E[e][0] + t * ex), b = r - (E[e][1] + t * ey), d2 = a * a + b * b;
+		if (d2 < best) {
+			best = d2;
+			du = a;
+			dr = b;
+		}
+	}
+	double d = sqrt(best);
+	int inside = fabs(u) <= h && r <= rb + (rf - rb) * (u + h) / (2 * h);
+	if (esc) {
+		double er1 = r > 0 ? l[1] / r : 1, er2 = r > 0 ? l[2] / r : 0, k = d > 0 ? 1 / d : 0;
+		double vl[3] = {du * k, dr * k * er1, dr * k * er2};
+		matvec(S->R, vl, esc);
+	}
+	return inside ? -d : d;
+}
+
+/* Brent's minimisation of f on [a, b] to tol (absolute, radians). */
+typedef double (*Fn1)(void *ctx, double t);
+static double brent1(Fn1 f, void *ctx, double a, double b, double tol, double *xmin)
+{
+	const double cg = 0.3819660112501051;
+	double x = a + cg * (b - a), w = x, v = x, fx = f(ctx, x), fw = fx, fv = fx, d = 0, e = 0;
+	for (int it = 0; it < 100; ++it) {
+		double xm = 0.5 * (a + b), tol2 = 2 * tol;
+		if (fabs(x - xm) <= tol2 - 0.5 * (b - a))
+			break;
+		int golden = 1;
+		if (fabs(e) > tol) {
+			double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r;
+			q = 2 * (q - r);
+			if (q > 0)
+				p = -p;
+			q = fabs(q);
+			double et = e;
+			e = d;
+			if (fabs(p) < fabs(0.5 * q * et) && p > q * (a - x) && p < q * (b - x)) {
+				d = p / q;
+				double u = x + d;
+				if (u - a < tol2 || b - u < tol2)
+					d = xm >= x ? tol : -tol;
+				golden = 0;
+			}
+		}
+		if (golden) {
+			e = (x >= xm ? a : b) - x;
+			d = cg * e;
+		}
+		double u = fabs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol), fu = f(ctx, u);
+		if (fu <= fx) {
+			if (u >= x)
+				a = x;
+			else
+				b = x;
+			v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
+		} else {
+			if (u < x)
+				a = u;
+			else
+				b = u;
+			if (fu <= fw || w == x)
+				v = w, fv = fw, w = u, fw = fu;
+			else if (fu <= fv || v == x || v == w)
+				v = u, fv = fu;
+		}
+	}
+	/* the end points too: a minimum on the boundary of [a, b] */
+	*xmin = x;
+	return fx;
+}
+
+/* A rim circle of the tube: end sg (+-1), radius rr; its point at angle theta. */
+typedef struct Circ {
+	const ssCvx *S;
+	const Tube *T;
+	double sg, rr;
+	Ctx *c;
+} Circ;
+
+static void circPoint(const Circ *q, double th, double x[3])
+{
+	double ct = cos(th), st = sin(th);
+	for (int k = 0; k < 3; ++k)
+		x[k] = q->T->p[k] + q->sg * q->T->h * q->T->R[k][0] + q->rr * (ct * q->T->R[k][1] + st * q->T->R[k][2]);
+}
+
+/* distance from the circle point at th to S: closed form for a solid of revolution (signed),
+ * GJK for any other convex part (0 when inside) */
+static double circVal(void *ctx, double th)
+{
+	const Circ *q = ctx;
+	double x[3];
+	circPoint(q, th, x);
+	if (isRevolution(q->S))
+		return sorPointDist(q->S, x, NULL);
+	ssCvx pt;
+	memset(&pt, 0, sizeof pt);
+	pt.kind = SS_CVX_SPHERE; /* radius 0: a point */
+	double I[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+	ssCvx_SetPose(&pt, I, x);
+	ssGjkResult g;
+	q->c->st->gjkCalls++;
+	ssGjk_Distance(q->S, &pt, NULL, &g);
+	return g.overlap ? 0.0 : g.distance;
+}
+
+/* Global minimum over theta of the distance from the rim circle to S (intervals that cannot go
+ * below bound are not searched: the caller has a smaller value already). 72 samples; since the
+ * distance is 1-Lipschitz in the point and the point moves at speed rr, no value inside a
+ * sample interval is below (f_k + f_k+1) / 2 - rr dt / 2; every interval whose bound is
+ * below the best value found is searched by Brent (to 1e-10 rad), so no local minimum is
+ * left out unless an interval holds two. */
+static double circMin(Circ *q, double bound, double *thOut)
+{
+	enum { N = 72 };
+	const double dt = 2 * SS_PI / N, slack = q->rr * dt / 2;
+	double v[N + 1];
+	int kb = 0;
+	for (int k = 0; k < N; ++k) {
+		v[k] = circVal(q, k * dt);
+		if (v[k] < v[kb])
+			kb = k;
+	}
+	v[N] = v[0];
+	double best = v[kb], thb = kb * dt, prune = fmin(best, bound);
+	/* the intervals next to the best sample first (a good best prunes the rest) */
+	int order[N];
+	int no = 0;
+	order[no++] = (kb + N - 1) % N;
+	order[no++] = kb;
+	for (int k = 0; k < N; ++k)
+		if (k != kb && k != (kb + N - 1) % N)
+			order[no++] = k;
+	for (int i = 0; i < no; ++i) {
+		int k = order[i];
+		if (0.5 * (v[k] + v[k + 1]) - slack >= prune)
+			continue;
+		double th, f = brent1(circVal, q, k * dt, (k + 1) * dt, 1e-10, &th);
+		if (f < best)
+			best = f, thb = th;
+		if (best < prune)
+			prune = best;
+	}
+	*thOut = thb;
+	return best;
+}
+
+/* A rim circle of S (front or back) in the tube frame: centre c, in-plane unit vectors e1, e2
+ * and radius r; point(t) = c + r (cos t e1 + sin t e2). */
+typedef struct SorRim {
+	double c[3], e1[3], e2[3], r;
+} SorRim;
+
+static void sorRimOf(const ssCvx *S, const Tube *T, int front, SorRim *m)
+{
+	double cw[3], a1[3] = {S->R[0][1], S->R[1][1], S->R[2][1]}, a2[3] = {S->R[0][2], S->R[1][2], S->R[2][2]};
+	for (int k = 0; k < 3; ++k)
+		cw[k] = S->p[k] + (front ? S->h : -S->h) * S->R[k][0];
+	toLocal(T->R, T->p, cw, m->c);
+	double z0[3] = {0, 0, 0};
+	toLocal(T->R, z0, a1, m->e1);
+	toLocal(T->R, z0, a2, m->e2);
+	m->r = sorRadius(S, front);
+}
+
+static double rimRho2(const SorRim *m, double t, double *z)
+{
+	double ct = cos(t), st = sin(t), x[3];
+	for (int k = 0; k < 3; ++k)
+		x[k] = m->c[k] + m->r * (ct * m->e1[k] + st * m->e2[k]);
+	if (z)
+		*z = x[0];
+	return x[1] * x[1] + x[2] * x[2];
+}
+
+/* Largest distance from the tube axis of the points of S's rim circle m with |z| <= zlim.
+ * rho^2(t) is a trigonometric polynomial of degree 2, |d2/dt2| <= M (from its coefficients):
+ * on a sample interval of width w no value exceeds the larger end value by more than
+ * M w^2 / 8, so every interval that could hold a larger value than the best found is
+ * searched (golden section to 1e-10 rad). The arcs with |z| <= zlim are found in closed
+ * form. Returns -1 when no point qualifies; *at: the maximising point (tube frame). */
+static double rimMaxRho(const SorRim *m, double zlim, double at[3])
+{
+	double P[2] = {m->c[1], m->c[2]}, E1[2] = {m->r * m->e1[1], m->r * m->e1[2]}, E2[2] = {m->r * m->e2[1], m->r * m->e2[2]};
+	double a1 = 2 * (P[0] * E1[0] + P[1] * E1[1]), b1 = 2 * (P[0] * E2[0] + P[1] * E2[1]);
+	double a2 = 0.5 * (E1[0] * E1[0] + E1[1] * E1[1] - E2[0] * E2[0] - E2[1] * E2[1]), b2 = E1[0] * E2[0] + E1[1] * E2[1];
+	const double M = fabs(a1) + fabs(b1) + 4 * (fabs(a2) + fabs(b2));
+	/* z(t) = c0 + A cos t + B sin t: the angles where |z| = zlim */
+	double A = m->r * m->e1[0], B = m->r * m->e2[0], R = hypot(A, B), ph = atan2(B, A);
+	double br[6];
+	int nb = 0;
+	for (int s = -1; s <= 1; s += 2) {
+		double K = (s * zlim - m->c[0]);
+		if (R > 0 && fabs(K) <= R) {
+			double w = acos(K / R);
+			br[nb++] = ph + w;
+			br[nb++] = ph - w;
+		}
+	}
+	for (int i = 0; i < nb; ++i) {
+		br[i] = fmod(br[i], 2 * SS_PI);
+		if (br[i] < 0)
+			br[i] += 2 * SS_PI;
+	}
+	for (int i = 0; i < nb; ++i) /* sort */
+		for (int j = i + 1; j < nb; ++j)
+			if (br[j] < br[i]) {
+				double t = br[i];
+				br[i] = br[j];
+				br[j] = t;
+			}
+	double arcs[6][2];
+	int na = 0;
+	if (nb == 0) {
+		arcs[na][0] = 0;
+		arcs[na++][1] = 2 * SS_PI;
+	} else {
+		for (int i = 0; i < nb; ++i) {
+			double lo = br[i], hi = i + 1 < nb ? br[i + 1] : br[0] + 2 * SS_PI;
+			if (hi > lo) {
+				arcs[na][0] = lo;
+				arcs[na++][1] = hi;
+			}
+		}
+	}
+	double best = -1, tb = 0;
+	for (int i = 0; i < na; ++i) {
+		double lo = arcs[i][0], hi = arcs[i][1], z;
+		rimRho2(m, 0.5 * (lo + hi), &z);
+		if (fabs(z) > zlim)
+			continue; /* an arc outside the slab */
+		int n = 2 + (int)((hi - lo) / 0.1);
+		if (n > 66)
+			n = 66;
+		double f[66], w = (hi - lo) / (n - 1);
+		for (int k = 0; k < n; ++k) {
+			f[k] = rimRho2(m, lo + k * w, NULL);
+			if (f[k] > best)
+				best = f[k], tb = lo + k * w;
+		}
+		for (int k = 0; k + 1 < n; ++k) {
+			if (fmax(f[k], f[k + 1]) + M * w * w / 8 <= best)
+				continue;
+			double a = lo + k * w, b = a + w;
+			const double g = 0.6180339887498949;
+			double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = rimRho2(m, x1, NULL), f2 = rimRho2(m, x2, NULL);
+			while (b - a > 1e-10) {
+				if (f1 > f2) {
+					b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a);
+					f1 = rimRho2(m, x1, NULL);
+				} else {
+					a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a);
+					f2 = rimRho2(m, x2, NULL);
+				}
+			}
+			if (f1 > best)
+				best = f1, tb = x1;
+			if (f2 > best)
+				best = f2, tb = x2;
+		}
+	}
+	if (best < 0)
+		return -1;
+	double ct = cos(tb), st = sin(tb);
+	for (int k = 0; k < 3; ++k)
+		at[k] = m->c[k] + m->r * (ct * m->e1[k] + st * m->e2[k]);
+	return sqrt(best);
+}
+
+static void tubeToWorld(const Tube *T, const double l[3], double w[3])
+{
+	matvec(T->R, l, w);
+	for (int k = 0; k < 3; ++k)
+		w[k] += T->p[k];
+}
+
+/* the rim circle term: min over the circle of its distance to S; fills r when smaller */
+static void rimTerm(Ctx *c, const ssCvx *S, const Tube *T, double sg, double rr, PairRes *r)
+{
+	Circ q = {S, T, sg, rr, c};
+	double th, d = circMin(&q, r->dist, &th);
+	if (!(d < r->dist))
+		return;
+	double y[3], esc[3] = {0, 0, 0};
+	circPoint(&q, th, y);
+	double dd = isRevolution(S) ? sorPointDist(S, y, esc) : d;
+	if (!isRevolution(S)) {
+		ssCvx pt;
+		memset(&pt, 0, sizeof pt);
+		pt.kind = SS_CVX_SPHERE;
+		double I[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+		ssCvx_SetPose(&pt, I, y);
+		ssGjkResult g;
+		ssGjk_Distance(S, &pt, NULL, &g);
+		for (int k = 0; k < 3; ++k)
+			esc[k] = d > 0 ? (y[k] - g.pa[k]) / d : 0;
+	}
+	double pa[3];
+	for (int k = 0; k < 3; ++k)
+		pa[k] = y[k] - dd * esc[k];
+	ssPairRes_FromPoints(pa, y, d, r);
+}
+
+/* Exact clearance of a solid of revolution S against tube T in the two classes that cover a
+ * nozzle near its skirt (docs/contact.md, "Solids of revolution"):
+ *  INNER  S meets the tube's slab |z| <= h only inside the bore (certified below): the
+ *         distance is the smallest of ri - (largest radius of S's rim points in the slab)
+ *         and the distances of the tube's rim circles (ends S reaches beyond) to S;
+ *  BEYOND S lies wholly beyond one end: the smallest of the inner and outer rim circles'
+ *         distances and, when S's nearest point to the end plane lies over the end annulus,
+ *         its height above it.
+ * Returns 1 with r filled (apart, exact), 2 when the parts certainly overlap or touch, 0 when
+ * neither class applies (general search). */
+static int sorTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
+{
+	double a[3] = {T->R[0][0], T->R[1][0], T->R[2][0]}, ma[3] = {-a[0], -a[1], -a[2]}, xt[3], xb[3];
+	ssCvx_Support(S, a, xt);
+	ssCvx_Support(S, ma, xb);
+	double lt[3], lb[3];
+	toLocal(T->R, T->p, xt, lt);
+	toLocal(T->R, T->p, xb, lb);
+	const double zmax = lt[0], zmin = lb[0], H = T->h;
+	r->dist = HUGE_VAL;
+	if (zmin > H || zmax < -H) { /* BEYOND */
+		double sg = zmin > H ? 1 : -1;
+		const double *lo = sg > 0 ? lb : lt; /* nearest point to the end plane */
+		double gap = sg > 0 ? zmin - H : -H - zmax, rho = hypot(lo[1], lo[2]);
+		if (rho >= T->ri && rho <= T->ro) {
+			double pb[3] = {sg * H, lo[1], lo[2]}, pbw[3];
+			tubeToWorld(T, pb, pbw);
+			ssPairRes_FromPoints(sg > 0 ? xb : xt, pbw, gap, r);
+		}
+		rimTerm(c, S, T, sg, T->ri, r);
+		rimTerm(c, S, T, sg, T->ro, r);
+		return r->dist > 0 ? 1 : 2;
+	}
+	/* INNER: the rim points of S in the slab must all be inside the bore */
+	SorRim rim[2];
+	double wide = -1, at[3] = {0, 0, 0};
+	for (int f = 0; f < 2; ++f) {
+		sorRimOf(S, T, f, &rim[f]);
+		double q[3] = {0, 0, 0}, w = rimMaxRho(&rim[f], H, q);
+		if (w > wide)
+			wide = w, memcpy(at, q, sizeof at);
+	}
+	if (wide >= T->ri) {
+		/* a rim point in the wall: overlap; beyond it, with S's centre in the bore and the
+		 * slab, the segment between them crosses the wall in the slab: overlap too */
+		double lc[3];
+		toLocal(T->R, T->p, S->p, lc);
+		int centreIn = fabs(lc[0]) <= H && hypot(lc[1], lc[2]) < T->ri;
+		return wide <= T->ro || centreIn ? 2 : 0;
+	}
+	/* a point of S in each end plane it crosses, and one in the slab, inside the bore (the
+	 * certificate that S's part in the slab is inside the bore, with the rim terms > 0) */
+	int cross[2] = {zmin < -H, zmax > H};
+	for (int e = 0; e < 2; ++e) {
+		if (!cross[e])
+			continue;
+		double zp = e ? H : -H, found = -1;
+		/* S's axis segment where it crosses the plane */
+		double c0 = rim[0].c[0], c1 = rim[1].c[0];
+		if ((c0 - zp) * (c1 - zp) <= 0 && c0 != c1) {
+			double t = (zp - c0) / (c1 - c0), y = rim[0].c[1] + t * (rim[1].c[1] - rim[0].c[1]),
+			       z = rim[0].c[2] + t * (rim[1].c[2] - rim[0].c[2]);
+			found = hypot(y, z);
+		} else { /* a rim point of S in the plane */
+			for (int f = 0; f < 2 && found < 0; ++f) {
+				const SorRim *m = &rim[f];
+				double A = m->r * m->e1[0], B = m->r * m->e2[0], R = hypot(A, B), K = zp - m->c[0];
+				if (R > 0 && fabs(K) <= R) {
+					double t = atan2(B, A) + acos(K / R), ct = cos(t), st = sin(t);
+					found = hypot(m->c[1] + m->r * (ct * m->e1[1] + st * m->e2[1]),
+					              m->c[2] + m->r * (ct * m->e1[2] + st * m->e2[2]));
+				}
+			}
+		}
+		if (!(found >= 0 && found < T->ri))
+			return 0;
+	}
+	if (!cross[0] && !cross[1]) { /* S within the slab: its centre must be in the bore */
+		double lc[3];
+		toLocal(T->R, T->p, S->p, lc);
+		if (!(hypot(lc[1], lc[2]) < T->ri))
+			return 0;
+	}
+	if (wide >= 0) { /* the bore wall term */
+		double rho = hypot(at[1], at[2]);
+		if (rho > 0) {
+			double pb[3] = {at[0], T->ri * at[1] / rho, T->ri * at[2] / rho}, paw[3], pbw[3];
+			tubeToWorld(T, at, paw);
+			tubeToWorld(T, pb, pbw);
+			ssPairRes_FromPoints(paw, pbw, T->ri - wide, r);
+		}
+	}
+	for (int e = 0; e < 2; ++e)
+		if (cross[e]) {
+			rimTerm(c, S, T, e ? 1 : -1, T->ri, r);
+			rimTerm(c, S, T, e ? 1 : -1, T->ro, r);
+		}
+	return r->dist > 0 ? 1 : 2;
+}
+
+/* Convex S against tube T (normal from S to T). */
+/* The fast tube paths can be switched off (tests compare them with the general search). */
+static int gTubeFastPaths = 1;
+void ssContact_SetTubeFastPaths(int on) { gTubeFastPaths = on; }
+
+/* Fast exact path for a convex part inside a tube's bore (a nozzle in its skirt), the case a
+ * separation run queries thousands of times. When S lies axially within the tube and
+ * radially inside its bore, the nearest tube material is the bore wall, and
+ *   dist(S, T) = ri - max over theta of g(theta),  g(theta) = max_{x in S} (x - p) . u(theta)
+ * with u(theta) = cos(theta) e_y + sin(theta) e_z: g is the support function of S's
+ * projection on the tube's cross-section, so its maximum is S's largest distance from the
+ * axis (exact for convex S). g is sampled at 16 angles and its two best local maxima refined
+ * by golden section to 1e-10 rad (the error in g is then ~ r 1e-20). Returns 0 when S is not
+ * inside the bore: the general meridian search applies. */
+static double boreSupport(const ssCvx *S, const Tube *T, double theta, double x[3])
+{
+	double u[3];
+	for (int k = 0; k < 3; ++k) u[k] = cos(theta) * T->R[k][1] + sin(theta) * T->R[k][2];
+	ssCvx_Support(S, u, x);
+	return (x[0] - T->p[0]) * u[0] + (x[1] - T->p[1]) * u[1] + (x[2] - T->p[2]) * u[2];
+}
+
+/* Largest distance of S from the tube axis, gmax = max over theta of g(theta), and its
+ * azimuth. */
+static double boreGmax(const ssCvx *S, const Tube *T, double *thOut)
+{
+	double x[3];
+	enum { N = 16 };
+	const double dth = 2 * SS_PI / N;
+	double g[N + 1];
+	int best = 0;
+	for (int k = 0; k < N; ++k) {
+		g[k] = boreSupport(S, T, k * dth, x);
+		if (g[k] > g[best]) best = k;
+	}
+	g[N] = g[0];
+	double gmax = g[best], thMax = best * dth;
+	/* The projection of S on the cross-section lies in the half-planes x.u_k <= g_k and
+	 * x.u_k+1 <= g_k+1, so no g between two samples exceeds |v|, v their corner: every
+	 * interval whose corner could beat the best is searched (golden section to 1e-10 rad).
+	 * This finds every peak, also the three nearly equal ones of a nozzle tilted by
+	 * asin((rb - rf) / L) (issue 12). */
+	for (int pass = 0; pass < 2; ++pass)
+		for (int k = 0; k < N; ++k) {
+			double t0 = k * dth, t1 = (k + 1) * dth, sd = sin(t1 - t0);
+			double vx = (g[k] * sin(t1) - g[k + 1] * sin(t0)) / sd, vy = (g[k + 1] * cos(t0) - g[k] * cos(t1)) / sd;
+			if (hypot(vx, vy) <= gmax + 1e-13 || (pass == 0 && k != best && k != (best + N - 1) % N)) continue;
+			const double gr = 0.5 * (sqrt(5.0) - 1.0);
+			double lo = t0, hi = t1;
+			double a1 = hi - gr * (hi - lo), a2 = lo + gr * (hi - lo);
+			double f1 = boreSupport(S, T, a1, x), f2 = boreSupport(S, T, a2, x);
+			while (hi - lo > 1e-10) {
+				if (f1 > f2) {
+					hi = a2, a2 = a1, f2 = f1, a1 = hi - gr * (hi - lo);
+					f1 = boreSupport(S, T, a1, x);
+				} else {
+					lo = a1, a1 = a2, f1 = f2, a2 = lo + gr * (hi - lo);
+					f2 = boreSupport(S, T, a2, x);
+				}
+			}
+			if (f1 > gmax) gmax = f1, thMax = a1;
+			if (f2 > gmax) gmax = f2, thMax = a2;
+		}
+	*thOut = thMax;
+	return gmax;
+}
+
+__attribute__((noinline)) static int cvxTubeBore(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
+{
+	double a[3] = {T->R[0][0], T->R[1][0], T->R[2][0]};
+	double thMax, gmax = boreGmax(S, T, &thMax);
+	if (!(gmax < T->ri)) {
+		/* Certain overlap when S's centre is in the bore and the slab and its widest point is
+		 * in the slab: the segment between them lies in S and in the slab and crosses
+		 * rho = ri, i.e. tube material. Otherwise the general path. */
+		double pw[3], qw[3], qc[3], ctr[3];
+		boreSupport(S, T, thMax, pw);
+		ssCvx_Center(S, ctr);
+		toLocal(T->R, T->p, pw, qw);
+		toLocal(T->R, T->p, ctr, qc);
+		return fabs(qw[0]) <= T->h && fabs(qc[0]) <= T->h && hypot(qc[1], qc[2]) < T->ri ? 2 : 0;
+	}
+	/* Every point of S is within gmax of the axis, so none is nearer the wall than ri - gmax;
+	 * a point reaching gmax whose own wall point lies within the tube's length (|ax| <= h)
+	 * attains it: then that is the distance (S may stick out of the tube's end). On a tie
+	 * along the axis (a cylinder's side) the support is tilted by 1e-12 towards the tube's
+	 * middle to pick the tied point inside. */
+	double pS[3], qS[3], ax, rad[3], rn;
+	boreSupport(S, T, thMax, pS);
+	for (int k = 0; k < 3; ++k) qS[k] = pS[k] - T->p[k];
+	ax = dot3(qS, a);
+	if (fabs(ax) > T->h) {
+		double u[3], d[3], sg = ax > 0 ? 1.0 : -1.0;
+		for (int k = 0; k < 3; ++k) {
+			u[k] = cos(thMax) * T->R[k][1] + sin(thMax) * T->R[k][2];
+			d[k] = u[k] - 1e-12 * sg * a[k];
+		}
+		ssCvx_Support(S, d, pS);
+		for (int k = 0; k < 3; ++k) qS[k] = pS[k] - T->p[k];
+		ax = dot3(qS, a);
+		if (dot3(qS, u) < gmax - 1e-12 * (1.0 + gmax)) return 0;
+		if (fabs(ax) > T->h) {
+			/* S's widest point is beyond the tube's end. If all of S is beyond that end
+			 * plane, every point x of S is at least sqrt((ri - rho(x))^2 + (z(x) - h)^2)
+			 * from the tube (its nearest material is the inner rim), which is at least
+			 * hypot(ri - gmax, zNear - h) with zNear the nearest axial extent of S; that
+			 * bound is attained when the widest point is also the nearest one (a nozzle's
+			 * exit rim, a cylinder's aft edge): then it is the distance. */
+			double toward[3] = {-sg * a[0], -sg * a[1], -sg * a[2]}, xn[3], qn[3];
+			ssCvx_Support(S, toward, xn);
+			for (int k = 0; k < 3; ++k) qn[k] = xn[k] - T->p[k];
+			double zNear = sg * dot3(qn, a), zWide = sg * ax;
+			if (!(zNear > T->h)) return 0;
+			if (zWide - zNear > 1e-12 * (1.0 + fabs(zWide))) {
+				/* tilted: the nearest material is still the inner rim (S is wholly beyond
+				 * the end and inside the bore's radius), so dist = min over theta of the
+				 * distance from the rim point C(theta) to S. 24 samples, golden section on
+				 * the fast GJK around the best, then a parabola through three precise
+				 * values (smooth at the minimum), as in the general search. */
+				Circ q = {S, T, sg, T->ri, c};
+				double th, f0 = circMin(&q, HUGE_VAL, &th);
+				if (!(f0 > 0)) return 0; /* the general path decides */
+				r->dist = HUGE_VAL;
+				rimTerm(c, S, T, sg, T->ri, r);
+				if (!(r->dist > 0)) return 0;
+				return 1;
+			}
+			for (int k = 0; k < 3; ++k) rad[k] = qS[k] - ax * a[k];
+			rn = norm3(rad);
+			if (!(rn > 0)) return 0;
+			double dr = T->ri - gmax, dz = zWide - T->h;
+			r->dist = hypot(dr, dz);
+			for (int k = 0; k < 3; ++k) {
+				r->pa[k] = pS[k];
+				r->pb[k] = T->p[k] + sg * T->h * a[k] + T->ri * rad[k] / rn;
+				r->n[k] = (r->pb[k] - r->pa[k]) / r->dist;
+				r->pos[k] = 0.5 * (r->pa[k] + r->pb[k]);
+			}
+			return 1;
+		}
+	}
+	for (int k = 0; k < 3; ++k) rad[k] = qS[k] - ax * a[k];
+	rn = norm3(rad);
+	if (!(rn > 0)) return 0;
+	r->dist = T->ri - gmax;
+	for (int k = 0; k < 3; ++k) {
+		r->n[k] = rad[k] / rn;
+		r->pa[k] = pS[k];
+		r->pb[k] = T->p[k] + ax * a[k] + T->ri * r->n[k];
+		r->pos[k] = 0.5 * (r->pa[k] + r->pb[k]);
+	}
+	return 1;
+}
+
+/* General search (any convex S): 1 apart with r filled, 0 when the parts overlap or touch. */
+static int tubeGeneral(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
+{
+	ssCvx cyl;
+	tubeCylinder(T, &cyl);
+	ssGjkResult g;
+	ssCtx_Gjk(c, S, &cyl, NULL, &g);
+	if (!g.overlap && g.distance > 0) {
+		double ql[3];
+		toLocal(T->R, T->p, g.pb, ql);
+		if (hypot(ql[1], ql[2]) >= T->ri * (1 - 1e-12)) { /* nearest point is tube material */
+			ssPairRes_FromGjk(&g, S, &cyl, r);
+			return 1;
+		}
+	}
+	/* meridian search: dist(S, T) = min over theta of dist(S, R_theta) */
+	const int N = SS_TUBE_SAMPLES;
+	const double dth = 2 * SS_PI / N;
+	double f[SS_TUBE_SAMPLES];
+	MerCtx m;
+	memset(&m, 0, sizeof m);
+	m.c = c;
+	m.S = S;
+	m.T = T;
+	int kmin = 0;
+	m.fast = 1;
+	for (int k = 0; k < N; ++k) {
+		f[k] = merDist(&m, k * dth);
+		if (f[k] < f[kmin])
+			kmin = k;
+	}
+	m.fast = 0;
+	if (f[kmin] <= 0)
+		return 0;
+	/* refine every local minimum of the samples (issue 12: the three best were not enough) */
+	int cand[SS_TUBE_SAMPLES], nc = 0;
+	for (int k = 0; k < N; ++k)
+		if (f[k] <= f[(k + N - 1) % N] && f[k] <= f[(k + 1) % N])
+			cand[nc++] = k;
+	for (int i = 0; i < nc; ++i) /* sort by value */
+		for (int j = i + 1; j < nc; ++j)
+			if (f[cand[j]] < f[cand[i]]) {
+				int t = cand[i];
+				cand[i] = cand[j];
+				cand[j] = t;
+			}
+	double best = HUGE_VAL;
+	for (int i = 0; i < nc; ++i) {
+		double th;
+		memset(m.dir, 0, sizeof m.dir);
+		/* Brent on the fast distance (no dual polish: values up to ~1e-8 m high near long
+		 * edges), then one parabola through three precise values 1e-3 rad apart: f is
+		 * smooth at its local minima (a minimum of one smooth feature-pair branch), so the
+		 * vertex is good to ~1e-9 rad, i.e. ~1e-13 m in f. */
+		m.fast = 1;
+		double fv = brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-6, &th);
+		m.fast = 0;
+		const double hp = 1e-3;
+		double fm = merDist(&m, th - hp), fp = merDist(&m, th + hp), f0 = merDist(&m, th);
+		double den = fp - 2 * f0 + fm;
+		double thv = th;
+		if (den > 0 && fm > 0 && fp > 0 && f0 > 0) {
+			thv = th - 0.5 * hp * (fp - fm) / den;
+			if (fabs(thv - th) > hp)
+				thv = th;
+		}
+		if (thv != th) {
+			fv = merDist(&m, thv);
+			if (!(fv <= f0)) {
+				th = thv = th;
+				fv = merDist(&m, th);
+			}
+		} else {
+			fv = f0;
+		}
+		th = thv;
+		if (fv <= 0 || m.last.overlap)
+			return 0;
+		if (fv < best) {
+			best = fv;
+			ssPairRes_FromGjk(&m.last, S, &m.lastRect, r);
+		}
+	}
+	return 1;
+}
+
+static int tubeClear(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r, int wantDepth);
+
+/* S moved by s along n apart from T? */
+static int tubeApartAt(Ctx *c, const ssCvx *S, const Tube *T, const double n[3], double s)
+{
+	ssCvx m = *S;
+	for (int k = 0; k < 3; ++k)
+		m.p[k] += s * n[k];
+	PairRes r;
+	return tubeClear(c, &m, T, &r, 0);
+}
+
+/* Escape along unit n: the smallest s (bisection to 2e-11 m + 1e-9 s, apart side) with S + s n
+ * apart from T, searched up to cap; HUGE_VAL when still overlapping at cap. */
+static double escapeAlong(Ctx *c, const ssCvx *S, const Tube *T, const double n[3], double cap, double start)
+{
+	double lo = 0, hi = start;
+	if (hi > cap) hi = cap;
+	while (!tubeApartAt(c, S, T, n, hi)) {
+		if (hi >= cap)
+			return HUGE_VAL;
+		lo = hi;
+		hi = fmin(2 * hi, cap);
+	}
+	while (hi - lo > 2e-11 + 1e-9 * hi) {
+		double mid = 0.5 * (lo + hi);
+		if (tubeApartAt(c, S, T, n, mid))
+			hi = mid;
+		else
+			lo = mid;
+	}
+	return hi;
+}
+
+/* Penetration depth of S into the tube as the shortest escape: the smallest translation s
+ * along a candidate direction n after which the parts are apart (bisection on the exact
+ * apart test above, to 1e-12 m + 1e-10 s, keeping the apart side). Every such s is a real
+ * separating translation (>= the penetration depth, >= any point's depth), and along a
+ * direction with a component along the contact normal it tends to 0 at first touch:
+ * continuous through zero. Candidates: radially in and out at the azimuth of S's widest
+ * point, axially out either way, and for each tube rim circle reaching into S the escape
+ * of its deepest point (S's own surface normal there). Normal: from S to the tube. */
+static void escapeDepth(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
+{
+	double dirs[24][3];
+	int nd = 0;
+	double a[3] = {T->R[0][0], T->R[1][0], T->R[2][0]}, bestTh, u[3];
+	boreGmax(S, T, &bestTh);
+	for (int k = 0; k < 3; ++k)
+		u[k] = cos(bestTh) * T->R[k][1] + sin(bestTh) * T->R[k][2];
+	/* in the meridian plane of the widest point: radially in and out, axially either way and
+	 * the diagonals between (edge against edge at the tube's end) */
+	for (int q = 0; q < 8; ++q) {
+		double phi = 2 * SS_PI * q / 8, cr = cos(phi), ca = sin(phi);
+		for (int k = 0; k < 3; ++k)
+			dirs[nd][k] = -cr * u[k] + ca * a[k];
+		++nd;
+	}
+	double size = 2 * (hypot(T->ro, T->h) + hypot(fmax(S->a, S->b), S->h) + 1);
+	double sv[24];
+	int ord[24];
+	for (int i = 0; i < nd; ++i) {
+		sv[i] = escapeAlong(c, S, T, dirs[i], size, 1e-4);
+		ord[i] = i;
+	}
+	for (int i = 0; i < nd; ++i) /* by escape length */
+		for (int j = i + 1; j < nd; ++j)
+			if (sv[ord[j]] < sv[ord[i]]) {
+				int t = ord[i];
+				ord[i] = ord[j];
+				ord[j] = t;
+			}
+	double best = sv[ord[0]], bn[3];
+	memcpy(bn, dirs[ord[0]], sizeof bn);
+	/* then a pattern search over the direction from each of the two best candidates (the
+	 * escape has several local minima over directions: one per contact feature): four
+	 * neighbours at steps 0.2 rad down to 1e-4 rad; a neighbour only counts when it escapes
+	 * in less than the best so far (capped: cheap when it cannot) */
+	for (int st = 0; st < 1 && st < nd && best > 0 && best < HUGE_VAL; ++st) {
+		double cur = sv[ord[st]], cn[3];
+		if (!(cur < HUGE_VAL))
+			break;
+		memcpy(cn, dirs[ord[st]], sizeof cn);
+		for (double step = 0.2; step > 1e-3; step *= 0.5) {
+			for (int rep = 0; rep < 8; ++rep) {
+				/* tangent axes from the tube's frame (not the world's): frame-invariant */
+				double t1[3], t2[3], ref[3];
+				int axis = fabs(dot3(cn, a)) > 0.8 ? 1 : 0;
+				for (int k = 0; k < 3; ++k)
+					ref[k] = T->R[k][axis];
+				t1[0] = cn[1] * ref[2] - cn[2] * ref[1];
+				t1[1] = cn[2] * ref[0] - cn[0] * ref[2];
+				t1[2] = cn[0] * ref[1] - cn[1] * ref[0];
+				unitOr(t1, kUnitX);
+				t2[0] = cn[1] * t1[2] - cn[2] * t1[1];
+				t2[1] = cn[2] * t1[0] - cn[0] * t1[2];
+				t2[2] = cn[0] * t1[1] - cn[1] * t1[0];
+				int improved = 0;
+				double nb[3] = {0, 0, 0};
+				for (int q = 0; q < 4; ++q) {
+					double ca = q == 0 ? 1 : (q == 1 ? -1 : 0), sa = q == 2 ? 1 : (q == 3 ? -1 : 0), n[3];
+					for (int k = 0; k < 3; ++k)
+						n[k] = cn[k] + step * (ca * t1[k] + sa * t2[k]);
+					unitOr(n, kUnitX);
+					double s1 = escapeAlong(c, S, T, n, cur, 0.5 * cur);
+					if (s1 < cur) {
+						cur = s1;
+						memcpy(nb, n, sizeof nb);
+						improved = 1;
+					}
+				}
+				if (!improved)
+					break;
+				memcpy(cn, nb, sizeof cn);
+			}
+		}
+		if (cur < best) {
+			best = cur;
+			memcpy(bn, cn, sizeof bn);
+		}
+	}
+	if (best == HUGE_VAL)
+		best = 0;
+	double nST[3] = {-bn[0], -bn[1], -bn[2]}, sp[3], pos[3];
+	ssCvx_Support(S, nST, sp);
+	for (int k = 0; k < 3; ++k)
+		pos[k] = sp[k] - 0.5 * best * nST[k];
+	ssPairRes_FromDepth(best, nST, pos, r);
+}
+
+/* Clearance of convex S against tube T: 1 apart (r: exact distance, points, normal S -> T);
+ * 0 overlapping or touching (r: the depth when wantDepth, else only r->dist = 0). */
+static int tubeClear(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r, int wantDepth)
+{
+	int k = 0;
+	if (gTubeFastPaths) {
+		if (isRevolution(S))
+			k = sorTube(c, S, T, r);
+		else
+			k = cvxTubeBore(c, S, T, r);
+	}
+	if (k == 0)
+		k = tubeGeneral(c, S, T, r) ? 1 : 2;
+	if (k == 1)
+		return 1;
+	if (wantDepth)
+		escapeDepth(c, S, T, r);
+	else
+		r->dist = 0;
+	return 0;
+}
+
+void ssTube_ConvexClear(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r) { tubeClear(c, S, T, r, 1); }
+
+/* A wedge piece k of M around tube T containing its sector: inner chord at ri, outer face
+ * tangent to the circumscribed circle ro / cos(pi/M). */
+static void tubePiece(const Tube *T, int k, int M, ssCvx *w)
+{
+	memset(w, 0, sizeof *w);
+	w->kind = SS_CVX_POINTS;
+	double a0 = 2 * SS_PI * k / M, a1 = 2 * SS_PI * (k + 1) / M;
+	double roc = T->ro / cos(SS_PI / M);
+	int i = 0;
+	for (int ix = 0; ix < 2; ++ix)
+		for (int ia = 0; ia < 2; ++ia)
+			for (int ir = 0; ir < 2; ++ir) {
+				double x = ix ? T->h : -T->h, a = ia ? a1 : a0, r = ir ? roc : T->ri;
+				w->own[3 * i + 0] = x;
+				w->own[3 * i + 1] = r * cos(a);
+				w->own[3 * i + 2] = r * sin(a);
+				++i;
+			}
+	w->pts = w->own;
+	w->npts = 8;
+	ssCvx_SetPose(w, T->R, T->p);
+}
+
+void ssTube_TubeClear(Ctx *c, const Tube *A, const Tube *B, double cutoff, PairRes *r)
+{
+	r->dist = HUGE_VAL;
+	const int M = SS_TUBE_PIECES;
+	double bcB[3];
+	memcpy(bcB, B->p, sizeof bcB);
+	double rB = hypot(B->ro, B->h);
+	double roc = A->ro / cos(SS_PI / M);
+	double rP = sqrt(A->h * A->h + (roc - A->ri) * (roc - A->ri) + 4 * roc * roc * sin(SS_PI / M) * sin(SS_PI / M));
+	for (int k = 0; k < M; ++k) {
+		ssCvx w;
+		tubePiece(A, k, M, &w);
+		double cw[3];
+		ssCvx_Center(&w, cw);
+		double d[3] = {cw[0] - bcB[0], cw[1] - bcB[1], cw[2] - bcB[2]};
+		double lb = norm3(d) - rB - rP;
+		if (lb > r->dist || lb > cutoff)
+			continue;
+		PairRes t;
+		ssTube_ConvexClear(c, &w, B, &t);
+		if (t.dist < r->dist)
+			*r = t;
+	}
+}
