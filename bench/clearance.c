@@ -1,8 +1,11 @@
 /*
- * Clearance query cost: a nozzle (frustum) inside an inter-stage skirt (tube), the case the
- * tube's meridian search exists for. Prints microseconds per ssGeometry_Query for a few
- * poses (coaxial, offset, offset and tilted, nozzle leaving the skirt, in contact) and the
- * GJK / libccd calls per query.
+ * Clearance query cost (issue 12): CPU microseconds per ssGeometry_Query per shape pair and
+ * per path (the machine is shared: CPU time, not wall time, so a loaded machine does not
+ * inflate the figures), with the path counters of ssGeometryStats per query:
+ *   sor  solid of revolution against a tube, exact INNER/BEYOND class
+ *   bore other convex part against a tube, bore / beyond-end path
+ *   gen  GJK meridian search; dep escape depth (overlap); rim rim circle term values
+ * and the clearance's share of a paper_spring run.
  */
 #include <math.h>
 #include <stdio.h>
@@ -14,27 +17,22 @@
 #include "scenario/scenario.h"
 #include "sim/sim.h"
 
-static double now(void)
+static double cpuNow(void)
 {
 	struct timespec t;
-	clock_gettime(CLOCK_MONOTONIC, &t);
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
 	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
 }
 
-int main(void)
+typedef struct Case {
+	const char *name;
+	double pos[3], euler[3];
+} Case;
+
+/* one body pair: lower part a (at rest at the origin), upper part b at the cases' poses */
+static void runPair(const char *title, ssGeomPart a, ssGeomPart b, const Case *cases, int n)
 {
-	ssGeomPart parts[2];
-	memset(parts, 0, sizeof parts);
-	parts[0].name = (char *)"skirt";
-	parts[0].kind = SS_SHAPE_TUBE;
-	parts[0].dims[0] = 0.6;
-	parts[0].dims[1] = 0.62;
-	parts[0].dims[2] = 2.0;
-	parts[1].name = (char *)"nozzle";
-	parts[1].kind = SS_SHAPE_FRUSTUM;
-	parts[1].dims[0] = 0.45; /* exit (back) */
-	parts[1].dims[1] = 0.2;  /* throat side (front) */
-	parts[1].dims[2] = 0.8;
+	ssGeomPart parts[2] = {a, b};
 	ssBodyDef bodies[2];
 	memset(bodies, 0, sizeof bodies);
 	bodies[0].name = (char *)"lower";
@@ -48,31 +46,21 @@ int main(void)
 	s.path = (char *)"bench";
 	s.bodyCount = 2;
 	s.bodies = bodies;
-	ssContact_InitThread();
 	ssDiag d;
 	ssDiag_Init(&d);
 	ssGeometry *g = ssCreateGeometry(&s, &d);
 	ssDiag_Print(&d, stderr);
 	ssDiag_Free(&d);
 	if (!g)
-		return 1;
-	struct {
-		const char *name;
-		double pos[3], euler[3];
-	} cases[] = {
-		{"coaxial", {0.3, 0, 0}, {0, 0, 0}},
-		{"offset 3 cm", {0.3, 0.02, -0.0224}, {0, 0, 0}},
-		{"offset + tilt 0.05 rad", {0.3, 0.02, 0.01}, {0.1, 0.05, -0.03}},
-		{"half out of the skirt", {1.2, 0.02, 0.01}, {0.0, 0.02, 0.01}},
-		{"touching the wall (overlap)", {0.3, 0.16, 0.0}, {0, 0, 0}},
-	};
+		return;
+	printf("%s\n", title);
+	printf("  %-30s %10s %14s %6s %5s %5s %5s %5s %7s\n", "case", "us/query", "clearance[m]", "gjk", "sor", "bore", "gen",
+	       "dep", "rim");
 	double pos[2][3] = {{0, 0, 0}, {0, 0, 0}}, dcm[2][3][3];
 	memset(dcm, 0, sizeof dcm);
 	for (int k = 0; k < 3; ++k)
 		dcm[0][k][k] = 1;
-	printf("bench clearance: frustum (r 0.45/0.2 m, 0.8 m) inside tube (0.6/0.62 m, 2 m)\n");
-	printf("%-30s %12s %14s %8s %8s\n", "case", "us/query", "clearance[m]", "gjk/q", "ccd/q");
-	for (size_t c = 0; c < sizeof cases / sizeof cases[0]; ++c) {
+	for (int c = 0; c < n; ++c) {
 		double q[4];
 		ssQuat_FromEuler(cases[c].euler, q);
 		ssQuat_ToDcm(q, dcm[1]);
@@ -80,22 +68,75 @@ int main(void)
 		ssGeometryStats s0, s1;
 		ssGeometry_Stats(g, &s0);
 		ssClearance cl;
-		ssContact ct[8];
 		int reps = 0;
-		double t0 = now(), t1;
+		double t0 = cpuNow(), t1;
 		do {
-			for (int i = 0; i < 50; ++i)
-				ssGeometry_Query(g, (const double(*)[3])pos, (const double(*)[3][3])dcm, &cl, ct, 8);
-			reps += 50;
-			t1 = now();
-		} while (t1 - t0 < 0.3);
+			for (int i = 0; i < 10; ++i)
+				ssGeometry_Query(g, (const double(*)[3])pos, (const double(*)[3][3])dcm, &cl, NULL, 0);
+			reps += 10;
+			t1 = cpuNow();
+		} while (t1 - t0 < 0.2);
 		ssGeometry_Stats(g, &s1);
-		printf("%-30s %12.2f %14.9f %8.1f %8.1f\n", cases[c].name, 1e6 * (t1 - t0) / reps, cl.distance,
-		       (double)(s1.gjkCalls - s0.gjkCalls) / reps, (double)(s1.penetrationCalls - s0.penetrationCalls) / reps);
+		double r = reps;
+		printf("  %-30s %10.2f %14.9f %6.1f %5.1f %5.1f %5.1f %5.1f %7.1f\n", cases[c].name, 1e6 * (t1 - t0) / reps,
+		       cl.distance, (s1.gjkCalls - s0.gjkCalls) / r, (s1.tubeSor - s0.tubeSor) / r,
+		       (s1.tubeBore - s0.tubeBore) / r, (s1.tubeGeneral - s0.tubeGeneral) / r,
+		       (s1.tubeDepth - s0.tubeDepth) / r, (s1.rimEvals - s0.rimEvals) / r);
 	}
 	ssGeometry_Destroy(g);
+}
+
+static ssGeomPart part(ssShapeKind kind, double d0, double d1, double d2, const char *name)
+{
+	ssGeomPart p;
+	memset(&p, 0, sizeof p);
+	p.name = (char *)name;
+	p.kind = kind;
+	p.dims[0] = d0;
+	p.dims[1] = d1;
+	p.dims[2] = d2;
+	return p;
+}
+
+int main(void)
+{
+	ssContact_InitThread();
+	/* the paper's skirt (tube 0.6/0.62 m, 1 m) and nozzle (frustum 0.45/0.25 m, 0.9 m), the
+	 * nozzle centre at x along the skirt's axis (skirt from -0.5 to 0.5 m) */
+	ssGeomPart skirt = part(SS_SHAPE_TUBE, 0.6, 0.62, 1.0, "skirt");
+	const Case nozzle[] = {
+		{"inside, coaxial", {0.0, 0, 0}, {0, 0, 0}},
+		{"inside, offset 3 cm", {0.0, 0.02, -0.0224}, {0, 0, 0}},
+		{"inside, offset + tilt 0.05", {0.0, 0.02, 0.01}, {0.1, 0.05, -0.03}},
+		{"front past the end, tilt 0.01", {0.2, 0.01, 0.0}, {0.0, 0.01, 0.005}},
+		{"exit past the end, tilt 0.02", {0.8, 0.02, 0.01}, {0.0, 0.02, 0.01}},
+		{"all beyond the end, tilt 0.1", {1.3, 0.02, 0.01}, {0.0, 0.1, 0.05}},
+		{"outside the skirt (general)", {0.0, 1.3, 0.0}, {0, 0, 0}},
+		{"through the wall (depth)", {0.0, 0.16, 0.0}, {0, 0, 0}},
+	};
+	runPair("frustum nozzle (0.45/0.25 m, 0.9 m) against the tube skirt (0.6/0.62 m, 1 m)", skirt,
+	        part(SS_SHAPE_FRUSTUM, 0.45, 0.25, 0.9, "nozzle"), nozzle, (int)(sizeof nozzle / sizeof nozzle[0]));
+	const Case box[] = {
+		{"inside, offset + tilt 0.05", {0.0, 0.02, 0.01}, {0.1, 0.05, -0.03}},
+		{"all beyond the end, tilt 0.1", {1.0, 0.02, 0.01}, {0.0, 0.1, 0.05}},
+		{"outside the skirt (general)", {0.0, 1.2, 0.0}, {0, 0, 0}},
+		{"through the wall (depth)", {0.0, 0.3, 0.0}, {0, 0, 0}},
+	};
+	runPair("box (0.6 x 0.5 x 0.5 m) against the tube skirt", skirt, part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "box"), box,
+	        (int)(sizeof box / sizeof box[0]));
+	const Case conv[] = {
+		{"apart 0.1 m", {1.0, 0.05, 0.0}, {0.1, 0.05, 0.0}},
+		{"overlap", {0.85, 0.0, 0.0}, {0.0, 0.0, 0.0}},
+	};
+	runPair("cylinder (0.4 m, 1 m) against a frustum (0.45/0.25 m, 0.9 m)", part(SS_SHAPE_CYLINDER, 0.4, 1.0, 0, "cyl"),
+	        part(SS_SHAPE_FRUSTUM, 0.45, 0.25, 0.9, "nozzle"), conv, 2);
+	runPair("box (0.6 x 0.5 x 0.5 m) against a box", part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "a"),
+	        part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "b"), conv, 2);
+	const Case tt[] = {{"coaxial, apart 0.1 m", {1.1, 0.0, 0.0}, {0.0, 0.0, 0.0}}};
+	runPair("tube against tube (64 wedge pieces)", skirt, part(SS_SHAPE_TUBE, 0.5, 0.55, 1.0, "tube2"), tt, 1);
+
 	/* the clearance's share of a whole run: examples/paper_spring.yaml with its geometry,
-	 * against the same run with the geometry taken away (best of several, no recording) */
+	 * against the same run with the geometry taken away (CPU time, least of several) */
 	{
 		ssDiag d2;
 		ssDiag_Init(&d2);
@@ -107,9 +148,9 @@ int main(void)
 			ssRunOutcome out;
 			double tGeo = 1e30, tNo = 1e30;
 			for (int rep = 0; rep < 20; ++rep) {
-				double t0 = now();
+				double t0 = cpuNow();
 				ssSimulate(sc, &opt, NULL, &out, &d2);
-				tGeo = fmin(tGeo, now() - t0);
+				tGeo = fmin(tGeo, cpuNow() - t0);
 			}
 			int keep[SS_MAX_BODIES];
 			for (int b = 0; b < sc->bodyCount; ++b) {
@@ -117,12 +158,12 @@ int main(void)
 				sc->bodies[b].partCount = 0;
 			}
 			for (int rep = 0; rep < 20; ++rep) {
-				double t0 = now();
+				double t0 = cpuNow();
 				ssSimulate(sc, &opt, NULL, &out, &d2);
-				tNo = fmin(tNo, now() - t0);
+				tNo = fmin(tNo, cpuNow() - t0);
 			}
 			for (int b = 0; b < sc->bodyCount; ++b) sc->bodies[b].partCount = keep[b];
-			printf("paper_spring run: %.2f ms with geometry, %.2f ms without: clearance is %.0f %% of the run\n",
+			printf("paper_spring run (CPU): %.3f ms with geometry, %.3f ms without: clearance is %.0f %% of the run\n",
 			       tGeo * 1e3, tNo * 1e3, 100.0 * (tGeo - tNo) / tGeo);
 			ssScenario_Destroy(sc);
 		} else {

@@ -57,7 +57,7 @@ static inline double or_pointTube(const orTube *T, const double x[3])
 	double ex = dz > 0 ? dz : 0, er = din > dout ? din : dout;
 	if (er < 0)
 		er = 0;
-	return hypot(ex, er);
+	return sqrt(ex * ex + er * er); /* metres: no overflow; hypot costs several times more */
 }
 
 /* distance from (px, py) to the segment (ax, ay)-(bx, by) */
@@ -66,7 +66,8 @@ static inline double or_segDist(double px, double py, double ax, double ay, doub
 	double ex = bx - ax, ey = by - ay, l2 = ex * ex + ey * ey;
 	double t = l2 > 0 ? ((px - ax) * ex + (py - ay) * ey) / l2 : 0;
 	t = t < 0 ? 0 : (t > 1 ? 1 : t);
-	return hypot(px - ax - t * ex, py - ay - t * ey);
+	double qx = px - ax - t * ex, qy = py - ay - t * ey;
+	return sqrt(qx * qx + qy * qy);
 }
 
 /** Signed distance from world point x to the solid of revolution S (2-D, its trapezoid). */
@@ -85,7 +86,7 @@ static inline double or_pointSolid(const orSolid *S, const double x[3])
 
 /* Surface point of S: face 0 lateral (u in [-1, 1] along the axis), 1 back disc, 2 front disc
  * (u in [0, 1] radial fraction); v azimuth. */
-static inline void or_surf(const orSolid *S, int face, double u, double v, double x[3])
+static inline void or_surfCS(const orSolid *S, int face, double u, double cv, double sv, double x[3])
 {
 	double ax, r;
 	if (face == 0) {
@@ -95,9 +96,13 @@ static inline void or_surf(const orSolid *S, int face, double u, double v, doubl
 		ax = face == 1 ? -S->h : S->h;
 		r = u * (face == 1 ? S->rb : S->rf);
 	}
-	double l[3] = {ax, r * cos(v), r * sin(v)};
+	double l[3] = {ax, r * cv, r * sv};
 	for (int i = 0; i < 3; ++i)
 		x[i] = S->R[i][0] * l[0] + S->R[i][1] * l[1] + S->R[i][2] * l[2] + S->c[i];
+}
+static inline void or_surf(const orSolid *S, int face, double u, double v, double x[3])
+{
+	or_surfCS(S, face, u, cos(v), sin(v), x);
 }
 
 static inline double or_surfDist(const orSolid *S, const orTube *T, int face, double u, double v)
@@ -136,24 +141,44 @@ static inline double or_refine(const orSolid *S, const orTube *T, int face, doub
 }
 
 /* Min over S's surface of the signed point distance to T. *where (optional) receives the
- * minimising surface point. */
+ * minimising surface point. Every grid local minimum is refined, lowest first, unless its
+ * cell cannot hold a value below the best found: the point distance is 1-Lipschitz and a
+ * surface point moves at most `reach` (half the cell's diagonal on S, in metres) from its
+ * nearest grid node, so no value in the cell is below g - reach; a minimum whose grid value
+ * exceeds the best by more than 2 reach (the cells of a refined minimum's basin cover its
+ * neighbours) is skipped. */
 static inline double or_surfaceMin(const orSolid *S, const orTube *T, double where[3])
 {
 	enum { NV = 72, NU_SIDE = 16, NU_DISC = 6, MAXC = 24 };
+	static double cv[NV], sv[NV];
+	static int tab = 0;
+	if (!tab) { /* the tests are single-threaded */
+		for (int j = 0; j < NV; ++j) {
+			cv[j] = cos(j * (2 * 3.14159265358979323846 / NV));
+			sv[j] = sin(j * (2 * 3.14159265358979323846 / NV));
+		}
+		tab = 1;
+	}
 	double best = HUGE_VAL;
 	int bf = 0;
 	double bu = 0, bv = 0;
+	const double rmax = S->rb > S->rf ? S->rb : S->rf;
 	for (int face = 0; face < 3; ++face) {
 		int nu = face == 0 ? NU_SIDE : NU_DISC;
 		double ulo = face == 0 ? -1 : 0, dU = (1 - ulo) / (nu - 1), dV = 2 * 3.14159265358979323846 / NV;
+		double len = face == 0 ? sqrt(4 * S->h * S->h + (S->rf - S->rb) * (S->rf - S->rb)) : rmax;
+		double reach = 0.5 * sqrt((len * dU / (1 - ulo)) * (len * dU / (1 - ulo)) + (rmax * dV) * (rmax * dV));
 		static double g[NU_SIDE][NV];
 		for (int i = 0; i < nu; ++i)
-			for (int j = 0; j < NV; ++j)
-				g[i][j] = or_surfDist(S, T, face, ulo + i * dU, j * dV);
-		/* every grid local minimum (8 neighbours, wrap in v, clamp in u) is refined */
-		int nc = 0;
-		for (int i = 0; i < nu && nc < MAXC; ++i)
-			for (int j = 0; j < NV && nc < MAXC; ++j) {
+			for (int j = 0; j < NV; ++j) {
+				double x[3];
+				or_surfCS(S, face, ulo + i * dU, cv[j], sv[j], x);
+				g[i][j] = or_pointTube(T, x);
+			}
+		/* every grid local minimum (8 neighbours, wrap in v, clamp in u) */
+		int ci[NU_SIDE * NV], nc = 0;
+		for (int i = 0; i < nu; ++i)
+			for (int j = 0; j < NV; ++j) {
 				double f = g[i][j];
 				int isMin = 1;
 				for (int di = -1; di <= 1 && isMin; ++di)
@@ -164,18 +189,30 @@ static inline double or_surfaceMin(const orSolid *S, const orTube *T, double whe
 							break;
 						}
 					}
-				if (!isMin)
-					continue;
-				++nc;
-				double u = ulo + i * dU, v = j * dV;
-				f = or_refine(S, T, face, &u, &v, dU, dV, f);
-				if (f < best) {
-					best = f;
-					bf = face;
-					bu = u;
-					bv = v;
-				}
+				if (isMin)
+					ci[nc++] = i * NV + j;
 			}
+		for (int a = 1; a < nc; ++a) /* by grid value */
+			for (int b = a; b > 0 && g[ci[b] / NV][ci[b] % NV] < g[ci[b - 1] / NV][ci[b - 1] % NV]; --b) {
+				int t = ci[b];
+				ci[b] = ci[b - 1];
+				ci[b - 1] = t;
+			}
+		for (int k = 0, done = 0; k < nc && done < MAXC; ++k) {
+			int i = ci[k] / NV, j = ci[k] % NV;
+			double f = g[i][j];
+			if (f - 2 * reach > best)
+				break; /* sorted: no later minimum can beat best */
+			++done;
+			double u = ulo + i * dU, v = j * dV;
+			f = or_refine(S, T, face, &u, &v, dU, dV, f);
+			if (f < best) {
+				best = f;
+				bf = face;
+				bu = u;
+				bv = v;
+			}
+		}
 	}
 	if (where)
 		or_surf(S, bf, bu, bv, where);

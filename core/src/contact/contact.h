@@ -51,6 +51,12 @@ typedef struct ssGeometryStats {
 	long queries;
 	long gjkCalls;
 	long penetrationCalls;
+	/* appended by issue 12 (speed): how the convex-against-tube pairs were answered */
+	long tubeSor;     /**< solid of revolution, exact INNER/BEYOND class */
+	long tubeBore;    /**< other convex part, bore / beyond-end fast path */
+	long tubeGeneral; /**< the GJK meridian search */
+	long tubeDepth;   /**< overlapping: escape depth (each costs many apart tests) */
+	long rimEvals;    /**< rim circle term values (closed form or point GJK) */
 } ssGeometryStats;
 void ssGeometry_Stats(const ssGeometry *g, ssGeometryStats *out);
 

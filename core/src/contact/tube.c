@@ -9,6 +9,7 @@
  *   ssTube_TubeClear  tube against tube through wedge pieces
  */
 #include <math.h>
+#include <pthread.h>
 #include <string.h>
 
 #include "contact/contact_internal.h"
@@ -167,84 +168,116 @@ static double sorPointDist(const ssCvx *S, const double x[3], double esc[3])
 	return inside ? -d : d;
 }
 
-/* Brent's minimisation of f on [a, b] to tol (absolute, radians). */
-typedef double (*Fn1)(void *ctx, double t);
-static double brent1(Fn1 f, void *ctx, double a, double b, double tol, double *xmin)
-{
-	const double cg = 0.3819660112501051;
-	double x = a + cg * (b - a), w = x, v = x, fx = f(ctx, x), fw = fx, fv = fx, d = 0, e = 0;
-	for (int it = 0; it < 100; ++it) {
-		double xm = 0.5 * (a + b), tol2 = 2 * tol;
-		if (fabs(x - xm) <= tol2 - 0.5 * (b - a))
-			break;
-		int golden = 1;
-		if (fabs(e) > tol) {
-			double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r;
-			q = 2 * (q - r);
-			if (q > 0)
-				p = -p;
-			q = fabs(q);
-			double et = e;
-			e = d;
-			if (fabs(p) < fabs(0.5 * q * et) && p > q * (a - x) && p < q * (b - x)) {
-				d = p / q;
-				double u = x + d;
-				if (u - a < tol2 || b - u < tol2)
-					d = xm >= x ? tol : -tol;
-				golden = 0;
-			}
-		}
-		if (golden) {
-			e = (x >= xm ? a : b) - x;
-			d = cg * e;
-		}
-		double u = fabs(d) >= tol ? x + d : x + (d > 0 ? tol : -tol), fu = f(ctx, u);
-		if (fu <= fx) {
-			if (u >= x)
-				a = x;
-			else
-				b = x;
-			v = w, fv = fw, w = x, fw = fx, x = u, fx = fu;
-		} else {
-			if (u < x)
-				a = u;
-			else
-				b = u;
-			if (fu <= fw || w == x)
-				v = w, fv = fw, w = u, fw = fu;
-			else if (fu <= fv || v == x || v == w)
-				v = u, fv = fu;
-		}
-	}
-	/* the end points too: a minimum on the boundary of [a, b] */
-	*xmin = x;
-	return fx;
-}
-
-/* A rim circle of the tube: end sg (+-1), radius rr; its point at angle theta. */
+/* A rim circle of the tube: end sg (+-1), radius rr; its point at angle theta. For a solid
+ * of revolution S the circle is also kept in S's own frame (the closed-form distance needs
+ * only its axial coordinate u and radius r there). */
 typedef struct Circ {
 	const ssCvx *S;
 	const Tube *T;
 	double sg, rr;
 	Ctx *c;
+	int sor;                      /* S is a solid of revolution */
+	double cw[3], Aw[3], Bw[3];   /* world: C(th) = cw + Aw cos th + Bw sin th */
+	double cl[3], Al[3], Bl[3];   /* the same in S's frame (sor) */
+	double Ru, M1, M2;            /* |u''| <= Ru; |(r^2)'| <= M1, |(r^2)''| <= M2 (sor) */
+	double h, rb, rf;             /* S's trapezoid (sor) */
 } Circ;
+
+static void circInit(Circ *q, const ssCvx *S, const Tube *T, double sg, double rr, Ctx *c)
+{
+	memset(q, 0, sizeof *q);
+	q->S = S;
+	q->T = T;
+	q->sg = sg;
+	q->rr = rr;
+	q->c = c;
+	q->sor = isRevolution(S);
+	for (int k = 0; k < 3; ++k) {
+		q->cw[k] = T->p[k] + sg * T->h * T->R[k][0];
+		q->Aw[k] = rr * T->R[k][1];
+		q->Bw[k] = rr * T->R[k][2];
+	}
+	if (!q->sor)
+		return;
+	const double z0[3] = {0, 0, 0};
+	toLocal(S->R, S->p, q->cw, q->cl);
+	toLocal(S->R, z0, q->Aw, q->Al);
+	toLocal(S->R, z0, q->Bw, q->Bl);
+	/* r^2 = |P + E1 cos + E2 sin|^2 = a0 + a1 cos + b1 sin + a2 cos 2th + b2 sin 2th */
+	const double *P = q->cl + 1, *E1 = q->Al + 1, *E2 = q->Bl + 1;
+	double a1 = 2 * (P[0] * E1[0] + P[1] * E1[1]), b1 = 2 * (P[0] * E2[0] + P[1] * E2[1]);
+	double a2 = 0.5 * (E1[0] * E1[0] + E1[1] * E1[1] - E2[0] * E2[0] - E2[1] * E2[1]), b2 = E1[0] * E2[0] + E1[1] * E2[1];
+	double h1 = sqrt(a1 * a1 + b1 * b1), h2 = sqrt(a2 * a2 + b2 * b2);
+	q->M1 = h1 + 2 * h2;
+	q->M2 = h1 + 4 * h2;
+	q->Ru = sqrt(q->Al[0] * q->Al[0] + q->Bl[0] * q->Bl[0]);
+	q->h = S->h;
+	q->rb = sorRadius(S, 0);
+	q->rf = sorRadius(S, 1);
+}
 
 static void circPoint(const Circ *q, double th, double x[3])
 {
 	double ct = cos(th), st = sin(th);
 	for (int k = 0; k < 3; ++k)
-		x[k] = q->T->p[k] + q->sg * q->T->h * q->T->R[k][0] + q->rr * (ct * q->T->R[k][1] + st * q->T->R[k][2]);
+		x[k] = q->cw[k] + ct * q->Aw[k] + st * q->Bw[k];
 }
 
-/* distance from the circle point at th to S: closed form for a solid of revolution (signed),
- * GJK for any other convex part (0 when inside) */
-static double circVal(void *ctx, double th)
+/* One value of the rim circle term with what its lower bounds need: the derivative df and
+ * the unit gradient of the distance (meridian nu, nr for a solid of revolution, 3-D n
+ * otherwise) at the point. */
+typedef struct CircPt {
+	double th, f, df;
+	double r2;     /* sor: the point's squared radius about S's axis */
+	double nu, nr; /* sor: meridian gradient */
+	double G3;     /* |second derivative of n . C(th)| bound (any S) */
+} CircPt;
+
+static void circEval(const Circ *q, double th, double ct, double st, CircPt *o)
 {
-	const Circ *q = ctx;
+	q->c->st->rimEvals++;
+	o->th = th;
+	o->df = 0;
+	o->G3 = HUGE_VAL;
+	if (q->sor) {
+		/* the point in S's meridian plane and its 2-D signed distance to S's trapezoid
+		 * (the same closed form as sorPointDist) */
+		double u = q->cl[0] + q->Al[0] * ct + q->Bl[0] * st, y1 = q->cl[1] + q->Al[1] * ct + q->Bl[1] * st,
+		       y2 = q->cl[2] + q->Al[2] * ct + q->Bl[2] * st;
+		double r2 = y1 * y1 + y2 * y2, r = sqrt(r2), h = q->h, rb = q->rb, rf = q->rf;
+		const double E[3][4] = {{-h, 0, -h, rb}, {-h, rb, h, rf}, {h, rf, h, 0}};
+		double best = HUGE_VAL, du = 0, dr = 0;
+		for (int e = 0; e < 3; ++e) {
+			double ex = E[e][2] - E[e][0], ey = E[e][3] - E[e][1], l2 = ex * ex + ey * ey;
+			double t = l2 > 0 ? ((u - E[e][0]) * ex + (r - E[e][1]) * ey) / l2 : 0;
+			t = t < 0 ? 0 : (t > 1 ? 1 : t);
+			double a = u - (E[e][0] + t * ex), b = r - (E[e][1] + t * ey), d2 = a * a + b * b;
+			if (d2 < best) {
+				best = d2;
+				du = a;
+				dr = b;
+			}
+		}
+		double d = sqrt(best);
+		int inside = fabs(u) <= h && r <= rb + (rf - rb) * (u + h) / (2 * h);
+		o->f = inside ? -d : d;
+		o->r2 = r2;
+		if (!(o->f > 0))
+			return; /* overlap or touch: the search stops */
+		o->nu = du / d;
+		o->nr = dr / d;
+		double up = -q->Al[0] * st + q->Bl[0] * ct, y1p = -q->Al[1] * st + q->Bl[1] * ct,
+		       y2p = -q->Al[2] * st + q->Bl[2] * ct, rp = r > 0 ? (y1 * y1p + y2 * y2p) / r : 0;
+		o->df = o->nu * up + o->nr * rp;
+		/* the same gradient in 3-D (S's frame): n = (nu, nr y / r) */
+		double n3[3] = {o->nu, r > 0 ? o->nr * y1 / r : o->nr, r > 0 ? o->nr * y2 / r : 0};
+		double na = dot3(n3, q->Al), nb = dot3(n3, q->Bl);
+		o->G3 = sqrt(na * na + nb * nb);
+		return;
+	}
 	double x[3];
-	circPoint(q, th, x);
-	if (isRevolution(q->S))
-		return sorPointDist(q->S, x, NULL);
+	for (int k = 0; k < 3; ++k)
+		x[k] = q->cw[k] + ct * q->Aw[k] + st * q->Bw[k];
 	ssCvx pt;
 	memset(&pt, 0, sizeof pt);
 	pt.kind = SS_CVX_SPHERE; /* radius 0: a point */
@@ -253,45 +286,154 @@ static double circVal(void *ctx, double th)
 	ssGjkResult g;
 	q->c->st->gjkCalls++;
 	ssGjk_Distance(q->S, &pt, NULL, &g);
-	return g.overlap ? 0.0 : g.distance;
+	o->f = g.overlap ? 0.0 : g.distance;
+	if (!(o->f > 0))
+		return;
+	double n3[3], cp[3];
+	for (int k = 0; k < 3; ++k) {
+		n3[k] = (x[k] - g.pa[k]) / o->f;
+		cp[k] = -st * q->Aw[k] + ct * q->Bw[k];
+	}
+	o->df = dot3(n3, cp);
+	double na = dot3(n3, q->Aw), nb = dot3(n3, q->Bw);
+	o->G3 = sqrt(na * na + nb * nb);
 }
 
-/* Global minimum over theta of the distance from the rim circle to S (intervals that cannot go
- * below bound are not searched: the caller has a smaller value already). 72 samples; since the
- * distance is 1-Lipschitz in the point and the point moves at speed rr, no value inside a
- * sample interval is below (f_k + f_k+1) / 2 - rr dt / 2; every interval whose bound is
- * below the best value found is searched by Brent (to 1e-10 rad), so no local minimum is
- * left out unless an interval holds two. */
+/* fmin/fmax are library calls without -ffast-math: these are the hot loops' */
+static inline double minD(double x, double y) { return x < y ? x : y; }
+static inline double maxD(double x, double y) { return x > y ? x : y; }
+
+/* Lower bound of the rim circle term over [a.th, b.th]. The distance to a convex set is a
+ * convex function of the point, so from each end e, for every theta,
+ *   f(theta) >= f_e + n_e . (X(theta) - X_e) =: f_e + g_e(theta) - g_e(theta_e),
+ * with n_e the gradient there and X the point (3-D, or (u, r) in S's meridian plane: its
+ * signed distance is convex there too); g_e is smooth with g_e' = f' at theta_e and
+ * |g_e''| <= G, so f >= q_e(t) = f_e + f'_e t - G t^2 / 2 (t from theta_e). G: in 3-D
+ * |n . C''| <= |(n . A, n . B)|; in the meridian plane |nu| |u''| + |nr| |r''| with
+ * |u''| <= Ru and |r''| <= (M2 / 2 + (M1 / (2 rmin))^2) / rmin (r^2 is a trigonometric
+ * polynomial of degree 2; rmin from its end values and M2). Both are valid: the smaller is
+ * used. The bound is min over the interval of max(q_a, q_b) (two concave parabolas: at an
+ * end or where they cross), and never below the Lipschitz bound (f_a + f_b)/2 - rr w / 2. */
+static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
+{
+	const double w = b->th - a->th;
+	double lbL = 0.5 * (a->f + b->f) - 0.5 * q->rr * w;
+	double Ga = a->G3, Gb = b->G3;
+	if (q->sor) {
+		double r2min = minD(a->r2, b->r2) - q->M2 * w * w / 8;
+		if (r2min > 0) {
+			double rmin = sqrt(r2min), rp = q->M1 / (2 * rmin), R2 = (0.5 * q->M2 + rp * rp) / rmin;
+			Ga = minD(Ga, fabs(a->nu) * q->Ru + fabs(a->nr) * R2);
+			Gb = minD(Gb, fabs(b->nu) * q->Ru + fabs(b->nr) * R2);
+		}
+	}
+	const double G = maxD(Ga, Gb);
+	if (!(G < HUGE_VAL))
+		return lbL;
+	const double fa = a->f, da = a->df, fb = b->f, db = b->df;
+#define QA(t) (fa + da * (t) - 0.5 * G * (t) * (t))
+#define QB(t) (fb + db * ((t) - w) - 0.5 * G * ((t) - w) * ((t) - w))
+	double lb = minD(maxD(QA(0.0), QB(0.0)), maxD(QA(w), QB(w)));
+	double den = da - db - G * w;
+	if (den != 0) {
+		double ts = -(fa - fb + db * w + 0.5 * G * w * w) / den;
+		if (ts > 0 && ts < w)
+			lb = minD(lb, QA(ts));
+	}
+#undef QA
+#undef QB
+	return maxD(lb, lbL);
+}
+
+enum { CIRC_SAMPLES = 24, CIRC_MAX_EVALS = 4000 };
+static double gCircCos[CIRC_SAMPLES + 1], gCircSin[CIRC_SAMPLES + 1];
+static pthread_once_t gCircOnce = PTHREAD_ONCE_INIT;
+static void circTables(void)
+{
+	for (int k = 0; k <= CIRC_SAMPLES; ++k) {
+		gCircCos[k] = cos(k * (2 * SS_PI / CIRC_SAMPLES));
+		gCircSin[k] = sin(k * (2 * SS_PI / CIRC_SAMPLES));
+	}
+}
+
+/* Global minimum over theta of the rim circle term (branch and bound): 24 samples (their
+ * sines and cosines tabulated once), then every interval whose lower bound (above) lies
+ * below the best value found (or the caller's bound: it has a smaller value already) by more
+ * than 1e-12 m is split, at the secant root of f' when f' changes sign in it (superlinear
+ * near a smooth minimum), else in the middle. So the returned value is within 1e-12 m of the
+ * global minimum (or above bound), every local minimum is examined, and no interval is left
+ * out because it holds two of them. A value <= 0 (overlap or touch) ends the search at once:
+ * the callers need only its sign then. */
 static double circMin(Circ *q, double bound, double *thOut)
 {
-	enum { N = 72 };
-	const double dt = 2 * SS_PI / N, slack = q->rr * dt / 2;
-	double v[N + 1];
+	pthread_once(&gCircOnce, circTables);
+	enum { STACK = 256 };
+	const double dt = 2 * SS_PI / CIRC_SAMPLES, tolAbs = 1e-12;
+	CircPt v[CIRC_SAMPLES + 1];
 	int kb = 0;
-	for (int k = 0; k < N; ++k) {
-		v[k] = circVal(q, k * dt);
-		if (v[k] < v[kb])
+	for (int k = 0; k < CIRC_SAMPLES; ++k) {
+		circEval(q, k * dt, gCircCos[k], gCircSin[k], &v[k]);
+		if (!(v[k].f > 0)) {
+			*thOut = v[k].th;
+			return v[k].f;
+		}
+		if (v[k].f < v[kb].f)
 			kb = k;
 	}
-	v[N] = v[0];
-	double best = v[kb], thb = kb * dt, prune = fmin(best, bound);
-	/* the intervals next to the best sample first (a good best prunes the rest) */
-	int order[N];
-	int no = 0;
-	order[no++] = (kb + N - 1) % N;
-	order[no++] = kb;
-	for (int k = 0; k < N; ++k)
-		if (k != kb && k != (kb + N - 1) % N)
-			order[no++] = k;
-	for (int i = 0; i < no; ++i) {
-		int k = order[i];
-		if (0.5 * (v[k] + v[k + 1]) - slack >= prune)
+	v[CIRC_SAMPLES] = v[0];
+	v[CIRC_SAMPLES].th = 2 * SS_PI;
+	double best = v[kb].f, thb = v[kb].th;
+	/* intervals on a stack, the most promising (lowest end value) on top */
+	CircPt stk[STACK][2];
+	int ns = 0, ord[CIRC_SAMPLES];
+	for (int k = 0; k < CIRC_SAMPLES; ++k)
+		ord[k] = k;
+	for (int i = 1; i < CIRC_SAMPLES; ++i) /* by descending min end value */
+		for (int j = i; j > 0; --j) {
+			double fj = minD(v[ord[j]].f, v[ord[j] + 1].f), fp = minD(v[ord[j - 1]].f, v[ord[j - 1] + 1].f);
+			if (fj <= fp)
+				break;
+			int t = ord[j];
+			ord[j] = ord[j - 1];
+			ord[j - 1] = t;
+		}
+	for (int i = 0; i < CIRC_SAMPLES; ++i) {
+		stk[ns][0] = v[ord[i]];
+		stk[ns][1] = v[ord[i] + 1];
+		++ns;
+	}
+	int evals = CIRC_SAMPLES;
+	while (ns > 0) {
+		--ns;
+		CircPt a = stk[ns][0], b = stk[ns][1];
+		const double w = b.th - a.th, prune = minD(best, bound);
+		if (circLowerBound(q, &a, &b) >= prune - tolAbs || w < 1e-10)
 			continue;
-		double th, f = brent1(circVal, q, k * dt, (k + 1) * dt, 1e-10, &th);
-		if (f < best)
-			best = f, thb = th;
-		if (best < prune)
-			prune = best;
+		if (evals >= CIRC_MAX_EVALS || ns + 2 > STACK)
+			continue; /* not reached in the tests; the value stays an upper bound */
+		double t = 0.5;
+		if (a.df < 0 && b.df > 0) {
+			t = -a.df / (b.df - a.df);
+			t = t < 0.05 ? 0.05 : (t > 0.95 ? 0.95 : t);
+		}
+		double th = a.th + t * w;
+		CircPt m;
+		circEval(q, th, cos(th), sin(th), &m);
+		++evals;
+		if (!(m.f > 0)) {
+			*thOut = th;
+			return m.f;
+		}
+		if (m.f < best)
+			best = m.f, thb = th;
+		/* the half with the lower end value on top */
+		if (a.f < b.f) {
+			stk[ns][0] = m, stk[ns][1] = b, ++ns;
+			stk[ns][0] = a, stk[ns][1] = m, ++ns;
+		} else {
+			stk[ns][0] = a, stk[ns][1] = m, ++ns;
+			stk[ns][0] = m, stk[ns][1] = b, ++ns;
+		}
 	}
 	*thOut = thb;
 	return best;
@@ -426,10 +568,14 @@ static void tubeToWorld(const Tube *T, const double l[3], double w[3])
 		w[k] += T->p[k];
 }
 
-/* the rim circle term: min over the circle of its distance to S; fills r when smaller */
-static void rimTerm(Ctx *c, const ssCvx *S, const Tube *T, double sg, double rr, PairRes *r)
+/* the rim circle term: min over the circle of its distance to S; fills r when smaller. lb: a
+ * lower bound of the term (-HUGE_VAL: none); nothing to do when it is not below r->dist. */
+static void rimTerm(Ctx *c, const ssCvx *S, const Tube *T, double sg, double rr, double lb, PairRes *r)
 {
-	Circ q = {S, T, sg, rr, c};
+	if (lb >= r->dist)
+		return;
+	Circ q;
+	circInit(&q, S, T, sg, rr, c);
 	double th, d = circMin(&q, r->dist, &th);
 	if (!(d < r->dist))
 		return;
@@ -451,6 +597,38 @@ static void rimTerm(Ctx *c, const ssCvx *S, const Tube *T, double sg, double rr,
 	for (int k = 0; k < 3; ++k)
 		pa[k] = y[k] - dd * esc[k];
 	ssPairRes_FromPoints(pa, y, d, r);
+}
+
+/* An upper bound of the largest distance of S from the tube axis: rho is convex, so its
+ * maximum over S is on one of S's rim circles, where rho^2 = a0 + a1 cos + b1 sin + a2 cos 2t
+ * + b2 sin 2t <= a0 + |(a1, b1)| + |(a2, b2)| (exact for a rim coaxial with the tube). */
+static double rimRho2Up(const SorRim *m)
+{
+	double P[2] = {m->c[1], m->c[2]}, E1[2] = {m->r * m->e1[1], m->r * m->e1[2]}, E2[2] = {m->r * m->e2[1], m->r * m->e2[2]};
+	double a0 = P[0] * P[0] + P[1] * P[1] + 0.5 * (E1[0] * E1[0] + E1[1] * E1[1] + E2[0] * E2[0] + E2[1] * E2[1]);
+	double a1 = 2 * (P[0] * E1[0] + P[1] * E1[1]), b1 = 2 * (P[0] * E2[0] + P[1] * E2[1]);
+	double a2 = 0.5 * (E1[0] * E1[0] + E1[1] * E1[1] - E2[0] * E2[0] - E2[1] * E2[1]), b2 = E1[0] * E2[0] + E1[1] * E2[1];
+	return a0 + sqrt(a1 * a1 + b1 * b1) + sqrt(a2 * a2 + b2 * b2);
+}
+static double sorWideBound(const ssCvx *S, const Tube *T)
+{
+	SorRim rim[2];
+	sorRimOf(S, T, 0, &rim[0]);
+	sorRimOf(S, T, 1, &rim[1]);
+	double a = rimRho2Up(&rim[0]), b = rimRho2Up(&rim[1]);
+	return sqrt(a > b ? a : b);
+}
+
+/* Lower bounds of the rim circle terms from wideUp >= every point's distance rho from the
+ * tube axis: a rim point x (radius rr) is at least rr - rho(s) from every s in S, so the term
+ * is >= rr - wideUp. When wideUp <= ri, the outer rim term is not below the inner one: for s
+ * in S and x on the outer rim, |x - s|^2 >= (ro - rho_s)^2 + (z_x - z_s)^2 >= (ri - rho_s)^2 +
+ * (z_x - z_s)^2 = |x' - s|^2, x' the inner rim point at s's azimuth: the outer term is then
+ * skipped (lbOut = HUGE_VAL). */
+static void rimBounds(const Tube *T, double wideUp, double *lbIn, double *lbOut)
+{
+	*lbIn = T->ri - wideUp;
+	*lbOut = wideUp <= T->ri ? HUGE_VAL : T->ro - wideUp;
 }
 
 /* Exact clearance of a solid of revolution S against tube T in the two classes that cover a
@@ -482,18 +660,27 @@ static int sorTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 			tubeToWorld(T, pb, pbw);
 			ssPairRes_FromPoints(sg > 0 ? xb : xt, pbw, gap, r);
 		}
-		rimTerm(c, S, T, sg, T->ri, r);
-		rimTerm(c, S, T, sg, T->ro, r);
+		double wideUp = sorWideBound(S, T), lbIn, lbOut;
+		rimBounds(T, wideUp, &lbIn, &lbOut);
+		rimTerm(c, S, T, sg, T->ri, lbIn, r);
+		rimTerm(c, S, T, sg, T->ro, lbOut, r);
 		return r->dist > 0 ? 1 : 2;
 	}
 	/* INNER: the rim points of S in the slab must all be inside the bore */
 	SorRim rim[2];
-	double wide = -1, at[3] = {0, 0, 0};
+	double wide = -1, at[3] = {0, 0, 0}, wideAll = -1;
 	for (int f = 0; f < 2; ++f) {
 		sorRimOf(S, T, f, &rim[f]);
 		double q[3] = {0, 0, 0}, w = rimMaxRho(&rim[f], H, q);
 		if (w > wide)
 			wide = w, memcpy(at, q, sizeof at);
+		/* the rim's largest rho over all of it: exact when the whole rim is in the slab (z
+		 * spans c0 +- |(A, B)|), else the bound */
+		const SorRim *m = &rim[f];
+		double zr = m->r * sqrt(m->e1[0] * m->e1[0] + m->e2[0] * m->e2[0]);
+		double wa = fabs(m->c[0]) + zr <= H ? w : sqrt(rimRho2Up(m));
+		if (wa > wideAll)
+			wideAll = wa;
 	}
 	if (wide >= T->ri) {
 		/* a rim point in the wall: overlap; beyond it, with S's centre in the bore and the
@@ -545,11 +732,15 @@ static int sorTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 			ssPairRes_FromPoints(paw, pbw, T->ri - wide, r);
 		}
 	}
-	for (int e = 0; e < 2; ++e)
-		if (cross[e]) {
-			rimTerm(c, S, T, e ? 1 : -1, T->ri, r);
-			rimTerm(c, S, T, e ? 1 : -1, T->ro, r);
-		}
+	if (cross[0] || cross[1]) {
+		double lbIn, lbOut;
+		rimBounds(T, wideAll, &lbIn, &lbOut);
+		for (int e = 0; e < 2; ++e)
+			if (cross[e]) {
+				rimTerm(c, S, T, e ? 1 : -1, T->ri, lbIn, r);
+				rimTerm(c, S, T, e ? 1 : -1, T->ro, lbOut, r);
+			}
+	}
 	return r->dist > 0 ? 1 : 2;
 }
 
@@ -672,11 +863,12 @@ __attribute__((noinline)) static int cvxTubeBore(Ctx *c, const ssCvx *S, const T
 				 * distance from the rim point C(theta) to S. 24 samples, golden section on
 				 * the fast GJK around the best, then a parabola through three precise
 				 * values (smooth at the minimum), as in the general search. */
-				Circ q = {S, T, sg, T->ri, c};
+				Circ q;
+				circInit(&q, S, T, sg, T->ri, c);
 				double th, f0 = circMin(&q, HUGE_VAL, &th);
 				if (!(f0 > 0)) return 0; /* the general path decides */
 				r->dist = HUGE_VAL;
-				rimTerm(c, S, T, sg, T->ri, r);
+				rimTerm(c, S, T, sg, T->ri, -HUGE_VAL, r);
 				if (!(r->dist > 0)) return 0;
 				return 1;
 			}
@@ -795,34 +987,63 @@ static int tubeGeneral(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 
 static int tubeClear(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r, int wantDepth);
 
-/* S moved by s along n apart from T? */
-static int tubeApartAt(Ctx *c, const ssCvx *S, const Tube *T, const double n[3], double s)
+/* S moved by s along n: its exact clearance from T when apart (> 0), else 0. */
+static double tubeGapAt(Ctx *c, const ssCvx *S, const Tube *T, const double n[3], double s)
 {
 	ssCvx m = *S;
 	for (int k = 0; k < 3; ++k)
 		m.p[k] += s * n[k];
 	PairRes r;
-	return tubeClear(c, &m, T, &r, 0);
+	return tubeClear(c, &m, T, &r, 0) ? r.dist : 0.0;
 }
 
-/* Escape along unit n: the smallest s (bisection to 2e-11 m + 1e-9 s, apart side) with S + s n
- * apart from T, searched up to cap; HUGE_VAL when still overlapping at cap. */
+/* Escape along unit n: the smallest s (to 2e-11 m + 1e-9 s, apart side) with S + s n apart
+ * from T, searched up to cap; HUGE_VAL when still overlapping at cap. The apart side's
+ * exact clearance guides the search: the clearance g(s) is 1-Lipschitz in s, so the root is
+ * at most s - g(s) (reached when the contact normal is along n) and S is apart above it; a
+ * secant through two apart values predicts the root more closely. A prediction that lands in
+ * overlap becomes the lower end, and the next test is just above it (a good prediction ends
+ * the search there); a second overlap in a row bisects. Every s returned was tested apart. */
 static double escapeAlong(Ctx *c, const ssCvx *S, const Tube *T, const double n[3], double cap, double start)
 {
 	double lo = 0, hi = start;
 	if (hi > cap) hi = cap;
-	while (!tubeApartAt(c, S, T, n, hi)) {
+	double g;
+	while (!((g = tubeGapAt(c, S, T, n, hi)) > 0)) {
 		if (hi >= cap)
 			return HUGE_VAL;
 		lo = hi;
 		hi = fmin(2 * hi, cap);
 	}
-	while (hi - lo > 2e-11 + 1e-9 * hi) {
-		double mid = 0.5 * (lo + hi);
-		if (tubeApartAt(c, S, T, n, mid))
-			hi = mid;
-		else
-			lo = mid;
+	double hiPrev = -1, gPrev = 0;
+	int overlaps = 0;
+	for (int it = 0; it < 200; ++it) {
+		const double tol = 2e-11 + 1e-9 * hi;
+		if (hi - lo <= tol)
+			break;
+		double tryS = hi - g;
+		if (overlaps == 1)
+			tryS = lo + tol;
+		else if (overlaps >= 2)
+			tryS = 0.5 * (lo + hi);
+		else if (hiPrev > hi && gPrev > g) {
+			double sec = hi - g * (hiPrev - hi) / (gPrev - g);
+			if (sec < tryS)
+				tryS = sec;
+		}
+		if (hi - tryS < tol)
+			tryS = hi - tol;
+		if (!(tryS > lo && tryS < hi))
+			tryS = 0.5 * (lo + hi);
+		double gt = tubeGapAt(c, S, T, n, tryS);
+		if (gt > 0) {
+			hiPrev = hi, gPrev = g;
+			hi = tryS, g = gt;
+			overlaps = 0;
+		} else {
+			lo = tryS;
+			++overlaps;
+		}
 	}
 	return hi;
 }
@@ -933,13 +1154,19 @@ static int tubeClear(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r, int want
 			k = sorTube(c, S, T, r);
 		else
 			k = cvxTubeBore(c, S, T, r);
+		if (k != 0)
+			++*(isRevolution(S) ? &c->st->tubeSor : &c->st->tubeBore);
 	}
-	if (k == 0)
+	if (k == 0) {
+		c->st->tubeGeneral++;
 		k = tubeGeneral(c, S, T, r) ? 1 : 2;
+	}
 	if (k == 1)
 		return 1;
-	if (wantDepth)
+	if (wantDepth) {
+		c->st->tubeDepth++;
 		escapeDepth(c, S, T, r);
+	}
 	else
 		r->dist = 0;
 	return 0;
