@@ -23,6 +23,7 @@
 #define SS_TEST_SOR_ORACLE_H
 
 #include <math.h>
+#include <string.h>
 
 typedef struct orSolid {
 	double rb, rf, h;     /**< back radius (x = -h), front radius (x = +h), half length, m */
@@ -112,22 +113,41 @@ static inline double or_surfDist(const orSolid *S, const orTube *T, int face, do
 	return or_pointTube(T, x);
 }
 
-/* clamped compass search of f(face, u, v) from (u, v) with initial steps (du, dv) */
+/* clamped compass search of f(face, u, v) from (u, v) with initial steps (du, dv). The
+ * azimuth's cosine and sine are carried along by the angle-addition formulas (renormalised
+ * after each move; the half-step's by the half-angle formulas) instead of a sincos per
+ * trial point: the point stays on S's surface to ~1e-15 m. A move must gain 1e-14 m (the
+ * result is then within ~1e-14 m of the local minimum, far below ORACLE_TOL). */
 static inline double or_refine(const orSolid *S, const orTube *T, int face, double *u, double *v, double du,
                                double dv, double f)
 {
 	const double ulo = face == 0 ? -1 : 0, uhi = 1;
 	static const int dirs[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+	double cv = cos(*v), sv = sin(*v), cd = cos(dv), sd = sin(dv);
 	while (du > 1e-13 || dv > 1e-13) {
 		int moved = 0;
 		for (int k = 0; k < 8; ++k) {
 			double un = *u + dirs[k][0] * du, vn = *v + dirs[k][1] * dv;
 			un = un < ulo ? ulo : (un > uhi ? uhi : un);
-			double fn = or_surfDist(S, T, face, un, vn);
-			if (fn < f) {
+			double c = cv, sn = sv;
+			if (dirs[k][1]) {
+				double sgn = dirs[k][1];
+				c = cv * cd - sgn * sv * sd;
+				sn = sv * cd + sgn * cv * sd;
+			}
+			double x[3];
+			or_surfCS(S, face, un, c, sn, x);
+			double fn = or_pointTube(T, x);
+			/* a move must gain more than the evaluation's round-off (coordinates up to ~10 m:
+			 * ~1e-15 m): otherwise the search can wander on round-off noise at the smallest
+			 * steps for millions of moves (one near-touch pose took minutes) */
+			if (fn < f - 1e-14) {
 				f = fn;
 				*u = un;
 				*v = vn;
+				double nrm = 1 / sqrt(c * c + sn * sn);
+				cv = c * nrm;
+				sv = sn * nrm;
 				moved = 1;
 				break;
 			}
@@ -135,6 +155,9 @@ static inline double or_refine(const orSolid *S, const orTube *T, int face, doub
 		if (!moved) {
 			du *= 0.5;
 			dv *= 0.5;
+			double ch = sqrt(0.5 * (1 + cd)); /* cos(dv/2) for dv in (0, pi) */
+			sd = sd / (2 * ch);
+			cd = ch;
 		}
 	}
 	return f;
@@ -169,12 +192,44 @@ static inline double or_surfaceMin(const orSolid *S, const orTube *T, double whe
 		double len = face == 0 ? sqrt(4 * S->h * S->h + (S->rf - S->rb) * (S->rf - S->rb)) : rmax;
 		double reach = 0.5 * sqrt((len * dU / (1 - ulo)) * (len * dU / (1 - ulo)) + (rmax * dV) * (rmax * dV));
 		static double g[NU_SIDE][NV];
-		for (int i = 0; i < nu; ++i)
-			for (int j = 0; j < NV; ++j) {
-				double x[3];
-				or_surfCS(S, face, ulo + i * dU, cv[j], sv[j], x);
-				g[i][j] = or_pointTube(T, x);
+		/* the grid in the tube's frame directly: a surface point is l = (ax, r cos v, r sin v)
+		 * in S's frame, M l + t in T's (M = T.R^T S.R, t = T.R^T (S.c - T.c)); per azimuth
+		 * the columns' parts are shared by every ring */
+		double M[3][3], tv[3], dc[3] = {S->c[0] - T->c[0], S->c[1] - T->c[1], S->c[2] - T->c[2]};
+		for (int a = 0; a < 3; ++a) {
+			tv[a] = T->R[0][a] * dc[0] + T->R[1][a] * dc[1] + T->R[2][a] * dc[2];
+			for (int b2 = 0; b2 < 3; ++b2)
+				M[a][b2] = T->R[0][a] * S->R[0][b2] + T->R[1][a] * S->R[1][b2] + T->R[2][a] * S->R[2][b2];
+		}
+		double pc[3][NV];
+		for (int j = 0; j < NV; ++j)
+			for (int a = 0; a < 3; ++a)
+				pc[a][j] = M[a][1] * cv[j] + M[a][2] * sv[j];
+		for (int i = 0; i < nu; ++i) {
+			double uu = ulo + i * dU, ax, r;
+			if (face == 0) {
+				ax = uu * S->h;
+				r = S->rb + (S->rf - S->rb) * 0.5 * (uu + 1);
+			} else {
+				ax = face == 1 ? -S->h : S->h;
+				r = uu * (face == 1 ? S->rb : S->rf);
 			}
+			double az = M[0][0] * ax + tv[0], ay = M[1][0] * ax + tv[1], aw = M[2][0] * ax + tv[2];
+			for (int j = 0; j < NV; ++j) {
+				double z = az + r * pc[0][j], y = ay + r * pc[1][j], w = aw + r * pc[2][j];
+				double rho = sqrt(y * y + w * w);
+				double dz = fabs(z) - T->H, din = T->ri - rho, dout = rho - T->ro;
+				if (dz <= 0 && din <= 0 && dout <= 0) {
+					double m = dz > din ? dz : din;
+					g[i][j] = m > dout ? m : dout;
+				} else {
+					double ex = dz > 0 ? dz : 0, er = din > dout ? din : dout;
+					if (er < 0)
+						er = 0;
+					g[i][j] = sqrt(ex * ex + er * er);
+				}
+			}
+		}
 		/* every grid local minimum (8 neighbours, wrap in v, clamp in u) */
 		int ci[NU_SIDE * NV], nc = 0;
 		for (int i = 0; i < nu; ++i)
@@ -198,11 +253,28 @@ static inline double or_surfaceMin(const orSolid *S, const orTube *T, double whe
 				ci[b] = ci[b - 1];
 				ci[b - 1] = t;
 			}
+		static unsigned char refined[NU_SIDE][NV];
+		memset(refined, 0, sizeof refined);
 		for (int k = 0, done = 0; k < nc && done < MAXC; ++k) {
 			int i = ci[k] / NV, j = ci[k] % NV;
 			double f = g[i][j];
 			if (f - 2 * reach > best)
 				break; /* sorted: no later minimum can beat best */
+			/* a minimum next to a refined one lies on the same plateau or basin (a ring of
+			 * equal values around a nearly coaxial part): its refinement ends at the same
+			 * value */
+			int near = 0;
+			for (int di = -1; di <= 1 && !near; ++di)
+				for (int dj = -1; dj <= 1; ++dj) {
+					int ii = i + di, jj = (j + dj + NV) % NV;
+					if (ii >= 0 && ii < nu && refined[ii][jj]) {
+						near = 1;
+						break;
+					}
+				}
+			refined[i][j] = 1;
+			if (near)
+				continue;
 			++done;
 			double u = ulo + i * dU, v = j * dV;
 			f = or_refine(S, T, face, &u, &v, dU, dV, f);
@@ -219,41 +291,58 @@ static inline double or_surfaceMin(const orSolid *S, const orTube *T, double whe
 	return best;
 }
 
+/* signed distance to S of the point at angle t on the tube's rim circle (axial ax, radius r) */
+static inline double or_rimPoint(const orSolid *S, const orTube *T, double ax, double r, double ct, double st)
+{
+	double l[3] = {ax, r * ct, r * st}, x[3];
+	for (int i = 0; i < 3; ++i)
+		x[i] = T->R[i][0] * l[0] + T->R[i][1] * l[1] + T->R[i][2] * l[2] + T->c[i];
+	return or_pointSolid(S, x);
+}
+
 /** Deepest point of the tube's four rim circles inside S: max over them of -signed distance
- *  to S (a lower bound of the penetration depth; <= 0 when no rim point is inside S). */
+ *  to S (a lower bound of the penetration depth; <= 0 when no rim point is inside S). 240
+ *  samples (tabulated), then golden section around the best to ~1e-12 rad. */
 static inline double or_rimDepthInSolid(const orSolid *S, const orTube *T)
 {
+	enum { N = 240 };
+	static double tc[N], ts[N];
+	static int tab = 0;
+	if (!tab) {
+		for (int k = 0; k < N; ++k) {
+			tc[k] = cos(2 * 3.14159265358979323846 * k / N);
+			ts[k] = sin(2 * 3.14159265358979323846 * k / N);
+		}
+		tab = 1;
+	}
 	double best = -HUGE_VAL;
 	for (int e = 0; e < 4; ++e) {
 		double ax = (e & 1) ? T->H : -T->H, r = (e & 2) ? T->ro : T->ri;
-		enum { N = 240 };
-		double bt = 0, bd = -HUGE_VAL;
+		int kb = 0;
+		double bd = -HUGE_VAL;
 		for (int k = 0; k < N; ++k) {
-			double t = 2 * 3.14159265358979323846 * k / N, l[3] = {ax, r * cos(t), r * sin(t)}, x[3];
-			for (int i = 0; i < 3; ++i)
-				x[i] = T->R[i][0] * l[0] + T->R[i][1] * l[1] + T->R[i][2] * l[2] + T->c[i];
-			double d = -or_pointSolid(S, x);
+			double d = -or_rimPoint(S, T, ax, r, tc[k], ts[k]);
 			if (d > bd)
-				bd = d, bt = t;
+				bd = d, kb = k;
 		}
-		/* golden section around the best sample */
-		double lo = bt - 2 * 3.14159265358979323846 / N, hi = bt + 2 * 3.14159265358979323846 / N;
-		for (int it = 0; it < 60; ++it) {
-			double m1 = lo + 0.381966 * (hi - lo), m2 = hi - 0.381966 * (hi - lo), f[2];
-			for (int q = 0; q < 2; ++q) {
-				double t = q ? m2 : m1, l[3] = {ax, r * cos(t), r * sin(t)}, x[3];
-				for (int i = 0; i < 3; ++i)
-					x[i] = T->R[i][0] * l[0] + T->R[i][1] * l[1] + T->R[i][2] * l[2] + T->c[i];
-				f[q] = -or_pointSolid(S, x);
+		const double gr = 0.381966011250105;
+		double lo = 2 * 3.14159265358979323846 * (kb - 1) / N, hi = 2 * 3.14159265358979323846 * (kb + 1) / N;
+		double m1 = lo + gr * (hi - lo), m2 = hi - gr * (hi - lo);
+		double f1 = -or_rimPoint(S, T, ax, r, cos(m1), sin(m1)), f2 = -or_rimPoint(S, T, ax, r, cos(m2), sin(m2));
+		for (int it = 0; it < 55; ++it) {
+			if (f1 > f2) {
+				hi = m2, m2 = m1, f2 = f1;
+				m1 = lo + gr * (hi - lo);
+				f1 = -or_rimPoint(S, T, ax, r, cos(m1), sin(m1));
+			} else {
+				lo = m1, m1 = m2, f1 = f2;
+				m2 = hi - gr * (hi - lo);
+				f2 = -or_rimPoint(S, T, ax, r, cos(m2), sin(m2));
 			}
-			if (f[0] > f[1])
-				hi = m2;
-			else
-				lo = m1;
-			if (f[0] > bd)
-				bd = f[0];
-			if (f[1] > bd)
-				bd = f[1];
+			if (f1 > bd)
+				bd = f1;
+			if (f2 > bd)
+				bd = f2;
 		}
 		if (bd > best)
 			best = bd;
