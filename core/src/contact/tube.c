@@ -860,9 +860,10 @@ __attribute__((noinline)) static int cvxTubeBore(Ctx *c, const ssCvx *S, const T
 			if (zWide - zNear > 1e-12 * (1.0 + fabs(zWide))) {
 				/* tilted: the nearest material is still the inner rim (S is wholly beyond
 				 * the end and inside the bore's radius), so dist = min over theta of the
-				 * distance from the rim point C(theta) to S. 24 samples, golden section on
-				 * the fast GJK around the best, then a parabola through three precise
-				 * values (smooth at the minimum), as in the general search. */
+				 * distance from the rim point C(theta) to S: the rim circle term (circMin,
+				 * point-to-convex GJK per value). The first search only tells overlap from
+				 * apart; rimTerm repeats it to fill the points (a box beyond the end is rare
+				 * in the examples: not worth sharing the two). */
 				Circ q;
 				circInit(&q, S, T, sg, T->ri, c);
 				double th, f0 = circMin(&q, HUGE_VAL, &th);
