@@ -15,3 +15,10 @@ foreach(t guided latch friction latch_after)
   target_compile_definitions(constraints_${t} PRIVATE SS_CTEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
   add_dependencies(constraints_${t} ctest_load)
 endforeach()
+
+# hinge and ball_joint (issue 15): rigid rotation about the hinge against the closed form,
+# release at the angle limit located to 1e-9 s, momentum kept through the release.
+ss_add_test(constraints_hinge SOURCES test_hinge.c e2e_common.c TIMEOUT 120)
+target_include_directories(constraints_hinge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(constraints_hinge PRIVATE SS_CTEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(constraints_hinge ctest_load)

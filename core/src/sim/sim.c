@@ -1075,6 +1075,20 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 	if (sim->channelCount > 0 && sim->opt->recordChannels) {
 		memset(sim->channels, 0, sizeof(double) * (size_t)sim->channelCount);
 		if (evaluatePlugins(sim, t, y, sim->scratchRates, sim->channels) != 0) return -1;
+		/* constraint reactions as channels (hinge, ball_joint): the multipliers of the
+		 * derivative evaluated at this sample above are handed to constraintForces once more,
+		 * now with the channels; what it might add to the wrenches is not used any more */
+		for (int i = 0; i < sim->instanceCount; ++i) {
+			Instance *in = &sim->inst[i];
+			if (in->rowsNow <= 0 || !HAS_MODEL_FIELD(in->vt, constraintForces) || !in->vt->constraintForces) continue;
+			ssEvalContext ctx;
+			fillContext(sim, in, &ctx, t, y, sim->scratchRates, sim->channels);
+			if (in->vt->constraintForces(in->handle, &ctx, sim->lambda + in->rowStart, in->rowsNow) < 0) {
+				snprintf(sim->failure, sizeof sim->failure,
+				         "plugin instance '%s' failed in constraintForces at t = %.9g s", in->use->name, t);
+				return -1;
+			}
+		}
 	}
 	int c = 0;
 	double *row = h->row;

@@ -1,0 +1,1 @@
+stagesep_add_plugin(aero SOURCES aero.c)
