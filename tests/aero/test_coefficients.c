@@ -257,7 +257,23 @@ static void testProximity(void)
 	double dCN = 0.7875, q = ch[CHQ], S = 3.0, L = 2.0;
 	near("proximity: Fz = -q S (CN + dCN), dCN hand-computed 0.7875", w[0].force[2], -q * S * (0.05 + dCN), 1e-12);
 	near("proximity: My = q S L dCm", w[0].moment[1], q * S * L * -dCN, 1e-12);
+	/* the azimuth is periodic: the other body a hair below azimuth 0 (-1e-13 rad) is at 0 in a
+	 * table over [0, 90] deg, not at 360 deg outside it; at -90 deg (= 270 deg) it is outside
+	 * the table and refused */
+	b[1].position[1] = 1.5;
+	b[1].position[2] = -1.5e-13;
+	int rc0 = fh_eval(&f, 0.0, b, NULL, NULL, w, ch);
+	printf("%s azimuth -1e-13 rad inside a [0, 90] deg table (rc %d)\n", rc0 == 0 ? "ok  " : "FAIL", rc0);
+	if (rc0 != 0) failures++;
+	near("azimuth -1e-13 rad taken as 0", ch[9], 0.0, 1e-9);
+	b[1].position[1] = 0.0;
+	b[1].position[2] = -1.5;
+	rc0 = fh_eval(&f, 0.0, b, NULL, NULL, w, ch);
+	printf("%s azimuth -90 deg outside a [0, 90] deg table refused (rc %d)\n", rc0 != 0 ? "ok  " : "FAIL", rc0);
+	if (rc0 == 0) failures++;
 	/* beyond dr = 3: refused */
+	b[1].position[1] = 1.5 * cos(FH_PI / 6);
+	b[1].position[2] = 1.5 * sin(FH_PI / 6);
 	b[1].position[1] = 4.0;
 	int rc = fh_eval(&f, 0.0, b, NULL, NULL, w, ch);
 	printf("%s radial offset outside [1, 3] m refused (rc %d)\n", rc != 0 ? "ok  " : "FAIL", rc);

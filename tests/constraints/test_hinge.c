@@ -309,9 +309,55 @@ static void testMomentum(void)
 	}
 }
 
+/* two halves on symmetric hinges reach their angle limits at the same instant: both must
+ * release (the core's event search keeps the earliest crossing of a step; the other one,
+ * crossing at the same time, fires with it) */
+static const char kSymmetric[] =
+	"name: hinge_symmetric\n"
+	"plugin_paths: [test_plugins]\n"
+	"time: {end: 1.5 s, output_step: 1 ms}\n"
+	"integrator: {plugin: dopri5, rtol: 1e-11, atol: 1e-13}\n"
+	"bodies:\n"
+	"  - name: stage\n"
+	"    mass: 3000 kg\n"
+	"    inertia: {Ix: 1500 kg m^2, Iy: 6000 kg m^2, Iz: 6000 kg m^2, Ixy: 0, Ixz: 0, Iyz: 0}\n"
+	"    initial: {position: [0, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [0, 0, 0]}\n"
+	"  - name: half_p\n"
+	"    mass: 300 kg\n"
+	"    inertia: {Ix: 100 kg m^2, Iy: 676 kg m^2, Iz: 576 kg m^2, Ixy: 0, Ixz: 0, Iyz: 0}\n"
+	"    initial: {position: [0, 1.25 m, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [0, 0, 0]}\n"
+	"  - name: half_m\n"
+	"    mass: 300 kg\n"
+	"    inertia: {Ix: 100 kg m^2, Iy: 676 kg m^2, Iz: 576 kg m^2, Ixy: 0, Ixz: 0, Iyz: 0}\n"
+	"    initial: {position: [0, -1.25 m, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [0, 0, 0]}\n"
+	"mechanisms:\n"
+	"  - {plugin: hinge, name: hinge_p, body_a: stage, body_b: half_p, point_a: [-2.4 m, 1.25 m, 0],\n"
+	"     point_b: [-2.4 m, 0, 0], axis: [0, 0, 1], angle_limit: 30 deg}\n"
+	"  - {plugin: hinge, name: hinge_m, body_a: stage, body_b: half_m, point_a: [-2.4 m, -1.25 m, 0],\n"
+	"     point_b: [-2.4 m, 0, 0], axis: [0, 0, -1], angle_limit: 30 deg}\n"
+	"forces:\n"
+	"  - {plugin: ctest_load, name: push_p, body: half_p, moment: [0, 0, 1500 N m]}\n"
+	"  - {plugin: ctest_load, name: push_m, body: half_m, moment: [0, 0, -1500 N m]}\n";
+
+static void testSymmetric(void)
+{
+	ctRun r;
+	if (ct_run_yaml("hinge_symmetric.yaml", kSymmetric, &r) != 0) {
+		failures++;
+		return;
+	}
+	double tp = ct_val(&r, r.rows - 1, ct_col(&r, "hinge_p.release_time"));
+	double tm = ct_val(&r, r.rows - 1, ct_col(&r, "hinge_m.release_time"));
+	printf("symmetric hinges: released at %.12g s and %.12g s\n", tp, tm);
+	check(tp > 0 && tm > 0, "both symmetric hinges released (%.6g s, %.6g s)", tp, tm);
+	check(fabs(tp - tm) <= 1e-9, "|release time difference| %.3g s (tol %.0e)", fabs(tp - tm), 1e-9);
+	ct_run_free(&r);
+}
+
 int main(void)
 {
 	testRotation();
 	testMomentum();
+	testSymmetric();
 	return failures ? 1 : 0;
 }

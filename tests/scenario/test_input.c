@@ -283,21 +283,21 @@ static void test_duplicate_key_hashed(void **state)
 static void test_body_count_limit(void **state)
 {
 	(void)state;
-	char text[4096];
+	char text[8192];
 	int n = snprintf(text, sizeof text, "time: {end: 1 s}\nbodies:\n");
-	for (int i = 0; i < 9; ++i)
+	for (int i = 0; i < 33; ++i)
 		n += snprintf(text + n, sizeof text - (size_t)n,
 		              "  - {name: b%d, mass: 1, inertia: {Ix: 1, Iy: 1, Iz: 1}, initial: {position: [%d, 0, 0]}}\n", i,
 		              10 * i);
 	writeText("nine.yaml", text);
 	char *out;
-	/* validate and run agree: exit 2 (bad input), the ninth body located (line 11) */
+	/* validate and run agree: exit 2 (bad input), the 33rd body located (line 35) */
 	int rc = runTool(60, "validate nine.yaml", &out);
-	if (rc != 2 || !strstr(out, "nine.yaml:11:5: error: bodies: 9 bodies: a scenario has at most 8"))
+	if (rc != 2 || !strstr(out, "nine.yaml:35:5: error: bodies: 33 bodies: a scenario has at most 32"))
 		fail_msg("validate: exit %d\n%s", rc, out);
 	free(out);
 	rc = runTool(60, "run nine.yaml -q -o nine_run", &out);
-	if (rc != 2 || !strstr(out, "nine.yaml:11:5:")) fail_msg("run: exit %d\n%s", rc, out);
+	if (rc != 2 || !strstr(out, "nine.yaml:35:5:")) fail_msg("run: exit %d\n%s", rc, out);
 	free(out);
 }
 

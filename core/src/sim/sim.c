@@ -1768,8 +1768,34 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 						if (in->vt->onEvent(in->handle, fired - in->eventOffset, &ctx) == SS_EVENT_STOP) stopped = 1;
 					}
 				}
+				/* Plugin events that crossed together with the fired one (the hinges of a
+				 * symmetric fairing reaching their limits at once, two joints released at one
+				 * t_release): the search above keeps only the earliest, and at the restart the
+				 * others' g would already be 0 or across, so they would never fire. Each plugin
+				 * event whose sign at t differs from the step start's (sim.gPrev still holds
+				 * those) fires here too, in index order. */
+				computeEvents(&sim, t, y, sim.g);
+				memcpy(sim.gScratch, sim.gPrev, sizeof(double) * (size_t)sim.eventCount);
+				for (int e = 0; e < sim.eventCount; ++e) {
+					int s0 = sgn(sim.gScratch[e]);
+					if (e == fired || e == sim.clearanceEvent || s0 == 0 || sgn(sim.g[e]) == s0) continue;
+					for (int i = 0; i < sim.instanceCount; ++i) {
+						Instance *in = &sim.inst[i];
+						if (e < in->eventOffset || e >= in->eventOffset + in->info.eventCount) continue;
+						if (in->isMechanism) lastMechanismEvent = t;
+						if (in->vt->onEvent) {
+							ssEvalContext ctx;
+							fillContext(&sim, in, &ctx, t, y, NULL, NULL);
+							if (in->vt->onEvent(in->handle, e - in->eventOffset, &ctx) == SS_EVENT_STOP) stopped = 1;
+						}
+					}
+				}
 			}
 			computeEvents(&sim, t, y, sim.gPrev);
+			if (fired != sim.clearanceEvent)
+				for (int e = 0; e < sim.eventCount; ++e) /* a simultaneous one exactly at 0: on its new side */
+					if (e != sim.clearanceEvent && sim.gPrev[e] == 0.0 && sgn(sim.gScratch[e]) != 0)
+						sim.gPrev[e] = -sgn(sim.gScratch[e]) * DBL_MIN;
 			if (sim.geom) {
 				prevClearance = sim.clearance.distance;
 				trackClearance(&sim, t, out);

@@ -9,7 +9,7 @@
 
 #include "scenario/scenario.h"
 
-#define SS_MAX_BODIES 8
+#define SS_MAX_BODIES 32 /* the run state is sized by it; issue 15 asks for at least 16 */
 #define SS_MAX_REQUIREMENTS 32
 
 /** Final state of one body: the 12 reported states. */

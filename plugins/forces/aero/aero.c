@@ -25,8 +25,8 @@
  * Proximity increments: the position of the point proximity_other_point of body
  * proximity_body relative to this body's point proximity_point, in this body's axes,
  * d_B = C^T (p_other - p_this): axial offset dx = d_B.x, radial offset dr = |(d_B.y, d_B.z)|,
- * azimuth az = atan2(d_B.z, d_B.y) (from body y towards z, docs/mechanisms.md), in (-pi, pi],
- * or in [0, 2 pi) when every azimuth of the table is >= 0.
+ * azimuth az = atan2(d_B.z, d_B.y) (from body y towards z, docs/mechanisms.md), taken modulo
+ * 2 pi into the table's azimuth range (so tables over [0, 360) or (-180, 180] deg both work).
  *
  * Tables are full grids interpolated multilinearly (grid.h); outside a table the run stops
  * with a message unless clamp is true (then the edge value is held).
@@ -170,7 +170,6 @@ typedef struct ssAero {
 	int follow;
 	int proxBody;
 	ssGrid prox;
-	int proxPositiveAz;
 	double proxPoint[3], proxOther[3];
 } ssAero;
 
@@ -275,7 +274,6 @@ static void *aero_create(const ssInstanceConfig *cfg, const ssHost *host, ssInst
 			return NULL;
 		}
 		a->proxBody = pb;
-		a->proxPositiveAz = a->prox.axis[2][0] >= 0.0;
 	}
 	info->stateCount = 0;
 	info->eventCount = 0;
@@ -301,6 +299,28 @@ static int aero_table_failure(const ssAero *a, const char *table, const char *co
 	         t, names[d], x[d], table, g->axis[d][0], g->axis[d][g->n[d] - 1]);
 	aero_log(a, msg);
 	return 1;
+}
+
+/* The azimuth is periodic: of az and az +- 2 pi, the one inside the table's azimuth range
+ * (so a table over [0, 360) deg and one over (-180, 180] both work, and -1e-17 rad is 0,
+ * not 360 deg); when none is inside, the one nearest to the range, snapped onto it when it is
+ * within 1e-9 rad (rounding). */
+static double aero_azimuth_in_table(const ssGrid *g, double az)
+{
+	const double twoPi = 2.0 * 3.14159265358979323846;
+	if (g->n[2] < 2) return az;
+	double lo = g->axis[2][0], hi = g->axis[2][g->n[2] - 1], best = az, bestOut = HUGE_VAL;
+	for (int k = -1; k <= 1; ++k) {
+		double c = az + k * twoPi;
+		double out = c < lo ? lo - c : (c > hi ? c - hi : 0.0);
+		if (out < bestOut) {
+			bestOut = out;
+			best = c;
+		}
+	}
+	/* rounding: a neighbour exactly at a table edge (the core at 0 deg) computes to +-1e-17 */
+	if (bestOut > 0.0 && bestOut <= 1e-9) best = best < lo ? lo : hi;
+	return best;
 }
 
 static int aero_evaluate(void *instance, const ssEvalContext *ctx)
@@ -350,7 +370,7 @@ static int aero_evaluate(void *instance, const ssEvalContext *ctx)
 		px[0] = dB[0];
 		px[1] = sqrt(dB[1] * dB[1] + dB[2] * dB[2]);
 		px[2] = px[1] > 0.0 ? atan2(dB[2], dB[1]) : 0.0;
-		if (a->proxPositiveAz && px[2] < 0.0) px[2] += 2.0 * 3.14159265358979323846;
+		px[2] = aero_azimuth_in_table(&a->prox, px[2]);
 		double v[6];
 		int r = ssGrid_Eval(&a->prox, px, a->clamp, v);
 		if (r) return aero_table_failure(a, "proximity_increments", kProxNames, &a->prox, r - 1, px, ctx->t);
