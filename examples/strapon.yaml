@@ -23,8 +23,8 @@
 #   tail (-5 m), thrusting straight outward (cant 90 deg in the radial plane; azimuth 0 on
 #   booster_1 = its +y, 180 deg on booster_2 = its -y), 4000 N s over 0.5 s (8 kN each):
 #   16 kN on 3 t is 5.3 m/s^2, about 2.7 m/s outward at burn-out. Fired at 5 ms.
-# Aero (docs/aerodynamics.md): Mach 3 at 42 km (US 1976: a = 321.8 m/s, rho = 3.3e-3 kg/m^3)
-#   is V = 965 m/s and q = 1.5 kPa. E moves at `velocity` = [965 m/s, 0, 0] through still
+# Aero (docs/aerodynamics.md): Mach 3 at 42 km (US 1976: a = 320.7 m/s, rho = 3.0e-3 kg/m^3)
+#   is V = 965 m/s and q = 1.39 kPa (1.14 kPa at 1.5 s: the vehicle climbs 1.2 km meanwhile). E moves at `velocity` = [965 m/s, 0, 0] through still
 #   air; the flight-path angle is 60 deg, so up = [sin 60, 0, -cos 60]. Core: CA = 0.5 on
 #   its 7.07 m^2 section. Boosters: a Mach-alpha-beta table (strapon_booster_aero.csv,
 #   slender-body CN, stable Cm) and interference increments in the core's position
