@@ -249,6 +249,59 @@ static int run(const char *cmd)
 	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
+/* --campaign: a campaign of the analytic case (tolerances of 5-10 %, v = s0 sqrt(K/mu)
+ * nearly linear over them) is explained by the budget; a made-up campaign whose speed spreads
+ * three times the linear spread is not; a campaign of another scenario is refused. */
+static void campaignCase(void)
+{
+	char cmd[2048];
+	/* N = 200: the campaign's sd is known to 1.96/sqrt(2 x 199) = 10 % (95 %); the linear
+	 * spread differs from the true one by the curvature of sqrt over 3 sigma of 5-10 %
+	 * tolerances, about 1 %, so the verdict "explained" cannot flip by chance */
+	snprintf(cmd, sizeof cmd, "rm -rf sens_mc && \"%s\" mc analytic_springs.yaml -n 200 -j 2 -o sens_mc "
+	         "> /dev/null 2>&1 && \"%s\" sensitivity analytic_springs.yaml -o sens_cmp --no-plot "
+	         "--outcome rel.final_speed --campaign sens_mc > sens_cmp.txt", SS_TOOL, SS_TOOL);
+	CHECK(run(cmd) == 0, "sensitivity --campaign exits 0");
+	CHECK(run("grep -q 'rel.final_speed .* explained: the linear spread' sens_cmp.txt") == 0,
+	      "the linear budget explains the analytic campaign");
+	CHECK(run("grep -q 'Campaign .sens_mc.: 200 runs' sens_cmp/report.md") == 0, "verdict in report.md");
+	/* a campaign three times wider than the budget's spread: rel.final_speed alternating
+	 * v +- 3 x linear sd (sd of the column: 3 x linear sd x sqrt(N/(N-1))) */
+	FILE *f = fopen("sens_cmp/budget.csv", "r");
+	double total = NAN;
+	if (f) {
+		char line[2048];
+		while (fgets(line, sizeof line, f))
+			if (strstr(line, ",TOTAL,")) {
+				/* the 13th field: contribution (the total) */
+				char *p = line;
+				for (int k = 0; k < 12 && p; ++k) p = strchr(p + 1, ',');
+				if (p) total = strtod(p + 1, NULL);
+			}
+		fclose(f);
+	}
+	CHECK(isfinite(total) && total > 0, "total read from budget.csv (%g)", total);
+	double linearSd = total / 3.0; /* every tolerance at 3 sigma, no group: total = 3 linear sd */
+	CHECK(run("rm -rf sens_fake && mkdir sens_fake") == 0, "fake campaign folder");
+	f = fopen("sens_fake/runs.csv", "w");
+	if (f) {
+		fprintf(f, "index,status,rel.final_speed[m/s]\n");
+		for (int i = 0; i < 400; ++i)
+			fprintf(f, "%d,ok,%.17g\n", i, 0.65 + (i % 2 ? 3.0 : -3.0) * linearSd);
+		fclose(f);
+	}
+	snprintf(cmd, sizeof cmd, "\"%s\" sensitivity analytic_springs.yaml -o sens_cmp2 --no-plot "
+	         "--outcome rel.final_speed --campaign sens_fake > sens_cmp2.txt", SS_TOOL);
+	CHECK(run(cmd) == 0, "sensitivity --campaign (fake) exits 0");
+	CHECK(run("grep -q 'not explained: the campaign spreads 3' sens_cmp2.txt") == 0,
+	      "a spread three times the budget's is not explained");
+	/* another scenario's campaign: refused */
+	snprintf(cmd, sizeof cmd, "\"%s\" sensitivity analytic_springs_corr.yaml -o sens_cmp3 --no-plot "
+	         "--outcome rel.final_speed --campaign sens_mc > /dev/null 2> sens_cmp3.txt", SS_TOOL);
+	CHECK(run(cmd) == 2, "a campaign of another scenario: exit 2");
+	CHECK(run("grep -q 'another scenario' sens_cmp3.txt") == 0, "says why");
+}
+
 static void commandCase(void)
 {
 	char cmd[2048];
@@ -280,6 +333,10 @@ static void commandCase(void)
 		CHECK(strstr(buf, "rel.final_speed: nominal") && strstr(buf, "value.distance: nominal"),
 		      "ranked table on stdout");
 	}
+	/* report.md and the bar chart scripts (rendering needs gnuplot: not checked here) */
+	CHECK(run("grep -q '^## rel.final_speed' sens_out/report.md") == 0, "report.md has the budget section");
+	CHECK(run("grep -q 'plot .bars' sens_out/figures/budget_rel.final_speed.gp") == 0, "bar chart script");
+	campaignCase();
 	snprintf(cmd, sizeof cmd, "\"%s\" sensitivity --help > /dev/null", SS_TOOL);
 	CHECK(run(cmd) == 0, "--help: exit 0");
 	/* a stroke whose -h step leaves its bounds (> 0): that run fails, exit 3, flagged */

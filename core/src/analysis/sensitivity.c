@@ -6,6 +6,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "analysis/anaout.h"
 #include "mc/mc.h"
 #include "util/fsutil.h"
 
@@ -298,6 +299,39 @@ static void combine(const ssScenario *s, ssSensResult *res, int o)
 	res->excluded[o] = excluded;
 }
 
+/* The one-sigma spread of the linearised outcome under the sampling model of mc
+ * (mc/sample.c: a grouped parameter's score is rho z_group + sqrt(1 - rho^2) z_own): each
+ * group's common part adds linearly, sum_i d_i sd_i rho_i, every own part in quadrature.
+ * Exact for normal parameters; for uniform ones in a group the correlation is close to rho. */
+static void linearSpread(const ssScenario *s, ssSensResult *res, int o)
+{
+	int np = res->paramCount, no = res->outcomeCount;
+	double own = 0.0;
+	char *done = xcalloc((size_t)np, 1);
+	for (int p = 0; p < np; ++p) {
+		double slope = res->derivative[p * no + o] * res->params[p].sd; /* per sd */
+		if (!isfinite(slope)) continue;
+		const ssDispersion *d = &s->dispersions[res->params[p].first];
+		if (!d->group || !d->group[0]) {
+			own += slope * slope;
+			continue;
+		}
+		own += slope * slope * (1.0 - d->rho * d->rho);
+		if (done[p]) continue;
+		double common = 0.0;
+		for (int q = p; q < np; ++q) {
+			const ssDispersion *e = &s->dispersions[res->params[q].first];
+			double sq = res->derivative[q * no + o] * res->params[q].sd;
+			if (done[q] || !e->group || strcmp(e->group, d->group) || !isfinite(sq)) continue;
+			done[q] = 1;
+			common += sq * e->rho;
+		}
+		own += common * common;
+	}
+	free(done);
+	res->linearSd[o] = sqrt(own);
+}
+
 int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount,
                    double relStep, ssSensResult *res, ssDiag *diag)
 {
@@ -319,6 +353,7 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 	res->flag = xcalloc(cells, sizeof(ssSensFlag));
 	res->total = xcalloc((size_t)no, sizeof(double));
 	res->excluded = xcalloc((size_t)no, sizeof(int));
+	res->linearSd = xcalloc((size_t)no, sizeof(double));
 
 	double *values = xcalloc((size_t)s->dispersionCount, sizeof *values);
 	double *columns = xcalloc((size_t)ssMc_OutcomeCount(s), sizeof *columns);
@@ -335,21 +370,44 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 	}
 	for (int o = 0; o < no; ++o) res->outcomes[o].nominal = nominal[o];
 	static const double at[5] = {-1.0, -0.5, 0.0, 0.5, 1.0};
-	double *sel = xcalloc((size_t)no, sizeof *sel);
+	/* the 4 P perturbed points as one batch (ssAna_RunPoints: the per-run function of mc,
+	 * one point after the other, or over workers), then their outcomes sorted out */
+	int nd = s->dispersionCount, nc = ssMc_OutcomeCount(s), nr = s->requirementCount;
+	long points = 4L * np;
+	double *batch = xcalloc((size_t)points * nd, sizeof *batch);
+	double *batchOut = xcalloc((size_t)points * nc, sizeof *batchOut);
+	double *batchReq = xcalloc((size_t)points * (nr ? nr : 1), sizeof *batchReq);
+	int *batchFailed = xcalloc((size_t)points, sizeof *batchFailed);
 	for (int p = 0; p < np; ++p)
-		for (int i = 0; i < 5; ++i) {
+		for (int i = 0, j = 0; i < 5; ++i) {
+			if (i == 2) continue;
+			double *v = batch + (size_t)(4 * p + j++) * nd;
+			for (int k = 0; k < nd; ++k) v[k] = s->dispersions[k].nominal;
+			const ssSensParam *par = &res->params[p];
+			for (int m = 0; m < par->memberCount; ++m) {
+				const ssDispersion *d = &s->dispersions[par->members[m]];
+				v[par->members[m]] = d->nominal + at[i] * relStep * standardDeviation(d);
+			}
+		}
+	res->runs += points;
+	res->failedRuns += ssAna_RunPoints(s, points, batch, batchOut, nr ? batchReq : NULL, batchFailed, NULL, 0);
+	for (int p = 0; p < np; ++p)
+		for (int i = 0, j = 0; i < 5; ++i) {
 			if (i == 2) {
 				for (int o = 0; o < no; ++o) f[((size_t)p * no + o) * 5 + 2] = nominal[o];
 				continue;
 			}
-			++res->runs;
-			if (runPoint(s, res, p, at[i] * relStep, values, columns, sel, NULL, 0)) {
-				++res->failedRuns;
-				runFailed[p] = 1;
+			long pt = 4L * p + j++;
+			if (batchFailed[pt]) runFailed[p] = 1;
+			for (int o = 0; o < no; ++o) {
+				const ssSensOutcome *oc = &res->outcomes[o];
+				f[((size_t)p * no + o) * 5 + i] =
+				    batchFailed[pt] ? NAN
+				    : oc->column >= 0 ? batchOut[(size_t)pt * nc + oc->column]
+				                      : batchReq[(size_t)pt * nr + oc->requirement];
 			}
-			for (int o = 0; o < no; ++o) f[((size_t)p * no + o) * 5 + i] = sel[o];
 		}
-	free(sel);
+	free(batch), free(batchOut), free(batchReq), free(batchFailed);
 
 	/* derivatives first (per standard deviation), then the flags, whose floor is a
 	 * fraction of the total built from the Richardson values */
@@ -366,7 +424,10 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 			res->contribution[c] = isfinite(dR) ? fabs(dR) * scale : NAN;
 		}
 	}
-	for (int o = 0; o < no; ++o) combine(s, res, o);
+	for (int o = 0; o < no; ++o) {
+		combine(s, res, o);
+		linearSpread(s, res, o);
+	}
 	for (int p = 0; p < np; ++p) {
 		const ssSensParam *par = &res->params[p];
 		double scale = par->tol / par->sd;
@@ -438,6 +499,8 @@ static void rank(const ssSensResult *res, int o, int *order)
 		order[j] = p;
 	}
 }
+
+void ssSens_Rank(const ssSensResult *res, int o, int *order) { rank(res, o, order); }
 
 static void csvNumber(FILE *fp, double v)
 {
@@ -551,5 +614,6 @@ void ssSens_Free(ssSensResult *res)
 	free(res->flag);
 	free(res->total);
 	free(res->excluded);
+	free(res->linearSd);
 	memset(res, 0, sizeof *res);
 }

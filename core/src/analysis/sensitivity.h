@@ -10,6 +10,7 @@
 
 #include <stdio.h>
 
+#include "report/plot.h"
 #include "scenario/scenario.h"
 #include "util/diag.h"
 
@@ -63,6 +64,9 @@ typedef struct ssSensResult {
 	ssSensFlag *flag;
 	double *total;         /**< per outcome: the combined budget (SI) */
 	int *excluded;         /**< per outcome: parameters left out of the total (not finite) */
+	double *linearSd;      /**< per outcome: one-sigma spread of the linearised outcome under
+	                            mc's sampling model (groups: the common factor's part adds
+	                            linearly), SI; what a campaign's standard deviation is compared to */
 	double relStep;        /**< h in standard deviations */
 	long runs;             /**< simulations made (1 + 4 per parameter) */
 	long failedRuns;
@@ -83,6 +87,8 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 /** Display name of parameter p (its dispersion path; shared copies: the path with [*]). */
 const char *ssSens_ParamName(const ssScenario *s, const ssSensParam *p, char *buf, size_t size);
 const char *ssSens_FlagName(ssSensFlag f);
+/** order[paramCount]: the parameters of outcome o by decreasing contribution (non-finite last). */
+void ssSens_Rank(const ssSensResult *res, int o, int *order);
 
 /** Writes budget.csv (SI). Returns 0 or -1 (errno). */
 int ssSens_WriteCsv(const ssScenario *s, const ssSensResult *res, const char *path);
@@ -91,5 +97,43 @@ int ssSens_WriteCsv(const ssScenario *s, const ssSensResult *res, const char *pa
 void ssSens_PrintTable(const ssScenario *s, const ssSensResult *res, FILE *out);
 
 void ssSens_Free(ssSensResult *res);
+
+/* ---- the budget beside a campaign, figures, report.md (analysis/sensreport.c) ---- */
+
+/** Relative allowance of the campaign verdict beyond the sampling interval of the campaign's
+ *  standard deviation: a linear budget within 10 % of the Monte Carlo spread explains it. */
+#define SS_SENS_EXPLAIN_TOL 0.10
+
+/** One outcome of a campaign beside the budget. */
+typedef struct ssSensCampaign {
+	int found;          /**< the campaign has the outcome's column */
+	long n;             /**< successful runs with a finite value */
+	double mean, sd;    /**< SI */
+	double sdLo, sdHi;  /**< 95 % interval of the campaign's sd (normal approximation with the
+	                         sample's kurtosis) */
+	double ratio;       /**< linear one-sigma spread / campaign sd */
+	int explained;      /**< 1 explained, 0 not, -1 no verdict (too few runs, no column) */
+	char verdict[320];
+} ssSensCampaign;
+
+/**
+ * Reads DIR/runs.csv of a campaign of the same scenario and fills cmp[outcomeCount]: the
+ * campaign's spread of each outcome and the verdict on whether the linear budget explains
+ * it. Returns 0, or -1 with why (no runs.csv, a campaign of another scenario).
+ */
+int ssSens_CompareCampaign(const ssScenario *s, const ssSensResult *res, const char *dir,
+                           ssSensCampaign *cmp, char *why, size_t whySize);
+/** Prints the comparison table. */
+void ssSens_PrintCampaign(const ssSensResult *res, const ssSensCampaign *cmp, const char *dir,
+                          FILE *out);
+
+/** Writes the bar charts (DIR/figures/budget_<outcome>.gp: the contributions ranked, flagged
+ *  ones in another colour, the total beside) and adds them to figs. Returns 0 or -1. */
+int ssSens_WriteFigures(const ssScenario *s, const ssSensResult *res, const char *dir,
+                        ssFigureList *figs);
+/** Writes DIR/report.md: the budget section (ranked tables in the table units, totals, flags,
+ *  the campaign verdicts when cmp is not NULL, the figures that rendered). Returns 0 or -1. */
+int ssSens_WriteReport(const ssScenario *s, const ssSensResult *res, const ssSensCampaign *cmp,
+                       const char *campaignDir, const char *dir, const ssFigureList *figs);
 
 #endif

@@ -17,6 +17,7 @@
 
 #include "cli/commands.h"
 #include "cli/cliutil.h"
+#include "analysis/casefile.h"
 #include "mc/mc.h"
 #include "output/runfolder.h"
 #include "util/fsutil.h"
@@ -30,6 +31,8 @@ static void help(FILE *out)
 	        "  --sample I   run Monte Carlo sample I of the scenario's dispersions (0-based)\n"
 	        "  --seed S     the campaign's seed (default: the scenario's monte_carlo.seed, else 1)\n"
 	        "  --runs N     the campaign's size, needed to replay a Latin hypercube sample\n"
+	        "  --case FILE  run at the parameter values of a case file (stagesep worstcase writes\n"
+	        "               them): the analysis' run bit for bit; DIR/case.csv holds its runs.csv row\n"
 	        "  --timeout SEC  wall time before the run is stopped (default: monte_carlo.run_timeout,\n"
 	        "               else none)\n"
 	        "  --max-steps N  integrator steps before the run is given up as hopeless (default:\n"
@@ -337,10 +340,30 @@ static int sampleRun(void *context, const ssRecorder *rec, ssRunOutcome *out, ss
 	return ssMc_RunOne(r->s, r->seed, r->index, r->runs, r->s->mcSampling, rec, out, &r->row, diag);
 }
 
-/* DIR/sample.csv: the runs.csv header and this run's row, to compare with the campaign. */
-static int writeSampleRow(const ssScenario *s, const char *dir, const char *row, ssDiag *diag)
+/* A case file's point: the analysis commands' per-run function, so the row is theirs. */
+typedef struct CaseRun {
+	ssScenario *s;
+	const double *values;
+	char *row;
+} CaseRun;
+
+static int caseRun(void *context, const ssRecorder *rec, ssRunOutcome *out, ssDiag *diag)
 {
-	char *path = ssPathJoin(dir, "sample.csv"), *header = ssMc_RunsHeader(s);
+	(void)diag;
+	CaseRun *r = context;
+	int no = ssMc_OutcomeCount(r->s);
+	double *outcomes = calloc((size_t)no + 1, sizeof *outcomes);
+	if (!outcomes) return -1;
+	ssMc_RunAtValuesWith(r->s, r->values, rec, out, outcomes, &r->row);
+	free(outcomes);
+	return 0;
+}
+
+/* DIR/sample.csv (DIR/case.csv): the runs.csv header and this run's row, to compare with the
+ * campaign (the analysis). */
+static int writeSampleRow(const ssScenario *s, const char *dir, const char *file, const char *row, ssDiag *diag)
+{
+	char *path = ssPathJoin(dir, file), *header = ssMc_RunsHeader(s);
 	ssAtomicFile af;
 	FILE *fp = ssAtomic_Open(&af, path);
 	int rc = -1;
@@ -361,7 +384,8 @@ static int writeSampleRow(const ssScenario *s, const char *dir, const char *row,
 
 int ssCmd_Run(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL;
+	const char *path = NULL, *outDir = NULL, *casePath = NULL;
+	double *caseValues = NULL;
 	long sample = -1, runs = -1;
 	uint64_t seed = 0;
 	int haveSeed = 0, quiet = 0, strictUnits = 0, inProcess = 0;
@@ -380,6 +404,8 @@ int ssCmd_Run(int argc, char **argv)
 				fprintf(stderr, "stagesep run: --sample needs a run index >= 0, not '%s'\n", argv[i]);
 				return SS_EXIT_INPUT;
 			}
+		} else if (!strcmp(a, "--case") && i + 1 < argc) {
+			casePath = argv[++i];
 		} else if (!strcmp(a, "--runs") && i + 1 < argc) {
 			if (ssCli_ParseLong(argv[++i], &runs) != 0 || runs < 1) {
 				fprintf(stderr, "stagesep run: --runs needs a count >= 1, not '%s'\n", argv[i]);
@@ -445,13 +471,32 @@ int ssCmd_Run(int argc, char **argv)
 		ssRegistry_Destroy(reg);
 		return SS_EXIT_INPUT;
 	}
+	if (casePath && sample >= 0) {
+		fprintf(stderr, "stagesep run: --case and --sample are two different runs: give one\n");
+		ssScenario_Destroy(s);
+		ssRegistry_Destroy(reg);
+		ssDiag_Free(&diag);
+		return SS_EXIT_INPUT;
+	}
+	if (casePath) {
+		caseValues = calloc((size_t)s->dispersionCount + 1, sizeof *caseValues);
+		if (!caseValues || ssCase_Read(casePath, s, caseValues, &diag) != 0) {
+			ssDiag_Print(&diag, stderr);
+			ssDiag_Free(&diag);
+			free(caseValues);
+			ssScenario_Destroy(s);
+			ssRegistry_Destroy(reg);
+			return SS_EXIT_INPUT;
+		}
+	}
 	if (sample >= 0) {
 		if (!haveSeed) seed = s->mcSeed;
 		if (runs < 0) runs = s->mcRuns > 0 ? s->mcRuns : 1;
 		if (sample >= runs) {
 			fprintf(stderr, "stagesep run: --sample %ld is outside the campaign's %ld runs (give --runs N)\n", sample,
 			        runs);
-			ssScenario_Destroy(s);
+			free(caseValues);
+	ssScenario_Destroy(s);
 			ssRegistry_Destroy(reg);
 			return SS_EXIT_INPUT;
 		}
@@ -465,7 +510,8 @@ int ssCmd_Run(int argc, char **argv)
 	 * anything runs (exit 2, as in mc). */
 	if (ssMkdirP(outDir) != 0) {
 		fprintf(stderr, "%s: error: cannot create the output folder: %s\n", outDir, strerror(errno));
-		ssScenario_Destroy(s);
+		free(caseValues);
+	ssScenario_Destroy(s);
 		ssRegistry_Destroy(reg);
 		ssDiag_Free(&diag);
 		return SS_EXIT_INPUT;
@@ -473,7 +519,8 @@ int ssCmd_Run(int argc, char **argv)
 	int lockFd = ssLockResultFolder(outDir, &diag);
 	if (lockFd < 0) {
 		ssDiag_Print(&diag, stderr);
-		ssScenario_Destroy(s);
+		free(caseValues);
+	ssScenario_Destroy(s);
 		ssRegistry_Destroy(reg);
 		ssDiag_Free(&diag);
 		return SS_EXIT_INPUT;
@@ -487,7 +534,8 @@ int ssCmd_Run(int argc, char **argv)
 		if (supervised >= 0) {
 			close(lockFd);
 			ssDiag_Free(&diag);
-			ssScenario_Destroy(s);
+			free(caseValues);
+	ssScenario_Destroy(s);
 			ssRegistry_Destroy(reg);
 			return supervised;
 		}
@@ -504,7 +552,12 @@ int ssCmd_Run(int argc, char **argv)
 		SampleRun sr = {s, seed, sample, runs, NULL};
 		rc = ssWriteRunFolderWith(s, outDir, sampleRun, &sr, sample, seed, &out, &diag);
 		row = sr.row;
-		if (rc == 0 && row) rc = writeSampleRow(s, outDir, row, &diag);
+		if (rc == 0 && row) rc = writeSampleRow(s, outDir, "sample.csv", row, &diag);
+	} else if (caseValues) {
+		CaseRun cr = {s, caseValues, NULL};
+		rc = ssWriteRunFolderWith(s, outDir, caseRun, &cr, -1, 0, &out, &diag);
+		row = cr.row;
+		if (rc == 0 && row) rc = writeSampleRow(s, outDir, "case.csv", row, &diag);
 	} else {
 		rc = ssWriteRunFolder(s, outDir, &opt, -1, 0, &out, &diag);
 	}
@@ -527,6 +580,7 @@ int ssCmd_Run(int argc, char **argv)
 	}
 	if (rc == 0 && !quiet) ssCli_PrintRunSummary(stdout, s, &out, outDir);
 	ssDiag_Free(&diag);
+	free(caseValues);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 	runDone(status);

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "analysis/anaout.h"
 #include "analysis/sensitivity.h"
 #include "cli/commands.h"
 #include "util/fsutil.h"
@@ -11,7 +12,7 @@
 static void help(FILE *out)
 {
 	fprintf(out,
-	        "usage: stagesep sensitivity SCENARIO [-o DIR] [--outcome NAME ...] [--step H]\n"
+	        "usage: stagesep sensitivity SCENARIO [-o DIR] [--outcome NAME ...] [--step H] [--campaign DIR]\n"
 	        "  Partial-derivative error budget at the nominal point: for every dispersed\n"
 	        "  parameter (each copy separately, shared draws as one) the derivative of each\n"
 	        "  outcome by central differences with steps H and H/2 standard deviations\n"
@@ -19,7 +20,12 @@ static void help(FILE *out)
 	        "  checks say so), contribution = |derivative| x tolerance, combined directly\n"
 	        "  within correlation groups and root-sum-square otherwise. 1 + 4 runs per\n"
 	        "  parameter, each the same per-run function as `mc`.\n"
-	        "  -o DIR          result folder for budget.csv (default: <scenario name>.sensitivity)\n"
+	        "  -o DIR          result folder for budget.csv, report.md and figures/ (default:\n"
+	        "                  <scenario name>.sensitivity)\n"
+	        "  --campaign DIR  a campaign of the same scenario (`stagesep mc -o DIR`): its standard\n"
+	        "                  deviation of each outcome beside the budget's linear one-sigma\n"
+	        "                  spread, with a verdict on whether the linear budget explains it\n"
+	        "  --no-plot       no bar charts (figures/budget_<outcome>.gp and .png)\n"
 	        "  --outcome NAME  an outcome to analyse (repeatable): a runs.csv outcome column\n"
 	        "                  (rel.final_speed, min_clearance, upper.max_tipoff, ...) or a\n"
 	        "                  requirement's name; default: every requirement's value,\n"
@@ -34,7 +40,8 @@ static void help(FILE *out)
 
 int ssCmd_Sensitivity(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL;
+	const char *path = NULL, *outDir = NULL, *campaignDir = NULL;
+	int noPlot = 0;
 	const char **names = calloc((size_t)argc + 1, sizeof *names);
 	if (!names) return SS_EXIT_INTERNAL;
 	int nameCount = 0, quiet = 0, strictUnits = 0, status = SS_EXIT_OK;
@@ -48,6 +55,10 @@ int ssCmd_Sensitivity(int argc, char **argv)
 			return SS_EXIT_OK;
 		} else if (!strcmp(a, "-o") && more) {
 			outDir = argv[++i];
+		} else if (!strcmp(a, "--campaign") && more) {
+			campaignDir = argv[++i];
+		} else if (!strcmp(a, "--no-plot")) {
+			noPlot = 1;
 		} else if (!strcmp(a, "--outcome") && more) {
 			names[nameCount++] = argv[++i];
 		} else if (!strcmp(a, "--step") && more) {
@@ -100,6 +111,8 @@ int ssCmd_Sensitivity(int argc, char **argv)
 	}
 	ssSensResult res;
 	char *csv = NULL;
+	ssSensCampaign *cmp = NULL;
+	ssFigureList figs = {0, 0, NULL};
 	if (s->dispersionCount == 0) {
 		fprintf(stderr, "stagesep sensitivity: %s has no dispersions: no parameter to differentiate\n", path);
 		status = SS_EXIT_INPUT;
@@ -130,10 +143,35 @@ int ssCmd_Sensitivity(int argc, char **argv)
 		status = SS_EXIT_INPUT;
 		goto done;
 	}
+	if (campaignDir) {
+		cmp = calloc((size_t)res.outcomeCount + 1, sizeof *cmp);
+		char why[600];
+		if (!cmp || ssSens_CompareCampaign(s, &res, campaignDir, cmp, why, sizeof why) != 0) {
+			fprintf(stderr, "stagesep sensitivity: --campaign %s: %s\n", campaignDir, cmp ? why : "out of memory");
+			status = SS_EXIT_INPUT;
+			goto done;
+		}
+	}
+	if (!noPlot) {
+		char why[600];
+		if (ssSens_WriteFigures(s, &res, outDir, &figs) != 0) {
+			fprintf(stderr, "stagesep sensitivity: cannot write the figures in %s: %s\n", outDir, strerror(errno));
+		} else if (ssAna_Render(outDir, &figs, why, sizeof why) < figs.count) {
+			fprintf(stderr, "stagesep sensitivity: warning: %s\n", why[0] ? why : "a figure did not render");
+		}
+	}
+	if (ssSens_WriteReport(s, &res, cmp, campaignDir, outDir, &figs) != 0) {
+		fprintf(stderr, "stagesep sensitivity: cannot write %s/report.md: %s\n", outDir, strerror(errno));
+		status = SS_EXIT_INPUT;
+		goto done;
+	}
 	if (!quiet) {
 		ssSens_PrintTable(s, &res, stdout);
-		printf("\n%d parameters, %d outcomes, %ld runs (%ld failed); step %g and %g sd; results in %s\n",
-		       res.paramCount, res.outcomeCount, res.runs, res.failedRuns, step, step / 2, csv);
+		if (cmp) ssSens_PrintCampaign(&res, cmp, campaignDir, stdout);
+		printf("\n%d parameters, %d outcomes, %ld runs (%ld failed); step %g and %g sd; results in %s "
+		       "(budget.csv, report.md%s)\n",
+		       res.paramCount, res.outcomeCount, res.runs, res.failedRuns, step, step / 2, outDir,
+		       figs.count ? ", figures/" : "");
 	}
 	if (res.failedRuns > 0) {
 		fprintf(stderr, "stagesep sensitivity: %ld of %ld runs failed; their derivatives are flagged 'failed'\n",
@@ -142,6 +180,8 @@ int ssCmd_Sensitivity(int argc, char **argv)
 	}
 done:
 	free(csv);
+	free(cmp);
+	ssFigureList_Free(&figs);
 	ssSens_Free(&res);
 	ssDiag_Free(&diag);
 	ssScenario_Destroy(s);

@@ -28,8 +28,12 @@ static const Command commands[] = {
 static void usage(FILE *out)
 {
 	fprintf(out, "usage: stagesep <command> [options]   (stagesep <command> --help for each)\n\ncommands:\n");
+	/* the summaries in one column, however long the longest name */
+	int width = 0;
 	for (size_t i = 0; i < sizeof commands / sizeof *commands; ++i)
-		fprintf(out, "  %-10s %s\n", commands[i].name, commands[i].summary);
+		if ((int)strlen(commands[i].name) > width) width = (int)strlen(commands[i].name);
+	for (size_t i = 0; i < sizeof commands / sizeof *commands; ++i)
+		fprintf(out, "  %-*s  %s\n", width, commands[i].name, commands[i].summary);
 	fprintf(out, "\nexit status: 0 success, 1 requirements not met, 2 bad input, 3 internal or plugin failure\n");
 }
 

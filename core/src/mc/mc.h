@@ -152,6 +152,11 @@ int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSa
  * succeeded, 1 for a failed one (out->status, out->message).
  */
 int ssMc_RunAtValues(ssScenario *s, const double *values, ssRunOutcome *out, double *outcomes);
+/** ssMc_RunAtValues with rec recording the history (may be NULL) and, when row is not NULL,
+ *  the run's runs.csv row (index 0; caller frees): `run --case FILE` replays an analysis
+ *  point (worstcase) through this, bit for bit. */
+int ssMc_RunAtValuesWith(ssScenario *s, const double *values, const ssRecorder *rec,
+                         ssRunOutcome *out, double *outcomes, char **row);
 
 /* ------------------------------------------------------------------------------------ */
 /* Statistics (mc/stats.c)                                                              */

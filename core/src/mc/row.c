@@ -355,6 +355,13 @@ int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSa
 
 int ssMc_RunAtValues(ssScenario *s, const double *values, ssRunOutcome *out, double *outcomes)
 {
+	return ssMc_RunAtValuesWith(s, values, NULL, out, outcomes, NULL);
+}
+
+int ssMc_RunAtValuesWith(ssScenario *s, const double *values, const ssRecorder *rec,
+                         ssRunOutcome *out, double *outcomes, char **row)
+{
+	if (row) *row = NULL;
 	memset(out, 0, sizeof *out);
 	ssMcExtras ex;
 	memset(&ex, 0, sizeof ex);
@@ -372,9 +379,10 @@ int ssMc_RunAtValues(ssScenario *s, const double *values, ssRunOutcome *out, dou
 			a = 1;
 		}
 	}
-	simulateApplied(s, a, &local, NULL, 0.0, out, &ex);
+	simulateApplied(s, a, &local, rec, 0.0, out, &ex);
 	ssDiag_Free(&local);
 	int ok = out->status == SS_RUN_OK;
+	if (row) *row = ssMc_FormatRow(s, 0, values, out, &ex, NULL);
 	int no = ssMc_OutcomeCount(s);
 	if (ok)
 		ssMc_Outcomes(s, out, &ex, outcomes);

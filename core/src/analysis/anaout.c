@@ -1,0 +1,164 @@
+/* Shared helpers of the analysis commands (analysis/anaout.h). */
+#include "analysis/anaout.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include "mc/mc.h"
+
+long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
+                     double *requirementValues, int *failed, char *message, size_t messageSize)
+{
+	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
+	long failedRuns = 0;
+	if (message && messageSize) message[0] = 0;
+	ssRunOutcome *out = calloc(1, sizeof *out);
+	if (!out) abort(); /* out of memory: nothing sane to do */
+	/* serial: every run is one ssMc_RunAtValues call, so a parallel driver (the workers of
+	 * mc) can take over this loop without changing any result */
+	for (long i = 0; i < count; ++i) {
+		int bad = ssMc_RunAtValues(s, values + (size_t)i * nd, out, outcomes + (size_t)i * no);
+		if (failed) failed[i] = bad;
+		if (bad) {
+			if (message && messageSize && !message[0]) {
+				size_t n = strnlen(out->message, sizeof out->message);
+				if (n >= messageSize) n = messageSize - 1;
+				memcpy(message, out->message, n);
+				message[n] = 0;
+			}
+			++failedRuns;
+		}
+		for (int r = 0; requirementValues && r < nr; ++r)
+			requirementValues[(size_t)i * nr + r] =
+			    bad ? NAN : ssMc_RequirementValue(&s->requirements[r], out, r);
+	}
+	free(out);
+	return failedRuns;
+}
+
+FILE *ssAna_GpBegin(const char *dir, const char *name, ssAtomicFile *af)
+{
+	char *figDir = ssPathJoin(dir, "figures");
+	if (!figDir || ssMkdirP(figDir) != 0) {
+		free(figDir);
+		return NULL;
+	}
+	char file[160];
+	snprintf(file, sizeof file, "%s.gp", name);
+	char *path = ssPathJoin(figDir, file);
+	free(figDir);
+	FILE *fp = path ? ssAtomic_Open(af, path) : NULL;
+	free(path);
+	if (!fp) return NULL;
+	fprintf(fp, "# %s: written by stagesep (analysis); edit and re-render with gnuplot %s.gp\n", name, name);
+	return fp;
+}
+
+void ssAna_GpLoop(FILE *fp, const char *name)
+{
+	ssPlotOptions o = ssDefaultPlotOptions();
+	fprintf(fp,
+	        "do for [fmt in \"png svg\"] {\n  reset\n"
+	        "  if (fmt eq \"png\") {\n"
+	        "    set terminal pngcairo size %d,%d noenhanced font \"sans,11\"\n"
+	        "    set output \"%s.png\"\n"
+	        "  } else {\n"
+	        "    set terminal svg size %d,%d dynamic noenhanced font \"sans,11\"\n"
+	        "    set output \"%s.svg\"\n"
+	        "  }\n"
+	        "  set datafile separator \",\"\n"
+	        "  set grid\n",
+	        o.width, o.height, name, o.width, o.height, name);
+}
+
+int ssAna_GpEnd(FILE *fp, ssAtomicFile *af)
+{
+	fprintf(fp, "  unset output\n}\n");
+	if (ferror(fp)) {
+		ssAtomic_Abort(af);
+		return -1;
+	}
+	return ssAtomic_Commit(af);
+}
+
+void ssAna_FigureAdd(ssFigureList *figs, const char *name, const char *title)
+{
+	if (figs->count == figs->capacity) {
+		int cap = figs->capacity ? 2 * figs->capacity : 8;
+		ssFigure *n = realloc(figs->items, (size_t)cap * sizeof *n);
+		if (!n) abort(); /* out of memory */
+		figs->items = n;
+		figs->capacity = cap;
+	}
+	ssFigure *f = &figs->items[figs->count++];
+	memset(f, 0, sizeof *f);
+	snprintf(f->name, sizeof f->name, "%s", name);
+	snprintf(f->title, sizeof f->title, "%s", title);
+}
+
+int ssAna_Render(const char *dir, ssFigureList *figs, char *why, size_t whySize)
+{
+	if (why && whySize) why[0] = 0;
+	if (figs->count == 0) return 0;
+	ssPlotOptions o = ssDefaultPlotOptions();
+	ssDiag d;
+	ssDiag_Init(&d);
+	int n = ssPlot_Render(dir, &o, figs, &d);
+	if (why && whySize && d.count > 0) snprintf(why, whySize, "%s", d.items[0].message);
+	ssDiag_Free(&d);
+	return n < 0 ? 0 : n;
+}
+
+const char *ssAna_GpQuote(char *buf, size_t size, const char *text)
+{
+	size_t j = 0;
+	if (size < 3) {
+		if (size) buf[0] = 0;
+		return buf;
+	}
+	buf[j++] = '"';
+	for (const char *p = text ? text : ""; *p && j + 3 < size; ++p) {
+		if (*p == '"' || *p == '\\') buf[j++] = '\\';
+		buf[j++] = *p == '\n' ? ' ' : *p;
+	}
+	buf[j++] = '"';
+	buf[j] = 0;
+	return buf;
+}
+
+double ssAna_DisplayUnit(const char *siUnit, char *unit, size_t unitSize)
+{
+	const char *u = siUnit && siUnit[0] ? siUnit : "1";
+	if (!strcmp(u, "rad")) {
+		snprintf(unit, unitSize, "deg");
+		return M_PI / 180.0;
+	}
+	if (!strcmp(u, "rad/s")) {
+		snprintf(unit, unitSize, "deg/s");
+		return M_PI / 180.0;
+	}
+	snprintf(unit, unitSize, "%s", u);
+	return 1.0;
+}
+
+void ssAna_Stem(char *out, size_t size, const char *text)
+{
+	size_t j = 0;
+	for (const char *p = text ? text : ""; *p && j + 1 < size; ++p) {
+		char c = *p;
+		int keep = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+		           c == '-' || c == '_' || c == '.';
+		out[j++] = keep ? c : '_';
+	}
+	if (size) out[j] = 0;
+}
+
+double ssAna_Now(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return ts.tv_sec * 1e3 + ts.tv_nsec * 1e-6;
+}

@@ -1,0 +1,124 @@
+/* Case files (analysis/casefile.h). */
+#include "analysis/casefile.h"
+
+#include <errno.h>
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "scenario/ytree.h"
+#include "util/fsutil.h"
+
+int ssCase_Write(const char *path, const ssScenario *s, const double *values, const char *comment)
+{
+	ssAtomicFile af;
+	FILE *fp = ssAtomic_Open(&af, path);
+	if (!fp) return -1;
+	fprintf(fp, "# stagesep case file: replay with  stagesep run %s --case <this file>\n",
+	        s->path ? s->path : "SCENARIO");
+	for (const char *c = comment; c && *c;) {
+		size_t n = strcspn(c, "\n");
+		fprintf(fp, "# %.*s\n", (int)n, c);
+		c += n;
+		if (*c) ++c;
+	}
+	fprintf(fp, "case:\n  scenario: \"%s\"\n  scenario_hash: \"%s\"\n  values:  # SI\n",
+	        s->path ? s->path : "", s->hash);
+	for (int k = 0; k < s->dispersionCount; ++k) {
+		const ssDispersion *d = &s->dispersions[k];
+		if (d->kind == SS_DIST_FIXED) continue;
+		fprintf(fp, "    \"%s\": %.17g  # %s\n", d->path, values[k], d->siUnit ? d->siUnit : "1");
+	}
+	if (ferror(fp)) {
+		ssAtomic_Abort(&af);
+		return -1;
+	}
+	return ssAtomic_Commit(&af);
+}
+
+static ssYNode *mapGet(ssYNode *map, const char *key)
+{
+	map = ssYaml_Deref(map);
+	if (!map || map->kind != SS_Y_MAP) return NULL;
+	for (int i = 0; i < map->count; ++i) {
+		ssYNode *k = ssYaml_Deref(map->items[2 * i]);
+		if (k && k->kind == SS_Y_SCALAR && !strcmp(k->text, key)) return map->items[2 * i + 1];
+	}
+	return NULL;
+}
+
+int ssCase_Read(const char *path, const ssScenario *s, double *values, ssDiag *diag)
+{
+	for (int k = 0; k < s->dispersionCount; ++k) values[k] = s->dispersions[k].nominal;
+	char why[256];
+	if (ssFile_CheckRegular(path, SS_YAML_MAX_BYTES, why, sizeof why) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot read the case file: %s", why);
+		return -1;
+	}
+	size_t size = 0;
+	char *text = ssReadFile(path, &size);
+	if (!text) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot read the case file: %s", strerror(errno));
+		return -1;
+	}
+	ssYDoc doc;
+	memset(&doc, 0, sizeof doc);
+	int rc = ssYaml_Parse(text, size, 0, path, diag, &doc);
+	free(text);
+	if (rc != 0) return -1;
+	int bad = 0;
+	ssYNode *cs = mapGet(doc.root, "case");
+	ssYNode *vals = cs ? ssYaml_Deref(mapGet(cs, "values")) : NULL;
+	if (!vals || vals->kind != SS_Y_MAP) {
+		ssYNode *at = cs ? ssYaml_Deref(cs) : ssYaml_Deref(doc.root);
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, at ? at->line : 1, at ? at->column : 1, "case.values",
+		           "not a case file: expected a mapping 'case:' with 'values:' (parameter path: SI value), "
+		           "as stagesep worstcase writes it");
+		ssYaml_Free(&doc);
+		return -1;
+	}
+	ssYNode *hash = ssYaml_Deref(mapGet(cs, "scenario_hash"));
+	if (hash && hash->kind == SS_Y_SCALAR && strcmp(hash->text, s->hash))
+		ssDiag_Add(diag, SS_DIAG_WARNING, path, hash->line, hash->column, "case.scenario_hash",
+		           "the case was written for another version of the scenario file (hash %.12s..., "
+		           "this one %.12s...): its values may no longer be its worst case",
+		           hash->text, s->hash);
+	char *seen = calloc((size_t)s->dispersionCount + 1, 1);
+	if (!seen) abort(); /* out of memory */
+	for (int i = 0; i < vals->count; ++i) {
+		ssYNode *key = ssYaml_Deref(vals->items[2 * i]);
+		ssYNode *val = ssYaml_Deref(vals->items[2 * i + 1]);
+		if (!key || key->kind != SS_Y_SCALAR) continue;
+		int k = -1;
+		for (int j = 0; j < s->dispersionCount; ++j)
+			if (s->dispersions[j].path && !strcmp(s->dispersions[j].path, key->text)) k = j;
+		if (k < 0) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, path, key->line, key->column, key->text,
+			           "not a dispersed parameter of %s (the names are the runs.csv columns, e.g. "
+			           "bodies.lower.mass, mechanisms.springs.stiffness[2])",
+			           s->path ? s->path : "the scenario");
+			bad = 1;
+			continue;
+		}
+		if (seen[k]) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, path, key->line, key->column, key->text, "given twice");
+			bad = 1;
+			continue;
+		}
+		seen[k] = 1;
+		char *end = NULL;
+		double v = val && val->kind == SS_Y_SCALAR ? strtod(val->text, &end) : NAN;
+		if (!val || val->kind != SS_Y_SCALAR || end == val->text || *end || !isfinite(v)) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, path, val ? val->line : key->line, val ? val->column : key->column,
+			           key->text, "needs a finite number in SI (%s), not '%s'",
+			           s->dispersions[k].siUnit ? s->dispersions[k].siUnit : "1",
+			           val && val->kind == SS_Y_SCALAR ? val->text : "(not a scalar)");
+			bad = 1;
+			continue;
+		}
+		values[k] = v;
+	}
+	free(seen);
+	ssYaml_Free(&doc);
+	return bad ? -1 : 0;
+}
