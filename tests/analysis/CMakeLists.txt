@@ -6,3 +6,6 @@ ss_add_test(analysis_sensitivity SOURCES test_sensitivity.c TIMEOUT 300)
 ss_add_test(analysis_rare_map SOURCES test_rare_map.c TIMEOUT 60)
 ss_add_test(analysis_rare_estimators SOURCES test_rare_estimators.c TIMEOUT 120)
 ss_add_test(analysis_rare_scenario SOURCES test_rare_scenario.c TIMEOUT 600)
+# stagesep worstcase: the corner of a monotone analytic response, the first failing sigma
+# level against the formula, the exact replay through run --case.
+ss_add_test(analysis_worstcase SOURCES test_worstcase.c TIMEOUT 300)

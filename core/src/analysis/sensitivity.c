@@ -60,6 +60,23 @@ static void collectParams(const ssScenario *s, ssSensResult *res)
 	free(owner);
 }
 
+int ssSens_Params(const ssScenario *s, ssSensParam **params)
+{
+	ssSensResult tmp;
+	memset(&tmp, 0, sizeof tmp);
+	collectParams(s, &tmp);
+	*params = tmp.params;
+	return tmp.paramCount;
+}
+
+void ssSens_FreeParams(ssSensParam *params, int count)
+{
+	for (int p = 0; params && p < count; ++p) free(params[p].members);
+	free(params);
+}
+
+double ssSens_Sd(const ssDispersion *d) { return standardDeviation(d); }
+
 const char *ssSens_ParamName(const ssScenario *s, const ssSensParam *p, char *buf, size_t size)
 {
 	const char *path = s->dispersions[p->first].path ? s->dispersions[p->first].path : "?";

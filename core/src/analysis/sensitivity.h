@@ -84,6 +84,13 @@ typedef struct ssSensResult {
 int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount,
                    double relStep, ssSensResult *res, ssDiag *diag);
 
+/** The parameters of s as the budget groups them (shared draws as one, fixed values left
+ *  out): *params gets a new array (ssSens_FreeParams). Returns the count. */
+int ssSens_Params(const ssScenario *s, ssSensParam **params);
+void ssSens_FreeParams(ssSensParam *params, int count);
+/** SI standard deviation of a dispersion (uniform: half width / sqrt 3; fixed: 0). */
+double ssSens_Sd(const ssDispersion *d);
+
 /** Display name of parameter p (its dispersion path; shared copies: the path with [*]). */
 const char *ssSens_ParamName(const ssScenario *s, const ssSensParam *p, char *buf, size_t size);
 const char *ssSens_FlagName(ssSensFlag f);

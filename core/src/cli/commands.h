@@ -14,5 +14,6 @@ int ssCmd_Compare(int argc, char **argv);
 int ssCmd_Plot(int argc, char **argv);
 int ssCmd_Sensitivity(int argc, char **argv);
 int ssCmd_Rare(int argc, char **argv);
+int ssCmd_Worstcase(int argc, char **argv);
 
 #endif

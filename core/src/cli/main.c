@@ -18,6 +18,7 @@ static const Command commands[] = {
 	{"mc", ssCmd_Mc, "Monte Carlo campaign over the scenario's dispersions"},
 	{"sensitivity", ssCmd_Sensitivity, "partial-derivative error budget at the nominal point"},
 	{"rare", ssCmd_Rare, "rare failure probability: subset simulation, FORM, importance sampling"},
+	{"worstcase", ssCmd_Worstcase, "worst combination of the parameters within K sigma, per requirement"},
 	{"compare", ssCmd_Compare, "several scenarios (mechanisms) side by side"},
 	{"validate", ssCmd_Validate, "check scenario files and print every problem"},
 	{"plugins", ssCmd_Plugins, "list the installed plugins, or describe one"},

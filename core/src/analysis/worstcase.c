@@ -1,0 +1,499 @@
+/* Worst case of each requirement within K sigma (analysis/worstcase.h, docs/analysis.md). */
+#include "analysis/worstcase.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "analysis/anaout.h"
+#include "analysis/casefile.h"
+#include "mc/mc.h"
+#include "util/fsutil.h"
+
+static void *xcalloc(size_t n, size_t size)
+{
+	void *p = calloc(n ? n : 1, size);
+	if (!p) abort(); /* out of memory: nothing sane to do */
+	return p;
+}
+
+void ssWc_DefaultOptions(ssWcOptions *o)
+{
+	o->sigma = 0.0;
+	o->maxRuns = 0;
+	o->minStep = 1.0 / 64.0;
+}
+
+const char *ssWc_VerdictName(ssWcVerdict v)
+{
+	switch (v) {
+	case SS_WC_PASSES: return "passes";
+	case SS_WC_FAILS_WORST: return "fails_at_worst_case";
+	case SS_WC_FAILS_NOMINAL: return "fails_at_nominal";
+	case SS_WC_UNDEFINED: return "undefined";
+	}
+	return "?";
+}
+
+/* The range of parameter p in its standard deviations: +-K (K <= 0: its tolerance, tol/sd),
+ * a uniform one never beyond its support (+-sqrt 3), within truncation and the parameter's
+ * own bounds (a value outside them fails the run). */
+static void paramRange(const ssScenario *s, const ssSensParam *par, double K, double *lo, double *hi)
+{
+	*lo = -HUGE_VAL;
+	*hi = HUGE_VAL;
+	for (int m = 0; m < par->memberCount; ++m) {
+		const ssDispersion *d = &s->dispersions[par->members[m]];
+		double sd = ssSens_Sd(d);
+		if (!(sd > 0)) continue;
+		double lim = K > 0 ? K : d->tol / sd;
+		if (d->kind == SS_DIST_UNIFORM && lim > sqrt(3.0)) lim = sqrt(3.0);
+		double a = -lim, b = lim;
+		double bl = fmax(d->minValue, d->kind == SS_DIST_TRUNCNORMAL ? d->lo : -HUGE_VAL);
+		double bh = fmin(d->maxValue, d->kind == SS_DIST_TRUNCNORMAL ? d->hi : HUGE_VAL);
+		if (isfinite(bl)) a = fmax(a, (bl - d->nominal) / sd);
+		if (isfinite(bh)) b = fmin(b, (bh - d->nominal) / sd);
+		*lo = fmax(*lo, a);
+		*hi = fmin(*hi, b);
+	}
+	if (!(*lo <= 0)) *lo = 0;
+	if (!(*hi >= 0)) *hi = 0;
+}
+
+/* values of a point t (per parameter, in sd), clamped into the bounds against rounding */
+static void fillValues(const ssScenario *s, const ssWcResult *res, const double *t, double *values)
+{
+	for (int k = 0; k < s->dispersionCount; ++k) values[k] = s->dispersions[k].nominal;
+	for (int p = 0; p < res->paramCount; ++p) {
+		const ssSensParam *par = &res->params[p];
+		for (int m = 0; m < par->memberCount; ++m) {
+			const ssDispersion *d = &s->dispersions[par->members[m]];
+			double v = d->nominal + t[p] * ssSens_Sd(d);
+			if (v < d->minValue) v = d->minValue;
+			if (v > d->maxValue) v = d->maxValue;
+			if (d->kind == SS_DIST_TRUNCNORMAL) {
+				if (!isnan(d->lo) && v < d->lo) v = d->lo;
+				if (!isnan(d->hi) && v > d->hi) v = d->hi;
+			}
+			values[par->members[m]] = v;
+		}
+	}
+}
+
+/* Order key of a margin: lower is worse; a requirement not applicable (NaN: it holds) and a
+ * failed run never count as a worst case. */
+static double key(double margin) { return isnan(margin) ? HUGE_VAL : margin; }
+
+/* A batch of points t[count][P] for requirement r (r < 0: all): values and margins. */
+typedef struct Batch {
+	ssScenario *s;
+	ssWcResult *res;
+	double *values, *outcomes, *reqValues;
+	int *failed;
+	long cap;
+} Batch;
+
+static void batchRun(Batch *b, const double *t, long count)
+{
+	ssScenario *s = b->s;
+	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
+	if (count > b->cap) {
+		free(b->values), free(b->outcomes), free(b->reqValues), free(b->failed);
+		b->cap = count;
+		b->values = xcalloc((size_t)count * nd, sizeof(double));
+		b->outcomes = xcalloc((size_t)count * no, sizeof(double));
+		b->reqValues = xcalloc((size_t)count * nr, sizeof(double));
+		b->failed = xcalloc((size_t)count, sizeof(int));
+	}
+	for (long i = 0; i < count; ++i)
+		fillValues(s, b->res, t + (size_t)i * b->res->paramCount, b->values + (size_t)i * nd);
+	char msg[256];
+	long failed = ssAna_RunPoints(s, count, b->values, b->outcomes, b->reqValues, b->failed, msg, sizeof msg);
+	b->res->runs += count;
+	b->res->failedRuns += failed;
+	if (failed && !b->res->message[0]) snprintf(b->res->message, sizeof b->res->message, "%s", msg);
+}
+
+static double marginOf(const Batch *b, long i, int r, double *value)
+{
+	const ssScenario *s = b->s;
+	double v = b->failed[i] ? NAN : b->reqValues[(size_t)i * s->requirementCount + r];
+	if (value) *value = v;
+	return b->failed[i] ? NAN : ssRequirement_Margin(&s->requirements[r], v);
+}
+
+/* The pattern search from the corner: poll every parameter one step either way (within its
+ * range), move to the best improving poll, or to the combination of every improving
+ * parameter's move when that is better still; no improvement halves the step. */
+static void localSearch(Batch *b, int r, const ssWcOptions *opt, long budget)
+{
+	ssWcResult *res = b->res;
+	ssWcRequirement *q = &res->req[r];
+	int np = res->paramCount;
+	double *x = q->worstT;
+	memcpy(x, q->cornerT, (size_t)np * sizeof *x);
+	double fx = key(q->cornerMargin);
+	q->worstMargin = q->cornerMargin;
+	q->worstValue = q->cornerValue;
+	double *polls = xcalloc((size_t)(2 * np + 1) * np, sizeof *polls);
+	int *pollParam = xcalloc((size_t)(2 * np + 1), sizeof *pollParam);
+	int *bestPoll = xcalloc((size_t)np, sizeof *bestPoll);
+	double frac = 0.25;
+	while (frac >= opt->minStep && isfinite(fx)) {
+		long n = 0;
+		for (int p = 0; p < np; ++p) {
+			double range = res->tHi[p] - res->tLo[p];
+			if (!(range > 0)) continue;
+			for (int dir = -1; dir <= 1; dir += 2) {
+				double t = x[p] + dir * frac * range;
+				if (t < res->tLo[p]) t = res->tLo[p];
+				if (t > res->tHi[p]) t = res->tHi[p];
+				if (t == x[p]) continue;
+				memcpy(polls + (size_t)n * np, x, (size_t)np * sizeof *x);
+				polls[(size_t)n * np + p] = t;
+				pollParam[n++] = p;
+			}
+		}
+		if (n == 0 || q->searchRuns + n > budget) break;
+		batchRun(b, polls, n);
+		q->searchRuns += n;
+		/* an improvement must beat integration noise: 1e-10 of the margin's scale */
+		double eps = 1e-10 * fmax(fabs(fx), fabs(q->nominalMargin));
+		long best = -1;
+		double fBest = fx - eps;
+		for (int p = 0; p < np; ++p) bestPoll[p] = -1;
+		double *pollKey = xcalloc((size_t)n, sizeof *pollKey);
+		for (long i = 0; i < n; ++i) {
+			pollKey[i] = key(marginOf(b, i, r, NULL));
+			int p = pollParam[i];
+			if (pollKey[i] < fx - eps && (bestPoll[p] < 0 || pollKey[i] < pollKey[bestPoll[p]])) bestPoll[p] = (int)i;
+			if (pollKey[i] < fBest) {
+				fBest = pollKey[i];
+				best = i;
+			}
+		}
+		if (best < 0) {
+			free(pollKey);
+			frac *= 0.5;
+			continue;
+		}
+		double bestValue;
+		double bestMargin = marginOf(b, best, r, &bestValue);
+		double *next = polls + (size_t)best * np; /* the batch's point array stays valid */
+		double *combined = polls + (size_t)n * np;
+		int moved = 0;
+		memcpy(combined, x, (size_t)np * sizeof *x);
+		for (int p = 0; p < np; ++p)
+			if (bestPoll[p] >= 0) {
+				combined[p] = polls[(size_t)bestPoll[p] * np + p];
+				++moved;
+			}
+		free(pollKey);
+		if (moved > 1 && q->searchRuns + 1 <= budget) {
+			batchRun(b, combined, 1);
+			q->searchRuns += 1;
+			double cv, cm = marginOf(b, 0, r, &cv);
+			if (key(cm) < fBest) {
+				next = combined;
+				bestMargin = cm;
+				bestValue = cv;
+			}
+		}
+		memcpy(x, next, (size_t)np * sizeof *x);
+		fx = key(bestMargin);
+		q->worstMargin = bestMargin;
+		q->worstValue = bestValue;
+		++q->improvements;
+	}
+	free(polls), free(pollParam), free(bestPoll);
+}
+
+/* The sigma level where the margin crosses zero along the worst direction: margin(0) >= 0
+ * (the nominal), margin(1) < 0 (the worst case); 14 halvings: the level to 1e-4 of K. */
+static void bisectFailure(Batch *b, int r)
+{
+	ssWcResult *res = b->res;
+	ssWcRequirement *q = &res->req[r];
+	int np = res->paramCount;
+	double *t = xcalloc((size_t)np, sizeof *t);
+	double lo = 0.0, hi = 1.0;
+	for (int it = 0; it < 14; ++it) {
+		double mid = 0.5 * (lo + hi);
+		for (int p = 0; p < np; ++p) t[p] = mid * q->worstT[p];
+		batchRun(b, t, 1);
+		q->searchRuns += 1;
+		double m = marginOf(b, 0, r, NULL);
+		if (isnan(m) || m >= 0) lo = mid;
+		else hi = mid;
+	}
+	double reach = 0.0; /* the largest excursion of any parameter, in its sd */
+	for (int p = 0; p < np; ++p) reach = fmax(reach, fabs(q->worstT[p]));
+	q->failSigma = hi * reach;
+	free(t);
+}
+
+int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag *diag)
+{
+	memset(res, 0, sizeof *res);
+	ssWcOptions def;
+	ssWc_DefaultOptions(&def);
+	if (!opt) opt = &def;
+	res->sigma = opt->sigma;
+	if (s->requirementCount == 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "requirements",
+		           "no requirement: a worst case needs a requirement to be worst for");
+		return -1;
+	}
+	res->paramCount = ssSens_Params(s, &res->params);
+	int np = res->paramCount, nr = s->requirementCount;
+	if (np == 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL,
+		           "no dispersed parameter: nothing to combine into a worst case");
+		return -1;
+	}
+	res->tLo = xcalloc((size_t)np, sizeof(double));
+	res->tHi = xcalloc((size_t)np, sizeof(double));
+	for (int p = 0; p < np; ++p) paramRange(s, &res->params[p], opt->sigma, &res->tLo[p], &res->tHi[p]);
+	res->requirementCount = nr;
+	res->req = xcalloc((size_t)nr, sizeof *res->req);
+	for (int r = 0; r < nr; ++r) {
+		res->req[r].cornerT = xcalloc((size_t)np, sizeof(double));
+		res->req[r].worstT = xcalloc((size_t)np, sizeof(double));
+		res->req[r].worstValues = xcalloc((size_t)s->dispersionCount, sizeof(double));
+		res->req[r].failSigma = NAN;
+	}
+	Batch b = {s, res, NULL, NULL, NULL, NULL, 0};
+	double *t = xcalloc((size_t)(2 * np + nr + 1) * np, sizeof *t);
+	/* the nominal point */
+	batchRun(&b, t, 1);
+	if (b.failed[0]) {
+		free(t), free(b.values), free(b.outcomes), free(b.reqValues), free(b.failed);
+		return 1;
+	}
+	for (int r = 0; r < nr; ++r) res->req[r].nominalMargin = marginOf(&b, 0, r, &res->req[r].nominalValue);
+	/* each parameter alone at both ends of its range */
+	for (int p = 0; p < np; ++p) {
+		t[(size_t)(2 * p) * np + p] = res->tLo[p];
+		t[(size_t)(2 * p + 1) * np + p] = res->tHi[p];
+	}
+	batchRun(&b, t, 2L * np);
+	for (int r = 0; r < nr; ++r) {
+		ssWcRequirement *q = &res->req[r];
+		double k0 = key(q->nominalMargin);
+		for (int p = 0; p < np; ++p) {
+			double kLo = key(marginOf(&b, 2 * p, r, NULL)), kHi = key(marginOf(&b, 2 * p + 1, r, NULL));
+			/* the adverse end; the nominal when both ends are better (the margin is least
+			 * inside the range) or the parameter changes nothing */
+			q->cornerT[p] = kLo < kHi && kLo < k0 ? res->tLo[p] : kHi <= kLo && kHi < k0 ? res->tHi[p] : 0.0;
+		}
+	}
+	/* the corners */
+	for (int r = 0; r < nr; ++r) memcpy(t + (size_t)r * np, res->req[r].cornerT, (size_t)np * sizeof *t);
+	batchRun(&b, t, nr);
+	for (int r = 0; r < nr; ++r) res->req[r].cornerMargin = marginOf(&b, r, r, &res->req[r].cornerValue);
+	long budget = opt->maxRuns > 0 ? opt->maxRuns : 20L * np;
+	for (int r = 0; r < nr; ++r) {
+		ssWcRequirement *q = &res->req[r];
+		localSearch(&b, r, opt, budget);
+		if (!isnan(q->nominalMargin) && q->nominalMargin < 0) {
+			q->verdict = SS_WC_FAILS_NOMINAL;
+			q->failSigma = 0.0;
+		} else if (isnan(q->worstMargin)) {
+			q->verdict = SS_WC_UNDEFINED;
+		} else if (q->worstMargin < 0) {
+			q->verdict = SS_WC_FAILS_WORST;
+			bisectFailure(&b, r);
+		} else {
+			q->verdict = SS_WC_PASSES;
+		}
+		fillValues(s, res, q->worstT, q->worstValues);
+	}
+	free(t), free(b.values), free(b.outcomes), free(b.reqValues), free(b.failed);
+	return 0;
+}
+
+/* ---- output -------------------------------------------------------------------------- */
+
+static const char *reqUnit(const ssRequirement *q, double *scale)
+{
+	if (q->unit[0] && q->unitScale > 0) {
+		*scale = q->unitScale;
+		return q->unit;
+	}
+	*scale = 1.0;
+	return ssMc_RequirementSiUnit(q);
+}
+
+static void num(FILE *fp, double v)
+{
+	if (isfinite(v)) fprintf(fp, "%.17g", v);
+}
+
+static int tightest(const ssScenario *s, const ssWcResult *res)
+{
+	int best = 0;
+	double bestRel = HUGE_VAL;
+	for (int r = 0; r < res->requirementCount; ++r) {
+		double lim = fabs(s->requirements[r].limit);
+		double m = key(res->req[r].worstMargin);
+		double rel = lim > 0 ? m / lim : m;
+		if (rel < bestRel) {
+			bestRel = rel;
+			best = r;
+		}
+	}
+	return best;
+}
+
+int ssWc_Write(const ssScenario *s, const ssWcResult *res, const char *dir)
+{
+	char *path = ssPathJoin(dir, "worstcase.csv");
+	ssAtomicFile af;
+	FILE *fp = path ? ssAtomic_Open(&af, path) : NULL;
+	free(path);
+	if (!fp) return -1;
+	fprintf(fp, "requirement,unit,limit,nominal_value,nominal_margin,corner_value,corner_margin,"
+	            "worst_value,worst_margin,search_moved,verdict,fail_sigma,search_runs,case_file\n");
+	for (int r = 0; r < res->requirementCount; ++r) {
+		const ssRequirement *q = &s->requirements[r];
+		const ssWcRequirement *w = &res->req[r];
+		char stem[128];
+		ssAna_Stem(stem, sizeof stem, q->name);
+		fprintf(fp, "%s,%s,", q->name, ssMc_RequirementSiUnit(q));
+		num(fp, q->limit);
+		fputc(',', fp), num(fp, w->nominalValue);
+		fputc(',', fp), num(fp, w->nominalMargin);
+		fputc(',', fp), num(fp, w->cornerValue);
+		fputc(',', fp), num(fp, w->cornerMargin);
+		fputc(',', fp), num(fp, w->worstValue);
+		fputc(',', fp), num(fp, w->worstMargin);
+		fputc(',', fp), num(fp, w->worstMargin - w->cornerMargin);
+		fprintf(fp, ",%s,", ssWc_VerdictName(w->verdict));
+		num(fp, w->failSigma);
+		fprintf(fp, ",%ld,worstcase_%s.yaml\n", w->searchRuns, stem);
+	}
+	if (ferror(fp)) {
+		ssAtomic_Abort(&af);
+		return -1;
+	}
+	if (ssAtomic_Commit(&af) != 0) return -1;
+
+	path = ssPathJoin(dir, "worstcase_params.csv");
+	fp = path ? ssAtomic_Open(&af, path) : NULL;
+	free(path);
+	if (!fp) return -1;
+	fprintf(fp, "requirement,parameter,unit,nominal,range_lo_sd,range_hi_sd,corner_sd,worst_sd,worst_value\n");
+	for (int r = 0; r < res->requirementCount; ++r)
+		for (int p = 0; p < res->paramCount; ++p) {
+			const ssSensParam *par = &res->params[p];
+			const ssDispersion *d = &s->dispersions[par->first];
+			char name[256];
+			ssSens_ParamName(s, par, name, sizeof name);
+			fprintf(fp, "%s,%s,%s,", s->requirements[r].name, name, d->siUnit ? d->siUnit : "1");
+			num(fp, d->nominal);
+			fputc(',', fp), num(fp, res->tLo[p]);
+			fputc(',', fp), num(fp, res->tHi[p]);
+			fputc(',', fp), num(fp, res->req[r].cornerT[p]);
+			fputc(',', fp), num(fp, res->req[r].worstT[p]);
+			fputc(',', fp), num(fp, res->req[r].worstValues[par->first]);
+			fputc('\n', fp);
+		}
+	if (ferror(fp)) {
+		ssAtomic_Abort(&af);
+		return -1;
+	}
+	if (ssAtomic_Commit(&af) != 0) return -1;
+
+	int tight = tightest(s, res);
+	for (int r = 0; r < res->requirementCount; ++r) {
+		const ssRequirement *q = &s->requirements[r];
+		const ssWcRequirement *w = &res->req[r];
+		char stem[128], file[160], comment[600];
+		ssAna_Stem(stem, sizeof stem, q->name);
+		double us;
+		const char *u = reqUnit(q, &us);
+		snprintf(comment, sizeof comment,
+		         "worst case of requirement %s within %s: value %.17g %s (%.6g %s), margin %.6g %s, %s",
+		         q->name, res->sigma > 0 ? "the --sigma range" : "the scenario's tolerances", w->worstValue,
+		         ssMc_RequirementSiUnit(q), w->worstValue / us, u, w->worstMargin / us, u,
+		         ssWc_VerdictName(w->verdict));
+		for (int twice = 0; twice < (r == tight ? 2 : 1); ++twice) {
+			if (twice)
+				snprintf(file, sizeof file, "worstcase.yaml");
+			else
+				snprintf(file, sizeof file, "worstcase_%s.yaml", stem);
+			path = ssPathJoin(dir, file);
+			int rc = path ? ssCase_Write(path, s, w->worstValues, comment) : -1;
+			free(path);
+			if (rc != 0) return -1;
+		}
+	}
+	return 0;
+}
+
+void ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FILE *out)
+{
+	for (int r = 0; r < res->requirementCount; ++r) {
+		const ssRequirement *q = &s->requirements[r];
+		const ssWcRequirement *w = &res->req[r];
+		double us;
+		const char *u = reqUnit(q, &us);
+		char stem[128];
+		ssAna_Stem(stem, sizeof stem, q->name);
+		fprintf(out, "\n%s (limit %.6g %s): %s\n", q->name, q->limit / us, u, ssWc_VerdictName(w->verdict));
+		fprintf(out, "  %-34s %14s %14s\n", "", "value", "margin");
+		fprintf(out, "  %-34s %14.6g %14.6g %s\n", "nominal", w->nominalValue / us, w->nominalMargin / us, u);
+		fprintf(out, "  %-34s %14.6g %14.6g %s\n", "sign-stacked corner", w->cornerValue / us, w->cornerMargin / us, u);
+		fprintf(out, "  %-34s %14.6g %14.6g %s  (local search: %d moves, %ld runs; %+.4g %s beyond the corner)\n",
+		        "worst case found", w->worstValue / us, w->worstMargin / us, u, w->improvements, w->searchRuns,
+		        (w->worstMargin - w->cornerMargin) / us, u);
+		if (w->verdict == SS_WC_FAILS_WORST)
+			fprintf(out, "  holds at the nominal point, fails at the worst case: starts to fail at %.3g sigma "
+			             "(the largest parameter excursion at the first failing point along the worst "
+			             "direction; an upper bound)\n", w->failSigma);
+		else if (w->verdict == SS_WC_FAILS_NOMINAL)
+			fprintf(out, "  fails at the nominal point already\n");
+		/* the parameters that are not at their nominal, largest excursion first */
+		int np = res->paramCount, shown = 0;
+		char *done = xcalloc((size_t)np, 1);
+		for (;;) {
+			int best = -1;
+			for (int p = 0; p < np; ++p)
+				if (!done[p] && w->worstT[p] != 0 && (best < 0 || fabs(w->worstT[p]) > fabs(w->worstT[best]))) best = p;
+			if (best < 0) break;
+			done[best] = 1;
+			if (shown++ == 12) {
+				int left = 1;
+				for (int p = 0; p < np; ++p) left += !done[p] && w->worstT[p] != 0;
+				fprintf(out, "    ... and %d more (worstcase_params.csv)\n", left);
+				break;
+			}
+			const ssSensParam *par = &res->params[best];
+			const ssDispersion *d = &s->dispersions[par->first];
+			char name[256];
+			ssSens_ParamName(s, par, name, sizeof name);
+			double ps = d->unitScale > 0 ? d->unitScale : 1.0;
+			const char *pu = d->unit[0] ? d->unit : (d->siUnit ? d->siUnit : "1");
+			fprintf(out, "    %-44s %14.6g %-10s (nominal %.6g, %+.3g sd%s)\n", name,
+			        w->worstValues[par->first] / ps, pu, d->nominal / ps, w->worstT[best],
+			        w->worstT[best] != w->cornerT[best] ? ", moved by the search" : "");
+		}
+		free(done);
+		fprintf(out, "  replay: stagesep run %s --case %s/worstcase_%s.yaml\n", s->path ? s->path : "SCENARIO",
+		        dir, stem);
+	}
+}
+
+void ssWc_Free(ssWcResult *res)
+{
+	for (int r = 0; res->req && r < res->requirementCount; ++r) {
+		free(res->req[r].cornerT);
+		free(res->req[r].worstT);
+		free(res->req[r].worstValues);
+	}
+	free(res->req);
+	ssSens_FreeParams(res->params, res->paramCount);
+	free(res->tLo);
+	free(res->tHi);
+	memset(res, 0, sizeof *res);
+}
