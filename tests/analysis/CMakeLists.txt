@@ -9,3 +9,6 @@ ss_add_test(analysis_rare_scenario SOURCES test_rare_scenario.c TIMEOUT 600)
 # stagesep worstcase: the corner of a monotone analytic response, the first failing sigma
 # level against the formula, the exact replay through run --case.
 ss_add_test(analysis_worstcase SOURCES test_worstcase.c TIMEOUT 300)
+# stagesep sweep: speeds of the analytic spring case at every point of a 1-D and a 2-D sweep,
+# units of the range, verdicts, figure scripts, located errors.
+ss_add_test(analysis_sweep SOURCES test_sweep.c TIMEOUT 300)

@@ -15,5 +15,6 @@ int ssCmd_Plot(int argc, char **argv);
 int ssCmd_Sensitivity(int argc, char **argv);
 int ssCmd_Rare(int argc, char **argv);
 int ssCmd_Worstcase(int argc, char **argv);
+int ssCmd_Sweep(int argc, char **argv);
 
 #endif
