@@ -12,3 +12,6 @@ ss_add_test(analysis_worstcase SOURCES test_worstcase.c TIMEOUT 300)
 # stagesep sweep: speeds of the analytic spring case at every point of a 1-D and a 2-D sweep,
 # units of the range, verdicts, figure scripts, located errors.
 ss_add_test(analysis_sweep SOURCES test_sweep.c TIMEOUT 300)
+# Sobol' indices: the estimators against the Ishigami function's analytic indices (within
+# their bootstrap intervals at N = 10^4) and mc --sampling sobol's files.
+ss_add_test(analysis_sobol SOURCES test_sobol.c TIMEOUT 300)

@@ -210,6 +210,16 @@ static int collectOutcomes(const ssScenario *s, const char *const *names, int na
 	return 0;
 }
 
+int ssSens_Outcomes(const ssScenario *s, const char *const *names, int nameCount, ssSensOutcome **outcomes,
+                    ssDiag *diag)
+{
+	ssSensResult tmp;
+	memset(&tmp, 0, sizeof tmp);
+	int rc = collectOutcomes(s, names, nameCount, &tmp, diag);
+	*outcomes = tmp.outcomes;
+	return rc < 0 ? -1 : tmp.outcomeCount;
+}
+
 /* ---- the runs ------------------------------------------------------------------------ */
 
 /* One run at the nominal point with parameter p moved by t standard deviations (p < 0:

@@ -88,6 +88,10 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
  *  out): *params gets a new array (ssSens_FreeParams). Returns the count. */
 int ssSens_Params(const ssScenario *s, ssSensParam **params);
 void ssSens_FreeParams(ssSensParam *params, int count);
+/** The outcomes as ssSens_Compute selects them (names NULL/0: the default set): *outcomes
+ *  gets a new array (free). Returns the count, or -1 on an unknown name (diag). */
+int ssSens_Outcomes(const ssScenario *s, const char *const *names, int nameCount, ssSensOutcome **outcomes,
+                    ssDiag *diag);
 /** SI standard deviation of a dispersion (uniform: half width / sqrt 3; fixed: 0). */
 double ssSens_Sd(const ssDispersion *d);
 

@@ -13,7 +13,7 @@ static void help(FILE *out)
 {
 	fprintf(out,
 	        "usage: stagesep mc SCENARIO [-n N] [--seed S] [-j JOBS] [-o DIR] [--resume [--retry-failed]]\n"
-	        "                   [--sampling mc|lhs] [--timeout SEC] [--overwrite] [--quiet]\n"
+	        "                   [--sampling mc|lhs|sobol] [--timeout SEC] [--overwrite] [--quiet]\n"
 	        "  Monte Carlo campaign over the scenario's dispersions. Writes DIR/runs.csv (one row\n"
 	        "  per run), DIR/envelope.csv (per output time statistics) and DIR/summary.json\n"
 	        "  (statistics, percentiles, requirement probabilities, the paper's Table 3), and\n"
@@ -22,7 +22,8 @@ static void help(FILE *out)
 	        "  --seed S        seed of the random streams (default: monte_carlo.seed)\n"
 	        "  -j JOBS         worker processes (default: one per core); results never depend on it\n"
 	        "  -o DIR          result folder (default: <scenario name>.mc)\n"
-	        "  --sampling M    mc (plain Monte Carlo) or lhs (Latin hypercube)\n"
+	        "  --sampling M    mc (plain Monte Carlo) or lhs (Latin hypercube); sobol: Sobol' indices\n"
+	        "                  by Saltelli's scheme (stagesep mc --sampling sobol --help)\n"
 	        "  --timeout SEC   wall time per run before its worker is killed (default:\n"
 	        "                  monte_carlo.run_timeout, else none)\n"
 	        "  --resume        continue an interrupted campaign in DIR (same scenario and settings)\n"
@@ -72,6 +73,9 @@ int ssCmd_Mc(int argc, char **argv)
 	uint64_t seed = 0;
 	double timeout = -1.0;
 	int haveSeed = 0, resume = 0, overwrite = 0, quiet = 0, strictUnits = 0, retryFailed = 0;
+	/* --sampling sobol is a design of its own (Saltelli's scheme: cli/cmd_sobol.c) */
+	for (int i = 1; i + 1 < argc; ++i)
+		if (!strcmp(argv[i], "--sampling") && !strcasecmp(argv[i + 1], "sobol")) return ssCmd_McSobol(argc, argv);
 	const char *jobsText = NULL, *timeoutText = NULL; /* as given, for the resume command */
 	for (int i = 1; i < argc; ++i) {
 		const char *a = argv[i];
@@ -106,7 +110,7 @@ int ssCmd_Mc(int argc, char **argv)
 		} else if (!strcmp(a, "--sampling") && more) {
 			samplingText = argv[++i];
 			if (strcasecmp(samplingText, "mc") && strcasecmp(samplingText, "lhs")) {
-				fprintf(stderr, "stagesep mc: --sampling is mc or lhs, not '%s'\n", samplingText);
+				fprintf(stderr, "stagesep mc: --sampling is mc, lhs or sobol, not '%s'\n", samplingText);
 				return SS_EXIT_INPUT;
 			}
 		} else if (!strcmp(a, "--timeout") && more) {

@@ -1,0 +1,363 @@
+/* Sobol' indices by Saltelli's scheme (analysis/sobol.h, docs/analysis.md). */
+#include "analysis/sobol.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "analysis/anaout.h"
+#include "mc/mc.h"
+#include "util/fsutil.h"
+
+static void *xcalloc(size_t n, size_t size)
+{
+	void *p = calloc(n ? n : 1, size);
+	if (!p) abort(); /* out of memory: nothing sane to do */
+	return p;
+}
+
+/* the indices over the rows rows[0..n) (a bootstrap resample repeats rows) */
+static double indices(const double *fA, const double *fB, const double *fAB, long N, int k, const long *rows,
+                      long n, double *s1, double *st)
+{
+	double mean = 0.0;
+	for (long j = 0; j < n; ++j) mean += fA[rows[j]] + fB[rows[j]];
+	mean /= 2.0 * n;
+	double var = 0.0;
+	for (long j = 0; j < n; ++j) {
+		double a = fA[rows[j]] - mean, b = fB[rows[j]] - mean;
+		var += a * a + b * b;
+	}
+	var /= 2.0 * n - 1.0;
+	for (int i = 0; i < k; ++i) {
+		double first = 0.0, total = 0.0;
+		const double *fi = fAB + (size_t)i * N;
+		for (long j = 0; j < n; ++j) {
+			long r = rows[j];
+			/* f_B centred: the same expectation, without the variance that a large mean
+			 * against a small spread (a final speed of 0.65 +- 0.01 m/s) adds */
+			first += (fB[r] - mean) * (fi[r] - fA[r]);
+			total += (fA[r] - fi[r]) * (fA[r] - fi[r]);
+		}
+		s1[i] = var > 0 ? first / n / var : NAN;
+		st[i] = var > 0 ? total / (2.0 * n) / var : NAN;
+	}
+	return var;
+}
+
+static int cmpDouble(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+/* the p quantile (type 7) of v[n], sorted in place; NaN-free */
+static double quantile(double *v, long n, double p)
+{
+	if (n == 0) return NAN;
+	qsort(v, (size_t)n, sizeof *v, cmpDouble);
+	double h = (n - 1) * p;
+	long lo = (long)floor(h);
+	long hi = lo + 1 < n ? lo + 1 : lo;
+	return v[lo] + (h - lo) * (v[hi] - v[lo]);
+}
+
+double ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, long N, int k, int bootstrap,
+                        uint64_t seed, ssSobolIndex *out, long *used)
+{
+	long *rows = xcalloc((size_t)N, sizeof *rows);
+	long n = 0;
+	for (long j = 0; j < N; ++j) {
+		int ok = isfinite(fA[j]) && isfinite(fB[j]);
+		for (int i = 0; i < k && ok; ++i) ok = isfinite(fAB[(size_t)i * N + j]);
+		if (ok) rows[n++] = j;
+	}
+	if (used) *used = n;
+	double *s1 = xcalloc((size_t)k, sizeof *s1), *st = xcalloc((size_t)k, sizeof *st);
+	double var = n > 1 ? indices(fA, fB, fAB, N, k, rows, n, s1, st) : NAN;
+	for (int i = 0; i < k; ++i) {
+		out[i].s1 = n > 1 ? s1[i] : NAN;
+		out[i].st = n > 1 ? st[i] : NAN;
+		out[i].s1Lo = out[i].s1Hi = out[i].stLo = out[i].stHi = NAN;
+	}
+	if (bootstrap > 0 && n > 1) {
+		double *bs1 = xcalloc((size_t)bootstrap * k, sizeof *bs1), *bst = xcalloc((size_t)bootstrap * k, sizeof *bst);
+		long *pick = xcalloc((size_t)n, sizeof *pick);
+		for (int b = 0; b < bootstrap; ++b) {
+			/* resample b: row j of it is rows[u * n], u from Philox {seed, b} counter j */
+			for (long j = 0; j < n; j += 4) {
+				uint64_t w[4];
+				ssMc_Philox(seed, 0x736f626f6cULL /* "sobol" */, (uint64_t)b, (uint64_t)j, 0, 0, w);
+				for (int q = 0; q < 4 && j + q < n; ++q) {
+					long r = (long)(ssMc_U01(w[q]) * n);
+					pick[j + q] = rows[r < n ? r : n - 1];
+				}
+			}
+			indices(fA, fB, fAB, N, k, pick, n, s1, st);
+			for (int i = 0; i < k; ++i) {
+				bs1[(size_t)i * bootstrap + b] = s1[i];
+				bst[(size_t)i * bootstrap + b] = st[i];
+			}
+		}
+		for (int i = 0; i < k; ++i) {
+			double *a = bs1 + (size_t)i * bootstrap, *c = bst + (size_t)i * bootstrap;
+			long na = 0, nc = 0;
+			for (int b = 0; b < bootstrap; ++b) {
+				if (isfinite(a[b])) a[na++] = a[b];
+				if (isfinite(c[b])) c[nc++] = c[b];
+			}
+			out[i].s1Lo = quantile(a, na, 0.025);
+			out[i].s1Hi = quantile(a, na, 0.975);
+			out[i].stLo = quantile(c, nc, 0.025);
+			out[i].stHi = quantile(c, nc, 0.975);
+		}
+		free(bs1), free(bst), free(pick);
+	}
+	free(rows), free(s1), free(st);
+	return var;
+}
+
+int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char *const *names, int nameCount,
+                ssSobolResult *res, ssDiag *diag)
+{
+	memset(res, 0, sizeof *res);
+	res->base = N;
+	res->bootstrap = bootstrap;
+	res->seed = seed;
+	res->paramCount = ssSens_Params(s, &res->params);
+	int k = res->paramCount;
+	if (k == 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "no dispersed parameter: no Sobol' index to estimate");
+		return -1;
+	}
+	res->outcomeCount = ssSens_Outcomes(s, names, nameCount, &res->outcomes, diag);
+	if (res->outcomeCount < 0) return -1;
+	int no = res->outcomeCount, nd = s->dispersionCount, nc = ssMc_OutcomeCount(s), nr = s->requirementCount;
+	/* A and B: two independent Latin hypercubes of the scenario (mc's sampler, so shared
+	 * draws, truncation and groups are as in a campaign); B from another seed */
+	uint64_t seedB = seed ^ 0x9e3779b97f4a7c15ULL;
+	double *A = xcalloc((size_t)N * nd, sizeof *A), *B = xcalloc((size_t)N * nd, sizeof *B);
+	for (long j = 0; j < N; ++j)
+		if (ssMc_Draw(s, seed, j, N, SS_SAMPLING_LHS, A + (size_t)j * nd, diag) != 0 ||
+		    ssMc_Draw(s, seedB, j, N, SS_SAMPLING_LHS, B + (size_t)j * nd, diag) != 0) {
+			free(A), free(B);
+			return -1;
+		}
+	/* the k + 2 blocks of N points: A, B, AB_1 .. AB_k */
+	long points = N * (k + 2L);
+	double *values = xcalloc((size_t)points * nd, sizeof *values);
+	memcpy(values, A, (size_t)N * nd * sizeof *A);
+	memcpy(values + (size_t)N * nd, B, (size_t)N * nd * sizeof *B);
+	for (int i = 0; i < k; ++i) {
+		double *blk = values + (size_t)(2 + i) * N * nd;
+		memcpy(blk, A, (size_t)N * nd * sizeof *A);
+		const ssSensParam *par = &res->params[i];
+		for (long j = 0; j < N; ++j)
+			for (int m = 0; m < par->memberCount; ++m)
+				blk[(size_t)j * nd + par->members[m]] = B[(size_t)j * nd + par->members[m]];
+	}
+	free(A), free(B);
+	double *outc = xcalloc((size_t)points * nc, sizeof *outc);
+	double *reqv = xcalloc((size_t)points * (nr ? nr : 1), sizeof *reqv);
+	int *failed = xcalloc((size_t)points, sizeof *failed);
+	res->runs = points;
+	res->failedRuns = ssAna_RunPoints(s, points, values, outc, nr ? reqv : NULL, failed, res->message, sizeof res->message);
+	free(values);
+	res->index = xcalloc((size_t)no * k, sizeof *res->index);
+	res->variance = xcalloc((size_t)no, sizeof(double));
+	res->mean = xcalloc((size_t)no, sizeof(double));
+	res->rowsUsed = xcalloc((size_t)no, sizeof(long));
+	double *f = xcalloc((size_t)points, sizeof *f);
+	for (int o = 0; o < no; ++o) {
+		const ssSensOutcome *oc = &res->outcomes[o];
+		double sum = 0;
+		for (long q = 0; q < points; ++q) {
+			f[q] = failed[q] ? NAN : oc->column >= 0 ? outc[(size_t)q * nc + oc->column] : reqv[(size_t)q * nr + oc->requirement];
+			if (q < 2 * N && isfinite(f[q])) sum += f[q];
+		}
+		res->variance[o] = ssSobol_Estimate(f, f + N, f + 2 * N, N, k, bootstrap, seed + (uint64_t)o,
+		                                    res->index + (size_t)o * k, &res->rowsUsed[o]);
+		res->mean[o] = sum / (2.0 * N);
+	}
+	free(f), free(outc), free(reqv), free(failed);
+	return 0;
+}
+
+static void jsonNumber(FILE *fp, double v)
+{
+	if (isfinite(v)) fprintf(fp, "%.10g", v);
+	else fputs("null", fp);
+}
+
+static void jsonString(FILE *fp, const char *s)
+{
+	fputc('"', fp);
+	for (; s && *s; ++s) {
+		if (*s == '"' || *s == '\\') fputc('\\', fp);
+		if ((unsigned char)*s >= 0x20) fputc(*s, fp);
+	}
+	fputc('"', fp);
+}
+
+int ssSobol_WriteJson(const ssScenario *s, const ssSobolResult *res, const char *path)
+{
+	ssAtomicFile af;
+	FILE *fp = ssAtomic_Open(&af, path);
+	if (!fp) return -1;
+	int k = res->paramCount;
+	fprintf(fp, "{\n  \"kind\": \"sobol\",\n  \"scenario\": {\"path\": ");
+	jsonString(fp, s->path);
+	fprintf(fp, ", \"hash\": \"%s\"},\n", s->hash);
+	fprintf(fp, "  \"method\": {\"design\": \"Saltelli, A and B independent Latin hypercubes\", "
+	            "\"first_order\": \"Saltelli 2010, centred: mean((fB - f0) (fABi - fA)) / V\", "
+	            "\"total\": \"Jansen 1999: mean((fA - fABi)^2) / (2 V)\", "
+	            "\"interval\": \"95 %% bootstrap percentile\", \"bootstrap\": %d, \"base\": %ld, "
+	            "\"runs\": %ld, \"failed_runs\": %ld, \"seed\": %llu},\n",
+	        res->bootstrap, res->base, res->runs, res->failedRuns, (unsigned long long)res->seed);
+	fprintf(fp, "  \"outcomes\": [\n");
+	for (int o = 0; o < res->outcomeCount; ++o) {
+		const ssSensOutcome *oc = &res->outcomes[o];
+		fprintf(fp, "    {\"name\": ");
+		jsonString(fp, oc->name);
+		fprintf(fp, ", \"unit\": ");
+		jsonString(fp, oc->unit);
+		fprintf(fp, ", \"mean\": ");
+		jsonNumber(fp, res->mean[o]);
+		fprintf(fp, ", \"variance\": ");
+		jsonNumber(fp, res->variance[o]);
+		fprintf(fp, ", \"rows_used\": %ld, \"indices\": [\n", res->rowsUsed[o]);
+		for (int p = 0; p < k; ++p) {
+			const ssSobolIndex *x = &res->index[(size_t)o * k + p];
+			char name[256];
+			ssSens_ParamName(s, &res->params[p], name, sizeof name);
+			fprintf(fp, "      {\"parameter\": ");
+			jsonString(fp, name);
+			const double v[6] = {x->s1, x->s1Lo, x->s1Hi, x->st, x->stLo, x->stHi};
+			const char *key[6] = {"first_order", "first_order_lo", "first_order_hi", "total", "total_lo", "total_hi"};
+			for (int q = 0; q < 6; ++q) {
+				fprintf(fp, ", \"%s\": ", key[q]);
+				jsonNumber(fp, v[q]);
+			}
+			fprintf(fp, "}%s\n", p + 1 < k ? "," : "");
+		}
+		fprintf(fp, "    ]}%s\n", o + 1 < res->outcomeCount ? "," : "");
+	}
+	fprintf(fp, "  ]\n}\n");
+	if (ferror(fp)) {
+		ssAtomic_Abort(&af);
+		return -1;
+	}
+	return ssAtomic_Commit(&af);
+}
+
+/* parameters of outcome o by decreasing total index */
+static void order(const ssSobolResult *res, int o, int *ord)
+{
+	int k = res->paramCount;
+	for (int p = 0; p < k; ++p) ord[p] = p;
+	for (int i = 1; i < k; ++i) {
+		int p = ord[i], j = i;
+		double v = res->index[(size_t)o * k + p].st;
+		if (!isfinite(v)) v = -HUGE_VAL;
+		while (j > 0) {
+			double w = res->index[(size_t)o * k + ord[j - 1]].st;
+			if (!isfinite(w)) w = -HUGE_VAL;
+			if (w >= v) break;
+			ord[j] = ord[j - 1];
+			--j;
+		}
+		ord[j] = p;
+	}
+}
+
+int ssSobol_WriteFigures(const ssScenario *s, const ssSobolResult *res, const char *dir, ssFigureList *figs)
+{
+	int k = res->paramCount;
+	int *ord = xcalloc((size_t)k, sizeof *ord);
+	for (int o = 0; o < res->outcomeCount; ++o) {
+		const ssSensOutcome *oc = &res->outcomes[o];
+		char stem[180], fig[200], title[400], q[480];
+		ssAna_Stem(stem, sizeof stem, oc->name);
+		snprintf(fig, sizeof fig, "sobol_%s", stem);
+		ssAtomicFile af;
+		FILE *fp = ssAna_GpBegin(dir, fig, &af);
+		if (!fp) {
+			free(ord);
+			return -1;
+		}
+		order(res, o, ord);
+		int shown = k < 15 ? k : 15;
+		fprintf(fp, "$idx << EOD\n");
+		for (int i = 0; i < shown; ++i) {
+			const ssSobolIndex *x = &res->index[(size_t)o * k + ord[i]];
+			char name[256];
+			ssSens_ParamName(s, &res->params[ord[i]], name, sizeof name);
+			for (char *c = name; *c; ++c)
+				if (*c == ',' || *c == '"') *c = ' ';
+			fprintf(fp, "%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s\n", i, x->s1, x->s1Lo, x->s1Hi, x->st, x->stLo, x->stHi,
+			        name);
+		}
+		fprintf(fp, "EOD\n");
+		ssAna_GpLoop(fp, fig);
+		snprintf(title, sizeof title, "Sobol' indices of %s (N = %ld, %ld runs; bars: 95 %% bootstrap interval)",
+		         oc->name, res->base, res->runs);
+		fprintf(fp, "  set title %s\n", ssAna_GpQuote(q, sizeof q, title));
+		fprintf(fp, "  set ylabel \"share of the variance\"\n"
+		            "  set style fill solid 0.6 border -1\n  set boxwidth 0.35\n"
+		            "  set xtics rotate by -35 left font \",9\"\n  set bmargin 12\n"
+		            "  set xrange [-0.6:%d.6]\n  set yrange [-0.05:1.05]\n  set key top right box opaque\n"
+		            "  plot $idx using ($1-0.18):2:xtic(8) with boxes lc rgb \"#1f77b4\" title \"first order S_i\", \\\n"
+		            "       $idx using ($1-0.18):2:3:4 with yerrorbars lc rgb \"black\" pt 0 notitle, \\\n"
+		            "       $idx using ($1+0.18):5 with boxes lc rgb \"#ff7f0e\" title \"total ST_i\", \\\n"
+		            "       $idx using ($1+0.18):5:6:7 with yerrorbars lc rgb \"black\" pt 0 notitle\n",
+		        shown - 1);
+		if (ssAna_GpEnd(fp, &af) != 0) {
+			free(ord);
+			return -1;
+		}
+		snprintf(title, sizeof title, "Sobol' indices of %s", oc->name);
+		ssAna_FigureAdd(figs, fig, title);
+	}
+	free(ord);
+	return 0;
+}
+
+void ssSobol_Print(const ssScenario *s, const ssSobolResult *res, FILE *out)
+{
+	int k = res->paramCount;
+	int *ord = xcalloc((size_t)k, sizeof *ord);
+	for (int o = 0; o < res->outcomeCount; ++o) {
+		const ssSensOutcome *oc = &res->outcomes[o];
+		double sum1 = 0;
+		for (int p = 0; p < k; ++p) {
+			double v = res->index[(size_t)o * k + p].s1;
+			if (isfinite(v)) sum1 += v;
+		}
+		fprintf(out, "\n%s: mean %.6g %s, sd %.4g %s over %ld rows; sum of first-order indices %.3f "
+		             "(1 - sum: the share of interactions)\n",
+		        oc->name, res->mean[o] / oc->userScale, oc->userUnit, sqrt(res->variance[o]) / oc->userScale,
+		        oc->userUnit, res->rowsUsed[o], sum1);
+		fprintf(out, "  %-44s %22s %22s\n", "parameter", "first order [95 %]", "total [95 %]");
+		order(res, o, ord);
+		for (int i = 0; i < k; ++i) {
+			const ssSobolIndex *x = &res->index[(size_t)o * k + ord[i]];
+			char name[256], a[64], b[64];
+			ssSens_ParamName(s, &res->params[ord[i]], name, sizeof name);
+			snprintf(a, sizeof a, "%.3f [%.3f, %.3f]", x->s1, x->s1Lo, x->s1Hi);
+			snprintf(b, sizeof b, "%.3f [%.3f, %.3f]", x->st, x->stLo, x->stHi);
+			fprintf(out, "  %-44s %22s %22s\n", name, a, b);
+		}
+	}
+	free(ord);
+}
+
+void ssSobol_Free(ssSobolResult *res)
+{
+	ssSens_FreeParams(res->params, res->paramCount);
+	free(res->outcomes);
+	free(res->index);
+	free(res->variance);
+	free(res->mean);
+	free(res->rowsUsed);
+	memset(res, 0, sizeof *res);
+}
