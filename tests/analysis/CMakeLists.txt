@@ -15,3 +15,6 @@ ss_add_test(analysis_sweep SOURCES test_sweep.c TIMEOUT 300)
 # Sobol' indices: the estimators against the Ishigami function's analytic indices (within
 # their bootstrap intervals at N = 10^4) and mc --sampling sobol's files.
 ss_add_test(analysis_sobol SOURCES test_sobol.c TIMEOUT 300)
+# stagesep screen: rank regression and rank-sum statistics on a made-up campaign with a known
+# answer.
+ss_add_test(analysis_screen SOURCES test_screen.c TIMEOUT 120)

@@ -16,6 +16,7 @@ int ssCmd_Sensitivity(int argc, char **argv);
 int ssCmd_Rare(int argc, char **argv);
 int ssCmd_Worstcase(int argc, char **argv);
 int ssCmd_Sweep(int argc, char **argv);
+int ssCmd_Screen(int argc, char **argv);
 /** mc --sampling sobol (cli/cmd_sobol.c) */
 int ssCmd_McSobol(int argc, char **argv);
 

@@ -20,6 +20,7 @@ static const Command commands[] = {
 	{"rare", ssCmd_Rare, "rare failure probability: subset simulation, FORM, importance sampling"},
 	{"worstcase", ssCmd_Worstcase, "worst combination of the parameters within K sigma, per requirement"},
 	{"sweep", ssCmd_Sweep, "nominal runs over one or two parameters' ranges (sweep.csv, figures)"},
+	{"screen", ssCmd_Screen, "what drives each outcome and each failure of a campaign (ranks)"},
 	{"compare", ssCmd_Compare, "several scenarios (mechanisms) side by side"},
 	{"validate", ssCmd_Validate, "check scenario files and print every problem"},
 	{"plugins", ssCmd_Plugins, "list the installed plugins, or describe one"},

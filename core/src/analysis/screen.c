@@ -1,0 +1,408 @@
+/* Screening a campaign by ranks (analysis/screen.h, docs/analysis.md). */
+#include "analysis/screen.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+#include <strings.h>
+
+#include "report/runstats.h"
+#include "util/fsutil.h"
+
+static void *xcalloc(size_t n, size_t size)
+{
+	void *p = calloc(n ? n : 1, size);
+	if (!p) abort(); /* out of memory: nothing sane to do */
+	return p;
+}
+
+/* the sampled inputs: columns after status up to the first outcome (<body>.x[m]) that vary;
+ * a column equal to an earlier one (a shared draw's copies) counts once */
+static int findInputs(const ssCsvTable *t, int *cols)
+{
+	int first = ssCsv_Find(t, "status") + 1, last = t->cols, n = 0;
+	if (first <= 0) return 0;
+	for (int c = first; c < t->cols; ++c) {
+		size_t l = strlen(t->names[c]);
+		if (l > 5 && !strcmp(t->names[c] + l - 5, ".x[m]")) {
+			last = c;
+			break;
+		}
+	}
+	for (int c = first; c < last; ++c) {
+		double lo = 0, hi = 0;
+		if (ssCsv_Range(t, c, &lo, &hi) == 0 || !(hi > lo)) continue;
+		int dup = 0;
+		for (int k = 0; k < n && !dup; ++k) {
+			dup = 1;
+			for (int r = 0; r < t->rows && dup; ++r) {
+				double u = ssCsv_At(t, r, c), v = ssCsv_At(t, r, cols[k]);
+				if (!(u == v || (isnan(u) && isnan(v)))) dup = 0;
+			}
+		}
+		if (!dup) cols[n++] = c;
+	}
+	return n;
+}
+
+typedef struct Pair {
+	double v;
+	long i;
+} Pair;
+
+static int cmpPair(const void *a, const void *b)
+{
+	double x = ((const Pair *)a)->v, y = ((const Pair *)b)->v;
+	return (x > y) - (x < y);
+}
+
+/* average ranks (1-based) of v[n] into rank; returns the tie correction sum (t^3 - t) */
+static double ranks(const double *v, long n, double *rank, Pair *tmp)
+{
+	for (long i = 0; i < n; ++i) tmp[i].v = v[i], tmp[i].i = i;
+	qsort(tmp, (size_t)n, sizeof *tmp, cmpPair);
+	double ties = 0.0;
+	for (long i = 0; i < n;) {
+		long j = i;
+		while (j + 1 < n && tmp[j + 1].v == tmp[i].v) ++j;
+		double r = 0.5 * (i + j) + 1.0, t = (double)(j - i + 1);
+		ties += t * t * t - t;
+		for (long q = i; q <= j; ++q) rank[tmp[q].i] = r;
+		i = j + 1;
+	}
+	return ties;
+}
+
+static double pearson(const double *a, const double *b, long n)
+{
+	double ma = 0, mb = 0;
+	for (long i = 0; i < n; ++i) ma += a[i], mb += b[i];
+	ma /= n, mb /= n;
+	double sab = 0, saa = 0, sbb = 0;
+	for (long i = 0; i < n; ++i) {
+		sab += (a[i] - ma) * (b[i] - mb);
+		saa += (a[i] - ma) * (a[i] - ma);
+		sbb += (b[i] - mb) * (b[i] - mb);
+	}
+	return saa > 0 && sbb > 0 ? sab / sqrt(saa * sbb) : NAN;
+}
+
+/* inverts the m x m matrix a in place (Gauss-Jordan, partial pivoting); -1 when singular */
+static int invert(double *a, int m)
+{
+	double *inv = xcalloc((size_t)m * m, sizeof *inv);
+	for (int i = 0; i < m; ++i) inv[i * m + i] = 1.0;
+	int rc = 0;
+	for (int c = 0; c < m && rc == 0; ++c) {
+		int piv = c;
+		for (int r = c + 1; r < m; ++r)
+			if (fabs(a[r * m + c]) > fabs(a[piv * m + c])) piv = r;
+		if (fabs(a[piv * m + c]) < 1e-12) {
+			rc = -1;
+			break;
+		}
+		for (int k = 0; k < m; ++k) {
+			double x = a[c * m + k];
+			a[c * m + k] = a[piv * m + k], a[piv * m + k] = x;
+			x = inv[c * m + k];
+			inv[c * m + k] = inv[piv * m + k], inv[piv * m + k] = x;
+		}
+		double d = a[c * m + c];
+		for (int k = 0; k < m; ++k) a[c * m + k] /= d, inv[c * m + k] /= d;
+		for (int r = 0; r < m; ++r) {
+			if (r == c) continue;
+			double f = a[r * m + c];
+			if (f == 0) continue;
+			for (int k = 0; k < m; ++k) a[r * m + k] -= f * a[c * m + k], inv[r * m + k] -= f * inv[c * m + k];
+		}
+	}
+	if (rc == 0) memcpy(a, inv, (size_t)m * m * sizeof *a);
+	free(inv);
+	return rc;
+}
+
+static int isDefaultOutcome(const char *name)
+{
+	size_t l = strlen(name);
+	return !strncmp(name, "value.", 6) || !strcmp(name, "min_clearance[m]") ||
+	       (l > 18 && !strcmp(name + l - 18, ".max_tipoff[rad/s]")) || !strcmp(name, "rel.final_distance[m]") ||
+	       !strcmp(name, "rel.final_speed[m/s]");
+}
+
+static int findColumn(const ssCsvTable *t, const char *name)
+{
+	for (int c = 0; c < t->cols; ++c) {
+		size_t n = strcspn(t->names[c], "[");
+		if (!strcasecmp(t->names[c], name) || (strlen(name) == n && !strncasecmp(t->names[c], name, n))) return c;
+	}
+	char v[300];
+	snprintf(v, sizeof v, "value.%s", name);
+	return strncmp(name, "value.", 6) ? findColumn(t, v) : -1;
+}
+
+static double median(double *v, long n, Pair *tmp)
+{
+	if (n == 0) return NAN;
+	for (long i = 0; i < n; ++i) tmp[i].v = v[i], tmp[i].i = i;
+	qsort(tmp, (size_t)n, sizeof *tmp, cmpPair);
+	return n % 2 ? tmp[n / 2].v : 0.5 * (tmp[n / 2 - 1].v + tmp[n / 2].v);
+}
+
+int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCount, ssScreenResult *res,
+                     char *why, size_t whySize)
+{
+	memset(res, 0, sizeof *res);
+	res->inputs = xcalloc((size_t)t->cols, sizeof *res->inputs);
+	res->inputCount = findInputs(t, res->inputs);
+	int k = res->inputCount;
+	if (k == 0) {
+		snprintf(why, whySize, "no sampled input varies in runs.csv (a campaign of a scenario with dispersions?)");
+		return -1;
+	}
+	int *ocols = xcalloc((size_t)t->cols + (size_t)nameCount, sizeof *ocols);
+	int no = 0;
+	for (int i = 0; i < nameCount; ++i) {
+		int c = findColumn(t, names[i]);
+		if (c < 0) {
+			snprintf(why, whySize, "--outcome '%s' is not a column of runs.csv", names[i]);
+			free(ocols);
+			return -1;
+		}
+		ocols[no++] = c;
+	}
+	if (nameCount == 0)
+		for (int c = 0; c < t->cols; ++c)
+			if (isDefaultOutcome(t->names[c])) ocols[no++] = c;
+	long n = t->rows;
+	res->rows = n;
+	int *ok = xcalloc((size_t)n, sizeof *ok);
+	for (long r = 0; r < n; ++r) {
+		ok[r] = ssRunStats_RowOk(t, (int)r);
+		for (int i = 0; i < k && ok[r]; ++i) ok[r] = isfinite(ssCsv_At(t, (int)r, res->inputs[i]));
+		res->okRows += ok[r];
+	}
+	double *x = xcalloc((size_t)(k + 1) * n, sizeof *x), *rk = xcalloc((size_t)(k + 1) * n, sizeof *rk);
+	Pair *tmp = xcalloc((size_t)n, sizeof *tmp);
+	double *R = xcalloc((size_t)(k + 1) * (k + 1), sizeof *R);
+	res->outcomes = xcalloc((size_t)no, sizeof *res->outcomes);
+	res->outcomeCount = no;
+	for (int o = 0; o < no; ++o) {
+		ssScreenOutcome *so = &res->outcomes[o];
+		so->column = ocols[o];
+		so->spearman = xcalloc((size_t)k, sizeof(double));
+		so->srrc = xcalloc((size_t)k, sizeof(double));
+		so->prcc = xcalloc((size_t)k, sizeof(double));
+		long m = 0;
+		for (long r = 0; r < n; ++r) {
+			double y = ssCsv_At(t, (int)r, so->column);
+			if (!ok[r] || !isfinite(y)) continue;
+			for (int i = 0; i < k; ++i) x[(size_t)i * n + m] = ssCsv_At(t, (int)r, res->inputs[i]);
+			x[(size_t)k * n + m] = y;
+			++m;
+		}
+		so->rows = m;
+		so->r2 = NAN;
+		for (int i = 0; i < k; ++i) so->spearman[i] = so->srrc[i] = so->prcc[i] = NAN;
+		if (m < k + 3) continue;
+		for (int i = 0; i <= k; ++i) ranks(x + (size_t)i * n, m, rk + (size_t)i * n, tmp);
+		for (int i = 0; i <= k; ++i)
+			for (int j = i; j <= k; ++j)
+				R[i * (k + 1) + j] = R[j * (k + 1) + i] = i == j ? 1.0 : pearson(rk + (size_t)i * n, rk + (size_t)j * n, m);
+		int finite = 1;
+		for (int i = 0; i < (k + 1) * (k + 1); ++i) finite &= isfinite(R[i]);
+		for (int i = 0; i < k; ++i) so->spearman[i] = R[i * (k + 1) + k];
+		if (!finite) continue; /* a constant outcome: no regression */
+		/* SRRC: beta = Rxx^-1 r_xy; R^2 = r_xy . beta */
+		double *Rxx = xcalloc((size_t)k * k, sizeof *Rxx);
+		for (int i = 0; i < k; ++i)
+			for (int j = 0; j < k; ++j) Rxx[i * k + j] = R[i * (k + 1) + j];
+		if (invert(Rxx, k) == 0) {
+			double r2 = 0;
+			for (int i = 0; i < k; ++i) {
+				double b = 0;
+				for (int j = 0; j < k; ++j) b += Rxx[i * k + j] * R[j * (k + 1) + k];
+				so->srrc[i] = b;
+				r2 += b * R[i * (k + 1) + k];
+			}
+			so->r2 = r2;
+		}
+		free(Rxx);
+		/* PRCC from the inverse of the whole rank correlation matrix */
+		if (invert(R, k + 1) == 0)
+			for (int i = 0; i < k; ++i)
+				so->prcc[i] = -R[i * (k + 1) + k] / sqrt(R[i * (k + 1) + i] * R[k * (k + 1) + k]);
+	}
+	free(R);
+	/* failing against passing runs, per requirement */
+	int nreq = 0;
+	for (int c = 0; c < t->cols; ++c) nreq += !strncmp(t->names[c], "req.", 4);
+	res->requirements = xcalloc((size_t)nreq, sizeof *res->requirements);
+	double *fv = xcalloc((size_t)n, sizeof *fv), *pv = xcalloc((size_t)n, sizeof *pv);
+	for (int c = 0; c < t->cols; ++c) {
+		if (strncmp(t->names[c], "req.", 4)) continue;
+		ssScreenRequirement *q = &res->requirements[res->requirementCount++];
+		q->column = c;
+		q->auc = xcalloc((size_t)k, sizeof(double));
+		q->z = xcalloc((size_t)k, sizeof(double));
+		q->p = xcalloc((size_t)k, sizeof(double));
+		q->failMedian = xcalloc((size_t)k, sizeof(double));
+		q->passMedian = xcalloc((size_t)k, sizeof(double));
+		int *isFail = xcalloc((size_t)n, sizeof *isFail);
+		for (long r = 0; r < n; ++r) {
+			const char *v = ssCsv_Text(t, (int)r, c);
+			isFail[r] = !ok[r] ? -1 : v && !strcmp(v, "fail") ? 1 : 0; /* pass and n/a hold */
+			q->fail += isFail[r] == 1;
+			q->pass += isFail[r] == 0;
+		}
+		for (int i = 0; i < k; ++i) {
+			q->auc[i] = q->z[i] = q->p[i] = q->failMedian[i] = q->passMedian[i] = NAN;
+			if (q->fail == 0 || q->pass == 0) continue;
+			long m = 0, nf = 0, np = 0;
+			for (long r = 0; r < n; ++r) {
+				if (isFail[r] < 0) continue;
+				double v = ssCsv_At(t, (int)r, res->inputs[i]);
+				x[m] = v;
+				rk[(size_t)k * n + m] = isFail[r];
+				++m;
+				if (isFail[r]) fv[nf++] = v;
+				else pv[np++] = v;
+			}
+			double ties = ranks(x, m, rk, tmp);
+			double sumFail = 0;
+			for (long j = 0; j < m; ++j)
+				if (rk[(size_t)k * n + j] > 0.5) sumFail += rk[j];
+			double n1 = (double)q->fail, n2 = (double)q->pass;
+			double U = sumFail - n1 * (n1 + 1) / 2;
+			q->auc[i] = U / (n1 * n2);
+			double var = n1 * n2 / 12.0 * ((n1 + n2 + 1) - ties / ((n1 + n2) * (n1 + n2 - 1)));
+			q->z[i] = var > 0 ? (U - n1 * n2 / 2) / sqrt(var) : 0.0;
+			q->p[i] = erfc(fabs(q->z[i]) / sqrt(2.0));
+			q->failMedian[i] = median(fv, nf, tmp);
+			q->passMedian[i] = median(pv, np, tmp);
+		}
+		free(isFail);
+	}
+	free(fv), free(pv), free(x), free(rk), free(tmp), free(ok), free(ocols);
+	return 0;
+}
+
+static void num(FILE *fp, double v)
+{
+	if (isfinite(v)) fprintf(fp, "%.6g", v);
+}
+
+int ssScreen_Write(const ssCsvTable *t, const ssScreenResult *res, const char *dir)
+{
+	char *path = ssPathJoin(dir, "screening.csv");
+	ssAtomicFile af;
+	FILE *fp = path ? ssAtomic_Open(&af, path) : NULL;
+	free(path);
+	if (!fp) return -1;
+	fprintf(fp, "outcome,rows,rank_r2,parameter,spearman,srrc,prcc\n");
+	for (int o = 0; o < res->outcomeCount; ++o)
+		for (int i = 0; i < res->inputCount; ++i) {
+			const ssScreenOutcome *so = &res->outcomes[o];
+			fprintf(fp, "%s,%ld,", t->names[so->column], so->rows);
+			num(fp, so->r2);
+			fprintf(fp, ",%s,", t->names[res->inputs[i]]);
+			num(fp, so->spearman[i]);
+			fputc(',', fp), num(fp, so->srrc[i]);
+			fputc(',', fp), num(fp, so->prcc[i]);
+			fputc('\n', fp);
+		}
+	if (ferror(fp)) {
+		ssAtomic_Abort(&af);
+		return -1;
+	}
+	if (ssAtomic_Commit(&af) != 0) return -1;
+	path = ssPathJoin(dir, "failures.csv");
+	fp = path ? ssAtomic_Open(&af, path) : NULL;
+	free(path);
+	if (!fp) return -1;
+	fprintf(fp, "requirement,failing_runs,passing_runs,parameter,auc,z,p,median_failing,median_passing\n");
+	for (int q = 0; q < res->requirementCount; ++q)
+		for (int i = 0; i < res->inputCount; ++i) {
+			const ssScreenRequirement *r = &res->requirements[q];
+			fprintf(fp, "%s,%ld,%ld,%s,", t->names[r->column] + 4, r->fail, r->pass, t->names[res->inputs[i]]);
+			num(fp, r->auc[i]);
+			fputc(',', fp), num(fp, r->z[i]);
+			fputc(',', fp), num(fp, r->p[i]);
+			fputc(',', fp), num(fp, r->failMedian[i]);
+			fputc(',', fp), num(fp, r->passMedian[i]);
+			fputc('\n', fp);
+		}
+	if (ferror(fp)) {
+		ssAtomic_Abort(&af);
+		return -1;
+	}
+	return ssAtomic_Commit(&af);
+}
+
+/* inputs by decreasing |v| */
+static void byMagnitude(const double *v, int k, int *ord)
+{
+	for (int i = 0; i < k; ++i) ord[i] = i;
+	for (int i = 1; i < k; ++i) {
+		int p = ord[i], j = i;
+		double a = isfinite(v[p]) ? fabs(v[p]) : -1;
+		while (j > 0 && (isfinite(v[ord[j - 1]]) ? fabs(v[ord[j - 1]]) : -1) < a) {
+			ord[j] = ord[j - 1];
+			--j;
+		}
+		ord[j] = p;
+	}
+}
+
+void ssScreen_Print(const ssCsvTable *t, const ssScreenResult *res, FILE *out)
+{
+	int k = res->inputCount;
+	int *ord = xcalloc((size_t)k, sizeof *ord);
+	double *d = xcalloc((size_t)k, sizeof *d);
+	int shown = k < 10 ? k : 10;
+	for (int o = 0; o < res->outcomeCount; ++o) {
+		const ssScreenOutcome *so = &res->outcomes[o];
+		fprintf(out, "\n%s: %ld runs; rank regression R^2 %.3f%s\n", t->names[so->column], so->rows, so->r2,
+		        isfinite(so->r2) && so->r2 < 0.5 ? " (low: the ranks of the inputs explain little of it linearly: "
+		                                            "interactions or a non-monotone response; see Sobol' indices)"
+		                                          : "");
+		fprintf(out, "  %-44s %9s %9s %9s\n", "parameter", "spearman", "SRRC", "PRCC");
+		byMagnitude(so->prcc, k, ord);
+		for (int i = 0; i < shown; ++i)
+			fprintf(out, "  %-44s %9.3f %9.3f %9.3f\n", t->names[res->inputs[ord[i]]], so->spearman[ord[i]],
+			        so->srrc[ord[i]], so->prcc[ord[i]]);
+	}
+	for (int q = 0; q < res->requirementCount; ++q) {
+		const ssScreenRequirement *r = &res->requirements[q];
+		fprintf(out, "\nrequirement %s: %ld failing, %ld passing runs", t->names[r->column] + 4, r->fail, r->pass);
+		if (r->fail == 0 || r->pass == 0) {
+			fprintf(out, ": nothing to separate\n");
+			continue;
+		}
+		fprintf(out, "; what separates the failing runs (Mann-Whitney: AUC = P(failing > passing), 0.5 = no "
+		             "difference):\n  %-44s %7s %8s %10s %14s %14s\n",
+		        "parameter", "AUC", "z", "p", "median fail", "median pass");
+		for (int i = 0; i < k; ++i) d[i] = r->auc[i] - 0.5;
+		byMagnitude(d, k, ord);
+		for (int i = 0; i < shown; ++i)
+			fprintf(out, "  %-44s %7.3f %8.2f %10.2g %14.6g %14.6g\n", t->names[res->inputs[ord[i]]], r->auc[ord[i]],
+			        r->z[ord[i]], r->p[ord[i]], r->failMedian[ord[i]], r->passMedian[ord[i]]);
+	}
+	free(ord), free(d);
+}
+
+void ssScreen_Free(ssScreenResult *res)
+{
+	for (int o = 0; o < res->outcomeCount; ++o) {
+		free(res->outcomes[o].spearman);
+		free(res->outcomes[o].srrc);
+		free(res->outcomes[o].prcc);
+	}
+	for (int q = 0; q < res->requirementCount; ++q) {
+		ssScreenRequirement *r = &res->requirements[q];
+		free(r->auc), free(r->z), free(r->p), free(r->failMedian), free(r->passMedian);
+	}
+	free(res->outcomes);
+	free(res->requirements);
+	free(res->inputs);
+	memset(res, 0, sizeof *res);
+}

@@ -1,0 +1,97 @@
+/*
+ * stagesep screen on a made-up campaign whose answer is known: three independent uniform
+ * inputs, y = x1 + 0.5 x2 (x3 does not enter), a requirement failing exactly when x1 > 0.8.
+ * Then the rank statistics must rank x1 first and x2 second with x3 near zero, the rank
+ * regression explains nearly everything (R^2 > 0.95), and the rank-sum test separates the
+ * failing runs perfectly on x1 (AUC = 1 exactly: every failing x1 exceeds every passing one)
+ * while x2 and x3 do not (AUC within 0.5 +- 0.1, p > 1e-3). Generator: the test's own.
+ */
+#include <math.h>
+#include <stdint.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/wait.h>
+
+#include "analysis/screen.h"
+
+static int failures = 0;
+#define CHECK(cond, ...)                                                          \
+	do {                                                                          \
+		if (!(cond)) {                                                            \
+			++failures;                                                           \
+			fprintf(stderr, "%s:%d: FAILED %s: ", __FILE__, __LINE__, #cond);     \
+			fprintf(stderr, __VA_ARGS__);                                         \
+			fputc('\n', stderr);                                                  \
+		}                                                                         \
+	} while (0)
+
+static uint64_t state = 42;
+static double uniform(void)
+{
+	uint64_t z = (state += 0x9e3779b97f4a7c15ULL);
+	z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+	z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+	z ^= z >> 31;
+	return ((z >> 11) + 0.5) * (1.0 / 9007199254740992.0);
+}
+
+static int run(const char *cmd)
+{
+	int st = system(cmd);
+	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+int main(void)
+{
+	if (run("rm -rf scr && mkdir scr") != 0) return 1;
+	FILE *f = fopen("scr/runs.csv", "w");
+	if (!f) return 1;
+	fprintf(f, "index,status,a.x1,a.x2,a.x3,lower.x[m],value.r[m],req.r,message\n");
+	for (int i = 0; i < 2000; ++i) {
+		double x1 = uniform(), x2 = uniform(), x3 = uniform();
+		double y = x1 + 0.5 * x2;
+		fprintf(f, "%d,ok,%.17g,%.17g,%.17g,0,%.17g,%s,\n", i, x1, x2, x3, y, x1 > 0.8 ? "fail" : "pass");
+	}
+	fprintf(f, "2000,failed,0.5,0.5,0.5,,,,\"a failed run is left out\"\n");
+	fclose(f);
+	char cmd[1024];
+	snprintf(cmd, sizeof cmd, "\"%s\" screen scr > scr.txt", SS_TOOL);
+	CHECK(run(cmd) == 0, "screen exits 0");
+	ssCsvTable t;
+	char why[256];
+	memset(&t, 0, sizeof t);
+	CHECK(ssCsv_Read("scr/runs.csv", &t, why, sizeof why) == 0, "table: %s", why);
+	ssScreenResult r;
+	CHECK(ssScreen_Compute(&t, NULL, 0, &r, why, sizeof why) == 0, "compute: %s", why);
+	CHECK(r.inputCount == 3, "3 inputs, got %d", r.inputCount);
+	CHECK(r.outcomeCount == 1 && r.outcomes[0].rows == 2000, "value.r over the 2000 good runs");
+	if (r.inputCount == 3 && r.outcomeCount == 1) {
+		const ssScreenOutcome *o = &r.outcomes[0];
+		printf("R^2 %.4f; PRCC %.3f %.3f %.3f; SRRC %.3f %.3f %.3f\n", o->r2, o->prcc[0], o->prcc[1], o->prcc[2],
+		       o->srrc[0], o->srrc[1], o->srrc[2]);
+		CHECK(o->r2 > 0.95, "R^2 %.3f", o->r2);
+		CHECK(o->prcc[0] > o->prcc[1] && o->prcc[1] > 0.8 && fabs(o->prcc[2]) < 0.1, "PRCC order");
+		/* y = x1 + x2/2 with equal spreads: SRRC about 2:1 (on ranks, up to the rank transform) */
+		CHECK(fabs(o->srrc[0] / o->srrc[1] - 2.0) < 0.3 && fabs(o->srrc[2]) < 0.05, "SRRC ratio %.3f",
+		      o->srrc[0] / o->srrc[1]);
+		CHECK(r.requirementCount == 1, "one requirement");
+		if (r.requirementCount == 1) {
+			const ssScreenRequirement *q = &r.requirements[0];
+			printf("fail %ld pass %ld; AUC %.4f %.4f %.4f; p %.3g %.3g %.3g\n", q->fail, q->pass, q->auc[0], q->auc[1],
+			       q->auc[2], q->p[0], q->p[1], q->p[2]);
+			CHECK(q->auc[0] == 1.0, "x1 separates perfectly: AUC %.6f", q->auc[0]);
+			CHECK(fabs(q->auc[1] - 0.5) < 0.1 && q->p[1] > 1e-3 && fabs(q->auc[2] - 0.5) < 0.1 && q->p[2] > 1e-3,
+			      "x2 and x3 do not separate");
+		}
+	}
+	ssScreen_Free(&r);
+	ssCsv_Free(&t);
+	CHECK(run("grep -q '^r,' scr/failures.csv && grep -q '^value.r\\[m\\],2000,' scr/screening.csv") == 0, "files");
+	snprintf(cmd, sizeof cmd, "\"%s\" screen scr --outcome nope 2>/dev/null", SS_TOOL);
+	CHECK(run(cmd) == 2, "unknown outcome: exit 2");
+	snprintf(cmd, sizeof cmd, "\"%s\" screen no_such_dir 2>/dev/null", SS_TOOL);
+	CHECK(run(cmd) == 2, "no campaign: exit 2");
+	if (failures) fprintf(stderr, "%d check(s) failed\n", failures);
+	return failures ? 1 : 0;
+}
