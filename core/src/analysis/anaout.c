@@ -9,33 +9,59 @@
 
 #include "mc/mc.h"
 
+static int defaultJobs = 0;
+
+void ssAna_SetJobs(int jobs) { defaultJobs = jobs; }
+int ssAna_Jobs(void) { return defaultJobs; }
+
+/* Points per ssMc_RunPoints call: bounds the ssRunOutcome records held at once (a few kB
+ * each) while keeping every worker busy. */
+enum { CHUNK = 1024 };
+
 long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
-                     double *requirementValues, int *failed, char *message, size_t messageSize)
+                     double *requirementValues, int *failed, char *message, size_t messageSize, int jobs)
 {
 	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
 	long failedRuns = 0;
 	if (message && messageSize) message[0] = 0;
-	ssRunOutcome *out = calloc(1, sizeof *out);
-	if (!out) abort(); /* out of memory: nothing sane to do */
-	/* serial: every run is one ssMc_RunAtValues call, so a parallel driver (the workers of
-	 * mc) can take over this loop without changing any result */
-	for (long i = 0; i < count; ++i) {
-		int bad = ssMc_RunAtValues(s, values + (size_t)i * nd, out, outcomes + (size_t)i * no);
-		if (failed) failed[i] = bad;
-		if (bad) {
-			if (message && messageSize && !message[0]) {
-				size_t n = strnlen(out->message, sizeof out->message);
-				if (n >= messageSize) n = messageSize - 1;
-				memcpy(message, out->message, n);
-				message[n] = 0;
-			}
-			++failedRuns;
+	long chunk = jobs == 1 ? 1 : CHUNK;
+	ssRunOutcome *runs = calloc((size_t)chunk, sizeof *runs);
+	if (!runs) abort(); /* out of memory: nothing sane to do */
+	ssMcPointsOptions opt;
+	ssMc_DefaultPointsOptions(&opt);
+	opt.jobs = jobs;
+	for (long first = 0; first < count; first += chunk) {
+		long n = count - first < chunk ? count - first : chunk;
+		const double *v = values + (size_t)first * nd;
+		double *o = outcomes + (size_t)first * no;
+		long rc = -1;
+		if (jobs != 1) {
+			/* the campaign's workers (and MPI ranks): each point is ssMc_RunAtValues, bit for bit */
+			ssDiag d;
+			ssDiag_Init(&d);
+			rc = ssMc_RunPoints(s, v, n, &opt, runs, o, &d);
+			ssDiag_Free(&d);
 		}
-		for (int r = 0; requirementValues && r < nr; ++r)
-			requirementValues[(size_t)i * nr + r] =
-			    bad ? NAN : ssMc_RequirementValue(&s->requirements[r], out, r);
+		if (rc < 0) /* one point after the other in this process (also when no worker could start) */
+			for (long i = 0; i < n; ++i) ssMc_RunAtValues(s, v + (size_t)i * nd, &runs[i], o + (size_t)i * no);
+		for (long i = 0; i < n; ++i) {
+			int bad = runs[i].status != SS_RUN_OK;
+			if (failed) failed[first + i] = bad;
+			if (bad) {
+				if (message && messageSize && !message[0]) {
+					size_t len = strnlen(runs[i].message, sizeof runs[i].message);
+					if (len >= messageSize) len = messageSize - 1;
+					memcpy(message, runs[i].message, len);
+					message[len] = 0;
+				}
+				++failedRuns;
+			}
+			for (int r = 0; requirementValues && r < nr; ++r)
+				requirementValues[(size_t)(first + i) * nr + r] =
+				    bad ? NAN : ssMc_RequirementValue(&s->requirements[r], &runs[i], r);
+		}
 	}
-	free(out);
+	free(runs);
 	return failedRuns;
 }
 

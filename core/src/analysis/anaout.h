@@ -18,10 +18,18 @@
  * (SI). outcomes[i * ssMc_OutcomeCount(s) ..] receives the runs.csv outcome columns (NaN
  * for a failed run), requirementValues[i * requirementCount ..] (may be NULL) each
  * requirement's value (ssMc_RequirementValue), failed[i] (may be NULL) 1 for a failed run;
- * message (may be NULL) the first failed run's message. Returns the number of failed runs.
+ * message (may be NULL) the first failed run's message. jobs: 1 in this process (a
+ * scenario changed in memory, which worker ranks could not load), else over the campaign's
+ * workers and ranks (ssMc_RunPoints, 0: one worker per core); every point is
+ * ssMc_RunAtValues bit for bit either way. Returns the number of failed runs.
  */
 long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
-                     double *requirementValues, int *failed, char *message, size_t messageSize);
+                     double *requirementValues, int *failed, char *message, size_t messageSize, int jobs);
+
+/** The jobs the analyses (sensitivity, worstcase, sobol) hand ssAna_RunPoints: set by the
+ *  command's -j (default 0: one worker per core; 1: in this process). */
+void ssAna_SetJobs(int jobs);
+int ssAna_Jobs(void);
 
 /** Opens DIR/figures/<name>.gp (the folder is made) with a comment line. The caller writes
  *  its data blocks ($name << EOD, which gnuplot accepts at the top level only), then

@@ -417,7 +417,7 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 			}
 		}
 	res->runs += points;
-	res->failedRuns += ssAna_RunPoints(s, points, batch, batchOut, nr ? batchReq : NULL, batchFailed, NULL, 0);
+	res->failedRuns += ssAna_RunPoints(s, points, batch, batchOut, nr ? batchReq : NULL, batchFailed, NULL, 0, ssAna_Jobs());
 	for (int p = 0; p < np; ++p)
 		for (int i = 0, j = 0; i < 5; ++i) {
 			if (i == 2) {

@@ -161,7 +161,8 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 	double *reqv = xcalloc((size_t)points * (nr ? nr : 1), sizeof *reqv);
 	int *failed = xcalloc((size_t)points, sizeof *failed);
 	res->runs = points;
-	res->failedRuns = ssAna_RunPoints(s, points, values, outc, nr ? reqv : NULL, failed, res->message, sizeof res->message);
+	res->failedRuns = ssAna_RunPoints(s, points, values, outc, nr ? reqv : NULL, failed, res->message, sizeof res->message,
+	                                  ssAna_Jobs());
 	free(values);
 	res->index = xcalloc((size_t)no * k, sizeof *res->index);
 	res->variance = xcalloc((size_t)no, sizeof(double));

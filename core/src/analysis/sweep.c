@@ -248,7 +248,8 @@ int ssSweep_Run(const char *path, const char *text, size_t len, ssRegistry *reg,
 			double *tmp = xcalloc((size_t)res->outcomeCount, sizeof *tmp);
 			double *tmpReq = xcalloc((size_t)(res->requirementCount ? res->requirementCount : 1), sizeof *tmpReq);
 			int bad = 0;
-			ssAna_RunPoints(s, 1, nominal, tmp, res->requirementCount ? tmpReq : NULL, &bad, msg, sizeof msg);
+			ssAna_RunPoints(s, 1, nominal, tmp, res->requirementCount ? tmpReq : NULL, &bad, msg, sizeof msg,
+			                1 /* this scenario is the file changed in memory: never on the ranks */);
 			memcpy(out, tmp, (size_t)res->outcomeCount * sizeof *tmp);
 			memcpy(rv, tmpReq, (size_t)res->requirementCount * sizeof *tmpReq);
 			free(tmp), free(tmpReq);

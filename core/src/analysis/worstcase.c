@@ -108,7 +108,7 @@ static void batchRun(Batch *b, const double *t, long count)
 	for (long i = 0; i < count; ++i)
 		fillValues(s, b->res, t + (size_t)i * b->res->paramCount, b->values + (size_t)i * nd);
 	char msg[256];
-	long failed = ssAna_RunPoints(s, count, b->values, b->outcomes, b->reqValues, b->failed, msg, sizeof msg);
+	long failed = ssAna_RunPoints(s, count, b->values, b->outcomes, b->reqValues, b->failed, msg, sizeof msg, ssAna_Jobs());
 	b->res->runs += count;
 	b->res->failedRuns += failed;
 	if (failed && !b->res->message[0]) snprintf(b->res->message, sizeof b->res->message, "%s", msg);

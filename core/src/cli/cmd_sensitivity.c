@@ -6,6 +6,7 @@
 
 #include "analysis/anaout.h"
 #include "analysis/sensitivity.h"
+#include "cli/cliutil.h"
 #include "cli/commands.h"
 #include "util/fsutil.h"
 
@@ -32,6 +33,8 @@ static void help(FILE *out)
 	        "                  min_clearance, each body's max_tipoff, rel.final_distance and\n"
 	        "                  rel.final_speed\n"
 	        "  --step H        the larger step in standard deviations (default 0.1)\n"
+	        "  -j N            worker processes (0, the default: one per core; 1: in this process); under\n"
+	        "                  mpirun the other ranks' workers too\n"
 	        "  --quiet         no table on stdout\n"
 	        "  --strict-units  a dimensional value written as a bare number is an error\n"
 	        "exit status: 0 success, 2 bad input or an output folder that cannot be written,\n"
@@ -69,6 +72,14 @@ int ssCmd_Sensitivity(int argc, char **argv)
 				free(names);
 				return SS_EXIT_INPUT;
 			}
+		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
+			long j;
+			if (ssCli_ParseLong(argv[++i], &j) != 0 || j < 0 || j > 4096) {
+				fprintf(stderr, "stagesep sensitivity: -j needs a worker count >= 0 (0: one per core), not '%s'\n", argv[i]);
+				free(names);
+				return SS_EXIT_INPUT;
+			}
+			ssAna_SetJobs((int)j);
 		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
 			quiet = 1;
 		} else if (!strcmp(a, "--strict-units")) {

@@ -25,6 +25,8 @@ static void help(FILE *out)
 	        "  -o DIR          result folder (default: <scenario name>.sobol): sensitivity.json, figures/\n"
 	        "  --outcome NAME  as in `stagesep sensitivity` (repeatable; default: every requirement's\n"
 	        "                  value, min_clearance, each body's max_tipoff, rel.final_distance/speed)\n"
+	        "  -j N            worker processes (0, the default: one per core; 1: in this process); under\n"
+	        "                  mpirun the other ranks' workers too\n"
 	        "  --bootstrap B   bootstrap resamples for the intervals (default 200)\n"
 	        "exit status: 0 success, 2 bad input, 3 runs failed (their rows are left out)\n");
 }
@@ -72,6 +74,14 @@ int ssCmd_McSobol(int argc, char **argv)
 			names[nameCount++] = argv[++i];
 		} else if (!strcmp(a, "--no-plot")) {
 			noPlot = 1;
+		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
+			long j;
+			if (ssCli_ParseLong(argv[++i], &j) != 0 || j < 0 || j > 4096) {
+				fprintf(stderr, "stagesep mc: -j needs a worker count >= 0 (0: one per core), not '%s'\n", argv[i]);
+				free(names);
+				return SS_EXIT_INPUT;
+			}
+			ssAna_SetJobs((int)j);
 		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
 			quiet = 1;
 		} else if (!strcmp(a, "--strict-units")) {

@@ -29,6 +29,8 @@ static void help(FILE *out)
 	        "                  (the tightest requirement), each replayed exactly by\n"
 	        "                  stagesep run SCENARIO --case FILE\n"
 	        "  --max-runs N    runs of the local search per requirement (default 20 per parameter)\n"
+	        "  -j N            worker processes (0, the default: one per core; 1: in this process); under\n"
+	        "                  mpirun the other ranks' workers too\n"
 	        "  --quiet         no table on stdout\n"
 	        "  --strict-units  a dimensional value written as a bare number is an error\n"
 	        "exit status: 0 every requirement holds at its worst case, 1 one fails there (or at the\n"
@@ -61,6 +63,13 @@ int ssCmd_Worstcase(int argc, char **argv)
 				fprintf(stderr, "stagesep worstcase: --max-runs needs a run count >= 1, not '%s'\n", argv[i]);
 				return SS_EXIT_INPUT;
 			}
+		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
+			long j;
+			if (ssCli_ParseLong(argv[++i], &j) != 0 || j < 0 || j > 4096) {
+				fprintf(stderr, "stagesep worstcase: -j needs a worker count >= 0 (0: one per core), not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
+			ssAna_SetJobs((int)j);
 		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
 			quiet = 1;
 		} else if (!strcmp(a, "--strict-units")) {
