@@ -271,7 +271,7 @@ int main(void)
 	CHECK(sameFile(A, B, "runs.csv") && sameFile(A, B, "summary.json"), "a refused resume changed the campaign");
 	/* bad options */
 	int rc7 = tool(NULL, (const char *[]){"mc", scen, "-n", "0", "--quiet", NULL});
-	int rc8 = tool(NULL, (const char *[]){"mc", scen, "--sampling", "sobol", "--quiet", NULL});
+	int rc8 = tool(NULL, (const char *[]){"mc", scen, "--sampling", "halton", "--quiet", NULL});
 	int rc9 = tool(NULL, (const char *[]){"mc", scen, "-j", "0", "--quiet", NULL});
 	CHECK(rc7 == 2 && rc8 == 2 && rc9 == 2, "bad options: statuses %d %d %d, want 2", rc7, rc8, rc9);
 
