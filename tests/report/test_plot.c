@@ -366,6 +366,59 @@ int main(void)
 		ssDiag_Free(&d);
 	}
 
+	/* --- one gnuplot process per share of the figures; a failing script is found ------ */
+	{
+		/* a gnuplot that logs each start and refuses coning.gp (as gnuplot refuses a broken
+		 * script: a message, exit 1, the scripts after it in the same process not drawn) */
+		char *real = ssSpawn_Which("gnuplot");
+		char *fake = ssPathJoin(base, "fakegnuplot.sh");
+		char *absBase = realpath(base, NULL); /* the script runs in figures/ */
+		char *calls = ssPathJoin(absBase, "fakegnuplot.calls");
+		free(absBase);
+		FILE *fp = fopen(fake, "w");
+		fprintf(fp, "#!/bin/sh\necho $# >> '%s'\nfor f in \"$@\"; do\n"
+		            "  case \"$f\" in coning.gp) echo \"coning.gp, line 3: deliberate failure\" >&2; exit 1;; esac\n"
+		            "  '%s' \"$f\" || exit 1\ndone\n",
+		        calls, real);
+		fclose(fp);
+		chmod(fake, 0755);
+		ssDiag d;
+		ssDiag_Init(&d);
+		ssPlotOptions o2 = opt;
+		o2.gnuplot = fake;
+		o2.jobs = 2;
+		ssFigureList f2 = {0};
+		st = ssReport_Make(moved, &o2, &f2, &d);
+		CHECK(st != SS_REPORT_OK, "a failing script: status %d (OK)", st);
+		int named = 0, others = 1;
+		for (int i = 0; i < d.count; ++i)
+			named |= strstr(d.items[i].message, "coning.gp") != NULL && strstr(d.items[i].message, "deliberate") != NULL;
+		CHECK(named, "the failing script is not named with gnuplot's complaint");
+		for (int i = 0; i < f2.count; ++i) {
+			int isConing = strcmp(f2.items[i].name, "coning") == 0;
+			if (isConing) CHECK(!f2.items[i].rendered, "coning counted rendered");
+			else others &= f2.items[i].rendered;
+		}
+		CHECK(others, "a failing script stopped other figures from rendering");
+		/* starts: 2 shares of the 13 figures, then the failed share one by one (6 or 7) */
+		size_t sz = 0;
+		char *txt = ssReadFile(calls, &sz);
+		int starts = 0, firstTwoShared = 1;
+		for (char *s = txt; s && *s; s = strchr(s, '\n') ? strchr(s, '\n') + 1 : s + strlen(s)) {
+			if (starts < 2) firstTwoShared &= atoi(s) > 1;
+			++starts;
+		}
+		CHECK(firstTwoShared && starts >= 2 + f2.count / 2 && starts <= 2 + (f2.count + 1) / 2,
+		      "gnuplot started %d times for %d figures (expected 2 shares then one failed share figure by figure)",
+		      starts, f2.count);
+		free(txt);
+		ssFigureList_Free(&f2);
+		ssDiag_Free(&d);
+		free(real);
+		free(fake);
+		free(calls);
+	}
+
 	/* --- a Monte Carlo campaign -------------------------------------------------------- */
 	char *mc = ssPathJoin(base, "mc");
 	ssMkdirP(mc);

@@ -2441,6 +2441,135 @@ int ssPlot_WriteScripts(const char *dir, ssResultKind kind, const ssPlotOptions 
 	return x.failed ? -1 : figs->count - before;
 }
 
+/* One gnuplot process: the scripts of figures first..first+count-1, in that order. */
+typedef struct RenderBatch {
+	int first, count;
+} RenderBatch;
+
+static int pngExists(const char *figDir, const ssFigure *f)
+{
+	char png[128];
+	sfmt(png, sizeof png, "%s.png", f->name);
+	char *pngPath = ssPathJoin(figDir, png);
+	struct stat st;
+	int ok = pngPath && stat(pngPath, &st) == 0 && st.st_size > 0;
+	free(pngPath);
+	return ok;
+}
+
+/* Runs every batch (up to jobs at once), each as one gnuplot process given its scripts in
+ * order, with a time limit of opt->timeout per script. A batch that succeeds marks its
+ * figures rendered; of a failed batch, only a single-figure batch is reported (with the first
+ * line of gnuplot's complaint): a failed batch of several figures is left to the caller to
+ * render figure by figure, so that the message names the script that failed. Returns the
+ * number of figures rendered. */
+static int runBatches(const char *exe, const char *figDir, const ssPlotOptions *opt, ssFigureList *figs,
+                      const RenderBatch *batch, int nBatch, int *batchFailed, ssDiag *diag)
+{
+	enum { MAX_JOBS = 8, MAX_BATCH_ARGS = 512 };
+	int jobs = opt->jobs < 1 ? 1 : opt->jobs > MAX_JOBS ? MAX_JOBS : opt->jobs;
+	ssSpawnJob job[MAX_JOBS];
+	int jobBatch[MAX_JOBS];
+	memset(job, 0, sizeof job);
+	for (int k = 0; k < MAX_JOBS; ++k) jobBatch[k] = -1;
+	int ok = 0, next = 0, running = 0;
+	while (next < nBatch || running > 0) {
+		for (int k = 0; k < jobs && next < nBatch; ++k) {
+			if (jobBatch[k] >= 0) continue;
+			const RenderBatch *b = &batch[next];
+			int n = b->count < MAX_BATCH_ARGS ? b->count : MAX_BATCH_ARGS;
+			char(*script)[128] = calloc((size_t)n, sizeof *script);
+			const char **argv = calloc((size_t)n + 2, sizeof *argv);
+			char log[140];
+			if (n == 1)
+				sfmt(log, sizeof log, "%s.log", figs->items[b->first].name);
+			else
+				sfmt(log, sizeof log, ".render%d.log", k);
+			char *logPath = ssPathJoin(figDir, log);
+			char why[512] = "out of memory";
+			int started = -1;
+			if (script && argv && logPath) {
+				argv[0] = exe;
+				for (int i = 0; i < n; ++i) {
+					ssFigure *f = &figs->items[b->first + i];
+					sfmt(script[i], sizeof script[i], "%s.gp", f->name);
+					argv[1 + i] = script[i];
+					char png[128];
+					sfmt(png, sizeof png, "%s.png", f->name);
+					char *pngPath = ssPathJoin(figDir, png);
+					if (pngPath) unlink(pngPath);
+					free(pngPath);
+					f->rendered = 0;
+				}
+				ssSpawnOptions so = {figDir, logPath, NULL, opt->timeout > 0 ? opt->timeout * n : 0};
+				started = ssSpawn_Start(argv, &so, &job[k], why, sizeof why);
+			}
+			if (started == 0) {
+				jobBatch[k] = next;
+				++running;
+			} else {
+				batchFailed[next] = 1;
+				if (n == 1)
+					ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s/%s.gp: %s", figDir,
+					           figs->items[b->first].name, why);
+			}
+			free(script);
+			free(argv);
+			free(logPath);
+			++next;
+		}
+		int finished = 0;
+		for (int k = 0; k < jobs; ++k) {
+			if (jobBatch[k] < 0) continue;
+			char why[512];
+			int rc = ssSpawn_Check(&job[k], why, sizeof why);
+			if (rc == -2) continue;
+			int bi = jobBatch[k];
+			const RenderBatch *b = &batch[bi];
+			jobBatch[k] = -1;
+			--running;
+			++finished;
+			char log[140];
+			if (b->count == 1)
+				sfmt(log, sizeof log, "%s.log", figs->items[b->first].name);
+			else
+				sfmt(log, sizeof log, ".render%d.log", k);
+			char *logPath = ssPathJoin(figDir, log);
+			int all = rc == 0;
+			for (int i = 0; i < b->count && all; ++i) all = pngExists(figDir, &figs->items[b->first + i]);
+			if (all) {
+				for (int i = 0; i < b->count; ++i) figs->items[b->first + i].rendered = 1;
+				ok += b->count;
+				if (logPath) unlink(logPath);
+			} else if (b->count > 1) {
+				batchFailed[bi] = 1;
+				if (logPath) unlink(logPath);
+			} else {
+				batchFailed[bi] = 1;
+				/* first line of gnuplot's complaint, for the message */
+				char first[300] = "";
+				size_t sz = 0;
+				char *txt = logPath ? ssReadFile(logPath, &sz) : NULL;
+				if (txt) {
+					char *s = txt;
+					while (*s == '\n' || *s == ' ') ++s;
+					sfmt(first, sizeof first, "%.*s", (int)strcspn(s, "\n"), s);
+					free(txt);
+				}
+				ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s/%s.gp: %s%s%s (log in %s)", figDir,
+				           figs->items[b->first].name, rc < 0 ? why : "gnuplot failed", *first ? ": " : "",
+				           first, log);
+			}
+			free(logPath);
+		}
+		if (!finished && running > 0) {
+			struct timespec ts = {0, 2 * 1000 * 1000};
+			nanosleep(&ts, NULL);
+		}
+	}
+	return ok;
+}
+
 int ssPlot_Render(const char *dir, const ssPlotOptions *opt, ssFigureList *figs, ssDiag *diag)
 {
 	ssPlotOptions def = ssDefaultPlotOptions();
@@ -2458,84 +2587,46 @@ int ssPlot_Render(const char *dir, const ssPlotOptions *opt, ssFigureList *figs,
 		free(figDir);
 		return -1;
 	}
+	if (!figDir || figs->count == 0) {
+		free(exe);
+		free(figDir);
+		return 0;
+	}
+	/* Starting gnuplot (pngcairo, fonts) costs about as much CPU as drawing one figure, so the
+	 * figures are shared among opt->jobs processes, each drawing its share of the scripts in
+	 * one run (a 500-run campaign's 20 figures: 1.0 s of gnuplot CPU instead of 1.7 s). A
+	 * script that fails stops its process; that share is then drawn again one figure per
+	 * process, so the message names the failing script and the others still render. */
+	int jobs = opt->jobs < 1 ? 1 : opt->jobs;
+	if (jobs > figs->count) jobs = figs->count;
+	RenderBatch *batch = calloc((size_t)figs->count + (size_t)jobs, sizeof *batch);
+	int *failed = calloc((size_t)figs->count, sizeof *failed);
 	int ok = 0;
-	/* up to opt->jobs gnuplot processes at once; each figure keeps its own time limit */
-	enum { MAX_JOBS = 8 };
-	int jobs = opt->jobs < 1 ? 1 : opt->jobs > MAX_JOBS ? MAX_JOBS : opt->jobs;
-	ssSpawnJob job[MAX_JOBS];
-	int jobFig[MAX_JOBS];
-	memset(job, 0, sizeof job);
-	for (int k = 0; k < MAX_JOBS; ++k) jobFig[k] = -1;
-	int next = 0, running = 0;
-	while (next < figs->count || running > 0) {
-		/* start figures while a slot is free */
-		for (int k = 0; k < jobs && next < figs->count; ++k) {
-			if (jobFig[k] >= 0) continue;
-			ssFigure *f = &figs->items[next];
-			char script[128], log[128], png[128];
-			sfmt(script, sizeof script, "%s.gp", f->name);
-			sfmt(log, sizeof log, "%s.log", f->name);
-			sfmt(png, sizeof png, "%s.png", f->name);
-			char *logPath = ssPathJoin(figDir, log);
-			char *pngPath = ssPathJoin(figDir, png);
-			if (pngPath) unlink(pngPath);
-			free(pngPath);
-			const char *argv[] = {exe, script, NULL};
-			ssSpawnOptions so = {figDir, logPath, NULL, opt->timeout};
-			char why[512];
-			f->rendered = 0;
-			if (ssSpawn_Start(argv, &so, &job[k], why, sizeof why) == 0) {
-				jobFig[k] = next;
-				++running;
-			} else {
-				ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s/%s: %s", figDir, script, why);
-			}
-			free(logPath);
-			++next;
+	if (!batch || !failed) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s: out of memory while rendering the figures", figDir);
+	} else {
+		for (int j = 0, first = 0; j < jobs; ++j) {
+			int n = (figs->count - first) / (jobs - j);
+			batch[j].first = first;
+			batch[j].count = n;
+			first += n;
 		}
-		int finished = 0;
-		for (int k = 0; k < jobs; ++k) {
-			if (jobFig[k] < 0) continue;
-			char why[512];
-			int rc = ssSpawn_Check(&job[k], why, sizeof why);
-			if (rc == -2) continue;
-			ssFigure *f = &figs->items[jobFig[k]];
-			jobFig[k] = -1;
-			--running;
-			++finished;
-			char script[128], log[128], png[128];
-			sfmt(script, sizeof script, "%s.gp", f->name);
-			sfmt(log, sizeof log, "%s.log", f->name);
-			sfmt(png, sizeof png, "%s.png", f->name);
-			char *logPath = ssPathJoin(figDir, log);
-			char *pngPath = ssPathJoin(figDir, png);
-			struct stat st;
-			f->rendered = rc == 0 && pngPath && stat(pngPath, &st) == 0 && st.st_size > 0;
-			if (f->rendered) {
-				++ok;
-				if (logPath) unlink(logPath);
-			} else {
-				/* first line of gnuplot's complaint, for the message */
-				char first[300] = "";
-				size_t sz = 0;
-				char *txt = logPath ? ssReadFile(logPath, &sz) : NULL;
-				if (txt) {
-					char *s = txt;
-					while (*s == '\n' || *s == ' ') ++s;
-					sfmt(first, sizeof first, "%.*s", (int)strcspn(s, "\n"), s);
-					free(txt);
-				}
-				ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s/%s: %s%s%s (log in %s)", figDir, script,
-				           rc < 0 ? why : "gnuplot failed", *first ? ": " : "", first, log);
+		ok = runBatches(exe, figDir, opt, figs, batch, jobs, failed, diag);
+		int nSingle = 0;
+		for (int j = 0; j < jobs; ++j) {
+			if (!failed[j] || batch[j].count == 1) continue;
+			for (int i = 0; i < batch[j].count; ++i) {
+				RenderBatch one = {batch[j].first + i, 1};
+				batch[jobs + nSingle++] = one;
 			}
-			free(logPath);
-			free(pngPath);
 		}
-		if (!finished && running > 0) {
-			struct timespec ts = {0, 2 * 1000 * 1000};
-			nanosleep(&ts, NULL);
+		if (nSingle > 0) {
+			memset(failed, 0, (size_t)figs->count * sizeof *failed);
+			ok += runBatches(exe, figDir, opt, figs, batch + jobs, nSingle, failed, diag);
 		}
 	}
+	free(batch);
+	free(failed);
 	free(exe);
 	free(figDir);
 	return ok;

@@ -23,7 +23,10 @@ static double nowSeconds(void)
 char *ssSpawn_Which(const char *program)
 {
 	if (!program || !*program) return NULL;
-	if (strchr(program, '/')) return access(program, X_OK) == 0 ? strdup(program) : NULL;
+	/* a relative path is made absolute: the child may run in another folder (gnuplot runs in
+	 * figures/), where "./mygnuplot" would name nothing */
+	if (strchr(program, '/'))
+		return access(program, X_OK) != 0 ? NULL : program[0] == '/' ? strdup(program) : realpath(program, NULL);
 	const char *path = getenv("PATH");
 	if (!path) path = "/usr/local/bin:/usr/bin:/bin";
 	char *copy = strdup(path);
@@ -34,6 +37,11 @@ char *ssSpawn_Which(const char *program)
 		struct stat st;
 		if (f && stat(f, &st) == 0 && S_ISREG(st.st_mode) && access(f, X_OK) == 0) {
 			free(copy);
+			if (f[0] != '/') {
+				char *abs = realpath(f, NULL);
+				free(f);
+				f = abs;
+			}
 			return f;
 		}
 		free(f);
