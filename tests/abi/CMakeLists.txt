@@ -3,7 +3,7 @@
 # file is named after its plugin (<name>.so): the loader opens only that file.
 set(bad_root ${CMAKE_CURRENT_BINARY_DIR}/bad)
 set(bad_targets)
-foreach(case ABI NOENTRY NULLCB DEFAULT DUP_A DUP_B MISNAMED)
+foreach(case ABI ABISYM NOENTRY NULLCB DEFAULT DUP_A DUP_B MISNAMED)
   string(TOLOWER ${case} lc)
   set(name bad_${lc})
   set(folder ${bad_root}/${lc})
@@ -55,3 +55,16 @@ add_dependencies(abi_faults ${fault_targets})
 ss_add_test(abi_loader SOURCES loader.c TIMEOUT 120)
 target_compile_definitions(abi_loader PRIVATE SS_FAULT_DIR="${fault_dir}")
 add_dependencies(abi_loader ${fault_targets})
+
+# ABI 1.0 compatibility: the spring plugin as it was at ABI 1.0, compiled against the frozen
+# copy of the 1.0 header (never the current one), must load into today's host and give the
+# same results as today's spring (upgrade.c).
+set(abi10_dir ${CMAKE_CURRENT_BINARY_DIR}/abi1_0)
+add_library(spring_abi10 MODULE abi1_0/spring_abi10.c)
+set_target_properties(spring_abi10 PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${abi10_dir}
+                      C_VISIBILITY_PRESET hidden C_STANDARD 11)
+target_include_directories(spring_abi10 PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/abi1_0)
+target_link_libraries(spring_abi10 PRIVATE m)
+ss_add_test(abi_upgrade SOURCES upgrade.c TIMEOUT 300)
+target_compile_definitions(abi_upgrade PRIVATE SS_ABI10_DIR="${abi10_dir}")
+add_dependencies(abi_upgrade spring_abi10 stagesep_all_plugins)

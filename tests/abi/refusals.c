@@ -76,6 +76,9 @@ int main(void)
 	expectRefusal("not a shared object", "notso", "badnotso", "badnotso.so", "not a loadable shared object");
 	expectRefusal("no entry symbol", "noentry", "badnoentry", "badnoentry.so", "no entry symbol 'stagesep_plugin_entry'");
 	expectRefusal("ABI version mismatch", "abi", "badabi", "badabi.so", "ABI version mismatch: plugin was built for ABI 999");
+	/* refused from the data symbol alone: its entry function would abort (exit 134, no message) */
+	expectRefusal("ABI data symbol of another major version", "abisym", "badabisym", "badabisym.so",
+	              "ABI version mismatch: plugin was built for ABI 2.0 (its symbol stagesep_plugin_abi)");
 	expectRefusal("required callback NULL", "nullcb", "badnullcb", "badnullcb.so", "required callback model->evaluate is NULL");
 	expectRefusal("default outside its bounds", "default", "baddefault", "baddefault.so",
 	              "parameter 'stiffness' has default -5 outside its own bounds");

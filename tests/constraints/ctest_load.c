@@ -13,16 +13,31 @@
 enum { P_BODY, P_FORCE, P_POINT, P_MOMENT, P_T_OFF, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	            "Body loaded.", NULL},
-	[P_FORCE] = {"force", SS_PARAM_VECTOR3, "N", 0, -HUGE_VAL, HUGE_VAL, 0,
-	             "Constant force, N, in the inertial frame E.", NULL},
-	[P_POINT] = {"point", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	             "Application point, m, body frame from the CG.", NULL},
-	[P_MOMENT] = {"moment", SS_PARAM_VECTOR3, "N m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	              "Constant moment, N m, in the body frame.", NULL},
-	[P_T_OFF] = {"t_off", SS_PARAM_REAL, "s", 1e6, 0, HUGE_VAL, 0,
-	             "Time the load stops, s (a breakpoint).", NULL},
+	[P_BODY] = {
+		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body loaded.",
+	},
+	[P_FORCE] = {
+		.name = "force", .type = SS_PARAM_VECTOR3, .unit = "N", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant force, N, in the inertial frame E.",
+	},
+	[P_POINT] = {
+		.name = "point", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Application point, m, body frame from the CG.",
+	},
+	[P_MOMENT] = {
+		.name = "moment", .type = SS_PARAM_VECTOR3, .unit = "N m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant moment, N m, in the body frame.",
+	},
+	[P_T_OFF] = {
+		.name = "t_off", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 1e6, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Time the load stops, s (a breakpoint).",
+	},
 };
 
 typedef struct ctLoad {

@@ -290,7 +290,8 @@ static inline void ht_plume_eval(const ssPluginDescriptor *d, void *inst, double
                           const double *states, htPlumeOut *o)
 {
 	memset(o, 0, sizeof *o);
-	ssEvalContext ctx = {sizeof ctx, t, 2, bodies, states, o->rates, o->w, o->ch, NULL};
+	ssEvalContext ctx = {.structSize = sizeof ctx, .t = t, .bodyCount = 2, .bodies = bodies, .states = states,
+	                     .stateRates = o->rates, .wrenches = o->w, .channels = o->ch};
 	o->rc = d->model->evaluate(inst, &ctx);
 }
 

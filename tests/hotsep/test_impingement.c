@@ -67,7 +67,7 @@ int main(void)
 		ht_body(&b[0], 0.0, 0.0, 2000.0, 2500.0, 25000.0);
 		ht_body(&b[1], 5.0, 0.0, 500.0, 50.0, 200.0);
 		ssWrench w[2] = {{{0}, {0}}, {{0}, {0}}};
-		ssEvalContext ctx = {sizeof ctx, 0.0, 2, b, NULL, NULL, w, ech, NULL};
+		ssEvalContext ctx = {.structSize = sizeof ctx, .t = 0.0, .bodyCount = 2, .bodies = b, .wrenches = w, .channels = ech};
 		eng->model->evaluate(ei, &ctx);
 	}
 	const double k = 1.2, ma = 3.2, pk = 1.5e7, tk = 3400.0, R = 330.0, sa = 0.14, r1 = 0.5;

@@ -25,7 +25,7 @@ static void eval_engine(const ssPluginDescriptor *d, void *inst, double t, doubl
 	ht_body(&b[0], 0.0, 0.0, 2000.0, 2500.0, 25000.0);
 	ht_body(&b[1], 5.0, 0.0, 500.0, 50.0, 200.0);
 	memset(w, 0, 2 * sizeof *w);
-	ssEvalContext ctx = {sizeof ctx, t, 2, b, NULL, NULL, w, ch, NULL};
+	ssEvalContext ctx = {.structSize = sizeof ctx, .t = t, .bodyCount = 2, .bodies = b, .wrenches = w, .channels = ch};
 	int rc = d->model->evaluate(inst, &ctx);
 	HT_CHECK(rc == 0, "engine evaluate failed");
 }

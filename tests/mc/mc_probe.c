@@ -16,12 +16,21 @@
 enum { P_TRIGGER, P_CRASH, P_HANG, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_TRIGGER] = {"trigger", SS_PARAM_REAL, "1", 0.0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Dispersed test value, 1.", NULL},
-	[P_CRASH] = {"crash_above", SS_PARAM_REAL, "1", HUGE_VAL, -HUGE_VAL, HUGE_VAL, SS_PARAM_NO_DISPERSION,
-	             "abort() when trigger exceeds this, 1.", NULL},
-	[P_HANG] = {"hang_below", SS_PARAM_REAL, "1", -HUGE_VAL, -HUGE_VAL, HUGE_VAL, SS_PARAM_NO_DISPERSION,
-	            "Sleep forever when trigger is below this, 1.", NULL},
+	[P_TRIGGER] = {
+		.name = "trigger", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0.0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Dispersed test value, 1.",
+	},
+	[P_CRASH] = {
+		.name = "crash_above", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = HUGE_VAL, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "abort() when trigger exceeds this, 1.",
+	},
+	[P_HANG] = {
+		.name = "hang_below", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = -HUGE_VAL, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Sleep forever when trigger is below this, 1.",
+	},
 };
 
 typedef struct Probe {

@@ -34,21 +34,73 @@ static const ssModelVTable vtable = {
 
 #ifndef SSTEST_FORCE
 static const ssParamDef params[] = {
-	{"body_a", SS_PARAM_BODY, "1", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	 "Body the mechanism is fixed to.", NULL},
-	{"body_b", SS_PARAM_BODY, "1", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_NO_DISPERSION, "Body it pushes.", "upper"},
-	{"stiffness", SS_PARAM_REAL, "N/m", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
-	 "Spring rate of each copy, N/m.", NULL},
-	{"stroke", SS_PARAM_REAL, "m", 0.05, 0, 1, 0, "Free stroke, m.", NULL},
-	{"azimuth", SS_PARAM_REAL, "rad", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_AZIMUTH, "Azimuth of each copy, rad.", NULL},
-	{"point", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0, "Attachment point in body_a's frame, m.", NULL},
-	{"offsets", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY, "Offset of each copy, m.", NULL},
-	{"mode", SS_PARAM_STRING, NULL, 0, -HUGE_VAL, HUGE_VAL, 0, "Force law.", "linear"},
-	{"enabled", SS_PARAM_BOOL, "1", 1, 0, 1, 0, "Whether it acts.", NULL},
-	{"order", SS_PARAM_INT, "1", 2, 1, 5, 0, "Polynomial order.", NULL},
-	{"profile", SS_PARAM_TABLE, "s;N", 0, -HUGE_VAL, HUGE_VAL, 0, "Force against time (s, N).", NULL},
-	{"layout", SS_PARAM_REAL, "1", 1, 0, 10, SS_PARAM_NO_DISPERSION, "A structural choice.", NULL},
-	{"delay", SS_PARAM_REAL, "s", 0, 0, 1, SS_PARAM_PER_COPY, "Firing delay of each copy, s.", NULL},
+	{
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body the mechanism is fixed to.",
+	},
+	{
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Body it pushes.",
+		.defaultText = "upper",
+	},
+	{
+		.name = "stiffness", .type = SS_PARAM_REAL, .unit = "N/m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
+		.doc = "Spring rate of each copy, N/m.",
+	},
+	{
+		.name = "stroke", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0.05, .minValue = 0, .maxValue = 1,
+		.flags = 0,
+		.doc = "Free stroke, m.",
+	},
+	{
+		.name = "azimuth", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_AZIMUTH,
+		.doc = "Azimuth of each copy, rad.",
+	},
+	{
+		.name = "point", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Attachment point in body_a's frame, m.",
+	},
+	{
+		.name = "offsets", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Offset of each copy, m.",
+	},
+	{
+		.name = "mode", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Force law.",
+		.defaultText = "linear",
+	},
+	{
+		.name = "enabled", .type = SS_PARAM_BOOL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = 1,
+		.flags = 0,
+		.doc = "Whether it acts.",
+	},
+	{
+		.name = "order", .type = SS_PARAM_INT, .unit = "1", .defaultValue = 2, .minValue = 1, .maxValue = 5,
+		.flags = 0,
+		.doc = "Polynomial order.",
+	},
+	{
+		.name = "profile", .type = SS_PARAM_TABLE, .unit = "s;N", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Force against time (s, N).",
+	},
+	{
+		.name = "layout", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = 10,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "A structural choice.",
+	},
+	{
+		.name = "delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = 1,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Firing delay of each copy, s.",
+	},
 };
 static const ssPluginDescriptor descriptor = {
 	.abiVersion = SS_ABI_VERSION,
@@ -64,7 +116,11 @@ static const ssPluginDescriptor descriptor = {
 };
 #else
 static const ssParamDef params[] = {
-	{"g", SS_PARAM_VECTOR3, "m/s^2", 0, -HUGE_VAL, HUGE_VAL, 0, "Gravity in E, m/s^2.", NULL},
+	{
+		.name = "g", .type = SS_PARAM_VECTOR3, .unit = "m/s^2", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Gravity in E, m/s^2.",
+	},
 };
 static const ssPluginDescriptor descriptor = {
 	.abiVersion = SS_ABI_VERSION,

@@ -11,6 +11,21 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+/* Sizes of the ABI 1.0 structs. A plugin built for ABI 1.0 knows no strides: it reads the
+ * bodies, contacts and constraint rows with these element sizes. The host passes its own
+ * arrays unchanged, which is right only while the elements have not grown; the asserts stop
+ * the build the day one does, so that whoever appends a field also gives ABI 1.0 plugins a
+ * copy in the old layout. */
+#define SS_PARAMDEF_SIZE_1_0 offsetof(ssParamDef, defaultDoc)
+#define SS_DESCRIPTOR_SIZE_1_0 offsetof(ssPluginDescriptor, paramStride)
+#define SS_PARAMDEF_SIZE_1_1 (offsetof(ssParamDef, defaultDoc) + sizeof(const char *))
+_Static_assert(sizeof(ssBodyState) == 35 * sizeof(double), "ssBodyState grew: give ABI 1.0 plugins the 1.0 layout");
+_Static_assert(sizeof(ssContact) == 4 * sizeof(int) + 7 * sizeof(double), "ssContact grew: give ABI 1.0 plugins the 1.0 layout");
+_Static_assert(sizeof(ssConstraintRow) == 2 * sizeof(int) + 13 * sizeof(double),
+               "ssConstraintRow grew: give ABI 1.0 plugins the 1.0 layout");
+_Static_assert(sizeof(ssWrench) == 6 * sizeof(double) && sizeof(ssTable) == 2 * sizeof(int) + sizeof(void *),
+               "ssWrench and ssTable are frozen (plugin.h): add a parallel array instead");
+
 struct ssRegistry {
 	int count, capacity;
 	ssLoadedPlugin *plugins;
@@ -77,6 +92,11 @@ void ssRegistry_Destroy(ssRegistry *reg)
 	if (!reg) return;
 	for (int i = 0; i < reg->count; ++i) {
 		free(reg->plugins[i].file);
+		ssPluginDescriptor *copy = (ssPluginDescriptor *)reg->plugins[i].desc;
+		free((void *)copy->params);
+		free((void *)copy->model);
+		free((void *)copy->integrator);
+		free(copy);
 		/* Handles stay open until exit: instances or descriptors may still be referenced,
 		 * and unloading code that registered atexit handlers is unsafe. */
 	}
@@ -187,10 +207,24 @@ static int untrusted(const char *path, int isFolder, char *why, size_t whySize)
 
 void ssRegistry_AddFolder(ssRegistry *reg, const char *folder) { addFolderAt(reg, folder, 1); }
 
+/* Element size of a descriptor's params: the rule of ssDescriptor_Param in plugin.h (no 1.0
+ * descriptor has paramStride; 0 in a 1.1 one means 1.1's ssParamDef). */
+static size_t paramStride(const ssPluginDescriptor *d)
+{
+	if (!SS_DESCRIPTOR_HAS(d, paramStride)) return SS_PARAMDEF_SIZE_1_0;
+	return d->paramStride ? d->paramStride : SS_PARAMDEF_SIZE_1_1;
+}
+
 int ssValidateDescriptor(const ssPluginDescriptor *d, char *why, size_t whySize)
 {
-	if (d->structSize < offsetof(ssPluginDescriptor, integrator) + sizeof(void *)) {
+	if (d->structSize < SS_DESCRIPTOR_SIZE_1_0) {
 		snprintf(why, whySize, "descriptor structSize %u is smaller than ABI 1's", d->structSize);
+		return -1;
+	}
+	size_t stride = paramStride(d);
+	if (stride < SS_PARAMDEF_SIZE_1_0 || stride % sizeof(void *) != 0) {
+		snprintf(why, whySize, "descriptor paramStride %zu is not the size of an ssParamDef (at least %zu)", stride,
+		         (size_t)SS_PARAMDEF_SIZE_1_0);
 		return -1;
 	}
 	if (!d->name || !*d->name) {
@@ -238,13 +272,13 @@ int ssValidateDescriptor(const ssPluginDescriptor *d, char *why, size_t whySize)
 		return -1;
 	}
 	for (int i = 0; i < d->paramCount; ++i) {
-		const ssParamDef *p = &d->params[i];
+		const ssParamDef *p = ssDescriptor_Param(d, i);
 		if (!p->name || !*p->name) {
 			snprintf(why, whySize, "plugin '%s': parameter %d has no name", d->name, i);
 			return -1;
 		}
 		for (int k = 0; k < i; ++k)
-			if (strcmp(d->params[k].name, p->name) == 0) {
+			if (strcmp(ssDescriptor_Param(d, k)->name, p->name) == 0) {
 				snprintf(why, whySize, "plugin '%s': parameter '%s' is declared twice", d->name, p->name);
 				return -1;
 			}
@@ -259,14 +293,64 @@ int ssValidateDescriptor(const ssPluginDescriptor *d, char *why, size_t whySize)
 			         p->name, p->minValue, p->maxValue);
 			return -1;
 		}
+		int minExclusive = (p->flags & SS_PARAM_MIN_EXCLUSIVE) != 0;
 		if (numeric && !(p->flags & SS_PARAM_REQUIRED) &&
-		    (p->defaultValue < p->minValue || p->defaultValue > p->maxValue || isnan(p->defaultValue))) {
-			snprintf(why, whySize, "plugin '%s': parameter '%s' has default %g outside its own bounds [%g, %g]",
-			         d->name, p->name, p->defaultValue, p->minValue, p->maxValue);
+		    (p->defaultValue < p->minValue || p->defaultValue > p->maxValue || isnan(p->defaultValue) ||
+		     (minExclusive && p->defaultValue == p->minValue) || !isfinite(p->defaultValue))) {
+			snprintf(why, whySize, "plugin '%s': parameter '%s' has default %g outside its own bounds %s%g, %g]",
+			         d->name, p->name, p->defaultValue, minExclusive ? "(" : "[", p->minValue, p->maxValue);
 			return -1;
 		}
 	}
 	return 0;
+}
+
+/* The host's own copy of a descriptor in the layout of this ABI: fields, parameters and
+ * callbacks the plugin's (older) structs do not cover read as zero/NULL, so the rest of the
+ * core indexes d->params[i] and calls vtable fields without checking sizes again. The
+ * plugin's own descriptor stays untouched. NULL when out of memory. */
+static ssPluginDescriptor *normalisedCopy(const ssPluginDescriptor *pd)
+{
+	ssPluginDescriptor *d = calloc(1, sizeof *d);
+	ssParamDef *params = calloc((size_t)(pd->paramCount > 0 ? pd->paramCount : 1), sizeof *params);
+	if (!d || !params) {
+		free(d);
+		free(params);
+		return NULL;
+	}
+	memcpy(d, pd, pd->structSize < sizeof *d ? pd->structSize : sizeof *d);
+	size_t stride = paramStride(pd);
+	for (int i = 0; i < pd->paramCount; ++i)
+		memcpy(&params[i], ssDescriptor_Param(pd, i), stride < sizeof *params ? stride : sizeof *params);
+	d->structSize = sizeof *d;
+	d->paramStride = sizeof *params;
+	d->params = params;
+	d->model = NULL;
+	d->integrator = NULL;
+	if (pd->model && (pd->kind == SS_PLUGIN_MECHANISM || pd->kind == SS_PLUGIN_FORCE)) {
+		ssModelVTable *m = calloc(1, sizeof *m);
+		if (m) {
+			memcpy(m, pd->model, pd->model->structSize < sizeof *m ? pd->model->structSize : sizeof *m);
+			m->structSize = sizeof *m;
+		}
+		d->model = m;
+	}
+	if (pd->integrator && pd->kind == SS_PLUGIN_INTEGRATOR) {
+		ssIntegratorVTable *v = calloc(1, sizeof *v);
+		if (v) {
+			memcpy(v, pd->integrator, pd->integrator->structSize < sizeof *v ? pd->integrator->structSize : sizeof *v);
+			v->structSize = sizeof *v;
+		}
+		d->integrator = v;
+	}
+	if ((pd->model && !d->model) || (pd->integrator && !d->integrator)) {
+		free((void *)d->model);
+		free((void *)d->integrator);
+		free(params);
+		free(d);
+		return NULL;
+	}
+	return d;
 }
 
 static const ssLoadedPlugin *findLoaded(const ssRegistry *reg, const char *name)
@@ -302,6 +386,25 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 		const char *e = dlerror();
 		refuse(reg, diag, real, "not a loadable shared object: %s", e ? e : "unknown dlopen error");
 		return NULL;
+	}
+	/* The ABI version, from the data symbol, before any function of the plugin is called
+	 * (a plugin of another major version may have another entry signature). A plugin
+	 * without the symbol was built for ABI 1.0, whose entry is known. */
+	dlerror();
+	const ssPluginAbi *abi = dlsym(h, SS_ABI_SYMBOL);
+	uint32_t abiMinor = 0;
+	if (abi && !dlerror()) {
+		if (abi->major != SS_ABI_VERSION) {
+			refuse(reg, diag, real,
+			       "ABI version mismatch: plugin was built for ABI %u.%u (its symbol %s), this stagesep has ABI "
+			       "%u.%u; rebuild the plugin",
+			       abi->major, abi->minor, SS_ABI_SYMBOL, SS_ABI_VERSION, SS_ABI_MINOR);
+			dlclose(h);
+			return NULL;
+		}
+		abiMinor = abi->minor;
+	} else {
+		abi = NULL;
 	}
 	dlerror();
 	void *sym = dlsym(h, SS_ENTRY_SYMBOL);
@@ -363,10 +466,25 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 		reg->plugins = np;
 		reg->capacity = cap;
 	}
+	ssPluginDescriptor *copy = normalisedCopy(d);
+	char *fileCopy = strdup(real);
+	if (!copy || !fileCopy) {
+		if (copy) {
+			free((void *)copy->params);
+			free((void *)copy->model);
+			free((void *)copy->integrator);
+		}
+		free(copy);
+		free(fileCopy);
+		refuse(reg, diag, real, "out of memory while loading the plugin");
+		dlclose(h);
+		return NULL;
+	}
 	ssLoadedPlugin *lp = &reg->plugins[reg->count++];
-	lp->desc = d;
-	lp->file = strdup(real);
+	lp->desc = copy;
+	lp->file = fileCopy;
 	lp->handle = h;
+	lp->abiMinor = abiMinor;
 	return lp;
 }
 

@@ -16,9 +16,13 @@
 #include "util/diag.h"
 
 typedef struct ssLoadedPlugin {
+	/** The host's copy of the plugin's descriptor in this ABI's layout (fields, parameters
+	 *  and callbacks an older plugin does not have are zero/NULL; abiMinor and paramStride
+	 *  are the host's), so d->params[i] indexes right whatever the plugin was built with. */
 	const ssPluginDescriptor *desc;
 	char *file;   /**< absolute path of the shared object */
 	void *handle; /**< dlopen handle */
+	uint32_t abiMinor; /**< ABI minor version the plugin was built for (0: no data symbol) */
 } ssLoadedPlugin;
 
 typedef struct ssRegistry ssRegistry;

@@ -252,6 +252,9 @@ static void fillContext(Sim *sim, Instance *in, ssEvalContext *ctx, double t, co
 	ctx->wrenches = sim->wrench;
 	ctx->channels = channels ? channels + in->channelOffset : NULL;
 	ctx->contacts = sim->geom ? &sim->contactSet : NULL;
+	ctx->bodyStride = sizeof *sim->bodies;
+	ctx->contactStride = sizeof(ssContact);
+	ctx->rowStride = sizeof *sim->rows;
 }
 
 static void queryContacts(Sim *sim)

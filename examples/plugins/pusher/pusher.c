@@ -20,16 +20,31 @@
 enum { P_BODY_A, P_BODY_B, P_FORCE, P_T_ON, P_T_OFF, P_COUNT };
 
 static const ssParamDef pusherParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body pushed towards -x of E (normally the lower stage).", NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body pushed towards +x of E (normally the upper stage).", NULL},
-	[P_FORCE] = {"force", SS_PARAM_REAL, "N", 1000.0, 0.0, HUGE_VAL, 0,
-	             "Magnitude of the push, N, along the x axis of E.", NULL},
-	[P_T_ON] = {"t_on", SS_PARAM_REAL, "s", 0.0, 0.0, HUGE_VAL, 0,
-	            "Time the push starts, s.", NULL},
-	[P_T_OFF] = {"t_off", SS_PARAM_REAL, "s", 0.1, 0.0, HUGE_VAL, 0,
-	             "Time the push ends, s (after t_on).", NULL},
+	[P_BODY_A] = {
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body pushed towards -x of E (normally the lower stage).",
+	},
+	[P_BODY_B] = {
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body pushed towards +x of E (normally the upper stage).",
+	},
+	[P_FORCE] = {
+		.name = "force", .type = SS_PARAM_REAL, .unit = "N", .defaultValue = 1000.0, .minValue = 0.0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Magnitude of the push, N, along the x axis of E.",
+	},
+	[P_T_ON] = {
+		.name = "t_on", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0.0, .minValue = 0.0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Time the push starts, s.",
+	},
+	[P_T_OFF] = {
+		.name = "t_off", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0.1, .minValue = 0.0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Time the push ends, s (after t_on).",
+	},
 };
 
 static const char *const pusherChannelNames[1] = {"force"};

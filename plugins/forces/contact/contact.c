@@ -28,18 +28,31 @@
 enum { P_STIFFNESS, P_EXPONENT, P_DAMPING, P_MU, P_VEPS, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_STIFFNESS] = {"stiffness", SS_PARAM_REAL, "1", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
-	                 "Contact stiffness k in N/m^exponent (SI, give a plain number): Fn = k d^exponent (1 + damping d_dot).",
-	                 NULL},
-	[P_EXPONENT] = {"exponent", SS_PARAM_REAL, "1", 1.5, 1.0, 3.0, 0,
-	                "Force exponent e on the depth (1: linear spring, 1.5: Hertz sphere contact).", NULL},
-	[P_DAMPING] = {"damping", SS_PARAM_REAL, "s/m", 0, 0, HUGE_VAL, 0,
-	               "Hunt-Crossley damping factor lambda, s/m; restitution e_r ~ 1 - 2 lambda v0 / 3 at closing speed v0.",
-	               NULL},
-	[P_MU] = {"friction", SS_PARAM_REAL, "1", 0, 0, 10, 0,
-	          "Coulomb friction coefficient mu (regularised below friction_velocity).", NULL},
-	[P_VEPS] = {"friction_velocity", SS_PARAM_REAL, "m/s", 1e-3, 1e-9, HUGE_VAL, 0,
-	            "Sliding speed below which friction is regularised (Ft ~ mu Fn vt / v_eps), m/s.", NULL},
+	[P_STIFFNESS] = {
+		.name = "stiffness", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "Contact stiffness k in N/m^exponent (SI, give a plain number): Fn = k d^exponent (1 + damping d_dot).",
+	},
+	[P_EXPONENT] = {
+		.name = "exponent", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.5, .minValue = 1.0, .maxValue = 3.0,
+		.flags = 0,
+		.doc = "Force exponent e on the depth (1: linear spring, 1.5: Hertz sphere contact).",
+	},
+	[P_DAMPING] = {
+		.name = "damping", .type = SS_PARAM_REAL, .unit = "s/m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Hunt-Crossley damping factor lambda, s/m; restitution e_r ~ 1 - 2 lambda v0 / 3 at closing speed v0.",
+	},
+	[P_MU] = {
+		.name = "friction", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 10,
+		.flags = 0,
+		.doc = "Coulomb friction coefficient mu (regularised below friction_velocity).",
+	},
+	[P_VEPS] = {
+		.name = "friction_velocity", .type = SS_PARAM_REAL, .unit = "m/s", .defaultValue = 1e-3, .minValue = 1e-9, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Sliding speed below which friction is regularised (Ft ~ mu Fn vt / v_eps), m/s.",
+	},
 };
 
 static const char *const kChannels[] = {"normal_force", "depth", "count"};

@@ -49,45 +49,97 @@ enum {
 };
 
 static const ssParamDef engineParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED,
-	            "the continuing (firing) stage", NULL},
-	[P_NOZZLES] = {"nozzles", SS_PARAM_INT, "1", 1, 1, 64, SS_PARAM_NO_DISPERSION,
-	               "number of identical nozzles n", NULL},
-	[P_K] = {"k", SS_PARAM_REAL, "1", 0, 1.0001, 2.0, SS_PARAM_REQUIRED,
-	         "ratio of specific heats of the exhaust gas, 1", NULL},
-	[P_MACH] = {"exit_mach", SS_PARAM_REAL, "1", 0, 1.0001, 20.0, SS_PARAM_REQUIRED,
-	            "nozzle exit Mach number Ma, 1", NULL},
-	[P_PK] = {"chamber_pressure", SS_PARAM_REAL, "Pa", 0, 0, HUGE_VAL, 0,
-	          "chamber pressure Pk at full level, Pa (0: from exit_pressure by eq 18)", NULL},
-	[P_PA] = {"exit_pressure", SS_PARAM_REAL, "Pa", 0, 0, HUGE_VAL, 0,
-	          "nozzle exit pressure Pa at full level, Pa (0: from chamber_pressure by eq 18)", NULL},
-	[P_SA] = {"exit_area", SS_PARAM_REAL, "m^2", 0, 0, HUGE_VAL, 0,
-	          "exit area Sa of one nozzle, m^2 (0: from throat_area by eq 18)", NULL},
-	[P_ST] = {"throat_area", SS_PARAM_REAL, "m^2", 0, 0, HUGE_VAL, 0,
-	          "throat area S* of one nozzle, m^2 (0: from exit_area by eq 18)", NULL},
-	[P_TK] = {"chamber_temperature", SS_PARAM_REAL, "K", 0, 1e-3, HUGE_VAL, SS_PARAM_REQUIRED,
-	          "chamber (stagnation) temperature Tk, K", NULL},
-	[P_RGAS] = {"gas_constant", SS_PARAM_REAL, "J/kg/K", 0, 1e-3, HUGE_VAL, SS_PARAM_REQUIRED,
-	            "specific gas constant R of the exhaust, J/(kg K)", NULL},
-	[P_IGNITION] = {"ignition_time", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                "ignition time, s", NULL},
-	[P_RAMP] = {"ramp_time", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	            "duration of the linear thrust build-up after ignition, s (buildup_mode 0)", NULL},
-	[P_BURN] = {"burn_time", SS_PARAM_REAL, "s", 1e6, 0, HUGE_VAL, 0,
-	            "burn duration after ignition, s; thrust and mass flow stop afterwards", NULL},
-	[P_MODE] = {"buildup_mode", SS_PARAM_INT, "1", 0, 0, 1, SS_PARAM_NO_DISPERSION,
-	            "0: linear ramp over ramp_time; 1: the buildup table (not readable by a plume)",
-	            NULL},
-	[P_TABLE] = {"buildup", SS_PARAM_TABLE, "s;1", 0, 0, 0, 0,
-	             "rows (time since ignition s, level 0..1), linear between rows, last level held",
-	             NULL},
-	[P_THRUST] = {"thrust", SS_PARAM_REAL, "N", 0, 0, HUGE_VAL, 0,
-	              "vacuum thrust at full level, N (0: n Pa Sa (k Ma^2 + 1) from the nozzle)", NULL},
-	[P_POSITION] = {"position", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                "thrust application point (nozzle exit centre) in B from the CG, m", NULL},
-	[P_IPM] = {"inertia_per_mass", SS_PARAM_VECTOR3, "m^2", 0, 0, HUGE_VAL, 0,
-	           "(Ix, Iy, Iz)/m of the burnt propellant about the CG in B, m^2; "
-	           "omitted: the stage inertia scales with its mass", NULL},
+	[P_BODY] = {
+		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "the continuing (firing) stage",
+	},
+	[P_NOZZLES] = {
+		.name = "nozzles", .type = SS_PARAM_INT, .unit = "1", .defaultValue = 1, .minValue = 1, .maxValue = 64,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "number of identical nozzles n",
+	},
+	[P_K] = {
+		.name = "k", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = 1.0001, .maxValue = 2.0,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "ratio of specific heats of the exhaust gas, 1",
+	},
+	[P_MACH] = {
+		.name = "exit_mach", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = 1.0001, .maxValue = 20.0,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "nozzle exit Mach number Ma, 1",
+	},
+	[P_PK] = {
+		.name = "chamber_pressure", .type = SS_PARAM_REAL, .unit = "Pa", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "chamber pressure Pk at full level, Pa (0: from exit_pressure by eq 18)",
+	},
+	[P_PA] = {
+		.name = "exit_pressure", .type = SS_PARAM_REAL, .unit = "Pa", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "nozzle exit pressure Pa at full level, Pa (0: from chamber_pressure by eq 18)",
+	},
+	[P_SA] = {
+		.name = "exit_area", .type = SS_PARAM_REAL, .unit = "m^2", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "exit area Sa of one nozzle, m^2 (0: from throat_area by eq 18)",
+	},
+	[P_ST] = {
+		.name = "throat_area", .type = SS_PARAM_REAL, .unit = "m^2", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "throat area S* of one nozzle, m^2 (0: from exit_area by eq 18)",
+	},
+	[P_TK] = {
+		.name = "chamber_temperature", .type = SS_PARAM_REAL, .unit = "K", .defaultValue = 0, .minValue = 1e-3, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "chamber (stagnation) temperature Tk, K",
+	},
+	[P_RGAS] = {
+		.name = "gas_constant", .type = SS_PARAM_REAL, .unit = "J/kg/K", .defaultValue = 0, .minValue = 1e-3, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "specific gas constant R of the exhaust, J/(kg K)",
+	},
+	[P_IGNITION] = {
+		.name = "ignition_time", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "ignition time, s",
+	},
+	[P_RAMP] = {
+		.name = "ramp_time", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "duration of the linear thrust build-up after ignition, s (buildup_mode 0)",
+	},
+	[P_BURN] = {
+		.name = "burn_time", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 1e6, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "burn duration after ignition, s; thrust and mass flow stop afterwards",
+	},
+	[P_MODE] = {
+		.name = "buildup_mode", .type = SS_PARAM_INT, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 1,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "0: linear ramp over ramp_time; 1: the buildup table (not readable by a plume)",
+	},
+	[P_TABLE] = {
+		.name = "buildup", .type = SS_PARAM_TABLE, .unit = "s;1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = 0,
+		.doc = "rows (time since ignition s, level 0..1), linear between rows, last level held",
+	},
+	[P_THRUST] = {
+		.name = "thrust", .type = SS_PARAM_REAL, .unit = "N", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "vacuum thrust at full level, N (0: n Pa Sa (k Ma^2 + 1) from the nozzle)",
+	},
+	[P_POSITION] = {
+		.name = "position", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "thrust application point (nozzle exit centre) in B from the CG, m",
+	},
+	[P_IPM] = {
+		.name = "inertia_per_mass", .type = SS_PARAM_VECTOR3, .unit = "m^2", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "(Ix, Iy, Iz)/m of the burnt propellant about the CG in B, m^2; "
+		       "omitted: the stage inertia scales with its mass",
+	},
 };
 
 static const char *const engineChannels[] = {"thrust", "mdot", "level", "pk", "pa", "burnt"};

@@ -20,14 +20,27 @@
 enum { P_MODEL, P_G, P_MU, P_CENTER, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_MODEL] = {"model", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "uniform | central: constant field g, or point mass mu at center.", "uniform"},
-	[P_G] = {"g", SS_PARAM_VECTOR3, "m/s^2", 0, -HUGE_VAL, HUGE_VAL, 0,
-	         "Uniform gravitational acceleration in the inertial frame E, m/s^2 (model uniform).", NULL},
-	[P_MU] = {"mu", SS_PARAM_REAL, "m^3/s^2", 3.986004418e14, 0, HUGE_VAL, 0,
-	          "Gravitational parameter of the attracting body, m^3/s^2 (model central; default Earth).", NULL},
-	[P_CENTER] = {"center", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	              "Position of the attracting centre in E, m (model central; required there).", NULL},
+	[P_MODEL] = {
+		.name = "model", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "uniform | central: constant field g, or point mass mu at center.",
+		.defaultText = "uniform",
+	},
+	[P_G] = {
+		.name = "g", .type = SS_PARAM_VECTOR3, .unit = "m/s^2", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Uniform gravitational acceleration in the inertial frame E, m/s^2 (model uniform).",
+	},
+	[P_MU] = {
+		.name = "mu", .type = SS_PARAM_REAL, .unit = "m^3/s^2", .defaultValue = 3.986004418e14, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Gravitational parameter of the attracting body, m^3/s^2 (model central; default Earth).",
+	},
+	[P_CENTER] = {
+		.name = "center", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Position of the attracting centre in E, m (model central; required there).",
+	},
 };
 
 typedef struct ssGravity {

@@ -29,25 +29,56 @@
 enum { P_BODY, P_MODEL, P_F0, P_T0, P_TAU, P_TABLE, P_DIRECTION, P_POSITION, P_ISP, P_SCALE, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	            "The spent stage whose engine tails off.", NULL},
-	[P_MODEL] = {"model", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "exponential | table (default: table when thrust_table is given, else exponential).", NULL},
-	[P_F0] = {"f0", SS_PARAM_REAL, "N", 0, 0, HUGE_VAL, 0, "Thrust at t0 of the exponential decay, N.", NULL},
-	[P_T0] = {"t0", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, 0,
-	          "Start of the tail-off (simulation time), s; no thrust before.", NULL},
-	[P_TAU] = {"tau", SS_PARAM_REAL, "s", 1, 1e-12, HUGE_VAL, 0, "Time constant of the exponential decay, s.",
-	           NULL},
-	[P_TABLE] = {"thrust_table", SS_PARAM_TABLE, "s;N", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "Tail-off curve: rows (t relative to t0, s; thrust, N).", NULL},
-	[P_DIRECTION] = {"direction", SS_PARAM_VECTOR3, "1", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                 "Thrust direction in the body frame (normalised; default [1, 0, 0], forward).", NULL},
-	[P_POSITION] = {"position", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                "Point of application in the body frame, m from the CG (default the CG).", NULL},
-	[P_ISP] = {"isp", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	           "Specific impulse for the mass flow F / (isp g0), s; 0: the mass does not change.", NULL},
-	[P_SCALE] = {"thrust_scale", SS_PARAM_REAL, "1", 1, 0, HUGE_VAL, 0,
-	             "Factor on the thrust (for dispersion), 1.", NULL},
+	[P_BODY] = {
+		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "The spent stage whose engine tails off.",
+	},
+	[P_MODEL] = {
+		.name = "model", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "exponential | table (default: table when thrust_table is given, else exponential).",
+	},
+	[P_F0] = {
+		.name = "f0", .type = SS_PARAM_REAL, .unit = "N", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Thrust at t0 of the exponential decay, N.",
+	},
+	[P_T0] = {
+		.name = "t0", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Start of the tail-off (simulation time), s; no thrust before.",
+	},
+	[P_TAU] = {
+		.name = "tau", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 1, .minValue = 1e-12, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Time constant of the exponential decay, s.",
+	},
+	[P_TABLE] = {
+		.name = "thrust_table", .type = SS_PARAM_TABLE, .unit = "s;N", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Tail-off curve: rows (t relative to t0, s; thrust, N).",
+	},
+	[P_DIRECTION] = {
+		.name = "direction", .type = SS_PARAM_VECTOR3, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Thrust direction in the body frame (normalised; default [1, 0, 0], forward).",
+	},
+	[P_POSITION] = {
+		.name = "position", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Point of application in the body frame, m from the CG (default the CG).",
+	},
+	[P_ISP] = {
+		.name = "isp", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Specific impulse for the mass flow F / (isp g0), s; 0: the mass does not change.",
+	},
+	[P_SCALE] = {
+		.name = "thrust_scale", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Factor on the thrust (for dispersion), 1.",
+	},
 };
 
 static const char *const kChanNames[2] = {"thrust", "mass_flow"};

@@ -28,14 +28,26 @@
 enum { P_RTOL = 0, P_ATOL, P_HMAX, P_FIXED, P_COUNT };
 
 static const ssParamDef dopri5Params[P_COUNT] = {
-	{"rtol", SS_PARAM_REAL, "1", 1e-8, 1e-14, 1.0, SS_PARAM_NO_DISPERSION,
-	 "Relative error tolerance per state component, dimensionless.", NULL},
-	{"atol", SS_PARAM_REAL, "1", 1e-10, 0.0, HUGE_VAL, SS_PARAM_NO_DISPERSION,
-	 "Absolute error tolerance per state component, in the unit of each state (SI: m, m/s, rad, ...).", NULL},
-	{"h_max", SS_PARAM_REAL, "s", 0.0, 0.0, HUGE_VAL, SS_PARAM_NO_DISPERSION,
-	 "Largest step size, s; 0 means no limit other than the interval end.", NULL},
-	{"fixed_step", SS_PARAM_REAL, "s", 0.0, 0.0, 10.0, SS_PARAM_NO_DISPERSION,
-	 "Constant step size, s, with the error control off (convergence studies); 0 = adaptive. Otherwise in (1e-9, 10] s.", NULL},
+	{
+		.name = "rtol", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1e-8, .minValue = 1e-14, .maxValue = 1.0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Relative error tolerance per state component, dimensionless.",
+	},
+	{
+		.name = "atol", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1e-10, .minValue = 0.0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Absolute error tolerance per state component, in the unit of each state (SI: m, m/s, rad, ...).",
+	},
+	{
+		.name = "h_max", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0.0, .minValue = 0.0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Largest step size, s; 0 means no limit other than the interval end.",
+	},
+	{
+		.name = "fixed_step", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0.0, .minValue = 0.0, .maxValue = 10.0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Constant step size, s, with the error control off (convergence studies); 0 = adaptive. Otherwise in (1e-9, 10] s.",
+	},
 };
 
 /* Butcher tableau (Hairer's DOPRI5) */

@@ -18,8 +18,11 @@ enum { P_STEP = 0, P_COUNT };
 /* (1e-9, 10] s: the lower bound is exclusive, so the smallest accepted value is the next
  * double above 1e-9 (create() checks it as well). */
 static const ssParamDef rk4Params[P_COUNT] = {
-	{"step", SS_PARAM_REAL, "s", 1e-3, 1e-9, 10.0, SS_PARAM_NO_DISPERSION,
-	 "Step size, s (the last step of an interval is shortened to land on its end).", NULL},
+	{
+		.name = "step", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 1e-3, .minValue = 1e-9, .maxValue = 10.0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Step size, s (the last step of an interval is shortened to land on its end).",
+	},
 };
 
 typedef struct Rk4 {

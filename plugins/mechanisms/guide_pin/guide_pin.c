@@ -29,28 +29,51 @@
 enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_LENGTH, P_FREQUENCY, P_DAMPING, P_FRICTION, P_FRICTION_V, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body carrying the pin axis (normally the lower stage); the pin runs along its x axis.",
-	              NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body sliding along the pin (normally the upper stage).", NULL},
-	[P_POINT_A] = {"point_a", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "A point of the pin axis on body_a, m, body_a frame from its CG (default: the CG).",
-	               NULL},
-	[P_POINT_B] = {"point_b", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Body_b's pin point, m, body_b frame from its CG, kept on the pin axis (default: the CG).",
-	               NULL},
-	[P_LENGTH] = {"length", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED,
-	              "Engaged length of the pin, m: it releases when the axial travel since t = 0 reaches it.",
-	              NULL},
-	[P_FREQUENCY] = {"frequency", SS_PARAM_REAL, "rad/s", 50.0, 0, 1e4, SS_PARAM_NO_DISPERSION,
-	                 "Baumgarte natural frequency of the drift correction, rad/s (0: none).", NULL},
-	[P_DAMPING] = {"damping", SS_PARAM_REAL, "1", 1.0, 0, 100, SS_PARAM_NO_DISPERSION,
-	               "Baumgarte damping ratio of the drift correction, dimensionless.", NULL},
-	[P_FRICTION] = {"friction", SS_PARAM_REAL, "1", 0.0, 0, 10, 0,
-	                "Coulomb friction coefficient mu on the pin's lateral load: axial force mu |F_lateral| against the sliding, 1", NULL},
-	[P_FRICTION_V] = {"friction_velocity", SS_PARAM_REAL, "m/s", 1e-3, 1e-9, 10, SS_PARAM_NO_DISPERSION,
-	                  "Sliding speed over which the friction force builds up (tanh regularisation), m/s", NULL},
+	[P_BODY_A] = {
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body carrying the pin axis (normally the lower stage); the pin runs along its x axis.",
+	},
+	[P_BODY_B] = {
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body sliding along the pin (normally the upper stage).",
+	},
+	[P_POINT_A] = {
+		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "A point of the pin axis on body_a, m, body_a frame from its CG (default: the CG).",
+	},
+	[P_POINT_B] = {
+		.name = "point_b", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Body_b's pin point, m, body_b frame from its CG, kept on the pin axis (default: the CG).",
+	},
+	[P_LENGTH] = {
+		.name = "length", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "Engaged length of the pin, m: it releases when the axial travel since t = 0 reaches it.",
+	},
+	[P_FREQUENCY] = {
+		.name = "frequency", .type = SS_PARAM_REAL, .unit = "rad/s", .defaultValue = 50.0, .minValue = 0, .maxValue = 1e4,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte natural frequency of the drift correction, rad/s (0: none).",
+	},
+	[P_DAMPING] = {
+		.name = "damping", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.0, .minValue = 0, .maxValue = 100,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte damping ratio of the drift correction, dimensionless.",
+	},
+	[P_FRICTION] = {
+		.name = "friction", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0.0, .minValue = 0, .maxValue = 10,
+		.flags = 0,
+		.doc = "Coulomb friction coefficient mu on the pin's lateral load: axial force mu |F_lateral| against the sliding, 1",
+	},
+	[P_FRICTION_V] = {
+		.name = "friction_velocity", .type = SS_PARAM_REAL, .unit = "m/s", .defaultValue = 1e-3, .minValue = 1e-9, .maxValue = 10,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Sliding speed over which the friction force builds up (tanh regularisation), m/s",
+	},
 };
 
 enum { CH_TRAVEL, CH_LATERAL, CH_ANGLE, CH_ENGAGED, CH_RELEASE, CH_COUNT };

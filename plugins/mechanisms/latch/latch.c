@@ -30,28 +30,53 @@
 enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_T_RELEASE, P_AFTER, P_AFTER_DELAY, P_FREQUENCY, P_DAMPING, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "First body (normally the lower stage); the rows are written in its axes.", NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Second body (normally the upper stage).", NULL},
-	[P_POINT_A] = {"point_a", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Latch point on body_a, m, body_a frame from its CG (default: the CG).", NULL},
-	[P_POINT_B] = {"point_b", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Latch point on body_b, m, body_b frame from its CG (default: the CG); on body_a's "
-	               "x axis line through point_a.",
-	               NULL},
-	[P_T_RELEASE] = {"t_release", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	                 "Release time, s (> 0): the bodies are free from then on. Give this or 'after'.", NULL},
-	[P_AFTER] = {"after", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "Release when this instance's forcing is over (its last breakpoint, e.g. the last bolt "
-	             "fired); it must be listed before the latch. Give this or 't_release'.",
-	             NULL},
-	[P_AFTER_DELAY] = {"after_delay", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	                   "With 'after': the release comes this long after that instance's last breakpoint, s.", NULL},
-	[P_FREQUENCY] = {"frequency", SS_PARAM_REAL, "rad/s", 50.0, 0, 1e4, SS_PARAM_NO_DISPERSION,
-	                 "Baumgarte natural frequency of the drift correction, rad/s (0: none).", NULL},
-	[P_DAMPING] = {"damping", SS_PARAM_REAL, "1", 1.0, 0, 100, SS_PARAM_NO_DISPERSION,
-	               "Baumgarte damping ratio of the drift correction, dimensionless.", NULL},
+	[P_BODY_A] = {
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "First body (normally the lower stage); the rows are written in its axes.",
+	},
+	[P_BODY_B] = {
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Second body (normally the upper stage).",
+	},
+	[P_POINT_A] = {
+		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Latch point on body_a, m, body_a frame from its CG (default: the CG).",
+	},
+	[P_POINT_B] = {
+		.name = "point_b", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Latch point on body_b, m, body_b frame from its CG (default: the CG); on body_a's "
+		       "x axis line through point_a.",
+	},
+	[P_T_RELEASE] = {
+		.name = "t_release", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Release time, s (> 0): the bodies are free from then on. Give this or 'after'.",
+	},
+	[P_AFTER] = {
+		.name = "after", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Release when this instance's forcing is over (its last breakpoint, e.g. the last bolt "
+		       "fired); it must be listed before the latch. Give this or 't_release'.",
+	},
+	[P_AFTER_DELAY] = {
+		.name = "after_delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "With 'after': the release comes this long after that instance's last breakpoint, s.",
+	},
+	[P_FREQUENCY] = {
+		.name = "frequency", .type = SS_PARAM_REAL, .unit = "rad/s", .defaultValue = 50.0, .minValue = 0, .maxValue = 1e4,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte natural frequency of the drift correction, rad/s (0: none).",
+	},
+	[P_DAMPING] = {
+		.name = "damping", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.0, .minValue = 0, .maxValue = 100,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte damping ratio of the drift correction, dimensionless.",
+	},
 };
 
 enum { CH_TRAVEL, CH_LATERAL, CH_ANGLE, CH_LATCHED, CH_RELEASE, CH_COUNT };

@@ -48,39 +48,77 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body pushed towards its -x (normally the lower stage); the force line is parallel to its x axis.",
-	              NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body pushed along body_a's +x (normally the upper stage).", NULL},
-	[P_IMPULSE] = {"impulse", SS_PARAM_REAL, "N s", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
-	               "Impulse I of each bolt (area of its force triangle), N s.", NULL},
-	[P_T0] = {"t0", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	          "Firing command time of each bolt, s (simulation time).", NULL},
-	[P_DELAY] = {"delay", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	             "Ignition delay of each bolt added to t0, s (Table 2 disperses it by 1 ms).", NULL},
-	[P_RISE] = {"rise", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
-	            "Time from firing to the peak force (eq 28: t1 - t0), s; 0 <= rise <= duration.", NULL},
-	[P_DURATION] = {"duration", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
-	                "Total duration of the force pulse from firing (eq 28: t2 - t0), s; > 0.", NULL},
-	[P_RADIUS] = {"radius", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_PER_COPY,
-	              "Radial distance d of each bolt from body_a's x axis, m.", NULL},
-	[P_AZIMUTH] = {"azimuth", SS_PARAM_REAL, "rad", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_AZIMUTH,
-	               "Azimuth of each bolt about body x, from body y towards body z, rad.", NULL},
-	[P_X_A] = {"x_a", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	           "Axial station of the bolt on body_a, body_a frame (from its CG), m.", NULL},
-	[P_X_B] = {"x_b", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	           "Axial station of the bolt on body_b, body_b frame (from its CG), m.", NULL},
-	[P_OFFSET] = {"offset", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	              "Thrust-line offset e: lateral distance of the force line from the bolt axis, m "
-	              "(Table 2: 0.1 mm).",
-	              NULL},
-	[P_OFFSET_ANGLE] = {"offset_angle", SS_PARAM_REAL, "rad", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	                    "Direction of the offset, rad from the outward radial direction towards increasing azimuth.",
-	                    NULL},
-	[P_SCALE] = {"force_scale", SS_PARAM_REAL, "1", 1, 0, HUGE_VAL, SS_PARAM_PER_COPY,
-	             "Factor on the force (and impulse) of each bolt, 1: carries the force dispersion (Table 2: 4 %).",
-	             NULL},
+	[P_BODY_A] = {
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body pushed towards its -x (normally the lower stage); the force line is parallel to its x axis.",
+	},
+	[P_BODY_B] = {
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body pushed along body_a's +x (normally the upper stage).",
+	},
+	[P_IMPULSE] = {
+		.name = "impulse", .type = SS_PARAM_REAL, .unit = "N s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
+		.doc = "Impulse I of each bolt (area of its force triangle), N s.",
+	},
+	[P_T0] = {
+		.name = "t0", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Firing command time of each bolt, s (simulation time).",
+	},
+	[P_DELAY] = {
+		.name = "delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Ignition delay of each bolt added to t0, s (Table 2 disperses it by 1 ms).",
+	},
+	[P_RISE] = {
+		.name = "rise", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
+		.doc = "Time from firing to the peak force (eq 28: t1 - t0), s; 0 <= rise <= duration.",
+	},
+	[P_DURATION] = {
+		.name = "duration", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
+		.doc = "Total duration of the force pulse from firing (eq 28: t2 - t0), s; > 0.",
+	},
+	[P_RADIUS] = {
+		.name = "radius", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Radial distance d of each bolt from body_a's x axis, m.",
+	},
+	[P_AZIMUTH] = {
+		.name = "azimuth", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_AZIMUTH,
+		.doc = "Azimuth of each bolt about body x, from body y towards body z, rad.",
+	},
+	[P_X_A] = {
+		.name = "x_a", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Axial station of the bolt on body_a, body_a frame (from its CG), m.",
+	},
+	[P_X_B] = {
+		.name = "x_b", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Axial station of the bolt on body_b, body_b frame (from its CG), m.",
+	},
+	[P_OFFSET] = {
+		.name = "offset", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Thrust-line offset e: lateral distance of the force line from the bolt axis, m "
+		       "(Table 2: 0.1 mm).",
+	},
+	[P_OFFSET_ANGLE] = {
+		.name = "offset_angle", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Direction of the offset, rad from the outward radial direction towards increasing azimuth.",
+	},
+	[P_SCALE] = {
+		.name = "force_scale", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Factor on the force (and impulse) of each bolt, 1: carries the force dispersion (Table 2: 4 %).",
+	},
 };
 
 typedef struct ssBolt {

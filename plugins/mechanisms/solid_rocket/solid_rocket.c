@@ -61,54 +61,109 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	            "Body the motors are mounted on.", NULL},
-	[P_PRESET] = {"preset", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	              "none | retro | ullage | rolling: defaults for direction, cant_plane and cant.", "none"},
-	[P_IMPULSE] = {"impulse", SS_PARAM_REAL, "N s", 0, 0, HUGE_VAL, SS_PARAM_PER_COPY,
-	               "Total impulse I of each motor, N s (area of the thrust curve; required for the trapezoid, "
-	               "optional scale target for a table).",
-	               NULL},
-	[P_T0] = {"t0", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	          "Ignition time (start of the thrust rise), s, before the ignition delay.", NULL},
-	[P_T1] = {"t1", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	          "End of the thrust rise (trapezoid), s, absolute like t0.", NULL},
-	[P_T2] = {"t2", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	          "Start of the tail-off (trapezoid), s, absolute like t0.", NULL},
-	[P_T3] = {"t3", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	          "Burn-out (trapezoid), s, absolute like t0.", NULL},
-	[P_ALPHA] = {"alpha", SS_PARAM_REAL, "rad", 0, -1.5707963267948966, 1.5707963267948966, SS_PARAM_PER_COPY,
-	             "Droop angle of the trapezoid top, rad: thrust falls by tan(alpha) N per s from t1 to t2 (eq 26).",
-	             NULL},
-	[P_DROOP_RATE] = {"droop_rate", SS_PARAM_REAL, "N/s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	                  "Alternative to alpha: fall of the thrust per second from t1 to t2, N/s.", NULL},
-	[P_TABLE] = {"thrust_table", SS_PARAM_TABLE, "s;N", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "Thrust curve instead of the trapezoid: rows (t relative to ignition t0 + delay, s; thrust, N).",
-	             NULL},
-	[P_DELAY] = {"delay", SS_PARAM_REAL, "s", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	             "Ignition delay of each motor, s, shifting its whole thrust curve (Table 2: 10 ms).", NULL},
-	[P_STATION] = {"station", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	               "Axial location L of the nozzle, body frame (from the CG, + forward), m (eq 23).", NULL},
-	[P_RADIUS] = {"radius", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_PER_COPY,
-	              "Radial location d of the nozzle from the body x axis, m (eq 23).", NULL},
-	[P_AZIMUTH] = {"azimuth", SS_PARAM_REAL, "rad", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_AZIMUTH,
-	               "Azimuth phi about body x, from body y towards body z, rad (eq 22).", NULL},
-	[P_CANT] = {"cant", SS_PARAM_REAL, "rad", 0, -3.141592653589793, 3.141592653589793, SS_PARAM_PER_COPY,
-	            "Cant angle delta of the thrust from the body x axis, rad (eq 22; preset rolling: pi/2).", NULL},
-	[P_CANT_PLANE] = {"cant_plane", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	                  "radial | tangential: the plane the cant tilts the thrust in (default from preset: radial).",
-	                  NULL},
-	[P_DIRECTION] = {"direction", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	                 "forward | aft: sign of the axial thrust component (aft: eq 22 negated in x; default from "
-	                 "preset: forward).",
-	                 NULL},
-	[P_SCALE] = {"thrust_scale", SS_PARAM_REAL, "1", 1, 0, HUGE_VAL, SS_PARAM_PER_COPY,
-	             "Factor on the thrust (and impulse) of each motor, 1: carries the thrust dispersion.", NULL},
-	[P_OFFSET] = {"offset", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	              "Thrust-line offset e: lateral displacement of the thrust line, m (Table 2: 0.3 mm).", NULL},
-	[P_OFFSET_ANGLE] = {"offset_angle", SS_PARAM_REAL, "rad", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	                    "Direction of the offset, rad from the outward radial direction towards increasing azimuth.",
-	                    NULL},
+	[P_BODY] = {
+		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body the motors are mounted on.",
+	},
+	[P_PRESET] = {
+		.name = "preset", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "none | retro | ullage | rolling: defaults for direction, cant_plane and cant.",
+		.defaultText = "none",
+	},
+	[P_IMPULSE] = {
+		.name = "impulse", .type = SS_PARAM_REAL, .unit = "N s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Total impulse I of each motor, N s (area of the thrust curve; required for the trapezoid, "
+		       "optional scale target for a table).",
+	},
+	[P_T0] = {
+		.name = "t0", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Ignition time (start of the thrust rise), s, before the ignition delay.",
+	},
+	[P_T1] = {
+		.name = "t1", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "End of the thrust rise (trapezoid), s, absolute like t0.",
+	},
+	[P_T2] = {
+		.name = "t2", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Start of the tail-off (trapezoid), s, absolute like t0.",
+	},
+	[P_T3] = {
+		.name = "t3", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Burn-out (trapezoid), s, absolute like t0.",
+	},
+	[P_ALPHA] = {
+		.name = "alpha", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -1.5707963267948966, .maxValue = 1.5707963267948966,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Droop angle of the trapezoid top, rad: thrust falls by tan(alpha) N per s from t1 to t2 (eq 26).",
+	},
+	[P_DROOP_RATE] = {
+		.name = "droop_rate", .type = SS_PARAM_REAL, .unit = "N/s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Alternative to alpha: fall of the thrust per second from t1 to t2, N/s.",
+	},
+	[P_TABLE] = {
+		.name = "thrust_table", .type = SS_PARAM_TABLE, .unit = "s;N", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Thrust curve instead of the trapezoid: rows (t relative to ignition t0 + delay, s; thrust, N).",
+	},
+	[P_DELAY] = {
+		.name = "delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Ignition delay of each motor, s, shifting its whole thrust curve (Table 2: 10 ms).",
+	},
+	[P_STATION] = {
+		.name = "station", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Axial location L of the nozzle, body frame (from the CG, + forward), m (eq 23).",
+	},
+	[P_RADIUS] = {
+		.name = "radius", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Radial location d of the nozzle from the body x axis, m (eq 23).",
+	},
+	[P_AZIMUTH] = {
+		.name = "azimuth", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_AZIMUTH,
+		.doc = "Azimuth phi about body x, from body y towards body z, rad (eq 22).",
+	},
+	[P_CANT] = {
+		.name = "cant", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -3.141592653589793, .maxValue = 3.141592653589793,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Cant angle delta of the thrust from the body x axis, rad (eq 22; preset rolling: pi/2).",
+	},
+	[P_CANT_PLANE] = {
+		.name = "cant_plane", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "radial | tangential: the plane the cant tilts the thrust in (default from preset: radial).",
+	},
+	[P_DIRECTION] = {
+		.name = "direction", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "forward | aft: sign of the axial thrust component (aft: eq 22 negated in x; default from "
+		       "preset: forward).",
+	},
+	[P_SCALE] = {
+		.name = "thrust_scale", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Factor on the thrust (and impulse) of each motor, 1: carries the thrust dispersion.",
+	},
+	[P_OFFSET] = {
+		.name = "offset", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Thrust-line offset e: lateral displacement of the thrust line, m (Table 2: 0.3 mm).",
+	},
+	[P_OFFSET_ANGLE] = {
+		.name = "offset_angle", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Direction of the offset, rad from the outward radial direction towards increasing azimuth.",
+	},
 };
 
 typedef struct ssMotor {

@@ -43,26 +43,47 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body the springs are fixed to (normally the lower stage); it is pushed towards its -x.",
-	              NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body the springs push on (normally the upper stage); it is pushed along body_a's +x.",
-	              NULL},
-	[P_STIFFNESS] = {"stiffness", SS_PARAM_REAL, "N/m", 0, 0, HUGE_VAL,
-	                 SS_PARAM_REQUIRED | SS_PARAM_PER_COPY, "Spring rate k of each copy, N/m.", NULL},
-	[P_STROKE] = {"stroke", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
-	              "Free stroke s0 of each copy, m: its compression at lock; the force is k (s0 - s) "
-	              "until the extension s reaches s0.",
-	              NULL},
-	[P_RADIUS] = {"radius", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, SS_PARAM_PER_COPY,
-	              "Radial distance d of each copy from the body x axis, m.", NULL},
-	[P_AZIMUTH] = {"azimuth", SS_PARAM_REAL, "rad", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_AZIMUTH,
-	               "Azimuth of each copy about body x, measured from body y towards body z, rad.", NULL},
-	[P_X_A] = {"x_a", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	           "Axial station of the spring foot on body_a, body_a frame (from its CG), m.", NULL},
-	[P_X_B] = {"x_b", SS_PARAM_REAL, "m", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_PER_COPY,
-	           "Axial station of the attachment point on body_b, body_b frame (from its CG), m.", NULL},
+	[P_BODY_A] = {
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body the springs are fixed to (normally the lower stage); it is pushed towards its -x.",
+	},
+	[P_BODY_B] = {
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body the springs push on (normally the upper stage); it is pushed along body_a's +x.",
+	},
+	[P_STIFFNESS] = {
+		.name = "stiffness", .type = SS_PARAM_REAL, .unit = "N/m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
+		.doc = "Spring rate k of each copy, N/m.",
+	},
+	[P_STROKE] = {
+		.name = "stroke", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
+		.doc = "Free stroke s0 of each copy, m: its compression at lock; the force is k (s0 - s) "
+		       "until the extension s reaches s0.",
+	},
+	[P_RADIUS] = {
+		.name = "radius", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Radial distance d of each copy from the body x axis, m.",
+	},
+	[P_AZIMUTH] = {
+		.name = "azimuth", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_AZIMUTH,
+		.doc = "Azimuth of each copy about body x, measured from body y towards body z, rad.",
+	},
+	[P_X_A] = {
+		.name = "x_a", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Axial station of the spring foot on body_a, body_a frame (from its CG), m.",
+	},
+	[P_X_B] = {
+		.name = "x_b", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_PER_COPY,
+		.doc = "Axial station of the attachment point on body_b, body_b frame (from its CG), m.",
+	},
 };
 
 typedef struct ssSpringCopy {

@@ -18,7 +18,11 @@ __attribute__((unused)) static int evaluate(void *p, const ssEvalContext *ctx) {
 
 #if defined(CASE_DEFAULT)
 static const ssParamDef params[] = {
-	{"stiffness", SS_PARAM_REAL, "N/m", -5.0, 0.0, HUGE_VAL, 0, "default below its own minimum", NULL},
+	{
+		.name = "stiffness", .type = SS_PARAM_REAL, .unit = "N/m", .defaultValue = -5.0, .minValue = 0.0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "default below its own minimum",
+	},
 };
 #define PARAMS params, 1
 #else
@@ -50,7 +54,19 @@ static const ssPluginDescriptor descriptor = {
 	.model = &vtable,
 };
 
-#if !defined(CASE_NOENTRY)
+#if defined(CASE_ABISYM)
+/* The data symbol of a future major version: the host must refuse the plugin from the symbol
+ * alone, before it calls the entry function (which would end the process here). */
+#include <stdlib.h>
+SS_PLUGIN_EXPORT extern const ssPluginAbi stagesep_plugin_abi;
+SS_PLUGIN_EXPORT const ssPluginAbi stagesep_plugin_abi = {SS_ABI_VERSION + 1u, 0u};
+SS_PLUGIN_EXPORT const ssPluginDescriptor *stagesep_plugin_entry(void);
+SS_PLUGIN_EXPORT const ssPluginDescriptor *stagesep_plugin_entry(void)
+{
+	abort();
+	return &descriptor;
+}
+#elif !defined(CASE_NOENTRY)
 SS_DEFINE_PLUGIN(descriptor)
 #else
 /* exports something, but not the entry symbol */

@@ -23,8 +23,16 @@
 enum { P_BODY, P_AT, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION, "Body the fault acts on.", NULL},
-	[P_AT] = {"at", SS_PARAM_REAL, "s", 0.05, 0, HUGE_VAL, 0, "Time the fault starts, s.", NULL},
+	[P_BODY] = {
+		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body the fault acts on.",
+	},
+	[P_AT] = {
+		.name = "at", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0.05, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Time the fault starts, s.",
+	},
 };
 
 typedef struct Fault {

@@ -14,15 +14,41 @@
 enum { P_BODY, P_FORCE, P_TON, P_DECLARE, P_EVENTX, P_IRATE, P_MRATE, P_COUNT };
 
 static const ssParamDef params[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED, "body the force acts on", NULL},
-	[P_FORCE] = {"force", SS_PARAM_VECTOR3, "N", 0, -HUGE_VAL, HUGE_VAL, 0, "force in E at the CG", NULL},
-	[P_TON] = {"t_on", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0, "time the force switches on", NULL},
-	[P_DECLARE] = {"declare_breakpoint", SS_PARAM_BOOL, "1", 1, 0, 1, 0, "declare t_on as a breakpoint", NULL},
-	[P_EVENTX] = {"event_x", SS_PARAM_REAL, "m", HUGE_VAL, -HUGE_VAL, HUGE_VAL, 0,
-	              "stop the run when the CG's x in E crosses this (inf: no event)", NULL},
-	[P_IRATE] = {"inertia_rate", SS_PARAM_VECTOR3, "kg m^2/s", 0, -HUGE_VAL, HUGE_VAL, 0,
-	             "rate of change of Ix, Iy, Iz", NULL},
-	[P_MRATE] = {"mass_rate", SS_PARAM_REAL, "kg/s", 0, -HUGE_VAL, HUGE_VAL, 0, "rate of change of the mass", NULL},
+	[P_BODY] = {
+		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "body the force acts on",
+	},
+	[P_FORCE] = {
+		.name = "force", .type = SS_PARAM_VECTOR3, .unit = "N", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "force in E at the CG",
+	},
+	[P_TON] = {
+		.name = "t_on", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "time the force switches on",
+	},
+	[P_DECLARE] = {
+		.name = "declare_breakpoint", .type = SS_PARAM_BOOL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = 1,
+		.flags = 0,
+		.doc = "declare t_on as a breakpoint",
+	},
+	[P_EVENTX] = {
+		.name = "event_x", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = HUGE_VAL, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "stop the run when the CG's x in E crosses this (inf: no event)",
+	},
+	[P_IRATE] = {
+		.name = "inertia_rate", .type = SS_PARAM_VECTOR3, .unit = "kg m^2/s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "rate of change of Ix, Iy, Iz",
+	},
+	[P_MRATE] = {
+		.name = "mass_rate", .type = SS_PARAM_REAL, .unit = "kg/s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "rate of change of the mass",
+	},
 };
 
 typedef struct Kit {
