@@ -68,3 +68,23 @@ target_link_libraries(spring_abi10 PRIVATE m)
 ss_add_test(abi_upgrade SOURCES upgrade.c TIMEOUT 300)
 target_compile_definitions(abi_upgrade PRIVATE SS_ABI10_DIR="${abi10_dir}")
 add_dependencies(abi_upgrade spring_abi10 stagesep_all_plugins)
+
+# Hopeless values warned at validate by the plugin that can judge them (issue 16).
+ss_add_test(abi_hopeless SOURCES hopeless.c TIMEOUT 120)
+add_dependencies(abi_hopeless stagesep_all_plugins)
+
+# plugins --check: one good and four faulty mechanisms (check/check_plugins.c), and the
+# in-tree plugins (check.c).
+set(check_dir ${CMAKE_CURRENT_BINARY_DIR}/check)
+set(check_targets)
+foreach(case GOOD IMPURE MOMENTUM KINK NAN)
+  string(TOLOWER ${case} lc)
+  add_library(check${lc} MODULE check/check_plugins.c)
+  set_target_properties(check${lc} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${check_dir} C_VISIBILITY_PRESET hidden)
+  target_compile_definitions(check${lc} PRIVATE CASE_${case} PLUGIN_NAME="check${lc}")
+  target_link_libraries(check${lc} PRIVATE stagesep_headers m)
+  list(APPEND check_targets check${lc})
+endforeach()
+ss_add_test(abi_check SOURCES check.c TIMEOUT 300)
+target_compile_definitions(abi_check PRIVATE SS_CHECK_DIR="${check_dir}")
+add_dependencies(abi_check ${check_targets} stagesep_all_plugins)

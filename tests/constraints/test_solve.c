@@ -1,6 +1,6 @@
 /*
  * Unit tests of ssConstraints_Solve (core/src/sim/constraints.c) and of the joint rows of
- * guide_pin / latch (plugins/mechanisms/guide_pin/joint_rows.h) on hand-made bodies.
+ * guide_pin / latch (stagesep/plugin_aux.h) on hand-made bodies.
  *
  *  - glued: two bodies held by the six latch rows move as the merged rigid body (analytic:
  *    Newton-Euler of the merged body, including the omega x I omega and centripetal terms);
@@ -23,7 +23,7 @@
 #include <string.h>
 
 #include "ctest_bodies.h"
-#include "joint_rows.h"
+#include "stagesep/plugin_aux.h"
 #include "sim/constraints.h"
 
 /* Table 1 of the paper (PHYSICS.md 8) with products of inertia, so I_E is a full matrix */

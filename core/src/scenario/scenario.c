@@ -513,7 +513,7 @@ static void formatBounds(char *buf, size_t size, double lo, double hi, int loExc
 	const char *u = (unit && *unit && strcmp(unit, "1") != 0) ? unit : "";
 	const char *sp = *u ? " " : "";
 	if (isfinite(lo) && isfinite(hi))
-		spf(buf, size, "must be in [%g, %g]%s%s", lo, hi, sp, u);
+		spf(buf, size, "must be in %s%g, %g]%s%s", loExclusive ? "(" : "[", lo, hi, sp, u);
 	else if (isfinite(lo))
 		spf(buf, size, "must be %s %g%s%s", loExclusive ? ">" : ">=", lo, sp, u);
 	else if (isfinite(hi))
@@ -1521,6 +1521,8 @@ static int parseTable(P *p, ssYNode *v, const char *path, const char *unit, ssTa
 	return 0;
 }
 
+static int minExclusive(const ssParamDef *d) { return (d->flags & SS_PARAM_MIN_EXCLUSIVE) != 0; }
+
 /* One value of a REAL/INT/BOOL parameter (no per-copy logic). */
 static int paramScalar(P *p, const ssParamDef *d, ssYNode *v, const char *ep, DispRule rule, const char *why,
                        double *out, Disp *disp)
@@ -1547,10 +1549,17 @@ static int paramScalar(P *p, const ssParamDef *d, ssYNode *v, const char *ep, Di
 			perr(p, v, ep, "expected an integer, got %g", *out);
 			return -1;
 		}
-		return checkBounds(p, v, ep, d->name, *out, d->minValue, d->maxValue, 0, unit);
+		return checkBounds(p, v, ep, d->name, *out, d->minValue, d->maxValue, minExclusive(d), unit);
 	}
 	if (parseReal(p, v, ep, unit, rule, why, out, disp) != 0) return -1;
-	return checkBounds(p, v, ep, d->name, *out, d->minValue, d->maxValue, 0, unit);
+	return checkBounds(p, v, ep, d->name, *out, d->minValue, d->maxValue, minExclusive(d), unit);
+}
+
+/* The least value a draw of the parameter may take: with SS_PARAM_MIN_EXCLUSIVE the next
+ * double above the bound, so that a truncated or clamped draw never lands on it. */
+static double drawMin(const ssParamDef *d)
+{
+	return minExclusive(d) ? nextafter(d->minValue, HUGE_VAL) : d->minValue;
 }
 
 typedef struct UseCtx {
@@ -1641,7 +1650,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 				if (paramScalar(p, d, v->items[c], cp, rule, uc->noDispWhy, &val[c], &disp) != 0) continue;
 				if (disp.present) {
 					indexPath(crp, rp, c);
-					addDispersion(p, &disp, &val[c], val[c], crp, c, d->minValue, d->maxValue, cp, unit);
+					addDispersion(p, &disp, &val[c], val[c], crp, c, drawMin(d), d->maxValue, cp, unit);
 				}
 			}
 			return;
@@ -1661,7 +1670,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 				Disp dc = disp;
 				if (!isnan(dc.lo)) dc.lo += off;
 				if (!isnan(dc.hi)) dc.hi += off;
-				addDispersion(p, &dc, &val[c], val[c], crp, c, azimuth ? -HUGE_VAL : d->minValue,
+				addDispersion(p, &dc, &val[c], val[c], crp, c, azimuth ? -HUGE_VAL : drawMin(d),
 				              azimuth ? HUGE_VAL : d->maxValue, ep, unit);
 			}
 		}
@@ -1702,7 +1711,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 				Disp disp;
 				double x;
 				if (parseReal(p, vec->items[e], elp, unit, rule, uc->noDispWhy, &x, &disp) != 0) continue;
-				if (checkBounds(p, vec->items[e], elp, d->name, x, d->minValue, d->maxValue, 0, unit) != 0) continue;
+				if (checkBounds(p, vec->items[e], elp, d->name, x, d->minValue, d->maxValue, minExclusive(d), unit) != 0) continue;
 				int c0 = listOfLists ? c : 0, c1 = listOfLists ? c + 1 : k;
 				for (int cc = c0; cc < c1; ++cc) {
 					val[3 * cc + e] = x;
@@ -1713,7 +1722,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 							indexPath(crp, comp, cc);
 						else
 							spf(crp, sizeof crp, "%s", comp);
-						addDispersion(p, &disp, &val[3 * cc + e], x, crp, cc, d->minValue, d->maxValue, elp, unit);
+						addDispersion(p, &disp, &val[3 * cc + e], x, crp, cc, drawMin(d), d->maxValue, elp, unit);
 					}
 				}
 			}

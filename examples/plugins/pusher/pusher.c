@@ -19,7 +19,7 @@
 
 enum { P_BODY_A, P_BODY_B, P_FORCE, P_T_ON, P_T_OFF, P_COUNT };
 
-static const ssParamDef pusherParams[P_COUNT] = {
+static const ssParamDef kParams[P_COUNT] = {
 	[P_BODY_A] = {
 		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
@@ -56,7 +56,7 @@ typedef struct Pusher {
 	double tOn, tOff; /* s */
 } Pusher;
 
-static void *pusherCreate(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
+static void *pusher_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
                           char *err, size_t errSize)
 {
 	(void)host;
@@ -90,12 +90,12 @@ static void *pusherCreate(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 	return p;
 }
 
-static void pusherDestroy(void *instance)
+static void pusher_destroy(void *instance)
 {
 	free(instance);
 }
 
-static int pusherEvaluate(void *instance, const ssEvalContext *ctx)
+static int pusher_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	const Pusher *p = instance;
 	const double f = (ctx->t >= p->tOn && ctx->t < p->tOff) ? p->force : 0.0;
@@ -110,7 +110,7 @@ static int pusherEvaluate(void *instance, const ssEvalContext *ctx)
 	return 0;
 }
 
-static int pusherBreakpoints(void *instance, double *times, int capacity)
+static int pusher_breakpoints(void *instance, double *times, int capacity)
 {
 	const Pusher *p = instance;
 	int n = 0;
@@ -121,26 +121,25 @@ static int pusherBreakpoints(void *instance, double *times, int capacity)
 	return n;
 }
 
-static const ssModelVTable pusherVTable = {
+static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = pusherCreate,
-	.destroy = pusherDestroy,
-	.evaluate = pusherEvaluate,
-	.breakpoints = pusherBreakpoints,
+	.create = pusher_create,
+	.destroy = pusher_destroy,
+	.evaluate = pusher_evaluate,
+	.breakpoints = pusher_breakpoints,
 };
 
-static const ssPluginDescriptor pusherDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+static const ssPluginDescriptor kDescriptor = {
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_MECHANISM,
 	.name = "pusher",
 	.version = "1.0.0",
 	.summary = "Constant push between two bodies along E x from t_on to t_off (out-of-tree example)",
-	.params = pusherParams,
+	.params = kParams,
 	.paramCount = P_COUNT,
 	.maxCopies = 1,
-	.model = &pusherVTable,
+	.model = &kVTable,
 	.integrator = NULL,
 };
 
-SS_DEFINE_PLUGIN(pusherDescriptor)
+SS_DEFINE_PLUGIN(kDescriptor)

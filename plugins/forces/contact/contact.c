@@ -23,14 +23,14 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 enum { P_STIFFNESS, P_EXPONENT, P_DAMPING, P_MU, P_VEPS, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
 	[P_STIFFNESS] = {
 		.name = "stiffness", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_REQUIRED,
+		.flags = SS_PARAM_MIN_EXCLUSIVE | SS_PARAM_REQUIRED,
 		.doc = "Contact stiffness k in N/m^exponent (SI, give a plain number): Fn = k d^exponent (1 + damping d_dot).",
 	},
 	[P_EXPONENT] = {
@@ -65,21 +65,26 @@ typedef struct ssContactForce {
 static void *contact_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
                             size_t errSize)
 {
-	(void)host;
-	if (!(cfg->real[P_STIFFNESS][0] > 0)) {
-		snprintf(err, errSize, "stiffness must be > 0 (N/m^exponent)");
-		return NULL;
-	}
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize)) return NULL;
 	ssContactForce *c = calloc(1, sizeof *c);
-	if (!c) {
-		snprintf(err, errSize, "out of memory");
-		return NULL;
-	}
+	if (!c) return ssAux_Refuse(err, errSize, "out of memory");
 	c->k = cfg->real[P_STIFFNESS][0];
 	c->e = cfg->real[P_EXPONENT][0];
 	c->lambda = cfg->real[P_DAMPING][0];
 	c->mu = cfg->real[P_MU][0];
 	c->veps = cfg->real[P_VEPS][0];
+	/* A damping the table allows but that makes the run hopeless. lambda v0 = 3 (1 - e_r) / 2
+	 * near e_r = 1, and lambda v0 of a few already means a plastic impact (e_r -> 0); beyond
+	 * 1e6 s/m that holds for every closing speed above 1 um/s. The damping term then turns
+	 * the contact into a stiff damper, k d^e lambda (N s/m), whose time constant
+	 * m / (k d^e lambda) the integrator must resolve: with k = 1e7, d = 0.1 mm, m = 500 kg
+	 * and lambda = 4.3e9 s/m it is 1e-8 s, and the run crawls or never ends. */
+	if (c->lambda > 1e6)
+		ssAux_Warn(host, cfg,
+		           "damping = %g s/m: lambda v0 exceeds 1 for every closing speed v0 above %.3g m/s, so any impact "
+		           "is fully plastic and the contact is a stiff damper the integrator must follow in tiny steps "
+		           "(the run may never end); usual values are 0.1 to 10 s/m (e_r ~ 1 - 1.5 lambda v0)",
+		           c->lambda, 1.0 / c->lambda);
 	info->stateCount = 0;
 	info->eventCount = 0;
 	info->channelCount = 3;
@@ -150,8 +155,7 @@ static const ssModelVTable kVTable = {
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_FORCE,
 	.name = "contact",
 	.version = "1.0.0",

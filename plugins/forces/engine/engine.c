@@ -16,7 +16,7 @@
  * The nozzle data (k, exit_mach, chamber/exit pressure, exit/throat area, chamber
  * temperature, gas constant, nozzles, ignition_time, ramp_time, burn_time, buildup_mode) is
  * the single source the `plume` plugin reads through ssHost.lookupReal. Derivation rules in
- * nozzle.h (eq 18).
+ * stagesep/plugin_aux.h (eq 18).
  */
 #include <math.h>
 #include <stdio.h>
@@ -24,7 +24,7 @@
 #include <string.h>
 
 #include "stagesep/plugin.h"
-#include "nozzle.h"
+#include "stagesep/plugin_aux.h"
 
 enum {
 	P_BODY,
@@ -48,7 +48,7 @@ enum {
 	P_COUNT
 };
 
-static const ssParamDef engineParams[P_COUNT] = {
+static const ssParamDef kParams[P_COUNT] = {
 	[P_BODY] = {
 		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_REQUIRED,
@@ -73,21 +73,25 @@ static const ssParamDef engineParams[P_COUNT] = {
 		.name = "chamber_pressure", .type = SS_PARAM_REAL, .unit = "Pa", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "chamber pressure Pk at full level, Pa (0: from exit_pressure by eq 18)",
+		.defaultDoc = "from exit_pressure by eq 18",
 	},
 	[P_PA] = {
 		.name = "exit_pressure", .type = SS_PARAM_REAL, .unit = "Pa", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "nozzle exit pressure Pa at full level, Pa (0: from chamber_pressure by eq 18)",
+		.defaultDoc = "from chamber_pressure by eq 18",
 	},
 	[P_SA] = {
 		.name = "exit_area", .type = SS_PARAM_REAL, .unit = "m^2", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "exit area Sa of one nozzle, m^2 (0: from throat_area by eq 18)",
+		.defaultDoc = "from throat_area by eq 18",
 	},
 	[P_ST] = {
 		.name = "throat_area", .type = SS_PARAM_REAL, .unit = "m^2", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "throat area S* of one nozzle, m^2 (0: from exit_area by eq 18)",
+		.defaultDoc = "from exit_area by eq 18",
 	},
 	[P_TK] = {
 		.name = "chamber_temperature", .type = SS_PARAM_REAL, .unit = "K", .defaultValue = 0, .minValue = 1e-3, .maxValue = HUGE_VAL,
@@ -128,6 +132,7 @@ static const ssParamDef engineParams[P_COUNT] = {
 		.name = "thrust", .type = SS_PARAM_REAL, .unit = "N", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "vacuum thrust at full level, N (0: n Pa Sa (k Ma^2 + 1) from the nozzle)",
+		.defaultDoc = "n Pa Sa (k Ma^2 + 1), from the nozzle data",
 	},
 	[P_POSITION] = {
 		.name = "position", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
@@ -139,6 +144,7 @@ static const ssParamDef engineParams[P_COUNT] = {
 		.flags = 0,
 		.doc = "(Ix, Iy, Iz)/m of the burnt propellant about the CG in B, m^2; "
 		       "omitted: the stage inertia scales with its mass",
+		.defaultDoc = "none: the stage inertia scales with its mass",
 	},
 };
 
@@ -215,7 +221,7 @@ static double engine_LevelIntegral(const ssEngine *e, double t)
 	return engine_TableIntegral(e, tau);
 }
 
-static void engine_Destroy(void *inst)
+static void engine_destroy(void *inst)
 {
 	ssEngine *e = inst;
 	if (!e)
@@ -226,7 +232,7 @@ static void engine_Destroy(void *inst)
 	free(e);
 }
 
-static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
+static void *engine_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
                            char *err, size_t errSize)
 {
 	ssEngine *e = calloc(1, sizeof *e);
@@ -250,7 +256,7 @@ static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 	e->z.ramp = cfg->real[P_RAMP][0];
 	e->z.burn = cfg->real[P_BURN][0];
 	if (ssNozzle_Complete(&e->z, err, errSize) != 0) {
-		engine_Destroy(e);
+		engine_destroy(e);
 		return NULL;
 	}
 	e->mode = (int)lround(cfg->real[P_MODE][0]);
@@ -258,7 +264,7 @@ static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 	if (e->mode == 1) {
 		if (!tab || tab->rows < 1 || tab->cols != 2) {
 			snprintf(err, errSize, "buildup_mode 1 needs the buildup table (rows of time s, level)");
-			engine_Destroy(e);
+			engine_destroy(e);
 			return NULL;
 		}
 		int n = tab->rows;
@@ -268,7 +274,7 @@ static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 		e->tint = malloc(sizeof(double) * (size_t)n);
 		if (!e->tt || !e->tl || !e->tint) {
 			snprintf(err, errSize, "out of memory");
-			engine_Destroy(e);
+			engine_destroy(e);
 			return NULL;
 		}
 		for (int i = 0; i < n; ++i) {
@@ -279,7 +285,7 @@ static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 				snprintf(err, errSize,
 				         "buildup row %d: times must start >= 0 and increase, levels lie in [0, 1]",
 				         i + 1);
-				engine_Destroy(e);
+				engine_destroy(e);
 				return NULL;
 			}
 			e->tint[i] = i == 0 ? 0.0
@@ -287,7 +293,7 @@ static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 		}
 	} else if (tab && tab->rows > 0) {
 		snprintf(err, errSize, "a buildup table was given with buildup_mode 0 (ramp): set buildup_mode: 1");
-		engine_Destroy(e);
+		engine_destroy(e);
 		return NULL;
 	}
 	e->thrustFull = cfg->real[P_THRUST][0] > 0.0 ? cfg->real[P_THRUST][0] : e->z.thrust;
@@ -324,7 +330,7 @@ static void *engine_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 	return e;
 }
 
-static int engine_Evaluate(void *inst, const ssEvalContext *ctx)
+static int engine_evaluate(void *inst, const ssEvalContext *ctx)
 {
 	ssEngine *e = inst;
 	if (e->body < 0 || e->body >= ctx->bodyCount)
@@ -344,7 +350,7 @@ static int engine_Evaluate(void *inst, const ssEvalContext *ctx)
 	return 0;
 }
 
-static int engine_Breakpoints(void *inst, double *times, int capacity)
+static int engine_breakpoints(void *inst, double *times, int capacity)
 {
 	ssEngine *e = inst;
 	int n = 0;
@@ -369,7 +375,7 @@ static int engine_Breakpoints(void *inst, double *times, int capacity)
 	return n < capacity ? n : capacity;
 }
 
-static int engine_MassChange(void *inst, int body, double t, ssMassChange *out)
+static int engine_massChange(void *inst, int body, double t, ssMassChange *out)
 {
 	ssEngine *e = inst;
 	if (body != e->body)
@@ -394,26 +400,25 @@ static int engine_MassChange(void *inst, int body, double t, ssMassChange *out)
 	return 1;
 }
 
-static const ssModelVTable engineVTable = {
+static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = engine_Create,
-	.destroy = engine_Destroy,
-	.evaluate = engine_Evaluate,
-	.breakpoints = engine_Breakpoints,
-	.massChange = engine_MassChange,
+	.create = engine_create,
+	.destroy = engine_destroy,
+	.evaluate = engine_evaluate,
+	.breakpoints = engine_breakpoints,
+	.massChange = engine_massChange,
 };
 
-static const ssPluginDescriptor engineDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+static const ssPluginDescriptor kDescriptor = {
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_FORCE,
 	.name = "engine",
 	.version = "1.0.0",
 	.summary = "continuing-stage engine: nozzle data (eq 18), thrust build-up, mass flow",
-	.params = engineParams,
+	.params = kParams,
 	.paramCount = P_COUNT,
 	.maxCopies = 1,
-	.model = &engineVTable,
+	.model = &kVTable,
 };
 
-SS_DEFINE_PLUGIN(engineDescriptor)
+SS_DEFINE_PLUGIN(kDescriptor)

@@ -40,6 +40,7 @@ static const ssParamDef kParams[P_COUNT] = {
 		.name = "center", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "Position of the attracting centre in E, m (model central; required there).",
+		.defaultDoc = "none: required with model central",
 	},
 };
 
@@ -130,8 +131,7 @@ static const ssModelVTable kVTable = {
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_FORCE,
 	.name = "gravity",
 	.version = "1.0.0",

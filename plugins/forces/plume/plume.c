@@ -2,7 +2,7 @@
  * plume: hot-separation gas dynamics between the stages (PHYSICS.md 5, eqs 15-21, 31).
  *
  * Reads the nozzle data of the `engine` instance it names through ssHost.lookupReal at
- * create time and completes it with the engine's own rules (../engine/nozzle.h), so the
+ * create time and completes it with the engine's own rules (the nozzle section of stagesep/plugin_aux.h), so the
  * data lives in one scenario entry.
  *
  * Geometry. X = axial distance from the lower stage's dome to the upper stage's nozzle exit
@@ -44,7 +44,7 @@
 #include <string.h>
 
 #include "stagesep/plugin.h"
-#include "../engine/nozzle.h"
+#include "stagesep/plugin_aux.h"
 
 #ifndef M_PI
 #define M_PI 3.14159265358979323846
@@ -77,7 +77,7 @@ enum {
 	P_COUNT
 };
 
-static const ssParamDef plumeParams[P_COUNT] = {
+static const ssParamDef kParams[P_COUNT] = {
 	[P_ENGINE] = {
 		.name = "engine", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_REQUIRED,
@@ -315,7 +315,7 @@ static int plume_Lookup(const ssHost *host, const char *eng, const char *param, 
 	return 0;
 }
 
-static void plume_Destroy(void *inst)
+static void plume_destroy(void *inst)
 {
 	ssPlume *p = inst;
 	if (!p)
@@ -344,7 +344,7 @@ static void plume_Destroy(void *inst)
 	free(p);
 }
 
-static void *plume_Create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
+static void *plume_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
                           char *err, size_t errSize)
 {
 	const char *eng = cfg->text[P_ENGINE];
@@ -500,7 +500,7 @@ static void *plume_Create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 	return p;
 }
 
-static void plume_InitialStates(void *inst, double *states)
+static void plume_initialStates(void *inst, double *states)
 {
 	ssPlume *p = inst;
 	states[0] = p->pm0;
@@ -555,7 +555,7 @@ static void plume_Compute(const ssPlume *p, const ssEvalContext *ctx, double pm,
 	e->pmCrit = e->level * p->z.pk / p->critDen;
 }
 
-static int plume_Evaluate(void *inst, const ssEvalContext *ctx)
+static int plume_evaluate(void *inst, const ssEvalContext *ctx)
 {
 	ssPlume *p = inst;
 	if (p->lower >= ctx->bodyCount || p->upper >= ctx->bodyCount)
@@ -602,7 +602,7 @@ static int plume_Evaluate(void *inst, const ssEvalContext *ctx)
 	return 0;
 }
 
-static void plume_Events(void *inst, const ssEvalContext *ctx, double *g)
+static void plume_events(void *inst, const ssEvalContext *ctx, double *g)
 {
 	ssPlume *p = inst;
 	double pm = ctx->states[0], tm = ctx->states[1];
@@ -643,7 +643,7 @@ static void plume_Events(void *inst, const ssEvalContext *ctx, double *g)
 	}
 }
 
-static ssEventAction plume_OnEvent(void *inst, int index, const ssEvalContext *ctx)
+static ssEventAction plume_onEvent(void *inst, int index, const ssEvalContext *ctx)
 {
 	ssPlume *p = inst;
 	if (index != 0)
@@ -665,7 +665,7 @@ static ssEventAction plume_OnEvent(void *inst, int index, const ssEvalContext *c
 	return SS_EVENT_CONTINUE;
 }
 
-static int plume_Breakpoints(void *inst, double *times, int capacity)
+static int plume_breakpoints(void *inst, double *times, int capacity)
 {
 	ssPlume *p = inst;
 	double b[3];
@@ -681,28 +681,27 @@ static int plume_Breakpoints(void *inst, double *times, int capacity)
 	return m;
 }
 
-static const ssModelVTable plumeVTable = {
+static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = plume_Create,
-	.destroy = plume_Destroy,
-	.evaluate = plume_Evaluate,
-	.initialStates = plume_InitialStates,
-	.breakpoints = plume_Breakpoints,
-	.events = plume_Events,
-	.onEvent = plume_OnEvent,
+	.create = plume_create,
+	.destroy = plume_destroy,
+	.evaluate = plume_evaluate,
+	.initialStates = plume_initialStates,
+	.breakpoints = plume_breakpoints,
+	.events = plume_events,
+	.onEvent = plume_onEvent,
 };
 
-static const ssPluginDescriptor plumeDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+static const ssPluginDescriptor kDescriptor = {
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_FORCE,
 	.name = "plume",
 	.version = "1.1.0",
 	.summary = "hot separation: plume impingement (momentum-conserving, or eq 15), cavity gas PM/TM, nozzle cut-off (eq 31)",
-	.params = plumeParams,
+	.params = kParams,
 	.paramCount = P_COUNT,
 	.maxCopies = 1,
-	.model = &plumeVTable,
+	.model = &kVTable,
 };
 
-SS_DEFINE_PLUGIN(plumeDescriptor)
+SS_DEFINE_PLUGIN(kDescriptor)

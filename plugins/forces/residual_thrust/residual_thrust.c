@@ -22,7 +22,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 #define SS_G0 9.80665
 
@@ -38,11 +38,13 @@ static const ssParamDef kParams[P_COUNT] = {
 		.name = "model", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_NO_DISPERSION,
 		.doc = "exponential | table (default: table when thrust_table is given, else exponential).",
+		.defaultDoc = "table when thrust_table is given, else exponential",
 	},
 	[P_F0] = {
 		.name = "f0", .type = SS_PARAM_REAL, .unit = "N", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "Thrust at t0 of the exponential decay, N.",
+		.defaultDoc = "none: required with model exponential",
 	},
 	[P_T0] = {
 		.name = "t0", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
@@ -63,6 +65,7 @@ static const ssParamDef kParams[P_COUNT] = {
 		.name = "direction", .type = SS_PARAM_VECTOR3, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "Thrust direction in the body frame (normalised; default [1, 0, 0], forward).",
+		.defaultDoc = "[1, 0, 0] (forward)",
 	},
 	[P_POSITION] = {
 		.name = "position", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
@@ -95,7 +98,7 @@ typedef struct ssResidual {
 	double gyration[6];    /* I0/m0: Ix, Iy, Iz, Ixy, Ixz, Iyz per kg, m^2 */
 } ssResidual;
 
-static void residual_destroy(void *instance)
+static void residual_thrust_destroy(void *instance)
 {
 	ssResidual *r = instance;
 	if (!r)
@@ -152,7 +155,7 @@ static double residual_impulse(const ssResidual *r, double t)
 	return r->scale * (r->cum[i] + r->tf[i] * dt + 0.5 * slope * dt * dt);
 }
 
-static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
+static void *residual_thrust_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
                              size_t errSize)
 {
 	(void)host;
@@ -196,7 +199,7 @@ static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ss
 	r->isp = cfg->real[P_ISP][0];
 	r->scale = cfg->real[P_SCALE][0];
 	if (!table && !cfg->given[P_F0]) {
-		residual_destroy(r);
+		residual_thrust_destroy(r);
 		snprintf(err, errSize, "model exponential needs f0 (N)");
 		return NULL;
 	}
@@ -206,7 +209,7 @@ static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ss
 			d[k] = cfg->real[P_DIRECTION][k];
 		double nrm = sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
 		if (!(nrm > 0) || !isfinite(nrm)) {
-			residual_destroy(r);
+			residual_thrust_destroy(r);
 			snprintf(err, errSize, "direction must be a nonzero finite vector");
 			return NULL;
 		}
@@ -219,7 +222,7 @@ static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ss
 		r->pos[k] = cfg->real[P_POSITION][k];
 	if (table) {
 		if (tab->cols != 2 || tab->rows < 2) {
-			residual_destroy(r);
+			residual_thrust_destroy(r);
 			snprintf(err, errSize, "thrust_table: need at least 2 rows of 2 columns (t s, thrust N)");
 			return NULL;
 		}
@@ -228,7 +231,7 @@ static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ss
 		r->tf = malloc((size_t)r->rows * sizeof(double));
 		r->cum = malloc((size_t)r->rows * sizeof(double));
 		if (!r->tt || !r->tf || !r->cum) {
-			residual_destroy(r);
+			residual_thrust_destroy(r);
 			snprintf(err, errSize, "out of memory");
 			return NULL;
 		}
@@ -238,11 +241,29 @@ static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ss
 			if (!isfinite(r->tt[i]) || !isfinite(r->tf[i]) || r->tf[i] < 0 || (i > 0 && !(r->tt[i] > r->tt[i - 1]))) {
 				snprintf(err, errSize, "thrust_table row %d: need finite values, thrust >= 0, strictly increasing t",
 				         i + 1);
-				residual_destroy(r);
+				residual_thrust_destroy(r);
 				return NULL;
 			}
 			r->cum[i] = i == 0 ? 0.0 : r->cum[i - 1] + 0.5 * (r->tf[i] + r->tf[i - 1]) * (r->tt[i] - r->tt[i - 1]);
 		}
+	}
+	/* Values the table allows but that make the run hopeless, judged where the physics is
+	 * known (shown by validate at this plugin's place in the scenario). A tail-off is over in
+	 * seconds; a time constant of 10^6 s (11.6 days) is a unit slip (ms written as ks) or a
+	 * placeholder, and the thrust then never decays within the run. */
+	if (!table && r->tau > 1e6)
+		ssAux_Warn(host, cfg,
+		           "tau = %g s: a tail-off with a time constant beyond 1e6 s (11.6 days) does not decay during "
+		           "any separation: the thrust stays at f0 for the whole run (a unit slip?)",
+		           r->tau);
+	if (r->isp > 0 && SS_CONFIG_HAS(cfg, bodyMass) && cfg->bodyMass && cfg->bodyMass[body] > 0) {
+		/* the propellant of the whole tail-off, exactly: f0 tau (exponential) or the table's area */
+		double burnt = r->scale * (table ? r->cum[r->rows - 1] : r->f0 * r->tau) / (r->isp * SS_G0);
+		if (burnt >= cfg->bodyMass[body])
+			ssAux_Warn(host, cfg,
+			           "the tail-off burns %g kg of propellant in all (isp %g s), at least the stage's whole "
+			           "mass %g kg: the run fails once the mass reaches zero",
+			           burnt, r->isp, cfg->bodyMass[body]);
 	}
 	info->stateCount = 0;
 	info->eventCount = 0;
@@ -258,7 +279,7 @@ static void *residual_create(const ssInstanceConfig *cfg, const ssHost *host, ss
 	return r;
 }
 
-static int residual_evaluate(void *instance, const ssEvalContext *ctx)
+static int residual_thrust_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	ssResidual *r = instance;
 	double F = residual_thrust(r, ctx->t);
@@ -273,7 +294,7 @@ static int residual_evaluate(void *instance, const ssEvalContext *ctx)
 	return 0;
 }
 
-static int residual_breakpoints(void *instance, double *times, int capacity)
+static int residual_thrust_breakpoints(void *instance, double *times, int capacity)
 {
 	ssResidual *r = instance;
 	int k = 0;
@@ -287,7 +308,7 @@ static int residual_breakpoints(void *instance, double *times, int capacity)
 	return k;
 }
 
-static int residual_mass_change(void *instance, int body, double t, ssMassChange *out)
+static int residual_thrust_massChange(void *instance, int body, double t, ssMassChange *out)
 {
 	ssResidual *r = instance;
 	if (body != r->body || !(r->isp > 0))
@@ -308,16 +329,15 @@ static int residual_mass_change(void *instance, int body, double t, ssMassChange
 
 static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = residual_create,
-	.destroy = residual_destroy,
-	.evaluate = residual_evaluate,
-	.breakpoints = residual_breakpoints,
-	.massChange = residual_mass_change,
+	.create = residual_thrust_create,
+	.destroy = residual_thrust_destroy,
+	.evaluate = residual_thrust_evaluate,
+	.breakpoints = residual_thrust_breakpoints,
+	.massChange = residual_thrust_massChange,
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_FORCE,
 	.name = "residual_thrust",
 	.version = "1.0.0",

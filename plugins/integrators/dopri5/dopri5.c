@@ -27,7 +27,7 @@
 
 enum { P_RTOL = 0, P_ATOL, P_HMAX, P_FIXED, P_COUNT };
 
-static const ssParamDef dopri5Params[P_COUNT] = {
+static const ssParamDef kParams[P_COUNT] = {
 	{
 		.name = "rtol", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1e-8, .minValue = 1e-14, .maxValue = 1.0,
 		.flags = SS_PARAM_NO_DISPERSION,
@@ -93,7 +93,7 @@ typedef struct Dopri5 {
 	ssIntegratorStats stats;
 } Dopri5;
 
-static void dpDestroy(void *instance)
+static void dopri5_destroy(void *instance)
 {
 	Dopri5 *s = instance;
 	if (!s)
@@ -102,7 +102,7 @@ static void dpDestroy(void *instance)
 	free(s);
 }
 
-static void *dpCreate(const ssInstanceConfig *cfg, const ssHost *host, int size, char *err,
+static void *dopri5_create(const ssInstanceConfig *cfg, const ssHost *host, int size, char *err,
                       size_t errSize)
 {
 	(void)host;
@@ -112,7 +112,7 @@ static void *dpCreate(const ssInstanceConfig *cfg, const ssHost *host, int size,
 	}
 	double v[P_COUNT];
 	for (int i = 0; i < P_COUNT; ++i) {
-		v[i] = dopri5Params[i].defaultValue;
+		v[i] = kParams[i].defaultValue;
 		if (cfg && cfg->paramCount == P_COUNT && cfg->real && cfg->real[i])
 			v[i] = cfg->real[i][0];
 	}
@@ -214,7 +214,7 @@ static int initialStep(Dopri5 *s, const ssOdeSystem *sys, double t, double *hOut
 	return 0;
 }
 
-static int dpStart(void *instance, const ssOdeSystem *sys, double t, const double *y)
+static int dopri5_start(void *instance, const ssOdeSystem *sys, double t, const double *y)
 {
 	Dopri5 *s = instance;
 	const size_t bytes = sizeof(double) * (size_t)s->n;
@@ -399,7 +399,7 @@ static int stepAdaptive(Dopri5 *s, const ssOdeSystem *sys, double tLimit)
 	}
 }
 
-static int dpStep(void *instance, const ssOdeSystem *sys, double tLimit, double *t, double *y)
+static int dopri5_step(void *instance, const ssOdeSystem *sys, double tLimit, double *t, double *y)
 {
 	Dopri5 *s = instance;
 	const size_t bytes = sizeof(double) * (size_t)s->n;
@@ -429,7 +429,7 @@ static int dpStep(void *instance, const ssOdeSystem *sys, double tLimit, double 
 	return 0;
 }
 
-static void dpInterpolate(void *instance, double tq, double *yq)
+static void dopri5_interpolate(void *instance, double tq, double *yq)
 {
 	Dopri5 *s = instance;
 	const double h = s->t1 - s->t0;
@@ -443,34 +443,33 @@ static void dpInterpolate(void *instance, double tq, double *yq)
 		yq[i] = s->r1[i] + th * (s->r2[i] + th1 * (s->r3[i] + th * (s->r4[i] + th1 * s->r5[i])));
 }
 
-static void dpStats(void *instance, ssIntegratorStats *out)
+static void dopri5_stats(void *instance, ssIntegratorStats *out)
 {
 	const Dopri5 *s = instance;
 	*out = s->stats;
 }
 
-static const ssIntegratorVTable dopri5VTable = {
+static const ssIntegratorVTable kVTable = {
 	.structSize = sizeof(ssIntegratorVTable),
-	.create = dpCreate,
-	.destroy = dpDestroy,
-	.start = dpStart,
-	.step = dpStep,
-	.interpolate = dpInterpolate,
-	.stats = dpStats,
+	.create = dopri5_create,
+	.destroy = dopri5_destroy,
+	.start = dopri5_start,
+	.step = dopri5_step,
+	.interpolate = dopri5_interpolate,
+	.stats = dopri5_stats,
 };
 
-static const ssPluginDescriptor dopri5Descriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+static const ssPluginDescriptor kDescriptor = {
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_INTEGRATOR,
 	.name = "dopri5",
 	.version = "1.0.0",
 	.summary = "Dormand-Prince 5(4), adaptive (PI control, FSAL) with 4th-order dense output",
-	.params = dopri5Params,
+	.params = kParams,
 	.paramCount = P_COUNT,
 	.maxCopies = 1,
 	.model = NULL,
-	.integrator = &dopri5VTable,
+	.integrator = &kVTable,
 };
 
-SS_DEFINE_PLUGIN(dopri5Descriptor)
+SS_DEFINE_PLUGIN(kDescriptor)

@@ -17,7 +17,7 @@ enum { P_STEP = 0, P_COUNT };
 
 /* (1e-9, 10] s: the lower bound is exclusive, so the smallest accepted value is the next
  * double above 1e-9 (create() checks it as well). */
-static const ssParamDef rk4Params[P_COUNT] = {
+static const ssParamDef kParams[P_COUNT] = {
 	{
 		.name = "step", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 1e-3, .minValue = 1e-9, .maxValue = 10.0,
 		.flags = SS_PARAM_NO_DISPERSION,
@@ -40,7 +40,7 @@ typedef struct Rk4 {
 	ssIntegratorStats stats;
 } Rk4;
 
-static void rk4Destroy(void *instance)
+static void rk4_destroy(void *instance)
 {
 	Rk4 *s = instance;
 	if (!s)
@@ -49,7 +49,7 @@ static void rk4Destroy(void *instance)
 	free(s);
 }
 
-static void *rk4Create(const ssInstanceConfig *cfg, const ssHost *host, int size, char *err,
+static void *rk4_create(const ssInstanceConfig *cfg, const ssHost *host, int size, char *err,
                        size_t errSize)
 {
 	(void)host;
@@ -57,7 +57,7 @@ static void *rk4Create(const ssInstanceConfig *cfg, const ssHost *host, int size
 		snprintf(err, errSize, "rk4: state size %d is not positive", size);
 		return NULL;
 	}
-	double step = rk4Params[P_STEP].defaultValue;
+	double step = kParams[P_STEP].defaultValue;
 	if (cfg && cfg->paramCount == P_COUNT && cfg->real && cfg->real[P_STEP])
 		step = cfg->real[P_STEP][0];
 	if (!(step > 1e-9 && step <= 10.0)) {
@@ -100,7 +100,7 @@ static int allFinite(const double *v, int n)
 	return 1;
 }
 
-static int rk4Start(void *instance, const ssOdeSystem *sys, double t, const double *y)
+static int rk4_start(void *instance, const ssOdeSystem *sys, double t, const double *y)
 {
 	Rk4 *s = instance;
 	if (!sys || sys->size != s->n || !isfinite(t) || !allFinite(y, s->n))
@@ -118,7 +118,7 @@ static int rk4Start(void *instance, const ssOdeSystem *sys, double t, const doub
 	return 0;
 }
 
-static int rk4Step(void *instance, const ssOdeSystem *sys, double tLimit, double *t, double *y)
+static int rk4_step(void *instance, const ssOdeSystem *sys, double tLimit, double *t, double *y)
 {
 	Rk4 *s = instance;
 	const int n = s->n;
@@ -193,7 +193,7 @@ static int rk4Step(void *instance, const ssOdeSystem *sys, double tLimit, double
 	return 0;
 }
 
-static void rk4Interpolate(void *instance, double tq, double *yq)
+static void rk4_interpolate(void *instance, double tq, double *yq)
 {
 	const Rk4 *s = instance;
 	const double h = s->t1 - s->t0;
@@ -212,34 +212,33 @@ static void rk4Interpolate(void *instance, double tq, double *yq)
 		yq[i] = h00 * s->y0[i] + h * h10 * s->f0[i] + h01 * s->y1[i] + h * h11 * s->f1[i];
 }
 
-static void rk4Stats(void *instance, ssIntegratorStats *out)
+static void rk4_stats(void *instance, ssIntegratorStats *out)
 {
 	const Rk4 *s = instance;
 	*out = s->stats;
 }
 
-static const ssIntegratorVTable rk4VTable = {
+static const ssIntegratorVTable kVTable = {
 	.structSize = sizeof(ssIntegratorVTable),
-	.create = rk4Create,
-	.destroy = rk4Destroy,
-	.start = rk4Start,
-	.step = rk4Step,
-	.interpolate = rk4Interpolate,
-	.stats = rk4Stats,
+	.create = rk4_create,
+	.destroy = rk4_destroy,
+	.start = rk4_start,
+	.step = rk4_step,
+	.interpolate = rk4_interpolate,
+	.stats = rk4_stats,
 };
 
-static const ssPluginDescriptor rk4Descriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+static const ssPluginDescriptor kDescriptor = {
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_INTEGRATOR,
 	.name = "rk4",
 	.version = "1.0.0",
 	.summary = "Classical fixed-step 4th-order Runge-Kutta with cubic Hermite dense output",
-	.params = rk4Params,
+	.params = kParams,
 	.paramCount = P_COUNT,
 	.maxCopies = 1,
 	.model = NULL,
-	.integrator = &rk4VTable,
+	.integrator = &kVTable,
 };
 
-SS_DEFINE_PLUGIN(rk4Descriptor)
+SS_DEFINE_PLUGIN(kDescriptor)

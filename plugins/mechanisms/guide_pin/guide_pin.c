@@ -24,7 +24,7 @@
 #include <stdlib.h>
 
 #include "stagesep/plugin.h"
-#include "joint_rows.h"
+#include "stagesep/plugin_aux.h"
 
 enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_LENGTH, P_FREQUENCY, P_DAMPING, P_FRICTION, P_FRICTION_V, P_COUNT };
 
@@ -92,12 +92,12 @@ typedef struct ssGuidePin {
 	double tRelease; /* s, -1 while engaged */
 } ssGuidePin;
 
-static void pin_destroy(void *instance)
+static void guide_pin_destroy(void *instance)
 {
 	free(instance);
 }
 
-static void *pin_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
+static void *guide_pin_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
                         char *err, size_t errSize)
 {
 	(void)host;
@@ -144,13 +144,13 @@ static void *pin_create(const ssInstanceConfig *cfg, const ssHost *host, ssInsta
 	return p;
 }
 
-static void pin_initial(void *instance, double *states)
+static void guide_pin_initialStates(void *instance, double *states)
 {
 	(void)instance;
 	states[0] = 0.0;
 }
 
-static int pin_evaluate(void *instance, const ssEvalContext *ctx)
+static int guide_pin_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	const ssGuidePin *p = instance;
 	ssJointKin k;
@@ -166,14 +166,14 @@ static int pin_evaluate(void *instance, const ssEvalContext *ctx)
 	return 0;
 }
 
-static void pin_events(void *instance, const ssEvalContext *ctx, double *g)
+static void guide_pin_events(void *instance, const ssEvalContext *ctx, double *g)
 {
 	const ssGuidePin *p = instance;
 	/* after the release the function stays negative: no further crossing */
 	g[0] = p->released ? -1.0 : p->length - ctx->states[0];
 }
 
-static ssEventAction pin_on_event(void *instance, int index, const ssEvalContext *ctx)
+static ssEventAction guide_pin_onEvent(void *instance, int index, const ssEvalContext *ctx)
 {
 	ssGuidePin *p = instance;
 	if (index == 0 && !p->released) {
@@ -183,7 +183,7 @@ static ssEventAction pin_on_event(void *instance, int index, const ssEvalContext
 	return SS_EVENT_CONTINUE;
 }
 
-static int pin_constraints(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows)
+static int guide_pin_constraints(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows)
 {
 	const ssGuidePin *p = instance;
 	if (p->released)
@@ -201,7 +201,7 @@ static int pin_constraints(void *instance, const ssEvalContext *ctx, ssConstrain
  * point (force on B = lambda_y n_y + lambda_z n_z). The pin resists the axial sliding with
  * mu |F| tanh(v / v_f), equal and opposite on the two bodies at that point. The moment
  * reaction (rotation rows) is a couple and is not turned into friction. */
-static int pin_constraint_forces(void *instance, const ssEvalContext *ctx, const double *lambda, int rows)
+static int guide_pin_constraintForces(void *instance, const ssEvalContext *ctx, const double *lambda, int rows)
 {
 	const ssGuidePin *p = instance;
 	if (p->released || p->mu <= 0.0 || rows < 2) return 0;
@@ -221,19 +221,18 @@ static int pin_constraint_forces(void *instance, const ssEvalContext *ctx, const
 
 static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = pin_create,
-	.destroy = pin_destroy,
-	.evaluate = pin_evaluate,
-	.initialStates = pin_initial,
-	.events = pin_events,
-	.onEvent = pin_on_event,
-	.constraints = pin_constraints,
-	.constraintForces = pin_constraint_forces,
+	.create = guide_pin_create,
+	.destroy = guide_pin_destroy,
+	.evaluate = guide_pin_evaluate,
+	.initialStates = guide_pin_initialStates,
+	.events = guide_pin_events,
+	.onEvent = guide_pin_onEvent,
+	.constraints = guide_pin_constraints,
+	.constraintForces = guide_pin_constraintForces,
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_MECHANISM,
 	.name = "guide_pin",
 	.version = "1.0.0",

@@ -2,7 +2,7 @@
  * latch: holds two stages rigidly together (six constraint rows, Lagrange multipliers
  * solved by the core; docs/constraints.md) until the release time t_release.
  *
- * Rows (joint kinematics shared with guide_pin, ../guide_pin/joint_rows.h):
+ * Rows (joint kinematics of stagesep/plugin_aux.h, shared with guide_pin):
  *   - lateral: body_b's latch point stays on the line through body_a's latch point along
  *     body_a's x axis (offsets along body_a's y and z axes held at zero);
  *   - axial: the axial displacement of body_b's latch point relative to body_a's, along
@@ -25,7 +25,7 @@
 #include <stdlib.h>
 
 #include "stagesep/plugin.h"
-#include "../guide_pin/joint_rows.h"
+#include "stagesep/plugin_aux.h"
 
 enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_T_RELEASE, P_AFTER, P_AFTER_DELAY, P_FREQUENCY, P_DAMPING, P_COUNT };
 
@@ -55,12 +55,14 @@ static const ssParamDef kParams[P_COUNT] = {
 		.name = "t_release", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
 		.doc = "Release time, s (> 0): the bodies are free from then on. Give this or 'after'.",
+		.defaultDoc = "none: give this or 'after'",
 	},
 	[P_AFTER] = {
 		.name = "after", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_NO_DISPERSION,
 		.doc = "Release when this instance's forcing is over (its last breakpoint, e.g. the last bolt "
 		       "fired); it must be listed before the latch. Give this or 't_release'.",
+		.defaultDoc = "none: give this or 't_release'",
 	},
 	[P_AFTER_DELAY] = {
 		.name = "after_delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
@@ -165,7 +167,7 @@ static void *latch_create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 	return l;
 }
 
-static void latch_initial(void *instance, double *states)
+static void latch_initialStates(void *instance, double *states)
 {
 	(void)instance;
 	states[0] = 0.0;
@@ -192,7 +194,7 @@ static void latch_events(void *instance, const ssEvalContext *ctx, double *g)
 	g[0] = l->released ? -1.0 : l->tRel - ctx->t;
 }
 
-static ssEventAction latch_on_event(void *instance, int index, const ssEvalContext *ctx)
+static ssEventAction latch_onEvent(void *instance, int index, const ssEvalContext *ctx)
 {
 	ssLatch *l = instance;
 	if (index == 0 && !l->released) {
@@ -225,15 +227,14 @@ static const ssModelVTable kVTable = {
 	.create = latch_create,
 	.destroy = latch_destroy,
 	.evaluate = latch_evaluate,
-	.initialStates = latch_initial,
+	.initialStates = latch_initialStates,
 	.events = latch_events,
-	.onEvent = latch_on_event,
+	.onEvent = latch_onEvent,
 	.constraints = latch_constraints,
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_MECHANISM,
 	.name = "latch",
 	.version = "1.0.0",

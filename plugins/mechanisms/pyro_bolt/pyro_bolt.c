@@ -27,7 +27,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 enum {
 	P_BODY_A,
@@ -48,16 +48,8 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {
-		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Body pushed towards its -x (normally the lower stage); the force line is parallel to its x axis.",
-	},
-	[P_BODY_B] = {
-		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Body pushed along body_a's +x (normally the upper stage).",
-	},
+	[P_BODY_A] = SS_AUX_PARAM_BODY_A("Body pushed towards its -x (normally the lower stage); the force line is parallel to its x axis."),
+	[P_BODY_B] = SS_AUX_PARAM_BODY_B("Body pushed along body_a's +x (normally the upper stage)."),
 	[P_IMPULSE] = {
 		.name = "impulse", .type = SS_PARAM_REAL, .unit = "N s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
@@ -80,29 +72,13 @@ static const ssParamDef kParams[P_COUNT] = {
 	},
 	[P_DURATION] = {
 		.name = "duration", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_PER_COPY | SS_PARAM_MIN_EXCLUSIVE,
 		.doc = "Total duration of the force pulse from firing (eq 28: t2 - t0), s; > 0.",
 	},
-	[P_RADIUS] = {
-		.name = "radius", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_PER_COPY,
-		.doc = "Radial distance d of each bolt from body_a's x axis, m.",
-	},
-	[P_AZIMUTH] = {
-		.name = "azimuth", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_AZIMUTH,
-		.doc = "Azimuth of each bolt about body x, from body y towards body z, rad.",
-	},
-	[P_X_A] = {
-		.name = "x_a", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_PER_COPY,
-		.doc = "Axial station of the bolt on body_a, body_a frame (from its CG), m.",
-	},
-	[P_X_B] = {
-		.name = "x_b", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_PER_COPY,
-		.doc = "Axial station of the bolt on body_b, body_b frame (from its CG), m.",
-	},
+	[P_RADIUS] = SS_AUX_PARAM_RADIUS("Radial distance d of each bolt from body_a's x axis, m."),
+	[P_AZIMUTH] = SS_AUX_PARAM_AZIMUTH("Azimuth of each bolt about body x, from body y towards body z, rad."),
+	[P_X_A] = SS_AUX_PARAM_X_A("Axial station of the bolt on body_a, body_a frame (from its CG), m."),
+	[P_X_B] = SS_AUX_PARAM_X_B("Axial station of the bolt on body_b, body_b frame (from its CG), m."),
 	[P_OFFSET] = {
 		.name = "offset", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_PER_COPY,
@@ -121,100 +97,72 @@ static const ssParamDef kParams[P_COUNT] = {
 	},
 };
 
-typedef struct ssBolt {
+typedef struct Bolt {
 	double I, scale, tf, rise, dur;
 	double rA[3], rB[3];
-} ssBolt;
+} Bolt;
 
-typedef struct ssPyro {
+typedef struct PyroBolt {
 	int n, a, b;
-	ssBolt *c;
-	char **names;
-	const char **chanNames;
-	const char **chanUnits;
-} ssPyro;
+	Bolt *c;
+	const char **channelNames, **channelUnits; /* one allocation each */
+} PyroBolt;
 
-static void pyro_destroy(void *instance)
+static void pyro_bolt_destroy(void *instance)
 {
-	ssPyro *p = instance;
-	if (!p)
-		return;
-	if (p->names)
-		for (int i = 0; i < p->n; ++i)
-			free(p->names[i]);
-	free(p->names);
-	free(p->chanNames);
-	free(p->chanUnits);
+	PyroBolt *p = instance;
+	if (!p) return;
+	free(p->channelNames);
+	free(p->channelUnits);
 	free(p->c);
 	free(p);
 }
 
 /** Force of bolt c at time t, N (eq 28, times relative to its firing time). */
-static double bolt_force(const ssBolt *c, double t)
+static double bolt_force(const Bolt *c, double t)
 {
 	double tau = t - c->tf;
-	if (!(tau > 0.0) || !(tau < c->dur))
-		return 0.0;
+	if (!(tau > 0.0) || !(tau < c->dur)) return 0.0;
 	double peak = c->scale * 2.0 * c->I / c->dur;
-	if (tau < c->rise)
-		return peak * tau / c->rise;
+	if (tau < c->rise) return peak * tau / c->rise;
 	return peak * (c->dur - tau) / (c->dur - c->rise);
 }
 
-static void *pyro_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
-                         size_t errSize)
+static void *pyro_bolt_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
+                              size_t errSize)
 {
 	(void)host;
-	int n = cfg->copies > 0 ? cfg->copies : 1;
-	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
-	if (a < 0 || b < 0 || a >= cfg->bodyCount || b >= cfg->bodyCount) {
-		snprintf(err, errSize, "body_a/body_b: body index out of range");
+	int a, b;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) || ssAux_TwoBodies(cfg, P_BODY_A, P_BODY_B, &a, &b, err, errSize))
 		return NULL;
-	}
-	if (a == b) {
-		snprintf(err, errSize, "body_a and body_b must be two different bodies");
-		return NULL;
-	}
-	ssPyro *p = calloc(1, sizeof *p);
-	if (!p) {
-		snprintf(err, errSize, "out of memory");
-		return NULL;
-	}
-	p->n = n;
+	PyroBolt *p = calloc(1, sizeof *p);
+	if (!p) return ssAux_Refuse(err, errSize, "out of memory");
+	int n = p->n = ssAux_Copies(cfg);
 	p->a = a;
 	p->b = b;
 	p->c = calloc((size_t)n, sizeof *p->c);
-	p->names = calloc((size_t)n, sizeof *p->names);
-	p->chanNames = calloc((size_t)n, sizeof *p->chanNames);
-	p->chanUnits = calloc((size_t)n, sizeof *p->chanUnits);
-	if (!p->c || !p->names || !p->chanNames || !p->chanUnits) {
-		pyro_destroy(p);
-		snprintf(err, errSize, "out of memory");
-		return NULL;
+	p->channelNames = ssAux_IndexedNames(n, (const char *const[]){"force"}, 1);
+	p->channelUnits = ssAux_RepeatedUnits(n, (const char *const[]){"N"}, 1);
+	if (!p->c || !p->channelNames || !p->channelUnits) {
+		pyro_bolt_destroy(p);
+		return ssAux_Refuse(err, errSize, "out of memory");
 	}
 	for (int i = 0; i < n; ++i) {
-		ssBolt *c = &p->c[i];
+		Bolt *c = &p->c[i];
 		c->I = cfg->real[P_IMPULSE][i];
 		c->scale = cfg->real[P_SCALE][i];
 		c->tf = cfg->real[P_T0][i] + cfg->real[P_DELAY][i];
 		c->rise = cfg->real[P_RISE][i];
 		c->dur = cfg->real[P_DURATION][i];
-		if (!isfinite(c->I) || c->I < 0 || !isfinite(c->scale) || c->scale < 0) {
-			snprintf(err, errSize, "bolt %d: impulse %g N s and force_scale %g must be finite and >= 0", i,
-			         c->I, c->scale);
-			pyro_destroy(p);
-			return NULL;
-		}
+		/* the host checked each value against its row; what is left are sums and pairs */
 		if (!isfinite(c->tf)) {
-			snprintf(err, errSize, "bolt %d: t0 + delay is not finite", i);
-			pyro_destroy(p);
-			return NULL;
+			pyro_bolt_destroy(p);
+			return ssAux_Refuse(err, errSize, "bolt %d: t0 + delay is not finite", i);
 		}
-		if (!(c->dur > 0) || !isfinite(c->dur) || !(c->rise >= 0) || c->rise > c->dur) {
-			snprintf(err, errSize, "bolt %d: need 0 <= rise <= duration and duration > 0 (rise %g s, duration %g s)",
-			         i, c->rise, c->dur);
-			pyro_destroy(p);
-			return NULL;
+		if (c->rise > c->dur) {
+			pyro_bolt_destroy(p);
+			return ssAux_Refuse(err, errSize, "bolt %d: need 0 <= rise <= duration (rise %g s, duration %g s)", i,
+			                    c->rise, c->dur);
 		}
 		double d = cfg->real[P_RADIUS][i], az = cfg->real[P_AZIMUTH][i];
 		double e = cfg->real[P_OFFSET][i], be = cfg->real[P_OFFSET_ANGLE][i];
@@ -222,86 +170,54 @@ static void *pyro_create(const ssInstanceConfig *cfg, const ssHost *host, ssInst
 		c->rB[0] = cfg->real[P_X_B][i];
 		c->rA[1] = c->rB[1] = d * cos(az) + e * cos(az + be);
 		c->rA[2] = c->rB[2] = d * sin(az) + e * sin(az + be);
-		char buf[32];
-		snprintf(buf, sizeof buf, "force_%d", i);
-		p->names[i] = malloc(strlen(buf) + 1);
-		if (!p->names[i]) {
-			pyro_destroy(p);
-			snprintf(err, errSize, "out of memory");
-			return NULL;
-		}
-		memcpy(p->names[i], buf, strlen(buf) + 1);
-		p->chanNames[i] = p->names[i];
-		p->chanUnits[i] = "N";
 	}
-	info->stateCount = 0;
-	info->stateNames = NULL;
-	info->eventCount = 0;
 	info->channelCount = n;
-	info->channelNames = p->chanNames;
-	info->channelUnits = p->chanUnits;
-	info->constraintRows = 0;
+	info->channelNames = p->channelNames;
+	info->channelUnits = p->channelUnits;
 	return p;
 }
 
-static double dot3(const double a[3], const double b[3])
+static int pyro_bolt_evaluate(void *instance, const ssEvalContext *ctx)
 {
-	return a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-}
-
-static int pyro_evaluate(void *instance, const ssEvalContext *ctx)
-{
-	ssPyro *p = instance;
-	const ssBodyState *ba = &ctx->bodies[p->a], *bb = &ctx->bodies[p->b];
-	double e[3] = {ba->dcm[0][0], ba->dcm[1][0], ba->dcm[2][0]};
+	PyroBolt *p = instance;
+	const ssBodyState *ba = ssEval_Body(ctx, p->a), *bb = ssEval_Body(ctx, p->b);
+	double e[3] = {ba->dcm[0][0], ba->dcm[1][0], ba->dcm[2][0]}; /* body a's x axis in E */
 	for (int i = 0; i < p->n; ++i) {
-		const ssBolt *c = &p->c[i];
+		const Bolt *c = &p->c[i];
 		double F = bolt_force(c, ctx->t);
-		if (ctx->channels)
-			ctx->channels[i] = F;
-		if (F == 0.0)
-			continue;
-		double PA[3], PB[3], dP[3];
-		ssBody_PointPosition(ba, c->rA, PA);
-		ssBody_PointPosition(bb, c->rB, PB);
-		for (int k = 0; k < 3; ++k)
-			dP[k] = PB[k] - PA[k];
-		double fE[3] = {F * e[0], F * e[1], F * e[2]};
-		double mfE[3] = {-fE[0], -fE[1], -fE[2]};
-		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->a], ba, mfE, c->rA);
-		double along = dot3(dP, e), qE[3], qB[3];
-		for (int k = 0; k < 3; ++k)
-			qE[k] = PA[k] + along * e[k] - bb->position[k];
-		ssBody_ToBody(bb, qE, qB);
-		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->b], bb, fE, qB);
+		if (ctx->channels) ctx->channels[i] = F;
+		if (F == 0.0) continue;
+		ssAuxPair pair;
+		ssAux_PairPoints(ba, bb, c->rA, c->rB, &pair);
+		ssAux_AddPairForce(ctx, p->a, p->b, c->rA, &pair, e, F);
 	}
 	return 0;
 }
 
-static int pyro_breakpoints(void *instance, double *times, int capacity)
+/* the corners of every pulse: firing, peak, end */
+static int pyro_bolt_breakpoints(void *instance, double *times, int capacity)
 {
-	ssPyro *p = instance;
+	PyroBolt *p = instance;
 	int k = 0;
 	for (int i = 0; i < p->n; ++i) {
-		const ssBolt *c = &p->c[i];
+		const Bolt *c = &p->c[i];
 		double t[3] = {c->tf, c->tf + c->rise, c->tf + c->dur};
-		for (int j = 0; j < 3 && k < capacity; ++j)
-			times[k++] = t[j];
+		for (int j = 0; j < 3; ++j, ++k)
+			if (k < capacity) times[k] = t[j];
 	}
 	return k;
 }
 
 static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = pyro_create,
-	.destroy = pyro_destroy,
-	.evaluate = pyro_evaluate,
-	.breakpoints = pyro_breakpoints,
+	.create = pyro_bolt_create,
+	.destroy = pyro_bolt_destroy,
+	.evaluate = pyro_bolt_evaluate,
+	.breakpoints = pyro_bolt_breakpoints,
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_MECHANISM,
 	.name = "pyro_bolt",
 	.version = "1.0.0",

@@ -71,12 +71,14 @@ static const ssParamDef kParams[P_COUNT] = {
 		.flags = SS_PARAM_NO_DISPERSION,
 		.doc = "none | retro | ullage | rolling: defaults for direction, cant_plane and cant.",
 		.defaultText = "none",
+		.defaultDoc = "none",
 	},
 	[P_IMPULSE] = {
 		.name = "impulse", .type = SS_PARAM_REAL, .unit = "N s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_PER_COPY,
 		.doc = "Total impulse I of each motor, N s (area of the thrust curve; required for the trapezoid, "
 		       "optional scale target for a table).",
+		.defaultDoc = "none: required for the trapezoid; with thrust_table, the table's own area",
 	},
 	[P_T0] = {
 		.name = "t0", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
@@ -87,16 +89,19 @@ static const ssParamDef kParams[P_COUNT] = {
 		.name = "t1", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_PER_COPY,
 		.doc = "End of the thrust rise (trapezoid), s, absolute like t0.",
+		.defaultDoc = "none: required for the trapezoid",
 	},
 	[P_T2] = {
 		.name = "t2", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_PER_COPY,
 		.doc = "Start of the tail-off (trapezoid), s, absolute like t0.",
+		.defaultDoc = "none: required for the trapezoid",
 	},
 	[P_T3] = {
 		.name = "t3", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_PER_COPY,
 		.doc = "Burn-out (trapezoid), s, absolute like t0.",
+		.defaultDoc = "none: required for the trapezoid",
 	},
 	[P_ALPHA] = {
 		.name = "alpha", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -1.5707963267948966, .maxValue = 1.5707963267948966,
@@ -137,17 +142,20 @@ static const ssParamDef kParams[P_COUNT] = {
 		.name = "cant", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -3.141592653589793, .maxValue = 3.141592653589793,
 		.flags = SS_PARAM_PER_COPY,
 		.doc = "Cant angle delta of the thrust from the body x axis, rad (eq 22; preset rolling: pi/2).",
+		.defaultDoc = "0 (pi/2 with preset rolling)",
 	},
 	[P_CANT_PLANE] = {
 		.name = "cant_plane", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_NO_DISPERSION,
 		.doc = "radial | tangential: the plane the cant tilts the thrust in (default from preset: radial).",
+		.defaultDoc = "from the preset (radial)",
 	},
 	[P_DIRECTION] = {
 		.name = "direction", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_NO_DISPERSION,
 		.doc = "forward | aft: sign of the axial thrust component (aft: eq 22 negated in x; default from "
 		       "preset: forward).",
+		.defaultDoc = "from the preset (forward)",
 	},
 	[P_SCALE] = {
 		.name = "thrust_scale", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = HUGE_VAL,
@@ -185,7 +193,7 @@ typedef struct ssRocket {
 	const char **chanUnits;
 } ssRocket;
 
-static void rocket_destroy(void *instance)
+static void solid_rocket_destroy(void *instance)
 {
 	ssRocket *p = instance;
 	if (!p)
@@ -239,11 +247,11 @@ static void *fail(ssRocket *p, char *err, size_t errSize, const char *msg)
 {
 	if (msg)
 		snprintf(err, errSize, "%s", msg);
-	rocket_destroy(p);
+	solid_rocket_destroy(p);
 	return NULL;
 }
 
-static void *rocket_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
+static void *solid_rocket_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
                            size_t errSize)
 {
 	(void)host;
@@ -408,7 +416,7 @@ static void *rocket_create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
 	return p;
 }
 
-static int rocket_evaluate(void *instance, const ssEvalContext *ctx)
+static int solid_rocket_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	ssRocket *p = instance;
 	for (int i = 0; i < p->n; ++i) {
@@ -424,7 +432,7 @@ static int rocket_evaluate(void *instance, const ssEvalContext *ctx)
 	return 0;
 }
 
-static int rocket_breakpoints(void *instance, double *times, int capacity)
+static int solid_rocket_breakpoints(void *instance, double *times, int capacity)
 {
 	ssRocket *p = instance;
 	int k = 0;
@@ -443,15 +451,14 @@ static int rocket_breakpoints(void *instance, double *times, int capacity)
 
 static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = rocket_create,
-	.destroy = rocket_destroy,
-	.evaluate = rocket_evaluate,
-	.breakpoints = rocket_breakpoints,
+	.create = solid_rocket_create,
+	.destroy = solid_rocket_destroy,
+	.evaluate = solid_rocket_evaluate,
+	.breakpoints = solid_rocket_breakpoints,
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_MECHANISM,
 	.name = "solid_rocket",
 	.version = "1.0.0",
