@@ -3,8 +3,15 @@
  * in-tree mechanism and force plugin that can be created without other instances passes
  * (exit 0), and each deliberately faulty plugin of tests/abi/check fails the one check its
  * fault breaks (exit 1, the check named FAILED), so the check can fail.
+ *
+ * Also the VECTOR3 azimuth pattern (SS_PARAM_AZIMUTH on a vector): checkgood reports its
+ * per-copy `point` as channels; with count 4 and one point [0.1, 0.5, 0] m the copies must be
+ * that point turned about x by 0, 90, 180 and 270 deg: y = 0.5 cos(c pi / 2), z = 0.5 sin(c pi
+ * / 2), to 1e-15 m (the rounding of cos and sin of multiples of pi / 2 times 0.5 m).
  */
+#include <math.h>
 #include <stdio.h>
+#include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
 
@@ -43,6 +50,46 @@ int main(void)
 	expect("checkkink", 1, "FAILED kinks in time: the force kinks or jumps at t = 0.5");
 	expect("checknan", 1, "FAILED outputs not finite");
 	expect("no_such_plugin", 2, "no plugin named");
+
+	char yaml[] = SS_BUILD_DIR "/tests/abi/azimuth_XXXXXX.yaml", cmd[2048], out[16384];
+	int fd = mkstemps(yaml, 5);
+	FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
+	if (!f) return 1;
+	fprintf(f, "name: azimuth_vector\nplugin_paths: ['%s']\ntime: {end: 1 ms, output_step: 1 ms}\n"
+	           "bodies:\n"
+	           "  - {name: lower, mass: 100 kg, inertia: {Ix: 1 kg m^2, Iy: 1 kg m^2, Iz: 1 kg m^2}}\n"
+	           "  - {name: upper, mass: 10 kg, inertia: {Ix: 1 kg m^2, Iy: 1 kg m^2, Iz: 1 kg m^2}}\n"
+	           "mechanisms:\n"
+	           "  - {plugin: checkgood, count: 4, body_a: lower, body_b: upper, point: [0.1 m, 0.5 m, 0 m]}\n",
+	        SS_CHECK_DIR);
+	fclose(f);
+	snprintf(cmd, sizeof cmd, "env -u STAGESEP_PLUGIN_PATH '%s' run '%s' -o '%s.out' --quiet 2>&1 && head -2 '%s.out/history.csv'",
+	         SS_TOOL, yaml, yaml, yaml);
+	int st = sh(cmd, out, sizeof out);
+	int ok = st == 0;
+	for (int c = 0; c < 4 && ok; ++c) {
+		char col[64];
+		double want[2] = {0.5 * cos(c * 3.14159265358979323846 / 2), 0.5 * sin(c * 3.14159265358979323846 / 2)};
+		for (int k = 0; k < 2 && ok; ++k) {
+			snprintf(col, sizeof col, "checkgood.point_%c_%d[m]", k ? 'z' : 'y', c);
+			/* column index in the header, then the value in the first row */
+			char *hdr = out, *nl = strchr(out, '\n'), *at = strstr(hdr, col);
+			ok = nl && at && at < nl;
+			if (!ok) break;
+			int index = 0;
+			for (char *q = hdr; q < at; ++q) index += *q == ',';
+			char *row = nl + 1;
+			for (int i = 0; i < index && row; ++i) row = strchr(row, ',') ? strchr(row, ',') + 1 : NULL;
+			double got = row ? strtod(row, NULL) : NAN;
+			ok = fabs(got - want[k]) <= 1e-15;
+			if (!ok) printf("copy %d: %s = %.17g, want %.17g\n", c, col, got, want[k]);
+		}
+	}
+	printf("%s a VECTOR3 with SS_PARAM_AZIMUTH spreads one point around the axis (count 4)\n", ok ? "ok  " : "FAIL");
+	if (!ok) {
+		printf("---- output:\n%s----\n", out);
+		failures++;
+	}
 	if (failures) printf("%d check(s) failed\n", failures);
 	return failures ? 1 : 0;
 }

@@ -35,13 +35,15 @@ static char *slurp(const char *path)
 }
 
 /* examples/recontact.yaml with `from` replaced by `to`, validated; output into out */
-static int validateVariant(const char *from, const char *to, char *out, size_t outSize)
+static int validateVariantOf(const char *example, const char *from, const char *to, char *out, size_t outSize)
 {
 	static int counter;
-	char *yaml = slurp(SS_SOURCE_DIR "/examples/recontact.yaml");
+	char file[512];
+	snprintf(file, sizeof file, SS_SOURCE_DIR "/examples/%s", example);
+	char *yaml = slurp(file);
 	char *at = yaml ? strstr(yaml, from) : NULL;
 	if (!at) {
-		printf("FAIL examples/recontact.yaml no longer contains '%s'\n", from);
+		printf("FAIL examples/%s no longer contains '%s'\n", example, from);
 		failures++;
 		free(yaml);
 		return -1;
@@ -60,6 +62,25 @@ static int validateVariant(const char *from, const char *to, char *out, size_t o
 	out[n] = 0;
 	int st = pclose(p);
 	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+}
+
+static int validateVariant(const char *from, const char *to, char *out, size_t outSize)
+{
+	return validateVariantOf("recontact.yaml", from, to, out, outSize);
+}
+
+/* the host refuses a value on an exclusive bound (SS_PARAM_MIN_EXCLUSIVE) and a non-finite
+ * one, with the place and the parameter, before the plugin sees it */
+static void expectRefusal(const char *what, const char *from, const char *to, const char *needle)
+{
+	char out[16384];
+	int st = validateVariantOf("paper_spring.yaml", from, to, out, sizeof out);
+	int ok = st == 2 && strstr(out, needle);
+	printf("%s %s: exit %d\n", ok ? "ok  " : "FAIL", what, st);
+	if (!ok) {
+		printf("---- output:\n%s----\n", out);
+		failures++;
+	}
 }
 
 static void expect(const char *what, const char *from, const char *to, const char *needle, int present)
@@ -89,6 +110,10 @@ int main(void)
 	expect("a tail-off burning more than the stage's mass warns", "tau: 0.5 s", "tau: 0.5 s\n    isp: 0.01 s",
 	       "at least the stage's whole mass", 1);
 	expect("a tail-off with a realistic isp does not", "tau: 0.5 s", "tau: 0.5 s\n    isp: 250 s", "whole mass", 0);
+	expectRefusal("spring stroke 0 (exclusive minimum) is refused", "stroke: 5 cm", "stroke: 0 cm",
+	              "stroke: stroke = 0 m is out of bounds: it must be > 0 m");
+	expectRefusal("spring stiffness .inf is refused as not finite", "stiffness: {nominal: 22500 N/m, tol: 5 %, dist: uniform}", "stiffness: .inf",
+	              "stiffness: '.inf' is not a finite number");
 	if (failures) printf("%d check(s) failed\n", failures);
 	return failures ? 1 : 0;
 }

@@ -159,6 +159,7 @@ int main(void)
 	CHECK(run(cmd) == 0, "cmake --install failed");
 	const char *expected[] = {
 		SS_INSTALL_INCLUDEDIR "/stagesep/plugin.h",
+		SS_INSTALL_INCLUDEDIR "/stagesep/plugin_aux.h",
 		SS_INSTALL_LIBDIR "/cmake/stagesep/stagesepConfig.cmake",
 		SS_INSTALL_LIBDIR "/cmake/stagesep/stagesepConfigVersion.cmake",
 		SS_INSTALL_LIBDIR "/cmake/stagesep/StagesepPlugin.cmake",
@@ -305,6 +306,46 @@ int main(void)
 			header[0] = '\0';
 		fclose(f);
 		CHECK(strstr(header, "pusher.force[N]") != NULL, "history.csv has no pusher.force[N] column");
+	}
+
+	/* 5. the gas-spring example of docs/plugins.md (written on plugin_aux.h): it builds
+	 * against the install, passes `plugins --check`, and its scenario separates the stages at
+	 * the speed of the energy balance. Four pistons, each W = p0 V0 / (gamma - 1) (1 -
+	 * (V0 / (V0 + A L))^(gamma - 1)); two bodies at rest part at sqrt(2 n W / mu). Tolerance
+	 * 1e-7 relative: dopri5 at rtol 1e-10 integrates the smooth expansion far better, the
+	 * end of stroke is located to 1e-13 s; a wrong exponent or a force left on after the
+	 * stroke is off by percent. */
+	char gasBuild[PATH_MAX];
+	fmt(gasBuild, sizeof gasBuild, "%s/gas-build", work);
+	fmt(cmd, sizeof cmd,
+	    "'%s' -S '%s/examples/plugins/gas_spring' -B '%s' -DCMAKE_PREFIX_PATH='%s' "
+	    "-DCMAKE_C_COMPILER='%s' -DCMAKE_C_FLAGS=-Werror -DCMAKE_BUILD_TYPE=Release "
+	    "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF",
+	    SS_CMAKE, SS_SOURCE_DIR, gasBuild, prefix, SS_C_COMPILER);
+	CHECK(run(cmd) == 0, "configuring the gas_spring plugin failed");
+	fmt(cmd, sizeof cmd, "'%s' --build '%s' -j2", SS_CMAKE, gasBuild);
+	CHECK(run(cmd) == 0, "building the gas_spring plugin failed");
+	setenv("STAGESEP_PLUGIN_PATH", gasBuild, 1);
+	fmt(cmd, sizeof cmd, "'%s/%s/stagesep' plugins --check gas_spring", prefix, SS_INSTALL_BINDIR);
+	rc = run(cmd);
+	CHECK(rc == 0, "plugins --check gas_spring exited with %d", rc);
+	fmt(cmd, sizeof cmd, "cd '%s/examples/plugins/gas_spring' && '%s/%s/stagesep' run gas_spring.yaml -o '%s/gas-out'",
+	    SS_SOURCE_DIR, prefix, SS_INSTALL_BINDIR, work);
+	rc = run(cmd);
+	CHECK(rc == 0, "stagesep run gas_spring.yaml exited with %d", rc);
+	fmt(path, sizeof path, "%s/gas-out/summary.json", work);
+	doc = fy_document_build_from_file(&pcfg, path);
+	CHECK(doc != NULL, "cannot read %s", path);
+	if (doc) {
+		const double p0 = 20e5, A = 20e-4, V0 = 0.2e-3, L = 0.1, gamma = 1.4, n = 4, mu = m1 * m2 / (m1 + m2);
+		const double W = p0 * V0 / (gamma - 1) * (1 - pow(V0 / (V0 + A * L), gamma - 1));
+		const double v = sqrt(2 * n * W / mu);
+		double axial = NAN;
+		CHECK(numberAt(fy_document_root(doc), "/relative/final_axial_velocity", &axial), "no relative.final_axial_velocity");
+		printf("gas_spring: final_axial_velocity %.17g, energy balance %.17g m/s\n", axial, v);
+		CHECK(fabs(axial - v) <= 1e-7 * v, "gas_spring final_axial_velocity %.17g != %.17g (rel. error %.3e)", axial, v,
+		      fabs(axial - v) / v);
+		fy_document_destroy(doc);
 	}
 	if (fails) {
 		dumpLog();

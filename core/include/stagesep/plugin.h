@@ -113,7 +113,9 @@ enum {
 	SS_PARAM_REQUIRED = 1u << 0, /**< no default: the scenario must give it */
 	SS_PARAM_PER_COPY = 1u << 1, /**< scalar (all copies) or a list with one value per copy */
 	/** An azimuth about body x: a scalar is the first copy's azimuth, the others follow at
-	 *  equal spacing 2 pi / count; a list gives each copy's own. Implies PER_COPY. */
+	 *  equal spacing 2 pi / count; a list gives each copy's own. Implies PER_COPY. On a
+	 *  VECTOR3 (a point per copy, ABI 1.1): one [x, y, z] is the first copy's, copy c is it
+	 *  turned about body x by 2 pi c / count; a list of count vectors gives each its own. */
 	SS_PARAM_AZIMUTH = 1u << 2,
 	SS_PARAM_NO_DISPERSION = 1u << 3, /**< a structural choice that Monte Carlo must not vary */
 	/** Added in ABI 1.1: minValue itself is refused (an area > 0). A host of ABI 1.0 ignores

@@ -11,7 +11,10 @@
  *   kinks      where the forcing kinks or jumps, in time at a fixed state and along a path
  *              between two states, a breakpoint is declared or an event function changes
  *              sign there (else the integrator steps over the kink at reduced order).
- * The random draws are reproducible (--seed). Integrators are not checked here.
+ * The random draws are reproducible (--seed). The bodies: a 2000 kg and a 500 kg stage
+ * (dispersed), the upper 1 m ahead, slightly rotated, moving and spinning; the instance's own
+ * states from their initial values (one that starts at 0, an extension since lock, forwards
+ * only). Integrators are not checked here.
  */
 #include <math.h>
 #include <stdint.h>
@@ -221,8 +224,10 @@ static void drawSample(const Harness *h, uint64_t *s, const double *initial, Sam
 	}
 	for (int k = 0; k < h->info.stateCount; ++k) {
 		double y = initial[k];
-		/* wide enough to cross a mechanism's end of stroke (extensions of order 1 m) */
-		x->states[k] = y > 0 ? y * exp(0.5 * normal(s)) : y + normal(s);
+		/* Wide enough to cross a mechanism's end of stroke (extensions of order 1 m). A state
+		 * that starts at 0 (an extension since lock) is drawn forwards only: behind its start
+		 * the stages would overlap, and a piston's gas volume may vanish there. */
+		x->states[k] = y > 0 ? y * exp(0.5 * normal(s)) : y == 0 ? fabs(normal(s)) : y + normal(s);
 	}
 }
 

@@ -296,7 +296,7 @@ int ssValidateDescriptor(const ssPluginDescriptor *d, char *why, size_t whySize)
 		int minExclusive = (p->flags & SS_PARAM_MIN_EXCLUSIVE) != 0;
 		if (numeric && !(p->flags & SS_PARAM_REQUIRED) &&
 		    (p->defaultValue < p->minValue || p->defaultValue > p->maxValue || isnan(p->defaultValue) ||
-		     (minExclusive && p->defaultValue == p->minValue) || !isfinite(p->defaultValue))) {
+		     (minExclusive && p->defaultValue == p->minValue))) {
 			snprintf(why, whySize, "plugin '%s': parameter '%s' has default %g outside its own bounds %s%g, %g]",
 			         d->name, p->name, p->defaultValue, minExclusive ? "(" : "[", p->minValue, p->maxValue);
 			return -1;

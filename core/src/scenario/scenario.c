@@ -1688,6 +1688,7 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 			perr(p, v, ep, "expected one [x, y, z] or one per copy (count = %d), got %d", n, v->count);
 			return;
 		}
+		int dispersed = 0;
 		for (int c = 0; c < (listOfLists ? n : 1); ++c) {
 			char cp[PATH_LEN];
 			ssYNode *vec = listOfLists ? v->items[c] : v;
@@ -1723,8 +1724,25 @@ static void parseParam(P *p, Map *m, ssPluginUse *u, int i, const UseCtx *uc)
 						else
 							spf(crp, sizeof crp, "%s", comp);
 						addDispersion(p, &disp, &val[3 * cc + e], x, crp, cc, drawMin(d), d->maxValue, elp, unit);
+						dispersed = 1;
 					}
 				}
+			}
+		}
+		/* SS_PARAM_AZIMUTH on a vector (a point per copy around the ring): one [x, y, z] is
+		 * the first copy's, copy c is it turned about body x by 2 pi c / count, as a scalar
+		 * azimuth is spread. A dispersion would be drawn in the unturned frame for all copies:
+		 * refused, give one vector per copy to disperse them. */
+		if (azimuth && !listOfLists && n > 1) {
+			if (dispersed) {
+				perr(p, v, ep, "'%s' spreads one [x, y, z] around the axis (count = %d): to disperse it, give one "
+				     "[x, y, z] per copy", d->name, n);
+				return;
+			}
+			for (int c = 1; c < n; ++c) {
+				double th = 2 * SS_PI * c / n, y = val[1], z = val[2];
+				val[3 * c + 1] = y * cos(th) - z * sin(th);
+				val[3 * c + 2] = y * sin(th) + z * cos(th);
 			}
 		}
 		return;

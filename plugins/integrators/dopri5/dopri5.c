@@ -23,7 +23,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 enum { P_RTOL = 0, P_ATOL, P_HMAX, P_FIXED, P_COUNT };
 
@@ -110,10 +110,12 @@ static void *dopri5_create(const ssInstanceConfig *cfg, const ssHost *host, int 
 		snprintf(err, errSize, "dopri5: state size %d is not positive", size);
 		return NULL;
 	}
+	/* a configuration of another table is refused, never replaced by the defaults */
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize)) return NULL;
 	double v[P_COUNT];
 	for (int i = 0; i < P_COUNT; ++i) {
 		v[i] = kParams[i].defaultValue;
-		if (cfg && cfg->paramCount == P_COUNT && cfg->real && cfg->real[i])
+		if (cfg->real && cfg->real[i])
 			v[i] = cfg->real[i][0];
 	}
 	if (!(v[P_RTOL] >= 1e-14 && v[P_RTOL] <= 1.0)) {

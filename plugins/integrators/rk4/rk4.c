@@ -11,7 +11,7 @@
 #include <string.h>
 #include <stdio.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 enum { P_STEP = 0, P_COUNT };
 
@@ -57,8 +57,10 @@ static void *rk4_create(const ssInstanceConfig *cfg, const ssHost *host, int siz
 		snprintf(err, errSize, "rk4: state size %d is not positive", size);
 		return NULL;
 	}
+	/* a configuration of another table is refused, never replaced by the defaults */
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize)) return NULL;
 	double step = kParams[P_STEP].defaultValue;
-	if (cfg && cfg->paramCount == P_COUNT && cfg->real && cfg->real[P_STEP])
+	if (cfg->real && cfg->real[P_STEP])
 		step = cfg->real[P_STEP][0];
 	if (!(step > 1e-9 && step <= 10.0)) {
 		snprintf(err, errSize, "rk4: step %g s is outside (1e-9, 10] s", step);

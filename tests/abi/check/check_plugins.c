@@ -12,23 +12,27 @@
 
 #include "stagesep/plugin_aux.h"
 
-enum { P_BODY_A, P_BODY_B, P_COUNT };
+enum { P_BODY_A, P_BODY_B, P_POINT, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
 	[P_BODY_A] = SS_AUX_PARAM_BODY_A("Body pushed towards its -x."),
 	[P_BODY_B] = SS_AUX_PARAM_BODY_B("Body pushed along body_a's +x."),
+	/* only reported (channels point_y_i, point_z_i): the VECTOR3 azimuth pattern's test */
+	[P_POINT] = {.name = "point", .type = SS_PARAM_VECTOR3, .unit = "m", .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+	             .flags = SS_PARAM_AZIMUTH, .doc = "A point per copy, body_a frame, m (reported, not used)."},
 };
 
 typedef struct Check {
-	int a, b;
+	int a, b, n;
 	long calls;
+	double point[4][3];
+	const char **names, **units;
 } Check;
 
 static void *check_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
                           size_t errSize)
 {
 	(void)host;
-	(void)info;
 	int a, b;
 	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) || ssAux_TwoBodies(cfg, P_BODY_A, P_BODY_B, &a, &b, err, errSize))
 		return NULL;
@@ -36,10 +40,30 @@ static void *check_create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 	if (!c) return ssAux_Refuse(err, errSize, "out of memory");
 	c->a = a;
 	c->b = b;
+	c->n = ssAux_Copies(cfg);
+	for (int i = 0; i < c->n; ++i)
+		for (int k = 0; k < 3; ++k) c->point[i][k] = cfg->real[P_POINT][3 * i + k];
+	c->names = ssAux_IndexedNames(c->n, (const char *const[]){"point_y", "point_z"}, 2);
+	c->units = ssAux_RepeatedUnits(c->n, (const char *const[]){"m", "m"}, 2);
+	if (!c->names || !c->units) {
+		free(c->names);
+		free(c->units);
+		free(c);
+		return ssAux_Refuse(err, errSize, "out of memory");
+	}
+	info->channelCount = 2 * c->n;
+	info->channelNames = c->names;
+	info->channelUnits = c->units;
 	return c;
 }
 
-static void check_destroy(void *instance) { free(instance); }
+static void check_destroy(void *instance)
+{
+	Check *c = instance;
+	free(c->names);
+	free(c->units);
+	free(c);
+}
 
 static int check_evaluate(void *instance, const ssEvalContext *ctx)
 {
@@ -64,6 +88,10 @@ static int check_evaluate(void *instance, const ssEvalContext *ctx)
 #else
 	ssAux_AddPairForce(ctx, c->a, c->b, zero, &pair, e, F);
 #endif
+	for (int i = 0; ctx->channels && i < c->n; ++i) {
+		ctx->channels[2 * i] = c->point[i][1];
+		ctx->channels[2 * i + 1] = c->point[i][2];
+	}
 	return 0;
 }
 
@@ -82,7 +110,7 @@ static const ssPluginDescriptor kDescriptor = {
 	.summary = "a push between two bodies, with one deliberate fault for plugins --check",
 	.params = kParams,
 	.paramCount = P_COUNT,
-	.maxCopies = 1,
+	.maxCopies = 4,
 	.model = &kVTable,
 };
 
