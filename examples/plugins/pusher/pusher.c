@@ -102,8 +102,8 @@ static int pusher_evaluate(void *instance, const ssEvalContext *ctx)
 	if (f != 0.0) {
 		const double cg[3] = {0.0, 0.0, 0.0};
 		const double fb[3] = {f, 0.0, 0.0}, fa[3] = {-f, 0.0, 0.0};
-		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->b], &ctx->bodies[p->b], fb, cg);
-		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->a], &ctx->bodies[p->a], fa, cg);
+		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->b], ssEval_Body(ctx, p->b), fb, cg);
+		ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->a], ssEval_Body(ctx, p->a), fa, cg);
 	}
 	if (ctx->channels)
 		ctx->channels[0] = f;

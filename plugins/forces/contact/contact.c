@@ -103,11 +103,11 @@ static int contact_evaluate(void *instance, const ssEvalContext *ctx)
 	int count = 0;
 	if (ctx->contacts) {
 		for (int i = 0; i < ctx->contacts->count; ++i) {
-			const ssContact *k = &ctx->contacts->contacts[i];
+			const ssContact *k = ssEval_Contact(ctx, i);
 			if (!(k->depth > 0) || k->bodyA < 0 || k->bodyB < 0 || k->bodyA >= ctx->bodyCount ||
 			    k->bodyB >= ctx->bodyCount)
 				continue;
-			const ssBodyState *A = &ctx->bodies[k->bodyA], *B = &ctx->bodies[k->bodyB];
+			const ssBodyState *A = ssEval_Body(ctx, k->bodyA), *B = ssEval_Body(ctx, k->bodyB);
 			double rA[3], rB[3], dA[3], dB[3], vA[3], vB[3];
 			for (int q = 0; q < 3; ++q) {
 				dA[q] = k->point[q] - A->position[q];

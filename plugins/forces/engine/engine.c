@@ -372,7 +372,7 @@ static int engine_breakpoints(void *inst, double *times, int capacity)
 	if (e->z.burn < 1e6)
 		ENGINE_ADD(e->z.ignition + e->z.burn);
 #undef ENGINE_ADD
-	return n < capacity ? n : capacity;
+	return n; /* the total count (plugin.h): the host asks again when it exceeds capacity */
 }
 
 static int engine_massChange(void *inst, int body, double t, ssMassChange *out)

@@ -100,7 +100,7 @@ static int gravity_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	const ssGravity *g = instance;
 	for (int b = 0; b < ctx->bodyCount; ++b) {
-		const ssBodyState *s = &ctx->bodies[b];
+		const ssBodyState *s = ssEval_Body(ctx, b);
 		double fE[3];
 		if (g->central) {
 			double r[3] = {s->position[0] - g->c[0], s->position[1] - g->c[1], s->position[2] - g->c[2]};

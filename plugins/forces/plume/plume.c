@@ -537,7 +537,7 @@ typedef struct ssPlumeEval {
 
 static void plume_Compute(const ssPlume *p, const ssEvalContext *ctx, double pm, double tm, ssPlumeEval *e)
 {
-	const ssBodyState *lo = &ctx->bodies[p->lower], *up = &ctx->bodies[p->upper];
+	const ssBodyState *lo = ssEval_Body(ctx, p->lower), *up = ssEval_Body(ctx, p->upper);
 	e->level = ssNozzle_RampLevel(&p->z, ctx->t);
 	plume_Gap(p, lo, up, &e->X, &e->Xdot);
 	double dX = e->X - p->xc;
@@ -675,10 +675,9 @@ static int plume_breakpoints(void *inst, double *times, int capacity)
 		b[n++] = p->z.ignition + p->z.ramp;
 	if (p->z.burn < 1e6)
 		b[n++] = p->z.ignition + p->z.burn;
-	int m = n < capacity ? n : capacity;
-	for (int i = 0; i < m; ++i)
+	for (int i = 0; i < n && i < capacity; ++i)
 		times[i] = b[i];
-	return m;
+	return n; /* the total count (plugin.h): the host asks again when it exceeds capacity */
 }
 
 static const ssModelVTable kVTable = {

@@ -300,11 +300,12 @@ static int residual_thrust_breakpoints(void *instance, double *times, int capaci
 	int k = 0;
 	if (!r->table) {
 		if (capacity > 0)
-			times[k++] = r->t0;
-		return k;
+			times[0] = r->t0;
+		return 1;
 	}
-	for (int i = 0; i < r->rows && k < capacity; ++i)
-		times[k++] = r->t0 + r->tt[i];
+	/* every row; only the first `capacity` are written, the total is returned */
+	for (int i = 0; i < r->rows; ++i, ++k)
+		if (k < capacity) times[k] = r->t0 + r->tt[i];
 	return k;
 }
 

@@ -154,7 +154,7 @@ static int guide_pin_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	const ssGuidePin *p = instance;
 	ssJointKin k;
-	ssJoint_Kinematics(&ctx->bodies[p->a], &ctx->bodies[p->b], p->dA, p->dB, &k);
+	ssJoint_Kinematics(ssEval_Body(ctx, p->a), ssEval_Body(ctx, p->b), p->dA, p->dB, &k);
 	/* travel rate: d/dt (n_x . e) = (wA x n_x) . e + n_x . edot */
 	ctx->stateRates[0] = ssJoint_AxialRate(&k);
 	if (ctx->channels) {
@@ -189,11 +189,11 @@ static int guide_pin_constraints(void *instance, const ssEvalContext *ctx, ssCon
 	if (p->released)
 		return 0;
 	ssJointKin k;
-	ssJoint_Kinematics(&ctx->bodies[p->a], &ctx->bodies[p->b], p->dA, p->dB, &k);
-	ssJoint_TranslationRow(&k, 1, p->a, p->b, p->omega, p->zeta, &rows[0], NULL);
-	ssJoint_TranslationRow(&k, 2, p->a, p->b, p->omega, p->zeta, &rows[1], NULL);
+	ssJoint_Kinematics(ssEval_Body(ctx, p->a), ssEval_Body(ctx, p->b), p->dA, p->dB, &k);
+	ssJoint_TranslationRow(&k, 1, p->a, p->b, p->omega, p->zeta, ssEval_Row(ctx, rows, 0), NULL);
+	ssJoint_TranslationRow(&k, 2, p->a, p->b, p->omega, p->zeta, ssEval_Row(ctx, rows, 1), NULL);
 	for (int axis = 0; axis < 3; ++axis)
-		ssJoint_RotationRow(&k, axis, p->a, p->b, p->omega, p->zeta, &rows[2 + axis], NULL);
+		ssJoint_RotationRow(&k, axis, p->a, p->b, p->omega, p->zeta, ssEval_Row(ctx, rows, 2 + axis), NULL);
 	return 5;
 }
 
@@ -205,7 +205,7 @@ static int guide_pin_constraintForces(void *instance, const ssEvalContext *ctx, 
 {
 	const ssGuidePin *p = instance;
 	if (p->released || p->mu <= 0.0 || rows < 2) return 0;
-	const ssBodyState *A = &ctx->bodies[p->a], *B = &ctx->bodies[p->b];
+	const ssBodyState *A = ssEval_Body(ctx, p->a), *B = ssEval_Body(ctx, p->b);
 	ssJointKin k;
 	ssJoint_Kinematics(A, B, p->dA, p->dB, &k);
 	double v = ssJoint_AxialRate(&k); /* axial sliding speed of B on A */

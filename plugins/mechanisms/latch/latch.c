@@ -123,7 +123,7 @@ static void *latch_create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 	}
 	if (haveAfter) {
 		/* the release follows the named instance's last breakpoint (its forcing is over) */
-		double times[256];
+		double stackTimes[256], *times = stackTimes;
 		int n = SS_HOST_HAS(host, instanceBreakpoints) ? host->instanceBreakpoints(host->context, after, times, 256) : -1;
 		if (n < 0) {
 			snprintf(err, errSize, "after: no instance '%s' listed before this latch", after);
@@ -133,10 +133,19 @@ static void *latch_create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 			snprintf(err, errSize, "after: instance '%s' declares no breakpoints, so its end is unknown", after);
 			return NULL;
 		}
-		if (n > 256) n = 256;
+		if (n > 256) { /* the total count: ask again with room for all of them */
+			times = malloc((size_t)n * sizeof *times);
+			if (!times) {
+				snprintf(err, errSize, "out of memory");
+				return NULL;
+			}
+			int again = host->instanceBreakpoints(host->context, after, times, n);
+			n = again < n ? again : n;
+		}
 		tRel = times[0];
 		for (int i = 1; i < n; ++i) tRel = fmax(tRel, times[i]);
 		tRel += cfg->real[P_AFTER_DELAY][0];
+		if (times != stackTimes) free(times);
 	}
 	if (!(tRel > 0.0) || !isfinite(tRel)) {
 		snprintf(err, errSize, "t_release = %g s: must be finite and > 0", tRel);
@@ -177,7 +186,7 @@ static int latch_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	const ssLatch *l = instance;
 	ssJointKin k;
-	ssJoint_Kinematics(&ctx->bodies[l->a], &ctx->bodies[l->b], l->dA, l->dB, &k);
+	ssJoint_Kinematics(ssEval_Body(ctx, l->a), ssEval_Body(ctx, l->b), l->dA, l->dB, &k);
 	ctx->stateRates[0] = ssJoint_AxialRate(&k);
 	if (ctx->channels) {
 		ctx->channels[CH_TRAVEL] = ctx->states[0];
@@ -210,15 +219,15 @@ static int latch_constraints(void *instance, const ssEvalContext *ctx, ssConstra
 	if (l->released)
 		return 0;
 	ssJointKin k;
-	ssJoint_Kinematics(&ctx->bodies[l->a], &ctx->bodies[l->b], l->dA, l->dB, &k);
+	ssJoint_Kinematics(ssEval_Body(ctx, l->a), ssEval_Body(ctx, l->b), l->dA, l->dB, &k);
 	/* axial row: kinematic part from the geometry, drift correction on the travel state */
 	double cd = 0.0;
-	ssJoint_TranslationRow(&k, 0, l->a, l->b, 0.0, 0.0, &rows[0], &cd);
-	rows[0].rhs -= 2.0 * l->zeta * l->omega * cd + l->omega * l->omega * ctx->states[0];
-	ssJoint_TranslationRow(&k, 1, l->a, l->b, l->omega, l->zeta, &rows[1], NULL);
-	ssJoint_TranslationRow(&k, 2, l->a, l->b, l->omega, l->zeta, &rows[2], NULL);
+	ssJoint_TranslationRow(&k, 0, l->a, l->b, 0.0, 0.0, ssEval_Row(ctx, rows, 0), &cd);
+	ssEval_Row(ctx, rows, 0)->rhs -= 2.0 * l->zeta * l->omega * cd + l->omega * l->omega * ctx->states[0];
+	ssJoint_TranslationRow(&k, 1, l->a, l->b, l->omega, l->zeta, ssEval_Row(ctx, rows, 1), NULL);
+	ssJoint_TranslationRow(&k, 2, l->a, l->b, l->omega, l->zeta, ssEval_Row(ctx, rows, 2), NULL);
 	for (int axis = 0; axis < 3; ++axis)
-		ssJoint_RotationRow(&k, axis, l->a, l->b, l->omega, l->zeta, &rows[3 + axis], NULL);
+		ssJoint_RotationRow(&k, axis, l->a, l->b, l->omega, l->zeta, ssEval_Row(ctx, rows, 3 + axis), NULL);
 	return 6;
 }
 

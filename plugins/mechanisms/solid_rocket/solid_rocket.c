@@ -438,12 +438,13 @@ static int solid_rocket_breakpoints(void *instance, double *times, int capacity)
 	int k = 0;
 	for (int i = 0; i < p->n; ++i) {
 		const ssMotor *c = &p->c[i];
+		/* every corner; only the first `capacity` are written, the total is returned */
 		if (p->useTable) {
-			for (int r = 0; r < p->tableRows && k < capacity; ++r)
-				times[k++] = c->tig + p->tt[r];
+			for (int r = 0; r < p->tableRows; ++r, ++k)
+				if (k < capacity) times[k] = c->tig + p->tt[r];
 		} else {
-			for (int j = 0; j < 4 && k < capacity; ++j)
-				times[k++] = c->t[j];
+			for (int j = 0; j < 4; ++j, ++k)
+				if (k < capacity) times[k] = c->t[j];
 		}
 	}
 	return k;
