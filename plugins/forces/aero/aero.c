@@ -74,76 +74,152 @@ enum {
 
 #define COEF_UNITS "1;1;1;1;1;1"
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {"body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	            "The body the air acts on.", NULL},
-	[P_REF_AREA] = {"ref_area", SS_PARAM_REAL, "m^2", 0, 1e-12, HUGE_VAL, SS_PARAM_REQUIRED,
-	                "Reference area S of the coefficients, m^2.", NULL},
-	[P_REF_LENGTH] = {"ref_length", SS_PARAM_REAL, "m", 0, 1e-12, HUGE_VAL, SS_PARAM_REQUIRED,
-	                  "Reference length of the moment coefficients, m (span and chord unless given).", NULL},
-	[P_REF_SPAN] = {"ref_span", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, 0,
-	                "Reference length b of the roll and yaw moments (Cl, Cn, Clp, Cnr), m; default ref_length.", NULL},
-	[P_REF_CHORD] = {"ref_chord", SS_PARAM_REAL, "m", 0, 0, HUGE_VAL, 0,
-	                 "Reference length c of the pitch moment (Cm, Cmq), m; default ref_length.", NULL},
-	[P_MOMENT_REF] = {"moment_ref", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                  "Moment reference point of the coefficients, m, body frame from the CG (default the CG).",
-	                  NULL},
-	[P_C_AXIAL] = {"c_axial", SS_PARAM_REAL, "1", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Constant axial force coefficient CA (positive aft, along -x), added to the table.", NULL},
-	[P_C_SIDE] = {"c_side", SS_PARAM_REAL, "1", 0, -HUGE_VAL, HUGE_VAL, 0,
-	              "Constant side force coefficient CY (along +y), added to the table.", NULL},
-	[P_C_NORMAL] = {"c_normal", SS_PARAM_REAL, "1", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                "Constant normal force coefficient CN (along -z), added to the table.", NULL},
-	[P_C_ROLL] = {"c_roll", SS_PARAM_REAL, "1", 0, -HUGE_VAL, HUGE_VAL, 0,
-	              "Constant rolling moment coefficient Cl (about +x, length ref_span), added to the table.", NULL},
-	[P_C_PITCH] = {"c_pitch", SS_PARAM_REAL, "1", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Constant pitching moment coefficient Cm (about +y, length ref_chord), added to the table.", NULL},
-	[P_C_YAW] = {"c_yaw", SS_PARAM_REAL, "1", 0, -HUGE_VAL, HUGE_VAL, 0,
-	             "Constant yawing moment coefficient Cn (about +z, length ref_span), added to the table.", NULL},
-	[P_TABLE] = {"coefficients", SS_PARAM_TABLE, "1;rad;rad;" COEF_UNITS, 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "Static coefficients on a full grid: rows (Mach, alpha rad, beta rad, CA, CY, CN, Cl, Cm, Cn); "
-	             "a variable with one value is one they do not depend on.",
-	             NULL},
-	[P_SCALE] = {"coefficient_scale", SS_PARAM_REAL, "1", 1, 0, HUGE_VAL, 0,
-	             "Factor on every static coefficient and increment (for dispersion), 1.", NULL},
-	[P_CLP] = {"clp", SS_PARAM_REAL, "1/rad", 0, -HUGE_VAL, HUGE_VAL, 0,
-	           "Roll damping derivative Clp, per rad of p b / (2V).", NULL},
-	[P_CMQ] = {"cmq", SS_PARAM_REAL, "1/rad", 0, -HUGE_VAL, HUGE_VAL, 0,
-	           "Pitch damping derivative Cmq, per rad of q c / (2V).", NULL},
-	[P_CNR] = {"cnr", SS_PARAM_REAL, "1/rad", 0, -HUGE_VAL, HUGE_VAL, 0,
-	           "Yaw damping derivative Cnr, per rad of r b / (2V).", NULL},
-	[P_CLAMP] = {"clamp", SS_PARAM_BOOL, "1", 0, 0, 1, SS_PARAM_NO_DISPERSION,
-	             "Hold the edge values outside a table instead of stopping the run.", NULL},
-	[P_ALTITUDE] = {"altitude", SS_PARAM_REAL, "m", 0, SS_ATM_ZMIN, SS_ATM_ZMAX, SS_PARAM_REQUIRED,
-	                "Geometric altitude of the origin of E at t = 0, m (US 1976 atmosphere, -5 to 86 km).", NULL},
-	[P_UP] = {"up", SS_PARAM_VECTOR3, "1", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_NO_DISPERSION,
-	          "Local vertical (up) in E, normalised; default [0, 0, -1] (E z down, as NED).", NULL},
-	[P_VELOCITY] = {"velocity", SS_PARAM_VECTOR3, "m/s", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                "Velocity of the frame E relative to the Earth, in E, m/s: the flight velocity when E moves "
-	                "with the vehicle (default 0: E Earth-fixed).",
-	                NULL},
-	[P_WIND] = {"wind", SS_PARAM_VECTOR3, "m/s", 0, -HUGE_VAL, HUGE_VAL, 0,
-	            "Velocity of the air relative to the Earth, in E, m/s.", NULL},
-	[P_FOLLOW] = {"follow_motion", SS_PARAM_BOOL, "1", 1, 0, 1, SS_PARAM_NO_DISPERSION,
-	              "true: the body's own position and velocity in E change its altitude and airspeed; false: the "
-	              "flight condition (altitude, velocity - wind) is held.",
-	              NULL},
-	[P_AIR_ROTATION] = {"air_rotation", SS_PARAM_VECTOR3, "rad/s", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                    "Angular velocity of the air mass in E, rad/s (the Earth's rotation when E is an Earth-fixed "
-	                    "frame taken as inertial): the damping acts on the rate relative to it.",
-	                    NULL},
-	[P_PROX_BODY] = {"proximity_body", SS_PARAM_BODY, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	                 "The other body whose relative position the proximity increments depend on.", NULL},
-	[P_PROX_TABLE] = {"proximity_increments", SS_PARAM_TABLE, "m;m;rad;" COEF_UNITS, 0, 0, 0,
-	                  SS_PARAM_NO_DISPERSION,
-	                  "Coefficient increments on a full grid: rows (axial offset dx m, radial offset dr m, azimuth "
-	                  "rad, dCA, dCY, dCN, dCl, dCm, dCn) of proximity_body relative to this body, in its axes.",
-	                  NULL},
-	[P_PROX_POINT] = {"proximity_point", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                  "Point of this body the offsets are measured from, m, body frame from the CG (default CG).", NULL},
-	[P_PROX_OTHER_POINT] = {"proximity_other_point", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	                        "Point of proximity_body whose offset is taken, m, its body frame from its CG (default "
-	                        "CG).",
-	                        NULL},
+	[P_BODY] = {
+		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "The body the air acts on.",
+	},
+	[P_REF_AREA] = {
+		.name = "ref_area", .type = SS_PARAM_REAL, .unit = "m^2", .defaultValue = 0, .minValue = 1e-12, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "Reference area S of the coefficients, m^2.",
+	},
+	[P_REF_LENGTH] = {
+		.name = "ref_length", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 1e-12, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "Reference length of the moment coefficients, m (span and chord unless given).",
+	},
+	[P_REF_SPAN] = {
+		.name = "ref_span", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Reference length b of the roll and yaw moments (Cl, Cn, Clp, Cnr), m; default ref_length.",
+	},
+	[P_REF_CHORD] = {
+		.name = "ref_chord", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Reference length c of the pitch moment (Cm, Cmq), m; default ref_length.",
+	},
+	[P_MOMENT_REF] = {
+		.name = "moment_ref", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Moment reference point of the coefficients, m, body frame from the CG (default the CG).",
+	},
+	[P_C_AXIAL] = {
+		.name = "c_axial", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant axial force coefficient CA (positive aft, along -x), added to the table.",
+	},
+	[P_C_SIDE] = {
+		.name = "c_side", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant side force coefficient CY (along +y), added to the table.",
+	},
+	[P_C_NORMAL] = {
+		.name = "c_normal", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant normal force coefficient CN (along -z), added to the table.",
+	},
+	[P_C_ROLL] = {
+		.name = "c_roll", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant rolling moment coefficient Cl (about +x, length ref_span), added to the table.",
+	},
+	[P_C_PITCH] = {
+		.name = "c_pitch", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant pitching moment coefficient Cm (about +y, length ref_chord), added to the table.",
+	},
+	[P_C_YAW] = {
+		.name = "c_yaw", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Constant yawing moment coefficient Cn (about +z, length ref_span), added to the table.",
+	},
+	[P_TABLE] = {
+		.name = "coefficients", .type = SS_PARAM_TABLE, .unit = "1;rad;rad;" COEF_UNITS, .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Static coefficients on a full grid: rows (Mach, alpha rad, beta rad, CA, CY, CN, Cl, Cm, Cn); "
+		       "a variable with one value is one they do not depend on.",
+	},
+	[P_SCALE] = {
+		.name = "coefficient_scale", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Factor on every static coefficient and increment (for dispersion), 1.",
+	},
+	[P_CLP] = {
+		.name = "clp", .type = SS_PARAM_REAL, .unit = "1/rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Roll damping derivative Clp, per rad of p b / (2V).",
+	},
+	[P_CMQ] = {
+		.name = "cmq", .type = SS_PARAM_REAL, .unit = "1/rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Pitch damping derivative Cmq, per rad of q c / (2V).",
+	},
+	[P_CNR] = {
+		.name = "cnr", .type = SS_PARAM_REAL, .unit = "1/rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Yaw damping derivative Cnr, per rad of r b / (2V).",
+	},
+	[P_CLAMP] = {
+		.name = "clamp", .type = SS_PARAM_BOOL, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 1,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Hold the edge values outside a table instead of stopping the run.",
+	},
+	[P_ALTITUDE] = {
+		.name = "altitude", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = SS_ATM_ZMIN, .maxValue = SS_ATM_ZMAX,
+		.flags = SS_PARAM_REQUIRED,
+		.doc = "Geometric altitude of the origin of E at t = 0, m (US 1976 atmosphere, -5 to 86 km).",
+	},
+	[P_UP] = {
+		.name = "up", .type = SS_PARAM_VECTOR3, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Local vertical (up) in E, normalised; default [0, 0, -1] (E z down, as NED).",
+	},
+	[P_VELOCITY] = {
+		.name = "velocity", .type = SS_PARAM_VECTOR3, .unit = "m/s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Velocity of the frame E relative to the Earth, in E, m/s: the flight velocity when E moves "
+		       "with the vehicle (default 0: E Earth-fixed).",
+	},
+	[P_WIND] = {
+		.name = "wind", .type = SS_PARAM_VECTOR3, .unit = "m/s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Velocity of the air relative to the Earth, in E, m/s.",
+	},
+	[P_FOLLOW] = {
+		.name = "follow_motion", .type = SS_PARAM_BOOL, .unit = "1", .defaultValue = 1, .minValue = 0, .maxValue = 1,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "true: the body's own position and velocity in E change its altitude and airspeed; false: the "
+		       "flight condition (altitude, velocity - wind) is held.",
+	},
+	[P_AIR_ROTATION] = {
+		.name = "air_rotation", .type = SS_PARAM_VECTOR3, .unit = "rad/s", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Angular velocity of the air mass in E, rad/s (the Earth's rotation when E is an Earth-fixed "
+		       "frame taken as inertial): the damping acts on the rate relative to it.",
+	},
+	[P_PROX_BODY] = {
+		.name = "proximity_body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "The other body whose relative position the proximity increments depend on.",
+	},
+	[P_PROX_TABLE] = {
+		.name = "proximity_increments", .type = SS_PARAM_TABLE, .unit = "m;m;rad;" COEF_UNITS, .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Coefficient increments on a full grid: rows (axial offset dx m, radial offset dr m, azimuth "
+		       "rad, dCA, dCY, dCN, dCl, dCm, dCn) of proximity_body relative to this body, in its axes.",
+	},
+	[P_PROX_POINT] = {
+		.name = "proximity_point", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Point of this body the offsets are measured from, m, body frame from the CG (default CG).",
+	},
+	[P_PROX_OTHER_POINT] = {
+		.name = "proximity_other_point", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Point of proximity_body whose offset is taken, m, its body frame from its CG (default "
+		       "CG).",
+	},
 };
 
 enum { CH_MACH, CH_Q, CH_ALPHA, CH_BETA, CH_ALT, CH_SPEED, CH_RHO, CH_DX, CH_DR, CH_AZ, CH_COUNT };
@@ -416,8 +492,7 @@ static const ssModelVTable kVTable = {
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_FORCE,
 	.name = "aero",
 	.version = "1.0.0",

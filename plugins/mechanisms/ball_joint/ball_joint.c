@@ -4,7 +4,7 @@
  * relative to each other, until the release (a time t_release, or after another instance's
  * forcing, ../hinge/release.h); then the bodies are free. Three translation rows
  * C_k = n_k . (pB - pA) along body_a's axes on the core's Lagrange-multiplier solver, with
- * Baumgarte stabilisation (../guide_pin/joint_rows.h). The release is an event located by
+ * Baumgarte stabilisation (stagesep/plugin_aux.h). The release is an event located by
  * the core (never inside an integrator step).
  *
  * Reaction channels: the force on body_b at the joint, sum_k lambda_k n_k, in body_a's axes
@@ -15,33 +15,58 @@
 #include <stdlib.h>
 
 #include "stagesep/plugin.h"
-#include "../guide_pin/joint_rows.h"
+#include "stagesep/plugin_aux.h"
 #include "../hinge/release.h"
 
 enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_T_RELEASE, P_AFTER, P_AFTER_DELAY, P_FREQUENCY, P_DAMPING, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "First body (the core); the rows are written in its axes.", NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Second body (the booster).", NULL},
-	[P_POINT_A] = {"point_a", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Joint point on body_a, m, body_a frame from its CG.", NULL},
-	[P_POINT_B] = {"point_b", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Joint point on body_b, m, body_b frame from its CG; at t = 0 at the same place as point_a.",
-	               NULL},
-	[P_T_RELEASE] = {"t_release", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	                 "Release time, s (> 0). Give this or 'after'.", NULL},
-	[P_AFTER] = {"after", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "Release when this instance's forcing is over (its last breakpoint, e.g. the last bolt fired); "
-	             "listed before the joint. Give this or 't_release'.",
-	             NULL},
-	[P_AFTER_DELAY] = {"after_delay", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	                   "With 'after': the release comes this long after that instance's last breakpoint, s.", NULL},
-	[P_FREQUENCY] = {"frequency", SS_PARAM_REAL, "rad/s", 50.0, 0, 1e4, SS_PARAM_NO_DISPERSION,
-	                 "Baumgarte natural frequency of the drift correction, rad/s (0: none).", NULL},
-	[P_DAMPING] = {"damping", SS_PARAM_REAL, "1", 1.0, 0, 100, SS_PARAM_NO_DISPERSION,
-	               "Baumgarte damping ratio of the drift correction, dimensionless.", NULL},
+	[P_BODY_A] = {
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "First body (the core); the rows are written in its axes.",
+	},
+	[P_BODY_B] = {
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Second body (the booster).",
+	},
+	[P_POINT_A] = {
+		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Joint point on body_a, m, body_a frame from its CG.",
+	},
+	[P_POINT_B] = {
+		.name = "point_b", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Joint point on body_b, m, body_b frame from its CG; at t = 0 at the same place as point_a.",
+	},
+	[P_T_RELEASE] = {
+		.name = "t_release", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Release time, s (> 0). Give this or 'after'.",
+	},
+	[P_AFTER] = {
+		.name = "after", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Release when this instance's forcing is over (its last breakpoint, e.g. the last bolt fired); "
+		       "listed before the joint. Give this or 't_release'.",
+	},
+	[P_AFTER_DELAY] = {
+		.name = "after_delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "With 'after': the release comes this long after that instance's last breakpoint, s.",
+	},
+	[P_FREQUENCY] = {
+		.name = "frequency", .type = SS_PARAM_REAL, .unit = "rad/s", .defaultValue = 50.0, .minValue = 0, .maxValue = 1e4,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte natural frequency of the drift correction, rad/s (0: none).",
+	},
+	[P_DAMPING] = {
+		.name = "damping", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.0, .minValue = 0, .maxValue = 100,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte damping ratio of the drift correction, dimensionless.",
+	},
 };
 
 enum { CH_FX, CH_FY, CH_FZ, CH_F, CH_GAP, CH_ATTACHED, CH_RELEASE, CH_COUNT };
@@ -57,12 +82,12 @@ typedef struct ssBall {
 	double tReleased;
 } ssBall;
 
-static void ball_destroy(void *instance)
+static void ball_joint_destroy(void *instance)
 {
 	free(instance);
 }
 
-static void *ball_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
+static void *ball_joint_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
                          size_t errSize)
 {
 	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
@@ -99,7 +124,7 @@ static void *ball_create(const ssInstanceConfig *cfg, const ssHost *host, ssInst
 	return j;
 }
 
-static int ball_evaluate(void *instance, const ssEvalContext *ctx)
+static int ball_joint_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	const ssBall *j = instance;
 	if (ctx->channels) {
@@ -112,13 +137,13 @@ static int ball_evaluate(void *instance, const ssEvalContext *ctx)
 	return 0;
 }
 
-static void ball_events(void *instance, const ssEvalContext *ctx, double *g)
+static void ball_joint_events(void *instance, const ssEvalContext *ctx, double *g)
 {
 	const ssBall *j = instance;
 	g[0] = j->released ? -1.0 : j->tRel - ctx->t;
 }
 
-static ssEventAction ball_on_event(void *instance, int index, const ssEvalContext *ctx)
+static ssEventAction ball_joint_onEvent(void *instance, int index, const ssEvalContext *ctx)
 {
 	ssBall *j = instance;
 	if (index == 0 && !j->released) {
@@ -128,7 +153,7 @@ static ssEventAction ball_on_event(void *instance, int index, const ssEvalContex
 	return SS_EVENT_CONTINUE;
 }
 
-static int ball_constraints(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows)
+static int ball_joint_constraints(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows)
 {
 	const ssBall *j = instance;
 	if (j->released) return 0;
@@ -139,7 +164,7 @@ static int ball_constraints(void *instance, const ssEvalContext *ctx, ssConstrai
 	return 3;
 }
 
-static int ball_constraint_forces(void *instance, const ssEvalContext *ctx, const double *lambda, int rowCount)
+static int ball_joint_constraintForces(void *instance, const ssEvalContext *ctx, const double *lambda, int rowCount)
 {
 	const ssBall *j = instance;
 	if (!ctx->channels || rowCount < 3) return 0;
@@ -158,18 +183,17 @@ static int ball_constraint_forces(void *instance, const ssEvalContext *ctx, cons
 
 static const ssModelVTable kVTable = {
 	.structSize = sizeof(ssModelVTable),
-	.create = ball_create,
-	.destroy = ball_destroy,
-	.evaluate = ball_evaluate,
-	.events = ball_events,
-	.onEvent = ball_on_event,
-	.constraints = ball_constraints,
-	.constraintForces = ball_constraint_forces,
+	.create = ball_joint_create,
+	.destroy = ball_joint_destroy,
+	.evaluate = ball_joint_evaluate,
+	.events = ball_joint_events,
+	.onEvent = ball_joint_onEvent,
+	.constraints = ball_joint_constraints,
+	.constraintForces = ball_joint_constraintForces,
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_MECHANISM,
 	.name = "ball_joint",
 	.version = "1.0.0",

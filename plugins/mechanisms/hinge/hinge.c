@@ -4,7 +4,7 @@
  * bodies, stays common; body_b turns freely about it until the joint releases, then the
  * bodies fly free. Five acceleration-level constraint rows on the core's Lagrange-multiplier
  * solver, with Baumgarte stabilisation:
- *   - three translation rows, C_k = n_k . (pB - pA) along body_a's axes (joint_rows.h, as the
+ *   - three translation rows, C_k = n_k . (pB - pA) along body_a's axes (stagesep/plugin_aux.h, as the
  *     latch): the hinge points coincide (they must at t = 0);
  *   - two rotation rows, C_i = (C_A u_i) . (C_B a_B), i = 1, 2, u_1, u_2 unit vectors of
  *     body_a normal to its axis a_A: body_b's axis a_B stays along body_a's. With
@@ -33,7 +33,7 @@
 #include <string.h>
 
 #include "stagesep/plugin.h"
-#include "../guide_pin/joint_rows.h"
+#include "stagesep/plugin_aux.h"
 #include "release.h"
 
 enum {
@@ -53,33 +53,66 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {"body_a", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body carrying the hinge (the payload adapter, the core); the axis is fixed in it.", NULL},
-	[P_BODY_B] = {"body_b", SS_PARAM_BODY, "1", 0, 0, 0, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Body turning about the hinge (the fairing half).", NULL},
-	[P_POINT_A] = {"point_a", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Hinge point on body_a, m, body_a frame from its CG.", NULL},
-	[P_POINT_B] = {"point_b", SS_PARAM_VECTOR3, "m", 0, -HUGE_VAL, HUGE_VAL, 0,
-	               "Hinge point on body_b, m, body_b frame from its CG; at t = 0 at the same place as point_a.",
-	               NULL},
-	[P_AXIS_A] = {"axis", SS_PARAM_VECTOR3, "1", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-	              "Hinge axis in body_a's frame (normalised); theta is right-handed about it.", NULL},
-	[P_AXIS_B] = {"axis_b", SS_PARAM_VECTOR3, "1", 0, -HUGE_VAL, HUGE_VAL, SS_PARAM_NO_DISPERSION,
-	              "The same axis in body_b's frame (default: axis, right when body_b starts parallel to body_a).",
-	              NULL},
-	[P_ANGLE_LIMIT] = {"angle_limit", SS_PARAM_REAL, "rad", 0, -2 * 3.14159265358979323846,
-	                   2 * 3.14159265358979323846, 0,
-	                   "Release when the hinge angle reaches this value, rad (nonzero; its sign the direction).", NULL},
-	[P_T_RELEASE] = {"t_release", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	                 "Release at this time, s, if the angle limit has not released it before.", NULL},
-	[P_AFTER] = {"after", SS_PARAM_STRING, "", 0, 0, 0, SS_PARAM_NO_DISPERSION,
-	             "Release when this instance's forcing is over (its last breakpoint), listed before the hinge.", NULL},
-	[P_AFTER_DELAY] = {"after_delay", SS_PARAM_REAL, "s", 0, 0, HUGE_VAL, 0,
-	                   "With 'after': the release comes this long after that instance's last breakpoint, s.", NULL},
-	[P_FREQUENCY] = {"frequency", SS_PARAM_REAL, "rad/s", 50.0, 0, 1e4, SS_PARAM_NO_DISPERSION,
-	                 "Baumgarte natural frequency of the drift correction, rad/s (0: none).", NULL},
-	[P_DAMPING] = {"damping", SS_PARAM_REAL, "1", 1.0, 0, 100, SS_PARAM_NO_DISPERSION,
-	               "Baumgarte damping ratio of the drift correction, dimensionless.", NULL},
+	[P_BODY_A] = {
+		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body carrying the hinge (the payload adapter, the core); the axis is fixed in it.",
+	},
+	[P_BODY_B] = {
+		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Body turning about the hinge (the fairing half).",
+	},
+	[P_POINT_A] = {
+		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Hinge point on body_a, m, body_a frame from its CG.",
+	},
+	[P_POINT_B] = {
+		.name = "point_b", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Hinge point on body_b, m, body_b frame from its CG; at t = 0 at the same place as point_a.",
+	},
+	[P_AXIS_A] = {
+		.name = "axis", .type = SS_PARAM_VECTOR3, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
+		.doc = "Hinge axis in body_a's frame (normalised); theta is right-handed about it.",
+	},
+	[P_AXIS_B] = {
+		.name = "axis_b", .type = SS_PARAM_VECTOR3, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "The same axis in body_b's frame (default: axis, right when body_b starts parallel to body_a).",
+	},
+	[P_ANGLE_LIMIT] = {
+		.name = "angle_limit", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -2 * 3.14159265358979323846, .maxValue = 2 * 3.14159265358979323846,
+		.flags = 0,
+		.doc = "Release when the hinge angle reaches this value, rad (nonzero; its sign the direction).",
+	},
+	[P_T_RELEASE] = {
+		.name = "t_release", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "Release at this time, s, if the angle limit has not released it before.",
+	},
+	[P_AFTER] = {
+		.name = "after", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Release when this instance's forcing is over (its last breakpoint), listed before the hinge.",
+	},
+	[P_AFTER_DELAY] = {
+		.name = "after_delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
+		.flags = 0,
+		.doc = "With 'after': the release comes this long after that instance's last breakpoint, s.",
+	},
+	[P_FREQUENCY] = {
+		.name = "frequency", .type = SS_PARAM_REAL, .unit = "rad/s", .defaultValue = 50.0, .minValue = 0, .maxValue = 1e4,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte natural frequency of the drift correction, rad/s (0: none).",
+	},
+	[P_DAMPING] = {
+		.name = "damping", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.0, .minValue = 0, .maxValue = 100,
+		.flags = SS_PARAM_NO_DISPERSION,
+		.doc = "Baumgarte damping ratio of the drift correction, dimensionless.",
+	},
 };
 
 enum { CH_ANGLE, CH_RATE, CH_FX, CH_FY, CH_FZ, CH_F, CH_MOMENT, CH_GAP, CH_AXIS_ERR, CH_ATTACHED, CH_RELEASE, CH_COUNT };
@@ -178,7 +211,7 @@ static void *hinge_create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 	return h;
 }
 
-static void hinge_initial(void *instance, double *states)
+static void hinge_initialStates(void *instance, double *states)
 {
 	(void)instance;
 	states[0] = 0.0;
@@ -226,7 +259,7 @@ static void hinge_events(void *instance, const ssEvalContext *ctx, double *g)
 	g[1] = h->released || !h->haveLimit ? -1.0 : (h->limit - ctx->states[0]) * (h->limit > 0 ? 1.0 : -1.0);
 }
 
-static ssEventAction hinge_on_event(void *instance, int index, const ssEvalContext *ctx)
+static ssEventAction hinge_onEvent(void *instance, int index, const ssEvalContext *ctx)
 {
 	ssHinge *h = instance;
 	(void)index;
@@ -275,7 +308,7 @@ static int hinge_constraints(void *instance, const ssEvalContext *ctx, ssConstra
 }
 
 /* Writes the reaction channels from the multipliers (adds no force). */
-static int hinge_constraint_forces(void *instance, const ssEvalContext *ctx, const double *lambda, int rowCount)
+static int hinge_constraintForces(void *instance, const ssEvalContext *ctx, const double *lambda, int rowCount)
 {
 	const ssHinge *h = instance;
 	if (!ctx->channels || rowCount < 5) return 0;
@@ -309,16 +342,15 @@ static const ssModelVTable kVTable = {
 	.create = hinge_create,
 	.destroy = hinge_destroy,
 	.evaluate = hinge_evaluate,
-	.initialStates = hinge_initial,
+	.initialStates = hinge_initialStates,
 	.events = hinge_events,
-	.onEvent = hinge_on_event,
+	.onEvent = hinge_onEvent,
 	.constraints = hinge_constraints,
-	.constraintForces = hinge_constraint_forces,
+	.constraintForces = hinge_constraintForces,
 };
 
 static const ssPluginDescriptor kDescriptor = {
-	.abiVersion = SS_ABI_VERSION,
-	.structSize = sizeof(ssPluginDescriptor),
+	SS_DESCRIPTOR_INIT,
 	.kind = SS_PLUGIN_MECHANISM,
 	.name = "hinge",
 	.version = "1.0.0",
