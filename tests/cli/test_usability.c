@@ -157,6 +157,34 @@ int main(void)
 	check(warnings == 1, "exactly one warning (count, zeros, values with units: none)", out);
 	check(strstr(out, "bare.yaml: ok") != NULL, "the file is still ok (upper-case NONE and LHS accepted)", out);
 
+	/* a dispersion with a bare nominal and a bare tol: one warning naming both, not two */
+	{
+		char disp[600];
+		snprintf(disp, sizeof disp, "%s/bare_dispersion.yaml", dir);
+		writeFile(disp, "name: bare_dispersion\n"
+		                "time: {end: 0.1 s, output_step: 10 ms}\n"
+		                "integrator: {plugin: rk4, step: 1 ms}\n"
+		                "bodies:\n"
+		                "  - {name: lower, mass: 2000 kg, inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2}}\n"
+		                "  - name: upper\n"
+		                "    mass: {nominal: 500, tol: 2}\n"
+		                "    inertia: {Ix: 50 kg m^2, Iy: 200 kg m^2, Iz: 200 kg m^2}\n"
+		                "    initial: {position: [3 m, 0 m, 0 m]}\n");
+		snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, disp);
+		st = sh(cmd, out, sizeof out);
+		snprintf(want, sizeof want,
+		         "%s:7:21: warning: bodies[1].mass: the numbers 500 (nominal), 2 (tol) have no unit: read as kg (SI)", disp);
+		int dw = 0;
+		for (const char *q = out; (q = strstr(q, "warning:")) != NULL; ++q) dw++;
+		check(st == 0 && strstr(out, want) && dw == 1, "a dispersion's bare nominal and tol: one warning naming both", out);
+		snprintf(cmd, sizeof cmd, "'%s' validate --strict-units '%s' 2>&1", SS_TOOL, disp);
+		st = sh(cmd, out, sizeof out);
+		int de = 0;
+		for (const char *q = out; (q = strstr(q, "error:")) != NULL; ++q) de++;
+		check(st == 2 && de == 1 && strstr(out, "the numbers 500 (nominal), 2 (tol) have no unit (--strict-units)"),
+		      "--strict-units: one error for the dispersion", out);
+	}
+
 	const char *strictCmds[3] = {"validate --strict-units", "run --strict-units -o run_out", "mc --strict-units -o mc_out"};
 	for (int i = 0; i < 3; ++i) {
 		snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s '%s' 2>&1", dir, SS_TOOL, strictCmds[i], scen);

@@ -19,6 +19,11 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/file.h>
+#include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "report/compare.h"
@@ -369,6 +374,75 @@ int main(void)
 		free(p2);
 	} else {
 		fprintf(stderr, "note: `stagesep mc` is not built: the Monte Carlo part is not tested\n");
+	}
+
+	/* one writer per folder: a compare into a folder another stagesep holds is refused with
+	 * the holder's pid, for the comparison's folder and for a scenario's run folder */
+	{
+		static const char *const held[] = {"cmp", "cmp/springs4"};
+		for (int h = 0; h < 2; ++h) {
+			char rel[64];
+			snprintf(rel, sizeof rel, "%s/.stagesep.lock", held[h]);
+			char *lp = ssPathJoin(base, rel);
+			int fd = open(lp, O_RDWR | O_CREAT, 0644);
+			char pid[32];
+			int len = snprintf(pid, sizeof pid, "%ld\n", (long)getpid());
+			CHECK(fd >= 0 && flock(fd, LOCK_EX | LOCK_NB) == 0 && pwrite(fd, pid, (size_t)len, 0) == len,
+			      "cannot hold %s", lp);
+			rc = tool(base, "cmp_locked.err", cargs);
+			char *e = readText(base, "cmp_locked.err");
+			char want[64];
+			snprintf(want, sizeof want, "in use by another stagesep (pid %ld", (long)getpid());
+			CHECK(rc == 2 && e && strstr(e, want), "compare into a held %s: exit %d, %s", held[h], rc, e ? e : "");
+			free(e);
+			if (fd >= 0) close(fd);
+			free(lp);
+		}
+		rc = tool(base, "cmp_unlocked.err", cargs);
+		CHECK(rc == 0 || rc == 1, "compare once the lock is released: exit %d", rc);
+	}
+
+	/* Ctrl-C during a comparison's campaign: exit 130 with where it stopped, not a silent 3 */
+	{
+		char runsRel[] = "cmp_int/springs4/mc/runs.csv";
+		char *runsPath = ssPathJoin(base, runsRel);
+		char *errPath = ssPathJoin(base, "cmp_int.err");
+		pid_t pid = fork();
+		if (pid == 0) {
+			setpgid(0, 0); /* its own group, like a foreground job: Ctrl-C signals the whole group */
+			if (chdir(base) != 0) _exit(99);
+			if (!freopen("cmp_int.err", "w", stderr)) _exit(97);
+			/* far more runs than can finish before the signal */
+			execl(SS_TOOL, SS_TOOL, "compare", "springs.yaml", "bolts.yaml", "-n", "50000", "-j", "1", "-o", "cmp_int",
+			      "--no-plot", "--quiet", (char *)NULL);
+			_exit(98);
+		}
+		setpgid(pid, pid);
+		struct timespec nap = {0, 20 * 1000 * 1000};
+		int rows = 0;
+		for (int i = 0; i < 6000 && rows < 4; ++i) { /* at most 120 s */
+			char *txt = readText(base, runsRel);
+			rows = 0;
+			for (char *c = txt; c && *c; ++c) rows += *c == '\n';
+			free(txt);
+			if (rows < 4) nanosleep(&nap, NULL);
+		}
+		kill(-pid, SIGINT);
+		int wst = 0;
+		waitpid(pid, &wst, 0);
+		int code = WIFEXITED(wst) ? WEXITSTATUS(wst) : -1;
+		char *e = readText(base, "cmp_int.err");
+		CHECK(rows >= 4, "the comparison's campaign wrote no rows in 120 s");
+		CHECK(code == 130, "an interrupted compare exits %d, not 130: %s", code, e ? e : "");
+		CHECK(e && strstr(e, "stagesep compare: interrupted (SIGINT) during the Monte Carlo campaign of springs4") &&
+		          strstr(e, "of 50000 runs (in cmp_int/springs4/mc)") && strstr(e, "compare.csv was not written"),
+		      "the interrupted compare does not say where it stopped: %s", e ? e : "");
+		char *cc = ssPathJoin(base, "cmp_int/compare.csv");
+		CHECK(access(cc, F_OK) != 0, "an interrupted compare wrote compare.csv");
+		free(cc);
+		free(e);
+		free(runsPath);
+		free(errPath);
 	}
 
 	free(cmpDir);

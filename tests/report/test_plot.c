@@ -169,7 +169,9 @@ static void writeMcFolder(const char *dir, double *meanDistance)
 	          "{\"stagesep_version\": \"0.1.0\", \"scenario\": {\"path\": \"mc.yaml\", \"name\": \"mcdemo\", \"hash\": \"cd34\"},"
 	          " \"seed\": 42, \"runs\": 40, \"requirements\": [{\"name\": \"clear\", \"kind\": \"min_clearance\","
 	          " \"limit\": 0.03}, {\"name\": \"tip\", \"kind\": \"max_tipoff_rate\", \"limit\": 0.0055,"
-	          " \"body\": \"upper\"}]}\n");
+	          " \"body\": \"upper\"}],"
+	          " \"sampled\": {\"mechanisms.springs.stiffness[2]\": {\"mean\": 201000, \"min\": 200000, \"max\": 201950,"
+	          " \"in_unit\": {\"unit\": \"N/mm\", \"mean\": 201, \"min\": 200, \"max\": 201.95}}}}\n");
 }
 
 static int findFigure(const ssFigureList *f, const char *name)
@@ -478,6 +480,12 @@ int main(void)
 	          findFigure(&figs, "scatter_min_clearance_time") >= 0,
 	      "scatter figures missing");
 	CHECK(findFigure(&figs, "scatter_lower_max_tipoff") < 0, "a scatter figure for an outcome without requirement");
+	/* a sampled input on the scenario's unit (summary.json's in_unit: N/mm), not SI */
+	CHECK(contains(mc, "figures/scatter_min_clearance.gp", "mechanisms.springs.stiffness[2] (N/mm)") &&
+	          contains(mc, "figures/scatter_min_clearance.gp", "column(\"mechanisms.springs.stiffness[2]\")*0.001"),
+	      "scatter x axis not in the scenario's unit N/mm");
+	CHECK(contains(mc, "figures/scatter_min_clearance.gp", "bodies.lower.mass (SI)"),
+	      "an input summary.json gives no unit for is not labelled SI");
 	/* Table 3 statistics: the mean of rel.final_distance over the 39 finished runs */
 	char needle[256];
 	snprintf(needle, sizeof needle, "| relative distance at the end (m) | ");

@@ -299,6 +299,71 @@ int main(void)
 		}
 	printf("%d failing (run, requirement) pairs replayed\n", k);
 	ssJsonRead_Free(doc);
+
+	/* mc --sampling lhs on a scenario that says mc (the default): the replay hint on stdout
+	 * and in report.md names the campaign's sampling, and the hint reproduces its worst run */
+	{
+		char lhsDir[520], out[8192] = "";
+		snprintf(lhsDir, sizeof lhsDir, "%s/lhs", dir);
+		snprintf(cmd, sizeof cmd, "%s mc %s -n %d --seed 77 --sampling LHS -j 2 -o %s 2>&1", SS_TOOL, scen, N_RUNS,
+		         lhsDir);
+		FILE *pp = popen(cmd, "r");
+		size_t got = pp ? fread(out, 1, sizeof out - 1, pp) : 0;
+		out[got] = 0;
+		if (pp) pclose(pp);
+		const char *hint = strstr(out, "replay one: stagesep run ");
+		char line[1024] = "";
+		if (hint) {
+			hint += strlen("replay one: stagesep run ");
+			snprintf(line, sizeof line, "%.*s", (int)strcspn(hint, "\n"), hint);
+		}
+		char want[700];
+		snprintf(want, sizeof want, "%s --sample I --seed 77 --runs %d --sampling lhs", scen, N_RUNS);
+		SST_CHECK(!strcmp(line, want), "the replay hint of an lhs campaign is '%s', expected '%s'", line, want);
+		snprintf(path, sizeof path, "%s/summary.json", lhsDir);
+		struct fy_document *ld = ssJsonRead_File(path);
+		double wr = NAN, wv = NAN;
+		if (ld) {
+			ssJsonRead_Number(ssJsonRead_Root(ld), "/requirements/0/worst_run", &wr);
+			ssJsonRead_Number(ssJsonRead_Root(ld), "/requirements/0/worst_value", &wv);
+		}
+		SST_CHECK(isfinite(wr) && isfinite(wv), "lhs campaign: worst run of the distance requirement");
+		/* the hint with I = the worst run, and the same run without --sampling (plain mc
+		 * sampling: another draw, so another value) */
+		char *at = strstr(line, "--sample I");
+		if (at && isfinite(wr)) {
+			for (int withSampling = 1; withSampling >= 0; --withSampling) {
+				char rdir[700], rsum[760], args[1024];
+				snprintf(rdir, sizeof rdir, "%s/lhs_replay%d", dir, withSampling);
+				snprintf(args, sizeof args, "%.*s--sample %ld%s", (int)(at - line), line, (long)wr,
+				         at + strlen("--sample I"));
+				if (!withSampling) *strstr(args, " --sampling lhs") = 0;
+				snprintf(cmd, sizeof cmd, "%s run %s -o %s --quiet 2>/dev/null", SS_TOOL, args, rdir);
+				int rrc = system(cmd);
+				SST_CHECK(WIFEXITED(rrc) && WEXITSTATUS(rrc) <= 1, "replay '%s': %d", args, rrc);
+				snprintf(rsum, sizeof rsum, "%s/summary.json", rdir);
+				struct fy_document *rd = ssJsonRead_File(rsum);
+				double rv = NAN;
+				if (rd) ssJsonRead_Number(ssJsonRead_Root(rd), "/requirements/0/value", &rv);
+				ssJsonRead_Free(rd);
+				if (withSampling)
+					SST_CHECK(rv == wv, "replay with --sampling lhs: distance %.17g, campaign %.17g", rv, wv);
+				else
+					SST_CHECK(rv != wv, "the replay without --sampling lhs also gives %.17g: the check cannot fail", rv);
+			}
+		}
+		ssJsonRead_Free(ld);
+		/* report.md (written by plot, here without gnuplot) says the sampling too */
+		snprintf(cmd, sizeof cmd, "%s plot %s --scripts-only >/dev/null 2>&1", SS_TOOL, lhsDir);
+		SST_CHECK(system(cmd) == 0, "plot --scripts-only of the lhs campaign");
+		snprintf(path, sizeof path, "%s/report.md", lhsDir);
+		FILE *rf = fopen(path, "r");
+		char rep[65536] = "";
+		size_t rn = rf ? fread(rep, 1, sizeof rep - 1, rf) : 0;
+		rep[rn] = 0;
+		if (rf) fclose(rf);
+		SST_CHECK(strstr(rep, "--runs 40 --sampling lhs`") != NULL, "report.md's replay hint lacks --sampling lhs");
+	}
 	if (!sst_failures) {
 		snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
 		if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);

@@ -17,6 +17,12 @@
  *    (diagonal inertia, written out here).
  * 5. Roll unwrapped: constant spin p0: phi_unwrapped = p0 t, phi the same wrapped to
  *    (-pi, pi].
+ * 6. The per-run outcomes of runs.csv (ssRunOutcome): the minimum gap of an upper stage
+ *    coming back at 0.4 m/s against a constant 100 N push on its 500 kg (gap -0.4 t +
+ *    0.1 t^2, minimum -0.4 m at t = 2 s, between the integrator's long steps on this
+ *    polynomial path: located on the dense output); the largest lateral acceleration in
+ *    uniform gravity (5 m/s^2) and the largest angular acceleration of a torque-free
+ *    axisymmetric body, |w'| = (1 - Ix/It) |p| sqrt(q^2 + r^2), constant.
  */
 #include "sstest.h"
 
@@ -213,6 +219,47 @@ static void roll(ssRegistry *reg)
 	ssScenario_Destroy(s);
 }
 
+static void runMaxima(ssRegistry *reg)
+{
+	/* tau 1e9 s: the thrust stays 100 N to 2e-9 relative over the run, which moves the
+	 * minimum by ~3e-10 m */
+	ssScenario *s = make(reg, "", kAxisym, "-0.4 m/s", kNoRate, "",
+	                     "forces:\n  - {plugin: residual_thrust, body: upper, f0: 100 N, tau: 1e9 s}\n");
+	if (s) {
+		sstRun r;
+		SST_CHECK(sst_run(s, &r) == 0, "run succeeds");
+		/* the dense output of dopri5 at rtol 1e-12 on a quadratic: round-off and the thrust's
+		 * decay above: 1e-9 m; the time of a flat minimum: the search stops at 1e-9 of the step,
+		 * but the value is flat there (0.1 dt^2), so 1e-3 s */
+		SST_NEAR(r.out.minGap, -0.4, 1e-9, "minimum gap between the steps (m)");
+		SST_NEAR(r.out.tMinGap, 2.0, 1e-3, "time of the minimum gap (s)");
+		sst_free(&r);
+		ssScenario_Destroy(s);
+	}
+	s = make(reg, "", kAxisym, "0 m/s", kNoRate, "", "forces:\n  - {plugin: gravity, g: [0 m/s^2, 3 m/s^2, -4 m/s^2]}\n");
+	if (s) {
+		sstRun r;
+		SST_CHECK(sst_run(s, &r) == 0, "run succeeds");
+		/* F / m of a constant field: round-off only */
+		for (int b = 0; b < 2; ++b)
+			SST_NEAR(r.out.maxLateralAcc[b], 5.0, 1e-12, "largest lateral acceleration in uniform gravity (m/s^2)");
+		sst_free(&r);
+		ssScenario_Destroy(s);
+	}
+	const char *rate[3] = {"3 rad/s", "0.4 rad/s", "-0.7 rad/s"};
+	s = make(reg, "", kAxisym, "0.4 m/s", rate, "", "");
+	if (s) {
+		sstRun r;
+		SST_CHECK(sst_run(s, &r) == 0, "run succeeds");
+		double want = (1 - 50.0 / 200.0) * 3.0 * sqrt(0.4 * 0.4 + 0.7 * 0.7);
+		/* |w'| is constant; the integrated rates keep |(q, r)| to ~rtol: 1e-9 rad/s^2 */
+		SST_NEAR(r.out.maxAngularAcc[1], want, 1e-9, "largest angular acceleration, axisymmetric torque-free (rad/s^2)");
+		SST_CHECK(r.out.maxAngularAcc[0] == 0, "the lower stage has no angular acceleration (%g)", r.out.maxAngularAcc[0]);
+		sst_free(&r);
+		ssScenario_Destroy(s);
+	}
+}
+
 int main(void)
 {
 	ssRegistry *reg = ssCreateRegistry(1);
@@ -222,6 +269,7 @@ int main(void)
 	lateral(reg);
 	angularAcceleration(reg);
 	roll(reg);
+	runMaxima(reg);
 	ssRegistry_Destroy(reg);
 	if (sst_failures) fprintf(stderr, "%d failure(s)\n", sst_failures);
 	return sst_failures ? 1 : 0;

@@ -1,4 +1,5 @@
 /* stagesep compare A.yaml B.yaml [C.yaml ...] [-n N] [--seed S] [-j JOBS] [-o DIR] [--no-plot] */
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -97,12 +98,22 @@ int ssCmd_Compare(int argc, char **argv)
 	ssCompareResult res;
 	int rc = ssCompare_Run(&opt, &res, &diag);
 	ssDiag_Print(&diag, stderr);
-	if (rc != 0) {
+	if (rc == 2) {
+		/* as mc: the shell's status for the signal, and where it stopped */
+		status = 128 + res.interruptSignal;
+		fprintf(stderr,
+		        "\nstagesep compare: interrupted (%s) during the Monte Carlo campaign of %s, after %ld of %ld "
+		        "runs (in %s); the scenarios after it were not run and compare.csv was not written.\n"
+		        "Run the same command again to compare (the campaigns start over).\n",
+		        res.interruptSignal == SIGTERM ? "SIGTERM" : "SIGINT", res.interruptedName, res.interruptedRuns,
+		        opt.mcRuns, res.interruptedDir);
+	} else if (rc != 0) {
 		/* a scenario that does not parse is bad input; otherwise I/O or internal */
 		status = SS_EXIT_INTERNAL;
 		for (int i = 0; i < diag.count; ++i)
 			if (diag.items[i].level == SS_DIAG_ERROR && diag.items[i].line > 0) status = SS_EXIT_INPUT;
 		if (res.scenarios == 0 && ssDiag_HasErrors(&diag)) status = SS_EXIT_INPUT;
+		if (res.folderRefused) status = SS_EXIT_INPUT; /* as run and mc: a folder in use is exit 2 */
 	} else {
 		if (plot) {
 			ssDiag pd;

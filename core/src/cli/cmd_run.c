@@ -10,6 +10,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/mman.h>
 #include <sys/wait.h>
 #include <time.h>
@@ -25,7 +26,7 @@
 static void help(FILE *out)
 {
 	fprintf(out,
-	        "usage: stagesep run SCENARIO [-o DIR] [--sample I [--seed S]] [--timeout SEC] [--max-steps N] [--quiet]\n"
+	        "usage: stagesep run SCENARIO [-o DIR] [--sample I [--seed S] [--runs N] [--sampling M] | --case FILE] [--timeout SEC] [--max-steps N] [--quiet]\n"
 	        "  Runs the scenario once and writes DIR/history.csv and DIR/summary.json.\n"
 	        "  -o DIR       result folder (default: <scenario name>.run)\n"
 	        "  --sample I   run Monte Carlo sample I of the scenario's dispersions (0-based)\n"
@@ -33,6 +34,8 @@ static void help(FILE *out)
 	        "  --runs N     the campaign's size, needed to replay a Latin hypercube sample\n"
 	        "  --case FILE  run at the parameter values of a case file (stagesep worstcase writes\n"
 	        "               them): the analysis' run bit for bit; DIR/case.csv holds its runs.csv row\n"
+	        "  --sampling M the campaign's sampling, mc or lhs (default: monte_carlo.sampling), when\n"
+	        "               the campaign was run with mc --sampling\n"
 	        "  --timeout SEC  wall time before the run is stopped (default: monte_carlo.run_timeout,\n"
 	        "               else none)\n"
 	        "  --max-steps N  integrator steps before the run is given up as hopeless (default:\n"
@@ -392,6 +395,7 @@ int ssCmd_Run(int argc, char **argv)
 	double timeout = -1.0;
 	long maxSteps = 0; /* 0: the default limit */
 	double maxHistoryMb = 0; /* 0: the default limit */
+	const char *samplingText = NULL; /* --sampling: the campaign's, when mc overrode the scenario's */
 	for (int i = 1; i < argc; ++i) {
 		const char *a = argv[i];
 		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
@@ -409,6 +413,12 @@ int ssCmd_Run(int argc, char **argv)
 		} else if (!strcmp(a, "--runs") && i + 1 < argc) {
 			if (ssCli_ParseLong(argv[++i], &runs) != 0 || runs < 1) {
 				fprintf(stderr, "stagesep run: --runs needs a count >= 1, not '%s'\n", argv[i]);
+				return SS_EXIT_INPUT;
+			}
+		} else if (!strcmp(a, "--sampling") && i + 1 < argc) {
+			samplingText = argv[++i];
+			if (strcasecmp(samplingText, "mc") && strcasecmp(samplingText, "lhs")) {
+				fprintf(stderr, "stagesep run: --sampling is mc or lhs, not '%s'\n", samplingText);
 				return SS_EXIT_INPUT;
 			}
 		} else if (!strcmp(a, "--seed") && i + 1 < argc) {
@@ -489,6 +499,7 @@ int ssCmd_Run(int argc, char **argv)
 			return SS_EXIT_INPUT;
 		}
 	}
+	if (samplingText) s->mcSampling = strcasecmp(samplingText, "lhs") ? SS_SAMPLING_MC : SS_SAMPLING_LHS;
 	if (sample >= 0) {
 		if (!haveSeed) seed = s->mcSeed;
 		if (runs < 0) runs = s->mcRuns > 0 ? s->mcRuns : 1;

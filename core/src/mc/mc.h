@@ -86,7 +86,7 @@ void ssMc_EvaluateRequirements(const ssScenario *s, const ssRunOutcome *out, int
  *  rel.final_speed, rel.final_axial_velocity, separation_time, rel.min_gap, rel.t_min_gap,
  *  rel.final_gap, rel.max_axis_angle, rel.t_max_axis_angle, and with geometry on two bodies:
  *  min_clearance, t_min_clearance, contact, t_contact. */
-#define SS_MC_BODY_COLUMNS 18
+#define SS_MC_BODY_COLUMNS 22
 enum { SS_MC_COL_PHI_UNWRAPPED = 16, SS_MC_COL_PSI_UNWRAPPED = 17 };
 
 /** What a run reports beyond ssRunOutcome: the final roll and yaw angles followed through

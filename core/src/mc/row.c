@@ -67,7 +67,9 @@ static const char *const bodyCols[PER_BODY] = {
 	"x[m]",     "y[m]",     "z[m]",     "phi[rad]",        "theta[rad]", "psi[rad]",
 	"u[m/s]",   "v[m/s]",   "w[m/s]",   "p[rad/s]",        "q[rad/s]",   "r[rad/s]",
 	"max_tipoff[rad/s]", "t_max_tipoff[s]", "max_coning[rad]", "t_max_coning[s]",
-	"phi_unwrapped[rad]", "psi_unwrapped[rad]"};
+	"phi_unwrapped[rad]", "psi_unwrapped[rad]",
+	"max_lateral_acceleration[m/s^2]", "t_max_lateral_acceleration[s]",
+	"max_angular_acceleration[rad/s^2]", "t_max_angular_acceleration[s]"};
 enum { REL_COLS = 10 };
 static const char *const relCols[REL_COLS] = {"t_final[s]", "rel.final_distance[m]",
                                               "rel.final_speed[m/s]",
@@ -120,6 +122,10 @@ void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, const ssMcExtra
 		int un = ok && ex && ex->valid;
 		v[k++] = un ? ex->phiUnwrapped[b] : (f ? f->euler[0] : NAN);
 		v[k++] = un ? ex->psiUnwrapped[b] : (f ? f->euler[2] : NAN);
+		v[k++] = ok ? out->maxLateralAcc[b] : NAN;
+		v[k++] = ok ? out->tMaxLateralAcc[b] : NAN;
+		v[k++] = ok ? out->maxAngularAcc[b] : NAN;
+		v[k++] = ok ? out->tMaxAngularAcc[b] : NAN;
 	}
 	v[k++] = out->tFinal;
 	v[k++] = out->finalDistance;

@@ -477,8 +477,12 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 			fprintf(rep, "  run %-6ld %s\n", failing[i].index,
 			        ssFormat_Requirement(text, sizeof text, q, failing[i].value, failing[i].margin, 1, 0));
 		}
+		/* --sampling when the campaign's differs from the scenario's (mc --sampling) */
 		fprintf(rep, "  replay one: stagesep run %s --sample I --seed %llu --runs %ld%s\n", s->path,
-		        (unsigned long long)opt->seed, opt->runs, opt->sampling != s->mcSampling ? " (same sampling as the campaign: set monte_carlo.sampling)" : "");
+		        (unsigned long long)opt->seed, opt->runs,
+		        opt->sampling == s->mcSampling     ? ""
+		        : opt->sampling == SS_SAMPLING_LHS ? " --sampling lhs"
+		                                           : " --sampling mc");
 	}
 	if (rep && failed > 0) fprintf(rep, "\n%ld run(s) failed (listed in summary.json)\n", failed);
 	ssJson_SetString(j, root, "status", !res->requirementsMet ? "requirements_not_met"

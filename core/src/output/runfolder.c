@@ -96,6 +96,10 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 		ssJson_SetNumber(j, e, "t_max_tipoff", out->tMaxTipoff[b]);
 		ssJson_SetNumber(j, e, "max_coning", out->maxConing[b]);
 		ssJson_SetNumber(j, e, "t_max_coning", out->tMaxConing[b]);
+		ssJson_SetNumber(j, e, "max_lateral_acceleration", out->maxLateralAcc[b]);
+		ssJson_SetNumber(j, e, "t_max_lateral_acceleration", out->tMaxLateralAcc[b]);
+		ssJson_SetNumber(j, e, "max_angular_acceleration", out->maxAngularAcc[b]);
+		ssJson_SetNumber(j, e, "t_max_angular_acceleration", out->tMaxAngularAcc[b]);
 		ssJson_SetBool(j, e, "coning_applicable", out->coningSamples[b] > 0);
 		if (out->coningSamples[b] == 0)
 			ssJson_SetString(j, e, "coning_note",

@@ -5,6 +5,7 @@
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
+#include <unistd.h>
 
 #include "mc/mc.h"
 #include "output/runfolder.h"
@@ -685,7 +686,7 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 	}
 	Entry *e = calloc((size_t)n, sizeof *e);
 	ssRegistry *reg = ssCreateRegistry(1);
-	int rc = -1;
+	int rc = -1, outLock = -1;
 	Tables t;
 	memset(&t, 0, sizeof t);
 	char (*warn)[512] = calloc((size_t)n, sizeof *warn);
@@ -704,6 +705,14 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 	if (bad) goto out;
 	if (ssMkdirP(opt->outDir) != 0) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, opt->outDir, 0, 0, NULL, "cannot create the output folder: %s", strerror(errno));
+		res->folderRefused = 1;
+		goto out;
+	}
+	/* one writer per folder, as run and mc: a second compare (or a run) into the same
+	 * folder is refused with the holder's pid instead of mixing its files with ours */
+	outLock = ssLockResultFolder(opt->outDir, diag);
+	if (outLock < 0) {
+		res->folderRefused = 1;
 		goto out;
 	}
 	for (int i = 0; i < n; ++i) {
@@ -737,7 +746,17 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 		ssRunOptions ro = ssDefaultRunOptions();
 		ro.quiet = 1;
 		ssMc_RestoreNominals(e[i].s);
-		if (ssWriteRunFolder(e[i].s, e[i].dir, &ro, -1, 0, &e[i].out, diag) == 0) {
+		int runLock = ssMkdirP(e[i].dir) == 0 ? ssLockResultFolder(e[i].dir, diag) : -1;
+		if (runLock < 0) {
+			res->folderRefused = 1;
+			if (!ssDiag_HasErrors(diag))
+				ssDiag_Add(diag, SS_DIAG_ERROR, e[i].dir, 0, 0, NULL, "cannot create the run folder: %s",
+				           strerror(errno));
+			goto out;
+		}
+		int wrote = ssWriteRunFolder(e[i].s, e[i].dir, &ro, -1, 0, &e[i].out, diag);
+		close(runLock);
+		if (wrote == 0) {
 			e[i].ran = 1;
 			if (e[i].out.status != SS_RUN_OK) res->failedRuns++;
 			int notMet = 0;
@@ -759,7 +778,19 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 			mo.report = NULL;
 			if (opt->log) fprintf(opt->log, "compare: %s: Monte Carlo, %ld runs -> %s\n", e[i].name, mo.runs, mcDir);
 			ssMcResult mr;
-			if (ssMc_RunCampaign(e[i].s, &mo, &mr, diag) == 0) {
+			int mrc = ssMc_RunCampaign(e[i].s, &mo, &mr, diag);
+			if (mrc == 2) {
+				/* Ctrl-C (or SIGTERM): stop here, saying where, rather than go on to the
+				 * next scenario or write tables of a campaign that did not finish */
+				res->interruptSignal = mr.interruptSignal;
+				sfmt(res->interruptedName, sizeof res->interruptedName, "%s", e[i].name);
+				res->interruptedRuns = mr.runs;
+				sfmt(res->interruptedDir, sizeof res->interruptedDir, "%s", mcDir);
+				free(mcDir);
+				rc = 2;
+				goto out;
+			}
+			if (mrc == 0) {
 				char *rp = ssPathJoin(mcDir, "runs.csv");
 				char why[512];
 				if (rp && ssCsv_Read(rp, &e[i].runs, why, sizeof why) == 0) {
@@ -819,5 +850,6 @@ out:
 	free(warn);
 	freeTables(&t);
 	if (reg) ssRegistry_Destroy(reg);
+	if (outLock >= 0) close(outLock);
 	return rc;
 }

@@ -35,10 +35,18 @@ typedef struct ssCompareResult {
 	int requirementsNotMet;    /**< scenarios with a requirement not met (nominal or in a campaign) */
 	int vehicleDifferences;    /**< scenarios whose vehicle differs from the first one's */
 	int campaignsFailed;
+	int folderRefused;         /**< 1: a result folder could not be made or was in use (exit 2, as run) */
+	int interruptSignal;       /**< SIGINT or SIGTERM when a campaign was interrupted, else 0 */
+	char interruptedName[64];  /**< the scenario whose campaign was interrupted */
+	long interruptedRuns;      /**< runs that campaign had done (in its runs.csv) */
+	char interruptedDir[512];  /**< that campaign's folder (DIR/<name>/mc) */
 } ssCompareResult;
 
-/** Runs the comparison. Returns 0 when the tables were written, -1 on bad input or I/O
- *  failure (diag; a scenario that does not parse is bad input). */
+/** Runs the comparison. Returns 0 when the tables were written, 2 when SIGINT or SIGTERM
+ *  interrupted a campaign (res says which; the scenarios after it are not run and no
+ *  tables are written), -1 on bad input, I/O failure or a result folder another stagesep
+ *  holds (diag; a scenario that does not parse is bad input). The result folder and each
+ *  scenario's run folder are locked as `stagesep run` locks its folder. */
 int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *diag);
 
 /**

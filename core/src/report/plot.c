@@ -254,7 +254,7 @@ static void bufFree(Buf *b)
 /* ------------------------------------------------------------- unit conversions --- */
 
 typedef struct Conv {
-	const char *factor; /* appended to the column expression: "*180/pi", "" */
+	char factor[64]; /* appended to the column expression: "*180/pi", "" */
 	char label[32];
 	double scale;
 } Conv;
@@ -262,27 +262,69 @@ typedef struct Conv {
 static Conv convFor(const char *unit, int preferCm)
 {
 	Conv c;
-	c.factor = "";
+	c.factor[0] = 0;
 	c.scale = 1.0;
 	sfmt(c.label, sizeof c.label, "%s", unit);
 	if (strcmp(unit, "rad/s") == 0) {
-		c.factor = "*180/pi";
+		sfmt(c.factor, sizeof c.factor, "*180/pi");
 		c.scale = 180.0 / kPi;
 		sfmt(c.label, sizeof c.label, "deg/s");
 	} else if (strcmp(unit, "rad/s^2") == 0 || strcmp(unit, "rad/s2") == 0) {
-		c.factor = "*180/pi";
+		sfmt(c.factor, sizeof c.factor, "*180/pi");
 		c.scale = 180.0 / kPi;
 		sfmt(c.label, sizeof c.label, "deg/s^2");
 	} else if (strcmp(unit, "rad") == 0) {
-		c.factor = "*180/pi";
+		sfmt(c.factor, sizeof c.factor, "*180/pi");
 		c.scale = 180.0 / kPi;
 		sfmt(c.label, sizeof c.label, "deg");
 	} else if (strcmp(unit, "m") == 0 && preferCm) {
-		c.factor = "*100";
+		sfmt(c.factor, sizeof c.factor, "*100");
 		c.scale = 100.0;
 		sfmt(c.label, sizeof c.label, "cm");
 	}
 	return c;
+}
+
+/* The unit a sampled input was written in (summary.json sampled.<col>.in_unit) as a
+ * conversion of runs.csv's SI column: the factor is the ratio of the spreads in both units
+ * (the unit's scale: every unit the scenario accepts for a dispersion is a multiple of its SI
+ * unit). 0 when summary.json does not say (an older folder; the axis then says SI). */
+static int sampledUnitConv(const char *dir, const char *col, Conv *c)
+{
+	char *sp = ssPathJoin(dir, "summary.json");
+	struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
+	free(sp);
+	if (!doc) return 0;
+	int ok = 0;
+	struct fy_node *o = ssJsonRead_Node(ssJsonRead_Root(doc), "/sampled");
+	void *it = NULL;
+	struct fy_node *val = NULL;
+	const char *key;
+	while ((key = ssJsonRead_NextKey(o, &it, &val)) != NULL) {
+		if (strcmp(key, col) != 0) continue;
+		const char *unit = ssJsonRead_String(val, "/in_unit/unit");
+		double lo = NAN, hi = NAN, ulo = NAN, uhi = NAN, m = NAN, um = NAN;
+		ssJsonRead_Number(val, "/min", &lo);
+		ssJsonRead_Number(val, "/max", &hi);
+		ssJsonRead_Number(val, "/in_unit/min", &ulo);
+		ssJsonRead_Number(val, "/in_unit/max", &uhi);
+		ssJsonRead_Number(val, "/mean", &m);
+		ssJsonRead_Number(val, "/in_unit/mean", &um);
+		double k = hi > lo ? (uhi - ulo) / (hi - lo) : m != 0 ? um / m : NAN;
+		if (unit && isfinite(k) && k > 0) {
+			/* a round factor (1000 for ms, 180/pi for deg) to 1e-9 relative is written so */
+			double deg = 180.0 / kPi;
+			if (fabs(k / deg - 1) < 1e-9) sfmt(c->factor, sizeof c->factor, "*180/pi"), k = deg;
+			else if (fabs(k - 1) < 1e-12) c->factor[0] = 0, k = 1;
+			else sfmt(c->factor, sizeof c->factor, "*%.10g", k);
+			c->scale = k;
+			sfmt(c->label, sizeof c->label, "%s", *unit ? unit : "1");
+			ok = 1;
+		}
+		break;
+	}
+	ssJsonRead_Free(doc);
+	return ok;
 }
 
 /* column("name") with the conversion factor, as a gnuplot expression. */
@@ -2044,7 +2086,8 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 			xu[0] = 0;
 		}
 		Conv cx = convFor(xu, 0);
-		sfmt(xl, sizeof xl, "%s (%s)", xn, *xu ? cx.label : "SI");
+		int inUnit = sampledUnitConv(x->dir, t->names[xc], &cx);
+		sfmt(xl, sizeof xl, "%s (%s)", xn, inUnit || *xu ? cx.label : "SI");
 		sfmt(pt, sizeof pt, "rank correlation (Spearman) %.2f", rho[best[k]]);
 		panelLabels(p, pt, xl, k == 0 ? ylab : "");
 		scatterPanel(f, p, t, file, xc, yc, &cx, &cy, limitSI, limitIsMin);

@@ -337,9 +337,12 @@ static void writeMarginsAndFailingRuns(FILE *fp, struct fy_node *r)
 	double seed = NAN, runs = NAN;
 	ssJsonRead_Number(r, "/campaign/seed", &seed);
 	ssJsonRead_Number(r, "/campaign/runs", &runs);
+	/* the campaign's sampling is named: mc --sampling may have overridden the scenario's */
+	const char *sampling = ssJsonRead_String(r, "/campaign/sampling");
 	fprintf(fp, "\n### Failing runs\n\n%.0f requirement violation(s)%s. Replay one with `stagesep run %s --sample I "
-	            "--seed %.0f --runs %.0f`.\n\n| run | requirement | value | margin | unit |\n|---|---|---|---|---|\n",
-	        total, isfinite(total) && total > nf ? " (the first ones listed)" : "", path ? path : "SCENARIO", seed, runs);
+	            "--seed %.0f --runs %.0f%s%s`.\n\n| run | requirement | value | margin | unit |\n|---|---|---|---|---|\n",
+	        total, isfinite(total) && total > nf ? " (the first ones listed)" : "", path ? path : "SCENARIO", seed, runs,
+	        sampling ? " --sampling " : "", sampling ? sampling : "");
 	for (int i = 0; i < nf; ++i) {
 		struct fy_node *f = ssJsonRead_Item(fr, i);
 		double idx = NAN, v = NAN, m = NAN;

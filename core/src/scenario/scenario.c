@@ -462,12 +462,17 @@ static int isDispersionMap(ssYNode *v)
 /* A dimensional value is one whose SI unit is anything but "1" (angles in rad count: a bare
  * 45 would be 45 rad). A bare non-zero number there is taken as SI and said so, once per
  * value (docs/scenario.md "Units"); zero is zero in every unit and never flagged. */
-static int bareNumberCheck(P *p, ssYNode *v, const char *path, const char *unit, double x)
+static int isBareNumber(ssYNode *v, const char *unit, double x)
 {
 	if (!unit || !*unit || !strcmp(unit, "1") || x == 0) return 0;
 	double value;
 	const char *rest;
-	if (ssUnits_Split(v->text, &value, &rest) != 0 || *rest) return 0;
+	return ssUnits_Split(v->text, &value, &rest) == 0 && !*rest;
+}
+
+static int bareNumberCheck(P *p, ssYNode *v, const char *path, const char *unit, double x)
+{
+	if (!isBareNumber(v, unit, x)) return 0;
 	if (p->strictUnits) {
 		perr(p, v, path, "the number %s has no unit (--strict-units): write it with one, e.g. '%s %s'", v->text,
 		     v->text, unit);
@@ -475,6 +480,37 @@ static int bareNumberCheck(P *p, ssYNode *v, const char *path, const char *unit,
 	}
 	pwarn(p, v, path, "the number %s has no unit: read as %s %s (SI); write the unit to say so", v->text, v->text,
 	      unit);
+	return 0;
+}
+
+/* The bare numbers of one dispersion (nominal, tol, lo, hi): said in one message at the
+ * first of them, not one warning per key ("500 (nominal) and 2 (tol)"). */
+typedef struct BareNumbers {
+	int count;
+	ssYNode *first;
+	char list[200];
+} BareNumbers;
+
+static void noteBare(BareNumbers *b, ssYNode *v, const char *key, const char *unit, double x)
+{
+	v = ssYaml_Deref(v);
+	if (!isBareNumber(v, unit, x)) return;
+	if (!b->first) b->first = v;
+	size_t n = strlen(b->list);
+	snprintf(b->list + n, sizeof b->list - n, "%s%s (%s)", b->count ? ", " : "", v->text, key);
+	b->count++;
+}
+
+static int reportBare(P *p, const BareNumbers *b, const char *path, const char *unit)
+{
+	const char *many = b->count > 1 ? "s" : "", *verb = b->count > 1 ? "have" : "has";
+	if (p->strictUnits) {
+		perr(p, b->first, path, "the number%s %s %s no unit (--strict-units): write %s with one, e.g. '%s %s'", many,
+		     b->list, verb, b->count > 1 ? "them" : "it", b->first->text, unit);
+		return -1;
+	}
+	pwarn(p, b->first, path, "the number%s %s %s no unit: read as %s (SI); write the unit to say so", many, b->list,
+	      verb, unit);
 	return 0;
 }
 
@@ -604,16 +640,18 @@ static int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispR
 	d->kind = SS_DIST_NORMAL;
 	d->lo = d->hi = NAN;
 	char kp[PATH_LEN];
+	BareNumbers bare = {0};
 
 	ssYNode *x = mapGetValue(&m, "nominal");
 	joinPath(kp, path, "nominal");
 	if (!x) {
 		perr(p, v, path, "a dispersion needs 'nominal' (keys: nominal, tol, sigma, dist, lo, hi, shared, group, rho)");
 		bad = 1;
-	} else if (getNumber(p, x, kp, unit, nominal) != 0) {
+	} else if (getNumberAs(p, x, kp, unit, nominal, 0) != 0) {
 		bad = 1;
 	} else {
 		displayUnit(x, unit, d->unit, sizeof d->unit, &d->unitScale);
+		noteBare(&bare, x, "nominal", unit, *nominal);
 	}
 
 	if ((x = mapGetValue(&m, "dist")) != NULL) {
@@ -668,10 +706,11 @@ static int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispR
 				tol = fabs(*nominal) * pv / 100.0;
 				haveTol = 1;
 			}
-		} else if (getNumber(p, x, kp, unit, &tol) != 0) {
+		} else if (getNumberAs(p, x, kp, unit, &tol, 0) != 0) {
 			bad = 1;
 		} else {
 			haveTol = 1;
+			noteBare(&bare, x, "tol", unit, tol);
 		}
 		if (haveTol && tol < 0) {
 			perr(p, x, kp, "a tolerance must be >= 0, got %g", tol);
@@ -685,12 +724,15 @@ static int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispR
 
 	if ((x = mapGetValue(&m, "lo")) != NULL) {
 		joinPath(kp, path, "lo");
-		if (getNumber(p, x, kp, unit, &d->lo) != 0) bad = 1;
+		if (getNumberAs(p, x, kp, unit, &d->lo, 0) != 0) bad = 1;
+		else noteBare(&bare, x, "lo", unit, d->lo);
 	}
 	if ((x = mapGetValue(&m, "hi")) != NULL) {
 		joinPath(kp, path, "hi");
-		if (getNumber(p, x, kp, unit, &d->hi) != 0) bad = 1;
+		if (getNumberAs(p, x, kp, unit, &d->hi, 0) != 0) bad = 1;
+		else noteBare(&bare, x, "hi", unit, d->hi);
 	}
+	if (bare.count > 0 && reportBare(p, &bare, path, unit) != 0) bad = 1;
 	if ((!isnan(d->lo) || !isnan(d->hi)) && d->kind != SS_DIST_TRUNCNORMAL && !bad) {
 		perr(p, v, path, "lo and hi only apply to dist: truncnormal");
 		bad = 1;

@@ -112,6 +112,7 @@ typedef struct Sim {
 	double bodyInertia[SS_MAX_BODIES][6];
 	double extremeLast[SS_MAX_BODIES][2]; /* tip-off (rad/s) and coning (rad) at the last tracked point */
 	double spinLast;                      /* largest body rate magnitude there, rad/s */
+	double gapLast;                       /* interface gap (rel.gap) there, m; NaN with one body */
 	double unwrapped[SS_MAX_BODIES][2];   /* roll and yaw without the +-pi wrap, rad */
 	double unwrapRaw[SS_MAX_BODIES][2];   /* their wrapped values at the last tracked point, rad */
 	/* separation planes of the relative pair: stations along each body's x axis (m, B) */
@@ -904,6 +905,9 @@ static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 			out->maxAxisAngle = r.axisAngle;
 			out->tMaxAxisAngle = t;
 		}
+		sim->gapLast = r.gap;
+	} else {
+		sim->gapLast = NAN;
 	}
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		trackExtremesOf(sim, b, t, out);
@@ -944,6 +948,55 @@ static double extremeAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, dou
  * the step (the coning angle only where the body spins: NaN values skip the search; the
  * edges of the spinning intervals are located by bisection). A step in which a body turns
  * more than about 1 rad gets intermediate unwrap points. */
+/* The interface gap at time tq of the last step's dense output. */
+static double gapAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
+{
+	iv->interpolate(integ, tq, yTmp);
+	computeBodies(sim, tq, yTmp);
+	Relative r;
+	relativeMotion(sim, &r);
+	return r.gap;
+}
+
+/* The smallest interface gap inside the step [tOld, tEnd] on the dense output, as the
+ * clearance's minimum is located: when the parabola through the gap at the start, middle and
+ * end has its vertex inside the step below the minimum so far, a golden-section search finds
+ * it to 1e-9 of the step (a gap that closes and reopens between two steps, a rebound of the
+ * stages, is then not missed by the step points). */
+static void stepMinGap(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double tEnd, double gapMid,
+                       double gapEnd, double *yTmp, ssRunOutcome *out)
+{
+	double g0 = sim->gapLast, h = tEnd - tOld;
+	if (!(h > 0) || !isfinite(g0) || !isfinite(gapMid) || !isfinite(gapEnd)) return;
+	double a2 = 2 * (g0 - 2 * gapMid + gapEnd), b1 = gapEnd - g0 - a2;
+	if (!(a2 > 0)) return; /* no interior minimum */
+	double u = -b1 / (2 * a2), vertex = g0 - b1 * b1 / (4 * a2);
+	if (!(u > 0 && u < 1 && (vertex < out->minGap || isnan(out->minGap)))) return;
+	const double gr = 0.5 * (sqrt(5.0) - 1.0);
+	double lo = tOld, hi = tEnd, c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
+	double fc = gapAt(sim, iv, integ, c, yTmp), fd = gapAt(sim, iv, integ, d, yTmp);
+	for (int it = 0; it < 60 && hi - lo > 1e-9 * h; ++it) {
+		if (fc < fd) {
+			hi = d;
+			d = c;
+			fd = fc;
+			c = hi - gr * (hi - lo);
+			fc = gapAt(sim, iv, integ, c, yTmp);
+		} else {
+			lo = c;
+			c = d;
+			fc = fd;
+			d = lo + gr * (hi - lo);
+			fd = gapAt(sim, iv, integ, d, yTmp);
+		}
+	}
+	double tb = fc < fd ? c : d, gb = fc < fd ? fc : fd;
+	if (gb < out->minGap || isnan(out->minGap)) {
+		out->minGap = gb;
+		out->tMinGap = tb;
+	}
+}
+
 static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double tEnd, double *yTmp,
                          ssRunOutcome *out)
 {
@@ -960,11 +1013,23 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 		for (int q = 0; q < 2; ++q) fm[b][q] = extremeQuantity(sim, b, q);
 		trackExtremesOf(sim, b, tMid, out);
 	}
+	double gapMid = NAN, gapEnd = NAN;
+	if (sim->bodyCount >= 2) {
+		Relative r;
+		relativeMotion(sim, &r);
+		gapMid = r.gap;
+	}
 	iv->interpolate(integ, tEnd, yTmp);
 	computeBodies(sim, tEnd, yTmp);
 	spin = fmax(spin, maxBodyRate(sim));
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		for (int q = 0; q < 2; ++q) f1[b][q] = extremeQuantity(sim, b, q);
+	}
+	if (sim->bodyCount >= 2) {
+		Relative r;
+		relativeMotion(sim, &r);
+		gapEnd = r.gap;
+		stepMinGap(sim, iv, integ, tOld, tEnd, gapMid, gapEnd, yTmp, out);
 	}
 	/* unwrap points: the step's turn estimated from the largest rate seen, with margin */
 	int sub = (int)fmin(ceil(1.25 * spin * h), 10000.0);
@@ -1030,6 +1095,51 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 		}
 }
 
+/* The state derivative at (t, y) into dydt and each body's CG acceleration (in B, m/s^2:
+ * vdot + w x v). A contact-force evaluation re-queries the contacts: the loop's own query is
+ * kept. */
+static int accelerationsAt(Sim *sim, double t, const double *y, double *dydt, double acc[][3])
+{
+	ssClearance keepC = sim->clearance;
+	ssContactSet keepSet = sim->contactSet;
+	ssContact keepContacts[MAX_CONTACTS];
+	memcpy(keepContacts, sim->contacts, sizeof keepContacts);
+	int rc = derivative(sim, t, y, dydt);
+	sim->clearance = keepC;
+	sim->contactSet = keepSet;
+	memcpy(sim->contacts, keepContacts, sizeof keepContacts);
+	if (rc != 0) return -1;
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const ssBodyState *bs = &sim->bodies[b];
+		double wxv[3];
+		cross3(bs->rate, bs->velocity, wxv);
+		for (int k = 0; k < 3; ++k) acc[b][k] = dydt[BODY_STATES * b + 7 + k] + wxv[k];
+	}
+	return 0;
+}
+
+/* The per-run maxima of the lateral and angular accelerations (runs.csv), at a step point
+ * (t, y): tracked on the steps, as the other extremes, so they do not depend on the output
+ * step. The steps end at every breakpoint, so every force pulse has step points inside it.
+ * A failed evaluation is left to the integrator to report. */
+static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome *out)
+{
+	double acc[SS_MAX_BODIES][3];
+	if (accelerationsAt(sim, t, y, sim->scratchRates, acc) != 0) return;
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const double *d = sim->scratchRates + BODY_STATES * b;
+		double lat = hypot(acc[b][1], acc[b][2]), ang = sqrt(d[10] * d[10] + d[11] * d[11] + d[12] * d[12]);
+		if (!(lat <= out->maxLateralAcc[b])) {
+			out->maxLateralAcc[b] = lat;
+			out->tMaxLateralAcc[b] = t;
+		}
+		if (!(ang <= out->maxAngularAcc[b])) {
+			out->maxAngularAcc[b] = ang;
+			out->tMaxAngularAcc[b] = t;
+		}
+	}
+}
+
 /* Computes kinematics at (t, y), the channels if wanted, and the row. The outcome is not
  * tracked here (trackExtremes, trackClearance on the steps), so it does not depend on the
  * output step. clearance: the value for the history when already known (interpolated inside
@@ -1039,25 +1149,13 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 	if (!rec || !rec->row) return 0;
 	double t0 = gProfiling ? nowSeconds() : 0.0;
 	/* accelerations from the state derivative at the sample (Figs 20-27): one more
-	 * evaluation per recorded sample (history only; the outcome does not use them) */
+	 * evaluation per recorded sample */
 	double *dydt = sim->scratchRates;
-	/* a contact-force evaluation re-queries the contacts: the loop's own query is kept */
-	ssClearance keepC = sim->clearance;
-	ssContactSet keepSet = sim->contactSet;
-	ssContact keepContacts[MAX_CONTACTS];
-	memcpy(keepContacts, sim->contacts, sizeof keepContacts);
-	if (derivative(sim, t, y, dydt) != 0) return -1;
-	sim->clearance = keepC;
-	sim->contactSet = keepSet;
-	memcpy(sim->contacts, keepContacts, sizeof keepContacts);
 	double acc[SS_MAX_BODIES][3];
+	if (accelerationsAt(sim, t, y, dydt, acc) != 0) return -1;
 	for (int b = 0; b < sim->bodyCount; ++b) {
-		const ssBodyState *bs = &sim->bodies[b];
-		double wxv[3];
-		cross3(bs->rate, bs->velocity, wxv);
-		for (int k = 0; k < 3; ++k) acc[b][k] = dydt[BODY_STATES * b + 7 + k] + wxv[k]; /* CG acceleration, in B */
 		double e[3];
-		ssDcm_ToEuler(bs->dcm, e);
+		ssDcm_ToEuler(sim->bodies[b].dcm, e);
 		for (int a = 0; a < 2; ++a) {
 			double v = e[2 * a];
 			sim->histUnwrapped[b][a] = sim->samplesRecorded == 0
@@ -1437,6 +1535,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	out->tContact = -1;
 	for (int b = 0; b < SS_MAX_BODIES; ++b) {
 		out->maxConing[b] = out->tMaxConing[b] = NAN; /* until a body spins */
+		out->maxLateralAcc[b] = out->tMaxLateralAcc[b] = out->maxAngularAcc[b] = out->tMaxAngularAcc[b] = NAN;
 	}
 	out->minGap = out->tMinGap = out->finalGap = out->maxAxisAngle = out->tMaxAxisAngle = NAN;
 
@@ -1524,6 +1623,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		if (sim.geom) trackClearance(&sim, t, out);
 		trackUnwrap(&sim, 1);
 		trackExtremes(&sim, t, out);
+		trackAccelerations(&sim, t, y, out);
 		if (recordSample(&sim, rec, &hist, t, y, sim.geom ? sim.clearance.distance : NAN) != 0) failed = 1;
 	}
 	double lastRecorded = 0.0;
@@ -1731,6 +1831,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			iv->interpolate(integ, t, y);
 			computeBodies(&sim, t, y);
 			trackExtremes(&sim, t, out);
+			trackAccelerations(&sim, t, y, out);
 			/* which source fired */
 			if (fired == sim.clearanceEvent) {
 				if (!contactSeen && gAfter < 0) { /* closing: from clear to touching */
@@ -1829,6 +1930,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		}
 		computeBodies(&sim, t, y);
 		trackExtremes(&sim, t, out);
+		trackAccelerations(&sim, t, y, out);
 		if (ibp < nbp && t >= bps[ibp]) {
 			while (ibp < nbp && bps[ibp] <= t) ibp++;
 			sim.segmentEnd = HUGE_VAL;

@@ -46,6 +46,12 @@ typedef struct ssRunOutcome {
 	double tMaxTipoff[SS_MAX_BODIES];
 	double maxConing[SS_MAX_BODIES];     /**< rad, eq 30, over the times the body spins; NaN when it never did */
 	double tMaxConing[SS_MAX_BODIES];    /**< s; NaN with maxConing */
+	/** m/s^2, s: largest lateral CG acceleration sqrt(ay^2 + az^2) (body axes) and rad/s^2, s:
+	 *  largest angular acceleration magnitude, at the integrator's step points (every step end,
+	 *  event and breakpoint, so inside every force pulse; one derivative evaluation a step);
+	 *  NaN when not evaluated (the run failed at its start) */
+	double maxLateralAcc[SS_MAX_BODIES], tMaxLateralAcc[SS_MAX_BODIES];
+	double maxAngularAcc[SS_MAX_BODIES], tMaxAngularAcc[SS_MAX_BODIES];
 	/** rad: the final roll and yaw angles (3-2-1) followed through the run without the +-pi
 	 *  wrap (a spinning stage turns many times). Extremes and these are tracked on the
 	 *  integrator's steps and their dense output, never on the output samples, so the outcome
