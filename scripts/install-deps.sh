@@ -7,13 +7,16 @@
 # install test), the libraries, gnuplot (plot), python3 with jsonschema and yaml (the schema
 # tests check the examples against schemas/scenario.schema.json; without them those checks
 # are reported skipped), OpenMPI (libopenmpi-dev, openmpi-bin: campaigns over MPI ranks, and
-# their tests; without it the build leaves the MPI driver out and those tests are skipped).
-# The scripts use only POSIX sh, coreutils (nproc, dirname, id), grep and dpkg-query, all
-# in every Debian base system; none uses git.
+# their tests; without it the build leaves the MPI driver out and those tests are skipped),
+# clang with its libFuzzer runtime (the fuzz tests, tests/fuzz: libclang-rt-14-dev holds
+# libclang_rt.fuzzer and the sanitizer runtimes; clang only recommends it, and
+# recommendations are not installed here, so it is named; without it the fuzz tests are
+# reported skipped). The scripts use only POSIX sh, coreutils (nproc, dirname, id), grep and
+# dpkg-query, all in every Debian base system; none uses git.
 set -eu
 pkgs="cmake gcc make pkg-config libode-dev libccd-dev libfyaml-dev libudunits2-dev \
 librandom123-dev libcmocka-dev gnuplot-nox zlib1g-dev python3 python3-jsonschema python3-yaml \
-libopenmpi-dev openmpi-bin"
+libopenmpi-dev openmpi-bin clang libclang-rt-14-dev"
 missing=""
 for p in $pkgs; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

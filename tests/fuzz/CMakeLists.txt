@@ -11,7 +11,15 @@ find_program(STAGESEP_CLANG NAMES clang clang-16 clang-15 clang-14)
 
 set(fuzz_dir ${CMAKE_CURRENT_BINARY_DIR})
 set(fuzz_supp ${CMAKE_SOURCE_DIR}/.ci/lsan.supp)
-set(fuzz_seconds 60)
+# 60 s per target in the normal build. The fuzz binaries are compiled here with clang and
+# their own ASan/UBSan whatever the build type, so the sanitizer build (scripts/test.sh's
+# second pass) would run the very same binaries again: there 15 s, the regressions and the
+# seeds plus a short search, keeps the pass meaningful without doubling the suite's 2 min.
+if(STAGESEP_SANITIZE)
+  set(fuzz_seconds 15)
+else()
+  set(fuzz_seconds 60)
+endif()
 
 set(fuzz_ok OFF)
 if(STAGESEP_FUZZ AND STAGESEP_CLANG)

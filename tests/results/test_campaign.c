@@ -23,6 +23,7 @@
 
 #include "sstest.h"
 
+#include "report/csvtable.h"
 #include "report/jsonread.h"
 
 #define N_RUNS 40
@@ -299,6 +300,35 @@ int main(void)
 		}
 	printf("%d failing (run, requirement) pairs replayed\n", k);
 	ssJsonRead_Free(doc);
+
+	/* envelope.csv's mean -+ 3 sd columns stay in the possible range: the upper tip-off rate
+	 * |q|, uniform in [0, 2] deg/s, has mean - 3 sd < 0, written as 0; the upper bound and
+	 * a signed quantity (the axial velocity) are not clamped. Exact: one max/min of the
+	 * same doubles. */
+	{
+		snprintf(path, sizeof path, "%s/envelope.csv", mcdir);
+		ssCsvTable env;
+		char why[512];
+		SST_CHECK(ssCsv_Read(path, &env, why, sizeof why) == 0, "envelope.csv: %s", why);
+		int cm = ssCsv_Find(&env, "upper.tipoff.mean[rad/s]"), cs = ssCsv_Find(&env, "upper.tipoff.sd[rad/s]");
+		int cl = ssCsv_Find(&env, "upper.tipoff.mean_minus_3sd[rad/s]"), ch = ssCsv_Find(&env, "upper.tipoff.mean_plus_3sd[rad/s]");
+		int vm = ssCsv_Find(&env, "rel.axial_velocity.mean[m/s]"), vs = ssCsv_Find(&env, "rel.axial_velocity.sd[m/s]");
+		int vl = ssCsv_Find(&env, "rel.axial_velocity.mean_minus_3sd[m/s]");
+		SST_CHECK(cm >= 0 && cs >= 0 && cl >= 0 && ch >= 0 && vm >= 0 && vs >= 0 && vl >= 0,
+		          "envelope.csv has the mean -+ 3 sd columns");
+		int clamped = 0, bad = 0;
+		for (int i = 0; cm >= 0 && cs >= 0 && cl >= 0 && ch >= 0 && vl >= 0 && i < env.rows; ++i) {
+			double m = ssCsv_At(&env, i, cm), sd = ssCsv_At(&env, i, cs);
+			double lo = m - 3 * sd, hi = m + 3 * sd;
+			if (lo < 0) ++clamped;
+			if (ssCsv_At(&env, i, cl) != (lo < 0 ? 0 : lo) || ssCsv_At(&env, i, ch) != hi) ++bad;
+			double vlo = ssCsv_At(&env, i, vm) - 3 * ssCsv_At(&env, i, vs);
+			if (ssCsv_At(&env, i, vl) != vlo) ++bad;
+		}
+		SST_CHECK(clamped > 0, "the case has a tip-off band below 0 (the check cannot fail otherwise)");
+		SST_CHECK(bad == 0, "%d envelope rows with mean -+ 3 sd not max(., 0) / as computed", bad);
+		ssCsv_Free(&env);
+	}
 
 	/* mc --sampling lhs on a scenario that says mc (the default): the replay hint on stdout
 	 * and in report.md names the campaign's sampling, and the hint reproduces its worst run */

@@ -2,7 +2,8 @@
  * `stagesep schema` as an editor uses it (issue 10):
  *  - out-of-tree plugins: `schema SCENARIO` includes the plugins of the scenario's
  *    plugin_paths, and STAGESEP_PLUGIN_PATH's; without either they are absent;
- *  - plugin uses are discriminated by their `plugin` key (if/then), not an opaque oneOf;
+ *  - plugin uses are discriminated by their `plugin` key (if/then), not an opaque oneOf,
+ *    and requirements by their limit key (a misspelt requirement key is named);
  *  - no junk text: no bounds or "not dispersible" notes on body/string parameters, no
  *    "doc.; required";
  *  - with python3 + jsonschema + PyYAML: a misspelt key of one plugin is reported as that key
@@ -121,6 +122,20 @@ int main(void)
 		         "expect('per-state atol, output_windows, velocity_B validate', errs(d) == [])\n"
 		         "d['bodies'][1]['initial']['velocity'] = ['1 m/s', 0, 0]\n"
 		         "expect('velocity and velocity_B together do not', errs(d) != [])\n"
+		         "d = copy.deepcopy(base); d['requirements'] = [{'name': 'tip', 'max_tipoff_rate': '1 deg/s', 'bodyy': 'upper'}]\n"
+		         "e = errs(d); print('    ', e)\n"
+		         "expect('a misspelt requirement key is named', any(\"'bodyy' was unexpected\" in m for p, m in e))\n"
+		         "expect('... and nothing says not valid under any', not any('not valid under any' in m for p, m in e))\n"
+		         "d['requirements'] = [{'name': 'clear', 'min_clearance': '5 cm', 'body': 'upper'}]\n"
+		         "e = errs(d); print('    ', e)\n"
+		         "expect('a key of another kind is named', any(\"'body' was unexpected\" in m for p, m in e))\n"
+		         "d['requirements'] = [{'name': 'x', 'min_clearance': '5 cm', 'max_coning': '1 deg'}]\n"
+		         "expect('two limit keys do not validate', errs(d) != [])\n"
+		         "d['requirements'] = [{'name': 'nc', 'kind': 'No_Contact'}, {'name': 'no_contact'},\n"
+		         "    {'name': 'd', 'min_distance': '1 m', 'at': '1 s'}, {'name': 'c', 'max_coning': '2 deg', 'body': 'upper'}]\n"
+		         "expect('every requirement kind validates', errs(d) == [])\n"
+		         "d['requirements'] = [{'name': 'nothing'}]\n"
+		         "expect('a requirement without a limit or kind does not', errs(d) != [])\n"
 		         "sys.exit(bad)\n"
 		         "EOF",
 		         dir, SS_SOURCE_DIR);

@@ -135,10 +135,16 @@ static void test_history_size(void **state)
 	char *out;
 	writeText("big.yaml", "time: {end: 100 s, output_step: 10 us}\n" BODIES);
 	int rc = runTool("validate big.yaml", &out);
-	/* 1e7 + 1 rows x 41 columns x 16 bytes = 6.56 GB */
-	if (rc != 2 || !strstr(out, "1e+07 rows") || !strstr(out, "at least 6.56 GB")) fail_msg("big: exit %d\n%s", rc, out);
+	/* 1e7 + 1 rows x 64 columns (time, 25 per body, 13 relative) x 16 bytes = 10.2 GB */
+	if (rc != 2 || !strstr(out, "1e+07 rows") || !strstr(out, "about 10.2 GB (64 columns at 16 bytes, plus the plugin channels)"))
+		fail_msg("big: exit %d\n%s", rc, out);
 	free(out);
-	rc = runTool("validate --max-history-mb 10000 big.yaml", &out);
+	/* an output window's rows count: 1001 regular rows + 2e6 + 1 in the window = 2.05 GB */
+	writeText("window.yaml", "time: {end: 1 s, output_step: 1 ms, output_windows: [{from: 0 s, to: 1 s, step: 0.5 us}]}\n" BODIES);
+	rc = runTool("validate window.yaml", &out);
+	if (rc != 2 || !strstr(out, "2e+06 rows") || !strstr(out, "about 2.05 GB")) fail_msg("window: exit %d\n%s", rc, out);
+	free(out);
+	rc = runTool("validate --max-history-mb 20000 big.yaml", &out);
 	if (rc != 0 || !strstr(out, "big.yaml: ok")) fail_msg("big with a raised limit: exit %d\n%s", rc, out);
 	free(out);
 }

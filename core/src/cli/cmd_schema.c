@@ -513,7 +513,6 @@ static void defs(S *s, ssJsonNode *d)
 static ssJsonNode *requirementsSchema(S *s)
 {
 	ssJson *j = s->j;
-	ssJsonNode *branches = ssJson_Array(j);
 	struct R {
 		const char *name, *doc, *limit, *ldoc;
 		int body, at;
@@ -524,7 +523,18 @@ static ssJsonNode *requirementsSchema(S *s)
 		{"distance", "minimum separation distance at a time", "min_distance", "[m]", 0, 1},
 		{"no_contact", "no contact at all", NULL, NULL, 0, 0},
 	};
-	for (size_t k = 0; k < sizeof rs / sizeof rs[0]; ++k) {
+	enum { NR = sizeof rs / sizeof rs[0] };
+	/* The limit key selects the kind's keys (if/then, as the plugins' `plugin` key does), so
+	 * an editor names the wrong key of that kind ("'body' was unexpected", a second limit key)
+	 * instead of "not valid under any of the given schemas". An item with no limit key is
+	 * the no_contact kind, stated by `kind:` or by its name. */
+	ssJsonNode *item = typed(s, "object", "a pass criterion: a free name and one limit key (min_clearance, "
+	                                      "max_tipoff_rate, max_coning, min_distance), or kind: no_contact");
+	ssJsonNode *nreq = ssJson_Array(j);
+	ssJson_PushString(j, nreq, "name");
+	ssJson_Set(j, item, "required", nreq);
+	ssJsonNode *sel = ssJson_Array(j), *anyLimit = ssJson_Array(j);
+	for (int k = 0; k < NR; ++k) {
 		/* the name is free; the kind comes from the limit key (or `kind:`, or a name that is
 		 * a kind: docs/scenario.md) */
 		const char *req[2] = {"name", rs[k].limit};
@@ -540,7 +550,17 @@ static ssJsonNode *requirementsSchema(S *s)
 		ssJsonNode *c = typed(s, "string", "the requirement's kind (any case)");
 		ssJson_SetString(j, c, "pattern", kindPat);
 		ssJson_Set(j, pp, "kind", c);
-		if (!rs[k].limit) { /* no limit key: the kind must be stated, by `kind:` or the name */
+		if (rs[k].limit) ssJson_Set(j, pp, rs[k].limit, ref(s, "quantity", rs[k].ldoc));
+		if (rs[k].body) ssJson_Set(j, pp, "body", ref(s, "body_name", "body checked (default: every body)"));
+		if (rs[k].at) ssJson_Set(j, pp, "at", ref(s, "quantity", "time of the check [s] (default time.end)"));
+		if (rs[k].limit) {
+			ssJson_Push(j, sel, ifThen(s, rs[k].limit, obj(s), 1, o));
+			ssJsonNode *r = obj(s), *ra = ssJson_Array(j);
+			ssJson_PushString(j, ra, rs[k].limit);
+			ssJson_Set(j, r, "required", ra);
+			ssJson_Push(j, anyLimit, r);
+		} else {
+			/* no limit key: the kind must be stated, by `kind:` or the name */
 			ssJsonNode *any = ssJson_Array(j), *byKind = obj(s), *byName = obj(s), *props = obj(s), *nc = obj(s);
 			ssJsonNode *rk = ssJson_Array(j);
 			ssJson_PushString(j, rk, "kind");
@@ -551,14 +571,15 @@ static ssJsonNode *requirementsSchema(S *s)
 			ssJson_Push(j, any, byKind);
 			ssJson_Push(j, any, byName);
 			ssJson_Set(j, o, "anyOf", any);
+			ssJsonNode *branch = obj(s), *iff = obj(s), *none = obj(s);
+			ssJson_Set(j, none, "anyOf", anyLimit);
+			ssJson_Set(j, iff, "not", none);
+			ssJson_Set(j, branch, "if", iff);
+			ssJson_Set(j, branch, "then", o);
+			ssJson_Push(j, sel, branch);
 		}
-		if (rs[k].limit) ssJson_Set(j, pp, rs[k].limit, ref(s, "quantity", rs[k].ldoc));
-		if (rs[k].body) ssJson_Set(j, pp, "body", ref(s, "body_name", "body checked (default: every body)"));
-		if (rs[k].at) ssJson_Set(j, pp, "at", ref(s, "quantity", "time of the check [s] (default time.end)"));
-		ssJson_Push(j, branches, o);
 	}
-	ssJsonNode *item = obj(s);
-	ssJson_Set(j, item, "oneOf", branches);
+	ssJson_Set(j, item, "allOf", sel);
 	return arrayOf(s, item, -1, -1, "pass criteria of a run");
 }
 

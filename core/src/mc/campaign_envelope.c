@@ -63,6 +63,30 @@ int ssMcEnvelope_Init(Envelope *e, const ssScenario *s)
  * not spin, NaN then) get a count column: how many runs the statistics are over. */
 static int envCounted(const char *name) { return strstr(name, ".coning[") != NULL; }
 
+/* The physically possible range of an envelope quantity, for its mean -+ 3 sd columns (the
+ * paper's statistical bound; a skewed quantity near a bound, such as a tip-off rate near 0,
+ * would otherwise get a negative magnitude): magnitudes >= 0, the angle between the axes in
+ * [0, pi], the coning angle in [0, pi/2] (eq 30: atan2 of two magnitudes), the clearance at
+ * most the largest any run had at that time (runMax). Signed quantities are not bounded. */
+static void envBounds(const char *name, double runMax, double *lo, double *hi)
+{
+	const double pi = 3.14159265358979323846;
+	*lo = -HUGE_VAL;
+	*hi = HUGE_VAL;
+	if (strstr(name, ".coning[")) {
+		*lo = 0;
+		*hi = 0.5 * pi;
+	} else if (strstr(name, "rel.axis_angle[")) {
+		*lo = 0;
+		*hi = pi;
+	} else if (strstr(name, ".tipoff[") || strstr(name, "acceleration[") || strstr(name, "rel.distance[") ||
+	           strstr(name, "rel.speed[")) {
+		*lo = 0;
+	} else if (!strncmp(name, "clearance[", 10)) {
+		*hi = runMax;
+	}
+}
+
 void ssMcEnvelope_Free(Envelope *e)
 {
 	for (int k = 0; k < e->K; ++k) free(e->names[k]);
@@ -133,6 +157,7 @@ int ssMcEnvelope_WriteCsv(const Envelope *e, const ssScenario *s, const char *pa
 		const char *unit = nm + base;
 		fprintf(fp, ",%.*s.mean%s,%.*s.sd%s,%.*s.min%s,%.*s.max%s", base, nm, unit, base, nm,
 		        unit, base, nm, unit, base, nm, unit);
+		fprintf(fp, ",%.*s.mean_minus_3sd%s,%.*s.mean_plus_3sd%s", base, nm, unit, base, nm, unit);
 		if (envCounted(nm)) fprintf(fp, ",%.*s.n[1]", base, nm);
 	}
 	fputc('\n', fp);
@@ -146,11 +171,14 @@ int ssMcEnvelope_WriteCsv(const Envelope *e, const ssScenario *s, const char *pa
 		if (time > s->tEnd) time = s->tEnd;
 		fprintf(fp, "%.17g,%ld", time, n);
 		for (int k = 0; k < e->K; ++k) {
-			if (m[k].n == 0)
-				fprintf(fp, ",,,,");
-			else
-				fprintf(fp, ",%.17g,%.17g,%.17g,%.17g", m[k].mean, ssMoments_Sd(&m[k]),
-				        m[k].min, m[k].max);
+			if (m[k].n == 0) {
+				fprintf(fp, ",,,,,,");
+			} else {
+				double sd = ssMoments_Sd(&m[k]), lo, hi;
+				envBounds(e->names[k], m[k].max, &lo, &hi);
+				fprintf(fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", m[k].mean, sd, m[k].min, m[k].max,
+				        fmin(fmax(m[k].mean - 3 * sd, lo), hi), fmin(fmax(m[k].mean + 3 * sd, lo), hi));
+			}
 			if (envCounted(e->names[k])) fprintf(fp, ",%ld", m[k].n);
 		}
 		fputc('\n', fp);

@@ -1134,6 +1134,31 @@ static void zoomOnLimit(Panel *p, double minDisplay, double limitDisplay)
 	p->y1 = hi + 2 * d;
 }
 
+/* The zoomed panel's time axis: the interval in which column col (times scale) is inside
+ * the zoomed y range (zoomOnLimit's top), with a margin, so the approach to the limit fills
+ * the panel instead of a corner of the whole run (paper_cold: the clearance is near its
+ * limit in the first 0.5 s of 2 s). Returns 1 and the interval when it is under 80 % of
+ * the run, 0 otherwise (the whole run is kept). */
+static int zoomTimeWindow(const ssCsvTable *t, int col, double scale, double minDisplay, double limitDisplay,
+                          double *t0, double *t1)
+{
+	int tc = ssCsv_Find(t, "time[s]");
+	if (tc < 0 || col < 0 || t->rows < 2) return 0;
+	double lo = fmin(minDisplay, limitDisplay), hi = fmax(minDisplay, limitDisplay);
+	double top = hi + 2 * fmax(hi - lo, fmax(0.25 * fabs(limitDisplay), 0.5));
+	double a = HUGE_VAL, b = -HUGE_VAL;
+	for (int r = 0; r < t->rows; ++r) {
+		double v = ssCsv_At(t, r, col) * scale, tt = ssCsv_At(t, r, tc);
+		if (isfinite(v) && isfinite(tt) && v <= top) a = fmin(a, tt), b = fmax(b, tt);
+	}
+	double ts = ssCsv_At(t, 0, tc), te = ssCsv_At(t, t->rows - 1, tc), run = te - ts;
+	if (!(b >= a) || !(run > 0)) return 0;
+	double pad = fmax(0.1 * (b - a), 0.02 * run);
+	*t0 = fmax(ts, a - pad);
+	*t1 = fmin(te, b + pad);
+	return *t1 - *t0 < 0.8 * run && *t1 > *t0;
+}
+
 /* ------------------------------------------------------------------ single run ---- */
 
 static Style sty(int colorIndex, int dt)
@@ -1509,9 +1534,22 @@ static void plotSingle(Ctx *x)
 		/* a second panel zoomed on the limit, where the margin is read */
 		int zoom = isfinite(v) && hasData(&t, "clearance[m]");
 		if (zoom) panelLayout(f, 2, 1, 0);
+		double zlo = 0, zhi = 0, zt0 = 0, zt1 = 0;
+		int ztime = 0;
+		char ztitle[160] = "zoomed on the requirement";
+		if (zoom) {
+			ssCsv_Range(&t, ssCsv_Find(&t, "clearance[m]"), &zlo, &zhi);
+			ztime = zoomTimeWindow(&t, ssCsv_Find(&t, "clearance[m]"), 100, zlo * 100, v * 100, &zt0, &zt1);
+			if (ztime) sfmt(ztitle, sizeof ztitle, "zoomed on the requirement (t = %.3g to %.3g s)", zt0, zt1);
+		}
 		for (int pi = 0; pi <= zoom; ++pi) {
 			Panel *p = &f->p[pi];
-			panelLabels(p, pi ? "zoomed on the requirement" : "whole run", pi || !zoom ? "time (s)" : "", "clearance (cm)");
+			panelLabels(p, pi ? ztitle : "whole run", pi || !zoom ? "time (s)" : "", "clearance (cm)");
+			if (pi == 1 && ztime) {
+				p->xFixed = 1;
+				p->x0 = zt0;
+				p->x1 = zt1;
+			}
 			if (!series(f, p, &t, file, "clearance[m]", &ccl, "clearance", sty(0, 0), 0)) break;
 			char tt[200];
 			if (isfinite(v)) {
@@ -1680,9 +1718,23 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		/* clearance: a second panel zoomed on the limit, where the margin is read */
 		int zoom = isClear && isfinite(v);
 		if (zoom) panelLayout(f, 2, 1, 0);
+		double zt0 = 0, zt1 = 0;
+		int ztime = 0;
+		char ztitle[160] = "zoomed on the requirement";
+		if (zoom) {
+			double lo = 0, hi = 0;
+			ssCsv_Range(t, ssCsv_Find(t, cmin), &lo, &hi);
+			ztime = zoomTimeWindow(t, ssCsv_Find(t, cmin), cv.scale, lo * cv.scale, v * cv.scale, &zt0, &zt1);
+			if (ztime) sfmt(ztitle, sizeof ztitle, "zoomed on the requirement (t = %.3g to %.3g s)", zt0, zt1);
+		}
 		for (int pi = 0; pi <= zoom; ++pi) {
 			Panel *p = &f->p[pi];
-			panelLabels(p, pi ? "zoomed on the requirement" : "whole run", pi || !zoom ? "time (s)" : "", ylab);
+			panelLabels(p, pi ? ztitle : "whole run", pi || !zoom ? "time (s)" : "", ylab);
+			if (pi == 1 && ztime) {
+				p->xFixed = 1;
+				p->x0 = zt0;
+				p->x1 = zt1;
+			}
 			double plo, phi;
 			physicalRange(base, &cv, &plo, &phi);
 			p->floorZero = plo == 0;
@@ -1695,6 +1747,19 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 				band(f, p, t, file, cm, csd, -3, cm, csd, 3, &cv, plo, phi, isClear ? cmax : NULL, tt, "#2171b5", 2, 0);
 			}
 			series(f, p, t, file, cm, &cv, "mean", sty(0, 0), 0);
+			/* the envelope holds the values at its own times (envelope_step, 20 ms for a 2 s
+			 * run): a 0.5 ms bolt pulse falls between them or is caught at one, so a peak
+			 * read off this figure is not the run's maximum; said, with where that is */
+			if (strstr(base, "acceleration") && pi == 0 && t->rows > 1 && tc >= 0) {
+				double step = (ssCsv_At(t, t->rows - 1, tc) - ssCsv_At(t, 0, tc)) / (t->rows - 1);
+				char tt[240];
+				sfmt(tt, sizeof tt, "values every %.3g ms (envelope_step): shorter pulses not resolved;", step * 1e3);
+				clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title \"%s\"", tt);
+				keyEntry(p, tt);
+				sfmt(tt, sizeof tt, "each run's maximum: runs.csv max_%s", strchr(base, '.') ? strchr(base, '.') + 1 : base);
+				clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title \"%s\"", tt);
+				keyEntry(p, tt);
+			}
 			/* the coning statistics count only the runs in which the stage spins */
 			char cn[200];
 			sfmt(cn, sizeof cn, "%s.n[1]", base);
@@ -2088,7 +2153,15 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 		Conv cx = convFor(xu, 0);
 		int inUnit = sampledUnitConv(x->dir, t->names[xc], &cx);
 		sfmt(xl, sizeof xl, "%s (%s)", xn, inUnit || *xu ? cx.label : "SI");
-		sfmt(pt, sizeof pt, "rank correlation (Spearman) %.2f", rho[best[k]]);
+		/* with n runs, |rho| of independent inputs is below 1.96 / sqrt(n - 1) in 95 % of
+		 * campaigns: said, so that the "most influential" of many inputs is not read as an
+		 * influence when it is within that noise */
+		long nOk = 0;
+		for (int r = 0; r < t->rows; ++r)
+			nOk += ssRunStats_RowOk(t, r) && isfinite(ssCsv_At(t, r, xc)) && isfinite(ssCsv_At(t, r, yc));
+		double noise = nOk > 1 ? 1.96 / sqrt((double)(nOk - 1)) : NAN;
+		sfmt(pt, sizeof pt, "rank correlation (Spearman) %.2f%s (noise +-%.2f)", rho[best[k]],
+		     fabs(rho[best[k]]) < noise ? ", within noise" : "", noise);
 		panelLabels(p, pt, xl, k == 0 ? ylab : "");
 		scatterPanel(f, p, t, file, xc, yc, &cx, &cy, limitSI, limitIsMin);
 	}

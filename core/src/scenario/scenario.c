@@ -2630,7 +2630,15 @@ static void parseTop(P *p, ssYNode *root)
 
 double ssScenario_HistoryRows(const ssScenario *s)
 {
-	return s->outputStep > 0 ? floor(s->tEnd / s->outputStep) + 1.0 : 1001.0;
+	double rows = s->outputStep > 0 ? floor(s->tEnd / s->outputStep) + 1.0 : 1001.0;
+	/* the dense output windows and the extra output times add their rows (counted even where
+	 * they fall on a row of the regular grid: at most that many too many) */
+	for (int w = 0; w < s->outputWindowCount; ++w) {
+		const ssOutputWindow *ow = &s->outputWindows[w];
+		double to = fmin(ow->to, s->tEnd);
+		if (ow->step > 0 && to > ow->from) rows += floor((to - ow->from) / ow->step) + 1.0;
+	}
+	return rows + s->outputTimeCount;
 }
 
 /* The value node of key in a YAML mapping (no merge keys), or NULL. */
@@ -2646,8 +2654,12 @@ static ssYNode *rawKey(ssYNode *map, const char *key)
 }
 
 /* time.end 1e12 s or an output step of 1e-15 s wrote history at 40 MB/s until the disk was
- * full: the rows and a lower bound of the bytes (the columns without plugin channels) are
- * estimated here, and a scenario above the limit is refused with the estimate. */
+ * full: the rows (regular grid, output windows, output times) and the bytes are estimated
+ * here, and a scenario above the limit is refused with the estimate. The columns are those
+ * sim.c writes (25 per body, 13 relative, clearance) except the plugin channels, which are
+ * known only once the plugins are created (paper_spring: 31 of its 73 columns), so the
+ * estimate says "plus the plugin channels". 16 bytes a value is on the high side of what
+ * %.17g rows average (paper_spring: 13.7). */
 static void checkHistorySize(P *p, ssYNode *root, const ssLoadOptions *opt)
 {
 	ssScenario *s = p->s;
@@ -2656,8 +2668,8 @@ static void checkHistorySize(P *p, ssYNode *root, const ssLoadOptions *opt)
 	double rows = ssScenario_HistoryRows(s);
 	int geometry = 0;
 	for (int b = 0; b < s->bodyCount; ++b) geometry |= s->bodies[b].partCount > 0;
-	/* time, 15 per body, 10 relative (two bodies or more), clearance */
-	double columns = 1 + 15.0 * s->bodyCount + (s->bodyCount >= 2 ? 10 : 0) + geometry;
+	/* time, 25 per body, 13 relative (two bodies or more), clearance (sim.c buildColumns) */
+	double columns = 1 + 25.0 * s->bodyCount + (s->bodyCount >= 2 ? 13 : 0) + geometry;
 	double bytes = rows * columns * SS_HISTORY_BYTES_PER_VALUE;
 	if (bytes <= limit) return;
 	ssYNode *t = rawKey(root, "time");
@@ -2668,9 +2680,9 @@ static void checkHistorySize(P *p, ssYNode *root, const ssLoadOptions *opt)
 		path = "time.end";
 	}
 	perr(p, at ? at : t, path,
-	     "the history would have %.3g rows (end %g s / output_step %g s), at least %.3g GB (%.0f columns at "
-	     "%.0f bytes): more than the limit of %.3g GB; write a longer output_step or a shorter end, or raise the "
-	     "limit (--max-history-mb)",
+	     "the history would have %.3g rows (end %g s / output_step %g s, with the output windows and times), "
+	     "about %.3g GB (%.0f columns at %.0f bytes, plus the plugin channels): more than the limit of %.3g GB; "
+	     "write a longer output_step or a shorter end, or raise the limit (--max-history-mb)",
 	     rows, s->tEnd, s->outputStep, bytes / 1e9, columns, SS_HISTORY_BYTES_PER_VALUE, limit / 1e9);
 }
 
