@@ -99,14 +99,22 @@ void ssCli_PrintRunSummary(FILE *out, const ssScenario *s, const ssRunOutcome *o
 		fprintf(out, "gap        interface gap %.4f m at the end (min %.4g m at %.3f s), max axis angle %.4g deg\n",
 		        o->finalGap, o->minGap, o->tMinGap, o->maxAxisAngle * deg);
 	for (int b = 0; b < o->bodyCount; ++b) {
-		char tip[32]; /* zero to round-off: below 1e-9 deg/s or deg */
-		fprintf(out, "%-10s max tip-off %s deg/s at %.3f s, ", s->bodies[b].name,
-		        ssFormat_Number(tip, sizeof tip, o->maxTipoff[b] * deg, 1.0), o->tMaxTipoff[b]);
-		if (o->coningSamples[b] > 0)
-			fprintf(out, "max coning %s deg at %.3f s\n", ssFormat_Number(tip, sizeof tip, o->maxConing[b] * deg, 1.0),
-			        o->tMaxConing[b]);
-		else
+		char tip[32], at[48]; /* zero to round-off: below 1e-9 deg/s or deg; then no time (any would do) */
+		ssFormat_Number(tip, sizeof tip, o->maxTipoff[b] * deg, 1.0);
+		if (strcmp(tip, "0")) snprintf(at, sizeof at, " at %.3f s", o->tMaxTipoff[b]);
+		else snprintf(at, sizeof at, " throughout");
+		fprintf(out, "%-10s max tip-off %s deg/s%s, ", s->bodies[b].name, tip, at);
+		if (o->coningSamples[b] > 0) {
+			ssFormat_Number(tip, sizeof tip, o->maxConing[b] * deg, 1.0);
+			if (strcmp(tip, "0")) snprintf(at, sizeof at, " at %.3f s", o->tMaxConing[b]);
+			else snprintf(at, sizeof at, " throughout");
+			fprintf(out, "max coning %s deg%s\n", tip, at);
+		} else {
 			fprintf(out, "coning not applicable (does not spin)\n");
+		}
+		if (isfinite(o->maxLateralAcc[b]))
+			fprintf(out, "%-10s max lateral acceleration %.4g m/s^2 at %.4g s, angular %.4g deg/s^2 at %.4g s\n", "",
+			        o->maxLateralAcc[b], o->tMaxLateralAcc[b], o->maxAngularAcc[b] * deg, o->tMaxAngularAcc[b]);
 	}
 	if (o->hasGeometry)
 		fprintf(out, "clearance  min %.3f cm at %.4f s (%s / %s)\n", o->minClearance * 100, o->tMinClearance, o->minPartA,
