@@ -2160,8 +2160,8 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 		for (int r = 0; r < t->rows; ++r)
 			nOk += ssRunStats_RowOk(t, r) && isfinite(ssCsv_At(t, r, xc)) && isfinite(ssCsv_At(t, r, yc));
 		double noise = nOk > 1 ? 1.96 / sqrt((double)(nOk - 1)) : NAN;
-		sfmt(pt, sizeof pt, "rank correlation (Spearman) %.2f%s (noise +-%.2f)", rho[best[k]],
-		     fabs(rho[best[k]]) < noise ? ", within noise" : "", noise);
+		/* short: three panels share the width (the x label names the input) */
+		sfmt(pt, sizeof pt, "rank corr. %.2f, %snoise +-%.2f", rho[best[k]], fabs(rho[best[k]]) < noise ? "in " : "", noise);
 		panelLabels(p, pt, xl, k == 0 ? ylab : "");
 		scatterPanel(f, p, t, file, xc, yc, &cx, &cy, limitSI, limitIsMin);
 	}
