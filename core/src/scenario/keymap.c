@@ -1,0 +1,351 @@
+/*
+ * Key map and messages: Map (a mapping with merge keys resolved, recording the keys asked for,
+ * so whatever nobody asked for is reported as unknown with the nearest valid key), the
+ * diagnostics of the parse (perr/pwarn with file:line:column and key path), key paths, and
+ * the small string helpers they need (edit distance, list joining).
+ * Part of the scenario parser (see scenario.c for the map of its files).
+ */
+#include "scenario/parse.h"
+
+#include <ctype.h>
+#include <limits.h>
+#include <stdarg.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+/* snprintf that may truncate (paths are for messages; a cut path is still useful) */
+__attribute__((format(printf, 3, 4))) void spf(char *buf, size_t size, const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	vsnprintf(buf, size, fmt, ap);
+	va_end(ap);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* small helpers                                                                        */
+/* ------------------------------------------------------------------------------------ */
+
+void *xcalloc(size_t n, size_t size)
+{
+	void *p = calloc(n ? n : 1, size ? size : 1);
+	if (!p) {
+		fprintf(stderr, "stagesep: out of memory\n");
+		abort();
+	}
+	return p;
+}
+
+char *xstrdup(const char *s)
+{
+	if (!s) return NULL;
+	char *c = strdup(s);
+	if (!c) {
+		fprintf(stderr, "stagesep: out of memory\n");
+		abort();
+	}
+	return c;
+}
+
+uint64_t fnv1a64(const char *s, size_t n)
+{
+	uint64_t h = 0xcbf29ce484222325ull;
+	for (size_t i = 0; i < n; ++i) {
+		h ^= (unsigned char)s[i];
+		h *= 0x100000001b3ull;
+	}
+	return h;
+}
+
+/* Length of path without a trailing "[digits]" copy suffix. */
+size_t pathStem(const char *path)
+{
+	size_t n = strlen(path);
+	if (n > 2 && path[n - 1] == ']') {
+		size_t i = n - 1;
+		while (i > 0 && isdigit((unsigned char)path[i - 1])) --i;
+		if (i > 0 && i < n - 1 && path[i - 1] == '[') return i - 1;
+	}
+	return n;
+}
+
+static int levenshtein(const char *a, const char *b)
+{
+	size_t la = strlen(a), lb = strlen(b);
+	if (la > 64 || lb > 64) return 1000;
+	int prev[65], cur[65];
+	for (size_t j = 0; j <= lb; ++j) prev[j] = (int)j;
+	for (size_t i = 1; i <= la; ++i) {
+		cur[0] = (int)i;
+		for (size_t j = 1; j <= lb; ++j) {
+			int cost = tolower((unsigned char)a[i - 1]) == tolower((unsigned char)b[j - 1]) ? 0 : 1;
+			int v = prev[j - 1] + cost;
+			if (prev[j] + 1 < v) v = prev[j] + 1;
+			if (cur[j - 1] + 1 < v) v = cur[j - 1] + 1;
+			cur[j] = v;
+		}
+		memcpy(prev, cur, sizeof(int) * (lb + 1));
+	}
+	return prev[lb];
+}
+
+/* The closest candidate within a typo's distance, or NULL. */
+const char *nearest(const char *word, const char *const *cands, int n)
+{
+	const char *best = NULL;
+	int bestD = INT_MAX;
+	size_t lw = strlen(word);
+	for (int i = 0; i < n; ++i) {
+		if (!cands[i]) continue;
+		int d = levenshtein(word, cands[i]);
+		if (d < bestD) {
+			bestD = d;
+			best = cands[i];
+		}
+	}
+	int limit = (int)(lw / 3);
+	if (limit < 2) limit = 2;
+	if (!best || bestD > limit || (size_t)bestD >= lw) return NULL;
+	return best;
+}
+
+void joinList(char *buf, size_t size, const char *const *items, int n)
+{
+	size_t used = 0;
+	buf[0] = '\0';
+	for (int i = 0; i < n && used + 4 < size; ++i) {
+		int w = snprintf(buf + used, size - used, "%s%s", i ? ", " : "", items[i]);
+		if (w < 0) break;
+		used += (size_t)w;
+	}
+	if (used >= size) buf[size - 1] = '\0';
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* parse context and messages                                                           */
+/* ------------------------------------------------------------------------------------ */
+
+
+static void report(P *p, ssDiagLevel level, const ssYNode *n, const char *path, const char *fmt,
+                   va_list ap)
+{
+	char buf[1024];
+	vsnprintf(buf, sizeof buf, fmt, ap);
+	ssDiag_Add(p->diag, level, p->file, n ? n->line : 0, n ? n->column : 0,
+	           (path && *path) ? path : NULL, "%s", buf);
+}
+
+__attribute__((format(printf, 4, 5))) void perr(P *p, const ssYNode *n, const char *path,
+                                                        const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	report(p, SS_DIAG_ERROR, n, path, fmt, ap);
+	va_end(ap);
+}
+
+__attribute__((format(printf, 4, 5))) void pwarn(P *p, const ssYNode *n, const char *path,
+                                                         const char *fmt, ...)
+{
+	va_list ap;
+	va_start(ap, fmt);
+	report(p, SS_DIAG_WARNING, n, path, fmt, ap);
+	va_end(ap);
+}
+
+ssSourceLoc locOf(const ssYNode *n)
+{
+	ssSourceLoc l = {n ? n->line : 0, n ? n->column : 0};
+	return l;
+}
+
+const char *kindName(const ssYNode *n)
+{
+	n = ssYaml_Deref((ssYNode *)n);
+	if (!n || ssYaml_IsNull(n)) return "nothing";
+	switch (n->kind) {
+	case SS_Y_SEQ: return "a list";
+	case SS_Y_MAP: return "a mapping";
+	default: return "a scalar";
+	}
+}
+
+void joinPath(char *out, const char *base, const char *key)
+{
+	if (base && *base)
+		spf(out, PATH_LEN, "%s.%s", base, key);
+	else
+		spf(out, PATH_LEN, "%s", key);
+}
+
+void indexPath(char *out, const char *base, int i)
+{
+	spf(out, PATH_LEN, "%s[%d]", base, i);
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Map: a mapping with merge keys resolved, recording the keys asked for                */
+/* ------------------------------------------------------------------------------------ */
+
+
+static size_t mapSlot(const Map *m, const char *key, uint64_t h)
+{
+	size_t i = (size_t)h & (m->slotCap - 1);
+	while (m->slots[i]) {
+		const MapEntry *e = &m->e[m->slots[i] - 1];
+		if (e->hash == h && strcmp(e->key, key) == 0) break;
+		i = (i + 1) & (m->slotCap - 1);
+	}
+	return i;
+}
+
+static void mapReindex(Map *m)
+{
+	size_t cap = m->slotCap ? m->slotCap : 64;
+	while (cap < 2 * (size_t)m->n + 2) cap *= 2;
+	free(m->slots);
+	m->slots = calloc(cap, sizeof *m->slots);
+	if (!m->slots) {
+		fprintf(stderr, "stagesep: out of memory\n");
+		abort();
+	}
+	m->slotCap = cap;
+	for (int i = 0; i < m->n; ++i) m->slots[mapSlot(m, m->e[i].key, m->e[i].hash)] = i + 1;
+}
+
+MapEntry *mapFindEntry(Map *m, const char *key)
+{
+	if (m->slots) {
+		int i = m->slots[mapSlot(m, key, fnv1a64(key, strlen(key)))];
+		return i ? &m->e[i - 1] : NULL;
+	}
+	for (int i = 0; i < m->n; ++i)
+		if (strcmp(m->e[i].key, key) == 0) return &m->e[i];
+	return NULL;
+}
+
+static void mapAdd(Map *m, const char *key, ssYNode *k, ssYNode *v, int merged)
+{
+	if (m->n == m->cap) {
+		int cap = m->cap ? 2 * m->cap : 8;
+		MapEntry *e = realloc(m->e, (size_t)cap * sizeof *e);
+		if (!e) {
+			fprintf(stderr, "stagesep: out of memory\n");
+			abort();
+		}
+		m->e = e;
+		m->cap = cap;
+	}
+	uint64_t h = fnv1a64(key, strlen(key));
+	m->e[m->n++] = (MapEntry){key, k, v, 0, merged, h};
+	if (m->slots && 2 * (size_t)m->n + 2 <= m->slotCap)
+		m->slots[mapSlot(m, key, h)] = m->n;
+	else if (m->n > MAP_LINEAR_KEYS)
+		mapReindex(m);
+}
+
+static void mapCollect(P *p, Map *m, ssYNode *node, int merged, int depth)
+{
+	if (depth > 8) return;
+	/* explicit keys first, so they override merged ones */
+	for (int i = 0; i < node->count; ++i) {
+		ssYNode *k = ssYaml_Deref(node->items[2 * i]);
+		ssYNode *v = node->items[2 * i + 1];
+		if (!k || k->kind != SS_Y_SCALAR) {
+			if (!merged) perr(p, node->items[2 * i], m->path, "a key must be a plain name, not %s", kindName(k));
+			continue;
+		}
+		if (k->plain && strcmp(k->text, "<<") == 0) continue;
+		MapEntry *old = mapFindEntry(m, k->text);
+		if (old) {
+			if (!merged && !old->merged) {
+				char kp[PATH_LEN];
+				joinPath(kp, m->path, k->text);
+				perr(p, k, kp, "duplicate key '%s' (first at line %d)", k->text, old->k->line);
+			}
+			continue;
+		}
+		mapAdd(m, k->text, k, v, merged);
+	}
+	for (int i = 0; i < node->count; ++i) {
+		ssYNode *k = ssYaml_Deref(node->items[2 * i]);
+		if (!k || k->kind != SS_Y_SCALAR || !k->plain || strcmp(k->text, "<<") != 0) continue;
+		ssYNode *v = ssYaml_Deref(node->items[2 * i + 1]);
+		if (v && v->kind == SS_Y_MAP) {
+			mapCollect(p, m, v, 1, depth + 1);
+		} else if (v && v->kind == SS_Y_SEQ) {
+			for (int j = 0; j < v->count; ++j) {
+				ssYNode *x = ssYaml_Deref(v->items[j]);
+				if (x && x->kind == SS_Y_MAP)
+					mapCollect(p, m, x, 1, depth + 1);
+				else
+					perr(p, v->items[j], m->path, "a merge key '<<' takes mappings, not %s", kindName(x));
+			}
+		} else {
+			perr(p, node->items[2 * i + 1], m->path, "a merge key '<<' takes a mapping, not %s", kindName(v));
+		}
+	}
+}
+
+/* Opens node (alias-resolved) as a mapping; reports when it is not one. what: "a body". */
+int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what)
+{
+	memset(m, 0, sizeof *m);
+	spf(m->path, sizeof m->path, "%s", path ? path : "");
+	m->node = ssYaml_Deref(node);
+	if (!m->node || m->node->kind != SS_Y_MAP) {
+		perr(p, node, path, "expected %s (a mapping of keys), got %s", what, kindName(node));
+		m->node = NULL;
+		return -1;
+	}
+	mapCollect(p, m, m->node, 0, 0);
+	m->ok = 1;
+	return 0;
+}
+
+void mapAsk(Map *m, const char *key)
+{
+	for (int i = 0; i < m->nasked; ++i)
+		if (strcmp(m->asked[i], key) == 0) return;
+	if (m->nasked < MAX_ASKED) m->asked[m->nasked++] = key;
+}
+
+/* The value of key (aliases resolved) or NULL; marks the key valid and used. */
+static ssYNode *mapGet(Map *m, const char *key)
+{
+	mapAsk(m, key);
+	MapEntry *e = mapFindEntry(m, key);
+	if (!e) return NULL;
+	e->used = 1;
+	return ssYaml_Deref(e->v);
+}
+
+/* Like mapGet, but a null value counts as absent. */
+ssYNode *mapGetValue(Map *m, const char *key)
+{
+	ssYNode *v = mapGet(m, key);
+	return ssYaml_IsNull(v) ? NULL : v;
+}
+
+/* Reports every key nobody asked for, with the nearest valid one; frees the map. */
+void mapClose(P *p, Map *m, const char *context)
+{
+	for (int i = 0; i < m->n; ++i) {
+		if (m->e[i].used || m->e[i].merged) continue;
+		char kp[PATH_LEN];
+		joinPath(kp, m->path, m->e[i].key);
+		const char *near = nearest(m->e[i].key, m->asked, m->nasked);
+		char list[600];
+		joinList(list, sizeof list, m->asked, m->nasked);
+		if (near)
+			perr(p, m->e[i].k, kp, "unknown key '%s'%s%s; did you mean '%s'?", m->e[i].key,
+			     context ? " " : "", context ? context : "", near);
+		else
+			perr(p, m->e[i].k, kp, "unknown key '%s'%s%s; valid keys: %s", m->e[i].key,
+			     context ? " " : "", context ? context : "", list);
+	}
+	free(m->e);
+	free(m->slots);
+	memset(m, 0, sizeof *m);
+}

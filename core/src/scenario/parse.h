@@ -1,0 +1,141 @@
+/*
+ * Private to the scenario parser (the .c files of core/src/scenario/): the parse context, the key map, the
+ * dispersion record being read, and the functions the parser's files share. Nothing outside
+ * scenario/ includes this; the parser's interface is scenario/scenario.h.
+ */
+#ifndef SS_SCENARIO_PARSE_H
+#define SS_SCENARIO_PARSE_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "scenario/scenario.h"
+#include "scenario/ytree.h"
+#include "util/strset.h"
+
+#define PATH_LEN 320
+#define SS_PI 3.14159265358979323846
+#define MAX_ASKED 128
+#define SS_TABLE_MAX_BYTES (64u << 20) /* a CSV table file: 64 MiB (millions of rows) */
+
+typedef struct P {
+	const char *file;
+	ssDiag *diag;
+	ssScenario *s;
+	ssRegistry *reg;
+	int dispCap;
+	int anyGeometry;
+	ssStrSet instanceNames; /* explicit + assigned, for uniqueness */
+	ssStrSet nextSuffix;    /* plugin name -> the next default-name suffix to try */
+	const ssYNode *top;     /* the top-level mapping: where a missing top-level key is reported */
+	int strictUnits;        /* a bare number for a dimensional value is an error, not a warning */
+	ssYNode atolNode;       /* integrator.atol as the plugin sees it when given per state */
+	char atolText[40];
+} P;
+
+typedef struct MapEntry {
+	const char *key;
+	ssYNode *k, *v;
+	int used;
+	int merged;
+	uint64_t hash;
+} MapEntry;
+
+/* Keys are found through a hash index once a mapping has more than a few of them: the
+ * duplicate-key check of a 200 000-key mapping took 115 s pairwise. */
+#define MAP_LINEAR_KEYS 16
+
+typedef struct Map {
+	ssYNode *node;
+	int n, cap;
+	MapEntry *e;
+	int *slots;      /* open addressing: entry index + 1, 0 empty; NULL while n <= MAP_LINEAR_KEYS */
+	size_t slotCap;  /* a power of two, at least 2 n */
+	const char *asked[MAX_ASKED];
+	int nasked;
+	char path[PATH_LEN];
+	int ok;
+} Map;
+
+typedef struct Disp {
+	int present;
+	ssDistKind kind;
+	double sd, halfWidth, lo, hi; /* lo/hi NAN when not given */
+	double sigma;                 /* sigma level of tol (1 for uniform and fixed) */
+	int shared;
+	const char *group;
+	double rho;
+	ssSourceLoc loc;
+	ssYNode *node;
+	char unit[32];    /* as written with the nominal (displayUnit) */
+	double unitScale;
+} Disp;
+
+typedef enum DispRule {
+	DISP_NO = 0,          /* not a dispersible value here */
+	DISP_YES = 1,
+	DISP_NO_FLAG = 2,     /* the plugin flags the parameter NO_DISPERSION */
+	DISP_NOT_REAL = 3,    /* INT/BOOL/...: only real numbers disperse */
+} DispRule;
+
+/* keymap.c */
+__attribute__((format(printf, 3, 4))) void spf(char *buf, size_t size, const char *fmt, ...);
+void *xcalloc(size_t n, size_t size);
+char *xstrdup(const char *s);
+uint64_t fnv1a64(const char *s, size_t n);
+size_t pathStem(const char *path);
+const char *nearest(const char *word, const char *const *cands, int n);
+void joinList(char *buf, size_t size, const char *const *items, int n);
+__attribute__((format(printf, 4, 5))) void perr(P *p, const ssYNode *n, const char *path,
+                                                        const char *fmt, ...);
+__attribute__((format(printf, 4, 5))) void pwarn(P *p, const ssYNode *n, const char *path,
+                                                         const char *fmt, ...);
+ssSourceLoc locOf(const ssYNode *n);
+const char *kindName(const ssYNode *n);
+void joinPath(char *out, const char *base, const char *key);
+void indexPath(char *out, const char *base, int i);
+MapEntry *mapFindEntry(Map *m, const char *key);
+int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what);
+void mapAsk(Map *m, const char *key);
+ssYNode *mapGetValue(Map *m, const char *key);
+void mapClose(P *p, Map *m, const char *context);
+
+/* values.c */
+int isScalar(const ssYNode *v);
+int getString(P *p, ssYNode *v, const char *path, const char **out);
+int isIdentifier(const char *s);
+int getBool(P *p, ssYNode *v, const char *path, int *out);
+int isDispersionMap(ssYNode *v);
+int getNumber(P *p, ssYNode *v, const char *path, const char *unit, double *out);
+int getNumberAs(P *p, ssYNode *v, const char *path, const char *unit, double *out, int checkBare);
+/* A bare non-zero number where the SI unit is dimensional (values.c). */
+int isBareNumber(ssYNode *v, const char *unit, double x);
+void formatBounds(char *buf, size_t size, double lo, double hi, int loExclusive, const char *unit);
+int checkBounds(P *p, ssYNode *v, const char *path, const char *name, double x, double lo,
+                       double hi, int loExclusive, const char *unit);
+
+/* dispersion.c */
+int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispRule rule,
+                     const char *noDispWhy, double *nominal, Disp *d);
+void addDispersion(P *p, const Disp *d, double *target, double nominal, const char *recPath,
+                          int copy, double minV, double maxV, const char *errPath, const char *unit);
+
+/* bodies.c */
+extern const char *const kXYZ[3];
+char *resolveFile(const char *dir, const char *name);
+void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index);
+
+/* tables.c */
+int parseTable(P *p, ssYNode *v, const char *path, const char *unit, ssTable *t, double **store);
+
+/* pluginuse.c */
+int bodyIndex(P *p, ssYNode *v, const char *path, const char *name);
+int nameTaken(P *p, const char *name);
+void takeName(P *p, const char *name);
+void parseModel(P *p, ssYNode *node, const char *listName, int index, ssPluginKind kind, ssPluginUse *u);
+void parseIntegrator(P *p, ssYNode *v);
+
+/* sections.c */
+void parseTop(P *p, ssYNode *root);
+
+#endif
