@@ -6,76 +6,15 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/csvfields.h"
 #include "util/fsutil.h"
 
-/* Splits one line in place at commas; a field may be double-quoted ("a,b" or "a""b"). */
+/* Fields of a result table: comma-separated, a field may be double-quoted ("a,b" or "a""b").
+ * Counting (fields NULL) and splitting are the same scan, so they always agree (the fuzzer
+ * once found a line where a separate count and the split differed, leaving a field NULL). */
 static int splitLine(char *line, char **fields, int maxFields)
 {
-	int n = 0;
-	char *p = line;
-	for (;;) {
-		char *start = p;
-		if (*p == '"') {
-			char *o = p;
-			++p;
-			while (*p) {
-				if (*p == '"' && p[1] == '"') {
-					*o++ = '"';
-					p += 2;
-				} else if (*p == '"') {
-					++p;
-					break;
-				} else {
-					*o++ = *p++;
-				}
-			}
-			while (*p && *p != ',') ++p;
-			char sep = *p;
-			*o = 0;
-			if (n < maxFields) fields[n] = start;
-			++n;
-			if (!sep) break;
-			++p;
-			continue;
-		}
-		while (*p && *p != ',') ++p;
-		char sep = *p;
-		*p = 0;
-		if (n < maxFields) fields[n] = start;
-		++n;
-		if (!sep) break;
-		++p;
-	}
-	return n;
-}
-
-/* Number of fields of a line, without changing it: the same scan as splitLine (a quote
- * only opens a field at its start), so the two always agree (the fuzzer found a line where
- * a toggling count and splitLine differed, leaving a field NULL). */
-static int countFields(const char *line)
-{
-	int n = 0;
-	const char *p = line;
-	for (;;) {
-		if (*p == '"') {
-			++p;
-			while (*p) {
-				if (*p == '"' && p[1] == '"') {
-					p += 2;
-				} else if (*p == '"') {
-					++p;
-					break;
-				} else {
-					++p;
-				}
-			}
-		}
-		while (*p && *p != ',') ++p;
-		++n;
-		if (!*p) break;
-		++p;
-	}
-	return n;
+	return ssCsv_SplitFields(line, ",", SS_CSV_QUOTED, fields, maxFields);
 }
 
 static char *trim(char *s)
@@ -120,7 +59,7 @@ int ssCsv_Read(const char *path, ssCsvTable *t, char *why, size_t whySize)
 		free(buf);
 		return -1;
 	}
-	int nf = countFields(line);
+	int nf = splitLine(line, NULL, 0);
 	char **fields = calloc((size_t)nf + 1, sizeof *fields);
 	t->names = calloc((size_t)nf, sizeof *t->names);
 	if (!fields || !t->names) goto nomem;
@@ -139,7 +78,7 @@ int ssCsv_Read(const char *path, ssCsvTable *t, char *why, size_t whySize)
 		++lineNo;
 		char *l = trim(line);
 		if (!*l) continue;
-		int n = countFields(l);
+		int n = splitLine(l, NULL, 0);
 		if (n == nf) splitLine(l, fields, nf);
 		if (n != nf) {
 			snprintf(why, whySize, "%s:%d: %d cells, the header has %d", path, lineNo, n, nf);

@@ -10,6 +10,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/csvfields.h"
 #include "util/fsutil.h"
 #include "util/units.h"
 
@@ -73,15 +74,16 @@ static int loadCsvTable(P *p, ssYNode *v, const char *path, const char *file, co
 		while (isspace((unsigned char)*q)) ++q;
 		if (!*q || *q == '#') continue;
 		const char *seps = strchr(q, ',') ? "," : " \t;";
-		/* split */
+		/* split (a table has at most 32 columns: the rest of a longer line is not read) */
 		char *cells[32];
-		int nc = 0;
-		char *s2 = NULL;
-		for (char *c = strtok_r(q, seps, &s2); c && nc < 32; c = strtok_r(NULL, seps, &s2)) {
+		int nc = ssCsv_SplitFields(q, seps, SS_CSV_MERGE_SEPARATORS, cells, 32);
+		if (nc > 32) nc = 32;
+		for (int i = 0; i < nc; ++i) {
+			char *c = cells[i];
 			while (isspace((unsigned char)*c)) ++c;
 			size_t cl = strlen(c);
 			while (cl && isspace((unsigned char)c[cl - 1])) c[--cl] = '\0';
-			cells[nc++] = c;
+			cells[i] = c;
 		}
 		double first;
 		const char *rest;
