@@ -3,8 +3,11 @@
 #include "mc/mc.h"
 
 #include <math.h>
+#include <string.h>
 
 #include <Random123/philox.h>
+
+#include "util/hash.h"
 
 void ssMc_Philox(uint64_t seed, uint64_t id, uint64_t a, uint64_t b, uint64_t c, uint64_t d,
                  uint64_t out[4])
@@ -22,15 +25,7 @@ double ssMc_U01(uint64_t word)
 	return ((double)(word >> 12) + 0.5) * 0x1p-52;
 }
 
-uint64_t ssMc_Hash(const char *text)
-{
-	uint64_t h = 0xcbf29ce484222325ull;
-	for (const unsigned char *p = (const unsigned char *)text; *p; ++p) {
-		h ^= *p;
-		h *= 0x100000001b3ull;
-	}
-	return h;
-}
+uint64_t ssMc_Hash(const char *text) { return ssHash_Fnv1a64(SS_FNV1A64_BASIS, text, strlen(text)); }
 
 /* Wichura, M. J. (1988). Algorithm AS 241: The percentage points of the normal
  * distribution. Applied Statistics 37, 477-484 (PPND16). */

@@ -6,6 +6,8 @@
 #include <math.h>
 #include <string.h>
 
+#include "util/hash.h"
+
 /* A uniform in (0, 1) for run `index` of stream (id, copy); Latin hypercube puts run i in
  * stratum perm(i) of `runs` equal strata and draws its position inside the stratum. */
 static double streamUniform(uint64_t seed, uint64_t id, uint64_t copy, uint64_t purpose,
@@ -24,16 +26,6 @@ static double streamUniform(uint64_t seed, uint64_t id, uint64_t copy, uint64_t 
 	return u;
 }
 
-static uint64_t groupId(const char *group)
-{
-	/* "group:" keeps a group's identity apart from a parameter path of the same text */
-	uint64_t h = ssMc_Hash("group:");
-	for (const unsigned char *p = (const unsigned char *)group; *p; ++p) {
-		h ^= *p;
-		h *= 0x100000001b3ull;
-	}
-	return h;
-}
 
 static double drawOne(const ssDispersion *d, uint64_t seed, long index, long runs,
                       ssSampling sampling)
@@ -46,7 +38,7 @@ static double drawOne(const ssDispersion *d, uint64_t seed, long index, long run
 		/* one common factor per group and run: x = rho z_group + sqrt(1 - rho^2) z_own,
 		 * a standard normal score whose correlation with the factor is rho; the uniform
 		 * and truncated kinds map it through Phi (a Gaussian copula) */
-		double ug = streamUniform(seed, groupId(d->group), 0, SS_MC_PURPOSE_GROUP, index, runs,
+		double ug = streamUniform(seed, ssStreamId_Group(d->group), 0, SS_MC_PURPOSE_GROUP, index, runs,
 		                          sampling);
 		double rho = d->rho;
 		if (rho > 1.0) rho = 1.0;

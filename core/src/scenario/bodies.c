@@ -150,7 +150,7 @@ char *resolveFile(const char *dir, const char *name)
 {
 	if (name[0] == '/' || !dir) return xstrdup(name);
 	char *j = ssPathJoin(dir, name);
-	if (!j) abort();
+	if (!j) outOfMemory();
 	return j;
 }
 
@@ -170,7 +170,7 @@ static void parsePart(P *p, ssYNode *node, const char *path, int index, ssGeomPa
 		for (int i = 0; i < 9; ++i)
 			if (strcasecmp(shape, kShapes[i]) == 0) si = i;
 		if (si < 0) {
-			const char *near = nearest(shape, kShapes, 9);
+			const char *near = ssSpelling_Nearest(shape, kShapes, 9);
 			if (near)
 				perr(p, v, kp, "unknown shape '%s'; did you mean '%s'?", shape, near);
 			else

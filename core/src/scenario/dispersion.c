@@ -123,7 +123,7 @@ int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispRule rul
 					found = 1;
 				}
 			if (!found) {
-				const char *near = nearest(t, names, 4);
+				const char *near = ssSpelling_Nearest(t, names, 4);
 				if (near)
 					perr(p, x, kp, "unknown distribution '%s'; did you mean '%s'? (normal, uniform, truncnormal, fixed)", t, near);
 				else
@@ -246,7 +246,7 @@ void addDispersion(P *p, const Disp *d, double *target, double nominal, const ch
 	if (s->dispersionCount == p->dispCap) {
 		int cap = p->dispCap ? 2 * p->dispCap : 16;
 		ssDispersion *a = realloc(s->dispersions, (size_t)cap * sizeof *a);
-		if (!a) abort();
+		if (!a) outOfMemory();
 		s->dispersions = a;
 		p->dispCap = cap;
 	}
@@ -262,7 +262,7 @@ void addDispersion(P *p, const Disp *d, double *target, double nominal, const ch
 	r->minValue = minV;
 	r->maxValue = maxV;
 	r->path = xstrdup(recPath);
-	r->streamId = fnv1a64(recPath, pathStem(recPath));
+	r->streamId = ssStreamId_Parameter(recPath);
 	r->copy = d->shared ? 0 : copy;
 	r->group = xstrdup(d->group);
 	r->rho = d->rho;

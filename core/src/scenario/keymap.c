@@ -2,13 +2,13 @@
  * Key map and messages: Map (a mapping with merge keys resolved, recording the keys asked for,
  * so whatever nobody asked for is reported as unknown with the nearest valid key), the
  * diagnostics of the parse (perr/pwarn with file:line:column and key path), key paths, and
- * the small string helpers they need (edit distance, list joining).
+ * the small string helpers they need (allocation, list joining; the nearest name is
+ * util/spelling.c).
  * Part of the scenario parser (see scenario.c for the map of its files).
  */
 #include "scenario/parse.h"
 
-#include <ctype.h>
-#include <limits.h>
+#include <setjmp.h>
 #include <stdarg.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -27,13 +27,22 @@ __attribute__((format(printf, 3, 4))) void spf(char *buf, size_t size, const cha
 /* small helpers                                                                        */
 /* ------------------------------------------------------------------------------------ */
 
+/* Where an allocation failure of the parse running on this thread jumps to (set by
+ * ssLoadScenarioText around the parse): the parser's code can then use what it allocates
+ * without a check at every call, and a failure still comes out as an error, never a crash. */
+static _Thread_local jmp_buf *gOutOfMemory;
+
+void setOutOfMemoryTarget(jmp_buf *target) { gOutOfMemory = target; }
+
+void outOfMemory(void)
+{
+	if (gOutOfMemory) longjmp(*gOutOfMemory, 1);
+}
+
 void *xcalloc(size_t n, size_t size)
 {
 	void *p = calloc(n ? n : 1, size ? size : 1);
-	if (!p) {
-		fprintf(stderr, "stagesep: out of memory\n");
-		abort();
-	}
+	if (!p) outOfMemory();
 	return p;
 }
 
@@ -41,73 +50,8 @@ char *xstrdup(const char *s)
 {
 	if (!s) return NULL;
 	char *c = strdup(s);
-	if (!c) {
-		fprintf(stderr, "stagesep: out of memory\n");
-		abort();
-	}
+	if (!c) outOfMemory();
 	return c;
-}
-
-uint64_t fnv1a64(const char *s, size_t n)
-{
-	uint64_t h = 0xcbf29ce484222325ull;
-	for (size_t i = 0; i < n; ++i) {
-		h ^= (unsigned char)s[i];
-		h *= 0x100000001b3ull;
-	}
-	return h;
-}
-
-/* Length of path without a trailing "[digits]" copy suffix. */
-size_t pathStem(const char *path)
-{
-	size_t n = strlen(path);
-	if (n > 2 && path[n - 1] == ']') {
-		size_t i = n - 1;
-		while (i > 0 && isdigit((unsigned char)path[i - 1])) --i;
-		if (i > 0 && i < n - 1 && path[i - 1] == '[') return i - 1;
-	}
-	return n;
-}
-
-static int levenshtein(const char *a, const char *b)
-{
-	size_t la = strlen(a), lb = strlen(b);
-	if (la > 64 || lb > 64) return 1000;
-	int prev[65], cur[65];
-	for (size_t j = 0; j <= lb; ++j) prev[j] = (int)j;
-	for (size_t i = 1; i <= la; ++i) {
-		cur[0] = (int)i;
-		for (size_t j = 1; j <= lb; ++j) {
-			int cost = tolower((unsigned char)a[i - 1]) == tolower((unsigned char)b[j - 1]) ? 0 : 1;
-			int v = prev[j - 1] + cost;
-			if (prev[j] + 1 < v) v = prev[j] + 1;
-			if (cur[j - 1] + 1 < v) v = cur[j - 1] + 1;
-			cur[j] = v;
-		}
-		memcpy(prev, cur, sizeof(int) * (lb + 1));
-	}
-	return prev[lb];
-}
-
-/* The closest candidate within a typo's distance, or NULL. */
-const char *nearest(const char *word, const char *const *cands, int n)
-{
-	const char *best = NULL;
-	int bestD = INT_MAX;
-	size_t lw = strlen(word);
-	for (int i = 0; i < n; ++i) {
-		if (!cands[i]) continue;
-		int d = levenshtein(word, cands[i]);
-		if (d < bestD) {
-			bestD = d;
-			best = cands[i];
-		}
-	}
-	int limit = (int)(lw / 3);
-	if (limit < 2) limit = 2;
-	if (!best || bestD > limit || (size_t)bestD >= lw) return NULL;
-	return best;
 }
 
 void joinList(char *buf, size_t size, const char *const *items, int n)
@@ -205,11 +149,7 @@ static void mapReindex(Map *m)
 	size_t cap = m->slotCap ? m->slotCap : 64;
 	while (cap < 2 * (size_t)m->n + 2) cap *= 2;
 	free(m->slots);
-	m->slots = calloc(cap, sizeof *m->slots);
-	if (!m->slots) {
-		fprintf(stderr, "stagesep: out of memory\n");
-		abort();
-	}
+	m->slots = xcalloc(cap, sizeof *m->slots);
 	m->slotCap = cap;
 	for (int i = 0; i < m->n; ++i) m->slots[mapSlot(m, m->e[i].key, m->e[i].hash)] = i + 1;
 }
@@ -217,7 +157,7 @@ static void mapReindex(Map *m)
 MapEntry *mapFindEntry(Map *m, const char *key)
 {
 	if (m->slots) {
-		int i = m->slots[mapSlot(m, key, fnv1a64(key, strlen(key)))];
+		int i = m->slots[mapSlot(m, key, ssHash_Fnv1a64(SS_FNV1A64_BASIS, key, strlen(key)))];
 		return i ? &m->e[i - 1] : NULL;
 	}
 	for (int i = 0; i < m->n; ++i)
@@ -230,14 +170,11 @@ static void mapAdd(Map *m, const char *key, ssYNode *k, ssYNode *v, int merged)
 	if (m->n == m->cap) {
 		int cap = m->cap ? 2 * m->cap : 8;
 		MapEntry *e = realloc(m->e, (size_t)cap * sizeof *e);
-		if (!e) {
-			fprintf(stderr, "stagesep: out of memory\n");
-			abort();
-		}
+		if (!e) outOfMemory();
 		m->e = e;
 		m->cap = cap;
 	}
-	uint64_t h = fnv1a64(key, strlen(key));
+	uint64_t h = ssHash_Fnv1a64(SS_FNV1A64_BASIS, key, strlen(key));
 	m->e[m->n++] = (MapEntry){key, k, v, 0, merged, h};
 	if (m->slots && 2 * (size_t)m->n + 2 <= m->slotCap)
 		m->slots[mapSlot(m, key, h)] = m->n;
@@ -335,7 +272,7 @@ void mapClose(P *p, Map *m, const char *context)
 		if (m->e[i].used || m->e[i].merged) continue;
 		char kp[PATH_LEN];
 		joinPath(kp, m->path, m->e[i].key);
-		const char *near = nearest(m->e[i].key, m->asked, m->nasked);
+		const char *near = ssSpelling_Nearest(m->e[i].key, m->asked, m->nasked);
 		char list[600];
 		joinList(list, sizeof list, m->asked, m->nasked);
 		if (near)

@@ -6,11 +6,14 @@
 #ifndef SS_SCENARIO_PARSE_H
 #define SS_SCENARIO_PARSE_H
 
+#include <setjmp.h>
 #include <stddef.h>
 #include <stdint.h>
 
 #include "scenario/scenario.h"
 #include "scenario/ytree.h"
+#include "util/hash.h"
+#include "util/spelling.h"
 #include "util/strset.h"
 
 #define PATH_LEN 320
@@ -79,12 +82,15 @@ typedef enum DispRule {
 } DispRule;
 
 /* keymap.c */
+/** Where an allocation failure of the parse on this thread jumps to (NULL: none). */
+void setOutOfMemoryTarget(jmp_buf *target);
+/** Jumps to the parse's out-of-memory target: the allocation that failed is not returned.
+ *  Called only inside a parse (there always is a target). */
+void outOfMemory(void);
 __attribute__((format(printf, 3, 4))) void spf(char *buf, size_t size, const char *fmt, ...);
+/** calloc and strdup whose failure jumps to the out-of-memory target (never NULL). */
 void *xcalloc(size_t n, size_t size);
 char *xstrdup(const char *s);
-uint64_t fnv1a64(const char *s, size_t n);
-size_t pathStem(const char *path);
-const char *nearest(const char *word, const char *const *cands, int n);
 void joinList(char *buf, size_t size, const char *const *items, int n);
 __attribute__((format(printf, 4, 5))) void perr(P *p, const ssYNode *n, const char *path,
                                                         const char *fmt, ...);

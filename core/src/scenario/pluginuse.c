@@ -47,7 +47,7 @@ static void unknownPlugin(P *p, ssYNode *v, const char *path, const char *name, 
 	qsort(names, (size_t)n, sizeof names[0], cmpStr);
 	char list[800];
 	joinList(list, sizeof list, names, n);
-	const char *near = nearest(name, names, n);
+	const char *near = ssSpelling_Nearest(name, names, n);
 	if (near)
 		perr(p, v, path, "unknown %s plugin '%s'; did you mean '%s'? available: %s", kindLabel(kind), name, near, list);
 	else if (n)
@@ -104,7 +104,7 @@ int bodyIndex(P *p, ssYNode *v, const char *path, const char *name)
 	for (int k = 0; k < n; ++k) names[k] = p->s->bodies[k].name;
 	char list[600];
 	joinList(list, sizeof list, names, n);
-	const char *near = nearest(name, names, n);
+	const char *near = ssSpelling_Nearest(name, names, n);
 	if (near)
 		perr(p, v, path, "unknown body '%s'; did you mean '%s'? (bodies: %s)", name, near, list);
 	else
@@ -423,10 +423,7 @@ int nameTaken(P *p, const char *name) { return ssStrSet_Contains(&p->instanceNam
 
 void takeName(P *p, const char *name)
 {
-	if (ssStrSet_Add(&p->instanceNames, name) < 0) {
-		fprintf(stderr, "stagesep: out of memory\n");
-		abort();
-	}
+	if (ssStrSet_Add(&p->instanceNames, name) < 0) outOfMemory();
 }
 
 void parseModel(P *p, ssYNode *node, const char *listName, int index, ssPluginKind kind, ssPluginUse *u)
@@ -458,7 +455,7 @@ void parseModel(P *p, ssYNode *node, const char *listName, int index, ssPluginKi
 		/* the suffix search resumes where the last use of this plugin stopped, so that n
 		 * unnamed uses of one plugin cost n lookups, not n^2 */
 		long *next = ssStrSet_Value(&p->nextSuffix, pname);
-		if (!next) abort();
+		if (!next) outOfMemory();
 		if (*next < 2) *next = 2;
 		while (nameTaken(p, cand)) spf(cand, sizeof cand, "%s_%ld", pname, (*next)++);
 		takeName(p, cand);

@@ -18,6 +18,7 @@
 
 #include <errno.h>
 #include <math.h>
+#include <setjmp.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -77,18 +78,22 @@ static int cmpDiagRef(const void *a, const void *b)
 static void mergeSorted(ssDiag *dst, ssDiag *src)
 {
 	int n = src->count;
-	DiagRef *order = xcalloc((size_t)n, sizeof *order);
-	for (int i = 0; i < n; ++i) order[i] = (DiagRef){&src->items[i], i};
-	qsort(order, (size_t)n, sizeof *order, cmpDiagRef);
+	/* after the parse (no out-of-memory target): without the memory to sort, file order */
+	DiagRef *order = calloc((size_t)(n ? n : 1), sizeof *order);
+	for (int i = 0; i < n; ++i) {
+		if (order) order[i] = (DiagRef){&src->items[i], i};
+	}
+	if (order) qsort(order, (size_t)n, sizeof *order, cmpDiagRef);
 	int shown = n < MAX_REPORTED_PROBLEMS ? n : MAX_REPORTED_PROBLEMS, errorsShown = 0;
 	for (int i = 0; i < shown; ++i) {
-		const ssDiagItem *it = order[i].item;
+		const ssDiagItem *it = order ? order[i].item : &src->items[i];
 		ssDiag_Add(dst, it->level, it->file, it->line, it->column, it->path, "%s",
 		           it->message ? it->message : "(message lost: out of memory)");
 		errorsShown += it->level == SS_DIAG_ERROR;
 	}
 	if (n > shown)
-		ssDiag_Add(dst, src->errors > errorsShown ? SS_DIAG_ERROR : SS_DIAG_WARNING, order[shown].item->file, 0, 0, NULL,
+		ssDiag_Add(dst, src->errors > errorsShown ? SS_DIAG_ERROR : SS_DIAG_WARNING,
+		           order ? order[shown].item->file : src->items[shown].file, 0, 0, NULL,
 		           "%d more problems not shown (the first %d are above)", n - shown, shown);
 	/* errors whose message could not be stored still count */
 	int errorsGiven = errorsShown + (n > shown && src->errors > errorsShown);
@@ -161,14 +166,44 @@ ssLoadOptions ssDefaultLoadOptions(void)
 	return o;
 }
 
+/* The parse proper, with the out-of-memory target set: 0, or -1 when an allocation failed
+ * (what was parsed until then hangs from p->s, for ssScenario_Destroy). setjmp lives here,
+ * and everything the parse changes is reached through pointers, so nothing the caller
+ * reads afterwards is a local variable changed between setjmp and longjmp. */
+static int parseGuarded(P *p, const char *text, size_t size, const char *path, const ssLoadOptions *opt,
+                        ssYDoc *doc, int *docOpen)
+{
+	jmp_buf oom;
+	if (setjmp(oom)) {
+		setOutOfMemoryTarget(NULL);
+		return -1;
+	}
+	setOutOfMemoryTarget(&oom);
+	ssScenario *s = p->s;
+	s->path = xstrdup(path);
+	s->dir = absDir(path);
+	if (ssYaml_Parse(text, size, isJsonPath(path), path, p->diag, doc) == 0) {
+		*docOpen = 1;
+		if (!doc->root)
+			perr(p, NULL, NULL, "the scenario file is empty");
+		else
+			parseTop(p, doc->root);
+		if (doc->root && !ssDiag_HasErrors(p->diag)) checkHistorySize(p, doc->root, opt);
+	}
+	setOutOfMemoryTarget(NULL);
+	return 0;
+}
+
 ssScenario *ssLoadScenarioText(const char *text, size_t size, const char *path, ssRegistry *reg,
                                const ssLoadOptions *opt, ssDiag *diag)
 {
+	ssScenario *s = calloc(1, sizeof *s);
+	if (!s) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory while reading the scenario");
+		return NULL;
+	}
 	ssDiag local;
 	ssDiag_Init(&local);
-	ssScenario *s = xcalloc(1, sizeof *s);
-	s->path = xstrdup(path);
-	s->dir = absDir(path);
 	s->registry = reg;
 	s->relB = 1;
 	P p = {.file = path,
@@ -179,14 +214,12 @@ ssScenario *ssLoadScenarioText(const char *text, size_t size, const char *path, 
 	ssSha256_Hex(text, size, s->hash);
 
 	ssYDoc doc;
-	if (ssYaml_Parse(text, size, isJsonPath(path), path, &local, &doc) == 0) {
-		if (!doc.root)
-			perr(&p, NULL, NULL, "the scenario file is empty");
-		else
-			parseTop(&p, doc.root);
-		if (doc.root && !ssDiag_HasErrors(&local)) checkHistorySize(&p, doc.root, opt);
-		ssYaml_Free(&doc);
-	}
+	memset(&doc, 0, sizeof doc);
+	int docOpen = 0;
+	if (parseGuarded(&p, text, size, path, opt, &doc, &docOpen) != 0)
+		ssDiag_Add(&local, SS_DIAG_ERROR, path, 0, 0, NULL,
+		           "out of memory while reading the scenario (it needs more memory than this process may use)");
+	if (docOpen) ssYaml_Free(&doc);
 	ssStrSet_Free(&p.instanceNames);
 	ssStrSet_Free(&p.nextSuffix);
 
@@ -247,9 +280,10 @@ static void freeUse(ssPluginUse *u)
 void ssScenario_Destroy(ssScenario *s)
 {
 	if (!s) return;
-	for (int b = 0; b < s->bodyCount; ++b) {
+	/* a parse cut short by an allocation failure may have set a count before its array */
+	for (int b = 0; s->bodies && b < s->bodyCount; ++b) {
 		ssBodyDef *bd = &s->bodies[b];
-		for (int i = 0; i < bd->partCount; ++i) {
+		for (int i = 0; bd->parts && i < bd->partCount; ++i) {
 			free(bd->parts[i].name);
 			free(bd->parts[i].points);
 			free(bd->parts[i].file);

@@ -222,11 +222,11 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 		if (k == -2) {
 			k = -1;
 		} else if (k < 0 && kindText) {
-			const char *near = nearest(kindText, kinds, 5);
+			const char *near = ssSpelling_Nearest(kindText, kinds, 5);
 			perr(p, kv, kkp, "unknown requirement kind '%s'%s%s%s (clearance, tipoff, coning, distance, no_contact)",
 			     kindText, near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
 		} else if (k < 0) {
-			const char *near = nearest(name, kinds, 5);
+			const char *near = ssSpelling_Nearest(name, kinds, 5);
 			if (near)
 				perr(p, v, kp, "requirement '%s' has no limit key and is not a kind; did you mean '%s'?", name, near);
 			else
@@ -356,7 +356,7 @@ static void parseContact(P *p, ssYNode *v)
 			for (int i = 0; i < 4; ++i)
 				if (strcasecmp(t, modes[i]) == 0) k = i;
 			if (k < 0) {
-				const char *near = nearest(t, modes, 4);
+				const char *near = ssSpelling_Nearest(t, modes, 4);
 				perr(p, x, "contact.mode", "unknown contact mode '%s'%s%s%s (none, stop, record, force)", t,
 				     near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
 			} else {

@@ -144,7 +144,7 @@ static int loadCsvTable(P *p, ssYNode *v, const char *path, const char *file, co
 			cap = cap ? 2 * cap : 64 * cols;
 			while (cap < (rows + 1) * cols) cap *= 2;
 			double *nd = realloc(data, (size_t)cap * sizeof *nd);
-			if (!nd) abort();
+			if (!nd) outOfMemory();
 			data = nd;
 		}
 		for (int c = 0; c < cols; ++c) {
