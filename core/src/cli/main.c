@@ -5,6 +5,16 @@
 #include "cli/cliutil.h"
 #include "cli/commands.h"
 #include "mc/mc.h"
+#include "sim/sim.h"
+
+/* The plugins' messages during a run: the tool prints them (the library never does). */
+static void printRunLog(void *context, ssLogLevel level, const char *instanceName, const char *message)
+{
+	(void)context;
+	static const char *const names[] = {"debug", "info", "warning", "error"};
+	fprintf(stderr, "%s: %s: %s\n", instanceName ? instanceName : "plugin",
+	        names[level >= 0 && level <= 3 ? level : 1], message);
+}
 
 
 typedef struct Command {
@@ -46,6 +56,8 @@ static int runCommand(int argc, char **argv);
  * campaigns (mc/mc.h, Distribution) and never print or write results. */
 int main(int argc, char **argv)
 {
+	/* every rank: the other ranks run campaign runs too, whose plugins log as before */
+	ssSetDefaultRunLog(printRunLog, NULL);
 	int rank = ssMc_DistributedInit(&argc, &argv);
 	if (rank < 0) {
 		fprintf(stderr, "stagesep: MPI_Init failed (started by mpirun/srun?)\n");

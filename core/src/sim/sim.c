@@ -130,6 +130,14 @@ typedef struct Sim {
 
 static long defaultMaxSteps; /* 0: the scenario's, else SS_DEFAULT_MAX_STEPS */
 static ssRunProgress *defaultProgress;
+static ssRunLogFn defaultLog;
+static void *defaultLogContext;
+
+void ssSetDefaultRunLog(ssRunLogFn log, void *context)
+{
+	defaultLog = log;
+	defaultLogContext = context;
+}
 
 void ssSetDefaultRunLimits(long maxSteps, ssRunProgress *progress)
 {
@@ -144,6 +152,8 @@ ssRunOptions ssDefaultRunOptions(void)
 	o.recordChannels = 1;
 	o.maxSteps = defaultMaxSteps;
 	o.progress = defaultProgress;
+	o.log = defaultLog;
+	o.logContext = defaultLogContext;
 	return o;
 }
 
@@ -159,9 +169,7 @@ static void hostLog(void *context, ssLogLevel level, const char *instanceName, c
 		return;
 	}
 	if (sim->opt->quiet && level < SS_LOG_ERROR) return;
-	static const char *names[] = {"debug", "info", "warning", "error"};
-	fprintf(stderr, "%s: %s: %s\n", instanceName ? instanceName : "plugin",
-	        names[level >= 0 && level <= 3 ? level : 1], message);
+	if (sim->opt->log) sim->opt->log(sim->opt->logContext, level, instanceName, message);
 }
 
 static int hostLookupReal(void *context, const char *instanceName, const char *paramName, int copy,

@@ -118,18 +118,28 @@ typedef struct ssRunProgress {
  *  steps), low enough that a run whose step size collapsed stops in minutes, not never. */
 #define SS_DEFAULT_MAX_STEPS 10000000L
 
+/** Where the messages plugins log during a run go (host->log) when they are not turned into
+ *  located diagnostics (validate): the library itself never prints. instanceName may be NULL. */
+typedef void (*ssRunLogFn)(void *context, ssLogLevel level, const char *instanceName, const char *message);
+
 typedef struct ssRunOptions {
 	int recordChannels;  /**< evaluate plugin channels at output times (default 1) */
 	double outputStep;   /**< s; <= 0: the scenario's */
-	int quiet;
+	int quiet;           /**< only errors reach log */
+	ssRunLogFn log;      /**< NULL: plugin messages are dropped */
+	void *logContext;
 	long maxSteps;       /**< accepted steps before the run fails as hopeless; 0: the
 	                          scenario's time.max_steps, else SS_DEFAULT_MAX_STEPS; < 0: none */
 	ssRunProgress *progress; /**< NULL, or written after every step */
 } ssRunOptions;
 
 /** Defaults: channels recorded, the step limit (0, see maxSteps) and progress target set
- *  by ssSetDefaultRunLimits. */
+ *  by ssSetDefaultRunLimits, the log set by ssSetDefaultRunLog. */
 ssRunOptions ssDefaultRunOptions(void);
+/** Sets, for this process, the log that ssDefaultRunOptions hands out (NULL: none, the
+ *  default): the tool sets a printer to stderr once, and every run it starts, in-process or
+ *  in a worker, logs there. */
+void ssSetDefaultRunLog(ssRunLogFn log, void *context);
 /** Sets, for this process, the step limit (as ssRunOptions.maxSteps) and the
  *  progress target that ssDefaultRunOptions hands out: the supervised `run` sets them in its
  *  child, so every path to ssSimulate (plain run, Monte Carlo replay) reports progress. */
