@@ -16,28 +16,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "sstest.h"
+
 #define WORK SS_BUILD_DIR "/tests/abi/faults_work"
-
-static int failures;
-
-static void check(int ok, const char *what, const char *output)
-{
-	printf("%s %s\n", ok ? "ok  " : "FAIL", what);
-	if (!ok) {
-		printf("---- output:\n%s----\n", output ? output : "");
-		failures++;
-	}
-}
-
-static int sh(const char *cmd, char *out, size_t outSize)
-{
-	FILE *p = popen(cmd, "r");
-	if (!p) return -1;
-	size_t n = fread(out, 1, outSize - 1, p);
-	out[n] = 0;
-	int st = pclose(p);
-	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
 static void writeScenario(const char *path, const char *plugin, const char *extra)
 {
@@ -107,25 +88,25 @@ static void fault(const char *plugin, const char *cause, const char *options)
 	snprintf(cmd, sizeof cmd, "mkdir -p '%s' && echo stale > '%s/history.csv'", dir, dir);
 	if (system(cmd) != 0) exit(1);
 	snprintf(cmd, sizeof cmd, "timeout 60 '%s' run '%s' -o '%s' --quiet %s 2>&1", SS_TOOL, sc, dir, options);
-	int st = sh(cmd, out, sizeof out);
+	int st = sst_sh(cmd, out, sizeof out);
 	printf("%s: exit %d: %s", plugin, st, out);
 	snprintf(what, sizeof what, "%s: exit status 3", plugin);
-	check(st == 3, what, out);
+	sst_check(st == 3, what, out);
 	snprintf(what, sizeof what, "%s: the message names the plugin, the instance and '%s'", plugin, cause);
 	char needle[256];
 	snprintf(needle, sizeof needle, "plugin '%s' (instance 'culprit'", plugin);
-	check(strstr(out, needle) && strstr(out, cause), what, out);
+	sst_check(strstr(out, needle) && strstr(out, cause), what, out);
 	double t = timeReached(out);
 	snprintf(what, sizeof what, "%s: the simulated time reached (%g s) is in (0, 0.05] s", plugin, t);
-	check(t > 0 && t <= 0.05, what, out);
+	sst_check(t > 0 && t <= 0.05, what, out);
 	snprintf(what, sizeof what, "%s: no temporary file left, no stale history.csv", plugin);
 	char hist[600];
 	snprintf(hist, sizeof hist, "%s/history.csv", dir);
-	check(noTemporaries(dir) && access(hist, F_OK) != 0, what, out);
+	sst_check(noTemporaries(dir) && access(hist, F_OK) != 0, what, out);
 	char sum[600];
 	snprintf(sum, sizeof sum, "%s/summary.json", dir);
 	snprintf(what, sizeof what, "%s: summary.json says the run failed", plugin);
-	check(fileContains(sum, "\"status\": \"failed\"") || fileContains(sum, "\"status\":\"failed\""), what, out);
+	sst_check(fileContains(sum, "\"status\": \"failed\"") || fileContains(sum, "\"status\":\"failed\""), what, out);
 }
 
 int main(void)
@@ -140,52 +121,52 @@ int main(void)
 	/* a non-finite force: the instance, the quantity and the onset (at = 0.05 s, bisected) */
 	writeScenario(WORK "/nan.yaml", "faultnan", NULL);
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet 2>&1", SS_TOOL, WORK "/nan.yaml", WORK "/nan.run");
-	int st = sh(cmd, out, sizeof out);
+	int st = sst_sh(cmd, out, sizeof out);
 	printf("faultnan: exit %d: %s", st, out);
-	check(st == 3 && strstr(out, "plugin instance 'culprit' (plugin faultnan) returned a non-finite force on body "
+	sst_check(st == 3 && strstr(out, "plugin instance 'culprit' (plugin faultnan) returned a non-finite force on body "
 	                             "'upper' (x component = nan, body frame) at t = 0.05 s"),
 	      "a non-finite force names the instance, the quantity and its onset time", out);
-	check(strstr(out, "integrator step failed") == NULL, "... instead of 'integrator step failed'", out);
+	sst_check(strstr(out, "integrator step failed") == NULL, "... instead of 'integrator step failed'", out);
 
 	/* the step limit: the spring-only scenario takes more than 5 steps to its end (0.2 s) */
 	writeScenario(WORK "/steps.yaml", NULL, NULL);
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet --max-steps 5 2>&1", SS_TOOL, WORK "/steps.yaml",
 	         WORK "/steps.run");
-	st = sh(cmd, out, sizeof out);
+	st = sst_sh(cmd, out, sizeof out);
 	printf("steps: exit %d: %s", st, out);
-	check(st == 3 && strstr(out, "stopped after 5 integrator steps") && strstr(out, "stiff model") &&
+	sst_check(st == 3 && strstr(out, "stopped after 5 integrator steps") && strstr(out, "stiff model") &&
 	          strstr(out, "step-size underflow"),
 	      "the step limit stops a run and names the likely causes", out);
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet 2>&1", SS_TOOL, WORK "/steps.yaml", WORK "/steps.run");
-	st = sh(cmd, out, sizeof out);
-	check(st == 0, "the same run with the default limit succeeds", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0, "the same run with the default limit succeeds", out);
 	/* the scenario's own limit, time.max_steps; the command line's overrides it */
 	if (system("sed -i 's/output_step: 0.01 s}/output_step: 0.01 s, max_steps: 7}/' '" WORK "/steps.yaml'") != 0) return 1;
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet 2>&1", SS_TOOL, WORK "/steps.yaml", WORK "/steps.run");
-	st = sh(cmd, out, sizeof out);
-	check(st == 3 && strstr(out, "stopped after 7 integrator steps"), "time.max_steps limits the run", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 3 && strstr(out, "stopped after 7 integrator steps"), "time.max_steps limits the run", out);
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet --max-steps 0 2>&1", SS_TOOL, WORK "/steps.yaml",
 	         WORK "/steps.run");
-	st = sh(cmd, out, sizeof out);
-	check(st == 0, "--max-steps 0 lifts it", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0, "--max-steps 0 lifts it", out);
 
 	/* the lock: a second run on a folder a running one holds is refused with its pid */
 	writeScenario(WORK "/hold.yaml", "faultloop", NULL);
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet --timeout 60 > '%s' 2>&1 & echo $!", SS_TOOL,
 	         WORK "/hold.yaml", WORK "/hold.run", WORK "/hold.log");
-	sh(cmd, out, sizeof out);
+	sst_sh(cmd, out, sizeof out);
 	long holder = strtol(out, NULL, 10);
 	sleep(1);
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet 2>&1", SS_TOOL, WORK "/nan.yaml", WORK "/hold.run");
-	st = sh(cmd, out, sizeof out);
+	st = sst_sh(cmd, out, sizeof out);
 	char needle[128];
 	snprintf(needle, sizeof needle, "in use by another stagesep (pid %ld holds", holder);
 	printf("second writer: exit %d: %s", st, out);
-	check(st == 2 && strstr(out, needle), "a second run on a held folder is refused with the holder's pid", out);
+	sst_check(st == 2 && strstr(out, needle), "a second run on a held folder is refused with the holder's pid", out);
 	snprintf(cmd, sizeof cmd, "'%s' mc '%s' -n 2 --overwrite --quiet -o '%s' 2>&1", SS_TOOL, WORK "/nan.yaml",
 	         WORK "/hold.run");
-	st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, needle), "... and so is a campaign with --overwrite", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, needle), "... and so is a campaign with --overwrite", out);
 	/* SIGTERM to the holder: forwarded to its run's process, which dies; the holder cleans up */
 	snprintf(cmd, sizeof cmd, "kill -TERM %ld; while kill -0 %ld 2>/dev/null; do sleep 0.1; done", holder, holder);
 	if (system(cmd) != 0) return 1;
@@ -193,12 +174,12 @@ int main(void)
 	size_t got = log ? fread(out, 1, sizeof out - 1, log) : 0;
 	out[got] = 0;
 	if (log) fclose(log);
-	check(strstr(out, "the run was interrupted (signal 15") != NULL && noTemporaries(WORK "/hold.run"),
+	sst_check(strstr(out, "the run was interrupted (signal 15") != NULL && noTemporaries(WORK "/hold.run"),
 	      "a terminated run says so and leaves no temporary file", out);
 	snprintf(cmd, sizeof cmd, "'%s' run '%s' -o '%s' --quiet 2>&1", SS_TOOL, WORK "/nan.yaml", WORK "/hold.run");
-	st = sh(cmd, out, sizeof out);
-	check(st == 3 && strstr(out, "in use") == NULL, "once the holder has ended the folder is free", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 3 && strstr(out, "in use") == NULL, "once the holder has ended the folder is free", out);
 
-	if (!failures) system("rm -rf '" WORK "'");
-	return failures ? 1 : 0;
+	if (!sst_failures) system("rm -rf '" WORK "'");
+	return sst_failures ? 1 : 0;
 }

@@ -15,29 +15,9 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "sstest.h"
+
 #define WORK SS_BUILD_DIR "/tests/abi/loader_work"
-
-static int failures;
-
-static void check(int ok, const char *what, const char *output)
-{
-	printf("%s %s\n", ok ? "ok  " : "FAIL", what);
-	if (!ok) {
-		printf("---- output:\n%s----\n", output ? output : "");
-		failures++;
-	}
-}
-
-/* Runs a shell command, output (stdout and stderr) into out; returns the exit status. */
-static int sh(const char *cmd, char *out, size_t outSize)
-{
-	FILE *p = popen(cmd, "r");
-	if (!p) return -1;
-	size_t n = fread(out, 1, outSize - 1, p);
-	out[n] = 0;
-	int st = pclose(p);
-	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
 
 static int exists(const char *path)
 {
@@ -69,9 +49,9 @@ int main(void)
 	fclose(fp);
 	/* a misspelt plugin makes the loader suggest names: from file names, opening nothing */
 	snprintf(cmd, sizeof cmd, "SS_FAULT_MARKER='%s' '%s' validate '%s' 2>&1", marker, SS_TOOL, sc);
-	int st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, "did you mean 'spring'?"), "validate suggests 'spring' for 'sprng'", out);
-	check(!exists(marker), "validate (with a suggestion) opened no plugin the scenario does not name", out);
+	int st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, "did you mean 'spring'?"), "validate suggests 'spring' for 'sprng'", out);
+	sst_check(!exists(marker), "validate (with a suggestion) opened no plugin the scenario does not name", out);
 	/* the same scenario without the misspelt one: validate and run */
 	fp = fopen(sc, "w");
 	if (!fp) return 1;
@@ -87,21 +67,21 @@ int main(void)
 	        SS_FAULT_DIR);
 	fclose(fp);
 	snprintf(cmd, sizeof cmd, "SS_FAULT_MARKER='%s' '%s' validate '%s' 2>&1", marker, SS_TOOL, sc);
-	st = sh(cmd, out, sizeof out);
-	check(st == 0, "validate of the spring-only scenario passes", out);
-	check(!exists(marker), "validate opened no plugin the scenario does not name", out);
-	check(strstr(out, "note: this scenario loads code from " SS_FAULT_DIR " (plugin_paths)") != NULL,
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0, "validate of the spring-only scenario passes", out);
+	sst_check(!exists(marker), "validate opened no plugin the scenario does not name", out);
+	sst_check(strstr(out, "note: this scenario loads code from " SS_FAULT_DIR " (plugin_paths)") != NULL,
 	      "validate reports the scenario's plugin folder", out);
 	snprintf(cmd, sizeof cmd, "SS_FAULT_MARKER='%s' '%s' run '%s' -o '%s/spring_only.run' --quiet 2>&1", marker,
 	         SS_TOOL, sc, WORK);
-	st = sh(cmd, out, sizeof out);
-	check(st == 0, "run of the spring-only scenario passes", out);
-	check(!exists(marker), "run opened no plugin the scenario does not name", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0, "run of the spring-only scenario passes", out);
+	sst_check(!exists(marker), "run opened no plugin the scenario does not name", out);
 	/* the listing scans every file (documented): the marker's code runs, so the check above can fail */
 	snprintf(cmd, sizeof cmd, "SS_FAULT_MARKER='%s' STAGESEP_PLUGIN_PATH='%s' '%s' plugins 2>&1", marker,
 	         SS_FAULT_DIR, SS_TOOL);
-	st = sh(cmd, out, sizeof out);
-	check(st == 0 && exists(marker), "the plugins listing opens every file (the marker works)", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0 && exists(marker), "the plugins listing opens every file (the marker works)", out);
 
 	/* 2. a relative STAGESEP_PLUGIN_PATH entry: ignored with a warning, its plugins not found */
 	remove(marker);
@@ -119,14 +99,14 @@ int main(void)
 	fclose(fp);
 	snprintf(cmd, sizeof cmd, "cd '%s' && SS_FAULT_MARKER='%s' STAGESEP_PLUGIN_PATH=faults '%s' validate '%s' 2>&1",
 	         dir, marker, SS_TOOL, WORK "/relative.yaml");
-	st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, "STAGESEP_PLUGIN_PATH entry 'faults' is not an absolute folder: ignored"),
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, "STAGESEP_PLUGIN_PATH entry 'faults' is not an absolute folder: ignored"),
 	      "a relative STAGESEP_PLUGIN_PATH entry is ignored with a warning", out);
-	check(!exists(marker), "nothing was loaded from the relative entry", out);
+	sst_check(!exists(marker), "nothing was loaded from the relative entry", out);
 	snprintf(cmd, sizeof cmd, "SS_FAULT_MARKER='%s' STAGESEP_PLUGIN_PATH='%s' '%s' validate '%s' 2>&1", marker,
 	         SS_FAULT_DIR, SS_TOOL, WORK "/relative.yaml");
-	st = sh(cmd, out, sizeof out);
-	check(st == 0 && exists(marker), "the same folder given absolute is used", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0 && exists(marker), "the same folder given absolute is used", out);
 
 	/* 3. world-writable folder, then world-writable file, then both fixed */
 	const char *open_dir = WORK "/open";
@@ -146,21 +126,21 @@ int main(void)
 	        open_dir);
 	fclose(fp);
 	snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, WORK "/open.yaml");
-	st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, "plugin folder is writable by every user (mode 0777): refused") &&
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, "plugin folder is writable by every user (mode 0777): refused") &&
 	          strstr(out, "chmod o-w"),
 	      "a world-writable plugin folder is refused with the fix", out);
 	snprintf(cmd, sizeof cmd, "chmod 0755 '%s' && chmod 0666 '%s/faultnan.so'", open_dir, open_dir);
 	if (system(cmd) != 0) return 1;
 	snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, WORK "/open.yaml");
-	st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, "plugin file is writable by every user (mode 0666): refused"),
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, "plugin file is writable by every user (mode 0666): refused"),
 	      "a world-writable plugin file is refused", out);
 	snprintf(cmd, sizeof cmd, "chmod 0644 '%s/faultnan.so'", open_dir);
 	if (system(cmd) != 0) return 1;
 	snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, WORK "/open.yaml");
-	st = sh(cmd, out, sizeof out);
-	check(st == 0, "the same folder and file, not writable by others, are used", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0, "the same folder and file, not writable by others, are used", out);
 
 	/* 4. a folder above the plugin folder writable by every user (no sticky bit) */
 	snprintf(cmd, sizeof cmd, "mkdir -p '%s/wide/plugins' && cp '%s/faultnan.so' '%s/wide/plugins/' && chmod 0777 '%s/wide'",
@@ -179,15 +159,15 @@ int main(void)
 	        WORK);
 	fclose(fp);
 	snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, WORK "/wide.yaml");
-	st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, "which every user can write (mode 0777, no sticky bit): refused"),
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, "which every user can write (mode 0777, no sticky bit): refused"),
 	      "a plugin folder inside a world-writable folder is refused", out);
 	snprintf(cmd, sizeof cmd, "chmod 1777 '%s/wide'", WORK);
 	if (system(cmd) != 0) return 1;
 	snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, WORK "/wide.yaml");
-	st = sh(cmd, out, sizeof out);
-	check(st == 0, "... but not inside a sticky one (as /tmp)", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0, "... but not inside a sticky one (as /tmp)", out);
 
-	if (!failures) system("rm -rf '" WORK "'");
-	return failures ? 1 : 0;
+	if (!sst_failures) system("rm -rf '" WORK "'");
+	return sst_failures ? 1 : 0;
 }

@@ -21,29 +21,7 @@
 #include <time.h>
 #include <unistd.h>
 
-static int failures;
-
-static int sh(const char *cmd, char *out, size_t outSize)
-{
-	FILE *p = popen(cmd, "r");
-	if (!p) return -1;
-	size_t n = out ? fread(out, 1, outSize - 1, p) : 0;
-	if (out) out[n] = 0;
-	char sink[4096];
-	while (fread(sink, 1, sizeof sink, p) > 0) {
-	}
-	int st = pclose(p);
-	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-}
-
-static void check(int ok, const char *what, const char *detail)
-{
-	printf("%s %s\n", ok ? "ok  " : "FAIL", what);
-	if (!ok) {
-		failures++;
-		if (detail) printf("---- output:\n%s\n----\n", detail);
-	}
-}
+#include "sstest.h"
 
 static char *slurp(const char *path, size_t *size)
 {
@@ -128,34 +106,34 @@ int main(void)
 
 	/* did you mean */
 	snprintf(cmd, sizeof cmd, "'%s' rn 2>&1", SS_TOOL);
-	int st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, "unknown command 'rn'; did you mean 'run'?"), "stagesep rn suggests run", out);
+	int st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, "unknown command 'rn'; did you mean 'run'?"), "stagesep rn suggests run", out);
 	snprintf(cmd, sizeof cmd, "'%s' plugins --describe sprng 2>&1", SS_TOOL);
-	st = sh(cmd, out, sizeof out);
-	check(st == 2 && strstr(out, "no plugin named 'sprng'; did you mean 'spring'?"), "plugins --describe sprng suggests spring",
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 2 && strstr(out, "no plugin named 'sprng'; did you mean 'spring'?"), "plugins --describe sprng suggests spring",
 	      out);
 	snprintf(cmd, sizeof cmd, "'%s' plugins --describe 2>&1", SS_TOOL);
-	st = sh(cmd, out, sizeof out);
-	check(st == 0 && strstr(out, "needs a plugin name") && strstr(out, "spring ") && strstr(out, "dopri5 "),
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0 && strstr(out, "needs a plugin name") && strstr(out, "spring ") && strstr(out, "dopri5 "),
 	      "plugins --describe without a name lists the plugins", out);
 	snprintf(cmd, sizeof cmd, "'%s' plugins --describe SPRING 2>&1", SS_TOOL);
-	st = sh(cmd, out, sizeof out);
-	check(st == 0 && strstr(out, "spring ") && strstr(out, "stiffness"), "plugins --describe SPRING (any case)", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0 && strstr(out, "spring ") && strstr(out, "stiffness"), "plugins --describe SPRING (any case)", out);
 
 	/* bare numbers: warning with location, path and unit; dimensionless and zeros silent */
 	char scen[600];
 	snprintf(scen, sizeof scen, "%s/bare.yaml", dir);
 	writeFile(scen, kBare);
 	snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, scen);
-	st = sh(cmd, out, sizeof out);
+	st = sst_sh(cmd, out, sizeof out);
 	char want[800];
 	snprintf(want, sizeof want, "%s:16:13: warning: mechanisms[0](spring).stroke: the number 0.05 has no unit: read as 0.05 m (SI)",
 	         scen);
-	check(st == 0 && strstr(out, want), "validate warns for the bare stroke at file:line:col with the unit m", out);
+	sst_check(st == 0 && strstr(out, want), "validate warns for the bare stroke at file:line:col with the unit m", out);
 	int warnings = 0;
 	for (const char *q = out; (q = strstr(q, "warning:")) != NULL; ++q) warnings++;
-	check(warnings == 1, "exactly one warning (count, zeros, values with units: none)", out);
-	check(strstr(out, "bare.yaml: ok") != NULL, "the file is still ok (upper-case NONE and LHS accepted)", out);
+	sst_check(warnings == 1, "exactly one warning (count, zeros, values with units: none)", out);
+	sst_check(strstr(out, "bare.yaml: ok") != NULL, "the file is still ok (upper-case NONE and LHS accepted)", out);
 
 	/* a dispersion with a bare nominal and a bare tol: one warning naming both, not two */
 	{
@@ -188,10 +166,10 @@ int main(void)
 	const char *strictCmds[3] = {"validate --strict-units", "run --strict-units -o run_out", "mc --strict-units -o mc_out"};
 	for (int i = 0; i < 3; ++i) {
 		snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s '%s' 2>&1", dir, SS_TOOL, strictCmds[i], scen);
-		st = sh(cmd, out, sizeof out);
+		st = sst_sh(cmd, out, sizeof out);
 		char what[128];
 		snprintf(what, sizeof what, "%s: a bare dimensional number is an error (exit 2)", strictCmds[i]);
-		check(st == 2 && strstr(out, ":16:13: error: mechanisms[0](spring).stroke: the number 0.05 has no unit"), what, out);
+		sst_check(st == 2 && strstr(out, ":16:13: error: mechanisms[0](spring).stroke: the number 0.05 has no unit"), what, out);
 	}
 
 	/* the shipped examples carry their units */
@@ -199,26 +177,26 @@ int main(void)
 	if (glob(SS_SOURCE_DIR "/examples/*.yaml", 0, NULL, &g) == 0) {
 		for (size_t i = 0; i < g.gl_pathc; ++i) {
 			snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, g.gl_pathv[i]);
-			st = sh(cmd, out, sizeof out);
+			st = sst_sh(cmd, out, sizeof out);
 			char what[700];
 			snprintf(what, sizeof what, "%s validates without warnings", g.gl_pathv[i]);
-			check(st == 0 && !strstr(out, "warning"), what, out);
+			sst_check(st == 0 && !strstr(out, "warning"), what, out);
 		}
 		globfree(&g);
 	} else {
-		check(0, "examples found", NULL);
+		sst_check(0, "examples found", NULL);
 	}
 
 	/* --sampling in any case */
 	snprintf(cmd, sizeof cmd, "cd '%s' && '%s' mc '%s' -n 2 -j 1 --sampling LHS -o lhs_out --quiet 2>&1", dir, SS_TOOL, scen);
-	st = sh(cmd, out, sizeof out);
-	check(st == 0 || st == 1, "mc --sampling LHS accepted", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0 || st == 1, "mc --sampling LHS accepted", out);
 
 	/* Ctrl-C during a campaign */
 	const char *cold = SS_SOURCE_DIR "/examples/paper_cold.yaml";
 	snprintf(cmd, sizeof cmd, "cd '%s' && '%s' mc '%s' -n 160 -j 2 --seed 11 -o whole --quiet 2>&1", dir, SS_TOOL, cold);
-	st = sh(cmd, out, sizeof out);
-	check(st == 0 || st == 1, "uninterrupted reference campaign", out);
+	st = sst_sh(cmd, out, sizeof out);
+	sst_check(st == 0 || st == 1, "uninterrupted reference campaign", out);
 
 	char errPath[700], runsPath[700];
 	snprintf(errPath, sizeof errPath, "%s/interrupt.err", dir);
@@ -242,14 +220,14 @@ int main(void)
 	waitpid(pid, &wst, 0);
 	char *err = slurp(errPath, NULL);
 	int code = WIFEXITED(wst) ? WEXITSTATUS(wst) : -1;
-	check(code == 130, "an interrupted campaign exits 130", err);
+	sst_check(code == 130, "an interrupted campaign exits 130", err);
 	long done = lines(runsPath) - 1;
-	check(done >= before && done < 160, "it stopped before the end, keeping the rows written", err);
+	sst_check(done >= before && done < 160, "it stopped before the end, keeping the rows written", err);
 	char said[200];
 	snprintf(said, sizeof said, "interrupted (SIGINT) after %ld of 160 runs; they are in cut/runs.csv", done);
-	check(err && strstr(err, said), "the message says how many runs of how many, and where", err);
+	sst_check(err && strstr(err, said), "the message says how many runs of how many, and where", err);
 	const char *resume = err ? strstr(err, "resume with:\n  ") : NULL;
-	check(resume != NULL, "the message gives the resume command", err);
+	sst_check(resume != NULL, "the message gives the resume command", err);
 	if (resume) {
 		resume += strlen("resume with:\n  ");
 		const char *nl = strchr(resume, '\n');
@@ -257,23 +235,23 @@ int main(void)
 		snprintf(line, sizeof line, "%.*s", nl ? (int)(nl - resume) : (int)strlen(resume), resume);
 		char wantCmd[1024];
 		snprintf(wantCmd, sizeof wantCmd, "stagesep mc %s -o cut --resume -j 2", cold);
-		check(strcmp(line, wantCmd) == 0, "the resume command is exactly the campaign's", line);
+		sst_check(strcmp(line, wantCmd) == 0, "the resume command is exactly the campaign's", line);
 		/* run it with this build's tool in place of the installed name */
 		snprintf(cmd, sizeof cmd, "cd '%s' && '%s' %s --quiet 2>&1", dir, SS_TOOL, line + strlen("stagesep "));
-		st = sh(cmd, out, sizeof out);
-		check(st == 0 || st == 1, "the resume command completes the campaign", out);
+		st = sst_sh(cmd, out, sizeof out);
+		sst_check(st == 0 || st == 1, "the resume command completes the campaign", out);
 		char a[700], b[700];
 		snprintf(a, sizeof a, "%s/whole/runs.csv", dir);
 		snprintf(b, sizeof b, "%s/cut/runs.csv", dir);
-		check(sameFile(a, b), "resumed runs.csv is byte-identical to the uninterrupted one", NULL);
+		sst_check(sameFile(a, b), "resumed runs.csv is byte-identical to the uninterrupted one", NULL);
 		snprintf(a, sizeof a, "%s/whole/envelope.csv", dir);
 		snprintf(b, sizeof b, "%s/cut/envelope.csv", dir);
-		check(sameFile(a, b), "resumed envelope.csv is byte-identical to the uninterrupted one", NULL);
+		sst_check(sameFile(a, b), "resumed envelope.csv is byte-identical to the uninterrupted one", NULL);
 	}
 	free(err);
 
 	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (!failures && system(cmd) != 0) printf("note: could not remove %s\n", dir);
-	printf("%d failure(s)\n", failures);
-	return failures ? 1 : 0;
+	if (!sst_failures && system(cmd) != 0) printf("note: could not remove %s\n", dir);
+	printf("%d failure(s)\n", sst_failures);
+	return sst_failures ? 1 : 0;
 }

@@ -1,7 +1,8 @@
 /*
  * Helpers for tests that run scenarios through the core: write a scenario from text, load
- * it, run it into memory, read columns by name. Header-only (static functions), so each
- * test executable takes what it uses.
+ * it, run it into memory, read columns by name; and for tests that drive the `stagesep`
+ * tool: run a command and keep its output, write an input file, report a check. Header-only
+ * (static functions), so each test executable takes what it uses.
  */
 #ifndef SS_TEST_H
 #define SS_TEST_H
@@ -10,6 +11,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "scenario/scenario.h"
@@ -141,5 +143,81 @@ static inline int sst_set(ssPluginUse *u, const char *param, int idx, double v)
 	sst_failures++;
 	return -1;
 }
+
+/* ---- driving the tool ------------------------------------------------------------------ */
+
+/** Prints "ok"/"FAIL what"; on a failure also the output that shows why, and counts it. */
+static inline void sst_check(int ok, const char *what, const char *output)
+{
+	printf("%s %s\n", ok ? "ok  " : "FAIL", what);
+	if (!ok) {
+		printf("---- output:\n%s----\n", output ? output : "");
+		sst_failures++;
+	}
+}
+
+/* The exit status of a pclose()d command: its own, or 128 + the signal that ended it. */
+static inline int sst_status(int st)
+{
+	if (st == -1) return -1;
+	return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
+}
+
+/** Runs a shell command, its output (stdout and stderr as the command redirects them) into
+ *  out (cut at outSize - 1 bytes; out may be NULL); returns its exit status, -1 when it could
+ *  not start. The rest of a long output is read and dropped, so the command never dies of a
+ *  closed pipe (SIGPIPE) because the buffer was full. */
+static inline int sst_sh(const char *cmd, char *out, size_t outSize)
+{
+	FILE *p = popen(cmd, "r");
+	if (!p) return -1;
+	size_t n = out ? fread(out, 1, outSize - 1, p) : 0;
+	if (out) out[n] = 0;
+	char sink[4096];
+	while (fread(sink, 1, sizeof sink, p) > 0) {
+	}
+	return sst_status(pclose(p));
+}
+
+/** Runs `stagesep ARGS` (SS_TOOL, no STAGESEP_PLUGIN_PATH) with a wall-clock limit of
+ *  seconds; *output gets all it printed (stdout + stderr, a new string). Returns its exit
+ *  status, 124 when it had to be killed. */
+static inline int sst_runTool(int seconds, const char *args, char **output)
+{
+	char cmd[2048];
+	snprintf(cmd, sizeof cmd, "unset STAGESEP_PLUGIN_PATH; timeout -s KILL %d '%s' %s 2>&1", seconds, SS_TOOL, args);
+	FILE *p = popen(cmd, "r");
+	if (!p) {
+		fprintf(stderr, "popen failed: %s\n", cmd);
+		exit(1);
+	}
+	size_t cap = 1 << 16, n = 0, got;
+	char *out = malloc(cap);
+	if (!out) exit(1);
+	while ((got = fread(out + n, 1, cap - n - 1, p)) > 0) {
+		n += got;
+		if (n + 1 >= cap) {
+			char *bigger = realloc(out, cap *= 2);
+			if (!bigger) exit(1);
+			out = bigger;
+		}
+	}
+	out[n] = 0;
+	*output = out;
+	int rc = sst_status(pclose(p));
+	return rc == 137 ? 124 : rc; /* timeout -s KILL ends with the killed command's status */
+}
+
+/** Writes n bytes to the file name; a test that cannot write its input stops (exit 1). */
+static inline void sst_writeBytes(const char *name, const char *bytes, size_t n)
+{
+	FILE *fp = fopen(name, "wb");
+	if (!fp || fwrite(bytes, 1, n, fp) != n || fclose(fp) != 0) {
+		fprintf(stderr, "cannot write %s\n", name);
+		exit(1);
+	}
+}
+
+static inline void sst_writeText(const char *name, const char *text) { sst_writeBytes(name, text, strlen(text)); }
 
 #endif

@@ -24,46 +24,14 @@
 #include "scenario/ytree.h"
 #include "util/textcheck.h"
 
+#include "sstest.h"
+
 #define HEAD                                                                                                   \
 	"time: {end: 1 s}\n"                                                                                       \
 	"bodies:\n"                                                                                                \
 	"  - {name: lower, mass: 2000 kg, inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2}}\n"      \
 	"  - {name: upper, mass: 500 kg, inertia: {Ix: 300 kg m^2, Iy: 2000 kg m^2, Iz: 2000 kg m^2}}\n"
 
-static void writeBytes(const char *name, const char *bytes, size_t n)
-{
-	FILE *fp = fopen(name, "wb");
-	if (!fp) fail_msg("cannot write %s", name);
-	if (fwrite(bytes, 1, n, fp) != n) fail_msg("cannot write %s", name);
-	if (fclose(fp) != 0) fail_msg("cannot write %s", name);
-}
-
-static void writeText(const char *name, const char *text) { writeBytes(name, text, strlen(text)); }
-
-/* Runs the tool with a wall-clock limit; returns its exit status (124 when it had to be
- * killed) and its output (stdout + stderr) in a new string. */
-static int runTool(int seconds, const char *args, char **output)
-{
-	char cmd[2048];
-	snprintf(cmd, sizeof cmd, "unset STAGESEP_PLUGIN_PATH; timeout -s KILL %d '%s' %s 2>&1", seconds, SS_TOOL, args);
-	FILE *p = popen(cmd, "r");
-	if (!p) fail_msg("popen failed");
-	size_t cap = 1 << 16, n = 0;
-	char *out = malloc(cap);
-	size_t got;
-	while ((got = fread(out + n, 1, cap - n - 1, p)) > 0) {
-		n += got;
-		if (n + 1 >= cap) {
-			cap *= 2;
-			out = realloc(out, cap);
-		}
-	}
-	out[n] = 0;
-	int st = pclose(p);
-	*output = out;
-	if (WIFEXITED(st)) return WEXITSTATUS(st) == 137 ? 124 : WEXITSTATUS(st);
-	return 128 + (WIFSIGNALED(st) ? WTERMSIG(st) : 0);
-}
 
 static void expectProblem(const char *bytes, size_t n, int line, int column, const char *needle)
 {
@@ -126,11 +94,11 @@ static void test_byte_checks(void **state)
 static void test_hang_input_through_the_tool(void **state)
 {
 	(void)state;
-	writeBytes("hang.yaml", "%\xd7", 2);
+	sst_writeBytes("hang.yaml", "%\xd7", 2);
 	static const char *const cmds[] = {"validate hang.yaml", "run hang.yaml -q -o hang_run", "mc hang.yaml -n 2 -o hang_mc"};
 	for (int i = 0; i < 3; ++i) {
 		char *out;
-		int rc = runTool(20, cmds[i], &out);
+		int rc = sst_runTool(20, cmds[i], &out);
 		if (rc == 124) fail_msg("'%s' did not finish in 20 s (the libfyaml hang)", cmds[i]);
 		if (rc != 2) fail_msg("'%s' exit %d, expected 2:\n%s", cmds[i], rc, out);
 		if (!strstr(out, "hang.yaml:1:2:") || !strstr(out, "invalid UTF-8"))
@@ -138,19 +106,19 @@ static void test_hang_input_through_the_tool(void **state)
 		free(out);
 	}
 	/* a NUL, a UTF-16 file and a binary through validate */
-	writeBytes("nul.yaml", HEAD "\0name: hidden\n", sizeof HEAD - 1 + 14);
+	sst_writeBytes("nul.yaml", HEAD "\0name: hidden\n", sizeof HEAD - 1 + 14);
 	static const char utf16[] = "\xff\xfen\0a\0m\0e\0:\0 \0x\0\n\0";
-	writeBytes("utf16.yaml", utf16, sizeof utf16 - 1);
+	sst_writeBytes("utf16.yaml", utf16, sizeof utf16 - 1);
 	char *out;
-	assert_int_equal(runTool(20, "validate nul.yaml", &out), 2);
+	assert_int_equal(sst_runTool(20, "validate nul.yaml", &out), 2);
 	if (!strstr(out, "nul.yaml:5:1:") || !strstr(out, "NUL")) fail_msg("NUL: %s", out);
 	free(out);
-	assert_int_equal(runTool(20, "validate utf16.yaml", &out), 2);
+	assert_int_equal(sst_runTool(20, "validate utf16.yaml", &out), 2);
 	if (!strstr(out, "UTF-16LE") || strstr(out, "empty")) fail_msg("UTF-16: %s", out);
 	free(out);
 	char bin[512];
 	snprintf(bin, sizeof bin, "validate '%s'", SS_TOOL);
-	assert_int_equal(runTool(20, bin, &out), 2);
+	assert_int_equal(sst_runTool(20, bin, &out), 2);
 	if (!strstr(out, "binary")) fail_msg("binary: %s", out);
 	free(out);
 }
@@ -268,7 +236,7 @@ static void test_duplicate_key_hashed(void **state)
 	int n = snprintf(text, sizeof text, "%s", HEAD "monte_carlo:\n  runs: 3\n  seed: 1\n");
 	for (int i = 0; i < 40; ++i) n += snprintf(text + n, sizeof text - (size_t)n, "x%d: 1\n", i);
 	n += snprintf(text + n, sizeof text - (size_t)n, "x3: 2\n");
-	writeText("dup.yaml", text);
+	sst_writeText("dup.yaml", text);
 	ssDiag d;
 	ssDiag_Init(&d);
 	loadFile("dup.yaml", &d);
@@ -289,14 +257,14 @@ static void test_body_count_limit(void **state)
 		n += snprintf(text + n, sizeof text - (size_t)n,
 		              "  - {name: b%d, mass: 1, inertia: {Ix: 1, Iy: 1, Iz: 1}, initial: {position: [%d, 0, 0]}}\n", i,
 		              10 * i);
-	writeText("nine.yaml", text);
+	sst_writeText("nine.yaml", text);
 	char *out;
 	/* validate and run agree: exit 2 (bad input), the 33rd body located (line 35) */
-	int rc = runTool(60, "validate nine.yaml", &out);
+	int rc = sst_runTool(60, "validate nine.yaml", &out);
 	if (rc != 2 || !strstr(out, "nine.yaml:35:5: error: bodies: 33 bodies: a scenario has at most 32"))
 		fail_msg("validate: exit %d\n%s", rc, out);
 	free(out);
-	rc = runTool(60, "run nine.yaml -q -o nine_run", &out);
+	rc = sst_runTool(60, "run nine.yaml -q -o nine_run", &out);
 	if (rc != 2 || !strstr(out, "nine.yaml:35:5:")) fail_msg("run: exit %d\n%s", rc, out);
 	free(out);
 }
@@ -304,14 +272,14 @@ static void test_body_count_limit(void **state)
 static void test_messages(void **state)
 {
 	(void)state;
-	writeText("notime.yaml", "name: x\nbodies:\n  - {name: a, mass: 1, inertia: {Ix: 1, Iy: 1, Iz: 1}}\n");
+	sst_writeText("notime.yaml", "name: x\nbodies:\n  - {name: a, mass: 1, inertia: {Ix: 1, Iy: 1, Iz: 1}}\n");
 	char *out;
-	assert_int_equal(runTool(60, "validate notime.yaml", &out), 2);
+	assert_int_equal(sst_runTool(60, "validate notime.yaml", &out), 2);
 	if (!strstr(out, "notime.yaml:1:1: error: time: missing 'time'")) fail_msg("missing time:\n%s", out);
 	free(out);
-	writeText("nonfinite.yaml", "time: {end: 1e400 s, output_step: .inf}\n"
+	sst_writeText("nonfinite.yaml", "time: {end: 1e400 s, output_step: .inf}\n"
 	                            "bodies:\n  - {name: a, mass: 1, inertia: {Ix: 1, Iy: 1, Iz: 1}}\n");
-	assert_int_equal(runTool(60, "validate nonfinite.yaml", &out), 2);
+	assert_int_equal(sst_runTool(60, "validate nonfinite.yaml", &out), 2);
 	if (!strstr(out, "nonfinite.yaml:1:13: error: time.end: '1e400 s' is not a finite number") ||
 	    !strstr(out, "nonfinite.yaml:1:35: error: time.output_step: '.inf' is not a finite number") ||
 	    strstr(out, "expected a number"))

@@ -18,46 +18,24 @@
 
 #include <cmocka.h>
 
+#include "sstest.h"
+
 #define BODIES                                                                                                 \
 	"bodies:\n"                                                                                                \
 	"  - {name: lower, mass: 2000 kg, inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2}}\n"      \
 	"  - {name: upper, mass: 500 kg, inertia: {Ix: 300 kg m^2, Iy: 2000 kg m^2, Iz: 2000 kg m^2},\n"          \
 	"     initial: {position: [3 m, 0 m, 0 m]}}\n"
 
-static void writeText(const char *name, const char *text)
-{
-	FILE *fp = fopen(name, "w");
-	if (!fp || fputs(text, fp) < 0 || fclose(fp) != 0) fail_msg("cannot write %s", name);
-}
-
-static int runTool(const char *args, char **output)
-{
-	char cmd[2048];
-	snprintf(cmd, sizeof cmd, "unset STAGESEP_PLUGIN_PATH; timeout -s KILL 120 '%s' %s 2>&1", SS_TOOL, args);
-	FILE *p = popen(cmd, "r");
-	if (!p) fail_msg("popen failed");
-	size_t cap = 1 << 16, n = 0, got;
-	char *out = malloc(cap);
-	while ((got = fread(out + n, 1, cap - n - 1, p)) > 0) {
-		n += got;
-		if (n + 1 >= cap) out = realloc(out, cap *= 2);
-	}
-	out[n] = 0;
-	int st = pclose(p);
-	*output = out;
-	return WIFEXITED(st) ? WEXITSTATUS(st) : 128 + WTERMSIG(st);
-}
-
 /* validate and run both exit 2 with needle in their output */
 static void expectBoth(const char *file, const char *needle)
 {
 	char args[512], *out;
 	snprintf(args, sizeof args, "validate %s", file);
-	int rc = runTool(args, &out);
+	int rc = sst_runTool(120, args, &out);
 	if (rc != 2 || !strstr(out, needle)) fail_msg("validate %s: exit %d, expected 2 with '%s':\n%s", file, rc, needle, out);
 	free(out);
 	snprintf(args, sizeof args, "run %s -q -o %s.run", file, file);
-	rc = runTool(args, &out);
+	rc = sst_runTool(120, args, &out);
 	if (rc != 2 || !strstr(out, needle)) fail_msg("run %s: exit %d, expected 2 with '%s':\n%s", file, rc, needle, out);
 	free(out);
 }
@@ -65,21 +43,21 @@ static void expectBoth(const char *file, const char *needle)
 static void test_plugin_create_checks(void **state)
 {
 	(void)state;
-	writeText("bolt.yaml", "time: {end: 0.1 s}\n" BODIES
+	sst_writeText("bolt.yaml", "time: {end: 0.1 s}\n" BODIES
 	                       "mechanisms:\n"
 	                       "  - {plugin: pyro_bolt, body_a: lower, body_b: upper, impulse: 10 N s,\n"
 	                       "     rise: 5 ms, duration: 2 ms}\n");
 	/* the plugin's own message, located at the plugin use (line 7, column 5) */
 	expectBoth("bolt.yaml", "bolt.yaml:7:5: error: pyro_bolt: plugin 'pyro_bolt' refused: bolt 0: need 0 <= rise <= duration");
-	writeText("choice.yaml", "time: {end: 0.1 s}\n" BODIES "forces:\n  - {plugin: gravity, model: sideways}\n");
+	sst_writeText("choice.yaml", "time: {end: 0.1 s}\n" BODIES "forces:\n  - {plugin: gravity, model: sideways}\n");
 	expectBoth("choice.yaml", "model 'sideways': expected uniform or central");
 }
 
 static void test_mesh_not_stl(void **state)
 {
 	(void)state;
-	writeText("not_a_mesh.stl", "this is a text file, not an STL mesh\n");
-	writeText("mesh.yaml", "time: {end: 0.1 s}\n"
+	sst_writeText("not_a_mesh.stl", "this is a text file, not an STL mesh\n");
+	sst_writeText("mesh.yaml", "time: {end: 0.1 s}\n"
 	                       "bodies:\n"
 	                       "  - {name: lower, mass: 2000 kg, inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2},\n"
 	                       "     geometry: [{name: skirt, shape: mesh, file: not_a_mesh.stl}]}\n"
@@ -94,7 +72,7 @@ static void test_mesh_not_stl(void **state)
 static void test_initial_overlap(void **state)
 {
 	(void)state;
-	writeText("overlap.yaml",
+	sst_writeText("overlap.yaml",
 	          "time: {end: 0.1 s}\n"
 	          "bodies:\n"
 	          "  - {name: lower, mass: 2000 kg, inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2},\n"
@@ -103,14 +81,14 @@ static void test_initial_overlap(void **state)
 	          "     initial: {position: [0.99 m, 0 m, 0 m]},\n"
 	          "     geometry: [{name: nozzle, shape: sphere, radius: 0.5 m}]}\n");
 	char *out;
-	int rc = runTool("validate overlap.yaml", &out);
+	int rc = sst_runTool(120, "validate overlap.yaml", &out);
 	if (rc != 0 || !strstr(out, "warning") ||
 	    !strstr(out, "part 'dome' of body 'lower' and part 'nozzle' of body 'upper' overlap by 10 mm") ||
 	    !strstr(out, "overlap.yaml: ok"))
 		fail_msg("overlap: exit %d\n%s", rc, out);
 	free(out);
 	/* 1 mm apart: no warning */
-	writeText("apart.yaml",
+	sst_writeText("apart.yaml",
 	          "time: {end: 0.1 s}\n"
 	          "bodies:\n"
 	          "  - {name: lower, mass: 2000 kg, inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2},\n"
@@ -118,7 +96,7 @@ static void test_initial_overlap(void **state)
 	          "  - {name: upper, mass: 500 kg, inertia: {Ix: 300 kg m^2, Iy: 2000 kg m^2, Iz: 2000 kg m^2},\n"
 	          "     initial: {position: [1.001 m, 0 m, 0 m]},\n"
 	          "     geometry: [{name: nozzle, shape: sphere, radius: 0.5 m}]}\n");
-	rc = runTool("validate apart.yaml", &out);
+	rc = sst_runTool(120, "validate apart.yaml", &out);
 	if (rc != 0 || strstr(out, "overlap")) fail_msg("apart: exit %d\n%s", rc, out);
 	free(out);
 }
@@ -127,24 +105,24 @@ static void test_history_size(void **state)
 {
 	(void)state;
 	/* 1e12 s at the default 1 ms: 1e15 rows */
-	writeText("long.yaml", "time: {end: 1e12 s}\n" BODIES);
+	sst_writeText("long.yaml", "time: {end: 1e12 s}\n" BODIES);
 	expectBoth("long.yaml", "long.yaml:1:13: error: time.end: the history would have 1e+15 rows");
-	writeText("fine.yaml", "time: {end: 1 s, output_step: 1e-15 s}\n" BODIES);
+	sst_writeText("fine.yaml", "time: {end: 1 s, output_step: 1e-15 s}\n" BODIES);
 	expectBoth("fine.yaml", "time.output_step: the history would have 1e+15 rows");
 	/* the estimate is said, and the limit can be raised */
 	char *out;
-	writeText("big.yaml", "time: {end: 100 s, output_step: 10 us}\n" BODIES);
-	int rc = runTool("validate big.yaml", &out);
+	sst_writeText("big.yaml", "time: {end: 100 s, output_step: 10 us}\n" BODIES);
+	int rc = sst_runTool(120, "validate big.yaml", &out);
 	/* 1e7 + 1 rows x 64 columns (time, 25 per body, 13 relative) x 16 bytes = 10.2 GB */
 	if (rc != 2 || !strstr(out, "1e+07 rows") || !strstr(out, "about 10.2 GB (64 columns at 16 bytes, plus the plugin channels)"))
 		fail_msg("big: exit %d\n%s", rc, out);
 	free(out);
 	/* an output window's rows count: 1001 regular rows + 2e6 + 1 in the window = 2.05 GB */
-	writeText("window.yaml", "time: {end: 1 s, output_step: 1 ms, output_windows: [{from: 0 s, to: 1 s, step: 0.5 us}]}\n" BODIES);
-	rc = runTool("validate window.yaml", &out);
+	sst_writeText("window.yaml", "time: {end: 1 s, output_step: 1 ms, output_windows: [{from: 0 s, to: 1 s, step: 0.5 us}]}\n" BODIES);
+	rc = sst_runTool(120, "validate window.yaml", &out);
 	if (rc != 2 || !strstr(out, "2e+06 rows") || !strstr(out, "about 2.05 GB")) fail_msg("window: exit %d\n%s", rc, out);
 	free(out);
-	rc = runTool("validate --max-history-mb 20000 big.yaml", &out);
+	rc = sst_runTool(120, "validate --max-history-mb 20000 big.yaml", &out);
 	if (rc != 0 || !strstr(out, "big.yaml: ok")) fail_msg("big with a raised limit: exit %d\n%s", rc, out);
 	free(out);
 }
@@ -170,12 +148,12 @@ static void test_create_time_warning(void **state)
 	fclose(in);
 	if (fclose(outf) != 0 || !plumeLine) fail_msg("paper_hot.yaml has no plume use");
 	char *out, where[64];
-	int rc = runTool("validate eq15.yaml", &out);
+	int rc = sst_runTool(120, "validate eq15.yaml", &out);
 	snprintf(where, sizeof where, "eq15.yaml:%d:", plumeLine);
 	if (rc != 0 || !strstr(out, where) || !strstr(out, "exceeds the momentum bound"))
 		fail_msg("eq15: exit %d, expected a warning at %s\n%s", rc, where, out);
 	free(out);
-	rc = runTool("validate " SS_SOURCE_DIR "/examples/paper_hot.yaml", &out);
+	rc = sst_runTool(120, "validate " SS_SOURCE_DIR "/examples/paper_hot.yaml", &out);
 	if (rc != 0 || strstr(out, "momentum bound")) fail_msg("paper_hot default model: exit %d\n%s", rc, out);
 	free(out);
 }
