@@ -88,5 +88,7 @@ file(RELATIVE_PATH STAGESEP_PC_PREFIX_REL "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig"
 string(REGEX REPLACE "/+$" "" STAGESEP_PC_PREFIX_REL "${STAGESEP_PC_PREFIX_REL}")
 configure_file(cmake/stagesep.pc.in ${CMAKE_BINARY_DIR}/stagesep.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/stagesep.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
-install(DIRECTORY core/include/stagesep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+# stagesep.h (embedding the core) is not installed while the core library itself is not:
+# an installed header without its library would promise what the install cannot keep.
+install(DIRECTORY core/include/stagesep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN stagesep.h EXCLUDE)
 install(DIRECTORY schemas/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stagesep/schemas)

@@ -17,9 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "mc/mc.h"
-#include "plugin/registry.h"
-#include "scenario/scenario.h"
+#include "stagesep/stagesep.h"
 
 typedef struct Figures {
 	double seconds;
@@ -49,25 +47,17 @@ static int campaign(const char *scenario, long runs, int jobs, const char *outDi
 	if (pid == 0) {
 		close(p[0]);
 		Figures r = {0};
-		ssDiag d;
-		ssDiag_Init(&d);
+		ssDiag *d = ssDiag_New();
 		ssRegistry *reg = ssCreateRegistry(1);
-		ssScenario *s = ssLoadScenario(scenario, reg, &d);
+		ssScenario *s = d ? ssLoadScenario(scenario, reg, d) : NULL;
 		if (!s) {
-			ssDiag_Print(&d, stderr);
+			if (d) ssDiag_Print(d, stderr);
 			_exit(1);
 		}
-		ssMcOptions opt;
-		ssMc_DefaultOptions(&opt, s);
-		opt.runs = runs;
-		opt.jobs = jobs;
-		opt.outDir = outDir;
-		opt.overwrite = 1;
-		opt.progress = 0;
-		opt.report = NULL;
-		ssMcResult res;
-		if (ssMc_RunCampaign(s, &opt, &res, &d) != 0) {
-			ssDiag_Print(&d, stderr);
+		ssCampaignSettings settings = {.runs = runs, .jobs = jobs, .outDir = outDir, .overwrite = 1};
+		ssCampaignSummary res;
+		if (ssRunCampaign(s, &settings, &res, d) != 0) {
+			ssDiag_Print(d, stderr);
 			_exit(1);
 		}
 		r.seconds = res.seconds;

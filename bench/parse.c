@@ -12,9 +12,7 @@
 #include <string.h>
 #include <time.h>
 
-#include "plugin/registry.h"
-#include "scenario/scenario.h"
-#include "util/diag.h"
+#include "stagesep/stagesep.h"
 
 static double now(void)
 {
@@ -92,17 +90,17 @@ int main(int argc, char **argv)
 		fseek(fp, 0, SEEK_END);
 		double mb = (double)ftell(fp) / 1e6;
 		fclose(fp);
-		ssDiag diag;
-		ssDiag_Init(&diag);
+		ssDiag *diag = ssDiag_New();
+		if (!diag) return 1;
 		double t0 = now();
-		ssScenario *s = ssLoadScenario(path, reg, &diag);
+		ssScenario *s = ssLoadScenario(path, reg, diag);
 		double dt = now() - t0;
-		const char *first = diag.count ? diag.items[0].message : "ok";
+		const char *first = ssDiag_Count(diag) ? ssDiag_Message(diag, 0) : "ok";
 		printf("%-12s %10ld %8.2f %9.3f %9.3f  %s: %.70s\n", cases[c].kind, n, mb, dt, dt / mb,
 		       s ? "accepted" : "refused", first);
 		if (dt / mb > worst) worst = dt / mb;
 		ssScenario_Destroy(s);
-		ssDiag_Free(&diag);
+		ssDiag_Delete(diag);
 		remove(path);
 	}
 	ssRegistry_Destroy(reg);

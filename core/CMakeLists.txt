@@ -12,8 +12,11 @@ add_library(stagesep_core STATIC ${core_sources})
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/src/contact/contact.c
   ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/tube.c ${CMAKE_CURRENT_SOURCE_DIR}/src/contact/geometry.c PROPERTIES
   COMPILE_OPTIONS "-Wno-stringop-overflow;-Wno-stringop-overread")
-target_include_directories(stagesep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include ${CMAKE_CURRENT_SOURCE_DIR}/src
-  ${UDUNITS2_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR})
+# Public: include/stagesep (plugin.h, and stagesep.h for programs that embed the core).
+# core/src is private: the tool, and the tests and benchmarks that test internals, ask for
+# it by linking stagesep_internal.
+target_include_directories(stagesep_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
+  PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src ${UDUNITS2_INCLUDE_DIR} ${RANDOM123_INCLUDE_DIR})
 target_link_libraries(stagesep_core PUBLIC PkgConfig::FYAML PkgConfig::ODE PkgConfig::CCD ${UDUNITS2_LIBRARY} dl m)
 # MPI: only the ranks' file sees mpi.h (the fuzz build compiles the core without MPI)
 if(STAGESEP_HAVE_MPI)
@@ -26,7 +29,11 @@ target_compile_definitions(stagesep_core PUBLIC
   SS_PLUGIN_SUBDIR="${STAGESEP_PLUGIN_SUBDIR}"
   _XOPEN_SOURCE=700 _DEFAULT_SOURCE)
 
+add_library(stagesep_internal INTERFACE)
+target_include_directories(stagesep_internal INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+target_link_libraries(stagesep_internal INTERFACE stagesep_core)
+
 file(GLOB cli_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/cli/*.c)
 add_executable(stagesep ${cli_sources})
-target_link_libraries(stagesep PRIVATE stagesep_core)
+target_link_libraries(stagesep PRIVATE stagesep_internal)
 install(TARGETS stagesep RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -21,7 +21,9 @@ set(STAGESEP_SANITIZER_ENV
   "LSAN_OPTIONS=suppressions=${CMAKE_SOURCE_DIR}/.ci/lsan.supp")
 
 function(ss_add_test name)
-  cmake_parse_arguments(T "" "TIMEOUT" "SOURCES;LIBRARIES" ${ARGN})
+  # PUBLIC_ONLY: the test sees include/stagesep only (stagesep.h), not the core's private
+  # headers; every other test tests internals and gets core/src (stagesep_internal)
+  cmake_parse_arguments(T "PUBLIC_ONLY" "TIMEOUT" "SOURCES;LIBRARIES" ${ARGN})
   foreach(src ${T_SOURCES})
     if(NOT IS_ABSOLUTE ${src})
       set(src ${CMAKE_CURRENT_SOURCE_DIR}/${src})
@@ -31,7 +33,11 @@ function(ss_add_test name)
     endif()
   endforeach()
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE stagesep_core ${CMOCKA_LIBRARY} ${T_LIBRARIES})
+  if(T_PUBLIC_ONLY)
+    target_link_libraries(${name} PRIVATE stagesep_core ${CMOCKA_LIBRARY} ${T_LIBRARIES})
+  else()
+    target_link_libraries(${name} PRIVATE stagesep_internal ${CMOCKA_LIBRARY} ${T_LIBRARIES})
+  endif()
   target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
   target_compile_definitions(${name} PRIVATE
     SS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
