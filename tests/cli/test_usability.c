@@ -149,17 +149,17 @@ int main(void)
 		                "    inertia: {Ix: 50 kg m^2, Iy: 200 kg m^2, Iz: 200 kg m^2}\n"
 		                "    initial: {position: [3 m, 0 m, 0 m]}\n");
 		snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, disp);
-		st = sh(cmd, out, sizeof out);
+		st = sst_sh(cmd, out, sizeof out);
 		snprintf(want, sizeof want,
 		         "%s:7:21: warning: bodies[1].mass: the numbers 500 (nominal), 2 (tol) have no unit: read as kg (SI)", disp);
 		int dw = 0;
 		for (const char *q = out; (q = strstr(q, "warning:")) != NULL; ++q) dw++;
-		check(st == 0 && strstr(out, want) && dw == 1, "a dispersion's bare nominal and tol: one warning naming both", out);
+		sst_check(st == 0 && strstr(out, want) && dw == 1, "a dispersion's bare nominal and tol: one warning naming both", out);
 		snprintf(cmd, sizeof cmd, "'%s' validate --strict-units '%s' 2>&1", SS_TOOL, disp);
-		st = sh(cmd, out, sizeof out);
+		st = sst_sh(cmd, out, sizeof out);
 		int de = 0;
 		for (const char *q = out; (q = strstr(q, "error:")) != NULL; ++q) de++;
-		check(st == 2 && de == 1 && strstr(out, "the numbers 500 (nominal), 2 (tol) have no unit (--strict-units)"),
+		sst_check(st == 2 && de == 1 && strstr(out, "the numbers 500 (nominal), 2 (tol) have no unit (--strict-units)"),
 		      "--strict-units: one error for the dispersion", out);
 	}
 
