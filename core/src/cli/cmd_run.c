@@ -153,7 +153,7 @@ static double monotonicSeconds(void)
 static void describePlugin(const ssScenario *s, const RunWatch *w, char *buf, size_t size)
 {
 	if (!w->located) {
-		snprintf(buf, size, "no plugin was on the stack (stagesep's core or a library it uses)");
+		snprintf(buf, size, "stagesep's core or a library it uses (no plugin was on the stack)");
 		return;
 	}
 	const char *plugin = NULL;
