@@ -160,9 +160,10 @@ static void *pyro_bolt_create(const ssInstanceConfig *cfg, const ssHost *host, s
 			return ssAux_Refuse(err, errSize, "bolt %d: t0 + delay is not finite", i);
 		}
 		if (c->rise > c->dur) {
+			double rise = c->rise, dur = c->dur; /* c dies with p */
 			pyro_bolt_destroy(p);
 			return ssAux_Refuse(err, errSize, "bolt %d: need 0 <= rise <= duration (rise %g s, duration %g s)", i,
-			                    c->rise, c->dur);
+			                    rise, dur);
 		}
 		double d = cfg->real[P_RADIUS][i], az = cfg->real[P_AZIMUTH][i];
 		double e = cfg->real[P_OFFSET][i], be = cfg->real[P_OFFSET_ANGLE][i];
