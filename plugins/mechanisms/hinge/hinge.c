@@ -53,16 +53,8 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {
-		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Body carrying the hinge (the payload adapter, the core); the axis is fixed in it.",
-	},
-	[P_BODY_B] = {
-		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Body turning about the hinge (the fairing half).",
-	},
+	[P_BODY_A] = SS_AUX_PARAM_BODY_A("Body carrying the hinge (the payload adapter, the core); the axis is fixed in it."),
+	[P_BODY_B] = SS_AUX_PARAM_BODY_B("Body turning about the hinge (the fairing half)."),
 	[P_POINT_A] = {
 		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = 0,

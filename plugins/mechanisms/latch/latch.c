@@ -30,16 +30,8 @@
 enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_T_RELEASE, P_AFTER, P_AFTER_DELAY, P_FREQUENCY, P_DAMPING, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {
-		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "First body (normally the lower stage); the rows are written in its axes.",
-	},
-	[P_BODY_B] = {
-		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Second body (normally the upper stage).",
-	},
+	[P_BODY_A] = SS_AUX_PARAM_BODY_A("First body (normally the lower stage); the rows are written in its axes."),
+	[P_BODY_B] = SS_AUX_PARAM_BODY_B("Second body (normally the upper stage)."),
 	[P_POINT_A] = {
 		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = 0,
