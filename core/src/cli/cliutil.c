@@ -79,9 +79,17 @@ void ssCli_PrintRunSummary(FILE *out, const ssScenario *s, const ssRunOutcome *o
 		} else {
 			fprintf(out, "coning not applicable (does not spin)\n");
 		}
-		if (isfinite(o->maxLateralAcc[b]))
-			fprintf(out, "%-10s max lateral acceleration %.4g m/s^2 at %.4g s, angular %.4g deg/s^2 at %.4g s\n", "",
-			        o->maxLateralAcc[b], o->tMaxLateralAcc[b], o->maxAngularAcc[b] * deg, o->tMaxAngularAcc[b]);
+		if (isfinite(o->maxLateralAcc[b])) {
+			/* zero to round-off as the rates above: 0 "throughout", not 6.7e-36 m/s^2 at an arbitrary time */
+			char lat[32], ang[32], atLat[48], atAng[48];
+			ssFormat_Number(lat, sizeof lat, o->maxLateralAcc[b], 1.0);
+			ssFormat_Number(ang, sizeof ang, o->maxAngularAcc[b] * deg, 1.0);
+			if (strcmp(lat, "0")) snprintf(atLat, sizeof atLat, " at %.4g s", o->tMaxLateralAcc[b]);
+			else snprintf(atLat, sizeof atLat, " throughout");
+			if (strcmp(ang, "0")) snprintf(atAng, sizeof atAng, " at %.4g s", o->tMaxAngularAcc[b]);
+			else snprintf(atAng, sizeof atAng, " throughout");
+			fprintf(out, "%-10s max lateral acceleration %s m/s^2%s, angular %s deg/s^2%s\n", "", lat, atLat, ang, atAng);
+		}
 	}
 	if (o->hasGeometry)
 		fprintf(out, "clearance  min %.3f cm at %.4f s (%s / %s)\n", o->minClearance * 100, o->tMinClearance, o->minPartA,
