@@ -88,3 +88,9 @@ endforeach()
 ss_add_test(abi_check SOURCES check.c TIMEOUT 300)
 target_compile_definitions(abi_check PRIVATE SS_CHECK_DIR="${check_dir}")
 add_dependencies(abi_check ${check_targets} stagesep_all_plugins)
+
+# Registry lifetime (issue 14): records stay put as plugins load; a scenario keeps its
+# registry alive after the caller's ssRegistry_Destroy.
+ss_add_test(abi_lifetime SOURCES lifetime.c TIMEOUT 120)
+target_compile_definitions(abi_lifetime PRIVATE SS_CHECK_DIR="${check_dir}")
+add_dependencies(abi_lifetime ${check_targets} stagesep_all_plugins)

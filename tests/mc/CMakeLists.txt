@@ -24,3 +24,8 @@ if(STAGESEP_HAVE_MPI)
   target_compile_definitions(mc_mpi PRIVATE SS_MPIEXEC="${MPIEXEC_EXECUTABLE}")
 endif()
 add_dependencies(mc_mpi mc_probe)
+# Out of memory while formatting runs.csv rows returns NULL instead of aborting (issue 14):
+# every allocation fails in turn through linker-wrapped malloc/realloc.
+ss_add_test(mc_row_oom SOURCES test_row_oom.c TIMEOUT 120)
+target_link_options(mc_row_oom PRIVATE "LINKER:--wrap=malloc,--wrap=realloc")
+add_dependencies(mc_row_oom stagesep_all_plugins)

@@ -42,7 +42,9 @@ const char *ssDiag_Message(const ssDiag *d, int i);
 
 /** A registry; searchDefault 1: the installed plugins and STAGESEP_PLUGIN_PATH are searched,
  *  0: only folders added with ssRegistry_AddFolder. Plugins are opened when a scenario names
- *  them, and stay loaded until the process ends. */
+ *  them, and stay loaded until the process ends. Reference counted: the caller holds one,
+ *  every scenario loaded with it holds one; ssRegistry_Destroy gives the caller's back and
+ *  the last one frees it, so scenarios and the registry may be destroyed in either order. */
 ssRegistry *ssCreateRegistry(int searchDefault);
 void ssRegistry_AddFolder(ssRegistry *reg, const char *folder);
 void ssRegistry_Destroy(ssRegistry *reg);
@@ -50,7 +52,8 @@ void ssRegistry_Destroy(ssRegistry *reg);
 /* ---- scenarios ------------------------------------------------------------------------- */
 
 /** Parses a scenario file (YAML or JSON, docs/scenario.md). NULL when it has errors (diag
- *  says which; warnings are there too on success). The registry must outlive the scenario. */
+ *  says which; warnings are there too on success). The scenario keeps a reference to the
+ *  registry until ssScenario_Destroy. */
 ssScenario *ssLoadScenario(const char *path, ssRegistry *reg, ssDiag *diag);
 void ssScenario_Destroy(ssScenario *s);
 

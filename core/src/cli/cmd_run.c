@@ -352,13 +352,15 @@ typedef struct CaseRun {
 
 static int caseRun(void *context, const ssRecorder *rec, ssRunOutcome *out, ssDiag *diag)
 {
-	(void)diag;
 	CaseRun *r = context;
 	int no = ssMc_OutcomeCount(r->s);
 	double *outcomes = calloc((size_t)no + 1, sizeof *outcomes);
-	if (!outcomes) return -1;
-	ssMc_RunAtValuesWith(r->s, r->values, rec, out, outcomes, &r->row);
+	if (outcomes) ssMc_RunAtValuesWith(r->s, r->values, rec, out, outcomes, &r->row);
 	free(outcomes);
+	if (!outcomes || !r->row) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, r->s->path, 0, 0, NULL, "out of memory while running the case");
+		return -1;
+	}
 	return 0;
 }
 

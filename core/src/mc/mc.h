@@ -113,7 +113,7 @@ const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSi
 void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, const ssMcExtras *extras,
                    double *values);
 
-/** The header line of runs.csv (ends with '\n'; caller frees). */
+/** The header line of runs.csv (ends with '\n'; caller frees); NULL when out of memory. */
 char *ssMc_RunsHeader(const ssScenario *s);
 
 /**
@@ -122,7 +122,7 @@ char *ssMc_RunsHeader(const ssScenario *s);
  * outcome values (extras: see ssMc_Outcomes; ssMc_RunOne fills them, which is why a replay
  * should go through ssMc_RunOne), the requirement verdicts and the message. out == NULL or
  * out->status != SS_RUN_OK gives a failed row with `message` (or out->message). All numbers
- * %.17g, so the text identifies the doubles bit for bit.
+ * %.17g, so the text identifies the doubles bit for bit. NULL when out of memory.
  */
 char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
                      const ssRunOutcome *out, const ssMcExtras *extras, const char *message);
@@ -133,7 +133,8 @@ char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
  * row (caller frees) in *row. `run --sample I --seed S` can call this, so its row equals
  * the campaign's bit for bit. A draw outside a parameter's bounds, a setup refusal of the
  * run's values and a non-finite outcome all make a failed run (out->status, out->message).
- * Returns 0 when a row was produced, -1 on bad input (index outside [0, runs): diag).
+ * Returns 0 when a row was produced, -1 on bad input (index outside [0, runs)) or when
+ * memory ran out for the row (diag says which; *row is NULL then).
  */
 int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
                 const ssRecorder *rec, ssRunOutcome *out, char **row, ssDiag *diag);
@@ -153,8 +154,8 @@ int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSa
  */
 int ssMc_RunAtValues(ssScenario *s, const double *values, ssRunOutcome *out, double *outcomes);
 /** ssMc_RunAtValues with rec recording the history (may be NULL) and, when row is not NULL,
- *  the run's runs.csv row (index 0; caller frees): `run --case FILE` replays an analysis
- *  point (worstcase) through this, bit for bit. */
+ *  the run's runs.csv row (index 0; caller frees; NULL when out of memory): `run --case
+ *  FILE` replays an analysis point (worstcase) through this, bit for bit. */
 int ssMc_RunAtValuesWith(ssScenario *s, const double *values, const ssRecorder *rec,
                          ssRunOutcome *out, double *outcomes, char **row);
 

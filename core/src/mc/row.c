@@ -9,18 +9,25 @@
 
 /* ---- a growing string ------------------------------------------------------------- */
 
+/* An allocation failure makes the string `failed`: later appends do nothing and the
+ * formatter returns NULL (library code never aborts; the caller reports it). */
 typedef struct Str {
 	char *p;
 	size_t len, cap;
+	int failed;
 } Str;
 
 static void strAppend(Str *s, const char *text, size_t n)
 {
+	if (s->failed) return;
 	if (s->len + n + 1 > s->cap) {
 		size_t cap = s->cap ? s->cap : 256;
 		while (cap < s->len + n + 1) cap *= 2;
 		char *p = realloc(s->p, cap);
-		if (!p) abort(); /* out of memory while formatting a row: nothing sane to do */
+		if (!p) {
+			s->failed = 1;
+			return;
+		}
 		s->p = p;
 		s->cap = cap;
 	}
@@ -45,12 +52,23 @@ static void strPrintf(Str *s, const char *fmt, ...)
 		return;
 	}
 	char *big = malloc((size_t)n + 1);
-	if (!big) abort();
+	if (!big) {
+		s->failed = 1;
+		return;
+	}
 	va_start(ap, fmt);
 	vsnprintf(big, (size_t)n + 1, fmt, ap);
 	va_end(ap);
 	strAppend(s, big, (size_t)n);
 	free(big);
+}
+
+/* The finished text (caller frees), or NULL when an allocation failed on the way. */
+static char *strFinish(Str *s)
+{
+	if (!s->failed && s->p) return s->p;
+	free(s->p);
+	return NULL;
 }
 
 /* A number as %.17g (round-trips every double); NaN as an empty field. */
@@ -191,7 +209,7 @@ char *ssMc_RunsHeader(const ssScenario *s)
 		strPrintf(&h, ",value.%s[%s]", s->requirements[r].name ? s->requirements[r].name : "?",
 		          ssMc_RequirementSiUnit(&s->requirements[r]));
 	strPuts(&h, ",message\n");
-	return h.p;
+	return strFinish(&h);
 }
 
 char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
@@ -208,7 +226,12 @@ char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
 	int no = ssMc_OutcomeCount(s);
 	double *v = malloc((size_t)(no > 0 ? no : 1) * sizeof *v);
 	int *verdict = malloc((size_t)(s->requirementCount > 0 ? s->requirementCount : 1) * sizeof *verdict);
-	if (!v || !verdict) abort();
+	if (!v || !verdict) {
+		free(v);
+		free(verdict);
+		free(r.p);
+		return NULL;
+	}
 	if (ok) ssMc_Outcomes(s, out, extras, v);
 	for (int k = 0; k < no; ++k) {
 		strPuts(&r, ",");
@@ -238,7 +261,7 @@ char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
 	strPuts(&r, "\n");
 	free(v);
 	free(verdict);
-	return r.p;
+	return strFinish(&r);
 }
 
 /* ---- one run ----------------------------------------------------------------------- */
@@ -258,11 +281,12 @@ static void diagText(const ssDiag *d, char *buf, size_t size)
 	}
 }
 
+/* 1 when every outcome is finite, 0 when one is not (its name in name), -1 when out of memory. */
 static int outcomeFinite(const ssScenario *s, const ssRunOutcome *out, char *name, size_t size)
 {
 	int no = ssMc_OutcomeCount(s);
-	double *v = malloc((size_t)no * sizeof *v);
-	if (!v) abort();
+	double *v = malloc((size_t)(no > 0 ? no : 1) * sizeof *v);
+	if (!v) return -1;
 	ssMc_Outcomes(s, out, NULL, v);
 	int ok = 1;
 	for (int k = 0; k < no && ok; ++k) {
@@ -326,7 +350,11 @@ static void simulateApplied(ssScenario *s, int applied, const ssDiag *local,
 			ex->psiUnwrapped[b] = out->psiUnwrapped[b];
 		}
 		char name[128];
-		if (!outcomeFinite(s, out, name, sizeof name)) {
+		int finite = outcomeFinite(s, out, name, sizeof name);
+		if (finite < 0) {
+			out->status = SS_RUN_FAILED;
+			snprintf(out->message, sizeof out->message, "out of memory while checking the outcomes of the run");
+		} else if (!finite) {
 			out->status = SS_RUN_FAILED;
 			snprintf(out->message, sizeof out->message,
 			         "non-finite %s at t = %.9g s", name, out->tFinal);
@@ -356,6 +384,11 @@ int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSa
 	simulateApplied(s, a, &local, rec, sampleStep, out, &ex);
 	ssDiag_Free(&local);
 	*row = ssMc_FormatRow(s, index, NULL, out, &ex, NULL);
+	if (!*row) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory while formatting the row of run %ld",
+		           index);
+		return -1;
+	}
 	return 0;
 }
 

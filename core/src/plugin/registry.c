@@ -2,6 +2,7 @@
 
 #include <dirent.h>
 #include <dlfcn.h>
+#include <stdatomic.h>
 #include <stdarg.h>
 #include <errno.h>
 #include <limits.h>
@@ -27,8 +28,12 @@ _Static_assert(sizeof(ssWrench) == 6 * sizeof(double) && sizeof(ssTable) == 2 * 
                "ssWrench and ssTable are frozen (plugin.h): add a parallel array instead");
 
 struct ssRegistry {
+	/* References: the creator's and one per scenario loaded with the registry
+	 * (ssRegistry_Retain); the memory goes with the last one (ssRegistry_Destroy). */
+	atomic_int references;
 	int count, capacity;
-	ssLoadedPlugin *plugins;
+	/* one allocation per plugin, so an ssLoadedPlugin stays where it is when more load */
+	ssLoadedPlugin **plugins;
 	int folderCount;
 	char **folders;
 	int defaultsAdded;
@@ -83,20 +88,33 @@ const char *ssDefaultPluginFolder(void)
 ssRegistry *ssCreateRegistry(int searchDefault)
 {
 	ssRegistry *r = calloc(1, sizeof *r);
-	if (r) r->searchDefault = searchDefault;
+	if (!r) return NULL;
+	atomic_init(&r->references, 1);
+	r->searchDefault = searchDefault;
 	return r;
+}
+
+ssRegistry *ssRegistry_Retain(ssRegistry *reg)
+{
+	if (reg) atomic_fetch_add_explicit(&reg->references, 1, memory_order_relaxed);
+	return reg;
 }
 
 void ssRegistry_Destroy(ssRegistry *reg)
 {
 	if (!reg) return;
+	/* the last reference frees: acquire-release so every write of the other holders is
+	 * seen before the memory goes */
+	if (atomic_fetch_sub_explicit(&reg->references, 1, memory_order_acq_rel) != 1) return;
 	for (int i = 0; i < reg->count; ++i) {
-		free(reg->plugins[i].file);
-		ssPluginDescriptor *copy = (ssPluginDescriptor *)reg->plugins[i].desc;
+		ssLoadedPlugin *lp = reg->plugins[i];
+		free(lp->file);
+		ssPluginDescriptor *copy = (ssPluginDescriptor *)lp->desc;
 		free((void *)copy->params);
 		free((void *)copy->model);
 		free((void *)copy->integrator);
 		free(copy);
+		free(lp);
 		/* Handles stay open until exit: instances or descriptors may still be referenced,
 		 * and unloading code that registered atexit handlers is unsafe. */
 	}
@@ -356,7 +374,7 @@ static ssPluginDescriptor *normalisedCopy(const ssPluginDescriptor *pd)
 static const ssLoadedPlugin *findLoaded(const ssRegistry *reg, const char *name)
 {
 	for (int i = 0; i < reg->count; ++i)
-		if (strcmp(reg->plugins[i].desc->name, name) == 0) return &reg->plugins[i];
+		if (strcmp(reg->plugins[i]->desc->name, name) == 0) return reg->plugins[i];
 	return NULL;
 }
 
@@ -370,7 +388,7 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 		return NULL;
 	}
 	for (int i = 0; i < reg->count; ++i)
-		if (strcmp(reg->plugins[i].file, real) == 0) return &reg->plugins[i];
+		if (strcmp(reg->plugins[i]->file, real) == 0) return reg->plugins[i];
 	char why[3 * PATH_MAX + 512], folder[PATH_MAX];
 	snprintf(folder, sizeof folder, "%s", real);
 	char *slash = strrchr(folder, '/');
@@ -458,8 +476,9 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 	}
 	if (reg->count == reg->capacity) {
 		int cap = reg->capacity ? 2 * reg->capacity : 16;
-		ssLoadedPlugin *np = realloc(reg->plugins, (size_t)cap * sizeof *np);
+		ssLoadedPlugin **np = realloc(reg->plugins, (size_t)cap * sizeof *np);
 		if (!np) {
+			refuse(reg, diag, real, "out of memory while loading the plugin");
 			dlclose(h);
 			return NULL;
 		}
@@ -468,7 +487,8 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 	}
 	ssPluginDescriptor *copy = normalisedCopy(d);
 	char *fileCopy = strdup(real);
-	if (!copy || !fileCopy) {
+	ssLoadedPlugin *lp = malloc(sizeof *lp);
+	if (!copy || !fileCopy || !lp) {
 		if (copy) {
 			free((void *)copy->params);
 			free((void *)copy->model);
@@ -476,11 +496,12 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 		}
 		free(copy);
 		free(fileCopy);
+		free(lp);
 		refuse(reg, diag, real, "out of memory while loading the plugin");
 		dlclose(h);
 		return NULL;
 	}
-	ssLoadedPlugin *lp = &reg->plugins[reg->count++];
+	reg->plugins[reg->count++] = lp;
 	lp->desc = copy;
 	lp->file = fileCopy;
 	lp->handle = h;
@@ -641,4 +662,7 @@ int ssRegistry_FileNames(ssRegistry *reg, char ***names)
 }
 
 int ssRegistry_Count(const ssRegistry *reg) { return reg->count; }
-const ssLoadedPlugin *ssRegistry_At(const ssRegistry *reg, int i) { return &reg->plugins[i]; }
+const ssLoadedPlugin *ssRegistry_At(const ssRegistry *reg, int i)
+{
+	return i >= 0 && i < reg->count ? reg->plugins[i] : NULL;
+}

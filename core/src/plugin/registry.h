@@ -8,6 +8,18 @@
  * NAME. Two folders offering NAME.so is a refusal. A folder or file writable by every user
  * is refused. Only `plugins` and `schema` scan whole folders (ssRegistry_LoadAll).
  * Every refusal names the file and the reason.
+ *
+ * Lifetime. A registry is reference counted: ssCreateRegistry gives the caller one
+ * reference, every scenario loaded with it takes one more (ssLoadScenario*), and
+ * ssRegistry_Destroy gives one back; the memory goes with the last. Every ssLoadedPlugin the
+ * registry hands out (ssRegistry_Find, _LoadFile, _At), with its desc (the host's copy of
+ * the descriptor, parameters and vtables) and file, stays at the same address and valid
+ * until then: loading more plugins never moves one. So a scenario's plugin uses stay valid
+ * however the caller orders ssRegistry_Destroy and ssScenario_Destroy; a pointer kept by
+ * anything else must not outlive the holder's own reference (take one with
+ * ssRegistry_Retain). The shared objects themselves stay open until the process ends.
+ * References may be taken and given back from any thread; everything else of a registry is
+ * for one thread at a time.
  */
 #ifndef SS_REGISTRY_H
 #define SS_REGISTRY_H
@@ -15,6 +27,7 @@
 #include "stagesep/plugin.h"
 #include "util/diag.h"
 
+/** A loaded plugin; owned by the registry, valid while any reference to it is held. */
 typedef struct ssLoadedPlugin {
 	/** The host's copy of the plugin's descriptor in this ABI's layout (fields, parameters
 	 *  and callbacks an older plugin does not have are zero/NULL; abiMinor and paramStride
@@ -27,8 +40,13 @@ typedef struct ssLoadedPlugin {
 
 typedef struct ssRegistry ssRegistry;
 
-/** Creates an empty registry; searchDefault != 0 adds the default folders to the path. */
+/** Creates an empty registry holding one reference (the caller's); searchDefault != 0 adds
+ *  the default folders to the path. NULL when out of memory. */
 ssRegistry *ssCreateRegistry(int searchDefault);
+/** Takes one more reference (reg may be NULL); returns reg. */
+ssRegistry *ssRegistry_Retain(ssRegistry *reg);
+/** Gives one reference back; the last one frees the registry and its ssLoadedPlugin
+ *  records (NULL: nothing). */
 void ssRegistry_Destroy(ssRegistry *reg);
 
 /** Adds a folder to search (before the defaults). Duplicate folders are ignored. */
@@ -52,6 +70,7 @@ const ssLoadedPlugin *ssRegistry_Find(ssRegistry *reg, const char *name, ssDiag 
 int ssRegistry_FileNames(ssRegistry *reg, char ***names);
 
 int ssRegistry_Count(const ssRegistry *reg);
+/** Plugin i in load order (0 <= i < ssRegistry_Count), NULL outside. */
 const ssLoadedPlugin *ssRegistry_At(const ssRegistry *reg, int i);
 
 /** Checks a descriptor; returns 0 or writes why not into why. */

@@ -204,7 +204,8 @@ ssScenario *ssLoadScenarioText(const char *text, size_t size, const char *path, 
 	}
 	ssDiag local;
 	ssDiag_Init(&local);
-	s->registry = reg;
+	/* the plugin uses point into the registry: the scenario keeps it alive until destroy */
+	s->registry = ssRegistry_Retain(reg);
 	s->relB = 1;
 	P p = {.file = path,
 	       .diag = &local,
@@ -311,6 +312,8 @@ void ssScenario_Destroy(ssScenario *s)
 	free(s->dir);
 	free(s->name);
 	free(s->description);
+	/* last: the plugin uses above read their descriptors while being freed */
+	ssRegistry_Destroy(s->registry);
 	free(s);
 }
 

@@ -186,7 +186,7 @@ typedef struct ssScenario {
 	double mcRunTimeout;    /**< s of wall time per run before a worker is killed */
 	double mcEnvelopeStep;  /**< s, time step of a campaign's envelope.csv; 0: not given (the
 	                         *   campaign uses max(output step, end / 100)) */
-	ssRegistry *registry;   /**< not owned */
+	ssRegistry *registry;   /**< one reference held (ssRegistry_Retain), given back by destroy */
 	/* coning: {min_spin_ratio, min_spin_rate}: eq 30 applies to a body at a time when
 	 * |p| >= max(coningMinSpinRatio * sqrt(q^2 + r^2), coningMinSpinRate); else the coning
 	 * angle is not applicable (NaN) there (docs/results.md) */
