@@ -631,6 +631,50 @@ static void rimBounds(const Tube *T, double wideUp, double *lbIn, double *lbOut)
 	*lbOut = wideUp <= T->ri ? HUGE_VAL : T->ro - wideUp;
 }
 
+/* Overlap certificate for a solid of revolution S reaching into the tube's slab |z| <= h with
+ * a point of radius wide >= ri from the tube axis: S is convex and so is the slab, so the
+ * segment from that point to any other point of S in the slab lies in both; the radius rho is
+ * continuous along it, so when the other point has rho <= ro the segment meets the wall
+ * ri <= rho <= ro: the parts overlap or touch. Candidates for the other point: S's axis
+ * segment clipped to the slab (its ends) and 24 points on each rim circle in the slab (the
+ * sample angles of circMin's table). Returns 1 when such a point is found, 0 when none is
+ * (the general search decides then). Found when an escape test moves S sideways across the
+ * tube's end: it saves the GJK search there (recontact.yaml's contact force needs many). */
+static int sorWallWitness(const SorRim rim[2], const Tube *T)
+{
+	pthread_once(&gCircOnce, circTables);
+	const double H = T->h, ro2 = T->ro * T->ro;
+	/* the axis segment c0 -> c1 clipped to the slab */
+	const double *c0 = rim[0].c, *c1 = rim[1].c;
+	double t0 = 0, t1 = 1, dz = c1[0] - c0[0];
+	if (dz != 0) {
+		double ta = (-H - c0[0]) / dz, tb = (H - c0[0]) / dz;
+		if (ta > tb) {
+			double t = ta;
+			ta = tb, tb = t;
+		}
+		t0 = fmax(t0, ta), t1 = fmin(t1, tb);
+	} else if (fabs(c0[0]) > H) {
+		t1 = -1; /* the whole axis is outside the slab */
+	}
+	for (int e = 0; t0 <= t1 && e < 2; ++e) {
+		double t = e ? t1 : t0, y = c0[1] + t * (c1[1] - c0[1]), z = c0[2] + t * (c1[2] - c0[2]);
+		if (y * y + z * z <= ro2)
+			return 1;
+	}
+	for (int f = 0; f < 2; ++f) {
+		const SorRim *m = &rim[f];
+		for (int k = 0; k < CIRC_SAMPLES; ++k) {
+			double ct = gCircCos[k], st = gCircSin[k], x[3];
+			for (int i = 0; i < 3; ++i)
+				x[i] = m->c[i] + m->r * (ct * m->e1[i] + st * m->e2[i]);
+			if (fabs(x[0]) <= H && x[1] * x[1] + x[2] * x[2] <= ro2)
+				return 1;
+		}
+	}
+	return 0;
+}
+
 /* Exact clearance of a solid of revolution S against tube T in the two classes that cover a
  * nozzle near its skirt (docs/contact.md, "Solids of revolution"):
  *  INNER  S meets the tube's slab |z| <= h only inside the bore (certified below): the
@@ -688,7 +732,7 @@ static int sorTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 		double lc[3];
 		toLocal(T->R, T->p, S->p, lc);
 		int centreIn = fabs(lc[0]) <= H && hypot(lc[1], lc[2]) < T->ri;
-		return wide <= T->ro || centreIn ? 2 : 0;
+		return wide <= T->ro || centreIn || sorWallWitness(rim, T) ? 2 : 0;
 	}
 	/* a point of S in each end plane it crosses, and one in the slab, inside the bore (the
 	 * certificate that S's part in the slab is inside the bore, with the rim terms > 0) */
@@ -714,6 +758,8 @@ static int sorTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 				}
 			}
 		}
+		if (found >= T->ri && found <= T->ro)
+			return 2; /* a point of S on the tube's end face: they touch or overlap */
 		if (!(found >= 0 && found < T->ri))
 			return 0;
 	}
@@ -1074,30 +1120,24 @@ static void escapeDepth(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 		++nd;
 	}
 	double size = 2 * (hypot(T->ro, T->h) + hypot(fmax(S->a, S->b), S->h) + 1);
-	double sv[24];
-	int ord[24];
+	/* only the shortest escape of the candidates is kept, so each later candidate is first
+	 * tested at the best length so far: one apart test when it cannot beat it */
+	double best = HUGE_VAL, bn[3];
+	memcpy(bn, dirs[0], sizeof bn);
 	for (int i = 0; i < nd; ++i) {
-		sv[i] = escapeAlong(c, S, T, dirs[i], size, 1e-4);
-		ord[i] = i;
+		double sv = best < HUGE_VAL ? escapeAlong(c, S, T, dirs[i], best, best) : escapeAlong(c, S, T, dirs[i], size, 1e-4);
+		if (sv < best) {
+			best = sv;
+			memcpy(bn, dirs[i], sizeof bn);
+		}
 	}
-	for (int i = 0; i < nd; ++i) /* by escape length */
-		for (int j = i + 1; j < nd; ++j)
-			if (sv[ord[j]] < sv[ord[i]]) {
-				int t = ord[i];
-				ord[i] = ord[j];
-				ord[j] = t;
-			}
-	double best = sv[ord[0]], bn[3];
-	memcpy(bn, dirs[ord[0]], sizeof bn);
-	/* then a pattern search over the direction from each of the two best candidates (the
-	 * escape has several local minima over directions: one per contact feature): four
-	 * neighbours at steps 0.2 rad down to 1e-4 rad; a neighbour only counts when it escapes
-	 * in less than the best so far (capped: cheap when it cannot) */
-	for (int st = 0; st < 1 && st < nd && best > 0 && best < HUGE_VAL; ++st) {
-		double cur = sv[ord[st]], cn[3];
-		if (!(cur < HUGE_VAL))
-			break;
-		memcpy(cn, dirs[ord[st]], sizeof cn);
+	/* then a pattern search over the direction from the best candidate (the escape has
+	 * several local minima over directions, one per contact feature: the candidates pick the
+	 * basin): four neighbours at steps 0.2 rad halved down to 1.6e-3 rad; a neighbour only
+	 * counts when it escapes in less than the best so far (capped: cheap when it cannot) */
+	if (best > 0 && best < HUGE_VAL) {
+		double cur = best, cn[3];
+		memcpy(cn, bn, sizeof cn);
 		for (double step = 0.2; step > 1e-3; step *= 0.5) {
 			for (int rep = 0; rep < 8; ++rep) {
 				/* tangent axes from the tube's frame (not the world's): frame-invariant */

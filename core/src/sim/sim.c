@@ -1844,7 +1844,29 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			if (fired == sim.clearanceEvent) {
 				if (!contactSeen && gAfter < 0) { /* closing: from clear to touching */
 					contactSeen = 1;
+					/* The normal and point of first contact from a state just before it: at
+					 * the touching state the nearest points coincide and an overlap's normal is
+					 * the direction of a depth search at depth ~0, so either is arbitrary
+					 * there (a tilted cylinder edge on a tube's end face gave a normal 30 deg
+					 * off the face's). Back along the dense output from t, a step growing
+					 * 4-fold, to a clearance of at least 1e-9 m (the nearest points' round-off
+					 * is then far below it); never before the step's start. */
+					ssClearance apart = sim.clearance;
+					int haveApart = 0;
+					for (double dt = 1e-12; dt < 1.0 && t - dt > tOld; dt *= 4.0) {
+						if (clearanceAt(&sim, iv, integ, t - dt, yTmp) >= 1e-9) {
+							apart = sim.clearance;
+							haveApart = 1;
+							break;
+						}
+					}
+					computeBodies(&sim, t, y);
 					computeEvents(&sim, t, y, sim.gScratch);
+					if (haveApart && apart.bodyA == sim.clearance.bodyA && apart.bodyB == sim.clearance.bodyB) {
+						memcpy(sim.clearance.normal, apart.normal, sizeof apart.normal);
+						memcpy(sim.clearance.pointA, apart.pointA, sizeof apart.pointA);
+						memcpy(sim.clearance.pointB, apart.pointB, sizeof apart.pointB);
+					}
 					const ssClearance *c = &sim.clearance;
 					out->contact = 1;
 					out->tContact = t;
@@ -1862,8 +1884,8 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 					ssBody_PointVelocity(B, rBB, vB);
 					for (int k = 0; k < 3; ++k) vn += (vB[k] - vA[k]) * c->normal[k];
 					/* closing speed: the clearance just crossed zero downwards, so the bodies
-					 * approach along the normal; the normal's orientation is not reliable at
-					 * exactly zero distance (coincident nearest points), its magnitude is */
+					 * approach along the normal (its sign is taken off: the apart-side normal
+					 * is missing when the step started already within 1e-9 m) */
 					out->contactNormalVelocity = fabs(vn);
 					double mu = A->mass * B->mass / (A->mass + B->mass);
 					out->contactEnergy = 0.5 * mu * vn * vn;
