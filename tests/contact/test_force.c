@@ -263,8 +263,74 @@ static void test_bounce(void **st)
 	free(path);
 }
 
+
+/* The closing speed at first contact of an edge on a face, against kinematics by hand: the
+ * upper stage's cylinder (radius 0.61 m, aft face 0.5 m behind its CG) falls back at u0 onto
+ * the lower stage's skirt end (tube 0.6-0.62 m, end face at x = 2.5 m) while pitching at q
+ * from theta = 0, free of forces (contact recorded only). Its lowest aft-rim point is at
+ * x(t) = x0 + u0 t - 0.5 cos(q t) - 0.61 sin(q t) (either sign of pitch: |sin| enters), at a
+ * radius 0.61 cos + 0.5 sin, on the end face: first contact where x(t) = 2.5 m (bisection
+ * here) at the closing speed -x'(t) = -u0 - 0.5 q sin(q t) + 0.61 q cos(q t) along the
+ * face's normal. Before the fix the normal came from an escape search at depth ~0 and was
+ * 30 deg off the face's (recontact.yaml: 0.114 m/s for 0.1225 m/s). Tolerances: the event
+ * is located to 1e-13 s and the dense output at rtol 1e-11: 1e-9 s and 1e-9 m/s. */
+static void test_closing_speed_edge_on_face(void **st)
+{
+	(void)st;
+	const double x0 = 3.01, u0 = -0.1, q = 0.05;
+	char text[4096];
+	snprintf(text, sizeof text,
+	         "name: edge_on_face\n"
+	         "time: {end: 0.2 s, output_step: 10 ms}\n"
+	         "integrator: {plugin: dopri5, rtol: 1e-11, atol: 1e-13}\n"
+	         "bodies:\n"
+	         "  - name: lower\n"
+	         "    mass: 2000 kg\n"
+	         "    inertia: {Ix: 2500, Iy: 25000, Iz: 25000}\n"
+	         "    geometry: [{name: skirt, shape: tube, inner_radius: 0.6 m, outer_radius: 0.62 m, length: 1 m,"
+	         " position: [2.0 m, 0, 0]}]\n"
+	         "  - name: upper\n"
+	         "    mass: 500 kg\n"
+	         "    inertia: {Ix: 50, Iy: 200, Iz: 200}\n"
+	         "    initial: {position: [%.17g, 0, 0], velocity: [%.17g, 0, 0], rate: [0, %.17g, 0]}\n"
+	         "    geometry: [{name: body, shape: cylinder, radius: 0.61 m, length: 2 m, position: [0.5 m, 0, 0]}]\n"
+	         "contact: {mode: record}\n",
+	         x0, u0, q);
+	char *path = sst_write_temp(text);
+	assert_non_null(path);
+	ssRegistry *reg = ssCreateRegistry(0);
+	ssRegistry_AddFolder(reg, SS_PLUGIN_DIR);
+	ssScenario *s = sst_load(path, reg);
+	if (!s) {
+		unlink(path);
+		fail_msg("scenario did not load");
+	}
+	sstRun r;
+	assert_int_equal(sst_run(s, &r), 0);
+	double lo = 0, hi = 0.2;
+	for (int i = 0; i < 200; ++i) {
+		double t = 0.5 * (lo + hi);
+		if (x0 + u0 * t - 0.5 * cos(q * t) - 0.61 * sin(q * t) > 2.5)
+			lo = t;
+		else
+			hi = t;
+	}
+	double tc = 0.5 * (lo + hi), vc = -u0 - 0.5 * q * sin(q * tc) + 0.61 * q * cos(q * tc);
+	printf("first contact: run t %.12g s, closing %.12g m/s; by hand t %.12g s, closing %.12g m/s\n", r.out.tContact,
+	       r.out.contactNormalVelocity, tc, vc);
+	assert_true(r.out.contact);
+	near(r.out.tContact, tc, 1e-9, "first contact time (s)");
+	near(r.out.contactNormalVelocity, vc, 1e-9, "closing speed of the edge on the face (m/s)");
+	sst_free(&r);
+	ssScenario_Destroy(s);
+	ssRegistry_Destroy(reg);
+	unlink(path);
+	free(path);
+}
+
 int main(void)
 {
-	const struct CMUnitTest tests[] = {cmocka_unit_test(test_plugin_unit), cmocka_unit_test(test_bounce)};
+	const struct CMUnitTest tests[] = {cmocka_unit_test(test_plugin_unit), cmocka_unit_test(test_bounce),
+	                                   cmocka_unit_test(test_closing_speed_edge_on_face)};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }
