@@ -18,3 +18,6 @@ ss_add_test(analysis_sobol SOURCES test_sobol.c TIMEOUT 300)
 # stagesep screen: rank regression and rank-sum statistics on a made-up campaign with a known
 # answer.
 ss_add_test(analysis_screen SOURCES test_screen.c TIMEOUT 120)
+# The shared option parser of the analysis commands (cli/anaopts.c): the same refusals, exit
+# statuses and usage in each of them.
+ss_add_test(analysis_options SOURCES test_options.c TIMEOUT 60)

@@ -8,6 +8,7 @@
 #include <unistd.h>
 
 #include "analysis/rare_scenario.h"
+#include "cli/anaopts.h"
 #include "cli/cliutil.h"
 #include "cli/commands.h"
 #include "mc/mc.h"
@@ -47,16 +48,6 @@ static void help(FILE *out)
 	        "exit status: 0 the estimate was made, 1 no converged estimate (see the message),\n"
 	        "             2 bad input or an output folder that cannot be written,\n"
 	        "             3 internal failure or interrupted (--resume continues)\n");
-}
-
-static int parseLong(const char *text, long *out)
-{
-	char *end;
-	errno = 0;
-	long v = strtol(text, &end, 10);
-	if (errno || *end || end == text) return -1;
-	*out = v;
-	return 0;
 }
 
 /* Reruns the journal's run `tag` into a run folder (history.csv, summary.json), as `run`
@@ -157,112 +148,84 @@ done:
 
 int ssCmd_Rare(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL, *requirement = NULL, *replayTag = NULL, *replayDir = NULL;
-	int quiet = 0, strictUnits = 0, resume = 0, render = 1, seedGiven = 0;
-	long jobs = sysconf(_SC_NPROCESSORS_ONLN);
+	const char *requirement = NULL, *replayTag = NULL, *replayDir = NULL;
+	int resume = 0, render = 1, seedGiven = 0;
 	ssRareOptions est;
 	ssRare_DefaultOptions(&est);
+	ssAnaOpts o;
+	if (ssAnaOpts_Init(&o, "stagesep rare", help,
+	                   SS_ANAOPT_OUTDIR | SS_ANAOPT_JOBS | SS_ANAOPT_QUIET | SS_ANAOPT_STRICT | SS_ANAOPT_SCENARIO,
+	                   argc) != 0)
+		return SS_EXIT_INTERNAL;
+	o.jobsMin = 1;
+	o.jobsMax = 64;
 	for (int i = 1; i < argc; ++i) {
 		const char *a = argv[i];
 		int more = i + 1 < argc;
-		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-			help(stdout);
-			return SS_EXIT_OK;
-		} else if (!strcmp(a, "-o") && more) {
-			outDir = argv[++i];
-		} else if (!strcmp(a, "--requirement") && more) {
+		int got = ssAnaOpts_Parse(&o, argc, argv, &i);
+		if (got == SS_ANAOPT_TAKEN) continue;
+		if (got != SS_ANAOPT_OTHER) return ssAnaOpts_Quit(&o, got);
+		const char *bad = NULL;
+		if (!strcmp(a, "--requirement") && more) {
 			requirement = argv[++i];
 		} else if (!strcmp(a, "--method") && more) {
 			const char *m = argv[++i];
 			if (!strcmp(m, "subset")) est.method = SS_RARE_SUBSET;
 			else if (!strcmp(m, "form")) est.method = SS_RARE_FORM;
 			else if (!strcmp(m, "is")) est.method = SS_RARE_IS;
-			else {
-				fprintf(stderr, "stagesep rare: --method is subset, form or is, not '%s'\n", m);
-				return SS_EXIT_INPUT;
-			}
+			else bad = "--method is subset, form or is";
 		} else if (!strcmp(a, "-n") && more) {
 			long n;
-			if (parseLong(argv[++i], &n) != 0 || n < 10 || n > 100000000) {
-				fprintf(stderr, "stagesep rare: -n needs a whole number of samples in [10, 1e8], not '%s'\n", argv[i]);
-				return SS_EXIT_INPUT;
-			}
-			est.perLevel = n;
+			if (ssCli_ParseLong(argv[++i], &n) != 0 || n < 10 || n > 100000000)
+				bad = "-n needs a whole number of samples in [10, 1e8]";
+			else
+				est.perLevel = n;
 		} else if (!strcmp(a, "--p0") && more) {
 			char *end;
 			double p = strtod(argv[++i], &end);
-			if (*end || !(p > 0.0 && p <= 0.5)) {
-				fprintf(stderr, "stagesep rare: --p0 needs a probability in (0, 0.5], not '%s'\n", argv[i]);
-				return SS_EXIT_INPUT;
-			}
-			est.p0 = p;
+			if (*end || !(p > 0.0 && p <= 0.5)) bad = "--p0 needs a probability in (0, 0.5]";
+			else est.p0 = p;
 		} else if (!strcmp(a, "--seed") && more) {
 			long v;
-			if (parseLong(argv[++i], &v) != 0 || v < 0) {
-				fprintf(stderr, "stagesep rare: --seed needs a whole number >= 0, not '%s'\n", argv[i]);
-				return SS_EXIT_INPUT;
+			if (ssCli_ParseLong(argv[++i], &v) != 0 || v < 0) {
+				bad = "--seed needs a whole number >= 0";
+			} else {
+				est.seed = (uint64_t)v;
+				seedGiven = 1;
 			}
-			est.seed = (uint64_t)v;
-			seedGiven = 1;
 		} else if (!strcmp(a, "--replay") && more) {
 			replayTag = argv[++i];
 		} else if (!strcmp(a, "--replay-dir") && more) {
 			replayDir = argv[++i];
-		} else if (!strcmp(a, "-j") && more) {
-			if (parseLong(argv[++i], &jobs) != 0 || jobs < 1 || jobs > 64) {
-				fprintf(stderr, "stagesep rare: -j needs a number of worker processes in [1, 64], not '%s'\n", argv[i]);
-				return SS_EXIT_INPUT;
-			}
 		} else if (!strcmp(a, "--resume")) {
 			resume = 1;
 		} else if (!strcmp(a, "--no-render")) {
 			render = 0;
-		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-			quiet = 1;
-		} else if (!strcmp(a, "--strict-units")) {
-			strictUnits = 1;
-		} else if (a[0] == '-' && a[1]) {
-			fprintf(stderr, "stagesep rare: unknown or incomplete option '%s' (see --help)\n", a);
-			return SS_EXIT_INPUT;
-		} else if (!path) {
-			path = a;
-		} else {
-			fprintf(stderr, "stagesep rare: one scenario only ('%s' is extra)\n", a);
-			return SS_EXIT_INPUT;
+		} else if (ssAnaOpts_Rest(&o, a) != 0) {
+			return ssAnaOpts_Quit(&o, SS_ANAOPT_BAD);
 		}
+		if (bad) return ssAnaOpts_Refuse(&o, bad, argv[i]);
 	}
-	if (!path) {
-		help(stderr);
-		return SS_EXIT_INPUT;
-	}
+	if (!o.path) return ssAnaOpts_Quit(&o, SS_ANAOPT_USAGE);
 	if (est.method == SS_RARE_SUBSET) {
 		long nc = (long)floor(est.p0 * (double)est.perLevel + 0.5);
 		if (nc < 1 || est.perLevel % nc != 0 || fabs(est.p0 * (double)est.perLevel - (double)nc) > 1e-9) {
 			fprintf(stderr, "stagesep rare: subset simulation needs N p0 and 1/p0 whole numbers "
 			                "(-n %ld, --p0 %g): e.g. -n 1000 --p0 0.1\n",
 			        est.perLevel, est.p0);
-			return SS_EXIT_INPUT;
+			return ssAnaOpts_Quit(&o, SS_ANAOPT_BAD);
 		}
 	}
-	ssDiag diag;
-	ssDiag_Init(&diag);
-	ssRegistry *reg = ssCreateRegistry(1);
-	ssLoadOptions lopt = ssDefaultLoadOptions();
-	lopt.strictUnits = strictUnits;
-	lopt.maxHistoryBytes = -1.0; /* the runs keep no history */
-	ssScenario *s = ssLoadScenarioWith(path, reg, &lopt, &diag);
-	ssDiag_Print(&diag, stderr);
-	ssDiag_Free(&diag);
-	if (!s) {
-		ssRegistry_Destroy(reg);
-		return SS_EXIT_INPUT;
-	}
-	if (!seedGiven && s->mcSeed) est.seed = s->mcSeed;
+	ssRegistry *reg;
 	char defaultDir[512];
-	if (!outDir) {
-		snprintf(defaultDir, sizeof defaultDir, "%s.rare", s->name ? s->name : "stagesep");
-		outDir = defaultDir;
-	}
+	ssScenario *s = ssAnaOpts_Load(&o, -1.0 /* the runs keep no history */, "rare", defaultDir, sizeof defaultDir, &reg);
+	ssAnaOpts_Free(&o); /* no --outcome: nothing of it is used below */
+	if (!s) return SS_EXIT_INPUT;
+	if (!seedGiven && s->mcSeed) est.seed = s->mcSeed;
+	const char *outDir = o.outDir;
+	int quiet = o.quiet;
+	long jobs = o.haveJobs ? o.jobs : sysconf(_SC_NPROCESSORS_ONLN);
+	ssDiag diag;
 	if (replayTag) {
 		char out[1024];
 		snprintf(out, sizeof out, "%s/replay", outDir);

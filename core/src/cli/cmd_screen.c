@@ -5,6 +5,7 @@
 #include <string.h>
 
 #include "analysis/screen.h"
+#include "cli/anaopts.h"
 #include "cli/commands.h"
 #include "util/fsutil.h"
 
@@ -25,42 +26,20 @@ static void help(FILE *out)
 
 int ssCmd_Screen(int argc, char **argv)
 {
-	const char *dir = NULL, *outDir = NULL;
-	int quiet = 0, status = SS_EXIT_OK;
-	const char **names = calloc((size_t)argc + 1, sizeof *names);
-	int nameCount = 0;
-	if (!names) return SS_EXIT_INTERNAL;
+	int status = SS_EXIT_OK;
+	ssAnaOpts o;
+	if (ssAnaOpts_Init(&o, "stagesep screen", help, SS_ANAOPT_OUTDIR | SS_ANAOPT_OUTCOME | SS_ANAOPT_QUIET, argc) != 0)
+		return SS_EXIT_INTERNAL;
 	for (int i = 1; i < argc; ++i) {
-		const char *a = argv[i];
-		int more = i + 1 < argc;
-		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-			help(stdout);
-			free(names);
-			return SS_EXIT_OK;
-		} else if (!strcmp(a, "-o") && more) {
-			outDir = argv[++i];
-		} else if (!strcmp(a, "--outcome") && more) {
-			names[nameCount++] = argv[++i];
-		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-			quiet = 1;
-		} else if (a[0] == '-' && a[1]) {
-			fprintf(stderr, "stagesep screen: unknown or incomplete option '%s' (see --help)\n", a);
-			free(names);
-			return SS_EXIT_INPUT;
-		} else if (!dir) {
-			dir = a;
-		} else {
-			fprintf(stderr, "stagesep screen: one campaign folder only ('%s' is extra)\n", a);
-			free(names);
-			return SS_EXIT_INPUT;
-		}
+		int got = ssAnaOpts_Parse(&o, argc, argv, &i);
+		if (got == SS_ANAOPT_TAKEN) continue;
+		if (got != SS_ANAOPT_OTHER) return ssAnaOpts_Quit(&o, got);
+		if (ssAnaOpts_Rest(&o, argv[i]) != 0) return ssAnaOpts_Quit(&o, SS_ANAOPT_BAD);
 	}
-	if (!dir) {
-		help(stderr);
-		free(names);
-		return SS_EXIT_INPUT;
-	}
-	if (!outDir) outDir = dir;
+	if (!o.path) return ssAnaOpts_Quit(&o, SS_ANAOPT_USAGE);
+	const char *dir = o.path, *outDir = o.outDir ? o.outDir : o.path;
+	const char **names = o.outcomes;
+	int nameCount = o.outcomeCount, quiet = o.quiet;
 	char *runs = ssPathJoin(dir, "runs.csv");
 	ssCsvTable t;
 	memset(&t, 0, sizeof t);
@@ -92,6 +71,6 @@ done:
 	ssScreen_Free(&res);
 	ssCsv_Free(&t);
 	free(runs);
-	free(names);
+	ssAnaOpts_Free(&o);
 	return status;
 }

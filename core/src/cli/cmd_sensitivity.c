@@ -6,7 +6,7 @@
 
 #include "analysis/anaout.h"
 #include "analysis/sensitivity.h"
-#include "cli/cliutil.h"
+#include "cli/anaopts.h"
 #include "cli/commands.h"
 #include "util/fsutil.h"
 
@@ -43,83 +43,46 @@ static void help(FILE *out)
 
 int ssCmd_Sensitivity(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL, *campaignDir = NULL;
-	int noPlot = 0;
-	const char **names = calloc((size_t)argc + 1, sizeof *names);
-	if (!names) return SS_EXIT_INTERNAL;
-	int nameCount = 0, quiet = 0, strictUnits = 0, status = SS_EXIT_OK;
+	const char *campaignDir = NULL;
+	int status = SS_EXIT_OK;
 	double step = 0.1;
+	ssAnaOpts o;
+	if (ssAnaOpts_Init(&o, "stagesep sensitivity", help,
+	                   SS_ANAOPT_OUTDIR | SS_ANAOPT_OUTCOME | SS_ANAOPT_JOBS | SS_ANAOPT_QUIET | SS_ANAOPT_STRICT |
+	                           SS_ANAOPT_NOPLOT | SS_ANAOPT_SCENARIO,
+	                   argc) != 0)
+		return SS_EXIT_INTERNAL;
 	for (int i = 1; i < argc; ++i) {
 		const char *a = argv[i];
 		int more = i + 1 < argc;
-		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-			help(stdout);
-			free(names);
-			return SS_EXIT_OK;
-		} else if (!strcmp(a, "-o") && more) {
-			outDir = argv[++i];
-		} else if (!strcmp(a, "--campaign") && more) {
+		int got = ssAnaOpts_Parse(&o, argc, argv, &i);
+		if (got == SS_ANAOPT_TAKEN) continue;
+		if (got != SS_ANAOPT_OTHER) return ssAnaOpts_Quit(&o, got);
+		if (!strcmp(a, "--campaign") && more) {
 			campaignDir = argv[++i];
-		} else if (!strcmp(a, "--no-plot")) {
-			noPlot = 1;
-		} else if (!strcmp(a, "--outcome") && more) {
-			names[nameCount++] = argv[++i];
 		} else if (!strcmp(a, "--step") && more) {
 			char *end;
 			step = strtod(argv[++i], &end);
-			if (*end || !(step > 0.0) || step > 3.0) {
-				fprintf(stderr, "stagesep sensitivity: --step needs standard deviations in (0, 3], not '%s'\n", argv[i]);
-				free(names);
-				return SS_EXIT_INPUT;
-			}
-		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
-			long j;
-			if (ssCli_ParseLong(argv[++i], &j) != 0 || j < 0 || j > 4096) {
-				fprintf(stderr, "stagesep sensitivity: -j needs a worker count >= 0 (0: one per core), not '%s'\n", argv[i]);
-				free(names);
-				return SS_EXIT_INPUT;
-			}
-			ssAna_SetJobs((int)j);
-		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-			quiet = 1;
-		} else if (!strcmp(a, "--strict-units")) {
-			strictUnits = 1;
-		} else if (a[0] == '-' && a[1]) {
-			fprintf(stderr, "stagesep sensitivity: unknown or incomplete option '%s' (see --help)\n", a);
-			free(names);
-			return SS_EXIT_INPUT;
-		} else if (!path) {
-			path = a;
-		} else {
-			fprintf(stderr, "stagesep sensitivity: one scenario only ('%s' is extra)\n", a);
-			free(names);
-			return SS_EXIT_INPUT;
+			if (*end || !(step > 0.0) || step > 3.0)
+				return ssAnaOpts_Refuse(&o, "--step needs standard deviations in (0, 3]", argv[i]);
+		} else if (ssAnaOpts_Rest(&o, a) != 0) {
+			return ssAnaOpts_Quit(&o, SS_ANAOPT_BAD);
 		}
 	}
-	if (!path) {
-		help(stderr);
-		free(names);
+	if (!o.path) return ssAnaOpts_Quit(&o, SS_ANAOPT_USAGE);
+	if (o.haveJobs) ssAna_SetJobs((int)o.jobs);
+	ssRegistry *reg;
+	char defaultDir[512];
+	ssScenario *s = ssAnaOpts_Load(&o, 0, "sensitivity", defaultDir, sizeof defaultDir, &reg);
+	if (!s) {
+		ssAnaOpts_Free(&o);
 		return SS_EXIT_INPUT;
 	}
+	const char *path = o.path, *outDir = o.outDir;
+	const char **names = o.outcomes;
+	int nameCount = o.outcomeCount, quiet = o.quiet, noPlot = o.noPlot;
 	ssDiag diag;
 	ssDiag_Init(&diag);
-	ssRegistry *reg = ssCreateRegistry(1);
-	ssLoadOptions lopt = ssDefaultLoadOptions();
-	lopt.strictUnits = strictUnits;
-	ssScenario *s = ssLoadScenarioWith(path, reg, &lopt, &diag);
-	ssDiag_Print(&diag, stderr);
-	ssDiag_Free(&diag);
-	if (!s) {
-		ssRegistry_Destroy(reg);
-		free(names);
-		return SS_EXIT_INPUT;
-	}
-	ssDiag_Init(&diag);
-	char defaultDir[512];
-	if (!outDir) {
-		snprintf(defaultDir, sizeof defaultDir, "%s.sensitivity", s->name ? s->name : "stagesep");
-		outDir = defaultDir;
-	}
 	ssSensResult res;
 	char *csv = NULL;
 	ssSensCampaign *cmp = NULL;
@@ -197,6 +160,6 @@ done:
 	ssDiag_Free(&diag);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
-	free(names);
+	ssAnaOpts_Free(&o);
 	return status;
 }

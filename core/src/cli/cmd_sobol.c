@@ -7,6 +7,7 @@
 
 #include "analysis/anaout.h"
 #include "analysis/sobol.h"
+#include "cli/anaopts.h"
 #include "cli/cliutil.h"
 #include "cli/commands.h"
 #include "util/fsutil.h"
@@ -33,97 +34,56 @@ static void help(FILE *out)
 
 int ssCmd_McSobol(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL;
 	long N = 1024, bootstrap = 200;
 	uint64_t seed = 0;
-	int haveSeed = 0, quiet = 0, strictUnits = 0, noPlot = 0, status = SS_EXIT_OK;
-	const char **names = calloc((size_t)argc + 1, sizeof *names);
-	int nameCount = 0;
-	if (!names) return SS_EXIT_INTERNAL;
+	int haveSeed = 0, status = SS_EXIT_OK;
+	ssAnaOpts o;
+	if (ssAnaOpts_Init(&o, "stagesep mc", help,
+	                   SS_ANAOPT_OUTDIR | SS_ANAOPT_OUTCOME | SS_ANAOPT_JOBS | SS_ANAOPT_QUIET | SS_ANAOPT_STRICT |
+	                           SS_ANAOPT_NOPLOT | SS_ANAOPT_SCENARIO,
+	                   argc) != 0)
+		return SS_EXIT_INTERNAL;
 	for (int i = 1; i < argc; ++i) {
 		const char *a = argv[i];
 		int more = i + 1 < argc;
-		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-			help(stdout);
-			free(names);
-			return SS_EXIT_OK;
-		} else if (!strcmp(a, "--sampling") && more) {
+		int got = ssAnaOpts_Parse(&o, argc, argv, &i);
+		if (got == SS_ANAOPT_TAKEN) continue;
+		if (got != SS_ANAOPT_OTHER) return ssAnaOpts_Quit(&o, got);
+		const char *bad = NULL;
+		if (!strcmp(a, "--sampling") && more) {
 			++i; /* sobol: how we got here */
 		} else if ((!strcmp(a, "-n") || !strcmp(a, "--runs")) && more) {
-			if (ssCli_ParseLong(argv[++i], &N) != 0 || N < 16 || N > 10000000) {
-				fprintf(stderr, "stagesep mc: -n needs a base size in [16, 1e7] for sobol, not '%s'\n", argv[i]);
-				free(names);
-				return SS_EXIT_INPUT;
-			}
+			if (ssCli_ParseLong(argv[++i], &N) != 0 || N < 16 || N > 10000000)
+				bad = "-n needs a base size in [16, 1e7] for sobol";
 		} else if (!strcmp(a, "--seed") && more) {
-			if (ssCli_ParseU64(argv[++i], &seed) != 0) {
-				fprintf(stderr, "stagesep mc: --seed needs an unsigned integer, not '%s'\n", argv[i]);
-				free(names);
-				return SS_EXIT_INPUT;
-			}
+			if (ssCli_ParseU64(argv[++i], &seed) != 0) bad = "--seed needs an unsigned integer";
 			haveSeed = 1;
 		} else if (!strcmp(a, "--bootstrap") && more) {
-			if (ssCli_ParseLong(argv[++i], &bootstrap) != 0 || bootstrap < 0 || bootstrap > 100000) {
-				fprintf(stderr, "stagesep mc: --bootstrap needs a count in [0, 100000], not '%s'\n", argv[i]);
-				free(names);
-				return SS_EXIT_INPUT;
-			}
-		} else if (!strcmp(a, "-o") && more) {
-			outDir = argv[++i];
-		} else if (!strcmp(a, "--outcome") && more) {
-			names[nameCount++] = argv[++i];
-		} else if (!strcmp(a, "--no-plot")) {
-			noPlot = 1;
-		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
-			long j;
-			if (ssCli_ParseLong(argv[++i], &j) != 0 || j < 0 || j > 4096) {
-				fprintf(stderr, "stagesep mc: -j needs a worker count >= 0 (0: one per core), not '%s'\n", argv[i]);
-				free(names);
-				return SS_EXIT_INPUT;
-			}
-			ssAna_SetJobs((int)j);
-		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-			quiet = 1;
-		} else if (!strcmp(a, "--strict-units")) {
-			strictUnits = 1;
+			if (ssCli_ParseLong(argv[++i], &bootstrap) != 0 || bootstrap < 0 || bootstrap > 100000)
+				bad = "--bootstrap needs a count in [0, 100000]";
 		} else if (a[0] == '-' && a[1]) {
 			fprintf(stderr, "stagesep mc: option '%s' is not one of --sampling sobol's (see --sampling sobol --help)\n", a);
-			free(names);
-			return SS_EXIT_INPUT;
-		} else if (!path) {
-			path = a;
-		} else {
-			fprintf(stderr, "stagesep mc: one scenario only ('%s' is extra)\n", a);
-			free(names);
-			return SS_EXIT_INPUT;
+			return ssAnaOpts_Quit(&o, SS_ANAOPT_BAD);
+		} else if (ssAnaOpts_Rest(&o, a) != 0) {
+			return ssAnaOpts_Quit(&o, SS_ANAOPT_BAD);
 		}
+		if (bad) return ssAnaOpts_Refuse(&o, bad, argv[i]);
 	}
-	if (!path) {
-		help(stderr);
-		free(names);
-		return SS_EXIT_INPUT;
-	}
-	ssDiag diag;
-	ssDiag_Init(&diag);
-	ssRegistry *reg = ssCreateRegistry(1);
-	ssLoadOptions lopt = ssDefaultLoadOptions();
-	lopt.strictUnits = strictUnits;
-	lopt.maxHistoryBytes = -1; /* no history is written */
-	ssScenario *s = ssLoadScenarioWith(path, reg, &lopt, &diag);
-	ssDiag_Print(&diag, stderr);
-	ssDiag_Free(&diag);
+	if (!o.path) return ssAnaOpts_Quit(&o, SS_ANAOPT_USAGE);
+	if (o.haveJobs) ssAna_SetJobs((int)o.jobs);
+	ssRegistry *reg;
+	char defaultDir[512];
+	ssScenario *s = ssAnaOpts_Load(&o, -1 /* no history is written */, "sobol", defaultDir, sizeof defaultDir, &reg);
 	if (!s) {
-		ssRegistry_Destroy(reg);
-		free(names);
+		ssAnaOpts_Free(&o);
 		return SS_EXIT_INPUT;
 	}
+	const char *outDir = o.outDir;
+	const char **names = o.outcomes;
+	int nameCount = o.outcomeCount, quiet = o.quiet, noPlot = o.noPlot;
+	ssDiag diag;
 	if (!haveSeed) seed = s->mcSeed;
 	ssDiag_Init(&diag);
-	char defaultDir[512];
-	if (!outDir) {
-		snprintf(defaultDir, sizeof defaultDir, "%s.sobol", s->name ? s->name : "stagesep");
-		outDir = defaultDir;
-	}
 	ssSobolResult res;
 	memset(&res, 0, sizeof res);
 	ssFigureList figs = {0, 0, NULL};
@@ -177,6 +137,6 @@ done:
 	ssDiag_Free(&diag);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
-	free(names);
+	ssAnaOpts_Free(&o);
 	return status;
 }

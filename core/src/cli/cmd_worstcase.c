@@ -7,6 +7,7 @@
 
 #include "analysis/anaout.h"
 #include "analysis/worstcase.h"
+#include "cli/anaopts.h"
 #include "cli/cliutil.h"
 #include "cli/commands.h"
 #include "util/fsutil.h"
@@ -39,76 +40,48 @@ static void help(FILE *out)
 
 int ssCmd_Worstcase(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL;
-	int quiet = 0, strictUnits = 0;
 	ssWcOptions opt;
 	ssWc_DefaultOptions(&opt);
+	ssAnaOpts o;
+	if (ssAnaOpts_Init(&o, "stagesep worstcase", help,
+	                   SS_ANAOPT_OUTDIR | SS_ANAOPT_JOBS | SS_ANAOPT_QUIET | SS_ANAOPT_STRICT | SS_ANAOPT_SCENARIO,
+	                   argc) != 0)
+		return SS_EXIT_INTERNAL;
 	for (int i = 1; i < argc; ++i) {
 		const char *a = argv[i];
 		int more = i + 1 < argc;
-		if (!strcmp(a, "--help") || !strcmp(a, "-h")) {
-			help(stdout);
-			return SS_EXIT_OK;
-		} else if (!strcmp(a, "-o") && more) {
-			outDir = argv[++i];
-		} else if (!strcmp(a, "--sigma") && more) {
+		int got = ssAnaOpts_Parse(&o, argc, argv, &i);
+		if (got == SS_ANAOPT_TAKEN) continue;
+		if (got != SS_ANAOPT_OTHER) return ssAnaOpts_Quit(&o, got);
+		const char *bad = NULL;
+		if (!strcmp(a, "--sigma") && more) {
 			char *end;
 			opt.sigma = strtod(argv[++i], &end);
-			if (*end || !(opt.sigma > 0) || opt.sigma > 20) {
-				fprintf(stderr, "stagesep worstcase: --sigma needs a sigma level in (0, 20], not '%s'\n", argv[i]);
-				return SS_EXIT_INPUT;
-			}
+			if (*end || !(opt.sigma > 0) || opt.sigma > 20) bad = "--sigma needs a sigma level in (0, 20]";
 		} else if (!strcmp(a, "--max-runs") && more) {
-			if (ssCli_ParseLong(argv[++i], &opt.maxRuns) != 0 || opt.maxRuns < 1) {
-				fprintf(stderr, "stagesep worstcase: --max-runs needs a run count >= 1, not '%s'\n", argv[i]);
-				return SS_EXIT_INPUT;
-			}
-		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
-			long j;
-			if (ssCli_ParseLong(argv[++i], &j) != 0 || j < 0 || j > 4096) {
-				fprintf(stderr, "stagesep worstcase: -j needs a worker count >= 0 (0: one per core), not '%s'\n", argv[i]);
-				return SS_EXIT_INPUT;
-			}
-			ssAna_SetJobs((int)j);
-		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {
-			quiet = 1;
-		} else if (!strcmp(a, "--strict-units")) {
-			strictUnits = 1;
-		} else if (a[0] == '-' && a[1]) {
-			fprintf(stderr, "stagesep worstcase: unknown or incomplete option '%s' (see --help)\n", a);
-			return SS_EXIT_INPUT;
-		} else if (!path) {
-			path = a;
-		} else {
-			fprintf(stderr, "stagesep worstcase: one scenario only ('%s' is extra)\n", a);
-			return SS_EXIT_INPUT;
+			if (ssCli_ParseLong(argv[++i], &opt.maxRuns) != 0 || opt.maxRuns < 1)
+				bad = "--max-runs needs a run count >= 1";
+		} else if (ssAnaOpts_Rest(&o, a) != 0) {
+			return ssAnaOpts_Quit(&o, SS_ANAOPT_BAD);
 		}
+		if (bad) return ssAnaOpts_Refuse(&o, bad, argv[i]);
 	}
-	if (!path) {
-		help(stderr);
-		return SS_EXIT_INPUT;
-	}
-	ssDiag diag;
-	ssDiag_Init(&diag);
-	ssRegistry *reg = ssCreateRegistry(1);
-	ssLoadOptions lopt = ssDefaultLoadOptions();
-	lopt.strictUnits = strictUnits;
-	ssScenario *s = ssLoadScenarioWith(path, reg, &lopt, &diag);
-	ssDiag_Print(&diag, stderr);
-	ssDiag_Free(&diag);
+	if (!o.path) return ssAnaOpts_Quit(&o, SS_ANAOPT_USAGE);
+	if (o.haveJobs) ssAna_SetJobs((int)o.jobs);
+	ssRegistry *reg;
+	char defaultDir[512];
+	ssScenario *s = ssAnaOpts_Load(&o, 0, "worstcase", defaultDir, sizeof defaultDir, &reg);
 	if (!s) {
-		ssRegistry_Destroy(reg);
+		ssAnaOpts_Free(&o);
 		return SS_EXIT_INPUT;
 	}
+	const char *outDir = o.outDir;
+	int quiet = o.quiet;
+	ssDiag diag;
 	ssDiag_Init(&diag);
 	int status = SS_EXIT_OK;
 	ssWcResult res;
 	memset(&res, 0, sizeof res);
-	char defaultDir[512];
-	if (!outDir) {
-		snprintf(defaultDir, sizeof defaultDir, "%s.worstcase", s->name ? s->name : "stagesep");
-		outDir = defaultDir;
-	}
 	if (ssMkdirP(outDir) != 0) {
 		fprintf(stderr, "stagesep worstcase: cannot create %s: %s\n", outDir, strerror(errno));
 		status = SS_EXIT_INPUT;
@@ -148,5 +121,6 @@ done:
 	ssDiag_Free(&diag);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
+	ssAnaOpts_Free(&o);
 	return status;
 }
