@@ -73,8 +73,8 @@ add_dependencies(abi_upgrade spring_abi10 stagesep_all_plugins)
 ss_add_test(abi_hopeless SOURCES hopeless.c TIMEOUT 120)
 add_dependencies(abi_hopeless stagesep_all_plugins)
 
-# plugins --check: one good and four faulty mechanisms (check/check_plugins.c), and the
-# in-tree plugins (check.c).
+# plugins --check: one good and four faulty mechanisms (check/check_plugins.c), a faulty
+# force model, integrators, and the in-tree plugins (check.c).
 set(check_dir ${CMAKE_CURRENT_BINARY_DIR}/check)
 set(check_targets)
 foreach(case GOOD IMPURE MOMENTUM KINK NAN)
@@ -84,6 +84,21 @@ foreach(case GOOD IMPURE MOMENTUM KINK NAN)
   target_compile_definitions(check${lc} PRIVATE CASE_${case} PLUGIN_NAME="check${lc}")
   target_link_libraries(check${lc} PRIVATE stagesep_headers m)
   list(APPEND check_targets check${lc})
+endforeach()
+# a force model with a fault: the force check is not only for mechanisms
+add_library(checkforce MODULE check/check_plugins.c)
+set_target_properties(checkforce PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${check_dir} C_VISIBILITY_PRESET hidden)
+target_compile_definitions(checkforce PRIVATE CASE_NAN CASE_FORCE PLUGIN_NAME="checkforce")
+target_link_libraries(checkforce PRIVATE stagesep_headers m)
+list(APPEND check_targets checkforce)
+# integrators: one good and five faulty (check/check_integrators.c)
+foreach(case GOOD OVERSTEP EULER DENSE IGNOREFAIL GLOBAL)
+  string(TOLOWER ${case} lc)
+  add_library(checkint${lc} MODULE check/check_integrators.c)
+  set_target_properties(checkint${lc} PROPERTIES PREFIX "" LIBRARY_OUTPUT_DIRECTORY ${check_dir} C_VISIBILITY_PRESET hidden)
+  target_compile_definitions(checkint${lc} PRIVATE CASE_${case} PLUGIN_NAME="checkint${lc}")
+  target_link_libraries(checkint${lc} PRIVATE stagesep_headers m)
+  list(APPEND check_targets checkint${lc})
 endforeach()
 ss_add_test(abi_check SOURCES check.c TIMEOUT 300)
 target_compile_definitions(abi_check PRIVATE SS_CHECK_DIR="${check_dir}")

@@ -1,8 +1,9 @@
 /*
  * `stagesep plugins --check NAME`, the self-test for plugin authors, through the tool: every
- * in-tree mechanism and force plugin that can be created without other instances passes
- * (exit 0), and each deliberately faulty plugin of tests/abi/check fails the one check its
- * fault breaks (exit 1, the check named FAILED), so the check can fail.
+ * in-tree mechanism, force and integrator plugin that can be created without other instances
+ * passes (exit 0; plume needs an engine instance), and each deliberately faulty plugin of
+ * tests/abi/check (mechanisms, a force model, integrators) fails the one check its fault
+ * breaks (exit 1, the check named FAILED), so the check can fail.
  *
  * Also the VECTOR3 azimuth pattern (SS_PARAM_AZIMUTH on a vector): checkgood reports its
  * per-copy `point` as channels; with count 4 and one point [0.1, 0.5, 0] m the copies must be
@@ -43,12 +44,24 @@ static void expect(const char *plugin, int status, const char *needle)
 int main(void)
 {
 	const char *good[] = {"spring", "pyro_bolt", "solid_rocket", "guide_pin", "latch", "contact", "residual_thrust",
-	                      "gravity", "engine", "checkgood"};
+	                      "gravity", "engine", "aero", "ball_joint", "hinge", "checkgood"};
 	for (size_t i = 0; i < sizeof good / sizeof *good; ++i) expect(good[i], 0, "result: ok");
 	expect("checkimpure", 1, "FAILED evaluate is not pure");
 	expect("checkmomentum", 1, "FAILED momentum");
 	expect("checkkink", 1, "FAILED kinks in time: the force kinks or jumps at t = 0.5");
 	expect("checknan", 1, "FAILED outputs not finite");
+	/* a force model is checked as a mechanism is, but for momentum */
+	expect("checkforce", 1, "FAILED outputs not finite");
+	expect("checkforce", 1, "momentum: not checked (a force model may exert external forces)");
+	/* integrators: the in-tree ones pass; each fault is caught by the check it breaks */
+	expect("rk4", 0, "result: ok");
+	expect("dopri5", 0, "result: ok");
+	expect("checkintgood", 0, "result: ok");
+	expect("checkintoverstep", 1, "FAILED limits");
+	expect("checkinteuler", 1, "FAILED accuracy");
+	expect("checkintdense", 1, "FAILED dense output");
+	expect("checkintignorefail", 1, "FAILED failure: a derivative failing past t = 0.5 s was not reported");
+	expect("checkintglobal", 1, "FAILED state: a second instance");
 	expect("no_such_plugin", 2, "no plugin named");
 
 	char yaml[] = SS_BUILD_DIR "/tests/abi/azimuth_XXXXXX.yaml", cmd[2048], out[16384];

@@ -14,7 +14,7 @@
  * The random draws are reproducible (--seed). The bodies: a 2000 kg and a 500 kg stage
  * (dispersed), the upper 1 m ahead, slightly rotated, moving and spinning; the instance's own
  * states from their initial values (one that starts at 0, an extension since lock, forwards
- * only). Integrators are not checked here.
+ * only). Integrators have checks of their own (cmd_plugins_check_integrator.c).
  */
 #include <math.h>
 #include <stdint.h>
@@ -26,6 +26,7 @@
 #include "plugin/registry.h"
 
 int ssCmd_PluginsCheck(const ssLoadedPlugin *p, uint64_t seed);
+int ssCmd_PluginsCheckIntegrator(const ssLoadedPlugin *p); /* cmd_plugins_check_integrator.c */
 
 enum { NB = 2, SAMPLES = 200, SCAN = 4001, ATTEMPTS = 200 };
 #define CHECK_PI 3.14159265358979323846
@@ -135,7 +136,8 @@ static int cmpDouble(const void *a, const void *b)
 }
 
 /* Fills the parameter arrays: bodies in declaration order (lower, upper), every required
- * numeric parameter and three in four optional ones drawn, strings and tables left to their
+ * numeric parameter and three in four optional ones drawn, optional bodies half of the
+ * time, strings and tables left to their
  * defaults. The drawn times of one copy are sorted in declaration order (t0 <= t1 <= t2,
  * rise <= duration) so that ordered time parameters are likely to be consistent. */
 static void drawConfig(Harness *h, uint64_t *s)
@@ -150,6 +152,13 @@ static void drawConfig(Harness *h, uint64_t *s)
 		h->text[i] = q->defaultText;
 		switch (q->type) {
 		case SS_PARAM_BODY: {
+			/* a required body always, an optional one (aero's proximity_body, which wants a
+			 * table beside it) half of the time: omitted, it is what the host gives, index -1 */
+			if (!(q->flags & SS_PARAM_REQUIRED) && !q->defaultText && uniform(s) < 0.5) {
+				h->real[i][0] = -1;
+				h->text[i] = NULL;
+				break;
+			}
 			int b = bodyParams++ % NB;
 			h->real[i][0] = b;
 			h->text[i] = h->bodyNames[b];
@@ -420,11 +429,8 @@ static int report(int ok, const char *what)
 int ssCmd_PluginsCheck(const ssLoadedPlugin *p, uint64_t seed)
 {
 	const ssPluginDescriptor *d = p->desc;
+	if (d->kind == SS_PLUGIN_INTEGRATOR) return ssCmd_PluginsCheckIntegrator(p);
 	printf("stagesep plugins --check %s (%s, seed %llu)\n", d->name, p->file, (unsigned long long)seed);
-	if (d->kind == SS_PLUGIN_INTEGRATOR || !d->model) {
-		printf("  integrators are not checked by --check; it tests mechanism and force plugins\n");
-		return SS_EXIT_OK;
-	}
 	Harness h;
 	memset(&h, 0, sizeof h);
 	h.d = d;

@@ -6,6 +6,7 @@
  *   CASE_MOMENTUM  the force on body a is missing (not internal)
  *   CASE_KINK      the force drops to half at t = 0.5 s without a declared breakpoint
  *   CASE_NAN       the force is NaN for t > 1 s
+ * and CASE_FORCE (with CASE_NAN) makes it a force model instead of a mechanism.
  */
 #include <math.h>
 #include <stdlib.h>
@@ -104,7 +105,11 @@ static const ssModelVTable kVTable = {
 
 static const ssPluginDescriptor kDescriptor = {
 	SS_DESCRIPTOR_INIT,
+#if defined(CASE_FORCE)
+	.kind = SS_PLUGIN_FORCE,
+#else
 	.kind = SS_PLUGIN_MECHANISM,
+#endif
 	.name = PLUGIN_NAME,
 	.version = "0.0.1",
 	.summary = "a push between two bodies, with one deliberate fault for plugins --check",
