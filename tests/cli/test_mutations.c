@@ -84,7 +84,13 @@ int main(void)
 			if (c == 0)
 				snprintf(cmd, sizeof cmd, "'%s' validate '%s' 2>&1", SS_TOOL, scen);
 			else
-				snprintf(cmd, sizeof cmd, "'%s' run '%s' -q -o mutation_out 2>&1", SS_TOOL, scen);
+				/* at most 400 integrator steps: every input is consumed before the first
+				 * step (plugins created, geometry built), and the steps after these would
+				 * only repeat what the physics tests cover; a full paper_cold run costs
+				 * seconds under the sanitizers, and this test ran 6 minutes there. The cut
+				 * run still writes history.csv and summary.json, so the output path is
+				 * exercised with the mutated input too. */
+				snprintf(cmd, sizeof cmd, "'%s' run '%s' -q --max-steps 400 -o mutation_out 2>&1", SS_TOOL, scen);
 			FILE *p = popen(cmd, "r");
 			static char out[1 << 16];
 			size_t got = fread(out, 1, sizeof out - 1, p);

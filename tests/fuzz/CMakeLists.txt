@@ -4,21 +4,21 @@
 # ASan/UBSan, into build/tests/fuzz/. Without clang (or with -DSTAGESEP_FUZZ=OFF) the
 # fuzz tests are still registered and exit 77: ctest shows them as skipped.
 #
-# The test fuzz_*_short runs each target for about 60 s with a fixed seed on a copy of its
-# seed corpus (examples/*.yaml for the scenario target). Long runs: docs/validation.md.
+# The test fuzz_*_short runs each target for about 30 s with a fixed seed on a copy of its
+# seed corpus (the issue's "about 60 s" of fuzzing per suite run, shared by the two targets) (examples/*.yaml for the scenario target). Long runs: docs/validation.md.
 option(STAGESEP_FUZZ "Build the libFuzzer targets with clang when clang is available" ON)
 find_program(STAGESEP_CLANG NAMES clang clang-16 clang-15 clang-14)
 
 set(fuzz_dir ${CMAKE_CURRENT_BINARY_DIR})
 set(fuzz_supp ${CMAKE_SOURCE_DIR}/.ci/lsan.supp)
-# 60 s per target in the normal build. The fuzz binaries are compiled here with clang and
+# 30 s per target in the normal build (the two together are the suite's 60 s of fuzzing). The fuzz binaries are compiled here with clang and
 # their own ASan/UBSan whatever the build type, so the sanitizer build (scripts/test.sh's
 # second pass) would run the very same binaries again: there 15 s, the regressions and the
-# seeds plus a short search, keeps the pass meaningful without doubling the suite's 2 min.
+# seeds plus a short search, keeps the pass meaningful without doubling the suite's minute.
 if(STAGESEP_SANITIZE)
   set(fuzz_seconds 15)
 else()
-  set(fuzz_seconds 60)
+  set(fuzz_seconds 30)
 endif()
 
 set(fuzz_ok OFF)
