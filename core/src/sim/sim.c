@@ -100,6 +100,12 @@ typedef struct Sim {
 	ssHost host;
 	ssDiag *logDiag; /* ssSimulate_Check: plugin log messages become located warnings here */
 	double *scratchRates; /* for channel evaluations */
+	/* the last successful derivative evaluation: the state it was at and its rates. An FSAL
+	 * integrator's last stage of an accepted step is the step's end, so the per-step
+	 * acceleration maxima reuse it instead of evaluating again. Invalidated wherever plugin
+	 * state changes (events, restarts) */
+	double *lastEvalY, *lastEvalRates, lastEvalT, lastEvalSegmentEnd;
+	int lastEvalValid;
 	char failure[400];
 	/* While stepping towards a breakpoint tb, plugins see times strictly below tb: the last
 	 * stage of a step that lands on tb is evaluated at tb itself, where a switched forcing
@@ -449,9 +455,8 @@ static int bodyDynamics(Sim *sim, double t, const double *y, double *dydt, doubl
 	return 0;
 }
 
-static int derivative(void *context, double t, const double *y, double *dydt)
+static int evaluateDerivative(Sim *sim, double t, const double *y, double *dydt)
 {
-	Sim *sim = context;
 	/* No finiteness check here: the integrators refuse non-finite stages and the loop checks
 	 * every accepted state, naming the time. */
 	computeBodies(sim, t, y);
@@ -518,6 +523,23 @@ static int derivative(void *context, double t, const double *y, double *dydt)
 		ssBody_ToBody(bs, accAng[b], d + 10);
 	}
 	return 0;
+}
+
+/* The state derivative for the integrator: the evaluation above, remembered when it
+ * succeeds (see lastEvalY). */
+static int derivative(void *context, double t, const double *y, double *dydt)
+{
+	Sim *sim = context;
+	sim->lastEvalValid = 0;
+	int rc = evaluateDerivative(sim, t, y, dydt);
+	if (rc == 0 && sim->lastEvalY && sim->lastEvalRates) {
+		memcpy(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size);
+		memcpy(sim->lastEvalRates, dydt, sizeof(double) * (size_t)sim->size);
+		sim->lastEvalT = t;
+		sim->lastEvalSegmentEnd = sim->segmentEnd;
+		sim->lastEvalValid = 1;
+	}
+	return rc;
 }
 
 /* ---------------- events ---------------- */
@@ -1103,6 +1125,18 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 		}
 }
 
+/* Each body's CG acceleration (in B, m/s^2: vdot + w x v) from the state rates dydt, with
+ * sim->bodies at the same state. */
+static void cgAccelerations(const Sim *sim, const double *dydt, double acc[][3])
+{
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const ssBodyState *bs = &sim->bodies[b];
+		double wxv[3];
+		cross3(bs->rate, bs->velocity, wxv);
+		for (int k = 0; k < 3; ++k) acc[b][k] = dydt[BODY_STATES * b + 7 + k] + wxv[k];
+	}
+}
+
 /* The state derivative at (t, y) into dydt and each body's CG acceleration (in B, m/s^2:
  * vdot + w x v). A contact-force evaluation re-queries the contacts: the loop's own query is
  * kept. */
@@ -1117,12 +1151,7 @@ static int accelerationsAt(Sim *sim, double t, const double *y, double *dydt, do
 	sim->contactSet = keepSet;
 	memcpy(sim->contacts, keepContacts, sizeof keepContacts);
 	if (rc != 0) return -1;
-	for (int b = 0; b < sim->bodyCount; ++b) {
-		const ssBodyState *bs = &sim->bodies[b];
-		double wxv[3];
-		cross3(bs->rate, bs->velocity, wxv);
-		for (int k = 0; k < 3; ++k) acc[b][k] = dydt[BODY_STATES * b + 7 + k] + wxv[k];
-	}
+	cgAccelerations(sim, dydt, acc);
 	return 0;
 }
 
@@ -1133,7 +1162,15 @@ static int accelerationsAt(Sim *sim, double t, const double *y, double *dydt, do
 static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome *out)
 {
 	double acc[SS_MAX_BODIES][3];
-	if (accelerationsAt(sim, t, y, sim->scratchRates, acc) != 0) return;
+	if (sim->lastEvalValid && sim->lastEvalT == t && sim->lastEvalSegmentEnd == sim->segmentEnd &&
+	    memcmp(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size) == 0) {
+		/* the integrator's last evaluation was at this very state: the same rates */
+		memcpy(sim->scratchRates, sim->lastEvalRates, sizeof(double) * (size_t)sim->size);
+		computeBodies(sim, t, y);
+		cgAccelerations(sim, sim->scratchRates, acc);
+	} else if (accelerationsAt(sim, t, y, sim->scratchRates, acc) != 0) {
+		return;
+	}
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const double *d = sim->scratchRates + BODY_STATES * b;
 		double lat = hypot(acc[b][1], acc[b][2]), ang = sqrt(d[10] * d[10] + d[11] * d[11] + d[12] * d[12]);
@@ -1259,6 +1296,8 @@ static void destroySim(Sim *sim)
 	free(sim->lambda);
 	free(sim->massInst);
 	free(sim->scratchRates);
+	free(sim->lastEvalY);
+	free(sim->lastEvalRates);
 	free(sim->partBounds);
 	if (sim->geom) ssGeometry_Destroy(sim->geom);
 }
@@ -1371,6 +1410,8 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 	sim->rows = calloc((size_t)(sim->maxRows + 1), sizeof *sim->rows);
 	sim->lambda = calloc((size_t)(sim->maxRows + 1), sizeof *sim->lambda);
 	sim->scratchRates = calloc((size_t)sim->size, sizeof(double));
+	sim->lastEvalY = calloc((size_t)sim->size, sizeof(double));
+	sim->lastEvalRates = calloc((size_t)sim->size, sizeof(double));
 	if (!sim->g || !sim->gPrev || !sim->gScratch || !sim->channels || !sim->rows || !sim->lambda || !sim->scratchRates)
 		return -1;
 	return 0;
@@ -1900,6 +1941,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 						ssEvalContext ctx;
 						fillContext(&sim, in, &ctx, t, y, NULL, NULL);
 						if (in->vt->onEvent(in->handle, fired - in->eventOffset, &ctx) == SS_EVENT_STOP) stopped = 1;
+						sim.lastEvalValid = 0; /* the plugin's state may have changed */
 					}
 				}
 				/* Plugin events that crossed together with the fired one (the hinges of a
@@ -1921,6 +1963,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 							ssEvalContext ctx;
 							fillContext(&sim, in, &ctx, t, y, NULL, NULL);
 							if (in->vt->onEvent(in->handle, e - in->eventOffset, &ctx) == SS_EVENT_STOP) stopped = 1;
+							sim.lastEvalValid = 0; /* the plugin's state may have changed */
 						}
 					}
 				}
