@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/hash.h"
 #include "util/textcheck.h"
 
 #define SATURATE (LONG_MAX / 4)
@@ -109,12 +110,7 @@ static void outOfMemory(Builder *b, int line, int column)
 	     b->doc->nodeCount);
 }
 
-static uint64_t hashName(const char *s)
-{
-	uint64_t h = 1469598103934665603ull; /* FNV-1a */
-	for (; *s; ++s) h = (h ^ (unsigned char)*s) * 1099511628211ull;
-	return h;
-}
+static uint64_t hashName(const char *s) { return ssHash_Fnv1a64(SS_FNV1A64_BASIS, s, strlen(s)); }
 
 /* The slot of name in the table: its entry, or the empty slot where it would go. */
 static Anchor *anchorSlot(Anchor *table, size_t cap, const char *name, uint64_t h)

@@ -1,15 +1,12 @@
 #include "util/strset.h"
 
+#include "util/hash.h"
+
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
 
-static uint64_t hashText(const char *s)
-{
-	uint64_t h = 1469598103934665603ull; /* FNV-1a */
-	for (; *s; ++s) h = (h ^ (unsigned char)*s) * 1099511628211ull;
-	return h;
-}
+static uint64_t hashText(const char *s) { return ssHash_Fnv1a64(SS_FNV1A64_BASIS, s, strlen(s)); }
 
 static size_t slotOf(const ssStrSetSlot *slots, size_t cap, const char *s)
 {
