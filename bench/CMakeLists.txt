@@ -11,5 +11,9 @@ foreach(src ${bench_sources})
   else()
     target_link_libraries(bench_${n} PRIVATE stagesep_internal)
   endif()
-  target_compile_definitions(bench_${n} PRIVATE SS_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  # a benchmark writes in its own folder of the build tree, as the tests do (never /tmp;
+  # tests/common/sstmp.h), and removes it when it is done
+  target_include_directories(bench_${n} PRIVATE ${CMAKE_SOURCE_DIR}/tests/common)
+  target_compile_definitions(bench_${n} PRIVATE SS_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    SS_TEST_TMPDIR_DEFAULT="${CMAKE_CURRENT_BINARY_DIR}/tmp/bench_${n}")
 endforeach()

@@ -20,6 +20,7 @@
 
 #include "scenario/scenario.h"
 #include "sim/sim.h"
+#include "sstmp.h"
 
 static double now(void)
 {
@@ -245,10 +246,12 @@ int main(int argc, char **argv)
 	}
 	long handEvals = evals;
 
-	char path[] = "/tmp/bench_overhead_XXXXXX.yaml";
-	FILE *fp = fdopen(mkstemps(path, 5), "w");
-	fputs(scenarioText, fp);
-	fclose(fp);
+	char *path = sst_mkstemp("overhead_", ".yaml");
+	FILE *fp = fopen(path, "w");
+	if (!fp || fputs(scenarioText, fp) < 0 || fclose(fp) != 0) {
+		fprintf(stderr, "bench_core_overhead: cannot write %s\n", path);
+		return 1;
+	}
 	ssDiag d;
 	ssDiag_Init(&d);
 	ssRegistry *reg = ssCreateRegistry(1);
@@ -256,6 +259,8 @@ int main(int argc, char **argv)
 	ssScenario *s = ssLoadScenario(path, reg, &d);
 	double parse = now() - t0;
 	remove(path);
+	free(path);
+	sst_finish(0);
 	if (!s) {
 		ssDiag_Print(&d, stderr);
 		return 1;

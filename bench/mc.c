@@ -17,6 +17,7 @@
 #include <time.h>
 #include <unistd.h>
 
+#include "sstmp.h"
 #include "stagesep/stagesep.h"
 
 typedef struct Figures {
@@ -80,8 +81,7 @@ int main(int argc, char **argv)
 	const char *scenario = argc > 1 ? argv[1] : SS_SOURCE_DIR "/examples/paper_cold.yaml";
 	long rateRuns = argc > 2 ? atol(argv[2]) : 8;
 	long nSmall = argc > 3 ? atol(argv[3]) : 1000, nLarge = argc > 4 ? atol(argv[4]) : 100000;
-	char tmp[] = "/tmp/ss_bench_mc_XXXXXX";
-	if (!mkdtemp(tmp)) return 1;
+	const char *tmp = sst_mkdtemp("mc_");
 	char out[512];
 
 	printf("Monte Carlo campaign benchmark\n");
@@ -128,8 +128,5 @@ int main(int argc, char **argv)
 		printf("  N = %6ld: %6ld KiB peak RSS, %.1f s (%.0f runs/s, driver ceiling), runs.csv %.1f MB\n",
 		       ns[k], fm.peakKiB, fm.seconds, (double)fm.runs / fm.seconds, (double)size / 1e6);
 	}
-	char cmd[600];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-	if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", tmp);
-	return 0;
+	return sst_finish(0);
 }

@@ -22,6 +22,7 @@
 #include "mc/mc.h"
 #include "plugin/registry.h"
 #include "scenario/scenario.h"
+#include "sstmp.h"
 
 static double now(void)
 {
@@ -89,8 +90,7 @@ int main(int argc, char **argv)
 	if (n <= 0) return 1;
 	self[n] = 0;
 	long cores = sysconf(_SC_NPROCESSORS_ONLN);
-	char outDir[] = "/tmp/ss_bench_ranks_XXXXXX";
-	if (!mkdtemp(outDir)) return 1;
+	const char *outDir = sst_mkdtemp("ranks_");
 	printf("campaign of %ld runs of %s, -j 1 per rank (rank 0 runs a worker too), %ld online cores\n", runs, scenario,
 	       cores);
 	printf("%6s %10s %10s %10s %10s %12s %12s %14s %12s\n", "ranks", "wall [s]", "runs/s", "speed-up", "msgs/run",
@@ -132,8 +132,5 @@ int main(int argc, char **argv)
 	       "not its workers'; rank-0 load: that time over the wall time, in %% of one core (with\n"
 	       "serving ranks mostly its polling for results). Wall figures on a shared machine depend\n"
 	       "on its other load.\n");
-	char rm[256];
-	snprintf(rm, sizeof rm, "rm -rf '%s'", outDir);
-	if (system(rm) != 0) fprintf(stderr, "could not remove %s\n", outDir);
-	return 0;
+	return sst_finish(0);
 }

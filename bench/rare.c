@@ -25,6 +25,7 @@
 #include "plugin/registry.h"
 #include "scenario/scenario.h"
 #include "util/fsutil.h"
+#include "sstmp.h"
 
 static double cpuSeconds(void)
 {
@@ -132,8 +133,7 @@ int main(int argc, char **argv)
 		fprintf(stderr, "bench_rare: %s no longer has the tolerances this benchmark tightens\n", path);
 		return 1;
 	}
-	char tmp[] = "/tmp/bench_rare_XXXXXX";
-	if (!mkdtemp(tmp)) return 1;
+	const char *tmp = sst_mkdtemp("rare_");
 	char dir[512];
 	ssRegistry *reg = ssCreateRegistry(1);
 
@@ -218,8 +218,5 @@ int main(int argc, char **argv)
 	ssRegistry_Destroy(reg);
 	free(text);
 	free(tight);
-	char cmd[600];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", tmp);
-	if (system(cmd) != 0) fprintf(stderr, "bench_rare: could not remove %s\n", tmp);
-	return 0;
+	return sst_finish(0);
 }

@@ -44,8 +44,12 @@ function(ss_add_test name)
     SS_BUILD_DIR="${CMAKE_BINARY_DIR}"
     SS_SHARED_DIR="${STAGESEP_SHARED_DIR}"
     SS_PLUGIN_DIR="${STAGESEP_BUILD_PLUGIN_DIR}"
-    SS_TOOL="$<TARGET_FILE:stagesep>")
+    SS_TOOL="$<TARGET_FILE:stagesep>"
+    SS_TEST_TMPDIR_DEFAULT="${CMAKE_CURRENT_BINARY_DIR}/tmp/${name}")
   add_test(NAME ${name} COMMAND ${name} WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  # Each test writes its files in its own folder of the build tree (tests/common/sstmp.h),
+  # never in /tmp: two runs of the suite cannot collide, and a passing test removes it.
+  set_property(TEST ${name} APPEND PROPERTY ENVIRONMENT "SS_TEST_TMPDIR=${CMAKE_CURRENT_BINARY_DIR}/tmp/${name}")
   if(NOT T_TIMEOUT)
     set(T_TIMEOUT 300)
   endif()

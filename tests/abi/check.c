@@ -16,6 +16,8 @@
 #include <string.h>
 #include <sys/wait.h>
 
+#include "sstmp.h"
+
 static int failures;
 
 static int sh(const char *cmd, char *out, size_t outSize)
@@ -64,10 +66,12 @@ int main(void)
 	expect("checkintglobal", 1, "FAILED state: a second instance");
 	expect("no_such_plugin", 2, "no plugin named");
 
-	char yaml[] = SS_BUILD_DIR "/tests/abi/azimuth_XXXXXX.yaml", cmd[2048], out[16384];
-	int fd = mkstemps(yaml, 5);
-	FILE *f = fd >= 0 ? fdopen(fd, "w") : NULL;
-	if (!f) return 1;
+	char *yaml = sst_mkstemp("azimuth_", ".yaml"), cmd[2048], out[16384];
+	FILE *f = fopen(yaml, "w");
+	if (!f) {
+		perror(yaml);
+		return 1;
+	}
 	fprintf(f, "name: azimuth_vector\nplugin_paths: ['%s']\ntime: {end: 1 ms, output_step: 1 ms}\n"
 	           "bodies:\n"
 	           "  - {name: lower, mass: 100 kg, inertia: {Ix: 1 kg m^2, Iy: 1 kg m^2, Iz: 1 kg m^2}}\n"
@@ -75,7 +79,10 @@ int main(void)
 	           "mechanisms:\n"
 	           "  - {plugin: checkgood, count: 4, body_a: lower, body_b: upper, point: [0.1 m, 0.5 m, 0 m]}\n",
 	        SS_CHECK_DIR);
-	fclose(f);
+	if (fclose(f) != 0) {
+		perror(yaml);
+		return 1;
+	}
 	snprintf(cmd, sizeof cmd, "env -u STAGESEP_PLUGIN_PATH '%s' run '%s' -o '%s.out' --quiet 2>&1 && head -2 '%s.out/history.csv'",
 	         SS_TOOL, yaml, yaml, yaml);
 	int st = sh(cmd, out, sizeof out);
@@ -104,5 +111,6 @@ int main(void)
 		failures++;
 	}
 	if (failures) printf("%d check(s) failed\n", failures);
-	return failures ? 1 : 0;
+	free(yaml);
+	return sst_finish(failures);
 }

@@ -181,5 +181,5 @@ int main(void)
 	sst_check(st == 3 && strstr(out, "in use") == NULL, "once the holder has ended the folder is free", out);
 
 	if (!sst_failures) system("rm -rf '" WORK "'");
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

@@ -169,5 +169,5 @@ int main(void)
 	sst_check(st == 0, "... but not inside a sticky one (as /tmp)", out);
 
 	if (!sst_failures) system("rm -rf '" WORK "'");
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

@@ -8,21 +8,20 @@
 #include <string.h>
 #include <sys/wait.h>
 
+#include "sstmp.h"
+
 static int failures;
 
-/* Writes the scenario into the build tree and runs the tool on it (never a fixed /tmp name:
- * two test runs must not collide). */
+/* Writes the scenario into the test's folder (sstmp.h) and runs the tool on it (never a
+ * fixed /tmp name: two test runs must not collide). */
 static int runTool(const char *scenarioText, char *output, size_t outSize)
 {
-	char path[] = SS_BUILD_DIR "/tests/abi/refusal_XXXXXX.yaml";
-	int fd = mkstemps(path, 5);
-	FILE *fp = fd >= 0 ? fdopen(fd, "w") : NULL;
-	if (!fp) {
-		fprintf(stderr, "FAIL cannot write a scenario in %s\n", path);
+	char *path = sst_mkstemp("refusal_", ".yaml");
+	FILE *fp = fopen(path, "w");
+	if (!fp || fputs(scenarioText, fp) < 0 || fclose(fp) != 0) {
+		fprintf(stderr, "FAIL cannot write the scenario %s\n", path);
 		exit(1);
 	}
-	fputs(scenarioText, fp);
-	fclose(fp);
 	char cmd[2048];
 	snprintf(cmd, sizeof cmd, "env -u STAGESEP_PLUGIN_PATH '%s' run '%s' -o '%s.out' 2>&1", SS_TOOL, path, path);
 	FILE *p = popen(cmd, "r");
@@ -30,6 +29,7 @@ static int runTool(const char *scenarioText, char *output, size_t outSize)
 	output[n] = 0;
 	int st = pclose(p);
 	remove(path);
+	free(path);
 	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
 }
 
@@ -88,5 +88,5 @@ int main(void)
 	/* a file whose descriptor claims another (taken) name never stands in for it */
 	expectRefusalIn("descriptor name differs from the file name", "misnamed", "badmisnamed", "badmisnamed.so",
 	                "its descriptor says 'spring'", "did you mean");
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

@@ -9,6 +9,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "sstmp.h"
+
 static int failures;
 
 static int sh(const char *cmd, char *out, size_t outSize)
@@ -72,11 +74,14 @@ int main(void)
 	expect("unknown command", sh(cmd, out, sizeof out), 2);
 
 	/* replay: a small dispersed spring separation */
-	char dir[] = "/tmp/cli_test_XXXXXX";
-	if (!mkdtemp(dir)) return 1;
+	const char *dir = sst_mkdtemp("replay_");
 	char scen[512];
 	snprintf(scen, sizeof scen, "%s/mini.yaml", dir);
 	FILE *fp = fopen(scen, "w");
+	if (!fp) {
+		perror(scen);
+		return 1;
+	}
 	fputs("name: mini\n"
 	      "time: {end: 0.3 s, output_step: 10 ms}\n"
 	      "bodies:\n"
@@ -88,7 +93,10 @@ int main(void)
 	      "requirements:\n"
 	      "  - {name: far, min_distance: 100 m, at: 0.3 s}\n",
 	      fp);
-	fclose(fp);
+	if (fclose(fp) != 0) {
+		perror(scen);
+		return 1;
+	}
 	snprintf(cmd, sizeof cmd, "'%s' mc '%s' -n 5 --seed 11 -j 2 -o '%s/mc' 2>&1", SS_TOOL, scen, dir);
 	/* the requirement (100 m apart after 0.3 s) cannot be met: exit 1 */
 	expect("mc with an unmet requirement", sh(cmd, out, sizeof out), 1);
@@ -111,7 +119,5 @@ int main(void)
 		free(ha);
 		free(hb);
 	}
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (system(cmd) != 0) failures++;
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

@@ -5,8 +5,8 @@
  * must be a normal exit with status 0-3, never a signal or a sanitizer report (under the
  * ASan/UBSan pass their exit codes are set to 86 and 87 and their reports searched for).
  *
- * Everything is written inside the test's build folder (its working folder): the mutated
- * scenarios and the run's output folder. A write the test itself cannot make, or an output
+ * Everything is written inside the test's folder in the build tree (sstmp.h): the mutated
+ * scenarios and the run's output folder; a passing run removes it. A write the test itself cannot make, or an output
  * folder the run cannot write ("cannot write", "cannot create"), fails the test: a run that
  * could not record its results proves nothing about the input.
  */
@@ -15,6 +15,8 @@
 #include <stdlib.h>
 #include <string.h>
 #include <sys/wait.h>
+
+#include "sstmp.h"
 
 static uint64_t rng = 0x9e3779b97f4a7c15ull;
 static uint64_t next(void)
@@ -72,9 +74,8 @@ int main(void)
 				buf[p] = "0913-"[next() % 5];
 			}
 		}
-		char scen[] = "mutation_XXXXXX.yaml";
-		int fd = mkstemps(scen, 5);
-		FILE *fp = fd >= 0 ? fdopen(fd, "w") : NULL;
+		char *scen = sst_mkstemp("mutation_", ".yaml");
+		FILE *fp = fopen(scen, "w");
 		if (!fp || fputs(buf, fp) < 0 || fclose(fp) != 0) {
 			printf("FAIL: cannot write the mutated scenario %s in the build folder\n", scen);
 			return 1;
@@ -90,7 +91,8 @@ int main(void)
 				 * seconds under the sanitizers, and this test ran 6 minutes there. The cut
 				 * run still writes history.csv and summary.json, so the output path is
 				 * exercised with the mutated input too. */
-				snprintf(cmd, sizeof cmd, "'%s' run '%s' -q --max-steps 400 -o mutation_out 2>&1", SS_TOOL, scen);
+				snprintf(cmd, sizeof cmd, "'%s' run '%s' -q --max-steps 400 -o '%s/mutation_out' 2>&1", SS_TOOL, scen,
+				         sst_tmpDir());
 			FILE *p = popen(cmd, "r");
 			static char out[1 << 16];
 			size_t got = fread(out, 1, sizeof out - 1, p);
@@ -107,8 +109,8 @@ int main(void)
 			}
 			if (!ok) {
 				failures++;
-				char keep[128];
-				snprintf(keep, sizeof keep, "mutation_failure_%d.yaml", i);
+				char keep[4200];
+				snprintf(keep, sizeof keep, "%s/mutation_failure_%d.yaml", sst_tmpDir(), i);
 				FILE *k = fopen(keep, "w");
 				if (k) {
 					fputs(buf, k);
@@ -119,13 +121,10 @@ int main(void)
 			}
 		}
 		remove(scen);
+		free(scen);
 		free(buf);
 		free(src);
 	}
-	if (system("rm -rf mutation_out") != 0) {
-		printf("FAIL: cannot remove mutation_out\n");
-		failures++;
-	}
 	printf("%d mutated scenarios, %d failures\n", cases, failures);
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

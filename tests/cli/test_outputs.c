@@ -132,5 +132,5 @@ int main(void)
 	sst_check(system(cmd) == 0, "the first campaign completed (summary.json written)", NULL);
 
 	if (!sst_failures) system("rm -rf '" WORK "'");
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

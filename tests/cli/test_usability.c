@@ -101,8 +101,7 @@ static const char *kBare =
 int main(void)
 {
 	char cmd[8192], out[1 << 16];
-	char dir[] = "/tmp/cli_usability_XXXXXX";
-	if (!mkdtemp(dir)) return 1;
+	const char *dir = sst_mkdtemp("cli_usability_");
 
 	/* did you mean */
 	snprintf(cmd, sizeof cmd, "'%s' rn 2>&1", SS_TOOL);
@@ -250,8 +249,6 @@ int main(void)
 	}
 	free(err);
 
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (!sst_failures && system(cmd) != 0) printf("note: could not remove %s\n", dir);
 	printf("%d failure(s)\n", sst_failures);
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

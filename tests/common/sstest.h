@@ -1,7 +1,8 @@
 /*
  * Helpers for tests that run scenarios through the core: write a scenario from text, load
  * it, run it into memory, read columns by name; and for tests that drive the `stagesep`
- * tool: run a command and keep its output, write an input file, report a check. Header-only
+ * tool: run a command and keep its output, write an input file, report a check; where a
+ * test writes: sstmp.h (its own folder in the build tree, removed when it passes). Header-only
  * (static functions), so each test executable takes what it uses.
  */
 #ifndef SS_TEST_H
@@ -16,6 +17,7 @@
 
 #include "scenario/scenario.h"
 #include "sim/sim.h"
+#include "sstmp.h"
 
 static int sst_failures;
 
@@ -87,18 +89,17 @@ static inline int sst_col(const sstRun *r, const char *name)
 
 static inline double sst_at(const sstRun *r, int row, int col) { return r->data[(size_t)row * (size_t)r->cols + (size_t)col]; }
 
-/** Writes text to a new temporary .yaml file; returns its path (static buffer per call site). */
+/** Writes text to a new .yaml file in the test's folder (sstmp.h); returns its path
+ *  (malloc'd). A test that cannot write it stops (exit 1). */
 static inline char *sst_write_temp(const char *text)
 {
-	char *path = strdup("/tmp/sstest_XXXXXX.yaml");
-	int fd = mkstemps(path, 5);
-	if (fd < 0) return NULL;
+	char *path = sst_mkstemp("sstest_", ".yaml");
+	FILE *fp = fopen(path, "wb");
 	size_t n = strlen(text);
-	if (write(fd, text, n) != (ssize_t)n) {
-		close(fd);
-		return NULL;
+	if (!fp || fwrite(text, 1, n, fp) != n || fclose(fp) != 0) {
+		fprintf(stderr, "FAIL: cannot write %s\n", path);
+		exit(1);
 	}
-	close(fd);
 	return path;
 }
 

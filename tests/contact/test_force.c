@@ -332,5 +332,5 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {cmocka_unit_test(test_plugin_unit), cmocka_unit_test(test_bounce),
 	                                   cmocka_unit_test(test_closing_speed_edge_on_face)};
-	return cmocka_run_group_tests(tests, NULL, NULL);
+	return sst_finish(cmocka_run_group_tests(tests, NULL, NULL));
 }

@@ -15,6 +15,8 @@
 
 #include <cmocka.h>
 
+#include "sstmp.h"
+
 #include "geomtest.h"
 
 static void near(double got, double want, double tol, const char *what)
@@ -48,10 +50,9 @@ static int cubeTris(const double c[3], const double h[3], double *t)
 
 static char *writeAscii(const double *t, int n)
 {
-	char *path = strdup("/tmp/ss_contact_stl_XXXXXX");
-	int fd = mkstemp(path);
-	assert_true(fd >= 0);
-	FILE *fp = fdopen(fd, "w");
+	char *path = sst_mkstemp("stl_", ".stl");
+	FILE *fp = fopen(path, "w");
+	assert_non_null(fp);
 	fprintf(fp, "solid test\n");
 	for (int i = 0; i < n; ++i) {
 		fprintf(fp, "  facet normal 0 0 0\n    outer loop\n");
@@ -60,16 +61,15 @@ static char *writeAscii(const double *t, int n)
 		fprintf(fp, "    endloop\n  endfacet\n");
 	}
 	fprintf(fp, "endsolid test\n");
-	fclose(fp);
+	assert_int_equal(fclose(fp), 0); /* a file not written fails the test */
 	return path;
 }
 
 static char *writeBinary(const double *t, int n)
 {
-	char *path = strdup("/tmp/ss_contact_stl_XXXXXX");
-	int fd = mkstemp(path);
-	assert_true(fd >= 0);
-	FILE *fp = fdopen(fd, "wb");
+	char *path = sst_mkstemp("stl_", ".stl");
+	FILE *fp = fopen(path, "wb");
+	assert_non_null(fp);
 	char header[80];
 	memset(header, ' ', sizeof header);
 	memcpy(header, "solid but binary", 16); /* a binary file may start with "solid" */
@@ -85,7 +85,8 @@ static char *writeBinary(const double *t, int n)
 		uint16_t attr = 0;
 		fwrite(&attr, 2, 1, fp);
 	}
-	fclose(fp);
+	assert_false(ferror(fp));
+	assert_int_equal(fclose(fp), 0); /* a file not written fails the test */
 	return path;
 }
 
@@ -180,5 +181,5 @@ int main(void)
 {
 	const struct CMUnitTest tests[] = {cmocka_unit_test(test_load), cmocka_unit_test(test_mesh_clearance)};
 	ssContact_InitProcess();
-	return cmocka_run_group_tests(tests, NULL, NULL);
+	return sst_finish(cmocka_run_group_tests(tests, NULL, NULL));
 }

@@ -93,5 +93,5 @@ int main(void)
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 	printf("%s\n", sst_failures ? "FAILED" : "ok");
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

@@ -25,6 +25,7 @@
 #include "util/fsutil.h"
 
 #include "probe_scenario.h"
+#include "sstmp.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                      \
@@ -129,8 +130,7 @@ int main(void)
 		fprintf(stderr, "no tool at %s\n", SS_TOOL);
 		return 77;
 	}
-	snprintf(dir, sizeof dir, "/tmp/ss_mc_campaign_XXXXXX");
-	if (!mkdtemp(dir)) return 1;
+	snprintf(dir, sizeof dir, "%s", sst_mkdtemp("campaign_"));
 	char scen[300];
 	snprintf(scen, sizeof scen, "%s/probe.yaml", dir);
 
@@ -279,13 +279,6 @@ int main(void)
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 	ssDiag_Free(&diag);
-	if (failures) {
-		fprintf(stderr, "%d failure(s); files kept in %s\n", failures, dir);
-		return 1;
-	}
-	char cmd[400];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
-	printf("mc campaign: all checks passed\n");
-	return 0;
+	if (!failures) printf("mc campaign: all checks passed\n");
+	return sst_finish(failures);
 }

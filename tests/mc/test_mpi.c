@@ -40,6 +40,7 @@ int main(void)
 #else
 
 #include "probe_scenario.h"
+#include "sstmp.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                      \
@@ -247,8 +248,10 @@ int main(int argc, char **argv)
 		printf("skipped: no tool at %s or no mpiexec at %s\n", SS_TOOL, SS_MPIEXEC);
 		return 77;
 	}
-	snprintf(dir, sizeof dir, "/tmp/ss_mc_mpi_XXXXXX");
-	if (!mkdtemp(dir)) return 1;
+	snprintf(dir, sizeof dir, "%s", sst_mkdtemp("mpi_"));
+	/* mpirun keeps its session folder in $TMPDIR and leaves it behind when it is killed (the
+	 * kill check below): in this test's folder it goes when the test passes, never in /tmp */
+	setenv("TMPDIR", sst_tmpDir(), 1);
 	char ok[300], crash[300], killScen[300];
 	snprintf(ok, sizeof ok, "%s/ok.yaml", dir);
 	snprintf(crash, sizeof crash, "%s/crash.yaml", dir);
@@ -372,14 +375,7 @@ int main(int argc, char **argv)
 	}
 	printf("%s 4. ssMc_RunPoints over the serving ranks equals ssMc_RunAtValues\n", failures > before ? "FAIL" : "ok  ");
 
-	if (failures) {
-		fprintf(stderr, "%d failure(s); files kept in %s\n", failures, dir);
-		return 1;
-	}
-	char cmd[400];
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
-	printf("all MPI checks passed\n");
-	return 0;
+	if (!failures) printf("all MPI checks passed\n");
+	return sst_finish(failures);
 }
 #endif

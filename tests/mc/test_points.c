@@ -15,6 +15,7 @@
 #include "plugin/registry.h"
 
 #include "probe_scenario.h"
+#include "sstmp.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                      \
@@ -34,13 +35,7 @@ int main(void)
 	ssDiag diag;
 	ssDiag_Init(&diag);
 	ssRegistry *reg = ssCreateRegistry(1);
-	char path[] = "/tmp/ss_points_XXXXXX.yaml";
-	int fd = mkstemps(path, 5);
-	if (fd < 0) {
-		perror(path);
-		return 1;
-	}
-	close(fd);
+	char *path = sst_mkstemp("points_", ".yaml");
 	writeProbeScenario(path, "points_test", 5.0, -5.0, 24);
 	ssScenario *s = ssLoadScenario(path, reg, &diag);
 	if (!s) {
@@ -96,10 +91,11 @@ int main(void)
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 	remove(path);
+	free(path);
 	if (failures) {
 		fprintf(stderr, "%d failure(s)\n", failures);
-		return 1;
+		return sst_finish(failures);
 	}
 	printf("ok   %d points over 2 workers equal ssMc_RunAtValues bit for bit; a crash and a hang fail alone\n", P);
-	return 0;
+	return sst_finish(0);
 }

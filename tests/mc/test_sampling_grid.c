@@ -19,6 +19,7 @@
 
 #include "mc/mc.h"
 #include "plugin/registry.h"
+#include "sstmp.h"
 
 static int failures;
 #define CHECK(cond, ...)                                          \
@@ -67,10 +68,12 @@ static double analyticMaxTipoff(void)
 
 int main(void)
 {
-	char path[] = "/tmp/ss_grid_XXXXXX";
-	int fd = mkstemp(path);
-	if (fd < 0) return 1;
-	FILE *fp = fdopen(fd, "w");
+	char *path = sst_mkstemp("grid_", ".yaml");
+	FILE *fp = fopen(path, "w");
+	if (!fp) {
+		perror(path);
+		return 1;
+	}
 	fprintf(fp,
 	        "name: grid\n"
 	        "time: {end: %g s, output_step: 1 ms}\n"
@@ -86,7 +89,10 @@ int main(void)
 	        "    initial: {position: [3, 0, 0], velocity: [1, 0, 0], euler: [0, 0, 0], rate: [%g, 0, 0]}\n"
 	        "monte_carlo: {runs: 3, seed: 5, envelope_step: 0.25 s}\n",
 	        kEnd, kI[0], kI[1], kI[2], kW[0], kW[1], kW[2], kSpin);
-	fclose(fp);
+	if (fclose(fp) != 0) {
+		perror(path);
+		return 1;
+	}
 	ssDiag diag;
 	ssDiag_Init(&diag);
 	ssRegistry *reg = ssCreateRegistry(1);
@@ -144,6 +150,10 @@ int main(void)
 	/* a lone spin with a loose tolerance: the integrator coasts with steps that turn the body
 	 * by more than pi, so the unwrapping needs its intermediate points */
 	fp = fopen(path, "w");
+	if (!fp) {
+		perror(path);
+		return 1;
+	}
 	fprintf(fp,
 	        "name: spin\n"
 	        "time: {end: %g s, output_step: 1 s}\n"
@@ -154,7 +164,10 @@ int main(void)
 	        "    inertia: {Ix: 50, Iy: 200, Iz: 200, Ixy: 0, Ixz: 0, Iyz: 0}\n"
 	        "    initial: {position: [0, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [%g, 0, 0]}\n",
 	        kEnd, kSpin);
-	fclose(fp);
+	if (fclose(fp) != 0) {
+		perror(path);
+		return 1;
+	}
 	s = ssLoadScenario(path, reg, &diag);
 	if (!s) {
 		ssDiag_Print(&diag, stderr);
@@ -183,6 +196,7 @@ int main(void)
 	ssRegistry_Destroy(reg);
 	ssDiag_Free(&diag);
 	remove(path);
+	free(path);
 	printf("%s\n", failures ? "FAILED" : "ok");
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

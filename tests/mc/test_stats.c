@@ -7,6 +7,7 @@
 #include <unistd.h>
 
 #include "mc/mc.h"
+#include "sstmp.h"
 
 static int failures;
 #define CHECK(cond, ...)                                                                      \
@@ -143,11 +144,10 @@ static int cmpDouble(const void *a, const void *b)
 static void testPercentiles(void)
 {
 	enum { N = 3001, Q = 4 };
-	char path[] = "/tmp/ss_mc_pct_XXXXXX";
-	int fd = mkstemp(path);
-	CHECK(fd >= 0, "mkstemp");
-	if (fd < 0) return;
-	FILE *fp = fdopen(fd, "wb");
+	char *path = sst_mkstemp("pct_", ".bin");
+	FILE *fp = fopen(path, "wb");
+	CHECK(fp != NULL, "cannot open %s", path);
+	if (!fp) return;
 	static double cols[Q][N];
 	long counts[Q] = {0};
 	for (long i = 0; i < N; ++i) {
@@ -158,9 +158,9 @@ static void testPercentiles(void)
 		rec[3] = 42.0;                                      /* constant */
 		for (int q = 0; q < Q; ++q)
 			if (!isnan(rec[q])) cols[q][counts[q]++] = rec[q];
-		fwrite(rec, sizeof rec, 1, fp);
+		CHECK(fwrite(rec, sizeof rec, 1, fp) == 1, "cannot write %s", path);
 	}
-	fclose(fp);
+	CHECK(fclose(fp) == 0, "cannot write %s", path);
 	double out[Q * SS_MC_PERCENTILE_COUNT];
 	CHECK(ssMc_FilePercentiles(path, Q, Q, counts, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, out) == 0, "percentiles");
 	for (int q = 0; q < Q; ++q) {
@@ -177,6 +177,7 @@ static void testPercentiles(void)
 		}
 	}
 	unlink(path);
+	free(path);
 }
 
 int main(void)
@@ -187,5 +188,5 @@ int main(void)
 	testPercentiles();
 	if (failures) fprintf(stderr, "%d failure(s)\n", failures);
 	else printf("mc stats: all checks passed\n");
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

@@ -83,5 +83,5 @@ int main(void)
 	unlink(path);
 	free(path);
 	ssRegistry_Destroy(reg);
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

@@ -39,5 +39,5 @@ int main(void)
 	ssRegistry_Destroy(reg);
 	unlink(path);
 	free(path);
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

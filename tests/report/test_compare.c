@@ -31,6 +31,7 @@
 #include "report/jsonread.h"
 #include "report/spawn.h"
 #include "util/fsutil.h"
+#include "sstmp.h"
 
 static int failures = 0, checks = 0;
 #define CHECK(cond, ...)                                                                                             \
@@ -211,8 +212,7 @@ int main(void)
 		fprintf(stderr, "no stagesep tool at %s: skipped\n", SS_TOOL);
 		return 77;
 	}
-	char base[] = "cmpXXXXXX";
-	if (!mkdtemp(base)) return 1;
+	const char *base = sst_mkdtemp("cmp_");
 	writeScenario(base, "springs.yaml", "springs4", "500 kg", kSprings);
 	writeScenario(base, "bolts.yaml", "bolts4", "{nominal: 500 kg, tol: 2 kg}", kBolts);
 	writeScenario(base, "heavy.yaml", "springs_heavy", "510 kg", kSprings);
@@ -446,12 +446,6 @@ int main(void)
 	}
 
 	free(cmpDir);
-	if (failures == 0) {
-		const char *argv[] = {"rm", "-rf", base, NULL};
-		ssSpawn_Run(argv, NULL, why, sizeof why);
-	} else {
-		fprintf(stderr, "files kept in %s\n", base);
-	}
 	printf("report_compare: %d passed, %d failed\n", checks - failures, failures);
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

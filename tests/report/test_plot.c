@@ -22,6 +22,7 @@
 
 #include "mc/mc.h"
 #include "pngcheck.h"
+#include "sstmp.h"
 #include "report/report.h"
 #include "report/spawn.h"
 #include "util/fsutil.h"
@@ -228,13 +229,6 @@ static int contains(const char *dir, const char *file, const char *needle)
 	return ok;
 }
 
-static void removeTree(const char *dir)
-{
-	const char *argv[] = {"rm", "-rf", dir, NULL};
-	char why[256];
-	ssSpawn_Run(argv, NULL, why, sizeof why);
-}
-
 int main(void)
 {
 	char *gp = ssSpawn_Which("gnuplot");
@@ -243,8 +237,7 @@ int main(void)
 		return 77;
 	}
 	free(gp);
-	char base[] = "plotXXXXXX";
-	if (!mkdtemp(base)) return 1;
+	const char *base = sst_mkdtemp("plot_");
 	ssPlotOptions opt = ssDefaultPlotOptions();
 	opt.width = WIDTH;
 	opt.height = HEIGHT;
@@ -581,8 +574,6 @@ int main(void)
 	free(cmp);
 	free(ca);
 	free(cb);
-	if (failures == 0) removeTree(base);
-	else fprintf(stderr, "files kept in %s\n", base);
 	printf("%d failed\n", failures);
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

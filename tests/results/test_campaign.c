@@ -160,14 +160,11 @@ int main(void)
 		fprintf(stderr, "no stagesep tool at %s: skipped\n", SS_TOOL);
 		return 77;
 	}
-	char dir[] = "/tmp/results_campaign_XXXXXX";
-	if (!mkdtemp(dir)) return 1;
+	const char *dir = sst_mkdtemp("campaign_");
 	char scen[512], mcdir[512], cmd[2048];
 	snprintf(scen, sizeof scen, "%s/hand.yaml", dir);
 	snprintf(mcdir, sizeof mcdir, "%s/mc", dir);
-	FILE *fp = fopen(scen, "w");
-	fputs(kScenario, fp);
-	fclose(fp);
+	sst_writeText(scen, kScenario);
 	snprintf(cmd, sizeof cmd, "%s mc %s -n %d -j 2 -o %s --quiet 2>/dev/null", SS_TOOL, scen, N_RUNS, mcdir);
 	int rc = system(cmd);
 	SST_CHECK(WIFEXITED(rc) && WEXITSTATUS(rc) == 1, "mc exits 1 (requirements failed), got %d", rc);
@@ -394,10 +391,5 @@ int main(void)
 		if (rf) fclose(rf);
 		SST_CHECK(strstr(rep, "--runs 40 --sampling lhs`") != NULL, "report.md's replay hint lacks --sampling lhs");
 	}
-	if (!sst_failures) {
-		snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-		if (system(cmd) != 0) fprintf(stderr, "could not remove %s\n", dir);
-	}
-	if (sst_failures) fprintf(stderr, "%d failure(s); files kept in %s\n", sst_failures, dir);
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

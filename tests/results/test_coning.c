@@ -146,5 +146,5 @@ int main(void)
 	threshold(reg);
 	ssRegistry_Destroy(reg);
 	if (sst_failures) fprintf(stderr, "%d failure(s)\n", sst_failures);
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }

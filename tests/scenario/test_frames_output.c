@@ -23,8 +23,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "sstmp.h"
+
 static int failures;
-static char dir[] = "/tmp/scenario_frames_XXXXXX";
+static const char *dir; /* this test's folder in the build tree (sstmp.h) */
 
 static void check(int ok, const char *what)
 {
@@ -105,7 +107,7 @@ static int runScenario(const char *name, const char *text)
 	FILE *fp = fopen(path, "w");
 	if (!fp) return -1;
 	fputs(text, fp);
-	fclose(fp);
+	if (fclose(fp) != 0) return -1;
 	snprintf(cmd, sizeof cmd, "cd '%s' && '%s' run %s.yaml -o %s.run --quiet --strict-units", dir, SS_TOOL, name, name);
 	int st = system(cmd);
 	return WIFEXITED(st) ? WEXITSTATUS(st) : -1;
@@ -256,7 +258,10 @@ static void testOutputWindows(void)
 	for (int k = 0; k < 2; ++k) {
 		snprintf(path, sizeof path, "%s/mc%d.yaml", dir, k);
 		FILE *fp = fopen(path, "w");
-		if (!fp) return;
+		if (!fp) {
+			check(0, "write the campaign scenario in the test folder");
+			return;
+		}
 		fprintf(fp, "time: {end: 0.5 s, output_step: 10 ms%s}\n%s", k ? ", output_windows: [{from: 0.2405 s, to: 0.26 s, step: 100 us}]" : "",
 		        mcBody);
 		fclose(fp);
@@ -336,15 +341,10 @@ static void testStateAtol(void)
 
 int main(void)
 {
-	if (!mkdtemp(dir)) return 1;
+	dir = sst_mkdtemp("frames_");
 	testVelocityFrames();
 	testOutputWindows();
 	testStateAtol();
 	printf("%d failure(s)\n", failures);
-	if (!failures) {
-		char cmd[600];
-		snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-		if (system(cmd) != 0) printf("note: %s not removed\n", dir);
-	}
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

@@ -18,6 +18,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include "sstmp.h"
+
 static int failures;
 
 static void check(int ok, const char *what)
@@ -50,15 +52,14 @@ static int sh(const char *cmd)
 
 int main(void)
 {
-	char dir[] = "/tmp/schema_plugins_XXXXXX";
-	if (!mkdtemp(dir)) return 1;
+	const char *dir = sst_mkdtemp("schema_");
 	char scen[600], cmd[4096];
 	snprintf(scen, sizeof scen, "%s/oot.yaml", dir);
 	FILE *fp = fopen(scen, "w");
 	if (!fp) return 1;
 	fprintf(fp, "time: {end: 1 s}\nplugin_paths: [%s]\nbodies: [{name: a, mass: 1 kg, inertia: {Ix: 1 kg m^2, Iy: 1 kg m^2, Iz: 1 kg m^2}}]\n",
 	        TEST_PLUGINS);
-	fclose(fp);
+	if (fclose(fp) != 0) return 1;
 
 	snprintf(cmd, sizeof cmd, "cd '%s' && unset STAGESEP_PLUGIN_PATH; '%s' schema -o plain.json", dir, SS_TOOL);
 	check(sh(cmd) == 0, "schema without a scenario");
@@ -144,8 +145,6 @@ int main(void)
 	free(plain);
 	free(oot);
 	free(env);
-	snprintf(cmd, sizeof cmd, "rm -rf '%s'", dir);
-	if (!failures && sh(cmd) != 0) printf("note: %s not removed\n", dir);
 	printf("%d failure(s)\n", failures);
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

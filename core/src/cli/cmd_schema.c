@@ -733,8 +733,12 @@ int ssCmd_Schema(int argc, char **argv)
 			status = SS_EXIT_INTERNAL;
 		}
 	} else {
-		/* util/json writes files only: go through a temporary file to reach stdout */
-		char tmpl[] = "/tmp/stagesep-schema-XXXXXX";
+		/* util/json writes files only: go through a temporary file to reach stdout, in
+		 * $TMPDIR when it is set (the user's choice of where temporary files go) */
+		const char *tmpDir = getenv("TMPDIR");
+		if (!tmpDir || !tmpDir[0]) tmpDir = "/tmp";
+		char tmpl[4096];
+		snprintf(tmpl, sizeof tmpl, "%s/stagesep-schema-XXXXXX", tmpDir);
 		int fd = mkstemp(tmpl);
 		if (fd < 0) {
 			perror("stagesep schema: temporary file");
