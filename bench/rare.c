@@ -185,7 +185,9 @@ int main(int argc, char **argv)
 		double cpu = cpuSeconds() - c0, wall = wallSeconds() - w0;
 		ssDiag_Print(&d, stderr);
 		ssDiag_Free(&d);
-		/* failures of the clearance requirement: runs.csv's req.clearance column is 0 */
+		/* failures of the clearance requirement: runs.csv's req.clearance column reads "fail"
+		 * (it was counted as "0" before, which no row has: the 1e5-run campaign showed 0
+		 * failures where subset simulation and IS found 1.6e-3) */
 		long fails = 0, csvRows = 0;
 		char *runsPath = ssPathJoin(dir, "runs.csv");
 		char *csv = runsPath ? ssReadFile(runsPath, &size) : NULL;
@@ -201,8 +203,11 @@ int main(int argc, char **argv)
 			}
 			while (col >= 0 && line && line[1]) {
 				const char *p = line + 1;
-				for (int c = 0; c < col && p; ++c) p = strchr(p, ',') + 1;
-				fails += p && p[0] == '0' && p[1] == ',';
+				for (int c = 0; c < col && p; ++c) {
+					p = strchr(p, ',');
+					if (p) ++p;
+				}
+				fails += p && !strncmp(p, "fail", 4) && (p[4] == ',' || p[4] == '\n' || !p[4]);
 				++csvRows;
 				line = strchr(line + 1, '\n');
 			}
@@ -213,6 +218,17 @@ int main(int argc, char **argv)
 		ssMc_ClopperPearson(fails, csvRows, 0.95, &lo, &hi);
 		printf("  plain    %7ld runs  P %.3g  (%ld failures)  95%% CP [%.3g, %.3g]  CPU %.1f s (%.1f ms/run)  wall %.1f s\n",
 		       csvRows, csvRows ? (double)fails / csvRows : NAN, fails, lo, hi, cpu, 1e3 * cpu / (double)(csvRows ? csvRows : 1), wall);
+		/* agreement: the difference over its standard error (each estimate's sd: P CoV; the
+		 * campaign's: sqrt(P (1 - P) / N)); |z| < 2 is agreement at about 95 % */
+		double pp = csvRows ? (double)fails / csvRows : NAN;
+		double sp = csvRows ? sqrt(pp * (1.0 - pp) / (double)csvRows) : NAN;
+		const Row *est[2] = {&a, &b};
+		for (int k = 0; k < 2; ++k) {
+			double se = est[k]->p * est[k]->cov;
+			double z = (est[k]->p - pp) / sqrt(se * se + sp * sp);
+			printf("  %s against the plain campaign: %.3g vs %.3g, z = %+.2f (%s)\n", est[k]->what, est[k]->p, pp, z,
+			       fabs(z) < 2.0 ? "agree within 2 standard errors" : "DISAGREE");
+		}
 	}
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);

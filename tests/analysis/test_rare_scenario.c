@@ -25,7 +25,10 @@
  *    -j 2 (forked workers per batch) and -j 1 write the same journal byte for byte;
  *    --resume after a journal cut mid-row reuses the finished runs and reproduces the
  *    result bit for bit; --replay reruns one journal run into a run folder with the
- *    journal's margin bit for bit; bad input exits 2 with a message.
+ *    journal's margin bit for bit, and so does `stagesep run SCENARIO --replay DIR:TAG`
+ *    (summary.json's margin); bad input exits 2 with a message;
+ *  - SIGINT stops ssRare_RunScenario, and a later call in the same process returns at once
+ *    without making its folder (the interrupt flag is the campaigns', never reset).
  * The sanitizer build runs N = 100 (same checks, wider CoVs).
  */
 #include <math.h>
@@ -33,7 +36,12 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <signal.h>
 #include <sys/stat.h>
+#include <sys/time.h>
+#include <sys/wait.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "analysis/rare_scenario.h"
 #include "plugin/registry.h"
@@ -171,6 +179,84 @@ static double jsonNumber(const char *dir, const char *key)
 	return at ? strtod(at + strlen(pat), NULL) : NAN;
 }
 
+/* the margin (6th field) of the journal row tagged tag */
+static double journalRowMargin(const char *dir, const char *tag)
+{
+	char p[512];
+	snprintf(p, sizeof p, "%s/samples.csv", dir);
+	FILE *f = fopen(p, "r");
+	if (!f) return NAN;
+	char line[8192];
+	double m = NAN;
+	size_t tl = strlen(tag);
+	while (fgets(line, sizeof line, f))
+		if (!strncmp(line, tag, tl) && line[tl] == ',') {
+			const char *q = line;
+			for (int k = 0; k < 5 && q; ++k) q = strchr(q, ',') ? strchr(q, ',') + 1 : NULL;
+			if (q) m = strtod(q, NULL);
+			break;
+		}
+	fclose(f);
+	return m;
+}
+
+/* the first requirement's margin in a run folder's summary.json */
+static double summaryMargin(const char *dir)
+{
+	char p[512];
+	snprintf(p, sizeof p, "%s/summary.json", dir);
+	FILE *f = fopen(p, "r");
+	if (!f) return NAN;
+	static char buf[1 << 18];
+	size_t n = fread(buf, 1, sizeof buf - 1, f);
+	fclose(f);
+	buf[n] = 0;
+	const char *at = strstr(buf, "\"requirements\"");
+	at = at ? strstr(at, "\"margin\": ") : NULL;
+	return at ? strtod(at + 10, NULL) : NAN;
+}
+
+/* A Ctrl-C stops the analysis, and one that came before a call stops that call too (the
+ * flag was reset on every call): in a child, SIGINT 0.3 s into a subset simulation that
+ * would take minutes, then a second call. Returns the child's verdict (0: as required). */
+static void raiseInterrupt(int sig)
+{
+	(void)sig;
+	raise(SIGINT);
+}
+
+static int interruptChild(ssScenario *s)
+{
+	ssRareScenarioOptions opt;
+	memset(&opt, 0, sizeof opt);
+	ssRare_DefaultOptions(&opt.estimator);
+	opt.estimator.perLevel = 100000;
+	opt.estimator.seed = 3;
+	opt.outDir = "rare_interrupted";
+	opt.jobs = 1;
+	signal(SIGALRM, raiseInterrupt);
+	struct itimerval it = {{0, 0}, {0, 300000}};
+	setitimer(ITIMER_REAL, &it, NULL);
+	ssRareScenarioResult res;
+	ssDiag d;
+	ssDiag_Init(&d);
+	double t0 = (double)clock() / CLOCKS_PER_SEC;
+	int rc1 = ssRare_RunScenario(s, &opt, &res, &d);
+	double cpu = (double)clock() / CLOCKS_PER_SEC - t0;
+	ssRare_FreeScenarioResult(&res);
+	opt.outDir = "rare_interrupted_again";
+	int rc2 = ssRare_RunScenario(s, &opt, &res, &d);
+	ssRare_FreeScenarioResult(&res);
+	ssDiag_Print(&d, stderr);
+	ssDiag_Free(&d);
+	struct stat st;
+	int untouched = stat("rare_interrupted_again", &st) != 0;
+	printf("interrupt: first call %d after %.2f s CPU, second call %d, its folder %s\n", rc1, cpu, rc2,
+	       untouched ? "not made" : "made");
+	/* 60 s: the whole level 0 of 1e5 runs would take ~20 min; one run is ~10 ms */
+	return rc1 == 1 && rc2 == 1 && untouched && cpu < 60.0 ? 0 : 1;
+}
+
 static void estimate(ssScenario *s, ssRareMethod method, double exact, double exactSe,
                      double betaOracle)
 {
@@ -231,6 +317,14 @@ int main(void)
 	estimate(s, SS_RARE_FORM, exact, exactSe, betaOracle);
 	estimate(s, SS_RARE_SUBSET, exact, exactSe, betaOracle);
 	estimate(s, SS_RARE_IS, exact, exactSe, betaOracle);
+	CHECK(run("rm -rf rare_interrupted rare_interrupted_again") == 0, "cannot clean up");
+	fflush(stdout);
+	pid_t child = fork();
+	if (child == 0) _exit(interruptChild(s));
+	int cst = 0;
+	waitpid(child, &cst, 0);
+	CHECK(WIFEXITED(cst) && WEXITSTATUS(cst) == 0,
+	      "a SIGINT did not stop the analysis, or a later call ran anyway (status %d)", cst);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 
@@ -269,6 +363,24 @@ int main(void)
 	                          "awk '/^replay margin/ { exit !($3 == $5) }' cli_replay.txt",
 	         SS_TOOL, SCENARIO);
 	CHECK(run(cmd) == 0, "replay: no history, or its margin differs from the journal's (cli_replay.txt)");
+	/* ... and so does `run --replay DIR:TAG`, the run command's own path (its summary.json) */
+	snprintf(cmd, sizeof cmd, "rm -rf cli_run_replay && \"%s\" run \"%s\" --replay cli_form:F,1,-1,0 "
+	                          "-o cli_run_replay --quiet", SS_TOOL, SCENARIO);
+	st = run(cmd);
+	CHECK(st == 0 || st == 1, "run --replay exit %d", st);
+	double journalMargin = journalRowMargin("cli_form", "F,1,-1,0");
+	double runMargin = summaryMargin("cli_run_replay");
+	printf("run --replay F,1,-1,0: margin %.17g, the journal's %.17g\n", runMargin, journalMargin);
+	CHECK(isfinite(journalMargin) && runMargin == journalMargin,
+	      "run --replay margin %.17g differs from the journal's %.17g", runMargin, journalMargin);
+	CHECK(fileExists("cli_run_replay", "history.csv"), "run --replay wrote no history.csv");
+	/* a failing run of a subset journal too (the tag report.md shows) */
+	snprintf(cmd, sizeof cmd, "\"%s\" run \"%s\" --replay cli_form:X,9,9,9 -o cli_run_bad --quiet 2> cli_run_bad.txt",
+	         SS_TOOL, SCENARIO);
+	CHECK(run(cmd) == 2, "run --replay of a missing tag: not exit 2");
+	CHECK(run("grep -q \"no run tagged 'X,9,9,9'\" cli_run_bad.txt") == 0, "the message does not name the tag");
+	snprintf(cmd, sizeof cmd, "\"%s\" run \"%s\" --replay nofolder -o cli_run_bad --quiet 2>/dev/null", SS_TOOL, SCENARIO);
+	CHECK(run(cmd) == 2, "run --replay without a tag: not exit 2");
 	/* a resume with other settings is refused */
 	snprintf(cmd, sizeof cmd, "\"%s\" rare \"%s\" --method form --seed 5 -o cli_form --resume 2>/dev/null >/dev/null",
 	         SS_TOOL, SCENARIO);

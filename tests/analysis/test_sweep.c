@@ -133,6 +133,13 @@ int main(void)
 	ssCsv_Free(&t);
 	CHECK(run("grep -q 'cntrparam levels discrete 3.225' sw2/figures/sweep_value.distance.gp") == 0,
 	      "contour of the limit on the grid");
+	/* the same grid over 2 worker processes (the points' texts loaded in the workers, out of
+	 * order) and with -j 1 (one after the other in the tool): sweep.csv byte for byte */
+	snprintf(cmd, sizeof cmd, "rm -rf sw2j1 sw2j2 && for j in 1 2; do \"%s\" sweep analytic_sweep.yaml "
+	         "--param mechanisms.springs.stiffness --from '20000 N/m' --to '24000 N/m' --steps 3 --param "
+	         "bodies.upper.mass --from 400 --to 600 --steps 3 -j $j --no-plot --quiet -o sw2j$j || exit 1; done && "
+	         "cmp sw2j1/sweep.csv sw2j2/sweep.csv", SS_TOOL);
+	CHECK(run(cmd) == 0, "sweep -j 1 and -j 2 give different sweep.csv (or failed)");
 	/* bad input: a path that does not exist (located, naming what is there), a wrong unit */
 	snprintf(cmd, sizeof cmd, "\"%s\" sweep analytic_sweep.yaml --param mechanisms.spring.stiffness --from 1 --to 2 "
 	         "--steps 2 -o sw3 2> sw3.txt", SS_TOOL);

@@ -10,7 +10,9 @@
  *    uninterrupted local campaign;
  *  - ssMc_RunPoints under mpirun with all points on the serving ranks (this program started
  *    by mpirun, --points-child) gives each point's ssMc_RunAtValues result bit for bit, a
- *    crashing point fails alone.
+ *    crashing point fails alone;
+ *  - a sweep (texts of the scenario, loaded by whichever rank runs them) and a sensitivity
+ *    budget under mpirun -n 3 -j 1: sweep.csv and budget.csv byte-identical to -j 1 alone.
  * Skips (exit 77) when the tool was built without MPI.
  */
 #include <errno.h>
@@ -374,6 +376,44 @@ int main(int argc, char **argv)
 		CHECK(0, "cannot find this program's path");
 	}
 	printf("%s 4. ssMc_RunPoints over the serving ranks equals ssMc_RunAtValues\n", failures > before ? "FAIL" : "ok  ");
+
+	/* 5. a sweep (scenario texts, not dispersion values) over the ranks: every point on
+	 * ranks 1 and 2 is impossible to force from the command, so the check is the result:
+	 * sweep.csv under mpirun -n 3 -j 1 (6 points over 3 ranks, out of order) is
+	 * byte-identical to -j 1 alone (one point after the other in one process) */
+	before = failures;
+	char Sw[300], Swm[300];
+	snprintf(Sw, sizeof Sw, "%s/sweep_local", dir);
+	snprintf(Swm, sizeof Swm, "%s/sweep_mpi3", dir);
+	const char *sweepArgs[] = {"sweep", ok, "--param", "mechanisms.springs.stiffness", "--from", "18000 N/m", "--to",
+	                           "27000 N/m", "--steps", "6", "-j", "1", "--no-plot", "--quiet", "-o", NULL, NULL};
+	sweepArgs[15] = Sw;
+	int rs = tool(NULL, 0, sweepArgs);
+	sweepArgs[15] = Swm;
+	int rsm = tool(NULL, 3, sweepArgs);
+	CHECK(rs == 0, "local sweep: exit status %d", rs);
+	CHECK(rsm == 0, "mpirun -n 3 sweep: exit status %d (see %s/tool.log)", rsm, dir);
+	char swCsv[320];
+	snprintf(swCsv, sizeof swCsv, "%s/sweep.csv", Sw);
+	CHECK(countLines(swCsv) == 7, "sweep.csv has %d lines, not a header and 6 points", countLines(swCsv));
+	CHECK(sameFile(Sw, Swm, "sweep.csv"), "sweep.csv differs between -j 1 and mpirun -n 3");
+	printf("%s 5. sweep under mpirun -n 3: sweep.csv byte-identical to -j 1\n", failures > before ? "FAIL" : "ok  ");
+
+	/* 6. a sensitivity budget (ssMc_RunPoints through the analyses' ssAna_RunPoints, -j 1
+	 * per rank) under mpirun -n 3: budget.csv byte-identical to -j 1 alone */
+	before = failures;
+	char Se[300], Sem[300];
+	snprintf(Se, sizeof Se, "%s/sens_local", dir);
+	snprintf(Sem, sizeof Sem, "%s/sens_mpi3", dir);
+	const char *sensArgs[] = {"sensitivity", ok, "-j", "1", "--no-plot", "--quiet", "-o", NULL, NULL};
+	sensArgs[7] = Se;
+	int rse = tool(NULL, 0, sensArgs);
+	sensArgs[7] = Sem;
+	int rsem = tool(NULL, 3, sensArgs);
+	CHECK(rse == 0, "local sensitivity: exit status %d", rse);
+	CHECK(rsem == 0, "mpirun -n 3 sensitivity: exit status %d (see %s/tool.log)", rsem, dir);
+	CHECK(sameFile(Se, Sem, "budget.csv"), "budget.csv differs between -j 1 and mpirun -n 3");
+	printf("%s 6. sensitivity under mpirun -n 3: budget.csv byte-identical to -j 1\n", failures > before ? "FAIL" : "ok  ");
 
 	if (!failures) printf("all MPI checks passed\n");
 	return sst_finish(failures);

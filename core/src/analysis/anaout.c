@@ -24,7 +24,9 @@ long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *ou
 	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
 	long failedRuns = 0;
 	if (message && messageSize) message[0] = 0;
-	long chunk = jobs == 1 ? 1 : CHUNK;
+	/* -j 1 is one worker per rank: under mpirun the points still go to the ranks */
+	int distributed = jobs != 1 || ssMc_DistributedRanks() > 1;
+	long chunk = distributed ? CHUNK : 1;
 	ssRunOutcome *runs = calloc((size_t)chunk, sizeof *runs);
 	if (!runs) abort(); /* out of memory: nothing sane to do */
 	ssMcPointsOptions opt;
@@ -35,7 +37,7 @@ long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *ou
 		const double *v = values + (size_t)first * nd;
 		double *o = outcomes + (size_t)first * no;
 		long rc = -1;
-		if (jobs != 1) {
+		if (distributed) {
 			/* the campaign's workers (and MPI ranks): each point is ssMc_RunAtValues, bit for bit */
 			ssDiag d;
 			ssDiag_Init(&d);

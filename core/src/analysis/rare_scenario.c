@@ -20,8 +20,9 @@
 
 /* ---- interruption ------------------------------------------------------------------- */
 
-static volatile sig_atomic_t interruptSignal = 0;
-static void onSignal(int sig) { interruptSignal = sig; }
+/* The campaigns' flag, ssMc_InterruptSignal(), never reset here: a Ctrl-C that came before
+ * this call (during an earlier analysis or campaign of the command) stops it too, and under
+ * mpirun ssMc_RunPoints then skips the exchange with the signalled serving ranks. */
 
 /* ---- the journal of evaluated points (samples.csv), kept for --resume ----------------- */
 
@@ -247,7 +248,7 @@ static int evaluatePoints(Ctx *c, int count, int dim, const double *u, const int
 			g[todo[t]] = outcomeMargin(&runs[t], c->requirement);
 			got[t] = 1;
 		}
-		if (interruptSignal) rc = 1;
+		if (ssMc_InterruptSignal()) rc = 1;
 	}
 	ssDiag_Free(&d);
 done:
@@ -261,6 +262,7 @@ static int limitState(void *ctx, int count, int dim, const double *u, const ssRa
                       double *g)
 {
 	Ctx *c = ctx;
+	if (ssMc_InterruptSignal()) return 1; /* no new batch after a Ctrl-C */
 	int *todo = malloc((size_t)count * sizeof *todo);
 	unsigned char *got = calloc((size_t)count + 1, 1);
 	if (!todo || !got) {
@@ -294,7 +296,7 @@ static int limitState(void *ctx, int count, int dim, const double *u, const ssRa
 		rc = evaluatePoints(c, n, dim, u, todo, g, got);
 	} else {
 		for (int t = 0; t < n && !rc; ++t) {
-			if (interruptSignal) rc = 1;
+			if (ssMc_InterruptSignal()) rc = 1;
 			else {
 				const char *status;
 				g[todo[t]] = margin(c, &u[(size_t)todo[t] * (size_t)dim], &status);
@@ -500,7 +502,7 @@ static int writeLevels(const ssRareResult *e, const ssRequirement *q, const char
 }
 
 /* failures.csv: the journal's failing rows (margin < 0 or failed run), header kept */
-static int writeFailures(const char *samplesPath, const char *path)
+static int writeFailures(const char *samplesPath, const char *path, char *exampleTag, size_t tagSize)
 {
 	size_t size = 0;
 	char *text = ssReadFile(samplesPath, &size);
@@ -511,7 +513,7 @@ static int writeFailures(const char *samplesPath, const char *path)
 		return -1;
 	}
 	char *line = text;
-	int first = 1;
+	int first = 1, haveFailing = 0;
 	while (line && *line) {
 		char *end = strchr(line, '\n');
 		if (!end) break;
@@ -521,6 +523,11 @@ static int writeFailures(const char *samplesPath, const char *path)
 		for (int k = 0; k < 4 && p; ++k) p = strchr(p + 1, ',');
 		int failing = p && (!strncmp(p + 1, "fail,", 5) || !strncmp(p + 1, "failed,", 7));
 		if (first || failing) fprintf(f, "%s\n", line);
+		/* the tag (four fields) of the first failing run, else of the first run */
+		if (!first && p && !haveFailing && (failing || !exampleTag[0])) {
+			snprintf(exampleTag, tagSize, "%.*s", (int)(p - line), line);
+			haveFailing = failing;
+		}
 		first = 0;
 		line = end + 1;
 	}
@@ -599,7 +606,7 @@ static int writeFigure(const char *dir, const ssRequirement *q, const ssRareScen
 }
 
 static int writeReport(const ssScenario *s, const Ctx *c, const ssRareScenarioResult *res,
-                       const char *path)
+                       const char *dir, const char *exampleTag, const char *path)
 {
 	const ssRareResult *e = &res->estimate;
 	const ssRequirement *q = &s->requirements[res->requirement];
@@ -679,7 +686,12 @@ static int writeReport(const ssScenario *s, const Ctx *c, const ssRareScenarioRe
 		        e->isRuns, e->isFailures, e->probability, e->cov, e->pForm);
 	fprintf(f, "Files: rare.json (every figure here), samples.csv (every run: its tag, margin, "
 	           "standard normal point and parameter values in SI), failures.csv (the failing "
-	           "ones), levels.csv.\n");
+	           "ones), levels.csv.\n\n");
+	/* the tag of a failing run, for the example: the first one of the journal */
+	fprintf(f, "Every run is replayable: `stagesep run %s --replay %s:TAG -o DIR` reruns the run "
+	           "tagged TAG (its row's first four fields in samples.csv, e.g. `%s`) into a run folder "
+	           "(history.csv, summary.json) with the journal's margin bit for bit.\n",
+	        s->path, dir, exampleTag);
 	return fclose(f);
 }
 
@@ -737,6 +749,9 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
                        ssRareScenarioResult *res, ssDiag *diag)
 {
 	memset(res, 0, sizeof *res);
+	/* interrupted earlier in this process (an analysis or campaign before this one): stop
+	 * before touching the result folder, as ssMc_RunCampaign does */
+	if (ssMc_InterruptSignal()) return 1;
 	Ctx c;
 	memset(&c, 0, sizeof c);
 	c.s = s;
@@ -817,9 +832,8 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 	}
 	rename(keyNew, keyPath);
 	memset(&sa, 0, sizeof sa);
-	sa.sa_handler = onSignal;
+	sa.sa_handler = ssMc_OnInterrupt;
 	sigemptyset(&sa.sa_mask);
-	interruptSignal = 0;
 	sigaction(SIGINT, &sa, &oldInt);
 	sigaction(SIGTERM, &sa, &oldTerm);
 	handlers = 1;
@@ -846,20 +860,22 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 		goto done;
 	}
 	makeVerdict(res);
+	char exampleTag[64] = "";
 	char *jsonPath = ssPathJoin(opt->outDir, "rare.json");
 	char *levelsPath = ssPathJoin(opt->outDir, "levels.csv");
 	char *failPath = ssPathJoin(opt->outDir, "failures.csv");
 	char *reportPath = ssPathJoin(opt->outDir, "report.md");
 	const char *bad = NULL;
 	if (!jsonPath || writeJson(s, &c, opt, res, jsonPath) != 0) bad = "rare.json";
-	else if (!failPath || writeFailures(samplesPath, failPath) != 0) bad = "failures.csv";
+	else if (!failPath || writeFailures(samplesPath, failPath, exampleTag, sizeof exampleTag) != 0)
+		bad = "failures.csv";
 	else if (res->estimate.method == SS_RARE_SUBSET &&
 	         (!levelsPath || writeLevels(&res->estimate, &s->requirements[r], levelsPath) != 0))
 		bad = "levels.csv";
 	else if (res->estimate.method == SS_RARE_SUBSET &&
 	         writeFigure(opt->outDir, &s->requirements[r], opt, res, diag) != 0)
 		bad = "figures/rare_levels.gp";
-	else if (!reportPath || writeReport(s, &c, res, reportPath) != 0)
+	else if (!reportPath || writeReport(s, &c, res, opt->outDir, exampleTag, reportPath) != 0)
 		bad = "report.md";
 	if (bad)
 		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "cannot write %s/%s: %s", opt->outDir, bad,
@@ -883,5 +899,111 @@ done:
 	free(samplesPath);
 	free(keyPath);
 	free(keyNew);
+	return rc;
+}
+
+/* ---- replaying one run of the journal ----------------------------------------------------- */
+
+/* The n-th comma-separated field of line (0-based), its length in *len; NULL past the end. */
+static const char *csvField(const char *line, int n, size_t *len)
+{
+	const char *p = line;
+	for (int i = 0; i < n; ++i) {
+		p = strchr(p, ',');
+		if (!p) return NULL;
+		++p;
+	}
+	*len = strcspn(p, ",\n");
+	return p;
+}
+
+int ssRare_ReadJournalRun(const char *dir, const char *tag, const ssScenario *s, double *values,
+                          double *margin, ssDiag *diag)
+{
+	char *path = ssPathJoin(dir, "samples.csv");
+	size_t size = 0;
+	char *text = path ? ssReadFile(path, &size) : NULL;
+	int rc = -1;
+	if (!text) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path ? path : dir, 0, 0, NULL,
+		           "cannot read the rare-event journal: %s (a folder `stagesep rare -o` wrote?)", strerror(errno));
+		goto out;
+	}
+	char *nl = strchr(text, '\n');
+	if (!nl || strncmp(text, "method,level,chain,step,status,margin", 37) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 1, 1, NULL, "not a rare-event journal (its header is not "
+		           "method,level,chain,step,status,margin,...)");
+		goto out;
+	}
+	*nl = 0;
+	int columns = 1;
+	for (const char *p = text; *p; ++p) columns += *p == ',';
+	int D = s->dispersionCount, first = columns - D;
+	if (first < 6) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 1, 1, NULL, "the journal has %d columns: too few for the %d "
+		           "dispersions of %s (another scenario's journal?)", columns, D, s->path);
+		goto out;
+	}
+	for (int k = 0; k < D; ++k) {
+		size_t len = 0;
+		const char *name = csvField(text, first + k, &len);
+		size_t pl = strlen(s->dispersions[k].path);
+		if (!name || len <= pl || strncmp(name, s->dispersions[k].path, pl) != 0 || name[pl] != '[') {
+			ssDiag_Add(diag, SS_DIAG_ERROR, path, 1, 1, NULL, "the journal's column %d is '%.*s', not the "
+			           "dispersion %s of %s: it was written for another scenario", first + k + 1,
+			           name ? (int)len : 0, name ? name : "", s->dispersions[k].path, s->path);
+			goto out;
+		}
+	}
+	size_t tagLen = strlen(tag);
+	const char *row = NULL;
+	int lineNo = 1;
+	for (char *line = nl + 1; *line; ++lineNo) {
+		char *end = strchr(line, '\n');
+		if (!end) break; /* a torn last row (killed mid-write) holds no whole run */
+		if (!strncmp(line, tag, tagLen) && line[tagLen] == ',') {
+			*end = 0;
+			row = line;
+			++lineNo;
+			break;
+		}
+		line = end + 1;
+	}
+	if (!row) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "no run tagged '%s' (a tag is a row's first four "
+		           "fields: method,level,chain,step, e.g. S,0,17,0 or F,1,-1,0)", tag);
+		goto out;
+	}
+	size_t len = 0;
+	const char *m = csvField(row, 5, &len);
+	char *end = NULL;
+	*margin = m ? strtod(m, &end) : NAN;
+	if (!m || end != m + len) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, lineNo, 1, NULL, "the row of '%s' has no readable margin", tag);
+		goto out;
+	}
+	for (int k = 0; k < D; ++k) {
+		const char *v = csvField(row, first + k, &len);
+		values[k] = v ? strtod(v, &end) : NAN;
+		if (!v || len == 0 || end != v + len) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, path, lineNo, 1, s->dispersions[k].path,
+			           "the row of '%s' has no readable value of %s", tag, s->dispersions[k].path);
+			goto out;
+		}
+	}
+	/* the scenario file the analysis read: another version runs other physics */
+	char *keyPath = ssPathJoin(dir, "resume.key");
+	size_t keySize = 0;
+	char *key = keyPath ? ssReadFile(keyPath, &keySize) : NULL;
+	const char *hash = key ? strstr(key, "scenario_sha256 ") : NULL;
+	if (hash && strncmp(hash + 16, s->hash, 64) != 0)
+		ssDiag_Add(diag, SS_DIAG_WARNING, keyPath, 1, 1, NULL, "the analysis read another version of %s "
+		           "(SHA-256 %.12s..., this file %.12s...): the replay runs this one", s->path, hash + 16, s->hash);
+	free(key);
+	free(keyPath);
+	rc = 0;
+out:
+	free(text);
+	free(path);
 	return rc;
 }

@@ -46,4 +46,16 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 
 void ssRare_FreeScenarioResult(ssRareScenarioResult *res);
 
+/**
+ * One run of an analysis' journal, to replay it (`stagesep run SCENARIO --replay DIR:TAG`,
+ * `stagesep rare --replay TAG`): finds the row of dir/samples.csv whose first four fields
+ * are tag ("S,3,12,7", "F,1,-1,0", "I,0,41,0") and gives its parameter values (SI, the
+ * dispersions of s in their order: values[k] for dispersion k) and its margin (SI; NaN for a
+ * failed run). The row's values columns must name s's dispersions (another scenario's
+ * journal is refused); a journal of another version of the file (dir/resume.key's
+ * scenario_sha256) is a warning. Returns 0, or -1 with a message in diag naming the file.
+ */
+int ssRare_ReadJournalRun(const char *dir, const char *tag, const ssScenario *s, double *values,
+                          double *margin, ssDiag *diag);
+
 #endif

@@ -180,6 +180,28 @@ static char *pointText(const char *text, size_t len, const ssSweepAxis *axes, in
 	return buf;
 }
 
+typedef struct SweepTexts {
+	const char *text;
+	size_t len;
+	const ssSweepAxis *axes;
+	int axisCount, json;
+} SweepTexts;
+
+static void stepsOf(const ssSweepAxis *axes, int axisCount, long i, int *step)
+{
+	step[0] = (int)(i % axes[0].steps);
+	step[1] = axisCount > 1 ? (int)(i / axes[0].steps) : 0;
+}
+
+/* point i's scenario text (ssMcTextMaker) */
+static char *sweepText(void *context, long i, size_t *len)
+{
+	const SweepTexts *st = context;
+	int step[SS_SWEEP_MAX_AXES];
+	stepsOf(st->axes, st->axisCount, i, step);
+	return pointText(st->text, st->len, st->axes, st->axisCount, step, st->json, len);
+}
+
 int ssSweep_Run(const char *path, const char *text, size_t len, ssRegistry *reg,
                 const ssLoadOptions *lopt, ssSweepAxis *axes, int axisCount, ssSweepResult *res,
                 ssDiag *diag)
@@ -189,80 +211,57 @@ int ssSweep_Run(const char *path, const char *text, size_t len, ssRegistry *reg,
 	res->points = 1;
 	for (int a = 0; a < axisCount; ++a) res->points *= axes[a].steps;
 	size_t pl = strlen(path);
-	int json = pl > 5 && !strcmp(path + pl - 5, ".json");
+	SweepTexts st = {text, len, axes, axisCount, pl > 5 && !strcmp(path + pl - 5, ".json")};
 	res->failed = xcalloc((size_t)res->points, sizeof *res->failed);
 	res->messages = xcalloc((size_t)res->points, sizeof *res->messages);
-	for (long i = 0; i < res->points; ++i) {
-		int step[SS_SWEEP_MAX_AXES] = {(int)(i % axes[0].steps), axisCount > 1 ? (int)(i / axes[0].steps) : 0};
-		size_t tl;
-		char *t = pointText(text, len, axes, axisCount, step, json, &tl);
-		ssDiag local;
-		ssDiag_Init(&local);
-		ssScenario *s = ssLoadScenarioText(t, tl, path, reg, lopt, &local);
-		free(t);
-		if (!s) {
-			if (i == 0) {
-				/* the sweep's first point is the user's input: its problems are bad input */
-				for (int k = 0; k < local.count; ++k)
-					ssDiag_Add(diag, local.items[k].level, local.items[k].file, local.items[k].line,
-					           local.items[k].column, local.items[k].path, "%s (the sweep's first point)",
-					           local.items[k].message);
-				ssDiag_Free(&local);
-				return -1;
-			}
-			res->failed[i] = 2;
-			char m[600] = "the scenario does not load with this value";
-			for (int k = 0; k < local.count; ++k)
-				if (local.items[k].level == SS_DIAG_ERROR) {
-					snprintf(m, sizeof m, "does not load: %s%s%s", local.items[k].path ? local.items[k].path : "",
-					         local.items[k].path ? ": " : "", local.items[k].message);
-					break;
-				}
-			res->messages[i] = strdup(m);
-			++res->failedPoints;
-			ssDiag_Free(&local);
-			continue;
-		}
-		if (i == 0) {
-			/* the first point's warnings once (a unit-less value, ...) */
-			for (int k = 0; k < local.count; ++k)
-				ssDiag_Add(diag, local.items[k].level, local.items[k].file, local.items[k].line,
-				           local.items[k].column, local.items[k].path, "%s", local.items[k].message);
-			res->outcomeCount = ssMc_OutcomeCount(s);
-			res->requirementCount = s->requirementCount;
-			res->outcomes = xcalloc((size_t)res->points * res->outcomeCount, sizeof(double));
-			res->reqValues = xcalloc((size_t)res->points * (res->requirementCount ? res->requirementCount : 1),
-			                         sizeof(double));
-		}
-		ssDiag_Free(&local);
-		double *nominal = xcalloc((size_t)s->dispersionCount, sizeof *nominal);
-		for (int k = 0; k < s->dispersionCount; ++k) nominal[k] = s->dispersions[k].nominal;
-		double *out = res->outcomes + (size_t)i * res->outcomeCount;
-		double *rv = res->reqValues + (size_t)i * res->requirementCount;
-		char msg[300];
-		if (ssMc_OutcomeCount(s) != res->outcomeCount || s->requirementCount != res->requirementCount) {
-			res->failed[i] = 2;
-			res->messages[i] = strdup("the value changes the outcome columns (bodies, geometry, requirements)");
-			++res->failedPoints;
-		} else {
-			double *tmp = xcalloc((size_t)res->outcomeCount, sizeof *tmp);
-			double *tmpReq = xcalloc((size_t)(res->requirementCount ? res->requirementCount : 1), sizeof *tmpReq);
-			int bad = 0;
-			ssAna_RunPoints(s, 1, nominal, tmp, res->requirementCount ? tmpReq : NULL, &bad, msg, sizeof msg,
-			                1 /* this scenario is the file changed in memory: never on the ranks */);
-			memcpy(out, tmp, (size_t)res->outcomeCount * sizeof *tmp);
-			memcpy(rv, tmpReq, (size_t)res->requirementCount * sizeof *tmpReq);
-			free(tmp), free(tmpReq);
-			if (bad) {
-				res->failed[i] = 1;
-				res->messages[i] = strdup(msg);
-				++res->failedPoints;
-			}
-		}
-		free(nominal);
-		if (i == 0) res->first = s;
-		else ssScenario_Destroy(s);
+	/* the first point is the user's input: loaded here, its problems are bad input, its
+	 * warnings are shown once, and it gives the names, units and limits (res->first) */
+	size_t tl;
+	char *t = sweepText(&st, 0, &tl);
+	ssDiag local;
+	ssDiag_Init(&local);
+	ssScenario *s = ssLoadScenarioText(t, tl, path, reg, lopt, &local);
+	free(t);
+	for (int k = 0; k < local.count; ++k)
+		ssDiag_Add(diag, local.items[k].level, local.items[k].file, local.items[k].line, local.items[k].column,
+		           local.items[k].path, s ? "%s" : "%s (the sweep's first point)", local.items[k].message);
+	ssDiag_Free(&local);
+	if (!s) return -1;
+	res->first = s;
+	res->outcomeCount = ssMc_OutcomeCount(s);
+	res->requirementCount = s->requirementCount;
+	res->outcomes = xcalloc((size_t)res->points * res->outcomeCount, sizeof(double));
+	res->reqValues = xcalloc((size_t)res->points * (res->requirementCount ? res->requirementCount : 1), sizeof(double));
+	/* every point (the first too) is its text loaded and run at its nominal values by
+	 * ssMc_RunText: over the workers and, under mpirun, the ranks (they load the texts
+	 * themselves), or one after the other here with -j 1 alone; the same numbers either way */
+	ssMcTextOutcome *results = xcalloc((size_t)res->points, sizeof *results);
+	long rc = -1;
+	int jobs = ssAna_Jobs();
+	if (jobs != 1 || ssMc_DistributedRanks() > 1) {
+		ssMcPointsOptions po;
+		ssMc_DefaultPointsOptions(&po);
+		po.jobs = jobs; /* no run timeout: as with -j 1, and as the other analyses */
+		ssDiag d;
+		ssDiag_Init(&d);
+		rc = ssMc_RunTexts(s, lopt, reg, res->points, sweepText, &st, res->outcomeCount, res->requirementCount, &po,
+		                   results, res->outcomes, res->reqValues, &d);
+		ssDiag_Free(&d);
 	}
+	for (long i = 0; rc < 0 && i < res->points; ++i) { /* here (also when no worker could start) */
+		t = sweepText(&st, i, &tl);
+		ssMc_RunText(reg, path, lopt, t, tl, res->outcomeCount, res->requirementCount, &results[i],
+		             res->outcomes + (size_t)i * res->outcomeCount,
+		             res->reqValues + (size_t)i * res->requirementCount);
+		free(t);
+	}
+	for (long i = 0; i < res->points; ++i) {
+		if (results[i].state == 0) continue;
+		res->failed[i] = results[i].state == 1 ? 1 : 2;
+		res->messages[i] = strdup(results[i].message);
+		++res->failedPoints;
+	}
+	free(results);
 	return 0;
 }
 

@@ -58,52 +58,18 @@ static int replay(ssScenario *s, const char *dir, const char *tag, const char *o
 	int req = -1; /* the analysed requirement: named, or the only one */
 	for (int r = 0; r < s->requirementCount; ++r)
 		if (requirement ? !strcmp(s->requirements[r].name, requirement) : s->requirementCount == 1) req = r;
-	char *samples = ssPathJoin(dir, "samples.csv");
-	size_t size = 0;
-	char *text = samples ? ssReadFile(samples, &size) : NULL;
-	if (!text) {
-		fprintf(stderr, "stagesep rare: --replay: cannot read %s: %s\n", samples ? samples : dir, strerror(errno));
-		free(samples);
-		return SS_EXIT_INPUT;
-	}
-	ssStdNormalMap map;
 	ssDiag diag;
 	ssDiag_Init(&diag);
-	if (ssStdNormal_Build(s, &map, &diag) != 0) {
-		ssDiag_Print(&diag, stderr);
-		ssDiag_Free(&diag);
-		free(text);
-		free(samples);
-		return SS_EXIT_INTERNAL;
-	}
-	size_t tagLen = strlen(tag);
-	char *row = NULL;
-	for (char *line = strchr(text, '\n'); line && line[1]; line = strchr(line + 1, '\n'))
-		if (!strncmp(line + 1, tag, tagLen) && line[1 + tagLen] == ',') {
-			row = line + 1;
-			break;
-		}
 	int status = SS_EXIT_INPUT;
+	double journalMargin = NAN;
 	double *values = calloc((size_t)s->dispersionCount + 1, sizeof *values);
-	if (!row) {
-		fprintf(stderr, "stagesep rare: --replay: no run tagged '%s' in %s (the first four fields of a row, "
-		                "e.g. S,0,17,0)\n", tag, samples);
+	if (!values || ssRare_ReadJournalRun(dir, tag, s, values, &journalMargin, &diag) != 0) {
+		ssDiag_Print(&diag, stderr);
 		goto done;
 	}
-	/* tag (4 fields), status, margin, dim coordinates, then the values */
-	char *p = row;
-	for (int f = 0; f < 5 && p; ++f) p = strchr(p, ',') ? strchr(p, ',') + 1 : NULL;
-	double journalMargin = p ? strtod(p, &p) : NAN;
-	for (int f = 0; f < map.dim && p; ++f) p = strchr(p, ',') ? strchr(p, ',') + 1 : NULL;
-	for (int k = 0; k < s->dispersionCount && p && values; ++k) {
-		p = strchr(p, ',');
-		if (!p) break;
-		values[k] = strtod(p + 1, &p);
-	}
-	if (!p || !values) {
-		fprintf(stderr, "stagesep rare: --replay: the row of '%s' in %s is not complete\n", tag, samples);
-		goto done;
-	}
+	ssDiag_Print(&diag, stderr);
+	ssDiag_Free(&diag);
+	ssDiag_Init(&diag);
 	for (int k = 0; k < s->dispersionCount; ++k)
 		if (s->dispersions[k].target) *s->dispersions[k].target = values[k];
 	if (ssMkdirP(outDir) != 0) {
@@ -139,10 +105,7 @@ static int replay(ssScenario *s, const char *dir, const char *tag, const char *o
 	}
 done:
 	free(values);
-	ssStdNormal_Free(&map);
 	ssDiag_Free(&diag);
-	free(text);
-	free(samples);
 	return status;
 }
 

@@ -19,6 +19,7 @@
 #include "cli/commands.h"
 #include "cli/cliutil.h"
 #include "analysis/casefile.h"
+#include "analysis/rare_scenario.h"
 #include "mc/mc.h"
 #include "output/runfolder.h"
 #include "util/fsutil.h"
@@ -26,7 +27,7 @@
 static void help(FILE *out)
 {
 	fprintf(out,
-	        "usage: stagesep run SCENARIO [-o DIR] [--sample I [--seed S] [--runs N] [--sampling M] | --case FILE] [--timeout SEC] [--max-steps N] [--quiet]\n"
+	        "usage: stagesep run SCENARIO [-o DIR] [--sample I [--seed S] [--runs N] [--sampling M] | --case FILE | --replay RAREDIR:TAG] [--timeout SEC] [--max-steps N] [--quiet]\n"
 	        "  Runs the scenario once and writes DIR/history.csv and DIR/summary.json.\n"
 	        "  -o DIR       result folder (default: <scenario name>.run)\n"
 	        "  --sample I   run Monte Carlo sample I of the scenario's dispersions (0-based)\n"
@@ -34,6 +35,9 @@ static void help(FILE *out)
 	        "  --runs N     the campaign's size, needed to replay a Latin hypercube sample\n"
 	        "  --case FILE  run at the parameter values of a case file (stagesep worstcase writes\n"
 	        "               them): the analysis' run bit for bit; DIR/case.csv holds its runs.csv row\n"
+	        "  --replay RAREDIR:TAG  run at the parameter values of one run of a `stagesep rare`\n"
+	        "               journal (RAREDIR/samples.csv; TAG: its row's first four fields, e.g.\n"
+	        "               S,3,12,7): the analysis' run bit for bit, its margin is the journal's\n"
 	        "  --sampling M the campaign's sampling, mc or lhs (default: monte_carlo.sampling), when\n"
 	        "               the campaign was run with mc --sampling\n"
 	        "  --timeout SEC  wall time before the run is stopped (default: monte_carlo.run_timeout,\n"
@@ -389,7 +393,7 @@ static int writeSampleRow(const ssScenario *s, const char *dir, const char *file
 
 int ssCmd_Run(int argc, char **argv)
 {
-	const char *path = NULL, *outDir = NULL, *casePath = NULL;
+	const char *path = NULL, *outDir = NULL, *casePath = NULL, *replaySpec = NULL;
 	double *caseValues = NULL;
 	long sample = -1, runs = -1;
 	uint64_t seed = 0;
@@ -412,6 +416,14 @@ int ssCmd_Run(int argc, char **argv)
 			}
 		} else if (!strcmp(a, "--case") && i + 1 < argc) {
 			casePath = argv[++i];
+		} else if (!strcmp(a, "--replay") && i + 1 < argc) {
+			replaySpec = argv[++i];
+			const char *colon = strrchr(replaySpec, ':');
+			if (!colon || colon == replaySpec || !colon[1]) {
+				fprintf(stderr, "stagesep run: --replay takes RAREDIR:TAG (the folder of `stagesep rare -o` and "
+				                "a run's tag, e.g. out.rare:S,3,12,7), not '%s'\n", replaySpec);
+				return SS_EXIT_INPUT;
+			}
 		} else if (!strcmp(a, "--runs") && i + 1 < argc) {
 			if (ssCli_ParseLong(argv[++i], &runs) != 0 || runs < 1) {
 				fprintf(stderr, "stagesep run: --runs needs a count >= 1, not '%s'\n", argv[i]);
@@ -483,16 +495,29 @@ int ssCmd_Run(int argc, char **argv)
 		ssRegistry_Destroy(reg);
 		return SS_EXIT_INPUT;
 	}
-	if (casePath && sample >= 0) {
-		fprintf(stderr, "stagesep run: --case and --sample are two different runs: give one\n");
+	if ((casePath != NULL) + (sample >= 0) + (replaySpec != NULL) > 1) {
+		fprintf(stderr, "stagesep run: --case, --sample and --replay are different runs: give one\n");
 		ssScenario_Destroy(s);
 		ssRegistry_Destroy(reg);
 		ssDiag_Free(&diag);
 		return SS_EXIT_INPUT;
 	}
-	if (casePath) {
+	if (casePath || replaySpec) {
 		caseValues = calloc((size_t)s->dispersionCount + 1, sizeof *caseValues);
-		if (!caseValues || ssCase_Read(casePath, s, caseValues, &diag) != 0) {
+		int read = -1;
+		if (caseValues && casePath) {
+			read = ssCase_Read(casePath, s, caseValues, &diag);
+		} else if (caseValues) {
+			/* a rare-event run: the same per-run function as the analysis' (ssMc_RunAtValues) */
+			const char *colon = strrchr(replaySpec, ':');
+			char *rareDir = strndup(replaySpec, (size_t)(colon - replaySpec));
+			double journalMargin;
+			read = rareDir ? ssRare_ReadJournalRun(rareDir, colon + 1, s, caseValues, &journalMargin, &diag) : -1;
+			if (read == 0 && !quiet)
+				printf("replaying run %s of %s: the journal's margin %.17g (SI)\n", colon + 1, rareDir, journalMargin);
+			free(rareDir);
+		}
+		if (read != 0) {
 			ssDiag_Print(&diag, stderr);
 			ssDiag_Free(&diag);
 			free(caseValues);

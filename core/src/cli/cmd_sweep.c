@@ -20,7 +20,7 @@ static void help(FILE *out)
 	fprintf(out,
 	        "usage: stagesep sweep SCENARIO --param PATH --from A --to B --steps N\n"
 	        "                      [--param PATH2 --from A2 --to B2 --steps N2] [-o DIR]\n"
-	        "                      [--outcome NAME ...] [--no-plot] [--quiet] [--strict-units]\n"
+	        "                      [--outcome NAME ...] [-j JOBS] [--no-plot] [--quiet] [--strict-units]\n"
 	        "  Steps one scenario value (two for a grid) from A to B and makes a nominal run at\n"
 	        "  every point, the value written into the scenario at its place.\n"
 	        "  --param PATH    the value's scenario path: list items by name\n"
@@ -34,6 +34,9 @@ static void help(FILE *out)
 	        "  --outcome NAME  an outcome to draw (repeatable): a runs.csv outcome column or a\n"
 	        "                  requirement's name; default: every requirement's value, min_clearance,\n"
 	        "                  each body's max_tipoff, rel.final_distance and rel.final_speed\n"
+	        "  -j JOBS         worker processes for the points (default: one per online core; per\n"
+	        "                  rank under mpirun, where the ranks run points too); the results do\n"
+	        "                  not depend on JOBS or the ranks\n"
 	        "  --no-plot       no figures\n"
 	        "exit status: 0 success, 2 bad input, 3 a point's run failed (it stays in sweep.csv as\n"
 	        "             failed with its message)\n");
@@ -112,6 +115,11 @@ int ssCmd_Sweep(int argc, char **argv)
 			axes[ax].steps = (int)n;
 		} else if (!strcmp(a, "--outcome") && more) {
 			names[nameCount++] = argv[++i];
+		} else if ((!strcmp(a, "-j") || !strcmp(a, "--jobs")) && more) {
+			long j;
+			if (ssCli_ParseLong(argv[++i], &j) != 0 || j < 0 || j > 4096)
+				BAD("-j needs a worker count >= 0 (0: one per core), not '%s'", argv[i]);
+			ssAna_SetJobs((int)j);
 		} else if (!strcmp(a, "--no-plot")) {
 			noPlot = 1;
 		} else if (!strcmp(a, "--quiet") || !strcmp(a, "-q")) {

@@ -28,7 +28,9 @@
 
 volatile sig_atomic_t ssMcInterruptSignal;
 
-static void onInterrupt(int sig) { ssMcInterruptSignal = sig; }
+void ssMc_OnInterrupt(int sig) { ssMcInterruptSignal = sig; }
+
+int ssMc_InterruptSignal(void) { return (int)ssMcInterruptSignal; }
 
 double ssMcCampaign_Now(void)
 {
@@ -267,7 +269,7 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 	/* no SA_RESTART: the signal wakes the driver's poll() */
 	struct sigaction onSig, oldInt, oldTerm;
 	memset(&onSig, 0, sizeof onSig);
-	onSig.sa_handler = onInterrupt;
+	onSig.sa_handler = ssMc_OnInterrupt;
 	sigemptyset(&onSig.sa_mask);
 	sigaction(SIGINT, &onSig, &oldInt);
 	sigaction(SIGTERM, &onSig, &oldTerm);

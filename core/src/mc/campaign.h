@@ -84,7 +84,7 @@ void ssMcPool_Destroy(ssMcPool *p);
 
 /* ---- the other MPI ranks (campaign_ranks.c) ------------------------------------------ */
 
-enum { SS_MC_TASK_RUN = 1, SS_MC_TASK_POINT = 2 };
+enum { SS_MC_TASK_RUN = 1, SS_MC_TASK_POINT = 2, SS_MC_TASK_TEXT = 3 };
 
 /** What the serving ranks need to compute a kind of task: they load the scenario from
  *  scenarioPath themselves and check its hash. */
@@ -97,6 +97,10 @@ typedef struct ssMcRanksBegin {
 	int32_t envT, envK;  /* the envelope layout the ranks must agree with */
 	int32_t dispersions;
 	double runTimeout;
+	/* SS_MC_TASK_TEXT: the texts' expected columns and load options */
+	int32_t outcomes, requirements;
+	int32_t strictUnits, pad;
+	double maxHistoryBytes;
 	char hash[65];
 } ssMcRanksBegin;
 
@@ -147,6 +151,10 @@ extern volatile sig_atomic_t ssMcInterruptSignal;
 /* campaign_points.c: the task kind "run at these values" (context allocated: free it) */
 int ssMc_PointTaskKind(ssScenario *s, ssMcTaskKind *kind);
 void ssMc_PointTaskKindFree(ssMcTaskKind *kind);
+/* ... and "load this text as path and run it at its nominal values" (context allocated:
+ * ssMc_PointTaskKindFree frees it) */
+int ssMc_TextTaskKind(ssRegistry *reg, const char *path, const ssLoadOptions *lopt, int outcomes,
+                      int requirements, ssMcTaskKind *kind);
 
 /* campaign.c */
 double ssMcCampaign_Now(void);

@@ -1,6 +1,6 @@
 /*
  * Campaigns over MPI ranks (issue 13). Rank 0 runs the command; every other rank serves it:
- * for each campaign (or batch of analysis points) rank 0 sends BEGIN (what to compute and
+ * for each campaign (or batch of analysis points or of a sweep's scenario texts) rank 0 sends BEGIN (what to compute and
  * the scenario's path and SHA-256), each serving rank loads the scenario itself, checks the
  * hash, starts its own worker processes (-j per rank) and answers READY with how many
  * workers it has. Rank 0 then hands out tasks dynamically: a rank holds at most twice its
@@ -460,6 +460,13 @@ static int serveCampaign(Serve *sv, Loaded *ld, const ssMcRanksBegin *b, const c
 				         b->dispersions);
 			else
 				envOk = ssMc_PointTaskKind(s, &kind) == 0;
+		} else if (b->type == SS_MC_TASK_TEXT) {
+			/* variants of the file just checked (a sweep): each task's text loads as it */
+			ssLoadOptions lo = ssDefaultLoadOptions();
+			lo.strictUnits = b->strictUnits;
+			lo.maxHistoryBytes = b->maxHistoryBytes;
+			envOk = ssMc_TextTaskKind(ld->reg, path, &lo, b->outcomes, b->requirements, &kind) == 0;
+			if (!envOk) snprintf(ready.error, sizeof ready.error, "out of memory");
 		}
 	}
 	long cores = sysconf(_SC_NPROCESSORS_ONLN);
@@ -529,7 +536,7 @@ static int serveCampaign(Serve *sv, Loaded *ld, const ssMcRanksBegin *b, const c
 	for (int i = 0; i < sv->queued; ++i) free(sv->queueIn[i]);
 	sv->queued = 0;
 	if (b->type == SS_MC_TASK_RUN && c.env.names) ssMcEnvelope_Free(&c.env);
-	if (kind.context && b->type == SS_MC_TASK_POINT) ssMc_PointTaskKindFree(&kind);
+	if (kind.context && (b->type == SS_MC_TASK_POINT || b->type == SS_MC_TASK_TEXT)) ssMc_PointTaskKindFree(&kind);
 	reapSends(sv, 1); /* every result before ENDED (rank 0 drains them until ENDED) */
 	MPI_Send(&sv->id, (int)sizeof sv->id, MPI_BYTE, 0, TAG_ENDED, MPI_COMM_WORLD);
 	return rc;

@@ -260,6 +260,17 @@ typedef struct ssMcResult {
 int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssDiag *diag);
 
 /**
+ * The interruption every campaign and analysis of the process shares: ssMc_OnInterrupt is
+ * the SIGINT/SIGTERM handler they install (async-signal-safe: it only notes the signal);
+ * ssMc_InterruptSignal says which signal came (0: none). It is never reset: once a Ctrl-C
+ * came, later campaigns and analyses of the process stop at once (a command that runs
+ * several stops as a whole), and under mpirun the exchange with the serving ranks (which
+ * got the signal too) is skipped.
+ */
+void ssMc_OnInterrupt(int sig);
+int ssMc_InterruptSignal(void);
+
+/**
  * Computes summary.json from a complete runs.csv (the summary depends on runs.csv and the
  * scenario only, which is why a resumed campaign ends with the same file). Also prints the
  * Table 3 report to `report` when not NULL. Returns 0 or -1 (diag).
@@ -311,6 +322,38 @@ void ssMc_DefaultPointsOptions(ssMcPointsOptions *opt);
  */
 long ssMc_RunPoints(ssScenario *s, const double *values, long count, const ssMcPointsOptions *opt,
                     ssRunOutcome *runs, double *outcomes, ssDiag *diag);
+
+/** What became of one scenario text of ssMc_RunTexts. */
+typedef struct ssMcTextOutcome {
+	int state;          /**< 0 the run succeeded; 1 the run failed; 2 the text did not load;
+	                         3 it changes the outcome columns (bodies, geometry, requirements) */
+	char message[600];  /**< why, when state != 0 */
+} ssMcTextOutcome;
+
+/** Makes text i of ssMc_RunTexts (malloc'd; ssMc_RunTexts frees it); NULL: out of memory. */
+typedef char *(*ssMcTextMaker)(void *context, long i, size_t *len);
+
+/**
+ * Runs `count` variants of the scenario file base->path (a parameter sweep: the file's text
+ * with a value replaced), each at its nominal values, over the same workers and ranks as
+ * ssMc_RunPoints. Text i (made by text(context, i, ...)) is loaded with lopt as if it were
+ * base->path (relative files next to it) by whichever process runs it, with reg's plugins
+ * (the serving ranks: their own registry; they check base->path's SHA-256 against base's,
+ * so the texts must be variants of the file every rank reads). Fills results[i],
+ * outcomes[i * outcomeCount + j] (runs.csv order, NaN unless state 0 or 1) and, when not
+ * NULL, reqValues[i * requirementCount + r] (ssMc_RequirementValue; NaN unless state 0).
+ * outcomeCount and requirementCount are those of the base (a text with others: state 3).
+ * Each text's results are those of ssMc_RunText in this process, bit for bit. Returns the
+ * number of texts with state != 0, or -1 when the workers could not run (diag).
+ */
+long ssMc_RunTexts(const ssScenario *base, const ssLoadOptions *lopt, ssRegistry *reg, long count,
+                   ssMcTextMaker text, void *context, int outcomeCount, int requirementCount,
+                   const ssMcPointsOptions *opt, ssMcTextOutcome *results, double *outcomes,
+                   double *reqValues, ssDiag *diag);
+/** One text of ssMc_RunTexts in this process (what a worker computes). */
+void ssMc_RunText(ssRegistry *reg, const char *path, const ssLoadOptions *lopt, const char *text, size_t len,
+                  int outcomeCount, int requirementCount, ssMcTextOutcome *result, double *outcomes,
+                  double *reqValues);
 
 /**
  * Call first in main(): when started by mpirun/srun (and built with MPI: STAGESEP_MPI),
