@@ -26,7 +26,7 @@
 #include <time.h>
 #include <unistd.h>
 
-#include "report/compare.h"
+#include "compare/compare.h"
 #include "report/csvtable.h"
 #include "report/jsonread.h"
 #include "report/spawn.h"

@@ -6,7 +6,7 @@
 
 #include "cli/cliutil.h"
 #include "cli/commands.h"
-#include "report/compare.h"
+#include "compare/compare.h"
 #include "report/report.h"
 
 static void help(FILE *out)

@@ -2,9 +2,8 @@
  * `stagesep compare`: several scenarios (mechanisms on one vehicle) side by side. Each
  * scenario gets its own run folder DIR/<name>/ (history.csv, summary.json, written by
  * ssWriteRunFolder exactly as `stagesep run` does) and, with a Monte Carlo size, its
- * campaign in DIR/<name>/mc/ (ssMc_RunCampaign). The quantities are then tabulated:
- * DIR/compare.csv (one row per scenario, SI, %.17g), DIR/compare.md and an aligned table on
- * the terminal (paper units: deg, deg/s, cm).
+ * campaign in DIR/<name>/mc/ (ssMc_RunCampaign). report/compare_tables.h then tabulates
+ * them: DIR/compare.csv, DIR/compare.md and the terminal table.
  */
 #ifndef SS_COMPARE_H
 #define SS_COMPARE_H
@@ -12,10 +11,9 @@
 #include <stdint.h>
 #include <stdio.h>
 
+#include "report/compare_tables.h" /* SS_COMPARE_MAX */
 #include "scenario/scenario.h"
 #include "util/diag.h"
-
-#define SS_COMPARE_MAX 16
 
 typedef struct ssCompareOptions {
 	int count;                 /**< scenarios (2 .. SS_COMPARE_MAX; 1 is allowed) */
