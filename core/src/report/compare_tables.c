@@ -14,6 +14,7 @@
 #include "mc/mc.h"
 #include "output/runfolder.h"
 #include "report/runstats.h"
+#include "util/grow.h"
 #include "util/fsutil.h"
 
 static const double kDeg = 57.295779513082320876798; /* 180 / pi */
@@ -58,13 +59,7 @@ static Col *colGet(Tables *t, const char *key, int isText)
 {
 	for (int i = 0; i < t->ncols; ++i)
 		if (!strcmp(t->cols[i].key, key)) return &t->cols[i];
-	if (t->ncols == t->capCols) {
-		int cap = t->capCols ? 2 * t->capCols : 32;
-		Col *c = realloc(t->cols, (size_t)cap * sizeof *c);
-		if (!c) return NULL;
-		t->cols = c;
-		t->capCols = cap;
-	}
+	if (SS_GROW(t->cols, t->capCols, t->ncols + 1L, 32) != 0) return NULL;
 	Col *c = &t->cols[t->ncols++];
 	memset(c, 0, sizeof *c);
 	sfmt(c->key, sizeof c->key, "%s", key);
@@ -77,13 +72,7 @@ static DRow *rowGet(Tables *t, const char *label, const char *unit, int section)
 {
 	for (int i = 0; i < t->nrows; ++i)
 		if (!strcmp(t->rows[i].label, label) && t->rows[i].section == section) return &t->rows[i];
-	if (t->nrows == t->capRows) {
-		int cap = t->capRows ? 2 * t->capRows : 32;
-		DRow *r = realloc(t->rows, (size_t)cap * sizeof *r);
-		if (!r) return NULL;
-		t->rows = r;
-		t->capRows = cap;
-	}
+	if (SS_GROW(t->rows, t->capRows, t->nrows + 1L, 32) != 0) return NULL;
 	DRow *r = &t->rows[t->nrows++];
 	memset(r, 0, sizeof *r);
 	sfmt(r->label, sizeof r->label, "%s", label);

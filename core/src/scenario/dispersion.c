@@ -11,6 +11,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "util/grow.h"
 #include "util/units.h"
 
 /* ------------------------------------------------------------------------------------ */
@@ -243,13 +244,7 @@ void addDispersion(P *p, const Disp *d, double *target, double nominal, const ch
                           int copy, double minV, double maxV, const char *errPath, const char *unit)
 {
 	ssScenario *s = p->s;
-	if (s->dispersionCount == p->dispCap) {
-		int cap = p->dispCap ? 2 * p->dispCap : 16;
-		ssDispersion *a = realloc(s->dispersions, (size_t)cap * sizeof *a);
-		if (!a) outOfMemory();
-		s->dispersions = a;
-		p->dispCap = cap;
-	}
+	if (SS_GROW(s->dispersions, p->dispCap, s->dispersionCount + 1L, 16) != 0) outOfMemory();
 	ssDispersion *r = &s->dispersions[s->dispersionCount++];
 	memset(r, 0, sizeof *r);
 	r->target = target;

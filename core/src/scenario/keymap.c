@@ -7,6 +7,7 @@
  * Part of the scenario parser (see scenario.c for the map of its files).
  */
 #include "scenario/parse.h"
+#include "util/grow.h"
 
 #include <setjmp.h>
 #include <stdarg.h>
@@ -167,13 +168,7 @@ MapEntry *mapFindEntry(Map *m, const char *key)
 
 static void mapAdd(Map *m, const char *key, ssYNode *k, ssYNode *v, int merged)
 {
-	if (m->n == m->cap) {
-		int cap = m->cap ? 2 * m->cap : 8;
-		MapEntry *e = realloc(m->e, (size_t)cap * sizeof *e);
-		if (!e) outOfMemory();
-		m->e = e;
-		m->cap = cap;
-	}
+	if (SS_GROW(m->e, m->cap, m->n + 1L, 8) != 0) outOfMemory();
 	uint64_t h = ssHash_Fnv1a64(SS_FNV1A64_BASIS, key, strlen(key));
 	m->e[m->n++] = (MapEntry){key, k, v, 0, merged, h};
 	if (m->slots && 2 * (size_t)m->n + 2 <= m->slotCap)

@@ -12,6 +12,7 @@
 
 #include "util/csvfields.h"
 #include "util/fsutil.h"
+#include "util/grow.h"
 #include "util/units.h"
 
 static int countUnits(const char *unit)
@@ -140,13 +141,7 @@ static int loadCsvTable(P *p, ssYNode *v, const char *path, const char *file, co
 			}
 			if (bad) break;
 		}
-		if ((rows + 1) * cols > cap) {
-			cap = cap ? 2 * cap : 64 * cols;
-			while (cap < (rows + 1) * cols) cap *= 2;
-			double *nd = realloc(data, (size_t)cap * sizeof *nd);
-			if (!nd) outOfMemory();
-			data = nd;
-		}
+		if (SS_GROW(data, cap, (rows + 1L) * cols, 64 * cols) != 0) outOfMemory();
 		for (int c = 0; c < cols; ++c) {
 			char cu[64], err[300];
 			const char *si = columnUnit(unit, c, cu, sizeof cu);

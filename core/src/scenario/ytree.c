@@ -8,6 +8,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "util/grow.h"
 #include "util/hash.h"
 #include "util/textcheck.h"
 
@@ -40,13 +41,7 @@ typedef struct Builder {
 static ssYNode *newNode(Builder *b, ssYKind kind, const struct fy_mark *m)
 {
 	ssYDoc *d = b->doc;
-	if (d->nodeCount == d->nodeCap) {
-		int cap = d->nodeCap ? 2 * d->nodeCap : 64;
-		ssYNode **all = realloc(d->all, (size_t)cap * sizeof *all);
-		if (!all) return NULL;
-		d->all = all;
-		d->nodeCap = cap;
-	}
+	if (SS_GROW(d->all, d->nodeCap, d->nodeCount + 1L, 64) != 0) return NULL;
 	ssYNode *n = calloc(1, sizeof *n);
 	if (!n) return NULL;
 	d->all[d->nodeCount++] = n;
@@ -61,13 +56,7 @@ static ssYNode *newNode(Builder *b, ssYKind kind, const struct fy_mark *m)
 static int addChild(ssYNode *parent, ssYNode *child)
 {
 	int used = parent->kind == SS_Y_MAP ? (int)(parent->len) : parent->count;
-	if (used == parent->cap) {
-		int cap = parent->cap ? 2 * parent->cap : 4;
-		ssYNode **items = realloc(parent->items, (size_t)cap * sizeof *items);
-		if (!items) return -1;
-		parent->items = items;
-		parent->cap = cap;
-	}
+	if (SS_GROW(parent->items, parent->cap, used + 1L, 4) != 0) return -1;
 	parent->items[used] = child;
 	if (parent->kind == SS_Y_MAP) {
 		parent->len++; /* MAP: len counts items while building */
@@ -196,15 +185,9 @@ static int attach(Builder *b, ssYNode *n)
 
 static int push(Builder *b, ssYNode *n)
 {
-	if (b->depth == b->stackCap) {
-		int cap = b->stackCap ? 2 * b->stackCap : 16;
-		ssYNode **s = realloc(b->stack, (size_t)cap * sizeof *s);
-		if (!s) {
-			outOfMemory(b, n->line, n->column);
-			return -1;
-		}
-		b->stack = s;
-		b->stackCap = cap;
+	if (SS_GROW(b->stack, b->stackCap, b->depth + 1L, 16) != 0) {
+		outOfMemory(b, n->line, n->column);
+		return -1;
 	}
 	n->open = 1;
 	b->stack[b->depth++] = n;

@@ -1,5 +1,7 @@
 #include "util/diag.h"
 
+#include "util/grow.h"
+
 #include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,13 +27,7 @@ void ssDiag_Add(ssDiag *d, ssDiagLevel level, const char *file, int line, int co
 	if (!d) return;
 	/* counted before anything can fail: an error whose text is lost is still an error */
 	if (level == SS_DIAG_ERROR) d->errors++;
-	if (d->count == d->capacity) {
-		int cap = d->capacity ? 2 * d->capacity : 8;
-		ssDiagItem *items = realloc(d->items, (size_t)cap * sizeof *items);
-		if (!items) return; /* out of memory: drop the message rather than crash */
-		d->items = items;
-		d->capacity = cap;
-	}
+	if (SS_GROW(d->items, d->capacity, d->count + 1L, 8) != 0) return; /* out of memory: drop the message rather than crash */
 	char buf[1024];
 	va_list ap;
 	va_start(ap, fmt);
