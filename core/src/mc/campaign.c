@@ -91,15 +91,15 @@ int ssMcCampaign_FlushReady(Campaign *c)
 		}
 		if (ssMcCampaign_RowFailed(p->row)) c->failedSoFar++;
 		if (p->ok && p->env) {
-			long n = (long)c->env.T * c->env.K;
-			for (long i = 0; i < n; ++i) ssMoments_Add(&c->env.acc[i], p->env[i], index);
+			ssMcEnvelope_Add(&c->env, p->env, index);
 		}
 		free(p->row);
 		free(p->env);
 		memset(p, 0, sizeof *p);
 		c->next++;
 		if (c->next % SS_MC_CHUNK == 0 || c->next == c->N) {
-			if (fsync(c->runsFd) != 0 || ssMcCheckpoint_Write(c, c->next) != 0) {
+			int ckpt = c->next % c->ckptEvery == 0 || c->next == c->N;
+			if (fsync(c->runsFd) != 0 || (ckpt && ssMcCheckpoint_Write(c, c->next) != 0)) {
 				ssDiag_Add(c->diag, SS_DIAG_ERROR, c->ckptPath, 0, 0, NULL,
 				           "cannot write the checkpoint: %s", strerror(errno));
 				return -1;
@@ -210,6 +210,27 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
 		goto out;
 	}
+	/* the envelope's percentiles: exact, from the extreme values of each cell (their count
+	 * grows with the runs: 0.135 % of them), within a stated memory limit */
+	double tailBytes = 0;
+	int tails = ssMcEnvelope_InitTails(&c.env, c.N, SS_MC_ENVELOPE_TAIL_LIMIT, &tailBytes);
+	if (tails < 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory for the envelope's percentiles (%.0f MB)",
+		           tailBytes / 1e6);
+		goto out;
+	}
+	if (tails > 0)
+		ssDiag_Add(diag, SS_DIAG_WARNING, NULL, 0, 0, NULL,
+		           "envelope.csv has no p0.135/p99.865 columns: for %ld runs at %d times of %d quantities they would "
+		           "take %.0f MB, over the limit of %.0f MB (a coarser monte_carlo.envelope_step or fewer runs per "
+		           "campaign brings it under); its min/max and mean -+ 3 sd columns are kept",
+		           c.N, c.env.T, c.env.K, tailBytes / 1e6, (double)SS_MC_ENVELOPE_TAIL_LIMIT / 1e6);
+	/* a checkpoint carries the tails: beyond a chunk's worth of 4 kB per run, checkpoints
+	 * come every several chunks (a resume then replays at most that many runs) so that
+	 * checkpointing writes at most about 4 kB per run whatever the campaign's size */
+	double ckptBytes = (double)c.env.T * c.env.K * ((double)c.env.tailCap * 2.0 * sizeof(double) + 4.0);
+	double chunks = ceil(ckptBytes / (4096.0 * SS_MC_CHUNK));
+	c.ckptEvery = SS_MC_CHUNK * (long)(chunks > 1 ? chunks : 1);
 	ssMcCampaign_TaskKind(&c, &c.kind);
 	/* under mpirun the other ranks serve this campaign (they load the scenario themselves) */
 	ssMcRanksBegin b;

@@ -46,6 +46,15 @@ typedef struct Envelope {
 	double dt;
 	char **names; /* history column names, "rel.distance[m]" */
 	ssMoments *acc; /* T * K */
+	/* The tails of every (time, quantity) cell, for the exact percentiles p0.135 and p99.865
+	 * of envelope.csv: the tailCap smallest and the tailCap largest values so far (heaps; a
+	 * set of values, so the result depends on neither the order nor the worker or rank count).
+	 * tailCap is what the campaign's run count needs (ssMcEnvelope_InitTails); 0: not kept
+	 * (the memory they would take is over the limit, or the recorder of a serving rank). */
+	int tailCap;
+	int32_t *tailN; /* T * K: values in each tail, min(acc.n, tailCap) */
+	double *tailLo; /* T * K * tailCap: max-heaps of the smallest values */
+	double *tailHi; /* T * K * tailCap: min-heaps of the largest values */
 } Envelope;
 
 /* ---- tasks and the worker pool (campaign_pool.c) ------------------------------------ */
@@ -128,6 +137,8 @@ typedef struct Campaign {
 	long N;
 	int J, W;
 	Envelope env;
+	long ckptEvery; /* runs between checkpoints: a multiple of SS_MC_CHUNK (more when the
+	                 * envelope's tails make a checkpoint large) */
 	int runsFd;
 	char *runsPath, *ckptPath, *envPath, *summaryPath, *scratchPath;
 	long next;       /* next index to flush */
@@ -173,6 +184,17 @@ int ssMcCampaign_Accept(void *campaign, int64_t index, const unsigned char *msg,
 
 /* campaign_envelope.c */
 int ssMcEnvelope_Init(Envelope *e, const ssScenario *s);
+/** The memory the envelope's tails may take (bytes): beyond it envelope.csv has no percentile
+ *  columns (a warning says so and what would bring it under). */
+#define SS_MC_ENVELOPE_TAIL_LIMIT ((size_t)256 << 20)
+/** Allocates the tails for the percentiles of a campaign of `runs` runs (the driver only).
+ *  0 kept; 1 not kept (over limitBytes; *needBytes says how much they would take); -1 out
+ *  of memory. */
+int ssMcEnvelope_InitTails(Envelope *e, long runs, size_t limitBytes, double *needBytes);
+/** One run's samples (T * K, NaN where not sampled) into the moments and the tails. */
+void ssMcEnvelope_Add(Envelope *e, const double *samples, long index);
+/** Empties the accumulators (moments and tails). */
+void ssMcEnvelope_Reset(Envelope *e);
 void ssMcEnvelope_Free(Envelope *e);
 /** The recorder a worker uses: samples the envelope columns at the output times. */
 typedef struct EnvRec {
@@ -196,7 +218,7 @@ typedef struct CkptHead {
 	int64_t runs;
 	int32_t sampling;
 	int32_t T, K;
-	int32_t pad;
+	int32_t tailCap; /* the envelope tails after the moments (0: none; was padding) */
 	char hash[65];
 	char pad2[7];
 	int64_t next; /* the envelope includes runs [0, next) */

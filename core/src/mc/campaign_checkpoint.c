@@ -1,6 +1,7 @@
 /*
  * The campaign's checkpoint (.envelope.ckpt: the settings, the scenario hash and the envelope
- * accumulators over runs [0, next), replaced atomically at every chunk boundary) and
+ * accumulators over runs [0, next): the moments, then the tails when the campaign keeps them;
+ * replaced atomically every c->ckptEvery runs) and
  * --resume: runs.csv read back and checked, a partial last row cut, the rows after the
  * checkpoint replayed for the envelope and compared.
  */
@@ -28,10 +29,14 @@ int ssMcCheckpoint_Write(Campaign *c, long next)
 	h.sampling = (int32_t)c->opt->sampling;
 	h.T = c->env.T;
 	h.K = c->env.K;
+	h.tailCap = c->env.tailCap;
 	memcpy(h.hash, c->s->hash, sizeof h.hash);
 	h.next = next;
-	size_t n = (size_t)c->env.T * (size_t)c->env.K;
-	if (fwrite(&h, sizeof h, 1, fp) != 1 || fwrite(c->env.acc, sizeof *c->env.acc, n, fp) != n) {
+	size_t n = (size_t)c->env.T * (size_t)c->env.K, nt = n * (size_t)c->env.tailCap;
+	if (fwrite(&h, sizeof h, 1, fp) != 1 || fwrite(c->env.acc, sizeof *c->env.acc, n, fp) != n ||
+	    (nt > 0 && (fwrite(c->env.tailN, sizeof *c->env.tailN, n, fp) != n ||
+	                fwrite(c->env.tailLo, sizeof *c->env.tailLo, nt, fp) != nt ||
+	                fwrite(c->env.tailHi, sizeof *c->env.tailHi, nt, fp) != nt))) {
 		ssAtomic_Abort(&af);
 		return -1;
 	}
@@ -149,10 +154,15 @@ int ssMcCheckpoint_Resume(Campaign *c, const char *header)
 			fclose(cf);
 			return -1;
 		}
-		size_t n = (size_t)c->env.T * (size_t)c->env.K;
-		if (fread(c->env.acc, sizeof *c->env.acc, n, cf) != n) {
-			for (size_t i = 0; i < n; ++i) ssMoments_Init(&c->env.acc[i]);
-			h.next = 0; /* unreadable accumulators: rebuild the envelope from run 0 */
+		size_t n = (size_t)c->env.T * (size_t)c->env.K, nt = n * (size_t)c->env.tailCap;
+		/* unreadable accumulators, or tails of another size (a checkpoint written before
+		 * the envelope kept them): rebuild the envelope from run 0 (the runs are replayed) */
+		if (h.tailCap != c->env.tailCap || fread(c->env.acc, sizeof *c->env.acc, n, cf) != n ||
+		    (nt > 0 && (fread(c->env.tailN, sizeof *c->env.tailN, n, cf) != n ||
+		                fread(c->env.tailLo, sizeof *c->env.tailLo, nt, cf) != nt ||
+		                fread(c->env.tailHi, sizeof *c->env.tailHi, nt, cf) != nt))) {
+			ssMcEnvelope_Reset(&c->env);
+			h.next = 0;
 		}
 		fclose(cf);
 		ckptNext = (long)h.next;
@@ -182,7 +192,7 @@ int ssMcCheckpoint_Resume(Campaign *c, const char *header)
 		}
 	}
 	if (ckptNext > existing) { /* a checkpoint ahead of the rows: rebuild from 0 */
-		for (long i = 0; i < (long)c->env.T * c->env.K; ++i) ssMoments_Init(&c->env.acc[i]);
+		ssMcEnvelope_Reset(&c->env);
 		ckptNext = 0;
 		existing = scanRuns(c, header, &offset, 0);
 		if (existing < 0) return -1;

@@ -92,7 +92,134 @@ void ssMcEnvelope_Free(Envelope *e)
 	for (int k = 0; k < e->K; ++k) free(e->names[k]);
 	free(e->names);
 	free(e->acc);
+	free(e->tailN);
+	free(e->tailLo);
+	free(e->tailHi);
 	memset(e, 0, sizeof *e);
+}
+
+/* ---- the tails: exact extreme percentiles in bounded memory --------------------------- */
+
+/* The envelope's percentile levels (percent): the 3-sigma-equivalent ones summary.json has,
+ * the bounds a skewed or bounded quantity is read by (issue 10). */
+static const double kTailLevels[2] = {0.135, 99.865};
+
+/* The percentile of n values by linear interpolation between order statistics (as
+ * ssMc_FilePercentiles: h = (n - 1) p, x[floor h] + frac(h) (x[floor h + 1] - x[floor h])).
+ * At p = 0.135 % the order statistics used are the floor((n - 1) 0.00135) + 2 smallest at
+ * most, and symmetrically at 99.865 % the largest: that many values per tail suffice. */
+static long tailNeed(long runs)
+{
+	if (runs < 1) runs = 1;
+	return (long)floor((double)(runs - 1) * kTailLevels[0] / 100.0) + 2;
+}
+
+int ssMcEnvelope_InitTails(Envelope *e, long runs, size_t limitBytes, double *needBytes)
+{
+	long m = tailNeed(runs);
+	if (m > runs) m = runs;
+	double cells = (double)e->T * (double)e->K;
+	double bytes = cells * ((double)m * 2.0 * sizeof(double) + sizeof(int32_t));
+	if (needBytes) *needBytes = bytes;
+	e->tailCap = 0;
+	if (bytes > (double)limitBytes || m > INT32_MAX) return 1;
+	size_t nc = (size_t)e->T * (size_t)e->K;
+	e->tailN = calloc(nc, sizeof *e->tailN);
+	e->tailLo = malloc(nc * (size_t)m * sizeof *e->tailLo);
+	e->tailHi = malloc(nc * (size_t)m * sizeof *e->tailHi);
+	if (!e->tailN || !e->tailLo || !e->tailHi) {
+		free(e->tailN);
+		free(e->tailLo);
+		free(e->tailHi);
+		e->tailN = NULL;
+		e->tailLo = e->tailHi = NULL;
+		return -1;
+	}
+	e->tailCap = (int)m;
+	return 0;
+}
+
+/* heap of n values in h: sign +1 a max-heap (the root the largest), -1 a min-heap */
+static void heapPush(double *h, int32_t *n, int cap, double x, int sign)
+{
+	if (*n < cap) {
+		int i = (*n)++;
+		while (i > 0) {
+			int parent = (i - 1) / 2;
+			if (!(sign * (x - h[parent]) > 0)) break;
+			h[i] = h[parent];
+			i = parent;
+		}
+		h[i] = x;
+		return;
+	}
+	/* full: x replaces the root when it belongs to the tail (smaller than the largest kept
+	 * for the low tail), then sifts down */
+	if (!(sign * (h[0] - x) > 0)) return;
+	int i = 0, count = *n;
+	for (;;) {
+		int c = 2 * i + 1;
+		if (c >= count) break;
+		if (c + 1 < count && sign * (h[c + 1] - h[c]) > 0) c++;
+		if (!(sign * (h[c] - x) > 0)) break;
+		h[i] = h[c];
+		i = c;
+	}
+	h[i] = x;
+}
+
+void ssMcEnvelope_Add(Envelope *e, const double *samples, long index)
+{
+	long n = (long)e->T * e->K;
+	for (long i = 0; i < n; ++i) {
+		double x = samples[i];
+		ssMoments_Add(&e->acc[i], x, index);
+		if (e->tailCap == 0 || isnan(x)) continue; /* NaN: not sampled, as the moments skip it */
+		int32_t count = e->tailN[i];
+		size_t at = (size_t)i * (size_t)e->tailCap;
+		int32_t lo = count, hi = count;
+		heapPush(e->tailLo + at, &lo, e->tailCap, x, +1);
+		heapPush(e->tailHi + at, &hi, e->tailCap, x, -1);
+		e->tailN[i] = lo;
+	}
+}
+
+void ssMcEnvelope_Reset(Envelope *e)
+{
+	for (long i = 0; i < (long)e->T * e->K; ++i) ssMoments_Init(&e->acc[i]);
+	if (e->tailN) memset(e->tailN, 0, (size_t)e->T * (size_t)e->K * sizeof *e->tailN);
+}
+
+static int cmpDouble(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	return (x > y) - (x < y);
+}
+
+/* The two percentiles of cell i over its n values; NaN when its tails are not kept. */
+static void cellPercentiles(const Envelope *e, long i, long n, double *sorted, double out[2])
+{
+	out[0] = out[1] = NAN;
+	if (e->tailCap == 0 || n <= 0) return;
+	long c = e->tailN[i];
+	size_t at = (size_t)i * (size_t)e->tailCap;
+	double *lo = sorted, *hi = sorted + e->tailCap;
+	memcpy(lo, e->tailLo + at, (size_t)c * sizeof *lo);
+	memcpy(hi, e->tailHi + at, (size_t)c * sizeof *hi);
+	qsort(lo, (size_t)c, sizeof *lo, cmpDouble);
+	qsort(hi, (size_t)c, sizeof *hi, cmpDouble);
+	for (int l = 0; l < 2; ++l) {
+		double h = (double)(n - 1) * kTailLevels[l] / 100.0;
+		long r = (long)floor(h);
+		double v[2];
+		for (int j = 0; j < 2; ++j) {
+			long rank = r + j < n ? r + j : r; /* the order statistic, 0-based over all n */
+			if (rank < c) v[j] = lo[rank];
+			else if (rank >= n - c) v[j] = hi[rank - (n - c)];
+			else return; /* not in a tail: cannot happen with tailNeed's count */
+		}
+		out[l] = v[0] + (h - (double)r) * (v[1] - v[0]);
+	}
 }
 
 /* "rel.distance[m]" matches a header "rel.distance[...]" whatever the unit spelling */
@@ -144,10 +271,16 @@ int ssMcEnvelope_Row(void *ctx, const double *v)
 
 int ssMcEnvelope_WriteCsv(const Envelope *e, const ssScenario *s, const char *path, ssDiag *diag)
 {
+	double *sorted = NULL;
+	if (e->tailCap > 0 && !(sorted = malloc(2 * (size_t)e->tailCap * sizeof *sorted))) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory for the envelope's percentiles");
+		return -1;
+	}
 	ssAtomicFile af;
 	FILE *fp = ssAtomic_Open(&af, path);
 	if (!fp) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot write: %s", strerror(errno));
+		free(sorted);
 		return -1;
 	}
 	fprintf(fp, "time[s],runs");
@@ -158,6 +291,7 @@ int ssMcEnvelope_WriteCsv(const Envelope *e, const ssScenario *s, const char *pa
 		fprintf(fp, ",%.*s.mean%s,%.*s.sd%s,%.*s.min%s,%.*s.max%s", base, nm, unit, base, nm,
 		        unit, base, nm, unit, base, nm, unit);
 		fprintf(fp, ",%.*s.mean_minus_3sd%s,%.*s.mean_plus_3sd%s", base, nm, unit, base, nm, unit);
+		if (e->tailCap > 0) fprintf(fp, ",%.*s.p0.135%s,%.*s.p99.865%s", base, nm, unit, base, nm, unit);
 		if (envCounted(nm)) fprintf(fp, ",%.*s.n[1]", base, nm);
 	}
 	fputc('\n', fp);
@@ -173,16 +307,23 @@ int ssMcEnvelope_WriteCsv(const Envelope *e, const ssScenario *s, const char *pa
 		for (int k = 0; k < e->K; ++k) {
 			if (m[k].n == 0) {
 				fprintf(fp, ",,,,,,");
+				if (e->tailCap > 0) fprintf(fp, ",,");
 			} else {
 				double sd = ssMoments_Sd(&m[k]), lo, hi;
 				envBounds(e->names[k], m[k].max, &lo, &hi);
 				fprintf(fp, ",%.17g,%.17g,%.17g,%.17g,%.17g,%.17g", m[k].mean, sd, m[k].min, m[k].max,
 				        fmin(fmax(m[k].mean - 3 * sd, lo), hi), fmin(fmax(m[k].mean + 3 * sd, lo), hi));
+				if (e->tailCap > 0) {
+					double pc[2];
+					cellPercentiles(e, (long)t * e->K + k, m[k].n, sorted, pc);
+					fprintf(fp, ",%.17g,%.17g", pc[0], pc[1]);
+				}
 			}
 			if (envCounted(e->names[k])) fprintf(fp, ",%ld", m[k].n);
 		}
 		fputc('\n', fp);
 	}
+	free(sorted);
 	if (ssAtomic_Commit(&af) != 0) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot write: %s", strerror(errno));
 		return -1;

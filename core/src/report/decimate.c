@@ -117,11 +117,12 @@ long ssDecimate_Simplify(const double *x, const double *const *ys, const double 
 		/* no memory (or no range): keep every candidate, which is the exact first stage */
 		for (long i = 0; i < n; ++i)
 			if (cand[i]) mark(keep, i, &count);
+		int noMemory = !idx || !stack || !px || !py;
 		free(idx);
 		free(stack);
 		free(px);
 		free(py);
-		return count;
+		return noMemory ? -1 : count;
 	}
 	long m = 0;
 	for (long i = 0; i < n; ++i) {

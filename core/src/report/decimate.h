@@ -27,7 +27,8 @@ long ssDecimate_MinMax(const double *x, const double *const *ys, int nseries, lo
  *  rows on either side of a gap (NaN), stay. Together with the first stage: in every pixel
  *  column the reduced curve reaches the full curve's minimum and maximum to within tolPx,
  *  and (the union of several series' rows only refines each polyline) within 2 tolPx when
- *  several series share the rows. Returns the rows marked by this call. */
+ *  several series share the rows. Returns the rows marked by this call, or -1 when its work
+ *  arrays cannot be allocated (keep then marks every candidate: the exact first stage). */
 long ssDecimate_Simplify(const double *x, const double *const *ys, const double *ylo, const double *yhi, int nseries,
                          long n, double x0, double x1, int columns, int rows, double tolPx, const unsigned char *cand,
                          unsigned char *keep);

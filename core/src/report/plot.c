@@ -144,13 +144,14 @@ static void readOneLimit(struct fy_node *item, const char *key, ssReqLimits *lim
 	lim->items[lim->count++] = r;
 }
 
-void ssReport_ReadLimits(const char *dir, ssReqLimits *lim)
+int ssReport_ReadLimits(const char *dir, ssReqLimits *lim)
 {
 	memset(lim, 0, sizeof *lim);
 	char *p = ssPathJoin(dir, "summary.json");
-	struct fy_document *doc = p ? ssJsonRead_File(p) : NULL;
+	if (!p) return -1;
+	struct fy_document *doc = ssJsonRead_File(p);
 	free(p);
-	if (!doc) return;
+	if (!doc) return 0;
 	struct fy_node *reqs = ssJsonRead_Node(ssJsonRead_Root(doc), "/requirements");
 	int n = ssJsonRead_Count(reqs);
 	for (int i = 0; i < n; ++i) readOneLimit(ssJsonRead_Item(reqs, i), NULL, lim);
@@ -161,7 +162,9 @@ void ssReport_ReadLimits(const char *dir, ssReqLimits *lim)
 		while (ssJsonRead_NextKey(reqs, &it, &v)) readOneLimit(v, NULL, lim);
 	}
 	ssJsonRead_Free(doc);
+	return 0;
 }
+
 
 double ssReqLimits_For(const ssReqLimits *lim, const char *kind, const char *body, const ssReqLimit **which)
 {
@@ -210,10 +213,12 @@ static void sanitize(char *out, size_t n, const char *s)
 	out[o] = 0;
 }
 
-/* A growing text buffer. */
+/* A growing text buffer. failed: a piece could not be added (out of memory), so the text
+ * lacks it: the figure it belongs to is not written (figFinish), never drawn without it. */
 typedef struct Buf {
 	char *s;
 	size_t len, cap;
+	int failed;
 } Buf;
 
 static void bufAdd(Buf *b, const char *fmt, ...) __attribute__((format(printf, 2, 3)));
@@ -227,6 +232,7 @@ static void bufAdd(Buf *b, const char *fmt, ...)
 	va_end(aq);
 	if (n < 0) {
 		va_end(ap);
+		b->failed = 1;
 		return;
 	}
 	if (b->len + (size_t)n + 1 > b->cap) {
@@ -235,6 +241,7 @@ static void bufAdd(Buf *b, const char *fmt, ...)
 		char *t = realloc(b->s, cap);
 		if (!t) {
 			va_end(ap);
+			b->failed = 1;
 			return;
 		}
 		b->s = t;
@@ -440,6 +447,7 @@ typedef struct Panel {
 	int nvl;
 	double *occ;      /* extra occupied points (x, y), display units */
 	int nocc, capOcc;
+	int occFailed;    /* an occupied point could not be stored (out of memory) */
 	int keyN, keyW;   /* entries, widest title (chars) */
 	int xFixed, yFixed, y2Fixed;
 	int floorZero; /* values >= 0: 1 the axis starts just below 0 (a curve at 0 stays visible
@@ -599,7 +607,10 @@ static void occAdd(Panel *p, double x, double y)
 	if (p->nocc == p->capOcc) {
 		int cap = p->capOcc ? 2 * p->capOcc : 256;
 		double *n = realloc(p->occ, (size_t)cap * 2 * sizeof *n);
-		if (!n) return;
+		if (!n) {
+			p->occFailed = 1;
+			return;
+		}
 		p->occ = n;
 		p->capOcc = cap;
 	}
@@ -801,6 +812,7 @@ static void padRange(double *lo, double *hi, int floorZero)
 typedef struct Occ {
 	double *xy;
 	long n, cap;
+	int failed; /* a point could not be stored: the key could be placed over data */
 } Occ;
 
 static void occPush(Occ *o, double x, double y)
@@ -809,7 +821,10 @@ static void occPush(Occ *o, double x, double y)
 	if (o->n == o->cap) {
 		long cap = o->cap ? 2 * o->cap : 1024;
 		double *n = realloc(o->xy, (size_t)cap * 2 * sizeof *n);
-		if (!n) return;
+		if (!n) {
+			o->failed = 1;
+			return;
+		}
 		o->xy = n;
 		o->cap = cap;
 	}
@@ -828,8 +843,10 @@ static long occCount(const Occ *o, double bx0, double bx1, double by0, double by
 	return c;
 }
 
-/* Axis ranges, reduced rows, and the key corner of one panel. */
-static void panelLayoutData(Fig *f, Panel *p)
+/* Axis ranges, reduced rows, and the key corner of one panel. Returns 0, or -1 when memory
+ * ran out for the reduction of the curves or the key placement: the figure is then not
+ * written (a curve reduced to nothing, or a key over the data, would mislead). */
+static int panelLayoutData(Fig *f, Panel *p)
 {
 	const ssPlotOptions *o = f->x->opt;
 	/* x range: the sources' extent (time series end to end) */
@@ -907,36 +924,36 @@ static void panelLayoutData(Fig *f, Panel *p)
 		double **ys = calloc(MAX_Q, sizeof *ys);
 		double ylo[MAX_Q], yhi[MAX_Q];
 		int ny = 0;
-		if (!src->keep || !xs || !ys || !cand) {
-			free(xs);
-			free(ys);
-			free(cand);
-			continue;
-		}
-		for (long r = 0; r < n; ++r) xs[r] = ssCsv_At(src->t, (int)r, src->tcol);
-		for (int k = 0; k < p->nq; ++k) {
+		int oom = !src->keep || !xs || !ys || !cand;
+		if (!oom)
+			for (long r = 0; r < n; ++r) xs[r] = ssCsv_At(src->t, (int)r, src->tcol);
+		for (int k = 0; k < p->nq && !oom; ++k) {
 			if (p->q[k].src != s) continue;
 			double *y = malloc(nn * sizeof *y);
-			if (!y) continue;
+			if (!y) {
+				oom = 1;
+				break;
+			}
 			for (long r = 0; r < n; ++r) y[r] = qValue(f, &p->q[k], (int)r);
 			ylo[ny] = p->q[k].y2 ? p->y20 : p->y0;
 			yhi[ny] = p->q[k].y2 ? p->y21 : p->y1;
 			ys[ny++] = y;
 		}
-		if (ny > 0) {
+		if (ny > 0 && !oom) {
 			ssDecimate_MinMax(xs, (const double *const *)ys, ny, n, p->x0, p->x1, cols, cand);
-			ssDecimate_Simplify(xs, (const double *const *)ys, ylo, yhi, ny, n, p->x0, p->x1, cols, prow, kReduceTolPx,
-			                    cand, src->keep);
+			oom = ssDecimate_Simplify(xs, (const double *const *)ys, ylo, yhi, ny, n, p->x0, p->x1, cols, prow,
+			                          kReduceTolPx, cand, src->keep) < 0;
 		}
 		for (int k = 0; k < ny; ++k) free(ys[k]);
 		free(ys);
 		free(xs);
 		free(cand);
+		if (oom) return -1;
 	}
 	/* the key: the first corner free of data, else room made above the data */
 	if (p->keyN == 0) {
 		sfmt(p->keyAt, sizeof p->keyAt, "none");
-		return;
+		return 0;
 	}
 	Occ occ = {0};
 	double xs = p->x1 - p->x0, ys = p->y1 - p->y0, y2s = p->y21 - p->y20;
@@ -982,6 +999,7 @@ static void panelLayoutData(Fig *f, Panel *p)
 	}
 	sfmt(p->keyAt, sizeof p->keyAt, "%s", corner[chosen]);
 	free(occ.xy);
+	return occ.failed ? -1 : 0;
 }
 
 static int writeData(Fig *f, int s)
@@ -1037,7 +1055,18 @@ static void figFinish(Fig *f)
 		figFree(f);
 		return;
 	}
-	for (int i = 0; i < f->np; ++i) panelLayoutData(f, &f->p[i]);
+	/* out of memory anywhere in the figure (its script text, the reduction of its curves,
+	 * the key placement): an error for this figure, never a figure drawn without a part */
+	int oom = f->pre.failed;
+	for (int i = 0; i < f->np; ++i)
+		oom |= f->p[i].clauses.failed || f->p[i].set.failed || f->p[i].occFailed || panelLayoutData(f, &f->p[i]) != 0;
+	if (oom) {
+		ssDiag_Add(x->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
+		           "%s/%s.gp: out of memory while making the figure '%s': not written", x->figDir, f->name, f->title);
+		x->failed = 1;
+		figFree(f);
+		return;
+	}
 	int err = 0;
 	for (int s = 0; s < f->nsrc && !err; ++s) err = writeData(f, s) != 0;
 	char file[128];
@@ -1262,6 +1291,16 @@ static const char *rollConvention(const ssCsvTable *t, const char *col)
 	return ", unwrapped";
 }
 
+/* The limits of dir for a figure; an error (and no figures) when memory ran out. */
+static int readLimits(Ctx *x, const char *dir, ssReqLimits *lim)
+{
+	if (ssReport_ReadLimits(dir, lim) == 0) return 0;
+	ssDiag_Add(x->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
+	           "%s/summary.json: out of memory while reading the requirements: no figures made", dir);
+	x->failed = 1;
+	return -1;
+}
+
 static void plotSingle(Ctx *x)
 {
 	char why[512];
@@ -1276,7 +1315,10 @@ static void plotSingle(Ctx *x)
 	free(hpath);
 	const char *file = "../history.csv";
 	ssReqLimits lim;
-	ssReport_ReadLimits(x->dir, &lim);
+	if (readLimits(x, x->dir, &lim) != 0) {
+		ssCsv_Free(&t);
+		return;
+	}
 	char bodies[MAX_BODIES_PLOT][64];
 	int nb = findBodies(&t, bodies, MAX_BODIES_PLOT);
 	Fig *f;
@@ -1696,9 +1738,11 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		if (l < 6 || strcmp(nm + l - 5, ".mean") != 0) continue;
 		char base[160];
 		sfmt(base, sizeof base, "%.*s", (int)(l - 5), nm);
-		char cm[200], csd[200], cmin[200], cmax[200];
+		char cm[200], csd[200], cmin[200], cmax[200], cplo[200], cphi[200];
 		sfmt(cm, sizeof cm, "%s", t->names[i]);
 		sfmt(csd, sizeof csd, "%s.sd[%s]", base, unit);
+		sfmt(cplo, sizeof cplo, "%s.p0.135[%s]", base, unit);
+		sfmt(cphi, sizeof cphi, "%s.p99.865[%s]", base, unit);
 		sfmt(cmin, sizeof cmin, "%s.min[%s]", base, unit);
 		sfmt(cmax, sizeof cmax, "%s.max[%s]", base, unit);
 		if (!hasData(t, cm)) continue;
@@ -1740,7 +1784,15 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 			p->floorZero = plo == 0;
 			band(f, p, t, file, cmin, NULL, 0, cmax, NULL, 0, &cv, -HUGE_VAL, HUGE_VAL, NULL, "min / max of the runs",
 			     "#525252", 0, 1);
-			if (hasData(t, csd)) {
+			/* a quantity with a physical bound (a magnitude, an angle, the clearance) is skewed
+			 * near it: its band is the runs' 0.135 % and 99.865 % percentiles (the levels
+			 * mean -+ 3 sd would have for a normal quantity), which stay inside the possible
+			 * range by construction; a signed quantity keeps the paper's mean -+ 3 sd */
+			int bounded = isClear || plo == 0 || isfinite(phi);
+			if (bounded && hasData(t, cplo) && hasData(t, cphi)) {
+				band(f, p, t, file, cplo, NULL, 0, cphi, NULL, 0, &cv, -HUGE_VAL, HUGE_VAL, NULL,
+				     "0.135 % to 99.865 % of the runs (percentiles)", "#2171b5", 2, 0);
+			} else if (hasData(t, csd)) {
 				char tt[200];
 				sfmt(tt, sizeof tt, "mean +- 3 sd (the paper's bound%s)",
 				     isClear ? ", at most the runs' max" : plo == 0 ? ", clipped at 0" : "");
@@ -2172,7 +2224,7 @@ static void plotMc(Ctx *x)
 {
 	char why[512];
 	ssReqLimits lim;
-	ssReport_ReadLimits(x->dir, &lim);
+	if (readLimits(x, x->dir, &lim) != 0) return;
 	ssReport_CampaignNote(x->dir, x->campaignNote, sizeof x->campaignNote);
 	ssCsvTable t;
 	char *p = ssPathJoin(x->dir, "envelope.csv");
@@ -2353,7 +2405,15 @@ static void plotCompare(Ctx *x)
 		sfmt(c->file[n], sizeof c->file[n], "../%s", rel);
 		/* each scenario's own requirements, from its run folder */
 		char *fd = ssPathJoin(x->dir, fo);
-		if (fd) ssReport_ReadLimits(fd, &c->lim[n]);
+		if (!fd || readLimits(x, fd, &c->lim[n]) != 0) {
+			if (!fd) {
+				ssDiag_Add(x->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory while reading the comparison");
+				x->failed = 1;
+			}
+			free(fd);
+			ssCsv_Free(&c->h[n]);
+			break;
+		}
 		free(fd);
 		sfmt(rel, sizeof rel, "%s/mc/envelope.csv", fo);
 		char *ep = ssPathJoin(x->dir, rel);

@@ -65,7 +65,9 @@ typedef struct ssReqLimits {
 	ssReqLimit items[SS_MAX_REQ_LIMITS];
 } ssReqLimits;
 
-void ssReport_ReadLimits(const char *dir, ssReqLimits *lim);
+/** Reads them (none when dir has no summary.json). Returns 0, or -1 when memory ran out
+ *  (then the limits are not known: a figure drawn without them would hide a requirement). */
+int ssReport_ReadLimits(const char *dir, ssReqLimits *lim);
 
 /** The strictest limit of the given kind that applies to body (NULL or "": a quantity of no
  *  body, such as clearance; then only requirements without a body count). NaN when none.
