@@ -27,6 +27,8 @@
  *    result bit for bit; --replay reruns one journal run into a run folder with the
  *    journal's margin bit for bit, and so does `stagesep run SCENARIO --replay DIR:TAG`
  *    (summary.json's margin); bad input exits 2 with a message;
+ *  - `stagesep plot DIR` on a rare folder writes the estimate-per-level figure with its band
+ *    (rendered when gnuplot is installed) and report.md with the rare section;
  *  - SIGINT stops ssRare_RunScenario, and a later call in the same process returns at once
  *    without making its folder (the interrupt flag is the campaigns', never reset).
  * The sanitizer build runs N = 100 (same checks, wider CoVs).
@@ -392,6 +394,30 @@ int main(void)
 	CHECK(st == 0, "rare subset exit %d", st);
 	CHECK(fileExists("cli_subset", "levels.csv") && fileExists("cli_subset", "figures/rare_levels.gp"),
 	      "levels.csv or the figure script missing");
+	CHECK(run("grep -q '^## Subset simulation levels' cli_subset/report.md && grep -q '^## Verdict' cli_subset/report.md") == 0,
+	      "report.md has no rare section");
+	/* `plot DIR` on the rare folder, from its files: the figure script (the estimate per
+	 * level from levels.csv with its band) and report.md with the rare section; rendered
+	 * when gnuplot is installed (exit 3 and the scripts without it) */
+	snprintf(cmd, sizeof cmd, "rm -rf cli_subset/figures cli_subset/report.md && \"%s\" plot cli_subset > cli_plot.txt 2>&1",
+	         SS_TOOL);
+	st = run(cmd);
+	int haveGnuplot = run("command -v gnuplot > /dev/null") == 0;
+	CHECK(st == 0 || (!haveGnuplot && st == 3), "plot on a rare folder: exit %d (cli_plot.txt)", st);
+	CHECK(run("grep -q 'levels.csv\" using 2:5:6 with filledcurves' cli_subset/figures/rare_levels.gp && "
+	          "grep -q 'using 2:3 with linespoints' cli_subset/figures/rare_levels.gp") == 0,
+	      "plot: no estimate-per-level figure with its band");
+	CHECK(run("grep -q '^## Subset simulation levels' cli_subset/report.md && grep -q '^## Verdict' cli_subset/report.md && "
+	          "grep -q 'subset simulation' cli_subset/report.md") == 0,
+	      "plot: report.md lacks the rare section");
+	if (haveGnuplot)
+		CHECK(fileExists("cli_subset", "figures/rare_levels.png") &&
+		          run("grep -q '(figures/rare_levels.png)' cli_subset/report.md") == 0,
+		      "plot: the figure was not rendered or report.md does not show it");
+	/* FORM has no levels: no figure, and report.md says so instead of "not rendered" */
+	snprintf(cmd, sizeof cmd, "\"%s\" plot cli_form > /dev/null 2>&1 && grep -q 'This result has no figures' cli_form/report.md && "
+	         "grep -q '^## FORM design point' cli_form/report.md", SS_TOOL);
+	CHECK(run(cmd) == 0, "plot on a FORM folder: report.md without the design point or with a figure note");
 	/* bad input */
 	snprintf(cmd, sizeof cmd, "\"%s\" rare \"%s\" --requirement nope -o cli_bad 2>cli_bad.txt", SS_TOOL, SCENARIO);
 	CHECK(run(cmd) == 2, "unknown requirement accepted");

@@ -350,6 +350,11 @@ int main(int argc, char **argv)
 	kill(-pid, SIGKILL); /* anything of the killed job still alive */
 	printf("%s 3. kill -9 of mpirun, --resume under mpirun: files identical\n", failures > before ? "FAIL" : "ok  ");
 
+	/* Ctrl-C under mpirun is not checked here: whether rank 0's resume message gets out
+	 * through mpirun depends on how fast mpirun tears the job down (measured by hand with
+	 * SIGINT to mpirun: 4 of 5 tries printed it, docs/montecarlo.md), so a check would be
+	 * flaky; check 3 shows the resume works without it. */
+
 	/* 4. ssMc_RunPoints over the serving ranks */
 	before = failures;
 	char self[4096];

@@ -14,6 +14,7 @@
 #include "mc/mc.h"
 #include "mc/stdnormal.h"
 #include "report/plot.h"
+#include "report/report.h"
 #include "sim/sim.h"
 #include "util/fsutil.h"
 #include "util/json.h"
@@ -236,7 +237,9 @@ static int evaluatePoints(Ctx *c, int count, int dim, const double *u, const int
 	ssDiag d;
 	ssDiag_Init(&d);
 	long failed = ssMc_RunPoints(c->s, values, count, &po, runs, outcomes, &d);
-	if (failed < 0) {
+	if (failed < 0 && ssMc_InterruptSignal()) {
+		rc = 1; /* under mpirun the signalled ranks stopped the batch: none of it is kept */
+	} else if (failed < 0) {
 		snprintf(c->journalError, sizeof c->journalError, "the workers could not run: %s",
 		         d.count > 0 ? d.items[0].message : "?");
 		rc = 1;
@@ -535,74 +538,30 @@ static int writeFailures(const char *samplesPath, const char *path, char *exampl
 	return fclose(f);
 }
 
-static int writeFigure(const char *dir, const ssRequirement *q, const ssRareScenarioOptions *opt,
-                       ssRareScenarioResult *res, ssDiag *diag)
+/* figures/rare_levels.gp (subset simulation) and report.md, as `stagesep plot DIR` writes
+ * them from the files (report/rareplot.c): rendered when opt->render; a missing gnuplot or a
+ * figure that does not render costs the picture, not the analysis (a warning) */
+static int writePlotAndReport(const char *dir, const ssRareScenarioOptions *opt, ssRareScenarioResult *res,
+                              ssDiag *diag)
 {
-	char *figDir = ssPathJoin(dir, "figures");
-	if (!figDir || ssMkdirP(figDir) != 0) {
-		free(figDir);
-		return -1;
-	}
-	char *gp = ssPathJoin(figDir, "rare_levels.gp");
-	FILE *f = gp ? fopen(gp, "w") : NULL;
-	free(gp);
-	if (!f) {
-		free(figDir);
-		return -1;
-	}
-	double scale;
-	const char *unit = marginUnit(q, &scale);
-	const ssRareResult *e = &res->estimate;
-	fprintf(f,
-	        "# stagesep figure: subset simulation, P(margin <= threshold) per level with its 95 %%\n"
-	        "# band (lognormal with the level's CoV). Written by `stagesep rare`; edit freely.\n"
-	        "# Re-render here with: gnuplot rare_levels.gp\n"
-	        "do for [fmt in \"png svg\"] {\n  reset\n"
-	        "  if (fmt eq \"png\") {\n"
-	        "    set terminal pngcairo size 1000,700 noenhanced font \"sans,11\"\n"
-	        "    set output \"rare_levels.png\"\n"
-	        "  } else {\n"
-	        "    set terminal svg size 1000,700 dynamic noenhanced font \"sans,11\"\n"
-	        "    set output \"rare_levels.svg\"\n"
-	        "  }\n"
-	        "  set datafile separator \",\"\n"
-	        "  set datafile columnheaders\n"
-	        "  set style fill transparent solid 0.35 noborder\n"
-	        "  set logscale y\n"
-	        "  set format y \"%%.0e\"\n"
-	        "  set grid\n"
-	        "  set key top right\n"
-	        "  set title \"%s: P(margin <= b) by subset simulation (%ld runs, N = %ld per level, p0 = %g)\"\n"
-	        "  set xlabel \"level threshold b: margin of %s [%s] (failure: margin < 0)\"\n"
-	        "  set ylabel \"P(margin <= b)\"\n"
-	        "  set arrow from 0, graph 0 to 0, graph 1 nohead dashtype 2 lc rgb \"#aa0000\"\n"
-	        "  plot \"../levels.csv\" using 2:5:6 with filledcurves lc rgb \"#4477aa\" title \"95 %% band\", \\\n"
-	        "       \"\" using 2:3 with linespoints pt 7 lc rgb \"#223355\" title \"estimate per level\"\n"
-	        "}\n",
-	        q->name, e->runs, e->perLevel, e->p0, q->name, unit);
-	fclose(f);
+	ssPlotOptions po = ssDefaultPlotOptions();
+	po.render = opt->render;
+	char *report = ssPathJoin(dir, "report.md");
+	if (report) unlink(report); /* an earlier analysis' report must not pass for this one's */
+	ssFigureList figs;
+	memset(&figs, 0, sizeof figs);
+	ssDiag local;
+	ssDiag_Init(&local);
+	ssReport_Make(dir, &po, &figs, &local);
 	res->figureRendered = 0;
-	if (opt->render) {
-		ssFigureList figs;
-		memset(&figs, 0, sizeof figs);
-		ssFigure one;
-		memset(&one, 0, sizeof one);
-		snprintf(one.name, sizeof one.name, "rare_levels");
-		snprintf(one.title, sizeof one.title, "P(margin <= b) per level");
-		figs.items = &one;
-		figs.count = figs.capacity = 1;
-		ssPlotOptions po = ssDefaultPlotOptions();
-		ssDiag local;
-		ssDiag_Init(&local);
-		ssPlot_Render(dir, &po, &figs, &local);
-		res->figureRendered = one.rendered;
-		/* a missing gnuplot costs the picture, not the analysis: a warning */
-		for (int i = 0; i < local.count; ++i)
-			ssDiag_Add(diag, SS_DIAG_WARNING, NULL, 0, 0, NULL, "figure: %s", local.items[i].message);
-		ssDiag_Free(&local);
-	}
-	free(figDir);
-	return 0;
+	for (int i = 0; i < figs.count; ++i) res->figureRendered |= figs.items[i].rendered;
+	ssFigureList_Free(&figs);
+	for (int i = 0; i < local.count; ++i)
+		ssDiag_Add(diag, SS_DIAG_WARNING, NULL, 0, 0, NULL, "figure: %s", local.items[i].message);
+	ssDiag_Free(&local);
+	int ok = report && access(report, F_OK) == 0;
+	free(report);
+	return ok ? 0 : -1;
 }
 
 static int writeReport(const ssScenario *s, const Ctx *c, const ssRareScenarioResult *res,
@@ -643,7 +602,7 @@ static int writeReport(const ssScenario *s, const Ctx *c, const ssRareScenarioRe
 			fprintf(f, "| %d | %.4g | %.3g | %.2f | %.3g | %.2f | %.2f | %ld |\n", l, L->threshold / scale,
 			        L->estimate, L->estimateCov, L->conditional, L->gamma, L->acceptance, L->runs);
 		}
-		fprintf(f, "\n![P(margin <= b) per level](figures/rare_levels.png)\n\n");
+		fprintf(f, "\nThe figure below draws the estimate per level with its 95 %% band.\n\n");
 	}
 	if (e->designPoint && isfinite(e->beta)) {
 		fprintf(f, "## FORM design point: the most likely way to fail\n\n"
@@ -686,7 +645,8 @@ static int writeReport(const ssScenario *s, const Ctx *c, const ssRareScenarioRe
 		        e->isRuns, e->isFailures, e->probability, e->cov, e->pForm);
 	fprintf(f, "Files: rare.json (every figure here), samples.csv (every run: its tag, margin, "
 	           "standard normal point and parameter values in SI), failures.csv (the failing "
-	           "ones), levels.csv.\n\n");
+	           "ones), levels.csv; this text is rare.md, the start of report.md (`stagesep plot %s` "
+	           "writes report.md and the figure again from the files).\n\n", dir);
 	/* the tag of a failing run, for the example: the first one of the journal */
 	fprintf(f, "Every run is replayable: `stagesep run %s --replay %s:TAG -o DIR` reruns the run "
 	           "tagged TAG (its row's first four fields in samples.csv, e.g. `%s`) into a run folder "
@@ -864,7 +824,7 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 	char *jsonPath = ssPathJoin(opt->outDir, "rare.json");
 	char *levelsPath = ssPathJoin(opt->outDir, "levels.csv");
 	char *failPath = ssPathJoin(opt->outDir, "failures.csv");
-	char *reportPath = ssPathJoin(opt->outDir, "report.md");
+	char *reportPath = ssPathJoin(opt->outDir, "rare.md");
 	const char *bad = NULL;
 	if (!jsonPath || writeJson(s, &c, opt, res, jsonPath) != 0) bad = "rare.json";
 	else if (!failPath || writeFailures(samplesPath, failPath, exampleTag, sizeof exampleTag) != 0)
@@ -872,10 +832,9 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 	else if (res->estimate.method == SS_RARE_SUBSET &&
 	         (!levelsPath || writeLevels(&res->estimate, &s->requirements[r], levelsPath) != 0))
 		bad = "levels.csv";
-	else if (res->estimate.method == SS_RARE_SUBSET &&
-	         writeFigure(opt->outDir, &s->requirements[r], opt, res, diag) != 0)
-		bad = "figures/rare_levels.gp";
 	else if (!reportPath || writeReport(s, &c, res, opt->outDir, exampleTag, reportPath) != 0)
+		bad = "rare.md";
+	else if (writePlotAndReport(opt->outDir, opt, res, diag) != 0)
 		bad = "report.md";
 	if (bad)
 		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "cannot write %s/%s: %s", opt->outDir, bad,

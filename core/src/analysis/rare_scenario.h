@@ -4,8 +4,8 @@
  * run at the dispersion values of standard normal point u (mc/stdnormal.h), evaluated
  * through ssMc_RunAtValues (the per-run function of a campaign); the journal of every run
  * (samples.csv, which --resume reads back), the failing runs with their inputs
- * (failures.csv), rare.json, levels.csv, the figure of the estimate per level and
- * report.md.
+ * (failures.csv), rare.json, levels.csv, rare.md (the analysis' text), then the figure of
+ * the estimate per level and report.md as `stagesep plot DIR` makes them (report/rareplot.c).
  */
 #ifndef SS_RARE_SCENARIO_H
 #define SS_RARE_SCENARIO_H

@@ -4,6 +4,7 @@
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
+#include <unistd.h>
 
 #include "cli/cliutil.h"
 #include "cli/commands.h"
@@ -64,6 +65,46 @@ static int peekCampaign(const char *dir, CkptPeek *p)
 	int ok = fread(p, sizeof *p, 1, fp) == 1 && memcmp(p->magic, "SSMCENV2", 8) == 0;
 	fclose(fp);
 	return ok ? 0 : -1;
+}
+
+/* How to resume an interrupted campaign (ssMcOptions.interrupted, or after the return). */
+typedef struct ResumeNote {
+	const char *path, *outDir, *jobsText, *timeoutText;
+	long total;
+	int printed;
+} ResumeNote;
+
+static void printResume(void *context, long runs, int signal)
+{
+	ResumeNote *n = context;
+	n->printed = 1;
+	/* one buffer, one write: under mpirun stderr is a pipe that may close at any moment */
+	char buf[8192];
+	FILE *m = fmemopen(buf, sizeof buf, "w");
+	if (!m) return;
+	fprintf(m,
+	        "\nstagesep mc: interrupted (%s) after %ld of %ld runs; they are in %s/runs.csv "
+	        "(checkpointed; no envelope.csv or summary.json yet)\nresume with:\n  ",
+	        signal == SIGTERM ? "SIGTERM" : "SIGINT", runs, n->total, n->outDir);
+	if (ssMc_DistributedRanks() > 1) fprintf(m, "mpirun -n %d ", ssMc_DistributedRanks());
+	fputs("stagesep mc ", m);
+	ssCli_PrintShellWord(m, n->path);
+	fputs(" -o ", m);
+	ssCli_PrintShellWord(m, n->outDir);
+	fputs(" --resume", m);
+	if (n->jobsText) {
+		fputs(" -j ", m);
+		ssCli_PrintShellWord(m, n->jobsText);
+	}
+	if (n->timeoutText) {
+		fputs(" --timeout ", m);
+		ssCli_PrintShellWord(m, n->timeoutText);
+	}
+	fputc('\n', m);
+	long len = ftell(m);
+	fclose(m);
+	if (len > 0 && write(2, buf, (size_t)len) < 0) { /* nothing more to do */
+	}
 }
 
 int ssCmd_Mc(int argc, char **argv)
@@ -207,6 +248,11 @@ int ssCmd_Mc(int argc, char **argv)
 	if (s->dispersionCount == 0)
 		fprintf(stderr, "stagesep mc: warning: %s has no dispersions; every run is the nominal one\n",
 		        path);
+	/* the resume message goes out as soon as the driver sees the signal: under mpirun the
+	 * job may be torn down before the campaign returns */
+	ResumeNote resumeNote = {path, outDir, jobsText, timeoutText, opt.runs, 0};
+	opt.interrupted = printResume;
+	opt.interruptedContext = &resumeNote;
 	ssMcResult res;
 	int rc = ssMc_RunCampaign(s, &opt, &res, &diag);
 	ssDiag_Print(&diag, stderr);
@@ -223,27 +269,7 @@ int ssCmd_Mc(int argc, char **argv)
 		status = SS_EXIT_INTERNAL;
 	else
 		status = SS_EXIT_OK;
-	if (rc == 2) {
-		fprintf(stderr,
-		        "\nstagesep mc: interrupted (%s) after %ld of %ld runs; they are in %s/runs.csv "
-		        "(checkpointed; no envelope.csv or summary.json yet)\nresume with:\n  ",
-		        res.interruptSignal == SIGTERM ? "SIGTERM" : "SIGINT", res.runs, opt.runs, outDir);
-		if (ssMc_DistributedRanks() > 1) fprintf(stderr, "mpirun -n %d ", ssMc_DistributedRanks());
-		fputs("stagesep mc ", stderr);
-		ssCli_PrintShellWord(stderr, path);
-		fputs(" -o ", stderr);
-		ssCli_PrintShellWord(stderr, outDir);
-		fputs(" --resume", stderr);
-		if (jobsText) {
-			fputs(" -j ", stderr);
-			ssCli_PrintShellWord(stderr, jobsText);
-		}
-		if (timeoutText) {
-			fputs(" --timeout ", stderr);
-			ssCli_PrintShellWord(stderr, timeoutText);
-		}
-		fputc('\n', stderr);
-	}
+	if (rc == 2 && !resumeNote.printed) printResume(&resumeNote, res.runs, res.interruptSignal);
 	if (rc == 0 && !quiet) {
 		int ranks = ssMc_DistributedRanks();
 		printf("\n%ld runs (%ld ok, %ld failed) in %.1f s", res.runs, res.ok, res.failed, res.seconds);

@@ -10,9 +10,10 @@ static void help(FILE *out)
 {
 	fprintf(out,
 	        "usage: stagesep plot DIR [--gnuplot PROG] [--no-svg] [--scripts-only] [--timeout S] [-j N]\n"
-	        "  Figures and report.md from a result folder (a run, a Monte Carlo campaign or a\n"
-	        "  comparison, told apart by its files). The gnuplot scripts go to DIR/figures\n"
-	        "  (editable; sh DIR/figures/render.sh renders them again), then PNG and SVG files.\n"
+	        "  Figures and report.md from a result folder (a run, a Monte Carlo campaign, a\n"
+	        "  comparison or a rare-event analysis, told apart by its files). The gnuplot scripts\n"
+	        "  go to DIR/figures (editable; sh DIR/figures/render.sh renders them again), then PNG\n"
+	        "  and SVG files.\n"
 	        "  --gnuplot PROG   the gnuplot program (default: $STAGESEP_GNUPLOT, else gnuplot on PATH)\n"
 	        "  --no-svg         PNG only\n"
 	        "  --scripts-only   write the scripts and report.md, render nothing\n"

@@ -127,6 +127,7 @@ static int campaignLoop(Campaign *c)
 			else
 				break;
 			if (r != 0) {
+				if (ssMcInterruptSignal) return 2; /* under mpirun: a signalled rank is gone */
 				ssDiag_Add(c->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "cannot start a worker process: %s",
 				           strerror(errno));
 				return -1;
@@ -139,7 +140,7 @@ static int campaignLoop(Campaign *c)
 		ssMcProgress_Draw(c, 0);
 		if (c->next >= c->N) break;
 		int busy = c->pool ? ssMcPool_Busy(c->pool) : 0;
-		if (c->ranks && ssMcRanks_Wait(c->ranks, busy ? 0.0 : 0.25) != 0) return -1;
+		if (c->ranks && ssMcRanks_Wait(c->ranks, busy ? 0.0 : 0.25) != 0) return ssMcInterruptSignal ? 2 : -1;
 		/* with ranks, the pipes are polled briefly so that their results keep flowing too */
 		if (busy && ssMcPool_Wait(c->pool, c->ranks ? 0.001 : 0.25) < 0) {
 			ssDiag_Add(c->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "waiting for the workers: %s", strerror(errno));
@@ -295,6 +296,7 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 	sigaction(SIGINT, &onSig, &oldInt);
 	sigaction(SIGTERM, &onSig, &oldTerm);
 	int lr = campaignLoop(&c);
+	if (lr == 2 && opt->interrupted) opt->interrupted(opt->interruptedContext, c.next, (int)ssMcInterruptSignal);
 	/* the workers and ranks stop before the files are finished (nothing more to run) */
 	ssMcPool_Destroy(c.pool);
 	c.pool = NULL;

@@ -334,7 +334,11 @@ static int distribute(const ssScenario *s, const ssMcTaskKind *kind, const ssMcR
 			dispatch++;
 		}
 		int busy = pool ? ssMcPool_Busy(pool) : 0;
-		if (ranks && ssMcRanks_Wait(ranks, busy ? 0.0 : 0.25) != 0) goto out;
+		if (ranks && ssMcRanks_Wait(ranks, busy ? 0.0 : 0.25) != 0) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s",
+			           ssMcInterruptSignal ? "interrupted" : "the MPI ranks stopped answering");
+			goto out;
+		}
 		if (busy && ssMcPool_Wait(pool, ranks ? 0.001 : 0.25) < 0) {
 			ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "waiting for the workers: %s", strerror(errno));
 			goto out;

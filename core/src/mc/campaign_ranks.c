@@ -48,6 +48,20 @@ typedef struct ReadyMsg {
 } ReadyMsg;
 
 static int mpiActive, mpiRank, mpiSize = 1;
+
+/* A serving rank that gets SIGINT/SIGTERM (Ctrl-C or scancel: mpirun signals every rank)
+ * stays a moment before it exits, so that rank 0, signalled too, can say how to resume
+ * before mpirun sees a rank gone and tears the job down with its output. */
+static volatile sig_atomic_t serveSignal;
+static double serveSignalAt;
+static void onServeSignal(int sig) { serveSignal = sig; }
+enum { SERVE_GRACE_MS = 1500 };
+static void serveSignalCheck(void)
+{
+	if (!serveSignal) return;
+	if (serveSignalAt == 0.0) serveSignalAt = ssMcCampaign_Now();
+	if (ssMcCampaign_Now() - serveSignalAt >= SERVE_GRACE_MS / 1000.0) _exit(128 + (int)serveSignal);
+}
 static int64_t lastCampaignId;
 static ssMcTraffic traffic; /* rank 0: everything exchanged with the serving ranks */
 
@@ -68,6 +82,9 @@ int ssMc_DistributedInit(int *argc, char ***argv)
 	setenv("OMPI_MCA_mpi_warn_on_fork", "0", 0);
 	if (MPI_Init(argc, argv) != MPI_SUCCESS) return -1;
 	mpiActive = 1;
+	/* a call that fails (a rank killed by Ctrl-C or scancel) returns its error instead of
+	 * aborting this process at once: rank 0 then still says how to resume */
+	MPI_Comm_set_errhandler(MPI_COMM_WORLD, MPI_ERRORS_RETURN);
 	MPI_Comm_rank(MPI_COMM_WORLD, &mpiRank);
 	MPI_Comm_size(MPI_COMM_WORLD, &mpiSize);
 #ifdef __linux__
@@ -216,7 +233,10 @@ int ssMcRanks_Start(ssMcRanks *r, int64_t task, const void *in, size_t inLen)
 	int64_t head[2] = {r->id, task};
 	memcpy(r->buf, head, sizeof head);
 	if (inLen) memcpy(r->buf + sizeof head, in, inLen);
-	MPI_Send(r->buf, (int)len, MPI_BYTE, best, TAG_TASK, MPI_COMM_WORLD);
+	if (MPI_Send(r->buf, (int)len, MPI_BYTE, best, TAG_TASK, MPI_COMM_WORLD) != MPI_SUCCESS) {
+		errno = EPIPE; /* the rank is gone */
+		return -1;
+	}
 	r->room[best]--;
 	traffic.bytesSent += (double)len;
 	traffic.messagesSent++;
@@ -231,7 +251,8 @@ int ssMcRanks_Wait(ssMcRanks *r, double maxWait)
 	for (;;) {
 		int flag = 0;
 		MPI_Status st;
-		MPI_Iprobe(MPI_ANY_SOURCE, TAG_RESULT, MPI_COMM_WORLD, &flag, &st);
+		if (MPI_Iprobe(MPI_ANY_SOURCE, TAG_RESULT, MPI_COMM_WORLD, &flag, &st) != MPI_SUCCESS) return -1;
+		if (ssMcInterruptSignal) return -1; /* the caller stops: the ranks got the signal too */
 		if (!flag) {
 			if (got || ssMcCampaign_Now() - t0 >= maxWait) return 0;
 			napSeconds(maxWait > 0.0 ? 2e-4 : 0.0);
@@ -240,7 +261,9 @@ int ssMcRanks_Wait(ssMcRanks *r, double maxWait)
 		int count = 0;
 		MPI_Get_count(&st, MPI_BYTE, &count);
 		if (ensure(&r->buf, &r->cap, (size_t)count + 1) != 0) return -1;
-		MPI_Recv(r->buf, count, MPI_BYTE, st.MPI_SOURCE, TAG_RESULT, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+		if (MPI_Recv(r->buf, count, MPI_BYTE, st.MPI_SOURCE, TAG_RESULT, MPI_COMM_WORLD, MPI_STATUS_IGNORE) !=
+		    MPI_SUCCESS)
+			return -1;
 		traffic.bytesReceived += count;
 		traffic.messagesReceived++;
 		got++;
@@ -478,6 +501,7 @@ static int serveCampaign(Serve *sv, Loaded *ld, const ssMcRanksBegin *b, const c
 	MPI_Send(&ready, (int)sizeof ready, MPI_BYTE, 0, TAG_READY, MPI_COMM_WORLD);
 	int rc = 0;
 	for (int ended = 0; !ended;) {
+		serveSignalCheck();
 		/* everything rank 0 sent, then the workers */
 		for (;;) {
 			int flag = 0;
@@ -545,6 +569,12 @@ static int serveCampaign(Serve *sv, Loaded *ld, const ssMcRanksBegin *b, const c
 int ssMc_DistributedServe(void)
 {
 	if (!mpiActive || mpiRank == 0) return 0;
+	struct sigaction sa;
+	memset(&sa, 0, sizeof sa);
+	sa.sa_handler = onServeSignal;
+	sigemptyset(&sa.sa_mask);
+	sigaction(SIGINT, &sa, NULL);
+	sigaction(SIGTERM, &sa, NULL);
 	Serve sv;
 	memset(&sv, 0, sizeof sv);
 	sv.rank = mpiRank;
@@ -555,6 +585,7 @@ int ssMc_DistributedServe(void)
 		int flag = 0;
 		MPI_Status st;
 		MPI_Iprobe(0, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
+		serveSignalCheck();
 		if (!flag) { /* idle between campaigns: no busy spinning on a shared node */
 			napSeconds(1e-3);
 			continue;

@@ -225,6 +225,12 @@ typedef struct ssMcOptions {
 	int progress;         /**< 1 always, 0 never, -1 when stderr is a terminal */
 	FILE *report;         /**< where the Table 3 and requirement summary go (NULL: none) */
 	long stopAfter;       /**< testing: stop (as if killed) after this many rows; 0: never */
+	/** Called once, as soon as the driver sees SIGINT/SIGTERM and before it stops its
+	 *  workers and writes the checkpoint, with the rows in runs.csv and the signal: where the
+	 *  tool prints how to resume. Under mpirun the job may be torn down moments later (the
+	 *  serving ranks got the signal too), so what is said here is what reaches the user. */
+	void (*interrupted)(void *context, long runs, int signal);
+	void *interruptedContext;
 	int retryFailed;      /**< with resume: rerun from the first failed row on (crashed, timed
 	                           out, failed runs), so the campaign heals to what it would have
 	                           been had they succeeded */

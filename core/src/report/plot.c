@@ -50,6 +50,7 @@ static int fileExists(const char *dir, const char *name)
 ssResultKind ssResult_Detect(const char *dir)
 {
 	if (fileExists(dir, "compare.csv")) return SS_RESULT_COMPARE;
+	if (fileExists(dir, "rare.json")) return SS_RESULT_RARE;
 	if (fileExists(dir, "runs.csv") || fileExists(dir, "envelope.csv")) return SS_RESULT_MC;
 	if (fileExists(dir, "history.csv")) return SS_RESULT_SINGLE;
 	return SS_RESULT_UNKNOWN;
@@ -61,6 +62,7 @@ const char *ssResult_KindName(ssResultKind k)
 	case SS_RESULT_SINGLE: return "single run";
 	case SS_RESULT_MC: return "Monte Carlo campaign";
 	case SS_RESULT_COMPARE: return "comparison";
+	case SS_RESULT_RARE: return "rare-event analysis";
 	default: return "unknown";
 	}
 }
@@ -2603,9 +2605,12 @@ int ssPlot_WriteScripts(const char *dir, ssResultKind kind, const ssPlotOptions 
 	case SS_RESULT_SINGLE: plotSingle(&x); break;
 	case SS_RESULT_MC: plotMc(&x); break;
 	case SS_RESULT_COMPARE: plotCompare(&x); break;
+	case SS_RESULT_RARE:
+		if (ssPlot_RareScripts(dir, opt, figs, diag) < 0) x.failed = 1;
+		break;
 	default:
 		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
-		           "%s: not a result folder (no history.csv, runs.csv, envelope.csv or compare.csv)", dir);
+		           "%s: not a result folder (no history.csv, runs.csv, envelope.csv, compare.csv or rare.json)", dir);
 		x.failed = 1;
 	}
 	if (!x.failed && writeRenderSh(x.figDir, figs) != 0) {

@@ -18,6 +18,7 @@ typedef enum ssResultKind {
 	SS_RESULT_SINGLE,   /**< history.csv + summary.json */
 	SS_RESULT_MC,       /**< runs.csv and/or envelope.csv */
 	SS_RESULT_COMPARE,  /**< compare.csv + one subfolder per scenario */
+	SS_RESULT_RARE,     /**< rare.json (stagesep rare) */
 } ssResultKind;
 
 /** What kind of result folder dir is, judged by the files in it. */
@@ -91,6 +92,11 @@ double ssReport_Spearman(const ssCsvTable *t, int a, int b);
  *  Returns the number of scripts, or -1 (reason in diag). */
 int ssPlot_WriteScripts(const char *dir, ssResultKind kind, const ssPlotOptions *opt,
                         ssFigureList *figs, ssDiag *diag);
+
+/** A rare-event folder's figure script (report/rareplot.c): figures/rare_levels.gp from
+ *  rare.json and levels.csv for subset simulation (none for FORM and IS). Returns the
+ *  number of scripts (0 or 1), or -1 (diag). */
+int ssPlot_RareScripts(const char *dir, const ssPlotOptions *opt, ssFigureList *figs, ssDiag *diag);
 
 /** Runs gnuplot on every script of figs (in DIR/figures). Returns the number rendered, or
  *  -1 when gnuplot is missing (a clear message in diag). */

@@ -64,7 +64,9 @@ static void writeFigures(FILE *fp, const ssFigureList *figs)
 		fprintf(fp, "](figures/%s.png)\n\n", f->name);
 		any = 1;
 	}
-	if (!any)
+	if (!any && figs && figs->count == 0)
+		fprintf(fp, "This result has no figures.\n");
+	else if (!any)
 		fprintf(fp, "No figures were rendered. The gnuplot scripts are in `figures/`; render them with "
 		            "`sh figures/render.sh` or `stagesep plot` once gnuplot is installed.\n");
 	else
@@ -584,11 +586,16 @@ int ssReport_Write(const char *dir, ssResultKind kind, const ssFigureList *figs,
 	case SS_RESULT_SINGLE: writeSingle(fp, dir); break;
 	case SS_RESULT_MC: writeMc(fp, dir); break;
 	case SS_RESULT_COMPARE: writeCompare(fp, dir); break;
+	case SS_RESULT_RARE: ssReport_WriteRare(fp, dir); break;
 	default: fprintf(fp, "# stagesep report\n\nNot a result folder.\n");
 	}
 	writeFigures(fp, figs);
-	fprintf(fp, "\n---\nUnits: the CSV and JSON files are SI (rad, rad/s, m); this report shows angles in deg, "
-	            "rates in deg/s and clearance in cm.\n");
+	if (kind == SS_RESULT_RARE) /* rare.md states its units (the requirement's) */
+		fprintf(fp, "\n---\nUnits: samples.csv and rare.json's *_si fields are SI; the tables show the margin in "
+		            "the unit the requirement's limit is written in.\n");
+	else
+		fprintf(fp, "\n---\nUnits: the CSV and JSON files are SI (rad, rad/s, m); this report shows angles in deg, "
+		            "rates in deg/s and clearance in cm.\n");
 	int rc = ssAtomic_Commit(&af);
 	if (rc != 0) ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s: cannot write: %s", p, strerror(errno));
 	free(p);
@@ -602,7 +609,7 @@ int ssReport_Make(const char *dir, const ssPlotOptions *opt, ssFigureList *figsO
 	ssResultKind kind = ssResult_Detect(dir);
 	if (kind == SS_RESULT_UNKNOWN) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
-		           "%s: not a result folder (no history.csv, runs.csv, envelope.csv or compare.csv)", dir);
+		           "%s: not a result folder (no history.csv, runs.csv, envelope.csv, compare.csv or rare.json)", dir);
 		return SS_REPORT_NOT_RESULT;
 	}
 	ssFigureList local = {0};

@@ -8,12 +8,17 @@
 #ifndef SS_REPORT_H
 #define SS_REPORT_H
 
+#include <stdio.h>
+
 #include "report/plot.h"
 #include "util/diag.h"
 
 /** Writes DIR/report.md for a folder of the given kind, linking the rendered figures.
  *  Returns 0 or -1 (diag). */
 int ssReport_Write(const char *dir, ssResultKind kind, const ssFigureList *figs, ssDiag *diag);
+
+/** The rare-event section of report.md (report/rareplot.c): the analysis' rare.md. */
+void ssReport_WriteRare(FILE *fp, const char *dir);
 
 enum {
 	SS_REPORT_OK = 0,
