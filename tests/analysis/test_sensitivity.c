@@ -189,6 +189,33 @@ static void analyticCase(ssRegistry *reg)
 	for (int p = 0; ot >= 0 && p < r.paramCount; ++p)
 		CHECK(fabs(r.contribution[p * no + ot]) < 1e-12, "tip-off contribution %g",
 		      r.contribution[p * no + ot]);
+	/* the default set also holds each body's coning and its 12 final states (issue 11) */
+	static const char *const states[12] = {"x", "y", "z", "phi_unwrapped", "theta", "psi_unwrapped",
+	                                       "u", "v", "w", "p", "q", "r"};
+	static const char *const bodies[2] = {"lower", "upper"};
+	for (int b = 0; b < 2; ++b) {
+		char name[64];
+		snprintf(name, sizeof name, "%s.max_coning", bodies[b]);
+		CHECK(findOutcome(&r, name) >= 0, "%s analysed by default", name);
+		for (int i = 0; i < 12; ++i) {
+			snprintf(name, sizeof name, "%s.%s", bodies[b], states[i]);
+			CHECK(findOutcome(&r, name) >= 0, "final state %s analysed by default", name);
+		}
+	}
+	/* momentum from rest, no external force: the final axial velocities are the relative
+	 * one shared in the inverse mass ratio, u_upper = v M1 / (M1 + M2), u_lower = -v M2 /
+	 * (M1 + M2), so their stiffness derivatives are dk times those ratios (same tolerance
+	 * as d v / d k: the same runs and differences) */
+	int ouU = findOutcome(&r, "upper.u"), ouL = findOutcome(&r, "lower.u");
+	int pk = findParam(s, &r, kNames[0]);
+	if (ouU >= 0 && ouL >= 0 && pk >= 0) {
+		double gotU = r.derivative[pk * no + ouU], gotL = r.derivative[pk * no + ouL];
+		double wantU = dk * M1 / sumM, wantL = -dk * M2 / sumM;
+		printf("d u_upper / d k0: relative error %.2g; d u_lower / d k0: %.2g\n", rel(gotU, wantU),
+		       rel(gotL, wantL));
+		CHECK(rel(gotU, wantU) < DERIV_TOL, "d upper.u / d k0 = %.12g, analytic %.12g", gotU, wantU);
+		CHECK(rel(gotL, wantL) < DERIV_TOL, "d lower.u / d k0 = %.12g, analytic %.12g", gotL, wantL);
+	}
 	CHECK(ssSens_WriteCsv(s, &r, "budget_direct.csv") == 0, "budget.csv written");
 	ssSens_Free(&r);
 	ssScenario_Destroy(s);

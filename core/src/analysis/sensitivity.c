@@ -1,6 +1,7 @@
 /* Partial-derivative error budget by central differences (docs/analysis.md). */
 #include "analysis/sensitivity.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,11 +11,12 @@
 #include "mc/mc.h"
 #include "util/fsutil.h"
 
-static void *xcalloc(size_t n, size_t size)
+/* calloc that never returns NULL for a zero count (so NULL means out of memory) */
+static void *zcalloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
+
+static void outOfMemory(ssDiag *diag, const char *what)
 {
-	void *p = calloc(n ? n : 1, size);
-	if (!p) abort(); /* out of memory: nothing sane to do */
-	return p;
+	ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory (%s)", what);
 }
 
 /* ---- parameters ---------------------------------------------------------------------- */
@@ -31,10 +33,14 @@ static double standardDeviation(const ssDispersion *d)
 
 /* Groups the dispersions into parameters: records with the same stream identity and copy
  * share one draw (shared: true), so they are one parameter, moved together. */
-static void collectParams(const ssScenario *s, ssSensResult *res)
+static int collectParams(const ssScenario *s, ssSensResult *res)
 {
-	res->params = xcalloc((size_t)s->dispersionCount, sizeof *res->params);
-	int *owner = xcalloc((size_t)s->dispersionCount, sizeof *owner);
+	res->params = zcalloc((size_t)s->dispersionCount, sizeof *res->params);
+	int *owner = zcalloc((size_t)s->dispersionCount, sizeof *owner);
+	if (!res->params || !owner) {
+		free(owner);
+		return -1;
+	}
 	for (int k = 0; k < s->dispersionCount; ++k) {
 		const ssDispersion *d = &s->dispersions[k];
 		owner[k] = -1;
@@ -52,19 +58,28 @@ static void collectParams(const ssScenario *s, ssSensResult *res)
 			p->first = k;
 			p->sd = standardDeviation(d);
 			p->tol = d->tol;
-			p->members = xcalloc((size_t)s->dispersionCount, sizeof *p->members);
+			p->members = zcalloc((size_t)s->dispersionCount, sizeof *p->members);
+			if (!p->members) {
+				free(owner);
+				return -1;
+			}
 		}
 		ssSensParam *p = &res->params[owner[k]];
 		p->members[p->memberCount++] = k;
 	}
 	free(owner);
+	return 0;
 }
 
 int ssSens_Params(const ssScenario *s, ssSensParam **params)
 {
 	ssSensResult tmp;
 	memset(&tmp, 0, sizeof tmp);
-	collectParams(s, &tmp);
+	if (collectParams(s, &tmp) != 0) {
+		ssSens_FreeParams(tmp.params, tmp.paramCount);
+		*params = NULL;
+		return -1;
+	}
 	*params = tmp.params;
 	return tmp.paramCount;
 }
@@ -177,11 +192,15 @@ static int findRequirement(const ssScenario *s, const char *name)
 	return -1;
 }
 
-static int collectOutcomes(const ssScenario *s, const char *const *names, int nameCount,
+static int collectOutcomes(const ssScenario *s, const char *const *names, int nameCount, int finalStates,
                            ssSensResult *res, ssDiag *diag)
 {
 	int no = ssMc_OutcomeCount(s);
-	res->outcomes = xcalloc((size_t)(no + s->requirementCount + nameCount), sizeof *res->outcomes);
+	res->outcomes = zcalloc((size_t)(no + s->requirementCount + nameCount), sizeof *res->outcomes);
+	if (!res->outcomes) {
+		outOfMemory(diag, "the outcome list");
+		return -1;
+	}
 	if (nameCount > 0) {
 		for (int i = 0; i < nameCount; ++i) {
 			int k = findColumn(s, names[i]);
@@ -204,9 +223,20 @@ static int collectOutcomes(const ssScenario *s, const char *const *names, int na
 	for (int r = 0; r < s->requirementCount; ++r) addRequirementOutcome(s, res, r);
 	int k = findColumn(s, "min_clearance");
 	if (k >= 0) addColumnOutcome(s, res, k);
-	for (int b = 0; b < s->bodyCount; ++b) addColumnOutcome(s, res, b * SS_MC_BODY_COLUMNS + 12);
+	/* the per-body columns of mc/row.c: 12 max_tipoff, 14 max_coning */
+	for (int b = 0; b < s->bodyCount; ++b) {
+		addColumnOutcome(s, res, b * SS_MC_BODY_COLUMNS + 12);
+		addColumnOutcome(s, res, b * SS_MC_BODY_COLUMNS + 14);
+	}
 	addColumnOutcome(s, res, findColumn(s, "rel.final_distance"));
 	addColumnOutcome(s, res, findColumn(s, "rel.final_speed"));
+	if (finalStates) {
+		/* the paper's Table 3: the 12 states of every body at the end, the roll and yaw
+		 * angles unwrapped (16, 17) so a derivative never straddles the +-180 deg cut */
+		static const int stateColumn[12] = {0, 1, 2, 16, 4, 17, 6, 7, 8, 9, 10, 11};
+		for (int b = 0; b < s->bodyCount; ++b)
+			for (int i = 0; i < 12; ++i) addColumnOutcome(s, res, b * SS_MC_BODY_COLUMNS + stateColumn[i]);
+	}
 	return 0;
 }
 
@@ -215,7 +245,7 @@ int ssSens_Outcomes(const ssScenario *s, const char *const *names, int nameCount
 {
 	ssSensResult tmp;
 	memset(&tmp, 0, sizeof tmp);
-	int rc = collectOutcomes(s, names, nameCount, &tmp, diag);
+	int rc = collectOutcomes(s, names, nameCount, 0, &tmp, diag);
 	*outcomes = tmp.outcomes;
 	return rc < 0 ? -1 : tmp.outcomeCount;
 }
@@ -225,7 +255,7 @@ int ssSens_Outcomes(const ssScenario *s, const char *const *names, int nameCount
 /* One run at the nominal point with parameter p moved by t standard deviations (p < 0:
  * the nominal run); fills the selected outcomes (NaN: not defined). Returns 0 or 1 (failed). */
 static int runPoint(ssScenario *s, const ssSensResult *res, int p, double t, double *values,
-                    double *columns, double *selected, char *message, size_t messageSize)
+                    double *columns, ssRunOutcome *out, double *selected, char *message, size_t messageSize)
 {
 	for (int k = 0; k < s->dispersionCount; ++k) values[k] = s->dispersions[k].nominal;
 	if (p >= 0) {
@@ -235,7 +265,7 @@ static int runPoint(ssScenario *s, const ssSensResult *res, int p, double t, dou
 			values[par->members[m]] = d->nominal + t * standardDeviation(d);
 		}
 	}
-	ssRunOutcome *out = xcalloc(1, sizeof *out);
+	memset(out, 0, sizeof *out);
 	int failed = ssMc_RunAtValues(s, values, out, columns);
 	for (int o = 0; o < res->outcomeCount; ++o) {
 		const ssSensOutcome *oc = &res->outcomes[o];
@@ -254,7 +284,6 @@ static int runPoint(ssScenario *s, const ssSensResult *res, int p, double t, dou
 		memcpy(message, out->message, n);
 		message[n] = 0;
 	}
-	free(out);
 	return failed;
 }
 
@@ -287,12 +316,12 @@ static ssSensFlag judge(const double f[5], double h, double scale, double floor,
  * with the sign of each member's correlation to the group factor (the linear response to
  * that factor), groups and ungrouped parameters root-sum-square. Shared draws are one
  * parameter already. */
-static void combine(const ssScenario *s, ssSensResult *res, int o)
+static void combine(const ssScenario *s, ssSensResult *res, int o, char *done)
 {
 	int np = res->paramCount, no = res->outcomeCount;
 	double sumSquares = 0.0;
 	int excluded = 0;
-	char *done = xcalloc((size_t)np, 1);
+	memset(done, 0, (size_t)np);
 	for (int p = 0; p < np; ++p) {
 		if (done[p]) continue;
 		done[p] = 1;
@@ -321,7 +350,6 @@ static void combine(const ssScenario *s, ssSensResult *res, int o)
 		}
 		sumSquares += direct * direct;
 	}
-	free(done);
 	res->total[o] = sqrt(sumSquares);
 	res->excluded[o] = excluded;
 }
@@ -330,11 +358,11 @@ static void combine(const ssScenario *s, ssSensResult *res, int o)
  * (mc/sample.c: a grouped parameter's score is rho z_group + sqrt(1 - rho^2) z_own): each
  * group's common part adds linearly, sum_i d_i sd_i rho_i, every own part in quadrature.
  * Exact for normal parameters; for uniform ones in a group the correlation is close to rho. */
-static void linearSpread(const ssScenario *s, ssSensResult *res, int o)
+static void linearSpread(const ssScenario *s, ssSensResult *res, int o, char *done)
 {
 	int np = res->paramCount, no = res->outcomeCount;
 	double own = 0.0;
-	char *done = xcalloc((size_t)np, 1);
+	memset(done, 0, (size_t)np);
 	for (int p = 0; p < np; ++p) {
 		double slope = res->derivative[p * no + o] * res->params[p].sd; /* per sd */
 		if (!isfinite(slope)) continue;
@@ -355,7 +383,6 @@ static void linearSpread(const ssScenario *s, ssSensResult *res, int o)
 		}
 		own += common * common;
 	}
-	free(done);
 	res->linearSd[o] = sqrt(own);
 }
 
@@ -369,42 +396,56 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 		           "the step must be a positive number of standard deviations, not %g", relStep);
 		return -1;
 	}
-	collectParams(s, res);
-	if (collectOutcomes(s, outcomeNames, nameCount, res, diag) != 0) return -1;
+	if (collectParams(s, res) != 0) {
+		outOfMemory(diag, "the parameter list");
+		return -2;
+	}
+	if (collectOutcomes(s, outcomeNames, nameCount, 1, res, diag) != 0)
+		return res->outcomes ? -1 : -2;
 	int np = res->paramCount, no = res->outcomeCount;
+	int nd = s->dispersionCount, nc = ssMc_OutcomeCount(s), nr = s->requirementCount;
 	size_t cells = (size_t)np * (size_t)no;
-	res->derivative = xcalloc(cells, sizeof(double));
-	res->derivativeH = xcalloc(cells, sizeof(double));
-	res->derivativeH2 = xcalloc(cells, sizeof(double));
-	res->contribution = xcalloc(cells, sizeof(double));
-	res->flag = xcalloc(cells, sizeof(ssSensFlag));
-	res->total = xcalloc((size_t)no, sizeof(double));
-	res->excluded = xcalloc((size_t)no, sizeof(int));
-	res->linearSd = xcalloc((size_t)no, sizeof(double));
-
-	double *values = xcalloc((size_t)s->dispersionCount, sizeof *values);
-	double *columns = xcalloc((size_t)ssMc_OutcomeCount(s), sizeof *columns);
-	double *nominal = xcalloc((size_t)no, sizeof *nominal);
+	long points = 4L * np;
+	res->derivative = zcalloc(cells, sizeof(double));
+	res->derivativeH = zcalloc(cells, sizeof(double));
+	res->derivativeH2 = zcalloc(cells, sizeof(double));
+	res->contribution = zcalloc(cells, sizeof(double));
+	res->flag = zcalloc(cells, sizeof(ssSensFlag));
+	res->total = zcalloc((size_t)no, sizeof(double));
+	res->excluded = zcalloc((size_t)no, sizeof(int));
+	res->linearSd = zcalloc((size_t)no, sizeof(double));
+	double *values = zcalloc((size_t)nd, sizeof *values);
+	double *columns = zcalloc((size_t)nc, sizeof *columns);
+	double *nominal = zcalloc((size_t)no, sizeof *nominal);
 	/* f[p][point][o], points -h, -h/2, (nominal), +h/2, +h */
-	double *f = xcalloc(cells * 5, sizeof *f);
-	int *runFailed = xcalloc((size_t)np, sizeof *runFailed);
+	double *f = zcalloc(cells * 5, sizeof *f);
+	int *runFailed = zcalloc((size_t)np, sizeof *runFailed);
+	char *done = zcalloc((size_t)np, 1);
+	ssRunOutcome *out = zcalloc(1, sizeof *out);
+	/* the 4 P perturbed points as one batch */
+	double *batch = zcalloc((size_t)points * nd, sizeof *batch);
+	double *batchOut = zcalloc((size_t)points * nc, sizeof *batchOut);
+	double *batchReq = zcalloc((size_t)points * (nr ? nr : 1), sizeof *batchReq);
+	int *batchFailed = zcalloc((size_t)points, sizeof *batchFailed);
+	int rc = 0;
+	if (!res->derivative || !res->derivativeH || !res->derivativeH2 || !res->contribution || !res->flag ||
+	    !res->total || !res->excluded || !res->linearSd || !values || !columns || !nominal || !f || !runFailed ||
+	    !done || !out || !batch || !batchOut || !batchReq || !batchFailed) {
+		outOfMemory(diag, "the budget's tables");
+		rc = -2;
+		goto done;
+	}
 	res->runs = 1;
-	if (runPoint(s, res, -1, 0.0, values, columns, nominal, res->nominalMessage,
+	if (runPoint(s, res, -1, 0.0, values, columns, out, nominal, res->nominalMessage,
 	             sizeof res->nominalMessage)) {
 		res->failedRuns = 1;
-		free(values), free(columns), free(nominal), free(f), free(runFailed);
-		return 1;
+		rc = 1;
+		goto done;
 	}
 	for (int o = 0; o < no; ++o) res->outcomes[o].nominal = nominal[o];
 	static const double at[5] = {-1.0, -0.5, 0.0, 0.5, 1.0};
 	/* the 4 P perturbed points as one batch (ssAna_RunPoints: the per-run function of mc,
 	 * one point after the other, or over workers), then their outcomes sorted out */
-	int nd = s->dispersionCount, nc = ssMc_OutcomeCount(s), nr = s->requirementCount;
-	long points = 4L * np;
-	double *batch = xcalloc((size_t)points * nd, sizeof *batch);
-	double *batchOut = xcalloc((size_t)points * nc, sizeof *batchOut);
-	double *batchReq = xcalloc((size_t)points * (nr ? nr : 1), sizeof *batchReq);
-	int *batchFailed = xcalloc((size_t)points, sizeof *batchFailed);
 	for (int p = 0; p < np; ++p)
 		for (int i = 0, j = 0; i < 5; ++i) {
 			if (i == 2) continue;
@@ -434,7 +475,6 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 				                      : batchReq[(size_t)pt * nr + oc->requirement];
 			}
 		}
-	free(batch), free(batchOut), free(batchReq), free(batchFailed);
 
 	/* derivatives first (per standard deviation), then the flags, whose floor is a
 	 * fraction of the total built from the Richardson values */
@@ -452,8 +492,8 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 		}
 	}
 	for (int o = 0; o < no; ++o) {
-		combine(s, res, o);
-		linearSpread(s, res, o);
+		combine(s, res, o, done);
+		linearSpread(s, res, o, done);
 	}
 	for (int p = 0; p < np; ++p) {
 		const ssSensParam *par = &res->params[p];
@@ -472,8 +512,10 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 				                     SS_SENS_BUDGET_FLOOR * res->total[o], &dH, &dH2, &dR);
 		}
 	}
-	free(values), free(columns), free(nominal), free(f), free(runFailed);
-	return 0;
+done:
+	free(values), free(columns), free(nominal), free(f), free(runFailed), free(done), free(out);
+	free(batch), free(batchOut), free(batchReq), free(batchFailed);
+	return rc;
 }
 
 /* ---- output -------------------------------------------------------------------------- */
@@ -544,7 +586,12 @@ int ssSens_WriteCsv(const ssScenario *s, const ssSensResult *res, const char *pa
 	            "derivative_unit,derivative_h,derivative_h2,tolerance,sigma_level,contribution,"
 	            "correlation,flag\n");
 	int np = res->paramCount, no = res->outcomeCount;
-	int *order = xcalloc((size_t)np, sizeof *order);
+	int *order = zcalloc((size_t)np, sizeof *order);
+	if (!order) {
+		ssAtomic_Abort(&af);
+		errno = ENOMEM;
+		return -1;
+	}
 	for (int o = 0; o < no; ++o) {
 		const ssSensOutcome *oc = &res->outcomes[o];
 		rank(res, o, order);
@@ -590,7 +637,11 @@ int ssSens_WriteCsv(const ssScenario *s, const ssSensResult *res, const char *pa
 void ssSens_PrintTable(const ssScenario *s, const ssSensResult *res, FILE *out)
 {
 	int np = res->paramCount, no = res->outcomeCount;
-	int *order = xcalloc((size_t)np, sizeof *order);
+	int *order = zcalloc((size_t)np, sizeof *order);
+	if (!order) {
+		fprintf(out, "(no table: out of memory)\n");
+		return;
+	}
 	for (int o = 0; o < no; ++o) {
 		const ssSensOutcome *oc = &res->outcomes[o];
 		double us = oc->userScale;

@@ -75,21 +75,25 @@ typedef struct ssSensResult {
 
 /**
  * Computes the budget of scenario s. outcomeNames (nameCount of them, NULL/0: the default
- * set: every requirement's value, min_clearance, each body's max_tipoff, the final relative
- * distance and speed) name runs.csv outcome columns with or without their "[unit]", or
- * "value.<requirement>" / a requirement's name. relStep: h in standard deviations (> 0).
+ * set: every requirement's value, min_clearance, each body's max_tipoff and max_coning, the
+ * final relative distance and speed, and the 12 final states of every body (x y z,
+ * phi_unwrapped theta psi_unwrapped, u v w, p q r: the paper's Table 3)) name runs.csv
+ * outcome columns with or without their "[unit]", or "value.<requirement>" / a
+ * requirement's name. relStep: h in standard deviations (> 0).
  * Returns 0 (runs may have failed: res->failedRuns, flags), 1 when the nominal run failed
- * (res->nominalMessage), -1 on bad input (diag).
+ * (res->nominalMessage), -1 on bad input, -2 out of memory (diag; res is then safe to
+ * ssSens_Free).
  */
 int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount,
                    double relStep, ssSensResult *res, ssDiag *diag);
 
 /** The parameters of s as the budget groups them (shared draws as one, fixed values left
- *  out): *params gets a new array (ssSens_FreeParams). Returns the count. */
+ *  out): *params gets a new array (ssSens_FreeParams). Returns the count, -1 out of memory. */
 int ssSens_Params(const ssScenario *s, ssSensParam **params);
 void ssSens_FreeParams(ssSensParam *params, int count);
-/** The outcomes as ssSens_Compute selects them (names NULL/0: the default set): *outcomes
- *  gets a new array (free). Returns the count, or -1 on an unknown name (diag). */
+/** The outcomes as ssSens_Compute selects them, but for the default set (names NULL/0)
+ *  without the 12 final states per body (mc --sampling sobol's default): *outcomes gets a
+ *  new array (free). Returns the count, or -1 on an unknown name or out of memory (diag). */
 int ssSens_Outcomes(const ssScenario *s, const char *const *names, int nameCount, ssSensOutcome **outcomes,
                     ssDiag *diag);
 /** SI standard deviation of a dispersion (uniform: half width / sqrt 3; fixed: 0). */

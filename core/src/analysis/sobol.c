@@ -125,6 +125,11 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 	res->bootstrap = bootstrap;
 	res->seed = seed;
 	res->paramCount = ssSens_Params(s, &res->params);
+	if (res->paramCount < 0) {
+		res->paramCount = 0;
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (the parameter list)");
+		return -1;
+	}
 	int k = res->paramCount;
 	if (k == 0) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "no dispersed parameter: no Sobol' index to estimate");

@@ -245,6 +245,11 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 		return -1;
 	}
 	res->paramCount = ssSens_Params(s, &res->params);
+	if (res->paramCount < 0) {
+		res->paramCount = 0;
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (the parameter list)");
+		return -1;
+	}
 	int np = res->paramCount, nr = s->requirementCount;
 	if (np == 0) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL,

@@ -30,8 +30,9 @@ static void help(FILE *out)
 	        "  --outcome NAME  an outcome to analyse (repeatable): a runs.csv outcome column\n"
 	        "                  (rel.final_speed, min_clearance, upper.max_tipoff, ...) or a\n"
 	        "                  requirement's name; default: every requirement's value,\n"
-	        "                  min_clearance, each body's max_tipoff, rel.final_distance and\n"
-	        "                  rel.final_speed\n"
+	        "                  min_clearance, each body's max_tipoff and max_coning,\n"
+	        "                  rel.final_distance, rel.final_speed and each body's 12 final\n"
+	        "                  states (x y z phi_unwrapped theta psi_unwrapped u v w p q r)\n"
 	        "  --step H        the larger step in standard deviations (default 0.1)\n"
 	        "  -j N            worker processes (0, the default: one per core; 1: in this process); under\n"
 	        "                  mpirun the other ranks' workers too\n"
@@ -103,7 +104,7 @@ int ssCmd_Sensitivity(int argc, char **argv)
 	int rc = ssSens_Compute(s, names, nameCount, step, &res, &diag);
 	ssDiag_Print(&diag, stderr);
 	if (rc < 0) {
-		status = SS_EXIT_INPUT;
+		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory */
 		goto done;
 	}
 	if (rc == 1) {
