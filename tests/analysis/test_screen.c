@@ -5,6 +5,11 @@
  * regression explains nearly everything (R^2 > 0.95), and the rank-sum test separates the
  * failing runs perfectly on x1 (AUC = 1 exactly: every failing x1 exceeds every passing one)
  * while x2 and x3 do not (AUC within 0.5 +- 0.1, p > 1e-3). Generator: the test's own.
+ * The classification tree splits once, on x1 near 0.8 (the gap between neighbouring
+ * samples: 2000 uniform points leave gaps of ~1/2000, 0.01 is a wide margin), into two pure
+ * leaves. A second campaign fails exactly when x1 > 0.5 and x2 < 0.3 (an interaction the
+ * per-input rank-sum cannot state): the tree's one all-failing leaf holds every failure and
+ * its rule is x1 > ~0.5 and x2 <= ~0.3 (to 0.02).
  */
 #include <math.h>
 #include <stdint.h>
@@ -83,11 +88,58 @@ int main(void)
 			CHECK(q->auc[0] == 1.0, "x1 separates perfectly: AUC %.6f", q->auc[0]);
 			CHECK(fabs(q->auc[1] - 0.5) < 0.1 && q->p[1] > 1e-3 && fabs(q->auc[2] - 0.5) < 0.1 && q->p[2] > 1e-3,
 			      "x2 and x3 do not separate");
+			CHECK(q->nodeCount == 3, "one split into two pure leaves: %d nodes", q->nodeCount);
+			if (q->nodeCount == 3) {
+				const ssScreenNode *root = &q->nodes[0], *l = &q->nodes[root->left], *rr = &q->nodes[root->right];
+				printf("tree: split on input %d at %.4f; leaves %ld/%ld and %ld/%ld failing\n", root->input,
+				       root->threshold, l->failing, l->runs, rr->failing, rr->runs);
+				CHECK(root->input == 0 && fabs(root->threshold - 0.8) < 0.01, "split on x1 at 0.8: %d at %g",
+				      root->input, root->threshold);
+				CHECK(l->failing == 0 && rr->failing == rr->runs && rr->runs == q->fail, "pure leaves");
+			}
 		}
 	}
 	ssScreen_Free(&r);
 	ssCsv_Free(&t);
 	CHECK(run("grep -q '^r,' scr/failures.csv && grep -q '^value.r\\[m\\],2000,' scr/screening.csv") == 0, "files");
+	CHECK(run("grep -q '^r,2,0,1,1,.*\"a.x1 > 0.8' scr/failure_tree.csv") == 0, "failure_tree.csv");
+	/* the interaction: fail when x1 > 0.5 and x2 < 0.3 */
+	if (run("rm -rf scr2 && mkdir scr2") != 0) return 1;
+	f = fopen("scr2/runs.csv", "w");
+	if (!f) return 1;
+	fprintf(f, "index,status,a.x1,a.x2,a.x3,lower.x[m],value.r[m],req.r,message\n");
+	long failing = 0;
+	for (int i = 0; i < 2000; ++i) {
+		double x1 = uniform(), x2 = uniform(), x3 = uniform();
+		int fails = x1 > 0.5 && x2 < 0.3;
+		failing += fails;
+		fprintf(f, "%d,ok,%.17g,%.17g,%.17g,0,%.17g,%s,\n", i, x1, x2, x3, x1 - x2, fails ? "fail" : "pass");
+	}
+	fclose(f);
+	memset(&t, 0, sizeof t);
+	CHECK(ssCsv_Read("scr2/runs.csv", &t, why, sizeof why) == 0, "table: %s", why);
+	CHECK(ssScreen_Compute(&t, NULL, 0, &r, why, sizeof why) == 0, "compute: %s", why);
+	if (r.requirementCount == 1) {
+		const ssScreenRequirement *q = &r.requirements[0];
+		int found = -1;
+		for (int n = 0; n < q->nodeCount; ++n)
+			if (q->nodes[n].input < 0 && q->nodes[n].failing == failing && q->nodes[n].runs == failing) found = n;
+		CHECK(found >= 0, "one leaf holds exactly the %ld failing runs", failing);
+		if (found >= 0) {
+			char rule[512];
+			printf("the failing leaf: %s\n", ssScreen_NodeRule(&t, &r, q, found, rule, sizeof rule));
+			double x1Above = NAN, x2Below = NAN;
+			for (int n = found; n > 0; n = q->nodes[n].parent) {
+				const ssScreenNode *c = &q->nodes[n], *p = &q->nodes[c->parent];
+				if (p->input == 0 && c->side > 0) x1Above = p->threshold;
+				if (p->input == 1 && c->side < 0) x2Below = p->threshold;
+			}
+			CHECK(fabs(x1Above - 0.5) < 0.02 && fabs(x2Below - 0.3) < 0.02, "rule x1 > %g and x2 <= %g", x1Above,
+			      x2Below);
+		}
+	}
+	ssScreen_Free(&r);
+	ssCsv_Free(&t);
 	snprintf(cmd, sizeof cmd, "\"%s\" screen scr --outcome nope 2>/dev/null", SS_TOOL);
 	CHECK(run(cmd) == 2, "unknown outcome: exit 2");
 	snprintf(cmd, sizeof cmd, "\"%s\" screen no_such_dir 2>/dev/null", SS_TOOL);

@@ -46,7 +46,8 @@ static double distanceAt(double t)
 	return D0 + S0 + S0 * w * T - S0 * M_PI / 2;
 }
 
-static void writeScenario(const char *file, double limit)
+/* kExtra, m2Extra: text after the stiffness's and the upper mass's tolerance */
+static void writeScenarioWith(const char *file, double limit, const char *kExtra, const char *m2Extra)
 {
 	FILE *f = fopen(file, "w");
 	if (!f) return;
@@ -60,7 +61,7 @@ static void writeScenario(const char *file, double limit)
 	        "    inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2}\n"
 	        "    initial: {position: [0, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [0, 0, 0]}\n"
 	        "  - name: upper\n"
-	        "    mass: {nominal: %g kg, tol: 50 kg}\n"
+	        "    mass: {nominal: %g kg, tol: 50 kg%s}\n"
 	        "    inertia: {Ix: 50 kg m^2, Iy: 200 kg m^2, Iz: 200 kg m^2}\n"
 	        "    initial: {position: [3 m, 0, 0], velocity: [0, 0, 0], euler: [0, 0, 0], rate: [0, 0, 0]}\n"
 	        "relative: [lower, upper]\n"
@@ -70,15 +71,26 @@ static void writeScenario(const char *file, double limit)
 	        "    count: 3\n"
 	        "    body_a: lower\n"
 	        "    body_b: upper\n"
-	        "    stiffness: {nominal: %g N/m, tol: 5 %%}\n"
+	        "    stiffness: {nominal: %g N/m, tol: 5 %%%s}\n"
 	        "    stroke: %g m\n"
 	        "    radius: 0 m\n"
 	        "    x_a: 2.5 m\n"
 	        "    x_b: -0.5 m\n"
 	        "requirements:\n"
 	        "  - {name: distance, min_distance: %.17g m, at: 0.4 s}\n",
-	        M1, M2, K, S0, limit);
+	        M1, M2, m2Extra, K, kExtra, S0, limit);
 	fclose(f);
+}
+
+static void writeScenario(const char *file, double limit) { writeScenarioWith(file, limit, "", ""); }
+
+/* the distance at T with the springs' stiffness at tk sd, the masses at t1 and t2 sd (each
+ * in its own adverse direction: k down, masses up) */
+static double distanceAt3(double tk, double t1, double t2)
+{
+	double k = 3 * (K - tk * SD_K), m1 = M1 + t1 * SD_M1, m2 = M2 + t2 * SD_M2;
+	double w = sqrt(k / (m1 * m2 / (m1 + m2)));
+	return D0 + S0 + S0 * w * T - S0 * M_PI / 2;
 }
 
 static int run(const char *cmd)
@@ -162,6 +174,53 @@ int main(void)
 		      rc == 0 ? r.req[0].worstValue : NAN, distanceAt(9));
 		ssWc_Free(&r);
 		ssScenario_Destroy(s);
+	}
+	/* Correlation groups (issue 11): the stiffness (one shared draw for the three springs)
+	 * and the upper mass in one group. With rho +1 and +1 their scores are equal, so the
+	 * uncorrelated corner (k at -3 sd, m2 at +3 sd) is out of reach: along the line
+	 * z_k = z_m2 = s the distance falls with s (d ln w / ds = (SD_K / K - M1 SD_M2 / ((M1 +
+	 * M2) M2)) / 2 < 0 in the k-up, m2-up direction), so the worst case is both at +3 sd, the
+	 * lower mass at +3 sd. With rho +1 and -1 the scores are opposite and the uncorrelated
+	 * corner is the worst case again. Tolerance: as for the uncorrelated corner (1e-9). */
+	struct {
+		const char *m2Extra;
+		double tk, tm2; /* the worst case: parameter offsets in sd, signed as the values */
+	} groups[2] = {{", group: km, rho: 1", 3.0, 3.0}, {", group: km, rho: -1", -3.0, 3.0}};
+	for (int g = 0; g < 2; ++g) {
+		writeScenarioWith("analytic_wc_group.yaml", limit, ", shared: true, group: km, rho: 1", groups[g].m2Extra);
+		ssDiag_Init(&d);
+		ssScenario *sg = ssLoadScenario("analytic_wc_group.yaml", reg, &d);
+		ssDiag_Print(&d, stderr);
+		ssDiag_Free(&d);
+		CHECK(sg != NULL, "grouped scenario %d loads", g);
+		if (!sg) continue;
+		ssWcResult r;
+		ssDiag_Init(&d);
+		int rc = ssWc_Compute(sg, NULL, &r, &d);
+		ssDiag_Print(&d, stderr);
+		ssDiag_Free(&d);
+		CHECK(rc == 0, "grouped compute returns %d", rc);
+		if (rc == 0) {
+			const ssWcRequirement *q = &r.req[0];
+			/* distanceAt3 takes k's offset in its adverse (downward) sense */
+			double want = distanceAt3(-groups[g].tk, 3.0, groups[g].tm2);
+			printf("group %d: worst %.15g (analytic %.15g; uncorrelated corner %.15g)\n", g, q->worstValue, want,
+			       distanceAt(3));
+			CHECK(rel(q->worstValue, want) < 1e-9, "group %d: worst %.15g vs %.15g", g, q->worstValue, want);
+			for (int p = 0; p < r.paramCount; ++p) {
+				char name[256];
+				ssSens_ParamName(sg, &r.params[p], name, sizeof name);
+				double expect = strstr(name, "stiffness") ? groups[g].tk : strstr(name, "upper") ? groups[g].tm2 : 3.0;
+				CHECK(fabs(q->worstT[p] - expect) < 1e-12, "group %d: %s at %g sd, expected %g", g, name,
+				      q->worstT[p], expect);
+			}
+			if (g == 0)
+				CHECK(q->worstValue > distanceAt(3) + 1e-6,
+				      "the correlated worst case is milder than the forbidden corner (%.15g vs %.15g)", q->worstValue,
+				      distanceAt(3));
+		}
+		ssWc_Free(&r);
+		ssScenario_Destroy(sg);
 	}
 	/* the command, and the exact replay through run --case */
 	char cmd[2048];

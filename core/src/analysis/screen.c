@@ -148,6 +148,116 @@ static double median(double *v, long n, Pair *tmp)
 	return n % 2 ? tmp[n / 2].v : 0.5 * (tmp[n / 2 - 1].v + tmp[n / 2].v);
 }
 
+
+/* ---- the classification tree of failing against passing runs ------------------------- */
+
+/* x[i * m + j]: input i of row j; fail[j] 0/1 */
+typedef struct TreeData {
+	int k;
+	long m, minLeaf;
+	const double *x;
+	const int *fail;
+	Pair *tmp;
+	long *scratch;
+} TreeData;
+
+/* twice the Gini impurity of a node of n runs with f failing, times n */
+static double impurity(long n, long f) { return n > 0 ? (double)f * (double)(n - f) / (double)n : 0.0; }
+
+/* Grows node `at` over rows idx[0..n) (their indices into the data). */
+static void grow(const TreeData *d, ssScreenRequirement *q, int at, long *idx, long n)
+{
+	ssScreenNode *node = &q->nodes[at];
+	node->runs = n;
+	node->failing = 0;
+	node->input = node->left = node->right = -1;
+	for (long j = 0; j < n; ++j) node->failing += d->fail[idx[j]];
+	double parent = impurity(n, node->failing);
+	if (node->depth >= SS_SCREEN_TREE_DEPTH || n < 2 * d->minLeaf || parent == 0.0) return;
+	int bestInput = -1;
+	double bestImp = parent * (1.0 - 1e-9), bestThr = NAN; /* a split must lower the impurity */
+	for (int i = 0; i < d->k; ++i) {
+		for (long j = 0; j < n; ++j) d->tmp[j].v = d->x[(size_t)i * d->m + idx[j]], d->tmp[j].i = idx[j];
+		qsort(d->tmp, (size_t)n, sizeof *d->tmp, cmpPair);
+		long fl = 0;
+		for (long j = 0; j + 1 < n; ++j) {
+			fl += d->fail[d->tmp[j].i];
+			long nl = j + 1;
+			if (nl < d->minLeaf || n - nl < d->minLeaf || !(d->tmp[j].v < d->tmp[j + 1].v)) continue;
+			double imp = impurity(nl, fl) + impurity(n - nl, node->failing - fl);
+			if (imp < bestImp) {
+				bestImp = imp;
+				bestInput = i;
+				bestThr = 0.5 * (d->tmp[j].v + d->tmp[j + 1].v);
+			}
+		}
+	}
+	if (bestInput < 0 || q->nodeCount + 2 > (1 << (SS_SCREEN_TREE_DEPTH + 1)) - 1) return;
+	node->input = bestInput;
+	node->threshold = bestThr;
+	/* rows <= threshold first */
+	long nl = 0;
+	for (long j = 0; j < n; ++j)
+		if (d->x[(size_t)bestInput * d->m + idx[j]] <= bestThr) d->scratch[nl++] = idx[j];
+	long nr = nl;
+	for (long j = 0; j < n; ++j)
+		if (!(d->x[(size_t)bestInput * d->m + idx[j]] <= bestThr)) d->scratch[nr++] = idx[j];
+	memcpy(idx, d->scratch, (size_t)n * sizeof *idx);
+	int l = q->nodeCount++, r = q->nodeCount++;
+	node->left = l;
+	node->right = r;
+	q->nodes[l] = (ssScreenNode){at, -1, node->depth + 1, -1, NAN, -1, -1, 0, 0};
+	q->nodes[r] = (ssScreenNode){at, +1, node->depth + 1, -1, NAN, -1, -1, 0, 0};
+	grow(d, q, l, idx, nl);
+	grow(d, q, r, idx + nl, n - nl);
+}
+
+/* The tree of requirement q over the rows with isFail >= 0. */
+static void growTree(const ssCsvTable *t, const ssScreenResult *res, ssScreenRequirement *q, const int *isFail)
+{
+	int k = res->inputCount;
+	long m = 0;
+	for (long r = 0; r < t->rows; ++r) m += isFail[r] >= 0;
+	if (q->fail == 0 || q->pass == 0 || m == 0) return;
+	double *x = xcalloc((size_t)k * m, sizeof *x);
+	int *fail = xcalloc((size_t)m, sizeof *fail);
+	long *idx = xcalloc((size_t)m, sizeof *idx), *scratch = xcalloc((size_t)m, sizeof *scratch);
+	Pair *tmp = xcalloc((size_t)m, sizeof *tmp);
+	for (long r = 0, j = 0; r < t->rows; ++r) {
+		if (isFail[r] < 0) continue;
+		for (int i = 0; i < k; ++i) x[(size_t)i * m + j] = ssCsv_At(t, (int)r, res->inputs[i]);
+		fail[j] = isFail[r];
+		idx[j] = j;
+		++j;
+	}
+	long minLeaf = (long)ceil(SS_SCREEN_TREE_LEAF_FRACTION * (double)m);
+	if (minLeaf < SS_SCREEN_TREE_MIN_LEAF) minLeaf = SS_SCREEN_TREE_MIN_LEAF;
+	TreeData d = {k, m, minLeaf, x, fail, tmp, scratch};
+	q->nodes = xcalloc((size_t)(1 << (SS_SCREEN_TREE_DEPTH + 1)) - 1, sizeof *q->nodes);
+	q->nodes[0] = (ssScreenNode){-1, 0, 0, -1, NAN, -1, -1, 0, 0};
+	q->nodeCount = 1;
+	grow(&d, q, 0, idx, m);
+	free(x), free(fail), free(idx), free(scratch), free(tmp);
+}
+
+const char *ssScreen_NodeRule(const ssCsvTable *t, const ssScreenResult *res, const ssScreenRequirement *r, int n,
+                              char *buf, size_t size)
+{
+	int path[SS_SCREEN_TREE_DEPTH + 1], depth = 0;
+	for (int at = n; at > 0 && depth <= SS_SCREEN_TREE_DEPTH; at = r->nodes[at].parent) path[depth++] = at;
+	size_t used = 0;
+	buf[0] = '\0';
+	if (depth == 0) snprintf(buf, size, "all runs");
+	for (int i = depth - 1; i >= 0; --i) {
+		const ssScreenNode *c = &r->nodes[path[i]], *p = &r->nodes[c->parent];
+		int w = snprintf(buf + used, used < size ? size - used : 0, "%s%s %s %.6g", i == depth - 1 ? "" : " and ",
+		                 t->names[res->inputs[p->input]], c->side < 0 ? "<=" : ">", p->threshold);
+		if (w > 0) used += (size_t)w;
+		if (used >= size) break;
+	}
+	return buf;
+}
+
 int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCount, ssScreenResult *res,
                      char *why, size_t whySize)
 {
@@ -280,6 +390,7 @@ int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCoun
 			q->failMedian[i] = median(fv, nf, tmp);
 			q->passMedian[i] = median(pv, np, tmp);
 		}
+		growTree(t, res, q, isFail);
 		free(isFail);
 	}
 	free(fv), free(pv), free(x), free(rk), free(tmp), free(ok), free(ocols);
@@ -335,6 +446,31 @@ int ssScreen_Write(const ssCsvTable *t, const ssScreenResult *res, const char *d
 		ssAtomic_Abort(&af);
 		return -1;
 	}
+	if (ssAtomic_Commit(&af) != 0) return -1;
+	path = ssPathJoin(dir, "failure_tree.csv");
+	fp = path ? ssAtomic_Open(&af, path) : NULL;
+	free(path);
+	if (!fp) return -1;
+	fprintf(fp, "requirement,node,parent,depth,leaf,runs,failing,failure_fraction,split_parameter,split_threshold,"
+	            "rule\n");
+	for (int q = 0; q < res->requirementCount; ++q) {
+		const ssScreenRequirement *r = &res->requirements[q];
+		for (int n = 0; n < r->nodeCount; ++n) {
+			const ssScreenNode *c = &r->nodes[n];
+			char rule[1024];
+			ssScreen_NodeRule(t, res, r, n, rule, sizeof rule);
+			fprintf(fp, "%s,%d,%d,%d,%d,%ld,%ld,", t->names[r->column] + 4, n, c->parent, c->depth, c->input < 0,
+			        c->runs, c->failing);
+			num(fp, c->runs ? (double)c->failing / (double)c->runs : NAN);
+			fprintf(fp, ",%s,", c->input >= 0 ? t->names[res->inputs[c->input]] : "");
+			if (c->input >= 0) fprintf(fp, "%.17g", c->threshold);
+			fprintf(fp, ",\"%s\"\n", rule);
+		}
+	}
+	if (ferror(fp)) {
+		ssAtomic_Abort(&af);
+		return -1;
+	}
 	return ssAtomic_Commit(&af);
 }
 
@@ -386,6 +522,31 @@ void ssScreen_Print(const ssCsvTable *t, const ssScreenResult *res, FILE *out)
 		for (int i = 0; i < shown; ++i)
 			fprintf(out, "  %-44s %7.3f %8.2f %10.2g %14.6g %14.6g\n", t->names[res->inputs[ord[i]]], r->auc[ord[i]],
 			        r->z[ord[i]], r->p[ord[i]], r->failMedian[ord[i]], r->passMedian[ord[i]]);
+		if (r->nodeCount > 1) {
+			/* the leaves, most failing first: the input ranges that lead to failures */
+			fprintf(out, "  where the failures are (classification tree, depth <= %d; failure_tree.csv):\n",
+			        SS_SCREEN_TREE_DEPTH);
+			int leaves[1 << SS_SCREEN_TREE_DEPTH], nl = 0;
+			for (int n = 0; n < r->nodeCount && nl < (1 << SS_SCREEN_TREE_DEPTH); ++n)
+				if (r->nodes[n].input < 0) leaves[nl++] = n;
+			for (int i = 1; i < nl; ++i) { /* by failure fraction, descending */
+				int v = leaves[i], j = i;
+				double fv = (double)r->nodes[v].failing / (double)r->nodes[v].runs;
+				while (j > 0 && (double)r->nodes[leaves[j - 1]].failing / (double)r->nodes[leaves[j - 1]].runs < fv) {
+					leaves[j] = leaves[j - 1];
+					--j;
+				}
+				leaves[j] = v;
+			}
+			for (int i = 0; i < nl; ++i) {
+				const ssScreenNode *c = &r->nodes[leaves[i]];
+				char rule[1024];
+				fprintf(out, "    %6.1f%% fail (%ld of %ld runs): %s\n", 100.0 * (double)c->failing / (double)c->runs,
+				        c->failing, c->runs, ssScreen_NodeRule(t, res, r, leaves[i], rule, sizeof rule));
+			}
+		} else if (r->nodeCount == 1) {
+			fprintf(out, "  classification tree: no split separates failing from passing runs\n");
+		}
 	}
 	free(ord), free(d);
 }
@@ -399,7 +560,7 @@ void ssScreen_Free(ssScreenResult *res)
 	}
 	for (int q = 0; q < res->requirementCount; ++q) {
 		ssScreenRequirement *r = &res->requirements[q];
-		free(r->auc), free(r->z), free(r->p), free(r->failMedian), free(r->passMedian);
+		free(r->auc), free(r->z), free(r->p), free(r->failMedian), free(r->passMedian), free(r->nodes);
 	}
 	free(res->outcomes);
 	free(res->requirements);

@@ -8,6 +8,7 @@
 #include "analysis/anaout.h"
 #include "analysis/casefile.h"
 #include "mc/mc.h"
+#include "mc/stdnormal.h"
 #include "util/fsutil.h"
 
 static void *xcalloc(size_t n, size_t size)
@@ -91,9 +92,40 @@ typedef struct Batch {
 	double *values, *outcomes, *reqValues;
 	int *failed;
 	long cap;
+	/* the search space (see toT): per parameter its variable x's range; the map of rare */
+	const ssStdNormalMap *map;
+	double *xLo, *xHi;
+	double *u, *t;       /* scratch: dim and paramCount */
+	double *xCorner, *xWorst; /* per requirement, paramCount each */
+	char *active;        /* per requirement and parameter: searched (1) or frozen at its corner */
 } Batch;
 
-static void batchRun(Batch *b, const double *t, long count)
+/* The parameters' standard-deviation offsets t of a point x of the search space. An
+ * uncorrelated parameter's variable is its own t. A parameter in a correlation group takes
+ * the variable of the standard normal map of `rare` (mc/stdnormal.h: the group's Cholesky
+ * factor of the scores' correlation rho_i rho_j), and its t is its correlated score, so the
+ * box |x| <= K is K sigma in independent variables and a combination the correlation
+ * forbids (two members with rho of the same sign at opposite ends) is out of reach; the
+ * score is then held in the parameter's own range (uniform support, bounds). */
+static void toT(const Batch *b, const double *x, double *t)
+{
+	const ssWcResult *res = b->res;
+	for (int v = 0; v < b->map->dim; ++v) b->u[v] = 0.0;
+	for (int p = 0; p < res->paramCount; ++p) {
+		int v = b->map->variableOf[res->params[p].first];
+		if (v >= 0) b->u[v] = x[p];
+	}
+	for (int p = 0; p < res->paramCount; ++p) {
+		int k = res->params[p].first;
+		double tp = b->map->groupOf[k] >= 0 ? ssStdNormal_Score(b->map, b->u, k) : x[p];
+		if (tp < res->tLo[p]) tp = res->tLo[p];
+		if (tp > res->tHi[p]) tp = res->tHi[p];
+		t[p] = tp;
+	}
+}
+
+/* Runs count points x[count][P] of the search space. */
+static void batchRun(Batch *b, const double *x, long count)
 {
 	ssScenario *s = b->s;
 	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
@@ -105,8 +137,10 @@ static void batchRun(Batch *b, const double *t, long count)
 		b->reqValues = xcalloc((size_t)count * nr, sizeof(double));
 		b->failed = xcalloc((size_t)count, sizeof(int));
 	}
-	for (long i = 0; i < count; ++i)
-		fillValues(s, b->res, t + (size_t)i * b->res->paramCount, b->values + (size_t)i * nd);
+	for (long i = 0; i < count; ++i) {
+		toT(b, x + (size_t)i * b->res->paramCount, b->t);
+		fillValues(s, b->res, b->t, b->values + (size_t)i * nd);
+	}
 	char msg[256];
 	long failed = ssAna_RunPoints(s, count, b->values, b->outcomes, b->reqValues, b->failed, msg, sizeof msg, ssAna_Jobs());
 	b->res->runs += count;
@@ -122,16 +156,22 @@ static double marginOf(const Batch *b, long i, int r, double *value)
 	return b->failed[i] ? NAN : ssRequirement_Margin(&s->requirements[r], v);
 }
 
-/* The pattern search from the corner: poll every parameter one step either way (within its
- * range), move to the best improving poll, or to the combination of every improving
- * parameter's move when that is better still; no improvement halves the step. */
-static void localSearch(Batch *b, int r, const ssWcOptions *opt, long budget)
+/* The pattern search from the corner: poll every active parameter one step either way
+ * (within its range), move to the best improving poll, or to the combination of every
+ * improving parameter's move when that is better still; no improvement halves the step.
+ * When the step has shrunk below opt->minStep, the inactive parameters are polled once at
+ * the first step (their effect was judged alone at the nominal point; at the worst point
+ * found it can be larger): those that improve become active and the search goes on from
+ * the first step; it ends when none does. Budget: opt->maxRuns, else
+ * SS_WC_RUNS_PER_ACTIVE runs per active parameter (growing with them). */
+static void localSearch(Batch *b, int r, const ssWcOptions *opt)
 {
 	ssWcResult *res = b->res;
 	ssWcRequirement *q = &res->req[r];
 	int np = res->paramCount;
-	double *x = q->worstT;
-	memcpy(x, q->cornerT, (size_t)np * sizeof *x);
+	double *x = b->xWorst + (size_t)r * np;
+	char *active = b->active + (size_t)r * np;
+	memcpy(x, b->xCorner + (size_t)r * np, (size_t)np * sizeof *x);
 	double fx = key(q->cornerMargin);
 	q->worstMargin = q->cornerMargin;
 	q->worstValue = q->cornerValue;
@@ -139,15 +179,24 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt, long budget)
 	int *pollParam = xcalloc((size_t)(2 * np + 1), sizeof *pollParam);
 	int *bestPoll = xcalloc((size_t)np, sizeof *bestPoll);
 	double frac = 0.25;
-	while (frac >= opt->minStep && isfinite(fx)) {
+	int checking = 0; /* polling the inactive parameters */
+	while (isfinite(fx)) {
+		if (frac < opt->minStep) {
+			int inactive = 0;
+			for (int p = 0; p < np; ++p) inactive += !active[p] && b->xHi[p] > b->xLo[p];
+			if (!inactive) break;
+			checking = 1;
+			frac = 0.25;
+		}
+		long budget = opt->maxRuns > 0 ? opt->maxRuns : SS_WC_RUNS_PER_ACTIVE * (long)q->activeParams;
 		long n = 0;
 		for (int p = 0; p < np; ++p) {
-			double range = res->tHi[p] - res->tLo[p];
-			if (!(range > 0)) continue;
+			double range = b->xHi[p] - b->xLo[p];
+			if (!(range > 0) || (checking ? active[p] : !active[p])) continue;
 			for (int dir = -1; dir <= 1; dir += 2) {
 				double t = x[p] + dir * frac * range;
-				if (t < res->tLo[p]) t = res->tLo[p];
-				if (t > res->tHi[p]) t = res->tHi[p];
+				if (t < b->xLo[p]) t = b->xLo[p];
+				if (t > b->xHi[p]) t = b->xHi[p];
 				if (t == x[p]) continue;
 				memcpy(polls + (size_t)n * np, x, (size_t)np * sizeof *x);
 				polls[(size_t)n * np + p] = t;
@@ -174,8 +223,17 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt, long budget)
 		}
 		if (best < 0) {
 			free(pollKey);
+			if (checking) break; /* no inactive parameter matters here either */
 			frac *= 0.5;
 			continue;
+		}
+		if (checking) {
+			for (int p = 0; p < np; ++p)
+				if (bestPoll[p] >= 0 && !active[p]) {
+					active[p] = 1;
+					++q->activeParams;
+				}
+			checking = 0;
 		}
 		double bestValue;
 		double bestMargin = marginOf(b, best, r, &bestValue);
@@ -206,6 +264,7 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt, long budget)
 		++q->improvements;
 	}
 	free(polls), free(pollParam), free(bestPoll);
+	toT(b, x, q->worstT);
 }
 
 /* The sigma level where the margin crosses zero along the worst direction: margin(0) >= 0
@@ -216,10 +275,11 @@ static void bisectFailure(Batch *b, int r)
 	ssWcRequirement *q = &res->req[r];
 	int np = res->paramCount;
 	double *t = xcalloc((size_t)np, sizeof *t);
+	const double *xWorst = b->xWorst + (size_t)r * np;
 	double lo = 0.0, hi = 1.0;
 	for (int it = 0; it < 14; ++it) {
 		double mid = 0.5 * (lo + hi);
-		for (int p = 0; p < np; ++p) t[p] = mid * q->worstT[p];
+		for (int p = 0; p < np; ++p) t[p] = mid * xWorst[p];
 		batchRun(b, t, 1);
 		q->searchRuns += 1;
 		double m = marginOf(b, 0, r, NULL);
@@ -256,6 +316,8 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 		           "no dispersed parameter: nothing to combine into a worst case");
 		return -1;
 	}
+	ssStdNormalMap map;
+	if (ssStdNormal_Build(s, &map, diag) != 0) return -1;
 	res->tLo = xcalloc((size_t)np, sizeof(double));
 	res->tHi = xcalloc((size_t)np, sizeof(double));
 	for (int p = 0; p < np; ++p) paramRange(s, &res->params[p], opt->sigma, &res->tLo[p], &res->tHi[p]);
@@ -267,39 +329,76 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 		res->req[r].worstValues = xcalloc((size_t)s->dispersionCount, sizeof(double));
 		res->req[r].failSigma = NAN;
 	}
-	Batch b = {s, res, NULL, NULL, NULL, NULL, 0};
+	Batch b = {s, res, NULL, NULL, NULL, NULL, 0, &map, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
+	b.xLo = xcalloc((size_t)np, sizeof(double));
+	b.xHi = xcalloc((size_t)np, sizeof(double));
+	b.u = xcalloc((size_t)map.dim, sizeof(double));
+	b.t = xcalloc((size_t)np, sizeof(double));
+	b.xCorner = xcalloc((size_t)nr * np, sizeof(double));
+	b.xWorst = xcalloc((size_t)nr * np, sizeof(double));
+	b.active = xcalloc((size_t)nr * np, 1);
+	for (int p = 0; p < np; ++p) {
+		int k = res->params[p].first;
+		if (map.groupOf[k] < 0) { /* its own t */
+			b.xLo[p] = res->tLo[p];
+			b.xHi[p] = res->tHi[p];
+		} else if (map.variableOf[k] >= 0) { /* its group variable: +-K in that normal */
+			const ssDispersion *d = &s->dispersions[k];
+			double lim = opt->sigma > 0 ? opt->sigma : d->tol / ssSens_Sd(d);
+			b.xLo[p] = -lim;
+			b.xHi[p] = lim;
+		} /* else determined by the group's other members: no variable, range 0 */
+	}
 	double *t = xcalloc((size_t)(2 * np + nr + 1) * np, sizeof *t);
 	/* the nominal point */
 	batchRun(&b, t, 1);
 	if (b.failed[0]) {
 		free(t), free(b.values), free(b.outcomes), free(b.reqValues), free(b.failed);
+		free(b.xLo), free(b.xHi), free(b.u), free(b.t), free(b.xCorner), free(b.xWorst), free(b.active);
+		ssStdNormal_Free(&map);
 		return 1;
 	}
 	for (int r = 0; r < nr; ++r) res->req[r].nominalMargin = marginOf(&b, 0, r, &res->req[r].nominalValue);
-	/* each parameter alone at both ends of its range */
+	/* each variable alone at both ends of its range */
 	for (int p = 0; p < np; ++p) {
-		t[(size_t)(2 * p) * np + p] = res->tLo[p];
-		t[(size_t)(2 * p + 1) * np + p] = res->tHi[p];
+		t[(size_t)(2 * p) * np + p] = b.xLo[p];
+		t[(size_t)(2 * p + 1) * np + p] = b.xHi[p];
 	}
 	batchRun(&b, t, 2L * np);
 	for (int r = 0; r < nr; ++r) {
 		ssWcRequirement *q = &res->req[r];
-		double k0 = key(q->nominalMargin);
+		double k0 = key(q->nominalMargin), largest = 0.0;
+		double *xc = b.xCorner + (size_t)r * np;
+		char *active = b.active + (size_t)r * np;
 		for (int p = 0; p < np; ++p) {
 			double kLo = key(marginOf(&b, 2 * p, r, NULL)), kHi = key(marginOf(&b, 2 * p + 1, r, NULL));
 			/* the adverse end; the nominal when both ends are better (the margin is least
 			 * inside the range) or the parameter changes nothing */
-			q->cornerT[p] = kLo < kHi && kLo < k0 ? res->tLo[p] : kHi <= kLo && kHi < k0 ? res->tHi[p] : 0.0;
+			xc[p] = kLo < kHi && kLo < k0 ? b.xLo[p] : kHi <= kLo && kHi < k0 ? b.xHi[p] : 0.0;
+			double effect = fmax(fabs(kLo - k0), fabs(kHi - k0)); /* inf or NaN: not applicable */
+			largest = isfinite(effect) ? fmax(largest, effect) : largest;
+		}
+		/* the search moves only the variables that matter to this requirement: an effect
+		 * alone of at least SS_WC_ACTIVE_FRACTION of the largest one (or one that makes the
+		 * requirement not applicable); the others stay at their corner end */
+		for (int p = 0; p < np; ++p) {
+			double kLo = key(marginOf(&b, 2 * p, r, NULL)), kHi = key(marginOf(&b, 2 * p + 1, r, NULL));
+			double effect = fmax(fabs(kLo - k0), fabs(kHi - k0));
+			active[p] = !isfinite(effect) || effect >= SS_WC_ACTIVE_FRACTION * largest;
+			if (!(b.xHi[p] > b.xLo[p])) active[p] = 0;
+			q->activeParams += active[p];
 		}
 	}
 	/* the corners */
-	for (int r = 0; r < nr; ++r) memcpy(t + (size_t)r * np, res->req[r].cornerT, (size_t)np * sizeof *t);
+	for (int r = 0; r < nr; ++r) {
+		memcpy(t + (size_t)r * np, b.xCorner + (size_t)r * np, (size_t)np * sizeof *t);
+		toT(&b, b.xCorner + (size_t)r * np, res->req[r].cornerT);
+	}
 	batchRun(&b, t, nr);
 	for (int r = 0; r < nr; ++r) res->req[r].cornerMargin = marginOf(&b, r, r, &res->req[r].cornerValue);
-	long budget = opt->maxRuns > 0 ? opt->maxRuns : 20L * np;
 	for (int r = 0; r < nr; ++r) {
 		ssWcRequirement *q = &res->req[r];
-		localSearch(&b, r, opt, budget);
+		localSearch(&b, r, opt);
 		if (!isnan(q->nominalMargin) && q->nominalMargin < 0) {
 			q->verdict = SS_WC_FAILS_NOMINAL;
 			q->failSigma = 0.0;
@@ -313,6 +412,8 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 		}
 		fillValues(s, res, q->worstT, q->worstValues);
 	}
+	free(b.xLo), free(b.xHi), free(b.u), free(b.t), free(b.xCorner), free(b.xWorst), free(b.active);
+	ssStdNormal_Free(&map);
 	free(t), free(b.values), free(b.outcomes), free(b.reqValues), free(b.failed);
 	return 0;
 }
@@ -358,7 +459,7 @@ int ssWc_Write(const ssScenario *s, const ssWcResult *res, const char *dir)
 	free(path);
 	if (!fp) return -1;
 	fprintf(fp, "requirement,unit,limit,nominal_value,nominal_margin,corner_value,corner_margin,"
-	            "worst_value,worst_margin,search_moved,verdict,fail_sigma,search_runs,case_file\n");
+	            "worst_value,worst_margin,search_moved,verdict,fail_sigma,search_runs,active_params,case_file\n");
 	for (int r = 0; r < res->requirementCount; ++r) {
 		const ssRequirement *q = &s->requirements[r];
 		const ssWcRequirement *w = &res->req[r];
@@ -375,7 +476,7 @@ int ssWc_Write(const ssScenario *s, const ssWcResult *res, const char *dir)
 		fputc(',', fp), num(fp, w->worstMargin - w->cornerMargin);
 		fprintf(fp, ",%s,", ssWc_VerdictName(w->verdict));
 		num(fp, w->failSigma);
-		fprintf(fp, ",%ld,worstcase_%s.yaml\n", w->searchRuns, stem);
+		fprintf(fp, ",%ld,%d,worstcase_%s.yaml\n", w->searchRuns, w->activeParams, stem);
 	}
 	if (ferror(fp)) {
 		ssAtomic_Abort(&af);
@@ -449,9 +550,10 @@ void ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FIL
 		fprintf(out, "  %-34s %14s %14s\n", "", "value", "margin");
 		fprintf(out, "  %-34s %14.6g %14.6g %s\n", "nominal", w->nominalValue / us, w->nominalMargin / us, u);
 		fprintf(out, "  %-34s %14.6g %14.6g %s\n", "sign-stacked corner", w->cornerValue / us, w->cornerMargin / us, u);
-		fprintf(out, "  %-34s %14.6g %14.6g %s  (local search: %d moves, %ld runs; %+.4g %s beyond the corner)\n",
-		        "worst case found", w->worstValue / us, w->worstMargin / us, u, w->improvements, w->searchRuns,
-		        (w->worstMargin - w->cornerMargin) / us, u);
+		fprintf(out, "  %-34s %14.6g %14.6g %s  (local search over %d of %d parameters: %d moves, %ld runs; "
+		             "%+.4g %s beyond the corner)\n",
+		        "worst case found", w->worstValue / us, w->worstMargin / us, u, w->activeParams, res->paramCount,
+		        w->improvements, w->searchRuns, (w->worstMargin - w->cornerMargin) / us, u);
 		if (w->verdict == SS_WC_FAILS_WORST)
 			fprintf(out, "  holds at the nominal point, fails at the worst case: starts to fail at %.3g sigma "
 			             "(the largest parameter excursion at the first failing point along the worst "

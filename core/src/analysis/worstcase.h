@@ -17,9 +17,16 @@
 #include "scenario/scenario.h"
 #include "util/diag.h"
 
+/** Local-search runs per active parameter of a requirement (the default budget). */
+#define SS_WC_RUNS_PER_ACTIVE 20L
+/** A parameter whose effect alone on a requirement's margin (either end against the
+ *  nominal) is below this fraction of the largest one stays at its corner end. */
+#define SS_WC_ACTIVE_FRACTION 1e-3
+
 typedef struct ssWcOptions {
 	double sigma;      /**< K; <= 0: each parameter's own tolerance (its sigma level) */
-	long maxRuns;      /**< local-search runs per requirement; <= 0: 20 per parameter */
+	long maxRuns;      /**< local-search runs per requirement; <= 0: SS_WC_RUNS_PER_ACTIVE per
+	                        active parameter */
 	double minStep;    /**< smallest search step as a fraction of a parameter's range (1/64) */
 } ssWcOptions;
 
@@ -45,6 +52,7 @@ typedef struct ssWcRequirement {
 	                           NaN otherwise */
 	long searchRuns;      /**< runs of the local search and the bisection */
 	int improvements;     /**< accepted moves of the local search */
+	int activeParams;     /**< parameters the search moves (the rest stay at their corner) */
 	long failedRuns;      /**< of its runs */
 } ssWcRequirement;
 
