@@ -14,6 +14,7 @@
 
 #include "analysis/anaout.h"
 #include "analysis/sensitivity.h"
+#include "mc/mc.h"
 #include "plugin/registry.h"
 #include "sstest.h"
 
@@ -59,6 +60,27 @@ int main(void)
 	}
 	printf("ok   each of the budget's %ld allocations before its first run failed in turn: %ld times -2\n", own,
 	       refused);
+	/* ssAna_RunPoints without memory for the outcomes: every point failed, with the reason
+	 * (it aborted) */
+	{
+		int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
+		double *values = calloc((size_t)nd * 3 + 1, sizeof *values);
+		double *outcomes = calloc((size_t)no * 3 + 1, sizeof *outcomes);
+		double *reqs = calloc((size_t)nr * 3 + 1, sizeof *reqs);
+		int failed[3] = {0, 0, 0};
+		char message[128];
+		if (values && outcomes && reqs) {
+			for (int i = 0; i < 3; ++i)
+				for (int k = 0; k < nd; ++k) values[(size_t)i * nd + k] = s->dispersions[k].nominal;
+			calls = 0;
+			failAt = 0;
+			long bad = ssAna_RunPoints(s, 3, values, outcomes, reqs, failed, message, sizeof message, 1);
+			failAt = -1;
+			SST_CHECK(bad == 3 && failed[0] && failed[2] && strstr(message, "out of memory"),
+			          "RunPoints out of memory: %ld failed, '%s'", bad, message);
+		}
+		free(values), free(outcomes), free(reqs);
+	}
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 	printf("%s\n", sst_failures ? "FAILED" : "all ok");

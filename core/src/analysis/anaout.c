@@ -28,7 +28,15 @@ long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *ou
 	int distributed = jobs != 1 || ssMc_DistributedRanks() > 1;
 	long chunk = distributed ? CHUNK : 1;
 	ssRunOutcome *runs = calloc((size_t)chunk, sizeof *runs);
-	if (!runs) abort(); /* out of memory: nothing sane to do */
+	if (!runs) { /* out of memory: every point counts as a failed run, with the reason */
+		for (long i = 0; i < count; ++i) {
+			if (failed) failed[i] = 1;
+			for (int k = 0; k < no; ++k) outcomes[(size_t)i * no + k] = NAN;
+			for (int r = 0; requirementValues && r < nr; ++r) requirementValues[(size_t)i * nr + r] = NAN;
+		}
+		if (message && messageSize) snprintf(message, messageSize, "out of memory for the runs' outcomes");
+		return count;
+	}
 	ssMcPointsOptions opt;
 	ssMc_DefaultPointsOptions(&opt);
 	opt.jobs = jobs;
@@ -117,7 +125,7 @@ void ssAna_FigureAdd(ssFigureList *figs, const char *name, const char *title)
 	if (figs->count == figs->capacity) {
 		int cap = figs->capacity ? 2 * figs->capacity : 8;
 		ssFigure *n = realloc(figs->items, (size_t)cap * sizeof *n);
-		if (!n) abort(); /* out of memory */
+		if (!n) return; /* out of memory: the figure is left out of the list (not rendered) */
 		figs->items = n;
 		figs->capacity = cap;
 	}

@@ -84,7 +84,11 @@ int ssCase_Read(const char *path, const ssScenario *s, double *values, ssDiag *d
 		           "this one %.12s...): its values may no longer be its worst case",
 		           hash->text, s->hash);
 	char *seen = calloc((size_t)s->dispersionCount + 1, 1);
-	if (!seen) abort(); /* out of memory */
+	if (!seen) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory reading the case file");
+		ssYaml_Free(&doc);
+		return -1;
+	}
 	for (int i = 0; i < vals->count; ++i) {
 		ssYNode *key = ssYaml_Deref(vals->items[2 * i]);
 		ssYNode *val = ssYaml_Deref(vals->items[2 * i + 1]);
