@@ -57,6 +57,8 @@ typedef struct ssGeometryStats {
 	long tubeGeneral; /**< the GJK meridian search */
 	long tubeDepth;   /**< overlapping: escape depth (each costs many apart tests) */
 	long rimEvals;    /**< rim circle term values (closed form or point GJK) */
+	long searchCapped;/**< 1-D searches stopped at their budget: the value kept is a bound
+	                       on the safe side (clearance low), not the exact one */
 } ssGeometryStats;
 void ssGeometry_Stats(const ssGeometry *g, ssGeometryStats *out);
 

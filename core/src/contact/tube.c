@@ -168,6 +168,19 @@ static double sorPointDist(const ssCvx *S, const double x[3], double esc[3])
 	return inside ? -d : d;
 }
 
+/* cos and sin of a small angle |d| <= 0.5 rad by their Taylor series to d^14 and d^13: the
+ * first omitted terms are below 3e-17 there (d^16/16!, d^15/15!), as exact as libm's but
+ * without its call. The hot searches (rimMaxRho, circMin) reach every new angle by rotating
+ * a known point by such a step (angle addition), never by a sin/cos of the angle itself. */
+static inline void smallCosSin(double d, double *c, double *s)
+{
+	const double x = d * d;
+	*c = 1 + x * (-1.0 / 2 + x * (1.0 / 24 + x * (-1.0 / 720 + x * (1.0 / 40320 + x * (-1.0 / 3628800 +
+	         x * (1.0 / 479001600 + x * (-1.0 / 87178291200.0)))))));
+	*s = d * (1 + x * (-1.0 / 6 + x * (1.0 / 120 + x * (-1.0 / 5040 + x * (1.0 / 362880 +
+	         x * (-1.0 / 39916800 + x * (1.0 / 6227020800.0)))))));
+}
+
 /* A rim circle of the tube: end sg (+-1), radius rr; its point at angle theta. For a solid
  * of revolution S the circle is also kept in S's own frame (the closed-form distance needs
  * only its axial coordinate u and radius r there). */
@@ -227,7 +240,7 @@ static void circPoint(const Circ *q, double th, double x[3])
  * the unit gradient of the distance (meridian nu, nr for a solid of revolution, 3-D n
  * otherwise) at the point. */
 typedef struct CircPt {
-	double th, f, df;
+	double th, ct, st, f, df; /* angle, its cos and sin, value, derivative */
 	double r2;     /* sor: the point's squared radius about S's axis */
 	double nu, nr; /* sor: meridian gradient */
 	double G3;     /* |second derivative of n . C(th)| bound (any S) */
@@ -237,6 +250,8 @@ static void circEval(const Circ *q, double th, double ct, double st, CircPt *o)
 {
 	q->c->st->rimEvals++;
 	o->th = th;
+	o->ct = ct;
+	o->st = st;
 	o->df = 0;
 	o->G3 = HUGE_VAL;
 	if (q->sor) {
@@ -416,9 +431,11 @@ static double circMin(Circ *q, double bound, double *thOut)
 			t = -a.df / (b.df - a.df);
 			t = t < 0.05 ? 0.05 : (t > 0.95 ? 0.95 : t);
 		}
-		double th = a.th + t * w;
+		/* the new angle's cos and sin by angle addition from a (t w <= 2 pi / 24) */
+		double th = a.th + t * w, cd, sd;
+		smallCosSin(t * w, &cd, &sd);
 		CircPt m;
-		circEval(q, th, cos(th), sin(th), &m);
+		circEval(q, th, a.ct * cd - a.st * sd, a.st * cd + a.ct * sd, &m);
 		++evals;
 		if (!(m.f > 0)) {
 			*thOut = th;
@@ -457,28 +474,89 @@ static void sorRimOf(const ssCvx *S, const Tube *T, int front, SorRim *m)
 	m->r = sorRadius(S, front);
 }
 
-static double rimRho2(const SorRim *m, double t, double *z)
+/* rho^2 on a rim circle of S: y(t) = P + E1 cos t + E2 sin t (the tube frame's y, z), with
+ * its first two derivatives (exact forms; no trig: the point's cos and sin are given). */
+typedef struct RhoPt {
+	double t, c, s, f, d1, d2;
+} RhoPt;
+typedef struct RhoPoly {
+	double P[2], E1[2], E2[2];
+	double M2, M3; /* |f''| <= M2, |f'''| <= M3 */
+} RhoPoly;
+
+static void rhoEval(const RhoPoly *p, double t, double c, double s, RhoPt *o)
 {
-	double ct = cos(t), st = sin(t), x[3];
-	for (int k = 0; k < 3; ++k)
-		x[k] = m->c[k] + m->r * (ct * m->e1[k] + st * m->e2[k]);
-	if (z)
-		*z = x[0];
-	return x[1] * x[1] + x[2] * x[2];
+	double y[2], yp[2];
+	for (int k = 0; k < 2; ++k) {
+		y[k] = p->P[k] + p->E1[k] * c + p->E2[k] * s;
+		yp[k] = p->E2[k] * c - p->E1[k] * s;
+	}
+	o->t = t, o->c = c, o->s = s;
+	o->f = y[0] * y[0] + y[1] * y[1];
+	o->d1 = 2 * (y[0] * yp[0] + y[1] * yp[1]);
+	/* y'' = -(E1 cos + E2 sin) = P - y */
+	o->d2 = 2 * (yp[0] * yp[0] + yp[1] * yp[1] + y[0] * (p->P[0] - y[0]) + y[1] * (p->P[1] - y[1]));
+}
+
+/* max over x in [0, w] of f + g x + h x^2 / 2 + m x^3 / 6 (m >= 0): at an end or at the
+ * smaller root of the derivative (the cubic's local maximum) */
+static double cubicMax(double f, double g, double h, double m, double w)
+{
+#define CUB(x) (f + (x) * (g + (x) * (0.5 * h + (x) * m / 6)))
+	double best = maxD(f, CUB(w)), x = -1;
+	if (m > 0) {
+		double disc = h * h - 2 * m * g;
+		if (disc >= 0)
+			x = (-h - sqrt(disc)) / m;
+	} else if (h < 0) {
+		x = -g / h;
+	}
+	if (x > 0 && x < w)
+		best = maxD(best, CUB(x));
+#undef CUB
+	return best;
+}
+
+/* An upper bound of rho^2 over [a, b]: f'' and f''' are bounded by M2, M3 (from the
+ * coefficients of the degree-2 trigonometric polynomial), so f lies below max(f_a, f_b) +
+ * M2 w^2 / 8 and below each end's Taylor cubic f_e + f'_e x + f''_e x^2 / 2 + M3 |x|^3 / 6.
+ * The cubic is what settles an interval next to a maximum (there f'' < 0). */
+static double rhoUpper(const RhoPoly *p, const RhoPt *a, const RhoPt *b)
+{
+	const double w = b->t - a->t;
+	double ub = maxD(a->f, b->f) + p->M2 * w * w / 8;
+	ub = minD(ub, cubicMax(a->f, a->d1, a->d2, p->M3, w));
+	ub = minD(ub, cubicMax(b->f, -b->d1, b->d2, p->M3, w));
+	return ub;
 }
 
 /* Largest distance from the tube axis of the points of S's rim circle m with |z| <= zlim.
- * rho^2(t) is a trigonometric polynomial of degree 2, |d2/dt2| <= M (from its coefficients):
- * on a sample interval of width w no value exceeds the larger end value by more than
- * M w^2 / 8, so every interval that could hold a larger value than the best found is
- * searched (golden section to 1e-10 rad). The arcs with |z| <= zlim are found in closed
- * form. Returns -1 when no point qualifies; *at: the maximising point (tube frame). */
-static double rimMaxRho(const SorRim *m, double zlim, double at[3])
+ * rho^2(t) is a trigonometric polynomial of degree 2 (at most two local maxima): found by
+ * branch and bound on each arc inside the slab (the arcs' ends in closed form). Samples at
+ * most 2 pi / 16 apart (reached by angle-addition steps), then every interval whose upper
+ * bound (rhoUpper) exceeds the best value by more than 2e-13 rho (i.e. 1e-13 m in rho) is
+ * split: at the Newton step of f' from the end with the smaller |f'| when f' changes sign
+ * from + to - in it (quadratic convergence on the maximum), else in the middle. Every new
+ * angle is a rotation of the interval's start by the step (smallCosSin): no sin/cos per
+ * value. The result is within 1e-13 m of the largest rho. Should the search stop at its
+ * budget (not seen: 3-10 values per arc), the remaining intervals' bound is returned
+ * instead (an upper bound: the clearance ri - rho errs low) and counted in c->st.
+ * Returns -1 when no point qualifies; *at: the maximising point (tube frame). */
+static double rimMaxRho(Ctx *c, const SorRim *m, double zlim, double at[3])
 {
-	double P[2] = {m->c[1], m->c[2]}, E1[2] = {m->r * m->e1[1], m->r * m->e1[2]}, E2[2] = {m->r * m->e2[1], m->r * m->e2[2]};
-	double a1 = 2 * (P[0] * E1[0] + P[1] * E1[1]), b1 = 2 * (P[0] * E2[0] + P[1] * E2[1]);
-	double a2 = 0.5 * (E1[0] * E1[0] + E1[1] * E1[1] - E2[0] * E2[0] - E2[1] * E2[1]), b2 = E1[0] * E2[0] + E1[1] * E2[1];
-	const double M = fabs(a1) + fabs(b1) + 4 * (fabs(a2) + fabs(b2));
+	RhoPoly p;
+	p.P[0] = m->c[1], p.P[1] = m->c[2];
+	p.E1[0] = m->r * m->e1[1], p.E1[1] = m->r * m->e1[2];
+	p.E2[0] = m->r * m->e2[1], p.E2[1] = m->r * m->e2[2];
+	{
+		const double *P = p.P, *E1 = p.E1, *E2 = p.E2;
+		double a1 = 2 * (P[0] * E1[0] + P[1] * E1[1]), b1 = 2 * (P[0] * E2[0] + P[1] * E2[1]);
+		double a2 = 0.5 * (E1[0] * E1[0] + E1[1] * E1[1] - E2[0] * E2[0] - E2[1] * E2[1]), b2 = E1[0] * E2[0] + E1[1] * E2[1];
+		double h1 = sqrt(a1 * a1 + b1 * b1), h2 = sqrt(a2 * a2 + b2 * b2);
+		/* f = a0 + a1 cos + b1 sin + a2 cos 2t + b2 sin 2t; a few ulps of slack for round-off */
+		p.M2 = (h1 + 4 * h2) * (1 + 1e-12);
+		p.M3 = (h1 + 8 * h2) * (1 + 1e-12);
+	}
 	/* z(t) = c0 + A cos t + B sin t: the angles where |z| = zlim */
 	double A = m->r * m->e1[0], B = m->r * m->e2[0], R = hypot(A, B), ph = atan2(B, A);
 	double br[6];
@@ -517,48 +595,79 @@ static double rimMaxRho(const SorRim *m, double zlim, double at[3])
 			}
 		}
 	}
-	double best = -1, tb = 0;
+	enum { NMAX = 16, STACK = 64, BUDGET = 400 };
+	RhoPt bestPt = {0, 1, 0, -1, 0, 0};
+	double ubRest = -1;
 	for (int i = 0; i < na; ++i) {
-		double lo = arcs[i][0], hi = arcs[i][1], z;
-		rimRho2(m, 0.5 * (lo + hi), &z);
-		if (fabs(z) > zlim)
-			continue; /* an arc outside the slab */
-		int n = 2 + (int)((hi - lo) / 0.1);
-		if (n > 66)
-			n = 66;
-		double f[66], w = (hi - lo) / (n - 1);
-		for (int k = 0; k < n; ++k) {
-			f[k] = rimRho2(m, lo + k * w, NULL);
-			if (f[k] > best)
-				best = f[k], tb = lo + k * w;
+		const double lo = arcs[i][0], hi = arcs[i][1];
+		const double tm = 0.5 * (lo + hi);
+		if (fabs(m->c[0] + A * cos(tm) + B * sin(tm)) > zlim)
+			continue; /* an arc outside the slab (inside and outside arcs alternate) */
+		const double cl = cos(lo), sl = sin(lo);
+		int n = (int)ceil((hi - lo) / (2 * SS_PI / NMAX));
+		if (n < 1)
+			n = 1;
+		const double w = (hi - lo) / n;
+		double cw, sw;
+		smallCosSin(w, &cw, &sw);
+		RhoPt v[NMAX + 1];
+		double ck = cl, sk = sl;
+		for (int k = 0; k <= n; ++k) {
+			rhoEval(&p, lo + k * w, ck, sk, &v[k]);
+			if (v[k].f > bestPt.f)
+				bestPt = v[k];
+			double cn = ck * cw - sk * sw;
+			sk = sk * cw + ck * sw;
+			ck = cn;
 		}
-		for (int k = 0; k + 1 < n; ++k) {
-			if (fmax(f[k], f[k + 1]) + M * w * w / 8 <= best)
+		RhoPt stk[STACK][2];
+		int ns = 0, evals = n + 1;
+		for (int k = 0; k < n; ++k) {
+			stk[ns][0] = v[k];
+			stk[ns][1] = v[k + 1];
+			++ns;
+		}
+		while (ns > 0) {
+			--ns;
+			RhoPt a = stk[ns][0], b = stk[ns][1];
+			const double wi = b.t - a.t, ub = rhoUpper(&p, &a, &b);
+			if (ub <= bestPt.f + 2e-13 * sqrt(bestPt.f) || wi < 1e-13)
 				continue;
-			double a = lo + k * w, b = a + w;
-			const double g = 0.6180339887498949;
-			double x1 = b - g * (b - a), x2 = a + g * (b - a), f1 = rimRho2(m, x1, NULL), f2 = rimRho2(m, x2, NULL);
-			while (b - a > 1e-10) {
-				if (f1 > f2) {
-					b = x2, x2 = x1, f2 = f1, x1 = b - g * (b - a);
-					f1 = rimRho2(m, x1, NULL);
-				} else {
-					a = x1, x1 = x2, f1 = f2, x2 = a + g * (b - a);
-					f2 = rimRho2(m, x2, NULL);
-				}
+			if (evals >= BUDGET || ns + 2 > STACK) {
+				ubRest = maxD(ubRest, ub);
+				continue;
 			}
-			if (f1 > best)
-				best = f1, tb = x1;
-			if (f2 > best)
-				best = f2, tb = x2;
+			double tau = 0.5 * wi;
+			if (a.d1 > 0 && b.d1 < 0) {
+				double ta = a.d2 < 0 ? -a.d1 / a.d2 : -1, tb = b.d2 < 0 ? wi - b.d1 / b.d2 : -1;
+				int okA = ta > 0 && ta < wi, okB = tb > 0 && tb < wi;
+				if (okA && (!okB || fabs(a.d1) <= fabs(b.d1)))
+					tau = ta;
+				else if (okB)
+					tau = tb;
+				else
+					tau = wi * a.d1 / (a.d1 - b.d1); /* secant of f' */
+			}
+			double cd, sd;
+			smallCosSin(tau, &cd, &sd);
+			RhoPt mid;
+			rhoEval(&p, a.t + tau, a.c * cd - a.s * sd, a.s * cd + a.c * sd, &mid);
+			++evals;
+			if (mid.f > bestPt.f)
+				bestPt = mid;
+			stk[ns][0] = a, stk[ns][1] = mid, ++ns;
+			stk[ns][0] = mid, stk[ns][1] = b, ++ns;
 		}
 	}
-	if (best < 0)
+	if (bestPt.f < 0)
 		return -1;
-	double ct = cos(tb), st = sin(tb);
 	for (int k = 0; k < 3; ++k)
-		at[k] = m->c[k] + m->r * (ct * m->e1[k] + st * m->e2[k]);
-	return sqrt(best);
+		at[k] = m->c[k] + m->r * (bestPt.c * m->e1[k] + bestPt.s * m->e2[k]);
+	if (ubRest > bestPt.f) {
+		c->st->searchCapped++;
+		return sqrt(ubRest);
+	}
+	return sqrt(bestPt.f);
 }
 
 static void tubeToWorld(const Tube *T, const double l[3], double w[3])
@@ -715,7 +824,7 @@ static int sorTube(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 	double wide = -1, at[3] = {0, 0, 0}, wideAll = -1;
 	for (int f = 0; f < 2; ++f) {
 		sorRimOf(S, T, f, &rim[f]);
-		double q[3] = {0, 0, 0}, w = rimMaxRho(&rim[f], H, q);
+		double q[3] = {0, 0, 0}, w = rimMaxRho(c, &rim[f], H, q);
 		if (w > wide)
 			wide = w, memcpy(at, q, sizeof at);
 		/* the rim's largest rho over all of it: exact when the whole rim is in the slab (z
