@@ -8,3 +8,5 @@ ss_add_test(contact_fastpaths SOURCES test_fastpaths.c TIMEOUT 120)
 # contact_oracle: ~40 s CPU at its default 20 poses per class; wall time on the loaded shared
 # machine is several times that (a load average of 23-30 on 2 cores timed it out at 600 s).
 ss_add_test(contact_oracle SOURCES test_oracle.c TIMEOUT 1500)
+# 1-D search budgets: a stopped search errs on the safe side and is counted and reported
+ss_add_test(contact_search_budget SOURCES test_budget.c ${CMAKE_SOURCE_DIR}/core/src/cli/cliutil.c TIMEOUT 120)

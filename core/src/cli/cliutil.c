@@ -94,6 +94,9 @@ void ssCli_PrintRunSummary(FILE *out, const ssScenario *s, const ssRunOutcome *o
 	if (o->hasGeometry)
 		fprintf(out, "clearance  min %.3f cm at %.4f s (%s / %s)\n", o->minClearance * 100, o->tMinClearance, o->minPartA,
 		        o->minPartB);
+	if (o->hasGeometry && o->work.cappedSearches > 0)
+		fprintf(out, "WARNING    %ld clearance searches stopped at their budget: the clearance there is not "
+		             "certified exact (docs/contact.md)\n", o->work.cappedSearches);
 	if (o->contact)
 		fprintf(out, "CONTACT    at %.9f s, closing speed %.4f m/s, energy %.4g J\n", o->tContact,
 		        o->contactNormalVelocity, o->contactEnergy);

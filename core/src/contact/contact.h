@@ -57,13 +57,17 @@ typedef struct ssGeometryStats {
 	long tubeGeneral; /**< the GJK meridian search */
 	long tubeDepth;   /**< overlapping: escape depth (each costs many apart tests) */
 	long rimEvals;    /**< rim circle term values (closed form or point GJK) */
-	long searchCapped;/**< 1-D searches stopped at their budget: the value kept is a bound
-	                       on the safe side (clearance low), not the exact one */
+	long searchCapped;/**< 1-D searches stopped at their budget: the value kept is not
+	                       certified exact (docs/contact.md, "Search budgets") */
 } ssGeometryStats;
 void ssGeometry_Stats(const ssGeometry *g, ssGeometryStats *out);
 
 /** Switches the exact fast paths of convex-against-tube clearance on (default) or off, so a
  *  test can compare them with the general meridian search. Process-wide. */
 void ssContact_SetTubeFastPaths(int on);
+
+/** A test hook: every 1-D clearance search (rim circle terms, rim radii) stops after this
+ *  many values (counted in searchCapped); 0: their own budgets. Process-wide. */
+void ssContact_SetSearchBudget(int values);
 
 #endif

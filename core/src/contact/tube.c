@@ -361,6 +361,9 @@ static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
 }
 
 enum { CIRC_SAMPLES = 24, CIRC_MAX_EVALS = 4000 };
+/* A test hook: every 1-D search stops after this many values (0: their own budgets) */
+static int gSearchBudget = 0;
+void ssContact_SetSearchBudget(int values) { gSearchBudget = values; }
 static double gCircCos[CIRC_SAMPLES + 1], gCircSin[CIRC_SAMPLES + 1];
 static pthread_once_t gCircOnce = PTHREAD_ONCE_INIT;
 static void circTables(void)
@@ -418,14 +421,24 @@ static double circMin(Circ *q, double bound, double *thOut)
 		++ns;
 	}
 	int evals = CIRC_SAMPLES;
+	const int budget = gSearchBudget > 0 ? gSearchBudget : CIRC_MAX_EVALS;
+	int capped = 0;
 	while (ns > 0) {
 		--ns;
 		CircPt a = stk[ns][0], b = stk[ns][1];
 		const double w = b.th - a.th, prune = minD(best, bound);
 		if (circLowerBound(q, &a, &b) >= prune - tolAbs || w < 1e-10)
 			continue;
-		if (evals >= CIRC_MAX_EVALS || ns + 2 > STACK)
-			continue; /* not reached in the tests; the value stays an upper bound */
+		if (evals >= budget || ns + 2 > STACK) {
+			/* out of budget: the best value stays (an upper bound of the term, not certified),
+			 * and the search is counted. Seen only where f is flat along the whole circle (a
+			 * sphere or box centred on the tube's axis beyond its end: the linear lower
+			 * bounds droop by G w^2 / 8 although f does not, so no interval is pruned); there
+			 * the best value is exact, and the interval's lower bound would be millimetres
+			 * low (4.7 mm in test_clearance.c's sphere). */
+			capped = 1;
+			continue;
+		}
 		double t = 0.5;
 		if (a.df < 0 && b.df > 0) {
 			t = -a.df / (b.df - a.df);
@@ -453,6 +466,8 @@ static double circMin(Circ *q, double bound, double *thOut)
 		}
 	}
 	*thOut = thb;
+	if (capped)
+		q->c->st->searchCapped++;
 	return best;
 }
 
@@ -633,7 +648,7 @@ static double rimMaxRho(Ctx *c, const SorRim *m, double zlim, double at[3])
 			const double wi = b.t - a.t, ub = rhoUpper(&p, &a, &b);
 			if (ub <= bestPt.f + 2e-13 * sqrt(bestPt.f) || wi < 1e-13)
 				continue;
-			if (evals >= BUDGET || ns + 2 > STACK) {
+			if (evals >= (gSearchBudget > 0 ? gSearchBudget : BUDGET) || ns + 2 > STACK) {
 				ubRest = maxD(ubRest, ub);
 				continue;
 			}
@@ -677,6 +692,8 @@ static void tubeToWorld(const Tube *T, const double l[3], double w[3])
 		w[k] += T->p[k];
 }
 
+static void rimFill(const Circ *q, double th, double d, PairRes *r);
+
 /* the rim circle term: min over the circle of its distance to S; fills r when smaller. lb: a
  * lower bound of the term (-HUGE_VAL: none); nothing to do when it is not below r->dist. */
 static void rimTerm(Ctx *c, const ssCvx *S, const Tube *T, double sg, double rr, double lb, PairRes *r)
@@ -686,10 +703,17 @@ static void rimTerm(Ctx *c, const ssCvx *S, const Tube *T, double sg, double rr,
 	Circ q;
 	circInit(&q, S, T, sg, rr, c);
 	double th, d = circMin(&q, r->dist, &th);
+	rimFill(&q, th, d, r);
+}
+
+/* r from the rim circle term's value d at angle th of circle q, when d is below r->dist */
+static void rimFill(const Circ *q, double th, double d, PairRes *r)
+{
+	const ssCvx *S = q->S;
 	if (!(d < r->dist))
 		return;
 	double y[3], esc[3] = {0, 0, 0};
-	circPoint(&q, th, y);
+	circPoint(q, th, y);
 	double dd = isRevolution(S) ? sorPointDist(S, y, esc) : d;
 	if (!isRevolution(S)) {
 		ssCvx pt;
@@ -699,8 +723,9 @@ static void rimTerm(Ctx *c, const ssCvx *S, const Tube *T, double sg, double rr,
 		ssCvx_SetPose(&pt, I, y);
 		ssGjkResult g;
 		ssGjk_Distance(S, &pt, NULL, &g);
+		dd = g.overlap ? 0 : g.distance;
 		for (int k = 0; k < 3; ++k)
-			esc[k] = d > 0 ? (y[k] - g.pa[k]) / d : 0;
+			esc[k] = dd > 0 ? (y[k] - g.pa[k]) / dd : 0;
 	}
 	double pa[3];
 	for (int k = 0; k < 3; ++k)
@@ -1016,15 +1041,13 @@ __attribute__((noinline)) static int cvxTubeBore(Ctx *c, const ssCvx *S, const T
 				/* tilted: the nearest material is still the inner rim (S is wholly beyond
 				 * the end and inside the bore's radius), so dist = min over theta of the
 				 * distance from the rim point C(theta) to S: the rim circle term (circMin,
-				 * point-to-convex GJK per value). The first search only tells overlap from
-				 * apart; rimTerm repeats it to fill the points (a box beyond the end is rare
-				 * in the examples: not worth sharing the two). */
+				 * point-to-convex GJK per value), searched once. */
 				Circ q;
 				circInit(&q, S, T, sg, T->ri, c);
 				double th, f0 = circMin(&q, HUGE_VAL, &th);
 				if (!(f0 > 0)) return 0; /* the general path decides */
 				r->dist = HUGE_VAL;
-				rimTerm(c, S, T, sg, T->ri, -HUGE_VAL, r);
+				rimFill(&q, th, f0, r);
 				if (!(r->dist > 0)) return 0;
 				return 1;
 			}

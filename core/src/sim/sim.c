@@ -2050,6 +2050,11 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		out->separationTime = lastMechanismBreakpoint;
 	out->hasGeometry = sim.geom != NULL;
 	if (!sim.geom) out->minClearance = 0;
+	if (sim.geom) {
+		ssGeometryStats gs;
+		ssGeometry_Stats(sim.geom, &gs);
+		out->work.cappedSearches = gs.searchCapped;
+	}
 	iv->stats(integ, &out->stats);
 	evaluateRequirements(s, out, distanceAt);
 

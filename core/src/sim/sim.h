@@ -34,6 +34,8 @@ typedef struct ssClearanceWork {
 	long skippedSteps;   /**< steps whose queries the clearance rate bound made unnecessary */
 	double querySeconds; /**< s of wall time in queries (only with ssSim_SetProfiling(1)) */
 	double sampleSeconds;/**< s in output sampling, recorder included (only when profiling) */
+	long cappedSearches; /**< clearance 1-D searches stopped at their budget (docs/contact.md):
+	                          their values are not certified exact */
 } ssClearanceWork;
 
 typedef struct ssRunOutcome {
