@@ -250,7 +250,9 @@ int main(int argc, char **argv)
 		printf("skipped: no tool at %s or no mpiexec at %s\n", SS_TOOL, SS_MPIEXEC);
 		return 77;
 	}
-	snprintf(dir, sizeof dir, "%s", sst_mkdtemp("mpi_"));
+	char *made = sst_mkdtemp("mpi_");
+	snprintf(dir, sizeof dir, "%s", made);
+	free(made);
 	/* mpirun keeps its session folder in $TMPDIR and leaves it behind when it is killed (the
 	 * kill check below): in this test's folder it goes when the test passes, never in /tmp */
 	setenv("TMPDIR", sst_tmpDir(), 1);
