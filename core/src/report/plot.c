@@ -298,10 +298,13 @@ static Conv convFor(const char *unit, int preferCm)
  * conversion of runs.csv's SI column: the factor is the ratio of the spreads in both units
  * (the unit's scale: every unit the scenario accepts for a dispersion is a multiple of its SI
  * unit). 0 when summary.json does not say (an older folder; the axis then says SI). */
+/* 1 when summary.json gives the sampled column's unit (c set), 0 when not, -1 when memory
+ * ran out. */
 static int sampledUnitConv(const char *dir, const char *col, Conv *c)
 {
 	char *sp = ssPathJoin(dir, "summary.json");
-	struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
+	if (!sp) return -1;
+	struct fy_document *doc = ssJsonRead_File(sp);
 	free(sp);
 	if (!doc) return 0;
 	int ok = 0;
@@ -495,6 +498,8 @@ static Fig *figNew(Ctx *x, const char *name, const char *title)
 {
 	Fig *f = calloc(1, sizeof *f);
 	if (!f) {
+		ssDiag_Add(x->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory while making the figure '%s': not written",
+		           title);
 		x->failed = 1;
 		return NULL;
 	}
@@ -1851,9 +1856,12 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 }
 
 /* Percentile p ("0.135") of an outcome from summary.json's outcomes, NaN when absent. */
-static double outcomePercentile(const char *dir, const char *col, const char *pct)
+/* The outcome's percentile from summary.json (NaN when it has none); *oom set when memory
+ * ran out (the histogram would silently lack its percentile lines). */
+static double outcomePercentile(const char *dir, const char *col, const char *pct, int *oom)
 {
 	char *sp = ssPathJoin(dir, "summary.json");
+	if (!sp) *oom = 1;
 	struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
 	free(sp);
 	double v = NAN;
@@ -1991,7 +1999,10 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 		keyEntry(p, tt);
 	}
 	/* the 0.135 % and 99.865 % percentiles (the +-3 sigma coverage without assuming a normal law) */
-	double p1 = outcomePercentile(x->dir, t->names[col], "0.135"), p2 = outcomePercentile(x->dir, t->names[col], "99.865");
+	int oom = 0;
+	double p1 = outcomePercentile(x->dir, t->names[col], "0.135", &oom),
+	       p2 = outcomePercentile(x->dir, t->names[col], "99.865", &oom);
+	if (oom) p->set.failed = 1; /* the figure is then reported, not written (figFinish) */
 	if (isfinite(p1) && isfinite(p2)) {
 		sfmt(tt, sizeof tt, "0.135 %% .. 99.865 %%: %.4g .. %.4g %s", p1 * cv.scale, p2 * cv.scale, cv.label);
 		vlineUntitled(p, p1 * cv.scale, "#000000", 3);
@@ -2004,12 +2015,12 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 }
 
 /* Average ranks (ties share their mean rank) of v[idx[0..n)], into rank[0..n). */
-static void ranks(const double *v, long n, double *rank, long *order)
+static int ranks(const double *v, long n, double *rank, long *order)
 {
 	for (long i = 0; i < n; ++i) order[i] = i;
 	/* insertion sort is quadratic; campaigns are thousands of runs: a simple merge sort */
 	long *tmp = malloc((size_t)(n > 0 ? n : 1) * sizeof *tmp);
-	if (!tmp) return;
+	if (!tmp) return -1; /* out of memory: no ranks */
 	for (long width = 1; width < n; width *= 2)
 		for (long lo = 0; lo < n; lo += 2 * width) {
 			long mid = lo + width < n ? lo + width : n, hi = lo + 2 * width < n ? lo + 2 * width : n;
@@ -2027,17 +2038,21 @@ static void ranks(const double *v, long n, double *rank, long *order)
 		for (long k = i; k <= j; ++k) rank[order[k]] = r;
 		i = j + 1;
 	}
+	return 0;
 }
 
 /* Spearman's rank correlation of columns a and b over the ok rows where both are finite. */
-double ssReport_Spearman(const ssCsvTable *t, int a, int b)
+/* Spearman's rank correlation of columns a and b over the successful runs (NaN when fewer
+ * than 3 or a constant column); -1 when memory ran out, else 0. */
+static int spearman(const ssCsvTable *t, int a, int b, double *out)
 {
 	long n = 0;
 	double *x = malloc((size_t)(t->rows + 1) * sizeof *x), *y = malloc((size_t)(t->rows + 1) * sizeof *y);
 	double *rx = malloc((size_t)(t->rows + 1) * sizeof *rx), *ry = malloc((size_t)(t->rows + 1) * sizeof *ry);
 	long *ord = malloc((size_t)(t->rows + 1) * sizeof *ord);
 	double rho = NAN;
-	if (x && y && rx && ry && ord) {
+	int oom = !(x && y && rx && ry && ord);
+	if (!oom) {
 		for (int r = 0; r < t->rows; ++r) {
 			double u = ssCsv_At(t, r, a), v = ssCsv_At(t, r, b);
 			if (!isfinite(u) || !isfinite(v) || !ssRunStats_RowOk(t, r)) continue;
@@ -2045,9 +2060,8 @@ double ssReport_Spearman(const ssCsvTable *t, int a, int b)
 			y[n] = v;
 			++n;
 		}
-		if (n >= 3) {
-			ranks(x, n, rx, ord);
-			ranks(y, n, ry, ord);
+		if (n >= 3 && (ranks(x, n, rx, ord) != 0 || ranks(y, n, ry, ord) != 0)) oom = 1;
+		else if (n >= 3) {
 			double mx = 0, my = 0;
 			for (long i = 0; i < n; ++i) {
 				mx += rx[i];
@@ -2069,6 +2083,14 @@ double ssReport_Spearman(const ssCsvTable *t, int a, int b)
 	free(rx);
 	free(ry);
 	free(ord);
+	*out = rho;
+	return oom ? -1 : 0;
+}
+
+double ssReport_Spearman(const ssCsvTable *t, int a, int b)
+{
+	double rho = NAN;
+	spearman(t, a, b, &rho);
 	return rho;
 }
 
@@ -2172,7 +2194,12 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 	double rho[256];
 	int best[3] = {-1, -1, -1};
 	for (int i = 0; i < nin; ++i) {
-		rho[i] = ssReport_Spearman(t, in[i], yc);
+		if (spearman(t, in[i], yc, &rho[i]) != 0) {
+			ssDiag_Add(x->diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
+			           "out of memory while ranking the inputs of the '%s' scatter figures: not written", what);
+			x->failed = 1;
+			return;
+		}
 		for (int k = 0; k < 3; ++k) {
 			if (!isfinite(rho[i])) break;
 			if (best[k] < 0 || fabs(rho[i]) > fabs(rho[best[k]])) {
@@ -2206,6 +2233,7 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 		}
 		Conv cx = convFor(xu, 0);
 		int inUnit = sampledUnitConv(x->dir, t->names[xc], &cx);
+		if (inUnit < 0) f->p[k].set.failed = 1; /* out of memory: the figure is reported, not written */
 		sfmt(xl, sizeof xl, "%s (%s)", xn, inUnit || *xu ? cx.label : "SI");
 		/* with n runs, |rho| of independent inputs is below 1.96 / sqrt(n - 1) in 95 % of
 		 * campaigns: said, so that the "most influential" of many inputs is not read as an
