@@ -77,11 +77,11 @@ static inline const char *sst_tmpDir(void)
 /* The paths made below stay reachable from here until the test exits, so a test need not
  * free them: LeakSanitizer reports only unreachable blocks (the sanitizer pass of the suite
  * failed six tests on these 60-byte paths). A test may still free one. */
+static char *sst_keptPaths[256];
+static int sst_keptCount;
 static inline char *sst_keepPath(char *path)
 {
-	static char *kept[256];
-	static int count;
-	if (count < 256) kept[count++] = path;
+	if (sst_keptCount < 256) sst_keptPaths[sst_keptCount++] = path;
 	return path;
 }
 
