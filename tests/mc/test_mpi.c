@@ -56,13 +56,16 @@ static int failures;
 	} while (0)
 
 /* Runs: 24 for the identity and crash checks (about 8 per rank, handed out dynamically: out of
- * index order); 160 for the kill, so that mpirun dies half-way with a checkpointed 64-run
- * chunk behind and runs ahead. The sanitizer build (-O0 + ASan, several times slower)
- * keeps every check with 12 runs for the first two (about 4 per rank). */
+ * index order); for the kill, enough that mpirun dies with a checkpointed 64-run chunk behind
+ * and many runs ahead: the kill is sent once a quarter of the rows are in runs.csv, and the
+ * rows arrive a 64-run chunk at a time, so with 160 runs of the optimised build the last 32
+ * could finish before the kill landed (the check failed once under load): 640 there. The
+ * sanitizer build (-O0 + ASan, several times slower) keeps 160, and 12 runs for the first
+ * two checks (about 4 per rank). */
 #if defined(__SANITIZE_ADDRESS__)
 enum { N = 12, NKILL = 160 };
 #else
-enum { N = 24, NKILL = 160 };
+enum { N = 24, NKILL = 640 };
 #endif
 static const char *kSeed = "91";
 static char dir[256];
@@ -333,7 +336,7 @@ int main(int argc, char **argv)
 	char runsPath[320];
 	snprintf(runsPath, sizeof runsPath, "%s/runs.csv", K);
 	int lines = 0;
-	for (int i = 0; i < 6000 && (lines = countLines(runsPath)) < 1 + NKILL / 2; ++i) nap(0.02);
+	for (int i = 0; i < 6000 && (lines = countLines(runsPath)) < 1 + NKILL / 4; ++i) nap(0.02);
 	kill(pid, SIGKILL);
 	int st = 0;
 	waitpid(pid, &st, 0);
