@@ -257,20 +257,42 @@ static void partPair(Ctx *c, GPart *A, GPart *B, PairRes *best, ContactSink *sin
 		itemVsPart(c, NULL, &A->tube, A->bcw, A->br, B, cutoff, best, sink);
 }
 
-int ssGeometry_Query(ssGeometry *g, const double (*position)[3], const double (*dcm)[3][3],
-                     ssClearance *out, ssContact *contacts, int maxContacts)
+static void clearanceInit(ssClearance *c)
+{
+	memset(c, 0, sizeof *c);
+	c->distance = HUGE_VAL;
+	c->bodyA = c->bodyB = c->partA = c->partB = -1;
+}
+
+static void clearanceTake(ssClearance *c, const PairItem *it, const PairRes *r)
+{
+	c->distance = r->dist;
+	c->bodyA = it->ba;
+	c->bodyB = it->bb;
+	c->partA = it->pa;
+	c->partB = it->pb;
+	memcpy(c->pointA, r->pa, sizeof r->pa);
+	memcpy(c->pointB, r->pb, sizeof r->pb);
+	memcpy(c->normal, r->n, sizeof r->n);
+}
+
+int ssGeometry_QueryPairs(ssGeometry *g, const double (*position)[3], const double (*dcm)[3][3],
+                          ssClearance *out, ssClearance *pairOut, ssContact *contacts, int maxContacts)
 {
 	g->stats.queries++;
 	Ctx ctx = {&g->stats};
-	memset(out, 0, sizeof *out);
-	out->distance = HUGE_VAL;
-	out->bodyA = out->bodyB = out->partA = out->partB = -1;
+	clearanceInit(out);
+	int tracked = pairOut ? g->trackedCount : 0;
+	for (int k = 0; k < tracked; ++k)
+		clearanceInit(&pairOut[k]);
 	for (int b = 0; b < g->bodyCount; ++b)
 		for (int i = 0; i < g->bodies[b].partCount; ++i)
 			placePart(&g->bodies[b].parts[i], position[b], dcm[b]);
 	int np = 0;
 	for (int a = 0; a < g->bodyCount; ++a)
-		for (int b = a + 1; b < g->bodyCount; ++b)
+		for (int b = a + 1; b < g->bodyCount; ++b) {
+			if (g->pairSlot[a * g->bodyCount + b] == -2)
+				continue; /* never touch: costs nothing */
 			for (int i = 0; i < g->bodies[a].partCount; ++i)
 				for (int j = 0; j < g->bodies[b].partCount; ++j) {
 					GPart *A = &g->bodies[a].parts[i], *B = &g->bodies[b].parts[j];
@@ -282,13 +304,19 @@ int ssGeometry_Query(ssGeometry *g, const double (*position)[3], const double (*
 					it->pb = j;
 					it->lb = norm3(d) - A->br - B->br;
 				}
+		}
 	qsort(g->pairs, (size_t)np, sizeof *g->pairs, cmpPair);
 	int nc = 0;
 	for (int k = 0; k < np; ++k) {
 		PairItem *it = &g->pairs[k];
 		int wantContacts = contacts && maxContacts > nc && it->lb <= 0;
-		if (it->lb > out->distance && !wantContacts)
-			break; /* sorted: no later pair can be closer */
+		int slot = tracked > 0 ? g->pairSlot[it->ba * g->bodyCount + it->bb] : -1;
+		if (it->lb > out->distance && !wantContacts) {
+			if (tracked == 0)
+				break; /* sorted: no later pair can be closer */
+			if (slot < 0 || it->lb > pairOut[slot].distance)
+				continue; /* cannot lower the overall minimum nor its own body pair's */
+		}
 		GPart *A = &g->bodies[it->ba].parts[it->pa], *B = &g->bodies[it->bb].parts[it->pb];
 		ContactSink sink = {contacts, nc, maxContacts, it->ba, it->bb, it->pa, it->pb};
 		PairRes r;
@@ -318,16 +346,16 @@ int ssGeometry_Query(ssGeometry *g, const double (*position)[3], const double (*
 				}
 			}
 		}
-		if (r.dist < out->distance) {
-			out->distance = r.dist;
-			out->bodyA = it->ba;
-			out->bodyB = it->bb;
-			out->partA = it->pa;
-			out->partB = it->pb;
-			memcpy(out->pointA, r.pa, sizeof r.pa);
-			memcpy(out->pointB, r.pb, sizeof r.pb);
-			memcpy(out->normal, r.n, sizeof r.n);
-		}
+		if (r.dist < out->distance)
+			clearanceTake(out, it, &r);
+		if (slot >= 0 && r.dist < pairOut[slot].distance)
+			clearanceTake(&pairOut[slot], it, &r);
 	}
 	return nc;
+}
+
+int ssGeometry_Query(ssGeometry *g, const double (*position)[3], const double (*dcm)[3][3],
+                     ssClearance *out, ssContact *contacts, int maxContacts)
+{
+	return ssGeometry_QueryPairs(g, position, dcm, out, NULL, contacts, maxContacts);
 }

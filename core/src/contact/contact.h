@@ -35,6 +35,29 @@ void ssContact_InitThread(void);
 int ssGeometry_Query(ssGeometry *g, const double (*position)[3], const double (*dcm)[3][3],
                      ssClearance *out, ssContact *contacts, int maxContacts);
 
+/* ---- per body pair (issue 15) ----------------------------------------------------------- */
+
+/** Body pairs that never touch (the scenario's contact.never_touch): every later query leaves
+ *  their part pairs out (no distance, no contact), so they cost nothing. pairs[k] = {a, b},
+ *  either order. Replaces an earlier list. Returns 0, or -1 for a body index out of range or
+ *  a = b (nothing is changed then). */
+int ssGeometry_SetIgnoredPairs(ssGeometry *g, int count, const int (*pairs)[2]);
+
+/** Body pairs whose own minimum distance every ssGeometry_QueryPairs reports, in this order
+ *  (pairs[k] = {a, b}, either order; an ignored pair is refused). Returns 0, or -1 with
+ *  nothing changed. */
+int ssGeometry_SetTrackedPairs(ssGeometry *g, int count, const int (*pairs)[2]);
+
+/**
+ * ssGeometry_Query that also fills pairOut[k] (when non-NULL) with the clearance of tracked
+ * pair k alone: its exact minimum over the pair's part pairs (bodyA < bodyB as stored; a pair
+ * with no geometry on a side keeps distance HUGE_VAL and parts -1). Part pairs whose bounding
+ * balls are farther apart than both the overall minimum and their body pair's minimum so far
+ * are not computed. *out is exactly what ssGeometry_Query returns.
+ */
+int ssGeometry_QueryPairs(ssGeometry *g, const double (*position)[3], const double (*dcm)[3][3],
+                          ssClearance *out, ssClearance *pairOut, ssContact *contacts, int maxContacts);
+
 /* ---- appended by issue 4 (contact owner) ---------------------------------------------- */
 
 /** Loads an STL file, ASCII or binary (told apart by the binary size rule 84 + 50 n).

@@ -61,6 +61,10 @@ struct ssGeometry {
 	int pairCap;
 	PairItem *pairs;
 	ssGeometryStats stats;
+	/* body pair (a, b), a < b: pairSlot[a * bodyCount + b] = -2 ignored (never touch), -1 not
+	 * tracked, else its index in the tracked list (issue 15) */
+	int *pairSlot;
+	int trackedCount;
 };
 
 /* Result of one part pair: signed distance (negative: depth), points, normal A->B. */

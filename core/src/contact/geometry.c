@@ -210,6 +210,7 @@ void ssGeometry_Destroy(ssGeometry *g)
 	}
 	free(g->bodies);
 	free(g->pairs);
+	free(g->pairSlot);
 	free(g);
 }
 
@@ -253,11 +254,60 @@ ssGeometry *ssCreateGeometry(const ssScenario *s, ssDiag *diag)
 			cap += (long)g->bodies[a].partCount * g->bodies[b].partCount;
 	g->pairCap = (int)cap;
 	g->pairs = malloc(sizeof *g->pairs * (size_t)(cap > 0 ? cap : 1));
-	if (fail || !g->pairs) {
+	g->pairSlot = malloc(sizeof *g->pairSlot * (size_t)g->bodyCount * (size_t)g->bodyCount);
+	if (g->pairSlot)
+		for (int k = 0; k < g->bodyCount * g->bodyCount; ++k)
+			g->pairSlot[k] = -1;
+	if (fail || !g->pairs || !g->pairSlot) {
 		ssGeometry_Destroy(g);
 		return NULL;
 	}
 	return g;
+}
+
+/* index of the body pair {a, b} in pairSlot (a < b), -1 when it is no pair of g */
+static int slotIndex(const ssGeometry *g, int a, int b)
+{
+	if (a < 0 || b < 0 || a >= g->bodyCount || b >= g->bodyCount || a == b)
+		return -1;
+	return a < b ? a * g->bodyCount + b : b * g->bodyCount + a;
+}
+
+int ssGeometry_SetIgnoredPairs(ssGeometry *g, int count, const int (*pairs)[2])
+{
+	for (int k = 0; k < count; ++k)
+		if (slotIndex(g, pairs[k][0], pairs[k][1]) < 0)
+			return -1;
+	for (int k = 0; k < g->bodyCount * g->bodyCount; ++k)
+		if (g->pairSlot[k] == -2)
+			g->pairSlot[k] = -1;
+	for (int k = 0; k < count; ++k) {
+		int i = slotIndex(g, pairs[k][0], pairs[k][1]);
+		if (g->pairSlot[i] >= 0)
+			g->trackedCount = 0; /* a tracked pair that is now ignored: the tracked list is void */
+		g->pairSlot[i] = -2;
+	}
+	if (g->trackedCount == 0)
+		for (int k = 0; k < g->bodyCount * g->bodyCount; ++k)
+			if (g->pairSlot[k] >= 0)
+				g->pairSlot[k] = -1;
+	return 0;
+}
+
+int ssGeometry_SetTrackedPairs(ssGeometry *g, int count, const int (*pairs)[2])
+{
+	for (int k = 0; k < count; ++k) {
+		int i = slotIndex(g, pairs[k][0], pairs[k][1]);
+		if (i < 0 || g->pairSlot[i] == -2)
+			return -1;
+	}
+	for (int k = 0; k < g->bodyCount * g->bodyCount; ++k)
+		if (g->pairSlot[k] >= 0)
+			g->pairSlot[k] = -1;
+	for (int k = 0; k < count; ++k)
+		g->pairSlot[slotIndex(g, pairs[k][0], pairs[k][1])] = k;
+	g->trackedCount = count;
+	return 0;
 }
 
 void ssGeometry_Stats(const ssGeometry *g, ssGeometryStats *out) { *out = g->stats; }
