@@ -3,3 +3,4 @@
 ss_add_test(results_coning SOURCES test_coning.c TIMEOUT 120)
 ss_add_test(results_quantities SOURCES test_quantities.c TIMEOUT 120)
 ss_add_test(results_campaign SOURCES test_campaign.c TIMEOUT 300)
+ss_add_test(results_pairs SOURCES test_pairs.c TIMEOUT 120)

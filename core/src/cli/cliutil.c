@@ -94,6 +94,11 @@ void ssCli_PrintRunSummary(FILE *out, const ssScenario *s, const ssRunOutcome *o
 	if (o->hasGeometry)
 		fprintf(out, "clearance  min %.3f cm at %.4f s (%s / %s)\n", o->minClearance * 100, o->tMinClearance, o->minPartA,
 		        o->minPartB);
+	for (int k = 0; k < o->pairCount && k < s->clearancePairCount; ++k) {
+		char pair[160];
+		ssScenario_PairName(s, s->clearancePairs[k][0], s->clearancePairs[k][1], pair, sizeof pair);
+		fprintf(out, "%-10s %s: min %.3f cm at %.4f s\n", "", pair, o->pairMinClearance[k] * 100, o->tPairMinClearance[k]);
+	}
 	if (o->hasGeometry && o->work.cappedSearches > 0)
 		fprintf(out, "WARNING    %ld clearance searches stopped at their budget: the clearance there is not "
 		             "certified exact (docs/contact.md)\n", o->work.cappedSearches);

@@ -33,7 +33,7 @@ int ssMcEnvelope_Init(Envelope *e, const ssScenario *s)
 	double steps = floor(s->tEnd / e->dt + 0.5);
 	if (steps > 1e7) steps = 1e7; /* a bound on memory for absurd output steps */
 	e->T = (int)steps + 1;
-	int cap = 6 + 4 * s->bodyCount;
+	int cap = 6 + 4 * s->bodyCount + 5 * s->relPairCount + s->clearancePairCount;
 	e->names = calloc((size_t)cap, sizeof *e->names);
 	if (!e->names) return -1;
 	char buf[256];
@@ -42,6 +42,16 @@ int ssMcEnvelope_Init(Envelope *e, const ssScenario *s)
 	e->names[e->K++] = strdup("rel.axial_velocity[m/s]");
 	e->names[e->K++] = strdup("rel.gap[m]");
 	e->names[e->K++] = strdup("rel.axis_angle[rad]");
+	for (int p = 1; p < s->relPairCount; ++p) { /* the further relative pairs (issue 15) */
+		static const char *const perPair[] = {"distance[m]", "speed[m/s]", "axial_velocity[m/s]", "gap[m]",
+		                                      "axis_angle[rad]"};
+		char pair[160];
+		ssScenario_PairName(s, s->relPairs[p][0], s->relPairs[p][1], pair, sizeof pair);
+		for (int q = 0; q < 5; ++q) {
+			snprintf(buf, sizeof buf, "rel.%s.%s", pair, perPair[q]);
+			e->names[e->K++] = strdup(buf);
+		}
+	}
 	for (int b = 0; b < s->bodyCount; ++b) {
 		static const char *const perBody[] = {"tipoff[rad/s]", "coning[rad]", "angular_acceleration[rad/s^2]",
 		                                      "lateral_acceleration[m/s^2]"};
@@ -53,6 +63,12 @@ int ssMcEnvelope_Init(Envelope *e, const ssScenario *s)
 	int geom = 0;
 	for (int b = 0; b < s->bodyCount; ++b) geom += s->bodies[b].partCount > 0;
 	if (geom >= 2) e->names[e->K++] = strdup("clearance[m]");
+	for (int k = 0; k < s->clearancePairCount; ++k) {
+		char pair[160];
+		ssScenario_PairName(s, s->clearancePairs[k][0], s->clearancePairs[k][1], pair, sizeof pair);
+		snprintf(buf, sizeof buf, "clearance.%s[m]", pair);
+		e->names[e->K++] = strdup(buf);
+	}
 	e->acc = malloc((size_t)e->T * (size_t)e->K * sizeof *e->acc);
 	if (!e->acc) return -1;
 	for (long i = 0; i < (long)e->T * e->K; ++i) ssMoments_Init(&e->acc[i]);
@@ -76,13 +92,14 @@ static void envBounds(const char *name, double runMax, double *lo, double *hi)
 	if (strstr(name, ".coning[")) {
 		*lo = 0;
 		*hi = 0.5 * pi;
-	} else if (strstr(name, "rel.axis_angle[")) {
+	} else if (strstr(name, "rel.axis_angle[") || (!strncmp(name, "rel.", 4) && strstr(name, ".axis_angle["))) {
 		*lo = 0;
 		*hi = pi;
 	} else if (strstr(name, ".tipoff[") || strstr(name, "acceleration[") || strstr(name, "rel.distance[") ||
-	           strstr(name, "rel.speed[")) {
+	           strstr(name, "rel.speed[") ||
+	           (!strncmp(name, "rel.", 4) && (strstr(name, ".distance[") || strstr(name, ".speed[")))) {
 		*lo = 0;
-	} else if (!strncmp(name, "clearance[", 10)) {
+	} else if (!strncmp(name, "clearance[", 10) || !strncmp(name, "clearance.", 10)) {
 		*hi = runMax;
 	}
 }

@@ -106,9 +106,19 @@ static int hasGeometry(const ssScenario *s)
 	return with >= 2;
 }
 
+/* per further relative pair (ssScenario.relPairs[1..]): rel.<a>-<b>.<column> */
+enum { REL_PAIR_COLS = 4 };
+static const char *const relPairCols[REL_PAIR_COLS] = {"final_distance[m]", "final_speed[m/s]",
+                                                       "final_axial_velocity[m/s]", "final_gap[m]"};
+/* per body pair with a clearance of its own (ssScenario.clearancePairs) */
+enum { PAIR_COLS = 2 };
+
+static int relPairs(const ssScenario *s) { return s->relPairCount > 1 ? s->relPairCount - 1 : 0; }
+
 int ssMc_OutcomeCount(const ssScenario *s)
 {
-	return s->bodyCount * PER_BODY + REL_COLS + (hasGeometry(s) ? GEOM_COLS : 0);
+	return s->bodyCount * PER_BODY + REL_COLS + (hasGeometry(s) ? GEOM_COLS : 0) + REL_PAIR_COLS * relPairs(s) +
+	       PAIR_COLS * s->clearancePairCount;
 }
 
 const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSize)
@@ -118,8 +128,22 @@ const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSi
 		snprintf(buf, bufSize, "%s.%s", s->bodies[k / PER_BODY].name, bodyCols[k % PER_BODY]);
 	else if (k < nb + REL_COLS)
 		snprintf(buf, bufSize, "%s", relCols[k - nb]);
-	else
+	else if (k < nb + REL_COLS + (hasGeometry(s) ? GEOM_COLS : 0))
 		snprintf(buf, bufSize, "%s", geomCols[k - nb - REL_COLS]);
+	else {
+		char pair[160];
+		int j = k - nb - REL_COLS - (hasGeometry(s) ? GEOM_COLS : 0);
+		if (j < REL_PAIR_COLS * relPairs(s)) {
+			const int *rp = s->relPairs[1 + j / REL_PAIR_COLS];
+			ssScenario_PairName(s, rp[0], rp[1], pair, sizeof pair);
+			snprintf(buf, bufSize, "rel.%s.%s", pair, relPairCols[j % REL_PAIR_COLS]);
+		} else {
+			j -= REL_PAIR_COLS * relPairs(s);
+			const int *cp = s->clearancePairs[j / PAIR_COLS];
+			ssScenario_PairName(s, cp[0], cp[1], pair, sizeof pair);
+			snprintf(buf, bufSize, j % PAIR_COLS == 0 ? "min_clearance.%s[m]" : "t_min_clearance.%s[s]", pair);
+		}
+	}
 	return buf;
 }
 
@@ -160,6 +184,18 @@ void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, const ssMcExtra
 		v[k++] = out->hasGeometry ? out->tMinClearance : NAN;
 		v[k++] = out->contact ? 1.0 : 0.0;
 		v[k++] = out->contact ? out->tContact : NAN;
+	}
+	for (int p = 1; p < s->relPairCount; ++p) {
+		int ok = p < out->relPairCount;
+		v[k++] = ok ? out->relFinalDistance[p] : NAN;
+		v[k++] = ok ? out->relFinalSpeed[p] : NAN;
+		v[k++] = ok ? out->relFinalAxialVelocity[p] : NAN;
+		v[k++] = ok ? out->relFinalGap[p] : NAN;
+	}
+	for (int p = 0; p < s->clearancePairCount; ++p) {
+		int ok = p < out->pairCount && isfinite(out->pairMinClearance[p]);
+		v[k++] = ok ? out->pairMinClearance[p] : NAN;
+		v[k++] = ok ? out->tPairMinClearance[p] : NAN;
 	}
 }
 

@@ -122,6 +122,20 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 	ssJson_SetNumber(j, rel, "max_axis_angle", out->maxAxisAngle);
 	ssJson_SetNumber(j, rel, "t_max_axis_angle", out->tMaxAxisAngle);
 	ssJson_Set(j, root, "relative", rel);
+	if (s->relPairCount > 1) { /* the further relative pairs (issue 15) */
+		ssJsonNode *arr = ssJson_Array(j);
+		for (int p = 1; p < s->relPairCount && p < out->relPairCount; ++p) {
+			ssJsonNode *o = ssJson_Object(j);
+			ssJson_SetString(j, o, "body_a", s->bodies[s->relPairs[p][0]].name);
+			ssJson_SetString(j, o, "body_b", s->bodies[s->relPairs[p][1]].name);
+			ssJson_SetNumber(j, o, "final_distance", out->relFinalDistance[p]);
+			ssJson_SetNumber(j, o, "final_speed", out->relFinalSpeed[p]);
+			ssJson_SetNumber(j, o, "final_axial_velocity", out->relFinalAxialVelocity[p]);
+			ssJson_SetNumber(j, o, "final_gap", out->relFinalGap[p]);
+			ssJson_Push(j, arr, o);
+		}
+		ssJson_Set(j, root, "relative_pairs", arr);
+	}
 	if (out->hasGeometry) {
 		ssJsonNode *c = ssJson_Object(j);
 		ssJson_SetNumber(j, c, "min", out->minClearance);
@@ -130,6 +144,25 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 		ssJson_SetString(j, c, "part_b", out->minPartB);
 		ssJson_Set(j, c, "point_a", vec3(j, out->nearestA));
 		ssJson_Set(j, c, "point_b", vec3(j, out->nearestB));
+		if (out->pairCount > 0) { /* each body pair's own minimum (issue 15) */
+			ssJsonNode *arr = ssJson_Array(j);
+			for (int k = 0; k < out->pairCount && k < s->clearancePairCount; ++k) {
+				const ssBodyDef *A = &s->bodies[s->clearancePairs[k][0]], *B = &s->bodies[s->clearancePairs[k][1]];
+				int pa = out->pairMinPart[k][0], pb = out->pairMinPart[k][1];
+				char pair[160];
+				ssScenario_PairName(s, s->clearancePairs[k][0], s->clearancePairs[k][1], pair, sizeof pair);
+				ssJsonNode *o = ssJson_Object(j);
+				ssJson_SetString(j, o, "pair", pair);
+				ssJson_SetString(j, o, "body_a", A->name);
+				ssJson_SetString(j, o, "body_b", B->name);
+				ssJson_SetNumber(j, o, "min", out->pairMinClearance[k]);
+				ssJson_SetNumber(j, o, "t_min", out->tPairMinClearance[k]);
+				ssJson_SetString(j, o, "part_a", pa >= 0 && pa < A->partCount && A->parts[pa].name ? A->parts[pa].name : "?");
+				ssJson_SetString(j, o, "part_b", pb >= 0 && pb < B->partCount && B->parts[pb].name ? B->parts[pb].name : "?");
+				ssJson_Push(j, arr, o);
+			}
+			ssJson_Set(j, c, "pairs", arr);
+		}
 		ssJson_Set(j, root, "clearance", c);
 	} else {
 		ssJson_Set(j, root, "clearance", ssJson_String(j, NULL));
@@ -152,6 +185,11 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 		ssJson_SetString(j, o, "kind", reqKindName(q->kind));
 		/* which body (the figures draw a limit on that body's figures only) and when */
 		if (q->body >= 0 && q->body < s->bodyCount) ssJson_SetString(j, o, "body", s->bodies[q->body].name);
+		if (q->kind == SS_REQ_MIN_CLEARANCE && q->pair >= 0 && q->pair < s->clearancePairCount) {
+			char pair[160];
+			ssScenario_PairName(s, s->clearancePairs[q->pair][0], s->clearancePairs[q->pair][1], pair, sizeof pair);
+			ssJson_SetString(j, o, "pair", pair);
+		}
 		if (q->kind == SS_REQ_MIN_DISTANCE && isfinite(q->at)) ssJson_SetNumber(j, o, "at", q->at);
 		ssJson_SetNumber(j, o, "limit", q->limit);
 		ssJson_SetNumber(j, o, "value", out->requirementValue[r]);

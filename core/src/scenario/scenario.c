@@ -19,6 +19,7 @@
 #include <errno.h>
 #include <math.h>
 #include <setjmp.h>
+#include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -129,7 +130,7 @@ static ssYNode *rawKey(ssYNode *map, const char *key)
 /* time.end 1e12 s or an output step of 1e-15 s wrote history at 40 MB/s until the disk was
  * full: the rows (regular grid, output windows, output times) and the bytes are estimated
  * here, and a scenario above the limit is refused with the estimate. The columns are those
- * sim.c writes (25 per body, 13 relative, clearance) except the plugin channels, which are
+ * sim.c writes (25 per body, 13 per relative pair, the clearances) except the plugin channels, which are
  * known only once the plugins are created (paper_spring: 31 of its 73 columns), so the
  * estimate says "plus the plugin channels". 16 bytes a value is on the high side of what
  * %.17g rows average (paper_spring: 13.7). */
@@ -141,8 +142,10 @@ static void checkHistorySize(P *p, ssYNode *root, const ssLoadOptions *opt)
 	double rows = ssScenario_HistoryRows(s);
 	int geometry = 0;
 	for (int b = 0; b < s->bodyCount; ++b) geometry |= s->bodies[b].partCount > 0;
-	/* time, 25 per body, 13 relative (two bodies or more), clearance (sim.c buildColumns) */
-	double columns = 1 + 25.0 * s->bodyCount + (s->bodyCount >= 2 ? 13 : 0) + geometry;
+	/* time, 25 per body, 13 per relative pair (two bodies or more), clearance and one per body
+	 * pair with its own (sim.c buildColumns) */
+	double columns = 1 + 25.0 * s->bodyCount + (s->bodyCount >= 2 ? 13.0 * (s->relPairCount > 1 ? s->relPairCount : 1) : 0) +
+	                 geometry + s->clearancePairCount;
 	double bytes = rows * columns * SS_HISTORY_BYTES_PER_VALUE;
 	if (bytes <= limit) return;
 	ssYNode *t = rawKey(root, "time");
@@ -308,6 +311,9 @@ void ssScenario_Destroy(ssScenario *s)
 	free(s->dispersions);
 	for (int i = 0; i < s->requirementCount; ++i) free(s->requirements[i].name);
 	free(s->requirements);
+	free(s->relPairs);
+	free(s->neverTouch);
+	free(s->clearancePairs);
 	free(s->path);
 	free(s->dir);
 	free(s->name);
@@ -329,4 +335,17 @@ int ssScenario_FindBody(const ssScenario *s, const char *name)
 	for (int i = 0; i < s->bodyCount; ++i)
 		if (s->bodies[i].name && strcmp(s->bodies[i].name, name) == 0) return i;
 	return -1;
+}
+
+int ssScenario_NeverTouch(const ssScenario *s, int a, int b)
+{
+	for (int k = 0; k < s->neverTouchCount; ++k)
+		if ((s->neverTouch[k][0] == a && s->neverTouch[k][1] == b) || (s->neverTouch[k][0] == b && s->neverTouch[k][1] == a))
+			return 1;
+	return 0;
+}
+
+void ssScenario_PairName(const ssScenario *s, int a, int b, char *buf, size_t size)
+{
+	snprintf(buf, size, "%s-%s", s->bodies[a].name, s->bodies[b].name);
 }

@@ -113,6 +113,12 @@ typedef struct ssDispersion {
 	int sameDrawAs;
 } ssDispersion;
 
+/** Body pairs with their own clearance outputs (ssScenario.clearancePairs), at most (16
+ *  bodies with geometry, all pairs: 120). */
+#define SS_MAX_PAIRS 128
+/** Relative pairs (`relative:`), at most. */
+#define SS_MAX_REL_PAIRS 16
+
 typedef enum ssReqKind {
 	SS_REQ_MIN_CLEARANCE = 1,  /**< minimum clearance >= limit (m) */
 	SS_REQ_MAX_TIPOFF,         /**< max tip-off rate of body <= limit (rad/s) */
@@ -127,6 +133,9 @@ typedef struct ssRequirement {
 	int body;      /**< for tip-off and coning; -1: every body */
 	double limit;  /**< SI */
 	double at;     /**< s, for MIN_DISTANCE */
+	/** min_clearance of one body pair (`pair: [a, b]`): its index in ssScenario.clearancePairs,
+	 *  -1: the overall minimum (no pair given, or the pair is the scenario's only one) */
+	int pair;
 	ssSourceLoc loc;
 	/** Unit the limit is shown in (as written in the scenario, e.g. "cm"; for a bare number
 	 *  m, deg or deg/s) and its size in SI (0.01 for cm): value_shown = value_SI / unitScale. */
@@ -169,6 +178,18 @@ typedef struct ssScenario {
 	int bodyCount;
 	ssBodyDef *bodies;
 	int relA, relB;         /**< the pair for relative outputs (default 0 and 1) */
+	/** every relative pair (`relative: [[a, b], [c, d]]`), the first being relA, relB (its
+	 *  outputs are the plain rel.* columns; the others' are prefixed rel.<a>-<b>.) */
+	int relPairCount;
+	int (*relPairs)[2];
+	/** body pairs that never touch (contact.never_touch): no clearance, no contact, no cost */
+	int neverTouchCount;
+	int (*neverTouch)[2];
+	/** body pairs with a clearance of their own (history clearance.<a>-<b>, their minimum in
+	 *  the outcome): every pair of bodies both with geometry that is not in neverTouch, a < b,
+	 *  when there are at least two such pairs (with one, the overall clearance is that pair's) */
+	int clearancePairCount;
+	int (*clearancePairs)[2];
 	ssPluginUse integrator;
 	int modelCount;         /**< mechanisms then forces, in file order */
 	ssPluginUse *models;
@@ -238,6 +259,10 @@ ssScenario *ssLoadScenarioWith(const char *path, ssRegistry *reg, const ssLoadOp
 ssScenario *ssLoadScenarioText(const char *text, size_t size, const char *path, ssRegistry *reg,
                                const ssLoadOptions *opt, ssDiag *diag);
 void ssScenario_Destroy(ssScenario *s);
+/** 1 when bodies a and b are listed in contact.never_touch (either order). */
+int ssScenario_NeverTouch(const ssScenario *s, int a, int b);
+/** "core-booster_1": the name of the body pair (a, b) in output column names. */
+void ssScenario_PairName(const ssScenario *s, int a, int b, char *buf, size_t size);
 
 /** Finds a model use by instance name, or NULL. */
 const ssPluginUse *ssScenario_FindModel(const ssScenario *s, const char *name);

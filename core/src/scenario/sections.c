@@ -181,6 +181,36 @@ static void warnConingWithoutSpin(P *p, ssYNode *node, const char *path, const s
 	      r->name ? r->name : "?", r->body >= 0 ? "body " : "every body", r->body >= 0 ? s->bodies[r->body].name : "");
 }
 
+static int parseBodyPair(P *p, ssYNode *v, const char *path, const char *what, int idx[2]);
+
+/* min_clearance's `pair: [a, b]`: one of the pairs with a clearance of their own, or the
+ * scenario's only pair that can touch (its clearance is the overall one). */
+static void requirementPair(P *p, ssYNode *v, const char *path, const char *name, ssRequirement *r)
+{
+	const ssScenario *s = p->s;
+	int idx[2];
+	if (parseBodyPair(p, v, path, "the requirement's pair", idx) != 0) return;
+	int a = idx[0] < idx[1] ? idx[0] : idx[1], b = idx[0] < idx[1] ? idx[1] : idx[0];
+	const char *na = s->bodies[idx[0]].name, *nb = s->bodies[idx[1]].name;
+	for (int k = 0; k < 2; ++k)
+		if (s->bodies[idx[k]].partCount == 0) {
+			perr(p, v, path, "requirement '%s': body '%s' has no geometry, so the pair [%s, %s] has no clearance",
+			     name ? name : "?", s->bodies[idx[k]].name, na, nb);
+			return;
+		}
+	if (ssScenario_NeverTouch(s, a, b)) {
+		perr(p, v, path, "requirement '%s': the pair [%s, %s] is listed in contact.never_touch, so it has no clearance",
+		     name ? name : "?", na, nb);
+		return;
+	}
+	for (int k = 0; k < s->clearancePairCount; ++k)
+		if (s->clearancePairs[k][0] == a && s->clearancePairs[k][1] == b) {
+			r->pair = k;
+			return;
+		}
+	r->pair = -1; /* the only pair that can touch: the overall clearance is its own */
+}
+
 static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 {
 	static const char *const kinds[] = {"clearance", "tipoff", "coning", "distance", "no_contact"};
@@ -188,6 +218,7 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 	spf(path, sizeof path, "requirements[%d]", index);
 	r->loc = locOf(node);
 	r->body = -1;
+	r->pair = -1;
 	Map m;
 	if (mapOpen(p, &m, node, path, "a requirement {name: clearance|tipoff|coning|distance|no_contact, ...}") != 0) return;
 	ssYNode *v;
@@ -263,6 +294,10 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 			if ((v = mapGetValue(&m, "body")) != NULL && getString(p, v, kp, &b) == 0) r->body = bodyIndex(p, v, kp, b);
 		}
 		if (r->kind == SS_REQ_MAX_CONING) warnConingWithoutSpin(p, m.node, path, r);
+		if (k == 0 && (v = mapGetValue(&m, "pair")) != NULL) {
+			joinPath(kp, path, "pair");
+			requirementPair(p, v, kp, name, r);
+		}
 		if (k == 3) {
 			r->at = p->s->tEnd;
 			joinPath(kp, path, "at");
@@ -340,13 +375,142 @@ static void parseConing(P *p, ssYNode *v)
 	mapClose(p, &m, "in coning");
 }
 
+/* One body pair [a, b] at path (two different body names): 0 with idx set, -1 after a message. */
+static int parseBodyPair(P *p, ssYNode *v, const char *path, const char *what, int idx[2])
+{
+	idx[0] = idx[1] = -1;
+	if (v->kind != SS_Y_SEQ || v->count != 2) {
+		perr(p, v, path, "expected %s: two body names [first, second], got %s", what,
+		     v->kind == SS_Y_SEQ ? "a list of another length" : kindName(v));
+		return -1;
+	}
+	for (int k = 0; k < 2; ++k) {
+		char ep[PATH_LEN];
+		const char *t;
+		indexPath(ep, path, k);
+		if (getString(p, v->items[k], ep, &t) == 0) idx[k] = bodyIndex(p, v->items[k], ep, t);
+	}
+	if (idx[0] < 0 || idx[1] < 0) return -1;
+	if (idx[0] == idx[1]) {
+		perr(p, v, path, "%s needs two different bodies", what);
+		return -1;
+	}
+	return 0;
+}
+
+/* relative: [a, b] (one pair) or [[a, b], [c, d], ...] (several: issue 15) */
+static void parseRelative(P *p, ssYNode *v)
+{
+	ssScenario *s = p->s;
+	s->relA = 0;
+	s->relB = s->bodyCount > 1 ? 1 : 0;
+	s->relPairs = xcalloc(1, sizeof *s->relPairs);
+	s->relPairs[0][0] = s->relA;
+	s->relPairs[0][1] = s->relB;
+	s->relPairCount = s->bodyCount > 1 ? 1 : 0;
+	if (!v) return;
+	int nested = v->kind == SS_Y_SEQ && v->count > 0 && ssYaml_Deref(v->items[0]) &&
+	             ssYaml_Deref(v->items[0])->kind == SS_Y_SEQ;
+	if (!nested) {
+		int idx[2];
+		if (parseBodyPair(p, v, "relative", "the relative pair", idx) == 0) {
+			s->relA = s->relPairs[0][0] = idx[0];
+			s->relB = s->relPairs[0][1] = idx[1];
+		}
+		return;
+	}
+	if (v->count > SS_MAX_REL_PAIRS) {
+		perr(p, v->items[SS_MAX_REL_PAIRS], "relative", "%d relative pairs: at most %d are supported", v->count,
+		     SS_MAX_REL_PAIRS);
+		return;
+	}
+	free(s->relPairs);
+	s->relPairs = xcalloc((size_t)v->count, sizeof *s->relPairs);
+	int n = 0;
+	for (int i = 0; i < v->count; ++i) {
+		char ep[PATH_LEN];
+		indexPath(ep, "relative", i);
+		int idx[2];
+		if (parseBodyPair(p, ssYaml_Deref(v->items[i]), ep, "a relative pair", idx) != 0) continue;
+		int dup = 0;
+		for (int k = 0; k < n; ++k) dup |= s->relPairs[k][0] == idx[0] && s->relPairs[k][1] == idx[1];
+		if (dup) {
+			perr(p, v->items[i], ep, "the relative pair [%s, %s] is listed twice", s->bodies[idx[0]].name,
+			     s->bodies[idx[1]].name);
+			continue;
+		}
+		s->relPairs[n][0] = idx[0];
+		s->relPairs[n][1] = idx[1];
+		n++;
+	}
+	if (n > 0) {
+		s->relPairCount = n;
+		s->relA = s->relPairs[0][0];
+		s->relB = s->relPairs[0][1];
+	}
+}
+
+/* The body pairs with a clearance of their own (ssScenario.clearancePairs): every pair both
+ * with geometry and not listed as never touching, when there are two or more. */
+static void clearancePairs(P *p, ssYNode *at)
+{
+	ssScenario *s = p->s;
+	int n = 0;
+	for (int a = 0; a < s->bodyCount; ++a)
+		for (int b = a + 1; b < s->bodyCount; ++b)
+			n += s->bodies[a].partCount > 0 && s->bodies[b].partCount > 0 && !ssScenario_NeverTouch(s, a, b);
+	if (n < 2) return;
+	if (n > SS_MAX_PAIRS) {
+		perr(p, at, "contact.never_touch",
+		     "%d body pairs could touch and each gets a clearance of its own: at most %d are supported; list the "
+		     "pairs that cannot touch in contact.never_touch",
+		     n, SS_MAX_PAIRS);
+		return;
+	}
+	s->clearancePairs = xcalloc((size_t)n, sizeof *s->clearancePairs);
+	for (int a = 0; a < s->bodyCount; ++a)
+		for (int b = a + 1; b < s->bodyCount; ++b)
+			if (s->bodies[a].partCount > 0 && s->bodies[b].partCount > 0 && !ssScenario_NeverTouch(s, a, b)) {
+				s->clearancePairs[s->clearancePairCount][0] = a;
+				s->clearancePairs[s->clearancePairCount][1] = b;
+				s->clearancePairCount++;
+			}
+}
+
+static void parseNeverTouch(P *p, ssYNode *x)
+{
+	ssScenario *s = p->s;
+	if (x->kind != SS_Y_SEQ) {
+		perr(p, x, "contact.never_touch", "expected a list of body pairs [[a, b], ...], got %s", kindName(x));
+		return;
+	}
+	s->neverTouch = xcalloc((size_t)(x->count > 0 ? x->count : 1), sizeof *s->neverTouch);
+	for (int i = 0; i < x->count; ++i) {
+		char ep[PATH_LEN];
+		indexPath(ep, "contact.never_touch", i);
+		int idx[2];
+		ssYNode *it = ssYaml_Deref(x->items[i]);
+		if (parseBodyPair(p, it, ep, "a pair that never touches", idx) != 0) continue;
+		if (s->bodies[idx[0]].partCount == 0 || s->bodies[idx[1]].partCount == 0)
+			pwarn(p, it, ep, "body '%s' has no geometry: the pair [%s, %s] never touches anyway",
+			      s->bodies[idx[s->bodies[idx[0]].partCount == 0 ? 0 : 1]].name, s->bodies[idx[0]].name,
+			      s->bodies[idx[1]].name);
+		s->neverTouch[s->neverTouchCount][0] = idx[0];
+		s->neverTouch[s->neverTouchCount][1] = idx[1];
+		s->neverTouchCount++;
+	}
+}
+
 static void parseContact(P *p, ssYNode *v)
 {
 	ssScenario *s = p->s;
 	s->contactMode = p->anyGeometry ? SS_CONTACT_RECORD : SS_CONTACT_NONE;
-	if (!v) return;
+	if (!v) {
+		clearancePairs(p, p->top ? (ssYNode *)p->top : NULL);
+		return;
+	}
 	Map m;
-	if (mapOpen(p, &m, v, "contact", "the contact settings {mode}") != 0) return;
+	if (mapOpen(p, &m, v, "contact", "the contact settings {mode, never_touch}") != 0) return;
 	ssYNode *x;
 	static const char *const modes[] = {"none", "stop", "record", "force"};
 	if ((x = mapGetValue(&m, "mode")) != NULL) {
@@ -366,34 +530,9 @@ static void parseContact(P *p, ssYNode *v)
 			}
 		}
 	}
+	if ((x = mapGetValue(&m, "never_touch")) != NULL) parseNeverTouch(p, x);
 	mapClose(p, &m, "in contact");
-}
-
-static void parseRelative(P *p, ssYNode *v)
-{
-	ssScenario *s = p->s;
-	s->relA = 0;
-	s->relB = s->bodyCount > 1 ? 1 : 0;
-	if (!v) return;
-	if (v->kind != SS_Y_SEQ || v->count != 2) {
-		perr(p, v, "relative", "expected two body names [first, second], got %s", kindName(v));
-		return;
-	}
-	int idx[2] = {-1, -1};
-	for (int k = 0; k < 2; ++k) {
-		char ep[PATH_LEN];
-		const char *t;
-		indexPath(ep, "relative", k);
-		if (getString(p, v->items[k], ep, &t) == 0) idx[k] = bodyIndex(p, v->items[k], ep, t);
-	}
-	if (idx[0] >= 0 && idx[1] >= 0) {
-		if (idx[0] == idx[1])
-			perr(p, v, "relative", "the relative pair needs two different bodies");
-		else {
-			s->relA = idx[0];
-			s->relB = idx[1];
-		}
-	}
+	clearancePairs(p, x ? x : m.node);
 }
 
 void parseTop(P *p, ssYNode *root)

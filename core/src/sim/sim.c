@@ -97,6 +97,8 @@ typedef struct Sim {
 	ssContact contacts[MAX_CONTACTS];
 	ssContactSet contactSet;
 	ssClearance clearance; /* of the last query */
+	int pairCount;         /* body pairs with their own clearance (ssScenario.clearancePairs) */
+	ssClearance *pairClear; /* each pair's, of the last query with pairs (pairCount entries) */
 	ssHost host;
 	ssDiag *logDiag; /* ssSimulate_Check: plugin log messages become located warnings here */
 	double *scratchRates; /* for channel evaluations */
@@ -121,8 +123,8 @@ typedef struct Sim {
 	double gapLast;                       /* interface gap (rel.gap) there, m; NaN with one body */
 	double unwrapped[SS_MAX_BODIES][2];   /* roll and yaw without the +-pi wrap, rad */
 	double unwrapRaw[SS_MAX_BODIES][2];   /* their wrapped values at the last tracked point, rad */
-	/* separation planes of the relative pair: stations along each body's x axis (m, B) */
-	double planeA, planeB;
+	/* separation planes of the relative pairs: stations along each body's x axis (m, B) */
+	double planeA[SS_MAX_REL_PAIRS], planeB[SS_MAX_REL_PAIRS];
 	/* roll and yaw followed through the history's samples without the +-pi wrap (rad) */
 	double histPrev[SS_MAX_BODIES][2], histUnwrapped[SS_MAX_BODIES][2];
 	long samplesRecorded;
@@ -272,7 +274,10 @@ static void fillContext(Sim *sim, Instance *in, ssEvalContext *ctx, double t, co
 	ctx->rowStride = sizeof *sim->rows;
 }
 
-static void queryContacts(Sim *sim)
+/* withPairs: also each tracked pair's clearance into sim->pairClear (the loop's queries on
+ * the trajectory); the contact forces' queries inside the equations of motion need only the
+ * overall clearance and contacts and leave pairClear as it was. */
+static void queryContactsWith(Sim *sim, int withPairs)
 {
 	double t0 = gProfiling ? nowSeconds() : 0.0;
 	double pos[SS_MAX_BODIES][3], dcm[SS_MAX_BODIES][3][3];
@@ -281,14 +286,17 @@ static void queryContacts(Sim *sim)
 		memcpy(dcm[b], sim->bodies[b].dcm, sizeof dcm[b]);
 	}
 	int want = sim->s->contactMode == SS_CONTACT_FORCE;
-	int n = ssGeometry_Query(sim->geom, (const double(*)[3])pos, (const double(*)[3][3])dcm, &sim->clearance,
-	                         want ? sim->contacts : NULL, want ? MAX_CONTACTS : 0);
+	int n = ssGeometry_QueryPairs(sim->geom, (const double(*)[3])pos, (const double(*)[3][3])dcm, &sim->clearance,
+	                              withPairs && sim->pairCount > 0 ? sim->pairClear : NULL, want ? sim->contacts : NULL,
+	                              want ? MAX_CONTACTS : 0);
 	sim->contactSet.count = n < 0 ? 0 : n;
 	sim->contactSet.contacts = sim->contacts;
 	sim->contactSet.clearance = sim->clearance.distance;
 	sim->work->queries++;
 	if (gProfiling) sim->work->querySeconds += nowSeconds() - t0;
 }
+
+static void queryContacts(Sim *sim) { queryContactsWith(sim, 1); }
 
 static void cross3(const double a[3], const double b[3], double c[3])
 {
@@ -307,7 +315,7 @@ static int evaluatePlugins(Sim *sim, double t, const double *y, double *dydt, do
 {
 	memset(sim->wrench, 0, sizeof(ssWrench) * (size_t)sim->bodyCount);
 	if (sim->geom && sim->s->contactMode == SS_CONTACT_FORCE) {
-		queryContacts(sim);
+		queryContactsWith(sim, 0);
 		sim->work->forceQueries++;
 	}
 	for (int i = 0; i < sim->instanceCount; ++i) {
@@ -744,7 +752,7 @@ static char *joinName(const char *a, const char *b)
 
 static void buildColumns(Sim *sim, History *h)
 {
-	int cap = 1 + sim->bodyCount * 26 + 14 + 1 + sim->channelCount;
+	int cap = 1 + sim->bodyCount * 26 + 14 * sim->s->relPairCount + 14 + 1 + sim->pairCount + sim->channelCount;
 	h->names = calloc((size_t)cap, sizeof *h->names);
 	h->row = calloc((size_t)cap, sizeof *h->row);
 	int c = 0;
@@ -764,8 +772,23 @@ static void buildColumns(Sim *sim, History *h)
 		                                "rel.axial_velocity[m/s]", "rel.gap[m]", "rel.axis_angle[rad]",
 		                                "rel.rotation_angle[rad]"};
 		for (size_t k = 0; k < sizeof relCols / sizeof *relCols; ++k) h->names[c++] = strdup(relCols[k]);
+		/* the further relative pairs: rel.<a>-<b>.dx[m], ... */
+		for (int p = 1; p < sim->s->relPairCount; ++p) {
+			char pair[160], buf[256];
+			ssScenario_PairName(sim->s, sim->s->relPairs[p][0], sim->s->relPairs[p][1], pair, sizeof pair);
+			for (size_t k = 0; k < sizeof relCols / sizeof *relCols; ++k) {
+				snprintf(buf, sizeof buf, "rel.%s.%s", pair, relCols[k] + 4);
+				h->names[c++] = strdup(buf);
+			}
+		}
 	}
 	if (sim->geom) h->names[c++] = strdup("clearance[m]");
+	for (int k = 0; k < sim->pairCount; ++k) {
+		char pair[160], buf[256];
+		ssScenario_PairName(sim->s, sim->s->clearancePairs[k][0], sim->s->clearancePairs[k][1], pair, sizeof pair);
+		snprintf(buf, sizeof buf, "clearance.%s[m]", pair);
+		h->names[c++] = strdup(buf);
+	}
 	for (int i = 0; i < sim->instanceCount; ++i) {
 		Instance *in = &sim->inst[i];
 		for (int k = 0; k < in->info.channelCount; ++k) {
@@ -793,9 +816,10 @@ typedef struct Relative {
 	double rotationAngle; /* rad: of the rotation from A's axes to B's, [0, pi] */
 } Relative;
 
-static void relativeMotion(const Sim *sim, Relative *r)
+/* The motion of relative pair p (ssScenario.relPairs[p]; 0 is relA, relB). */
+static void relativeMotionOf(const Sim *sim, int p, Relative *r)
 {
-	const ssBodyState *A = &sim->bodies[sim->s->relA], *B = &sim->bodies[sim->s->relB];
+	const ssBodyState *A = &sim->bodies[sim->s->relPairs[p][0]], *B = &sim->bodies[sim->s->relPairs[p][1]];
 	double axis[3] = {A->dcm[0][0], A->dcm[1][0], A->dcm[2][0]};
 	double wE[3], wxa[3];
 	ssBody_ToInertial(A, A->rate, wE);
@@ -816,7 +840,7 @@ static void relativeMotion(const Sim *sim, Relative *r)
 	double axisB[3] = {B->dcm[0][0], B->dcm[1][0], B->dcm[2][0]}, c[3], dot = 0;
 	cross3(axis, axisB, c);
 	for (int k = 0; k < 3; ++k) dot += axis[k] * axisB[k];
-	r->gap = r->axial + sim->planeB * dot - sim->planeA;
+	r->gap = r->axial + sim->planeB[p] * dot - sim->planeA[p];
 	r->axisAngle = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), dot);
 	/* q_rel = conj(q_A) q_B; its angle 2 atan2(|vector part|, |scalar part|) */
 	const double *a = A->quat, *b = B->quat;
@@ -827,17 +851,18 @@ static void relativeMotion(const Sim *sim, Relative *r)
 	r->rotationAngle = 2.0 * atan2(sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]), fabs(w));
 }
 
+static void relativeMotion(const Sim *sim, Relative *r) { relativeMotionOf(sim, 0, r); }
+
 /* The separation planes' stations (m along each body's x axis). A `separation_plane` given
  * on a body is used; a missing one is placed where the other body's plane is at t = 0, and
  * with none given both are at the midpoint of the two CGs at t = 0 (so the gap starts at 0
  * and, for a coaxial separation, is the change of the axial CG distance). */
-static void separationPlanes(Sim *sim, const double *y)
+static void separationPlanesOf(Sim *sim, int p, const double *y)
 {
 	const ssScenario *s = sim->s;
-	sim->planeA = sim->planeB = 0;
-	if (sim->bodyCount < 2) return;
-	const ssBodyDef *A = &s->bodies[s->relA], *B = &s->bodies[s->relB];
-	const double *ya = y + BODY_STATES * s->relA, *yb = y + BODY_STATES * s->relB;
+	const int ia = s->relPairs[p][0], ib = s->relPairs[p][1];
+	const ssBodyDef *A = &s->bodies[ia], *B = &s->bodies[ib];
+	const double *ya = y + BODY_STATES * ia, *yb = y + BODY_STATES * ib;
 	double ca[3][3], cb[3][3], point[3];
 	ssQuat_ToDcm(ya + 3, ca);
 	ssQuat_ToDcm(yb + 3, cb);
@@ -849,16 +874,24 @@ static void separationPlanes(Sim *sim, const double *y)
 		else
 			point[k] = 0.5 * (ya[k] + yb[k]);
 	}
-	sim->planeA = A->separationPlane;
-	sim->planeB = B->separationPlane;
+	sim->planeA[p] = A->separationPlane;
+	sim->planeB[p] = B->separationPlane;
 	if (!A->hasSeparationPlane) {
-		sim->planeA = 0;
-		for (int k = 0; k < 3; ++k) sim->planeA += (point[k] - ya[k]) * ca[k][0];
+		sim->planeA[p] = 0;
+		for (int k = 0; k < 3; ++k) sim->planeA[p] += (point[k] - ya[k]) * ca[k][0];
 	}
 	if (!B->hasSeparationPlane) {
-		sim->planeB = 0;
-		for (int k = 0; k < 3; ++k) sim->planeB += (point[k] - yb[k]) * cb[k][0];
+		sim->planeB[p] = 0;
+		for (int k = 0; k < 3; ++k) sim->planeB[p] += (point[k] - yb[k]) * cb[k][0];
 	}
+}
+
+static void separationPlanes(Sim *sim, const double *y)
+{
+	memset(sim->planeA, 0, sizeof sim->planeA);
+	memset(sim->planeB, 0, sizeof sim->planeB);
+	if (sim->bodyCount < 2) return;
+	for (int p = 0; p < sim->s->relPairCount; ++p) separationPlanesOf(sim, p, y);
 }
 
 /* Maximum tip-off rate and coning angle. The coning angle atan2(Iy wT, Ix |p|) is monotonic
@@ -947,9 +980,26 @@ static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 	trackUnwrap(sim, 0);
 }
 
+/* Pair k's new minimum c at time t. */
+static void takePairMinimum(Sim *sim, int k, const ssClearance *c, double t, ssRunOutcome *out)
+{
+	out->pairMinClearance[k] = c->distance;
+	out->tPairMinClearance[k] = t;
+	int a = sim->s->clearancePairs[k][0];
+	out->pairMinPart[k][0] = c->bodyA == a ? c->partA : c->partB;
+	out->pairMinPart[k][1] = c->bodyA == a ? c->partB : c->partA;
+}
+
+/* A new overall minimum is also its body pair's when that pair has a clearance of its own,
+ * and a pair's new minimum below the overall one is the overall one (trackPairsOf): the
+ * overall minimum is then exactly the least of the pairs' minima. */
 static void trackClearanceOf(Sim *sim, const ssClearance *c, double t, ssRunOutcome *out)
 {
 	if (!sim->geom || c->distance >= out->minClearance) return;
+	for (int k = 0; k < sim->pairCount; ++k)
+		if (sim->s->clearancePairs[k][0] == c->bodyA && sim->s->clearancePairs[k][1] == c->bodyB &&
+		    c->distance < out->pairMinClearance[k])
+			takePairMinimum(sim, k, c, t, out);
 	out->minClearance = c->distance;
 	out->tMinClearance = t;
 	const ssBodyDef *A = &sim->s->bodies[c->bodyA], *B = &sim->s->bodies[c->bodyB];
@@ -962,6 +1012,69 @@ static void trackClearanceOf(Sim *sim, const ssClearance *c, double t, ssRunOutc
 }
 
 static void trackClearance(Sim *sim, double t, ssRunOutcome *out) { trackClearanceOf(sim, &sim->clearance, t, out); }
+
+/* Copies the last query's pair clearances into to (pairCount entries). */
+static void keepPairs(const Sim *sim, ssClearance *to)
+{
+	if (sim->pairCount > 0) memcpy(to, sim->pairClear, sizeof *to * (size_t)sim->pairCount);
+}
+
+/* Each pair's minimum (issue 15) from pair clearances c (pairCount of them) at time t. */
+static void trackPairsOf(Sim *sim, const ssClearance *c, double t, ssRunOutcome *out)
+{
+	for (int k = 0; k < sim->pairCount; ++k) {
+		if (!(c[k].distance < out->pairMinClearance[k])) continue;
+		takePairMinimum(sim, k, c + k, t, out);
+		trackClearanceOf(sim, &c[k], t, out);
+	}
+}
+
+static void trackPairs(Sim *sim, double t, ssRunOutcome *out) { trackPairsOf(sim, sim->pairClear, t, out); }
+
+/* Pair k's clearance at time tq inside the last step (dense output). */
+static double pairClearanceAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp, int k)
+{
+	iv->interpolate(integ, tq, yTmp);
+	computeBodies(sim, tq, yTmp);
+	queryContacts(sim);
+	return sim->pairClear[k].distance;
+}
+
+/* The pairs' minima inside the step [tOld, tEnd], as the overall one's: for each pair whose
+ * parabola through its start, middle and end values dips below its minimum so far, a golden
+ * section on the dense output (to 1e-10 s, as the overall search). */
+static void stepPairMinima(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double tEnd,
+                           const ssClearance *p0, const ssClearance *pm, const ssClearance *p1, double *yTmp,
+                           ssRunOutcome *out)
+{
+	for (int k = 0; k < sim->pairCount; ++k) {
+		double f0 = p0[k].distance, fm = pm[k].distance, f1 = p1[k].distance;
+		if (!isfinite(f0) || !isfinite(fm) || !isfinite(f1) || !(fm < fmin(f0, f1))) continue;
+		double curv = f0 - 2 * fm + f1, vertex = curv > 0 ? fm - (f1 - f0) * (f1 - f0) / (16 * curv) : fm;
+		double best = out->pairMinClearance[k];
+		if (!(vertex < best - 1e-12 * (1 + fabs(best)))) continue;
+		double a = tOld, b = tEnd, gr = 0.5 * (sqrt(5.0) - 1.0);
+		double c = b - gr * (b - a), d = a + gr * (b - a);
+		double fc = pairClearanceAt(sim, iv, integ, c, yTmp, k), fd = pairClearanceAt(sim, iv, integ, d, yTmp, k);
+		for (int it = 0; it < 80 && (b - a) > 1e-10; ++it) {
+			if (fc < fd) {
+				b = d;
+				d = c;
+				fd = fc;
+				c = b - gr * (b - a);
+				fc = pairClearanceAt(sim, iv, integ, c, yTmp, k);
+			} else {
+				a = c;
+				c = d;
+				fc = fd;
+				d = a + gr * (b - a);
+				fd = pairClearanceAt(sim, iv, integ, d, yTmp, k);
+			}
+		}
+		pairClearanceAt(sim, iv, integ, 0.5 * (a + b), yTmp, k);
+		trackPairs(sim, 0.5 * (a + b), out);
+	}
+}
 
 /* Quantity q of body b (extremeQuantity) at time tq of the last step's dense output. */
 static double extremeAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp, int b, int q)
@@ -1211,7 +1324,9 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 	}
 	sim->samplesRecorded++;
 	computeBodies(sim, t, y);
-	if (sim->geom && isnan(clearance)) {
+	/* with pair clearances every sample is queried (the pairs' values are not interpolated,
+	 * and the overall column then is their exact minimum, not the step's quadratic) */
+	if (sim->geom && (isnan(clearance) || sim->pairCount > 0)) {
 		ssClearance keep = sim->clearance;
 		queryContacts(sim);
 		sim->work->sampleQueries++;
@@ -1271,8 +1386,21 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 		row[c++] = r.gap;
 		row[c++] = r.axisAngle;
 		row[c++] = r.rotationAngle;
+		for (int p = 1; p < sim->s->relPairCount; ++p) {
+			relativeMotionOf(sim, p, &r);
+			for (int k = 0; k < 3; ++k) row[c++] = r.d[k];
+			row[c++] = r.distance;
+			row[c++] = r.axial;
+			for (int k = 0; k < 3; ++k) row[c++] = r.dv[k];
+			row[c++] = r.speed;
+			row[c++] = r.axialVelocity;
+			row[c++] = r.gap;
+			row[c++] = r.axisAngle;
+			row[c++] = r.rotationAngle;
+		}
 	}
 	if (sim->geom) row[c++] = clearance;
+	for (int k = 0; k < sim->pairCount; ++k) row[c++] = sim->pairClear[k].distance;
 	for (int k = 0; k < sim->channelCount; ++k) row[c++] = sim->opt->recordChannels ? sim->channels[k] : 0.0;
 	int rc = rec->row(rec->context, row);
 	if (gProfiling) sim->work->sampleSeconds += nowSeconds() - t0;
@@ -1299,6 +1427,7 @@ static void destroySim(Sim *sim)
 	free(sim->lastEvalY);
 	free(sim->lastEvalRates);
 	free(sim->partBounds);
+	free(sim->pairClear);
 	if (sim->geom) ssGeometry_Destroy(sim->geom);
 }
 
@@ -1338,6 +1467,15 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 		sim->geom = ssCreateGeometry(s, diag);
 		if (!sim->geom && ssDiag_HasErrors(diag)) return -1;
 		sim->skipping = sim->geom && gClearanceSkipping && setupPartBounds(sim) == 0;
+		if (sim->geom) {
+			sim->pairCount = s->clearancePairCount;
+			sim->pairClear = calloc((size_t)(sim->pairCount > 0 ? sim->pairCount : 1), sizeof *sim->pairClear);
+			if (!sim->pairClear || ssGeometry_SetIgnoredPairs(sim->geom, s->neverTouchCount, (const int(*)[2])s->neverTouch) != 0 ||
+			    ssGeometry_SetTrackedPairs(sim->geom, s->clearancePairCount, (const int(*)[2])s->clearancePairs) != 0) {
+				ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "contact", "cannot set up the body pairs' clearances");
+				return -1;
+			}
+		}
 	}
 
 	sim->inst = calloc((size_t)(s->modelCount > 0 ? s->modelCount : 1), sizeof *sim->inst);
@@ -1507,7 +1645,7 @@ static void evaluateRequirements(const ssScenario *s, ssRunOutcome *out, const d
 		int pass = 0, applicable = 1;
 		switch (q->kind) {
 		case SS_REQ_MIN_CLEARANCE:
-			v = out->hasGeometry ? out->minClearance : NAN;
+			v = !out->hasGeometry ? NAN : q->pair >= 0 && q->pair < out->pairCount ? out->pairMinClearance[q->pair] : out->minClearance;
 			pass = out->hasGeometry && v >= q->limit;
 			break;
 		case SS_REQ_MAX_TIPOFF:
@@ -1587,6 +1725,11 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		out->maxLateralAcc[b] = out->tMaxLateralAcc[b] = out->maxAngularAcc[b] = out->tMaxAngularAcc[b] = NAN;
 	}
 	out->minGap = out->tMinGap = out->finalGap = out->maxAxisAngle = out->tMaxAxisAngle = NAN;
+	for (int k = 0; k < SS_MAX_PAIRS; ++k) {
+		out->pairMinClearance[k] = HUGE_VAL;
+		out->tPairMinClearance[k] = NAN;
+		out->pairMinPart[k][0] = out->pairMinPart[k][1] = -1;
+	}
 
 	Sim sim;
 	int setupRc = setupSimLogged(&sim, s, opt, diag, NULL);
@@ -1670,6 +1813,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	if (!failed) {
 		computeEvents(&sim, t, y, sim.gPrev);
 		if (sim.geom) trackClearance(&sim, t, out);
+		trackPairs(&sim, t, out);
 		trackUnwrap(&sim, 1);
 		trackExtremes(&sim, t, out);
 		trackAccelerations(&sim, t, y, out);
@@ -1677,6 +1821,18 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	}
 	double lastRecorded = 0.0;
 	double prevClearance = sim.geom ? sim.clearance.distance : HUGE_VAL;
+	/* the pairs' clearances (issue 15) at the step's start, middle and end, and their anchors
+	 * of certified skipping (as prevClearance, midClearance, endC, anchorClearance) */
+	ssClearance *prevPairs = calloc((size_t)(4 * (sim.pairCount > 0 ? sim.pairCount : 1)), sizeof *prevPairs);
+	ssClearance *midPairs = prevPairs + sim.pairCount, *endPairs = midPairs + sim.pairCount,
+	            *anchorPairs = endPairs + sim.pairCount;
+	if (!prevPairs) {
+		failed = 1;
+		snprintf(sim.failure, sizeof sim.failure, "out of memory");
+	} else if (sim.pairCount > 0) {
+		keepPairs(&sim, prevPairs);
+		keepPairs(&sim, anchorPairs);
+	}
 	/* certified skipping (docs/contact.md): the clearance at the start of the step is at least
 	 * anchorClearance - slack (the last exact value and what the rate bound lets it lose since);
 	 * startKnown: prevClearance and gPrev hold the exact value at the step's start */
@@ -1746,6 +1902,10 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			double drop = stepRateBound(&sim, iv, integ, tOld, t, yTmp) * (t - tOld);
 			lowerBound = anchorClearance - slack - drop;
 			skip = lowerBound > 0 && lowerBound >= out->minClearance && samplesIn <= 1;
+			/* and no pair can reach a new minimum of its own: each pair's clearance falls no
+			 * faster than the bound on all pairs */
+			for (int k = 0; skip && k < sim.pairCount; ++k)
+				skip = anchorPairs[k].distance - slack - drop >= out->pairMinClearance[k];
 			if (skip) {
 				slack += drop;
 				out->work.skippedSteps++;
@@ -1753,6 +1913,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 				computeBodies(&sim, tOld, yStart);
 				queryContacts(&sim);
 				prevClearance = sim.clearance.distance;
+				keepPairs(&sim, prevPairs);
 				if (sim.clearanceEvent >= 0) sim.gPrev[sim.clearanceEvent] = prevClearance;
 				startKnown = 1;
 			}
@@ -1767,6 +1928,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		if (sim.geom && !skip) {
 			midClearance = clearanceAt(&sim, iv, integ, tMid, yTmp);
 			haveMid = 1;
+			keepPairs(&sim, midPairs);
 		}
 		ssClearance endC;
 		memset(&endC, 0, sizeof endC);
@@ -1777,6 +1939,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			if (skip && sim.clearanceEvent >= 0) sim.g[sim.clearanceEvent] = lowerBound; /* > 0: no crossing */
 			if (sim.geom && !skip) {
 				endC = sim.clearance;
+				keepPairs(&sim, endPairs);
 				endClearance = endC.distance;
 			}
 			for (int i = 0; i < sim.eventCount; ++i) {
@@ -1807,6 +1970,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			if (endClearance == HUGE_VAL) {
 				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
 				endC = sim.clearance;
+				keepPairs(&sim, endPairs);
 			}
 			/* only when the parabola through the three values dips below the minimum so far
 			 * (a flat clearance, a nozzle sliding coaxially, must not trigger 80 queries) */
@@ -1835,6 +1999,16 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			}
 			clearanceAt(&sim, iv, integ, 0.5 * (a + b), yTmp);
 			trackClearance(&sim, 0.5 * (a + b), out);
+			trackPairs(&sim, 0.5 * (a + b), out);
+		}
+		if (sim.pairCount > 0 && haveMid && fired < 0) {
+			if (endClearance == HUGE_VAL) {
+				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
+				endC = sim.clearance;
+				keepPairs(&sim, endPairs);
+			}
+			trackPairsOf(&sim, midPairs, tMid, out);
+			stepPairMinima(&sim, iv, integ, tOld, t, prevPairs, midPairs, endPairs, yTmp, out);
 		}
 		/* relative distance at the times requirements ask for */
 		for (int r = 0; r < s->requirementCount && r < SS_MAX_REQUIREMENTS; ++r) {
@@ -1855,6 +2029,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		if (interpClearance && endClearance == HUGE_VAL) {
 			endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
 			endC = sim.clearance;
+			keepPairs(&sim, endPairs);
 		}
 		for (; sampling;) {
 			double ts = ssOutClock_Peek(&clock);
@@ -1976,6 +2151,9 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			if (sim.geom) {
 				prevClearance = sim.clearance.distance;
 				trackClearance(&sim, t, out);
+				trackPairs(&sim, t, out);
+				keepPairs(&sim, prevPairs);
+				keepPairs(&sim, anchorPairs);
 				anchorClearance = prevClearance;
 				slack = 0;
 				startKnown = 1;
@@ -1995,8 +2173,14 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 			if (endClearance == HUGE_VAL) {
 				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
 				endC = sim.clearance;
+				keepPairs(&sim, endPairs);
 			}
 			trackClearanceOf(&sim, &endC, t, out);
+			trackPairsOf(&sim, endPairs, t, out);
+			if (sim.pairCount > 0) {
+				memcpy(prevPairs, endPairs, sizeof *prevPairs * (size_t)sim.pairCount);
+				memcpy(anchorPairs, endPairs, sizeof *prevPairs * (size_t)sim.pairCount);
+			}
 			prevClearance = endClearance;
 			anchorClearance = endClearance;
 			slack = 0;
@@ -2043,7 +2227,16 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		out->finalRelSpeed = r.speed;
 		out->finalAxialVelocity = r.axialVelocity;
 		out->finalGap = r.gap;
+		out->relPairCount = s->relPairCount;
+		for (int p = 1; p < s->relPairCount; ++p) {
+			relativeMotionOf(&sim, p, &r);
+			out->relFinalDistance[p] = r.distance;
+			out->relFinalSpeed[p] = r.speed;
+			out->relFinalAxialVelocity[p] = r.axialVelocity;
+			out->relFinalGap[p] = r.gap;
+		}
 	}
+	out->pairCount = sim.pairCount;
 	/* the end of the mechanisms' action: their last event or last breakpoint reached */
 	out->separationTime = lastMechanismEvent;
 	if (lastMechanismBreakpoint <= t && lastMechanismBreakpoint > out->separationTime)
@@ -2063,6 +2256,7 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	free(y);
 	free(yTmp);
 	free(yStart);
+	free(prevPairs);
 	free(bps);
 	freeColumns(&hist);
 	destroySim(&sim);

@@ -75,6 +75,19 @@ typedef struct ssRunOutcome {
 	double contactPoint[3];     /**< m, E */
 	double contactNormalVelocity; /**< m/s, closing speed along the normal */
 	double contactEnergy;       /**< J, 0.5 mu vn^2 */
+	/** per body pair (ssScenario.clearancePairs, issue 15): each pair's own minimum clearance
+	 *  (m, signed), its time (s) and the parts (indices in each body) that reached it, tracked
+	 *  as the overall minimum is (step points, mid-step probes, golden section on the dense
+	 *  output); pairCount 0 when the scenario has fewer than two such pairs */
+	int pairCount;
+	double pairMinClearance[SS_MAX_PAIRS];
+	double tPairMinClearance[SS_MAX_PAIRS];
+	int pairMinPart[SS_MAX_PAIRS][2];
+	/** the relative pairs after the first (ssScenario.relPairs[1..]): final |r_B - r_A| (m),
+	 *  |v_B - v_A| (m/s), axial velocity (m/s) and interface gap (m) */
+	int relPairCount;
+	double relFinalDistance[SS_MAX_REL_PAIRS], relFinalSpeed[SS_MAX_REL_PAIRS];
+	double relFinalAxialVelocity[SS_MAX_REL_PAIRS], relFinalGap[SS_MAX_REL_PAIRS];
 	ssIntegratorStats stats;
 	/* requirements of the scenario, in its order (ssScenario.requirements) */
 	int requirementCount;

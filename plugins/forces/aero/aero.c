@@ -92,12 +92,16 @@ static const ssParamDef kParams[P_COUNT] = {
 	[P_REF_SPAN] = {
 		.name = "ref_span", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
-		.doc = "Reference length b of the roll and yaw moments (Cl, Cn, Clp, Cnr), m; default ref_length.",
+		/* omitted or 0: ref_length (create), which --describe must say instead of "0" */
+		.defaultDoc = "ref_length (0 also means ref_length)",
+		.doc = "Reference length b of the roll and yaw moments (Cl, Cn, Clp, Cnr), m; omitted or 0: ref_length.",
 	},
 	[P_REF_CHORD] = {
 		.name = "ref_chord", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = 0,
-		.doc = "Reference length c of the pitch moment (Cm, Cmq), m; default ref_length.",
+		/* omitted or 0: ref_length (create), which --describe must say instead of "0" */
+		.defaultDoc = "ref_length (0 also means ref_length)",
+		.doc = "Reference length c of the pitch moment (Cm, Cmq), m; omitted or 0: ref_length.",
 	},
 	[P_MOMENT_REF] = {
 		.name = "moment_ref", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
@@ -276,8 +280,9 @@ static void *aero_create(const ssInstanceConfig *cfg, const ssHost *host, ssInst
 	a->body = body;
 	a->S = cfg->real[P_REF_AREA][0];
 	double len = cfg->real[P_REF_LENGTH][0];
-	a->b = cfg->given[P_REF_SPAN] ? cfg->real[P_REF_SPAN][0] : len;
-	a->c = cfg->given[P_REF_CHORD] ? cfg->real[P_REF_CHORD][0] : len;
+	/* 0 (the descriptor's default) or omitted: ref_length */
+	a->b = cfg->given[P_REF_SPAN] && cfg->real[P_REF_SPAN][0] > 0 ? cfg->real[P_REF_SPAN][0] : len;
+	a->c = cfg->given[P_REF_CHORD] && cfg->real[P_REF_CHORD][0] > 0 ? cfg->real[P_REF_CHORD][0] : len;
 	for (int k = 0; k < 3; ++k) {
 		a->mref[k] = cfg->real[P_MOMENT_REF][k];
 		a->vFrame[k] = cfg->real[P_VELOCITY][k];
