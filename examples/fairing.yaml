@@ -23,7 +23,11 @@
 #     the free-molecular loads are negligible; no gravity (it acts alike on all bodies).
 # Expected: the stage recoils slightly (it takes the hinge loads), the halves leave at about
 # 0.57 rad/s with their CGs moving outward at ~1.4 m/s; the minimum clearance is the initial
-# 0.225 m (the halves only move away), which the requirement checks with margin.
+# 0.225 m (the halves only move away), which the requirements check with margin, one per
+# half (`pair:`: each half's own clearance to the payload, history clearance.stage-fairing_p
+# and clearance.stage-fairing_m; clearance.fairing_p-fairing_m is the halves' distance to
+# each other). relative: both halves (rel.* is stage-fairing_p, rel.stage-fairing_m.* the
+# other), so the symmetry of the jettison shows in the outputs.
 name: fairing
 description: "Two fairing halves rotating about aft hinges, released at 30 deg, clear of the payload"
 time: {end: 3 s, output_step: 5 ms}
@@ -49,7 +53,7 @@ bodies:
     geometry:
       - {name: shell, shape: box, size: [4.8 m, 0.05 m, 2.0 m], position: [0, 0, 0]}
 
-relative: [stage, fairing_p]
+relative: [[stage, fairing_p], [stage, fairing_m]]
 
 mechanisms:
   - plugin: solid_rocket
@@ -94,4 +98,5 @@ mechanisms:
     angle_limit: 30 deg
 
 requirements:
-  - {name: clearance, min_clearance: 10 cm}
+  - {name: clearance_p, min_clearance: 10 cm, pair: [stage, fairing_p]}
+  - {name: clearance_m, min_clearance: 10 cm, pair: [stage, fairing_m]}

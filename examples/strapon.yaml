@@ -16,9 +16,9 @@
 # Joints: aft ball joints 5 m behind each booster CG, on the core's skin (point on the core
 #   at y = +-1.5 m, on the booster at y = -+0.7 m from its CG: the same place at t = 0),
 #   released at 100 ms, when the booster has swung out a little. (Two ball joints on one
-#   pair would be redundant: the rotation about the line through them is constrained twice
-#   and the constraint solver refuses the singular system. A forward joint as well would
-#   have to be a hinge about that line or released at t = 0, as here.)
+#   pair hold the rotations across the line through them twice: the constraint solver drops
+#   the dependent row and solves the rest, docs/constraints.md; the forward attachment here
+#   is taken as cut at t = 0 so that the booster swings out about the aft one.)
 # Separation rockets: on each booster one near the nose (station +5 m) and one near the
 #   tail (-5 m), thrusting straight outward (cant 90 deg in the radial plane; azimuth 0 on
 #   booster_1 = its +y, 180 deg on booster_2 = its -y), 4000 N s over 0.5 s (8 kN each):
@@ -35,8 +35,11 @@
 #   also fall back along the core as they leave: the usual strap-on geometry.
 # Gravity: uniform, -9.81 m/s^2 along up; it moves all bodies alike (no relative effect)
 #   but keeps the flight condition honest over the run.
-# Requirements: the clearance (over all body pairs with geometry; per-pair clearances are
-#   not implemented yet) stays above 5 cm; the boosters' tip-off rates stay below 30 deg/s.
+# Requirements: each booster's own clearance to the core (`pair:`, history columns
+#   clearance.core-booster_1 and clearance.core-booster_2) stays above 5 cm; the boosters
+#   are on opposite sides of the core and cannot touch each other (contact.never_touch: that
+#   pair costs nothing and has no column); the boosters' tip-off rates stay below 30 deg/s.
+#   relative: both booster-core pairs (rel.* is core-booster_1, rel.core-booster_2.* the other).
 # Monte Carlo: rocket impulse per motor (2 % at 3 sigma), their ignition delay (2 ms),
 #   the boosters' mass (1 %) and aerodynamic coefficients (10 %, independent per booster).
 # Measured (nominal, dopri5 rtol 1e-9, 2026-12-19): the minimum clearance is 9.7 cm at
@@ -69,7 +72,8 @@ bodies:
     geometry:
       - {name: case, shape: cylinder, radius: 0.6 m, length: 12 m, position: [0, 0, 0]}
 
-relative: [core, booster_1]
+relative: [[core, booster_1], [core, booster_2]]
+contact: {never_touch: [[booster_1, booster_2]]}
 
 mechanisms:
   - plugin: ball_joint
@@ -160,7 +164,8 @@ forces:
     proximity_increments: {file: strapon_proximity.csv}
 
 requirements:
-  - {name: clearance, min_clearance: 5 cm}
+  - {name: clearance_1, min_clearance: 5 cm, pair: [core, booster_1]}
+  - {name: clearance_2, min_clearance: 5 cm, pair: [core, booster_2]}
   - {name: tipoff_1, max_tipoff_rate: 30 deg/s, body: booster_1}
   - {name: tipoff_2, max_tipoff_rate: 30 deg/s, body: booster_2}
 

@@ -9,7 +9,8 @@
  *  - residual: after the solve every row holds, J acc = rhs;
  *  - derivation: Cdot and the acceleration-level rows agree with finite differences along an
  *    exact trajectory (constant linear and angular accelerations);
- *  - ground rows (body index -1), singular systems, bad input.
+ *  - ground rows (body index -1), singular systems (redundant rows solved, contradicting
+ *    ones refused), two ball joints on one pair, bad input.
  */
 #include <setjmp.h>
 #include <stdarg.h>
@@ -453,8 +454,20 @@ static void test_singular_and_bad_input(void **state)
 	double acc0[2][3], alp0[2][3];
 	memcpy(acc0, acc, sizeof acc);
 	memcpy(alp0, alp, sizeof alp);
-	/* duplicated row: redundant, singular; the accelerations are left untouched */
-	assert_int_equal(ssConstraints_Solve(2, b, rows, 2, acc, alp, NULL), -1);
+	/* duplicated row: redundant (rank 1 of 2) but consistent: solved, the second row's
+	 * multiplier 0 and the first carries the load, the accelerations those of one row: the
+	 * relative x acceleration of the CGs zero (3 m/s^2 free, 250 kg reduced mass: -750 N) */
+	double acc1[2][3], alp1[2][3], lam2[2] = {7, 7};
+	memcpy(acc1, acc, sizeof acc);
+	memcpy(alp1, alp, sizeof alp);
+	assert_int_equal(ssConstraints_Solve(2, b, rows, 2, acc1, alp1, lam2), 0);
+	assert_true(fabs(acc1[1][0] - acc1[0][0]) < 1e-14);
+	assert_true(fabs(lam2[0] + 750.0) < 1e-10 && lam2[1] == 0.0);
+	/* the same duplicated row asking for a different relative acceleration contradicts the
+	 * first: singular, the accelerations are left untouched */
+	ssConstraintRow contra[2] = {rows[0], rows[1]};
+	contra[1].rhs = 1.0;
+	assert_int_equal(ssConstraints_Solve(2, b, contra, 2, acc, alp, NULL), -1);
 	assert_memory_equal(acc, acc0, sizeof acc);
 	assert_memory_equal(alp, alp0, sizeof alp);
 	/* empty row */
@@ -477,6 +490,63 @@ static void test_singular_and_bad_input(void **state)
 	assert_int_equal(ssConstraints_Solve(2, b, rows, 1, acc, alp, &lambda), 0);
 	assert_true(fabs(acc[1][0] - acc[0][0]) < 1e-14);
 	assert_true(fabs(lambda + 3.0 * 250.0) < 1e-10);
+}
+
+/* Two ball joints between the same two bodies (issue 15): six rows of rank 5 (the rotations
+ * across the line through the joints are held twice). Both bodies at rest, aligned, the
+ * joints at x = -1 and +1 m on the line through both CGs (x axis); a moment M = (Mx, My, Mz)
+ * on B and none on A. Closed form: the pair moves as one body except for the free rotation
+ * about the joint line, so B alone takes Mx (alpha_Bx = Mx / IxB, alpha_Ax = 0) and the
+ * rest (My, Mz) turns both together about the common CG: alpha_y = My / (IyA + IyB +
+ * mA dA^2 + mB dB^2) with dA, dB the CGs' distances from the common CG (here on the x axis,
+ * so y and z rotations move the CGs sideways). Checked: every row met, the multipliers of the
+ * dependent row 0, and the free rotation. */
+static void test_two_ball_joints(void **state)
+{
+	(void)state;
+	double IA[3][3], IB[3][3];
+	ct_inertia(IA, 50, 400, 400, 0, 0, 0);
+	ct_inertia(IB, 20, 100, 100, 0, 0, 0);
+	ssBodyState b[2];
+	double q[4] = {1, 0, 0, 0}, z3[3] = {0}, rA[3] = {0, 0, 0}, rB[3] = {0.5, 0, 0};
+	ct_body(&b[0], rA, q, z3, z3, 2000.0, IA);
+	ct_body(&b[1], rB, q, z3, z3, 500.0, IB);
+	/* joint points: x = -1 and +1 m in E: on A at (-1, 0, 0) and (1, 0, 0), on B at
+	 * (-1.5, 0, 0) and (0.5, 0, 0) */
+	const double pA[2][3] = {{-1, 0, 0}, {1, 0, 0}}, pB[2][3] = {{-1.5, 0, 0}, {0.5, 0, 0}};
+	ssConstraintRow rows[6];
+	for (int j = 0; j < 2; ++j) {
+		ssJointKin k;
+		ssJoint_Kinematics(&b[0], &b[1], pA[j], pB[j], &k);
+		for (int a = 0; a < 3; ++a) ssJoint_TranslationRow(&k, a, 0, 1, 50.0, 1.0, &rows[3 * j + a], NULL);
+	}
+	const double M[3] = {3.0, 40.0, -20.0};
+	double acc[2][3] = {{0}}, alp[2][3] = {{0}}, lambda[6];
+	for (int k = 0; k < 3; ++k) alp[1][k] = M[k] / IB[k][k]; /* B's free angular acceleration */
+	assert_int_equal(ssConstraints_Solve(2, b, rows, 6, acc, alp, lambda), 0);
+	/* every row met (tolerance: rounding of a 6x6 solve of unit-scaled rows, 1e-12) */
+	for (int i = 0; i < 6; ++i) {
+		double r = 0.0;
+		for (int j = 0; j < 3; ++j)
+			r += rows[i].jacA[j] * acc[0][j] + rows[i].jacA[3 + j] * alp[0][j] + rows[i].jacB[j] * acc[1][j] +
+			     rows[i].jacB[3 + j] * alp[1][j];
+		assert_true(fabs(r - rows[i].rhs) <= 1e-12);
+	}
+	/* the free rotation about the joint line: B alone, A not at all */
+	assert_true(fabs(alp[1][0] - M[0] / 20.0) < 1e-12);
+	assert_true(fabs(alp[0][0]) < 1e-12);
+	/* the rest turns the pair together about the common CG (x = 0.1 m) */
+	double xc = (2000.0 * 0.0 + 500.0 * 0.5) / 2500.0, dA = xc, dB = 0.5 - xc;
+	double Iy = 400.0 + 100.0 + 2000.0 * dA * dA + 500.0 * dB * dB;
+	for (int k = 1; k < 3; ++k) {
+		assert_true(fabs(alp[0][k] - M[k] / Iy) < 1e-12);
+		assert_true(fabs(alp[1][k] - M[k] / Iy) < 1e-12);
+	}
+	/* one row is dependent and carries nothing (the rotation about z across the line is
+	 * held by joint 1's y row and joint 2's y row; the solver drops the later one) */
+	int zeros = 0;
+	for (int i = 0; i < 6; ++i) zeros += lambda[i] == 0.0;
+	assert_true(zeros >= 1);
 }
 
 /* Baumgarte: a body at rest with a lateral offset C from a ground axis gets C'' = -w^2 C */
@@ -523,6 +593,7 @@ int main(void)
 		cmocka_unit_test(test_ground_row),
 		cmocka_unit_test(test_singular_and_bad_input),
 		cmocka_unit_test(test_baumgarte_rhs),
+		cmocka_unit_test(test_two_ball_joints),
 	};
 	return cmocka_run_group_tests(tests, NULL, NULL);
 }

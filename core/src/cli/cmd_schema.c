@@ -166,6 +166,8 @@ static ssJsonNode *paramSchema(S *s, const ssParamDef *d)
 	def[0] = '\0';
 	if (d->flags & SS_PARAM_REQUIRED)
 		fmt(def, sizeof def, "; required");
+	else if (d->defaultDoc) /* the true default where defaultValue cannot say it (plugins --describe) */
+		fmt(def, sizeof def, "; default %s", d->defaultDoc);
 	else if ((d->type == SS_PARAM_STRING || d->type == SS_PARAM_BODY) && d->defaultText)
 		fmt(def, sizeof def, "; default %s", d->defaultText);
 	else if (d->type == SS_PARAM_REAL || d->type == SS_PARAM_INT || d->type == SS_PARAM_VECTOR3)
@@ -552,6 +554,10 @@ static ssJsonNode *requirementsSchema(S *s)
 		ssJson_Set(j, pp, "kind", c);
 		if (rs[k].limit) ssJson_Set(j, pp, rs[k].limit, ref(s, "quantity", rs[k].ldoc));
 		if (rs[k].body) ssJson_Set(j, pp, "body", ref(s, "body_name", "body checked (default: every body)"));
+		if (k == 0) /* min_clearance of one body pair (issue 15) */
+			ssJson_Set(j, pp, "pair",
+			           arrayOf(s, ref(s, "body_name", NULL), 2, 2,
+			                   "the body pair whose own clearance is checked (default: the least over every pair)"));
 		if (rs[k].at) ssJson_Set(j, pp, "at", ref(s, "quantity", "time of the check [s] (default time.end)"));
 		if (rs[k].limit) {
 			ssJson_Push(j, sel, ifThen(s, rs[k].limit, obj(s), 1, o));
@@ -630,7 +636,10 @@ static ssJson *buildSchema(ssRegistry *reg)
 	ssJson_Set(j, props, "integrator", integratorSchema(s, plugins, m));
 	ssJson_Set(j, props, "bodies", arrayOf(s, ref(s, "body", NULL), 1, -1, "the rigid bodies (stages)"));
 	ssJson_Set(j, props, "relative",
-	           arrayOf(s, ref(s, "body_name", NULL), 2, 2, "body pair for relative outputs (default: the first two bodies)"));
+	           anyOf2(s, arrayOf(s, ref(s, "body_name", NULL), 2, 2, "one body pair"),
+	                  arrayOf(s, arrayOf(s, ref(s, "body_name", NULL), 2, 2, NULL), 1, SS_MAX_REL_PAIRS,
+	                          "several body pairs: the first's outputs are rel.*, the others' rel.<a>-<b>.*"),
+	                  "body pair(s) for relative outputs (default: the first two bodies)"));
 	ssJson_Set(j, props, "mechanisms", pluginList(s, plugins, m, SS_PLUGIN_MECHANISM, "separation mechanisms (plugin uses)"));
 	ssJson_Set(j, props, "forces", pluginList(s, plugins, m, SS_PLUGIN_FORCE, "force models (plugin uses)"));
 	ssJsonNode *cp;
@@ -638,6 +647,9 @@ static ssJson *buildSchema(ssRegistry *reg)
 	static const char *const modes[] = {"none", "stop", "record", "force"};
 	ssJson_Set(j, cp, "mode",
 	           strEnum(s, modes, 4, "none | stop (end the run at first contact) | record (default with geometry) | force"));
+	ssJson_Set(j, cp, "never_touch",
+	           arrayOf(s, arrayOf(s, ref(s, "body_name", NULL), 2, 2, NULL), -1, -1,
+	                   "body pairs that cannot touch: no clearance, no contact, no cost"));
 	ssJson_Set(j, props, "contact", contact);
 	ssJson_Set(j, props, "requirements", requirementsSchema(s));
 	ssJsonNode *conp;

@@ -9,11 +9,19 @@
  * J^T lambda is the constraint wrench: force (N, E) and moment about the CG (N m, E).
  *
  * J W J^T is symmetric positive semi-definite; it is singular when rows are redundant
- * (two joints holding the same degree of freedom) or empty. It is solved by a Cholesky
- * factorisation of the Jacobi-scaled matrix D A D, D = diag(A_ii^-1/2): the rows mix units
- * (m/s^2 and rad/s^2), the scaling makes the pivot test dimensionless. A pivot of the scaled
- * matrix below SS_CONSTRAINT_PIVOT_MIN (its unit diagonal, so the pivot is the fraction of a
- * row not already spanned by the rows before it) is reported as singular.
+ * (two joints holding the same degree of freedom: two ball joints between the same two
+ * bodies hold the rotations across the line through them twice) or empty. It is solved by a Cholesky factorisation of the
+ * Jacobi-scaled matrix D A D, D = diag(A_ii^-1/2): the rows mix units (m/s^2 and rad/s^2),
+ * the scaling makes the pivot test dimensionless. A pivot of the scaled matrix below
+ * SS_CONSTRAINT_PIVOT_MIN (its unit diagonal, so the pivot is the fraction of a row not
+ * already spanned by the rows before it) marks the row as dependent on the rows before it
+ * (rank deficiency, issue 15): its multiplier is 0 and the others are the Cholesky solution of
+ * the independent rows. The accelerations are then the unique ones that meet every row (for
+ * a consistent system, W J^T lambda is the same for every solution lambda: the null space of
+ * J W J^T is that of J^T); which joint carries the shared load is statically indeterminate,
+ * and the independent rows report all of it. A dependent row whose own equation the solution
+ * does not meet (relative residual above SS_CONSTRAINT_CONSISTENCY) is contradicting the
+ * others, and the system is reported as singular.
  *
  * A body index < 0 in a row stands for the inertial frame (no acceleration, infinite mass):
  * a joint to the ground. Indices >= bodyCount are refused (-1).
@@ -27,6 +35,10 @@
 /** Smallest admissible pivot of the unit-diagonal scaled matrix: below it a row is within
  *  about 1e-5 rad of the span of the others and its multiplier would lose ~10 digits. */
 #define SS_CONSTRAINT_PIVOT_MIN 1e-10
+/** Largest relative residual of a dependent row: the rows two ball joints on one pair share
+ *  agree to the constraints' drift (velocity and position errors, ~1e-9 relative), a
+ *  contradicting row misses by order 1. */
+#define SS_CONSTRAINT_CONSISTENCY 1e-6
 
 /* rows and bodies handled with stack storage; larger systems allocate */
 #define SS_CONSTRAINT_STACK_ROWS 24
@@ -124,7 +136,7 @@ int ssConstraints_Solve(int bodyCount, const ssBodyState *bodies, const ssConstr
 	/* workspace: per body inverse; per row 2 x 6 W J^T columns; A (n x n); b, scale (n) */
 	size_t n = (size_t)rowCount;
 	ssBodyInv invStack[SS_CONSTRAINT_STACK_BODIES];
-	double wStack[SS_CONSTRAINT_STACK_ROWS * (12 + SS_CONSTRAINT_STACK_ROWS + 2)];
+	double wStack[SS_CONSTRAINT_STACK_ROWS * (12 + SS_CONSTRAINT_STACK_ROWS + 4)];
 	ssBodyInv *inv = invStack;
 	double *work = wStack;
 	void *heapInv = NULL, *heapWork = NULL;
@@ -137,7 +149,7 @@ int ssConstraints_Solve(int bodyCount, const ssBodyState *bodies, const ssConstr
 		memset(invStack, 0, sizeof invStack);
 	}
 	if (rowCount > SS_CONSTRAINT_STACK_ROWS) {
-		heapWork = malloc(n * (12 + n + 2) * sizeof(double));
+		heapWork = malloc(n * (12 + n + 4) * sizeof(double));
 		if (!heapWork) {
 			free(heapInv);
 			return -1;
@@ -148,6 +160,8 @@ int ssConstraints_Solve(int bodyCount, const ssBodyState *bodies, const ssConstr
 	double *A = wj + 12 * n;       /* n x n, row-major, then its Cholesky factor (lower) */
 	double *rhs = A + n * n;       /* n: scaled right-hand side, then the solution */
 	double *scale = rhs + n;       /* n: D */
+	double *rhs0 = scale + n;      /* n: the scaled right-hand side (the consistency check) */
+	double *dependent = rhs0 + n;  /* n: 1 for a row dependent on the rows before it */
 	int status = -1;
 
 	for (size_t i = 0; i < n; ++i) {
@@ -200,13 +214,26 @@ int ssConstraints_Solve(int bodyCount, const ssBodyState *bodies, const ssConstr
 		for (size_t j = 0; j < n; ++j)
 			A[i * n + j] *= scale[i] * scale[j];
 	}
-	/* Cholesky, lower triangle in place */
+	/* Cholesky, lower triangle in place (the upper keeps the scaled matrix, whose diagonal is
+	 * 1); a dependent row gets a unit pivot and a zero column, so the factor of the others is
+	 * the Cholesky factor of their own submatrix */
+	int anyDependent = 0;
 	for (size_t j = 0; j < n; ++j) {
+		rhs0[j] = rhs[j];
+		dependent[j] = 0;
 		double d = A[j * n + j];
 		for (size_t k = 0; k < j; ++k)
 			d -= A[j * n + k] * A[j * n + k];
-		if (!(d > SS_CONSTRAINT_PIVOT_MIN))
+		if (!isfinite(d))
 			goto done;
+		if (!(d > SS_CONSTRAINT_PIVOT_MIN)) {
+			dependent[j] = 1;
+			anyDependent = 1;
+			A[j * n + j] = 1.0;
+			for (size_t i = j + 1; i < n; ++i)
+				A[i * n + j] = 0.0;
+			continue;
+		}
 		d = sqrt(d);
 		A[j * n + j] = d;
 		for (size_t i = j + 1; i < n; ++i) {
@@ -216,18 +243,31 @@ int ssConstraints_Solve(int bodyCount, const ssBodyState *bodies, const ssConstr
 			A[i * n + j] = s / d;
 		}
 	}
-	/* L y = rhs, L^T x = y */
+	/* L y = rhs, L^T x = y; a dependent row's unknowns are 0 */
 	for (size_t i = 0; i < n; ++i) {
 		double s = rhs[i];
 		for (size_t k = 0; k < i; ++k)
 			s -= A[i * n + k] * rhs[k];
-		rhs[i] = s / A[i * n + i];
+		rhs[i] = dependent[i] ? 0.0 : s / A[i * n + i];
 	}
 	for (size_t ii = n; ii-- > 0;) {
 		double s = rhs[ii];
 		for (size_t k = ii + 1; k < n; ++k)
 			s -= A[k * n + ii] * rhs[k];
-		rhs[ii] = s / A[ii * n + ii];
+		rhs[ii] = dependent[ii] ? 0.0 : s / A[ii * n + ii];
+	}
+	/* each dependent row's own equation, with the scaled matrix from the upper triangle */
+	for (size_t j = 0; anyDependent && j < n; ++j) {
+		if (!dependent[j])
+			continue;
+		double got = 0.0, size = fabs(rhs0[j]);
+		for (size_t k = 0; k < n; ++k) {
+			double a = k == j ? 1.0 : (k > j ? A[j * n + k] : A[k * n + j]);
+			got += a * rhs[k];
+			size += fabs(a * rhs[k]);
+		}
+		if (!(fabs(rhs0[j] - got) <= SS_CONSTRAINT_CONSISTENCY * size + 1e-300))
+			goto done;
 	}
 	for (size_t i = 0; i < n; ++i) {
 		double l = rhs[i] * scale[i];
