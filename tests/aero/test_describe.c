@@ -42,7 +42,6 @@ int main(void)
 		sst_check(strstr(line, "default 0") == NULL, what, out);
 	}
 	free(out);
-	if (sst_failures) return 1;
-	printf("aero describe: all checks passed\n");
-	return 0;
+	if (!sst_failures) printf("aero describe: all checks passed\n");
+	return sst_finish(sst_failures);
 }

@@ -174,5 +174,5 @@ int main(void)
 	        "never_touch", "a never-touching pair");
 	ssRegistry_Destroy(reg);
 	if (sst_failures) fprintf(stderr, "%d failure(s)\n", sst_failures);
-	return sst_failures ? 1 : 0;
+	return sst_finish(sst_failures);
 }
