@@ -15,8 +15,12 @@
  *   - the geometry of two attachment points (positions, velocities, the rate of their
  *     relative extension along body a's x axis) and the two-body force on one line, which
  *     conserves linear and angular momentum;
- *   - joint kinematics and acceleration-level constraint rows (guide pins, latches);
- *   - ideal-nozzle relations (engines, plumes).
+ *   - joints: the standard rows (joint points, release, Baumgarte drift correction), the
+ *     release time (t_release or after another instance), the common state of a joint,
+ *     kinematics, acceleration-level constraint rows and the reaction force (ball_joint,
+ *     hinge, guide_pin, latch);
+ *   - ideal-nozzle relations (engines, plumes);
+ *   - for integrators: a finite-vector test and the fixed-step grid that lands on tLimit.
  *
  * Replication (`count: N` in the scenario, up to the descriptor's maxCopies) is the host's:
  * it hands create cfg->copies and one value per copy of every PER_COPY/AZIMUTH parameter.
@@ -46,6 +50,10 @@ extern "C" {
  * ring at `radius` and `azimuth` about body a's x axis; its points are at the axial stations
  * x_a (body a frame) and x_b (body b frame): ssAux_RingPoint. */
 
+/** body: the one body a force model or motor acts on (required, not dispersible). */
+#define SS_AUX_PARAM_BODY(docText)                                                                \
+	{.name = "body", .type = SS_PARAM_BODY, .unit = "1",                                          \
+	 .flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION, .doc = (docText)}
 /** body_a: the body the mechanism is fixed to (required, not dispersible). */
 #define SS_AUX_PARAM_BODY_A(docText)                                                              \
 	{.name = "body_a", .type = SS_PARAM_BODY, .unit = "1",                                        \
@@ -135,6 +143,18 @@ static inline int ssAux_TwoBodies(const ssInstanceConfig *cfg, int pa, int pb, i
 	if (*a == *b) {
 		ssAux_Refuse(err, errSize, "body_a and body_b must be two different bodies (both are '%s')",
 		             cfg->bodyNames ? cfg->bodyNames[*a] : "?");
+		return -1;
+	}
+	return 0;
+}
+
+/** The body named by BODY parameter p: sets *body; -1 with the reason in err when the index
+ *  is out of range. */
+static inline int ssAux_OneBody(const ssInstanceConfig *cfg, int p, int *body, char *err, size_t errSize)
+{
+	*body = (int)cfg->real[p][0];
+	if (*body < 0 || *body >= cfg->bodyCount) {
+		ssAux_Refuse(err, errSize, "body: index out of range");
 		return -1;
 	}
 	return 0;
@@ -439,6 +459,177 @@ static inline double ssJoint_RotationRow(const ssJointKin *k, int axis, int body
 }
 
 /* ------------------------------------------------------------------------------------ */
+/* Joints: the standard rows, the release time, the common state                        */
+/* ------------------------------------------------------------------------------------ */
+
+/** point_a / point_b: the joint point on body a / b, m, that body's frame from its CG,
+ *  default the CG ([0, 0, 0]). */
+#define SS_AUX_PARAM_POINT_A(docText)                                                             \
+	{.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .minValue = -HUGE_VAL, .maxValue = HUGE_VAL, \
+	 .doc = (docText)}
+#define SS_AUX_PARAM_POINT_B(docText)                                                             \
+	{.name = "point_b", .type = SS_PARAM_VECTOR3, .unit = "m", .minValue = -HUGE_VAL, .maxValue = HUGE_VAL, \
+	 .doc = (docText)}
+/** t_release: the release time, s (ssAux_ReleaseTime refuses 0). defaultDocText: what
+ *  omitting it means ("none: give this or 'after'"), or NULL. */
+#define SS_AUX_PARAM_T_RELEASE(docText, defaultDocText)                                           \
+	{.name = "t_release", .type = SS_PARAM_REAL, .unit = "s", .minValue = 0, .maxValue = HUGE_VAL,   \
+	 .doc = (docText), .defaultDoc = (defaultDocText)}
+/** after: release when the named instance's forcing is over (its last breakpoint); that
+ *  instance is listed before this one. */
+#define SS_AUX_PARAM_AFTER(docText, defaultDocText)                                               \
+	{.name = "after", .type = SS_PARAM_STRING, .unit = "1", .flags = SS_PARAM_NO_DISPERSION,        \
+	 .doc = (docText), .defaultDoc = (defaultDocText)}
+/** after_delay: with after, the release comes this long after the last breakpoint, s. */
+#define SS_AUX_PARAM_AFTER_DELAY                                                                  \
+	{.name = "after_delay", .type = SS_PARAM_REAL, .unit = "s", .minValue = 0, .maxValue = HUGE_VAL, \
+	 .doc = "With 'after': the release comes this long after that instance's last breakpoint, s."}
+/** frequency, damping: Baumgarte drift correction of the rows (ssJoint_TranslationRow). */
+#define SS_AUX_PARAM_BAUMGARTE_FREQUENCY                                                          \
+	{.name = "frequency", .type = SS_PARAM_REAL, .unit = "rad/s", .defaultValue = 50.0, .minValue = 0, \
+	 .maxValue = 1e4, .flags = SS_PARAM_NO_DISPERSION,                                             \
+	 .doc = "Baumgarte natural frequency of the drift correction, rad/s (0: none)."}
+#define SS_AUX_PARAM_BAUMGARTE_DAMPING                                                            \
+	{.name = "damping", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.0, .minValue = 0,     \
+	 .maxValue = 100, .flags = SS_PARAM_NO_DISPERSION,                                             \
+	 .doc = "Baumgarte damping ratio of the drift correction, dimensionless."}
+
+/**
+ * The release time of a joint from (t_release, after, after_delay): haveTime when the
+ * scenario gave t_release; after the instance name of `after` (NULL or "" when not given).
+ * With after, the release is the last of that instance's breakpoints (its forcing is over:
+ * the last bolt fired) plus afterDelay. Neither given: *tRel = HUGE_VAL (never) when
+ * `optional`, else a refusal; both given: a refusal. Returns 0, or -1 with the reason in err.
+ */
+static inline int ssAux_ReleaseTime(const ssHost *host, int haveTime, double tRelease, const char *after,
+                                    double afterDelay, int optional, double *tRel, char *err, size_t errSize)
+{
+	int haveAfter = after && *after;
+	if (haveAfter && haveTime) {
+		ssAux_Refuse(err, errSize, "give %s of t_release (a time) and after (an instance name)",
+		             optional ? "at most one" : "exactly one");
+		return -1;
+	}
+	if (!haveAfter && !haveTime) {
+		if (!optional) {
+			ssAux_Refuse(err, errSize, "give exactly one of t_release (a time) and after (an instance name)");
+			return -1;
+		}
+		*tRel = HUGE_VAL;
+		return 0;
+	}
+	double t = tRelease;
+	if (haveAfter) {
+		double stackTimes[256], *times = stackTimes;
+		int n = host && SS_HOST_HAS(host, instanceBreakpoints) ? host->instanceBreakpoints(host->context, after, times, 256)
+		                                                        : -1;
+		if (n < 0) {
+			ssAux_Refuse(err, errSize, "after: no instance '%s' listed before this one", after);
+			return -1;
+		}
+		if (n == 0) {
+			ssAux_Refuse(err, errSize, "after: instance '%s' declares no breakpoints, so its end is unknown", after);
+			return -1;
+		}
+		if (n > 256) { /* the total count: ask again with room for all of them */
+			times = (double *)malloc((size_t)n * sizeof *times);
+			if (!times) {
+				ssAux_Refuse(err, errSize, "out of memory");
+				return -1;
+			}
+			int again = host->instanceBreakpoints(host->context, after, times, n);
+			n = again < n ? again : n;
+		}
+		t = times[0];
+		for (int i = 1; i < n; ++i) t = fmax(t, times[i]);
+		t += afterDelay;
+		if (times != stackTimes) free(times);
+	}
+	if (!(t > 0.0) || !isfinite(t)) {
+		ssAux_Refuse(err, errSize, "release time %g s: must be finite and > 0", t);
+		return -1;
+	}
+	*tRel = t;
+	return 0;
+}
+
+/** What every joint plugin keeps: its two bodies and joint points, the drift correction and
+ *  whether (and when) it released. */
+typedef struct ssJointBase {
+	int a, b;            /**< body indices */
+	double dA[3], dB[3]; /**< joint points in each body's own frame, m, from its CG */
+	double omega, zeta;  /**< Baumgarte frequency (rad/s) and damping ratio */
+	int released;
+	double tReleased;    /**< s, -1 while held */
+} ssJointBase;
+
+/** Fills j from the parameters of the standard rows (indices of BODY_A, BODY_B, POINT_A,
+ *  POINT_B, BAUMGARTE_FREQUENCY, BAUMGARTE_DAMPING in the plugin's table); held, not
+ *  released. Returns 0, or -1 with the reason in err (two bodies that are not two). */
+static inline int ssJoint_FromConfig(const ssInstanceConfig *cfg, int pBodyA, int pBodyB, int pPointA, int pPointB,
+                                     int pFrequency, int pDamping, ssJointBase *j, char *err, size_t errSize)
+{
+	if (ssAux_TwoBodies(cfg, pBodyA, pBodyB, &j->a, &j->b, err, errSize)) return -1;
+	for (int k = 0; k < 3; ++k) {
+		j->dA[k] = cfg->real[pPointA][k];
+		j->dB[k] = cfg->real[pPointB][k];
+	}
+	j->omega = cfg->real[pFrequency][0];
+	j->zeta = cfg->real[pDamping][0];
+	j->released = 0;
+	j->tReleased = -1.0;
+	return 0;
+}
+
+/** Marks the joint released at t (the first time only): for onEvent. */
+static inline void ssJoint_Release(ssJointBase *j, double t)
+{
+	if (!j->released) {
+		j->released = 1;
+		j->tReleased = t;
+	}
+}
+
+/** The joint kinematics of j in the evaluation ctx. */
+static inline void ssJoint_Of(const ssEvalContext *ctx, const ssJointBase *j, ssJointKin *k)
+{
+	ssJoint_Kinematics(ssEval_Body(ctx, j->a), ssEval_Body(ctx, j->b), j->dA, j->dB, k);
+}
+
+/**
+ * The evaluate of a joint that integrates the axial travel of body b's joint point along
+ * body a's x axis since t = 0 (guide_pin, latch): writes the exact rate of state `state`
+ * (ssJoint_AxialRate) and, when recording, five channels from `channel` on: the travel (m),
+ * the lateral and angular errors (m, rad; ssJoint_Errors), 1 while held / 0 once released,
+ * and the release time (s, -1 while held).
+ */
+static inline void ssJoint_TravelEvaluate(const ssEvalContext *ctx, const ssJointBase *j, int state, int channel)
+{
+	ssJointKin k;
+	ssJoint_Of(ctx, j, &k);
+	ctx->stateRates[state] = ssJoint_AxialRate(&k);
+	if (ctx->channels) {
+		double *ch = ctx->channels + channel;
+		ch[0] = ctx->states[state];
+		ssJoint_Errors(&k, &ch[1], &ch[2]);
+		ch[3] = j->released ? 0.0 : 1.0;
+		ch[4] = j->tReleased;
+	}
+}
+
+/** The reaction force on body b at its joint point from the multipliers of three translation
+ *  rows along body a's axes (rows 0..2, ssJoint_TranslationRow): sum_k lambda_k n_k, written
+ *  in body a's axes into fA (N); returns its magnitude, N. */
+static inline double ssJoint_Reaction(const ssBodyState *A, const double *lambda, double fA[3])
+{
+	double fE[3] = {0, 0, 0};
+	for (int axis = 0; axis < 3; ++axis)
+		for (int i = 0; i < 3; ++i) fE[i] += lambda[axis] * A->dcm[i][axis]; /* n_k = C_A e_k */
+	ssBody_ToBody(A, fE, fA);
+	return sqrt(fE[0] * fE[0] + fE[1] * fE[1] + fE[2] * fE[2]);
+}
+
+/* ------------------------------------------------------------------------------------ */
 /* Ideal nozzle relations                                                               */
 /* ------------------------------------------------------------------------------------ */
 
@@ -590,6 +781,60 @@ static inline double ssNozzle_RampLevelIntegral(const ssNozzle *z, double t)
 		return 0.5 * z->ramp + (tau - z->ramp);
 	}
 	return tau;
+}
+
+/* ------------------------------------------------------------------------------------ */
+/* Integrators                                                                          */
+/* ------------------------------------------------------------------------------------ */
+
+/** 1 when all n values are finite. */
+static inline int ssAux_AllFinite(const double *v, int n)
+{
+	for (int i = 0; i < n; ++i)
+		if (!isfinite(v[i])) return 0;
+	return 1;
+}
+
+/**
+ * A fixed-step grid (rk4, dopri5's fixed_step): a run of full steps starts at tBase and the
+ * k-th full step ends at tBase + k step, so the step times do not accumulate round-off. The
+ * step that reaches tLimit, or falls short of it by a sliver (1e-9 of a step: round-off of
+ * tBase + k step, not a real remaining interval), lands on tLimit exactly and starts a new
+ * run there.
+ */
+typedef struct ssAuxStepGrid {
+	double step;  /**< s */
+	double tBase; /**< s, start of the current run of full steps */
+	long k;       /**< full steps taken in it */
+} ssAuxStepGrid;
+
+/** A new run of full steps from t (start, or a state the host changed). */
+static inline void ssAuxGrid_Restart(ssAuxStepGrid *g, double t)
+{
+	g->tBase = t;
+	g->k = 0;
+}
+
+/** The end of the next step towards tLimit; *onGrid 0 when it is tLimit itself. */
+static inline double ssAuxGrid_Next(const ssAuxStepGrid *g, double tLimit, int *onGrid)
+{
+	double tb = g->tBase + (double)(g->k + 1) * g->step;
+	*onGrid = 1;
+	if (tb >= tLimit - 1e-9 * g->step) {
+		tb = tLimit;
+		*onGrid = 0;
+	}
+	return tb;
+}
+
+/** Records the accepted step that ended at tb (from ssAuxGrid_Next). */
+static inline void ssAuxGrid_Accept(ssAuxStepGrid *g, double tb, int onGrid)
+{
+	if (onGrid) {
+		g->k++;
+	} else {
+		ssAuxGrid_Restart(g, tb);
+	}
 }
 
 #ifdef __cplusplus

@@ -12,24 +12,15 @@
  * t_off is force (t_off - t_on) (1/m_a + 1/m_b).
  */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 enum { P_BODY_A, P_BODY_B, P_FORCE, P_T_ON, P_T_OFF, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY_A] = {
-		.name = "body_a", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Body pushed towards -x of E (normally the lower stage).",
-	},
-	[P_BODY_B] = {
-		.name = "body_b", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Body pushed towards +x of E (normally the upper stage).",
-	},
+	[P_BODY_A] = SS_AUX_PARAM_BODY_A("Body pushed towards -x of E (normally the lower stage)."),
+	[P_BODY_B] = SS_AUX_PARAM_BODY_B("Body pushed towards +x of E (normally the upper stage)."),
 	[P_FORCE] = {
 		.name = "force", .type = SS_PARAM_REAL, .unit = "N", .defaultValue = 1000.0, .minValue = 0.0, .maxValue = HUGE_VAL,
 		.flags = 0,
@@ -60,21 +51,14 @@ static void *pusher_create(const ssInstanceConfig *cfg, const ssHost *host, ssIn
                           char *err, size_t errSize)
 {
 	(void)host;
-	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
-	if (a < 0 || b < 0 || a >= cfg->bodyCount || b >= cfg->bodyCount || a == b) {
-		snprintf(err, errSize, "body_a and body_b must be two different bodies of the scenario");
+	int a, b;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) || ssAux_TwoBodies(cfg, P_BODY_A, P_BODY_B, &a, &b, err, errSize))
 		return NULL;
-	}
+	/* the host has checked the bounds and that every value is finite: only the order is left */
 	double force = cfg->real[P_FORCE][0], tOn = cfg->real[P_T_ON][0], tOff = cfg->real[P_T_OFF][0];
-	if (!isfinite(force) || !isfinite(tOn) || !isfinite(tOff) || !(tOff > tOn)) {
-		snprintf(err, errSize, "t_off (%g s) must be after t_on (%g s), force finite", tOff, tOn);
-		return NULL;
-	}
+	if (!(tOff > tOn)) return ssAux_Refuse(err, errSize, "t_off (%g s) must be after t_on (%g s)", tOff, tOn);
 	Pusher *p = malloc(sizeof *p);
-	if (!p) {
-		snprintf(err, errSize, "out of memory");
-		return NULL;
-	}
+	if (!p) return ssAux_Refuse(err, errSize, "out of memory");
 	p->a = a;
 	p->b = b;
 	p->force = force;

@@ -36,7 +36,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 #include "atmosphere.h"
 #include "grid.h"
 
@@ -74,11 +74,7 @@ enum {
 
 #define COEF_UNITS "1;1;1;1;1;1"
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {
-		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "The body the air acts on.",
-	},
+	[P_BODY] = SS_AUX_PARAM_BODY("The body the air acts on."),
 	[P_REF_AREA] = {
 		.name = "ref_area", .type = SS_PARAM_REAL, .unit = "m^2", .defaultValue = 0, .minValue = 1e-12, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_REQUIRED,
@@ -265,11 +261,8 @@ static void aero_destroy(void *instance)
 static void *aero_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
                          size_t errSize)
 {
-	int body = (int)cfg->real[P_BODY][0];
-	if (body < 0 || body >= cfg->bodyCount) {
-		snprintf(err, errSize, "body: index out of range");
-		return NULL;
-	}
+	int body;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) || ssAux_OneBody(cfg, P_BODY, &body, err, errSize)) return NULL;
 	ssAero *a = calloc(1, sizeof *a);
 	if (!a) {
 		snprintf(err, errSize, "out of memory");
@@ -407,7 +400,7 @@ static double aero_azimuth_in_table(const ssGrid *g, double az)
 static int aero_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	const ssAero *a = instance;
-	const ssBodyState *s = &ctx->bodies[a->body];
+	const ssBodyState *s = ssEval_Body(ctx, a->body);
 	double vaE[3], h = a->alt0;
 	for (int k = 0; k < 3; ++k) {
 		vaE[k] = a->vFrame[k] - a->wind[k];
@@ -442,7 +435,7 @@ static int aero_evaluate(void *instance, const ssEvalContext *ctx)
 	}
 	double px[3] = {0, 0, 0};
 	if (a->proxBody >= 0) {
-		const ssBodyState *o = &ctx->bodies[a->proxBody];
+		const ssBodyState *o = ssEval_Body(ctx, a->proxBody);
 		double pThis[3], pOther[3], dE[3], dB[3];
 		ssBody_PointPosition(s, a->proxPoint, pThis);
 		ssBody_PointPosition(o, a->proxOther, pOther);

@@ -23,7 +23,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
 #include "stagesep/plugin_aux.h"
 
 enum {
@@ -49,11 +48,7 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {
-		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED,
-		.doc = "the continuing (firing) stage",
-	},
+	[P_BODY] = SS_AUX_PARAM_BODY("the continuing (firing) stage"),
 	[P_NOZZLES] = {
 		.name = "nozzles", .type = SS_PARAM_INT, .unit = "1", .defaultValue = 1, .minValue = 1, .maxValue = 64,
 		.flags = SS_PARAM_NO_DISPERSION,
@@ -235,14 +230,13 @@ static void engine_destroy(void *inst)
 static void *engine_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
                            char *err, size_t errSize)
 {
+	int body;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) || ssAux_OneBody(cfg, P_BODY, &body, err, errSize)) return NULL;
 	ssEngine *e = calloc(1, sizeof *e);
-	if (!e) {
-		snprintf(err, errSize, "out of memory");
-		return NULL;
-	}
+	if (!e) return ssAux_Refuse(err, errSize, "out of memory");
 	e->host = host;
 	e->name = cfg->instanceName;
-	e->body = (int)cfg->real[P_BODY][0];
+	e->body = body;
 	e->z.n = (int)lround(cfg->real[P_NOZZLES][0]);
 	e->z.k = cfg->real[P_K][0];
 	e->z.mach = cfg->real[P_MACH][0];

@@ -15,7 +15,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 enum { P_MODEL, P_G, P_MU, P_CENTER, P_COUNT };
 
@@ -53,6 +53,7 @@ static void *gravity_create(const ssInstanceConfig *cfg, const ssHost *host, ssI
                             size_t errSize)
 {
 	(void)host;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize)) return NULL;
 	const char *model = cfg->text[P_MODEL] ? cfg->text[P_MODEL] : "uniform";
 	int central;
 	if (strcmp(model, "uniform") == 0)

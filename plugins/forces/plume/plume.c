@@ -43,7 +43,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
 #include "stagesep/plugin_aux.h"
 
 #ifndef M_PI
@@ -347,6 +346,7 @@ static void plume_destroy(void *inst)
 static void *plume_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info,
                           char *err, size_t errSize)
 {
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize)) return NULL;
 	const char *eng = cfg->text[P_ENGINE];
 	if (!host || !host->lookupReal || !eng || !eng[0]) {
 		snprintf(err, errSize, "the plume needs an `engine` instance name and the host's lookupReal");

@@ -29,11 +29,7 @@
 enum { P_BODY, P_MODEL, P_F0, P_T0, P_TAU, P_TABLE, P_DIRECTION, P_POSITION, P_ISP, P_SCALE, P_COUNT };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {
-		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "The spent stage whose engine tails off.",
-	},
+	[P_BODY] = SS_AUX_PARAM_BODY("The spent stage whose engine tails off."),
 	[P_MODEL] = {
 		.name = "model", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_NO_DISPERSION,
@@ -159,11 +155,8 @@ static void *residual_thrust_create(const ssInstanceConfig *cfg, const ssHost *h
                              size_t errSize)
 {
 	(void)host;
-	int body = (int)cfg->real[P_BODY][0];
-	if (body < 0 || body >= cfg->bodyCount) {
-		snprintf(err, errSize, "body: index out of range");
-		return NULL;
-	}
+	int body;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) || ssAux_OneBody(cfg, P_BODY, &body, err, errSize)) return NULL;
 	const ssTable *tab = cfg->tables ? &cfg->tables[P_TABLE] : NULL;
 	int haveTable = cfg->given[P_TABLE] && tab && tab->rows > 0;
 	int table;

@@ -82,8 +82,7 @@ typedef struct Dopri5 {
 	int lastRejected;
 	double h;        /* proposed next step size (adaptive) */
 	double facOld;   /* previous accepted error (PI controller) */
-	double tBase;    /* fixed-step grid origin and count, as in rk4 */
-	long kGrid;
+	ssAuxStepGrid grid; /* fixed_step's grid (plugin_aux.h), as in rk4 */
 	double t0, t1;   /* last accepted step */
 	double *y1, *k1; /* current end state and its derivative (FSAL) */
 	double *k2, *k3, *k4, *k5, *k6, *k7, *ytmp, *ynew;
@@ -144,6 +143,7 @@ static void *dopri5_create(const ssInstanceConfig *cfg, const ssHost *host, int 
 	s->atol = v[P_ATOL];
 	s->hMax = v[P_HMAX] > 0.0 ? v[P_HMAX] : HUGE_VAL;
 	s->hFixed = v[P_FIXED];
+	s->grid.step = v[P_FIXED];
 	size_t n = (size_t)size;
 	double *block = calloc(n * 15u, sizeof(double));
 	if (!block) {
@@ -157,14 +157,6 @@ static void *dopri5_create(const ssInstanceConfig *cfg, const ssHost *host, int 
 		*vec[i] = block + i * n;
 	s->block = block;
 	return s;
-}
-
-static int allFinite(const double *v, int n)
-{
-	for (int i = 0; i < n; ++i)
-		if (!isfinite(v[i]))
-			return 0;
-	return 1;
 }
 
 /* A non-finite derivative needs no scan here: it propagates into the next stages, the new
@@ -220,10 +212,10 @@ static int dopri5_start(void *instance, const ssOdeSystem *sys, double t, const 
 {
 	Dopri5 *s = instance;
 	const size_t bytes = sizeof(double) * (size_t)s->n;
-	if (!sys || sys->size != s->n || !isfinite(t) || !allFinite(y, s->n))
+	if (!sys || sys->size != s->n || !isfinite(t) || !ssAux_AllFinite(y, s->n))
 		return -1;
 	memcpy(s->y1, y, bytes);
-	if (eval(s, sys, t, s->y1, s->k1) != 0 || !allFinite(s->k1, s->n))
+	if (eval(s, sys, t, s->y1, s->k1) != 0 || !ssAux_AllFinite(s->k1, s->n))
 		return -1;
 	s->t0 = s->t1 = t;
 	/* dense output of an empty step: the constant y */
@@ -233,8 +225,7 @@ static int dopri5_start(void *instance, const ssOdeSystem *sys, double t, const 
 	memset(s->r4, 0, bytes);
 	memset(s->r5, 0, bytes);
 	s->denseValid = 1;
-	s->tBase = t;
-	s->kGrid = 0;
+	ssAuxGrid_Restart(&s->grid, t);
 	s->lastRejected = 0;
 	s->facOld = 1e-4;
 	if (s->hFixed > 0.0) {
@@ -278,7 +269,7 @@ static int trialStep(Dopri5 *s, const ssOdeSystem *sys, double h, double tNew)
 	for (int i = 0; i < n; ++i)
 		s->ynew[i] = y[i] + h * (a71 * k1[i] + a73 * s->k3[i] + a74 * s->k4[i] +
 		                         a75 * s->k5[i] + a76 * s->k6[i]);
-	if (!allFinite(s->ynew, n))
+	if (!ssAux_AllFinite(s->ynew, n))
 		return -1;
 	if (eval(s, sys, tNew, s->ynew, s->k7) != 0)
 		return -1;
@@ -333,24 +324,15 @@ static void denseCoefficients(Dopri5 *s)
 
 static int stepFixed(Dopri5 *s, const ssOdeSystem *sys, double tLimit)
 {
-	double tNew = s->tBase + (double)(s->kGrid + 1) * s->hFixed;
-	int onGrid = 1;
-	if (tNew >= tLimit - 1e-9 * s->hFixed) { /* sliver: grid round-off, not an interval */
-		tNew = tLimit;
-		onGrid = 0;
-	}
+	int onGrid;
+	const double tNew = ssAuxGrid_Next(&s->grid, tLimit, &onGrid);
 	const double h = tNew - s->t1;
 	if (trialStep(s, sys, h, tNew) != 0)
 		return -1;
 	if (!isfinite(errorNorm(s, h)))
 		return -1;
 	accept(s, h, tNew);
-	if (onGrid) {
-		s->kGrid++;
-	} else {
-		s->tBase = tNew;
-		s->kGrid = 0;
-	}
+	ssAuxGrid_Accept(&s->grid, tNew, onGrid);
 	return 0;
 }
 
@@ -412,14 +394,13 @@ static int dopri5_step(void *instance, const ssOdeSystem *sys, double tLimit, do
 	/* The host should restart after changing the state; if it did not, refresh the FSAL
 	 * stage so that it belongs to the state handed in. */
 	if (*t != s->t1 || memcmp(y, s->y1, bytes) != 0) {
-		if (!allFinite(y, s->n))
+		if (!ssAux_AllFinite(y, s->n))
 			return -1;
 		memcpy(s->y1, y, bytes);
 		s->t1 = *t;
 		if (eval(s, sys, *t, s->y1, s->k1) != 0)
 			return -1;
-		s->tBase = *t;
-		s->kGrid = 0;
+		ssAuxGrid_Restart(&s->grid, *t);
 	}
 	int rc = s->hFixed > 0.0 ? stepFixed(s, sys, tLimit) : stepAdaptive(s, sys, tLimit);
 	if (rc != 0) {

@@ -27,11 +27,7 @@ static const ssParamDef kParams[P_COUNT] = {
 
 typedef struct Rk4 {
 	int n;
-	double step;   /* s */
-	/* grid: a run of full steps starts at tBase; the k-th full step ends at tBase + k*step,
-	 * so the step times do not accumulate round-off */
-	double tBase;
-	long kGrid;
+	ssAuxStepGrid grid; /* the step size and the run of full steps (plugin_aux.h) */
 	int started;
 	/* last accepted step [t0, t1] for the dense output, and the current end (t1, y1, f1) */
 	double t0, t1;
@@ -72,7 +68,7 @@ static void *rk4_create(const ssInstanceConfig *cfg, const ssHost *host, int siz
 		return NULL;
 	}
 	s->n = size;
-	s->step = step;
+	s->grid.step = step;
 	/* one block for the ten vectors */
 	double *block = calloc((size_t)size * 10u, sizeof(double));
 	if (!block) {
@@ -94,28 +90,19 @@ static void *rk4_create(const ssInstanceConfig *cfg, const ssHost *host, int siz
 	return s;
 }
 
-static int allFinite(const double *v, int n)
-{
-	for (int i = 0; i < n; ++i)
-		if (!isfinite(v[i]))
-			return 0;
-	return 1;
-}
-
 static int rk4_start(void *instance, const ssOdeSystem *sys, double t, const double *y)
 {
 	Rk4 *s = instance;
-	if (!sys || sys->size != s->n || !isfinite(t) || !allFinite(y, s->n))
+	if (!sys || sys->size != s->n || !isfinite(t) || !ssAux_AllFinite(y, s->n))
 		return -1;
 	s->stats.evaluations++;
-	if (sys->derivative(sys->context, t, y, s->f1) != 0 || !allFinite(s->f1, s->n))
+	if (sys->derivative(sys->context, t, y, s->f1) != 0 || !ssAux_AllFinite(s->f1, s->n))
 		return -1;
 	memcpy(s->y1, y, sizeof(double) * (size_t)s->n);
 	memcpy(s->y0, y, sizeof(double) * (size_t)s->n);
 	memcpy(s->f0, s->f1, sizeof(double) * (size_t)s->n);
 	s->t0 = s->t1 = t;
-	s->tBase = t;
-	s->kGrid = 0;
+	ssAuxGrid_Restart(&s->grid, t);
 	s->started = 1;
 	return 0;
 }
@@ -132,25 +119,18 @@ static int rk4_step(void *instance, const ssOdeSystem *sys, double tLimit, doubl
 	/* The host may hand a state other than the end of our last step (it should restart
 	 * instead); then the stored end derivative does not belong to it. */
 	if (*t != s->t1 || memcmp(y, s->y1, bytes) != 0) {
-		if (!allFinite(y, n))
+		if (!ssAux_AllFinite(y, n))
 			return -1;
 		s->stats.evaluations++;
-		if (sys->derivative(sys->context, *t, y, s->f1) != 0 || !allFinite(s->f1, n))
+		if (sys->derivative(sys->context, *t, y, s->f1) != 0 || !ssAux_AllFinite(s->f1, n))
 			return -1;
 		memcpy(s->y1, y, bytes);
 		s->t1 = *t;
-		s->tBase = *t;
-		s->kGrid = 0;
+		ssAuxGrid_Restart(&s->grid, *t);
 	}
 	const double ta = s->t1;
-	double tb = s->tBase + (double)(s->kGrid + 1) * s->step;
-	int onGrid = 1;
-	/* land on tLimit when the full step reaches it or falls short of it by a sliver
-	 * (1e-9 of a step: round-off of tBase + k*step, not a real remaining interval) */
-	if (tb >= tLimit - 1e-9 * s->step) {
-		tb = tLimit;
-		onGrid = 0;
-	}
+	int onGrid;
+	const double tb = ssAuxGrid_Next(&s->grid, tLimit, &onGrid);
 	const double h = tb - ta;
 	const double *y1 = s->y1, *k1 = s->f1;
 	double *tmp = s->tmp;
@@ -171,10 +151,10 @@ static int rk4_step(void *instance, const ssOdeSystem *sys, double tLimit, doubl
 		return -1;
 	for (int i = 0; i < n; ++i)
 		s->ynew[i] = y1[i] + h / 6.0 * (k1[i] + 2.0 * (s->k2[i] + s->k3[i]) + s->k4[i]);
-	if (!allFinite(s->ynew, n))
+	if (!ssAux_AllFinite(s->ynew, n))
 		return -1;
 	s->stats.evaluations++;
-	if (sys->derivative(sys->context, tb, s->ynew, s->fnew) != 0 || !allFinite(s->fnew, n))
+	if (sys->derivative(sys->context, tb, s->ynew, s->fnew) != 0 || !ssAux_AllFinite(s->fnew, n))
 		return -1;
 	/* accept: the old end becomes the start of the dense-output interval */
 	memcpy(s->y0, s->y1, bytes);
@@ -183,12 +163,7 @@ static int rk4_step(void *instance, const ssOdeSystem *sys, double tLimit, doubl
 	memcpy(s->f1, s->fnew, bytes);
 	s->t0 = ta;
 	s->t1 = tb;
-	if (onGrid) {
-		s->kGrid++;
-	} else {
-		s->tBase = tb;
-		s->kGrid = 0;
-	}
+	ssAuxGrid_Accept(&s->grid, tb, onGrid);
 	s->stats.steps++;
 	*t = tb;
 	memcpy(y, s->y1, bytes);

@@ -20,10 +20,8 @@
  * lateral rows, which the ABI does not hand back to plugins; see docs/constraints.md).
  */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
 
-#include "stagesep/plugin.h"
 #include "stagesep/plugin_aux.h"
 
 enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_LENGTH, P_FREQUENCY, P_DAMPING, P_FRICTION, P_FRICTION_V, P_COUNT };
@@ -31,31 +29,15 @@ enum { P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_LENGTH, P_FREQUENCY, P_DAMPIN
 static const ssParamDef kParams[P_COUNT] = {
 	[P_BODY_A] = SS_AUX_PARAM_BODY_A("Body carrying the pin axis (normally the lower stage); the pin runs along its x axis."),
 	[P_BODY_B] = SS_AUX_PARAM_BODY_B("Body sliding along the pin (normally the upper stage)."),
-	[P_POINT_A] = {
-		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = 0,
-		.doc = "A point of the pin axis on body_a, m, body_a frame from its CG (default: the CG).",
-	},
-	[P_POINT_B] = {
-		.name = "point_b", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = 0,
-		.doc = "Body_b's pin point, m, body_b frame from its CG, kept on the pin axis (default: the CG).",
-	},
+	[P_POINT_A] = SS_AUX_PARAM_POINT_A("A point of the pin axis on body_a, m, body_a frame from its CG (default: the CG)."),
+	[P_POINT_B] = SS_AUX_PARAM_POINT_B("Body_b's pin point, m, body_b frame from its CG, kept on the pin axis (default: the CG)."),
 	[P_LENGTH] = {
 		.name = "length", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_REQUIRED,
 		.doc = "Engaged length of the pin, m: it releases when the axial travel since t = 0 reaches it.",
 	},
-	[P_FREQUENCY] = {
-		.name = "frequency", .type = SS_PARAM_REAL, .unit = "rad/s", .defaultValue = 50.0, .minValue = 0, .maxValue = 1e4,
-		.flags = SS_PARAM_NO_DISPERSION,
-		.doc = "Baumgarte natural frequency of the drift correction, rad/s (0: none).",
-	},
-	[P_DAMPING] = {
-		.name = "damping", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.0, .minValue = 0, .maxValue = 100,
-		.flags = SS_PARAM_NO_DISPERSION,
-		.doc = "Baumgarte damping ratio of the drift correction, dimensionless.",
-	},
+	[P_FREQUENCY] = SS_AUX_PARAM_BAUMGARTE_FREQUENCY,
+	[P_DAMPING] = SS_AUX_PARAM_BAUMGARTE_DAMPING,
 	[P_FRICTION] = {
 		.name = "friction", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 0.0, .minValue = 0, .maxValue = 10,
 		.flags = 0,
@@ -68,21 +50,18 @@ static const ssParamDef kParams[P_COUNT] = {
 	},
 };
 
+/* in the order ssJoint_TravelEvaluate writes them */
 enum { CH_TRAVEL, CH_LATERAL, CH_ANGLE, CH_ENGAGED, CH_RELEASE, CH_COUNT };
 static const char *const kChanNames[CH_COUNT] = {"travel", "lateral_error", "angle_error", "engaged",
                                                  "release_time"};
 static const char *const kChanUnits[CH_COUNT] = {"m", "m", "rad", "1", "s"};
 static const char *const kStateNames[1] = {"travel"};
 
-typedef struct ssGuidePin {
-	int a, b;
-	double dA[3], dB[3];
+typedef struct GuidePin {
+	ssJointBase j;
 	double length;
-	double omega, zeta;
 	double mu, vFriction;
-	int released;
-	double tRelease; /* s, -1 while engaged */
-} ssGuidePin;
+} GuidePin;
 
 static void guide_pin_destroy(void *instance)
 {
@@ -93,39 +72,18 @@ static void *guide_pin_create(const ssInstanceConfig *cfg, const ssHost *host, s
                         char *err, size_t errSize)
 {
 	(void)host;
-	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
-	if (a < 0 || b < 0 || a >= cfg->bodyCount || b >= cfg->bodyCount) {
-		snprintf(err, errSize, "body_a/body_b: body index out of range");
+	ssJointBase base;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) ||
+	    ssJoint_FromConfig(cfg, P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_FREQUENCY, P_DAMPING, &base, err, errSize))
 		return NULL;
-	}
-	if (a == b) {
-		snprintf(err, errSize, "body_a and body_b must be two different bodies (both are '%s')",
-		         cfg->bodyNames ? cfg->bodyNames[a] : "?");
-		return NULL;
-	}
 	double length = cfg->real[P_LENGTH][0];
-	if (!(length > 0.0) || !isfinite(length)) {
-		snprintf(err, errSize, "length = %g m: must be finite and > 0", length);
-		return NULL;
-	}
-	ssGuidePin *p = calloc(1, sizeof *p);
-	if (!p) {
-		snprintf(err, errSize, "out of memory");
-		return NULL;
-	}
-	p->a = a;
-	p->b = b;
-	for (int k = 0; k < 3; ++k) {
-		p->dA[k] = cfg->real[P_POINT_A][k];
-		p->dB[k] = cfg->real[P_POINT_B][k];
-	}
+	if (!(length > 0.0) || !isfinite(length)) return ssAux_Refuse(err, errSize, "length = %g m: must be finite and > 0", length);
+	GuidePin *p = calloc(1, sizeof *p);
+	if (!p) return ssAux_Refuse(err, errSize, "out of memory");
+	p->j = base;
 	p->length = length;
-	p->omega = cfg->real[P_FREQUENCY][0];
-	p->zeta = cfg->real[P_DAMPING][0];
 	p->mu = cfg->real[P_FRICTION][0];
 	p->vFriction = cfg->real[P_FRICTION_V][0];
-	p->released = 0;
-	p->tRelease = -1.0;
 	info->stateCount = 1;
 	info->stateNames = kStateNames;
 	info->eventCount = 1;
@@ -144,48 +102,38 @@ static void guide_pin_initialStates(void *instance, double *states)
 
 static int guide_pin_evaluate(void *instance, const ssEvalContext *ctx)
 {
-	const ssGuidePin *p = instance;
-	ssJointKin k;
-	ssJoint_Kinematics(ssEval_Body(ctx, p->a), ssEval_Body(ctx, p->b), p->dA, p->dB, &k);
-	/* travel rate: d/dt (n_x . e) = (wA x n_x) . e + n_x . edot */
-	ctx->stateRates[0] = ssJoint_AxialRate(&k);
-	if (ctx->channels) {
-		ctx->channels[CH_TRAVEL] = ctx->states[0];
-		ssJoint_Errors(&k, &ctx->channels[CH_LATERAL], &ctx->channels[CH_ANGLE]);
-		ctx->channels[CH_ENGAGED] = p->released ? 0.0 : 1.0;
-		ctx->channels[CH_RELEASE] = p->tRelease;
-	}
+	const GuidePin *p = instance;
+	/* travel rate d/dt (n_x . e) = (wA x n_x) . e + n_x . edot, and the channels */
+	ssJoint_TravelEvaluate(ctx, &p->j, 0, CH_TRAVEL);
 	return 0;
 }
 
 static void guide_pin_events(void *instance, const ssEvalContext *ctx, double *g)
 {
-	const ssGuidePin *p = instance;
+	const GuidePin *p = instance;
 	/* after the release the function stays negative: no further crossing */
-	g[0] = p->released ? -1.0 : p->length - ctx->states[0];
+	g[0] = p->j.released ? -1.0 : p->length - ctx->states[0];
 }
 
 static ssEventAction guide_pin_onEvent(void *instance, int index, const ssEvalContext *ctx)
 {
-	ssGuidePin *p = instance;
-	if (index == 0 && !p->released) {
-		p->released = 1;
-		p->tRelease = ctx->t;
-	}
+	GuidePin *p = instance;
+	if (index == 0) ssJoint_Release(&p->j, ctx->t);
 	return SS_EVENT_CONTINUE;
 }
 
 static int guide_pin_constraints(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows)
 {
-	const ssGuidePin *p = instance;
-	if (p->released)
+	const GuidePin *p = instance;
+	const ssJointBase *j = &p->j;
+	if (j->released)
 		return 0;
 	ssJointKin k;
-	ssJoint_Kinematics(ssEval_Body(ctx, p->a), ssEval_Body(ctx, p->b), p->dA, p->dB, &k);
-	ssJoint_TranslationRow(&k, 1, p->a, p->b, p->omega, p->zeta, ssEval_Row(ctx, rows, 0), NULL);
-	ssJoint_TranslationRow(&k, 2, p->a, p->b, p->omega, p->zeta, ssEval_Row(ctx, rows, 1), NULL);
+	ssJoint_Of(ctx, j, &k);
+	ssJoint_TranslationRow(&k, 1, j->a, j->b, j->omega, j->zeta, ssEval_Row(ctx, rows, 0), NULL);
+	ssJoint_TranslationRow(&k, 2, j->a, j->b, j->omega, j->zeta, ssEval_Row(ctx, rows, 1), NULL);
 	for (int axis = 0; axis < 3; ++axis)
-		ssJoint_RotationRow(&k, axis, p->a, p->b, p->omega, p->zeta, ssEval_Row(ctx, rows, 2 + axis), NULL);
+		ssJoint_RotationRow(&k, axis, j->a, j->b, j->omega, j->zeta, ssEval_Row(ctx, rows, 2 + axis), NULL);
 	return 5;
 }
 
@@ -195,19 +143,20 @@ static int guide_pin_constraints(void *instance, const ssEvalContext *ctx, ssCon
  * reaction (rotation rows) is a couple and is not turned into friction. */
 static int guide_pin_constraintForces(void *instance, const ssEvalContext *ctx, const double *lambda, int rows)
 {
-	const ssGuidePin *p = instance;
-	if (p->released || p->mu <= 0.0 || rows < 2) return 0;
-	const ssBodyState *A = ssEval_Body(ctx, p->a), *B = ssEval_Body(ctx, p->b);
+	const GuidePin *p = instance;
+	const ssJointBase *j = &p->j;
+	if (j->released || p->mu <= 0.0 || rows < 2) return 0;
+	const ssBodyState *A = ssEval_Body(ctx, j->a), *B = ssEval_Body(ctx, j->b);
 	ssJointKin k;
-	ssJoint_Kinematics(A, B, p->dA, p->dB, &k);
+	ssJoint_Of(ctx, j, &k);
 	double v = ssJoint_AxialRate(&k); /* axial sliding speed of B on A */
 	double lateral = sqrt(lambda[0] * lambda[0] + lambda[1] * lambda[1]);
 	double f = -p->mu * lateral * tanh(v / p->vFriction);
 	double fE[3] = {f * k.n[0][0], f * k.n[0][1], f * k.n[0][2]}, mfE[3] = {-fE[0], -fE[1], -fE[2]};
 	double onA[3]; /* the pin point of B in A's frame */
 	ssBody_ToBody(A, k.pBrA, onA);
-	ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->b], B, fE, p->dB);
-	ssWrench_AddInertialForceAtPoint(&ctx->wrenches[p->a], A, mfE, onA);
+	ssWrench_AddInertialForceAtPoint(&ctx->wrenches[j->b], B, fE, j->dB);
+	ssWrench_AddInertialForceAtPoint(&ctx->wrenches[j->a], A, mfE, onA);
 	return 1;
 }
 

@@ -20,7 +20,7 @@
  *
  * Release (whichever comes first): theta reaching angle_limit (an event g = (limit - theta)
  * sign(limit), located by the core), a time t_release, or after another instance's forcing
- * (release.h). From then on no rows: the bodies are free.
+ * (ssAux_ReleaseTime). From then on no rows: the bodies are free.
  *
  * Reaction channels: the constraint force on body_b at its hinge point, jacB^T lambda of the
  * translation rows, sum_k lambda_k n_k (E), reported in body_a's axes, and the magnitude of
@@ -28,13 +28,9 @@
  * constraintForces, which writes these channels when it is called at an output sample.
  */
 #include <math.h>
-#include <stdio.h>
 #include <stdlib.h>
-#include <string.h>
 
-#include "stagesep/plugin.h"
 #include "stagesep/plugin_aux.h"
-#include "release.h"
 
 enum {
 	P_BODY_A,
@@ -55,16 +51,8 @@ enum {
 static const ssParamDef kParams[P_COUNT] = {
 	[P_BODY_A] = SS_AUX_PARAM_BODY_A("Body carrying the hinge (the payload adapter, the core); the axis is fixed in it."),
 	[P_BODY_B] = SS_AUX_PARAM_BODY_B("Body turning about the hinge (the fairing half)."),
-	[P_POINT_A] = {
-		.name = "point_a", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = 0,
-		.doc = "Hinge point on body_a, m, body_a frame from its CG.",
-	},
-	[P_POINT_B] = {
-		.name = "point_b", .type = SS_PARAM_VECTOR3, .unit = "m", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = 0,
-		.doc = "Hinge point on body_b, m, body_b frame from its CG; at t = 0 at the same place as point_a.",
-	},
+	[P_POINT_A] = SS_AUX_PARAM_POINT_A("Hinge point on body_a, m, body_a frame from its CG."),
+	[P_POINT_B] = SS_AUX_PARAM_POINT_B("Hinge point on body_b, m, body_b frame from its CG; at t = 0 at the same place as point_a."),
 	[P_AXIS_A] = {
 		.name = "axis", .type = SS_PARAM_VECTOR3, .unit = "1", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
 		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
@@ -80,31 +68,12 @@ static const ssParamDef kParams[P_COUNT] = {
 		.flags = 0,
 		.doc = "Release when the hinge angle reaches this value, rad (nonzero; its sign the direction).",
 	},
-	[P_T_RELEASE] = {
-		.name = "t_release", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
-		.flags = 0,
-		.doc = "Release at this time, s, if the angle limit has not released it before.",
-	},
-	[P_AFTER] = {
-		.name = "after", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_NO_DISPERSION,
-		.doc = "Release when this instance's forcing is over (its last breakpoint), listed before the hinge.",
-	},
-	[P_AFTER_DELAY] = {
-		.name = "after_delay", .type = SS_PARAM_REAL, .unit = "s", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
-		.flags = 0,
-		.doc = "With 'after': the release comes this long after that instance's last breakpoint, s.",
-	},
-	[P_FREQUENCY] = {
-		.name = "frequency", .type = SS_PARAM_REAL, .unit = "rad/s", .defaultValue = 50.0, .minValue = 0, .maxValue = 1e4,
-		.flags = SS_PARAM_NO_DISPERSION,
-		.doc = "Baumgarte natural frequency of the drift correction, rad/s (0: none).",
-	},
-	[P_DAMPING] = {
-		.name = "damping", .type = SS_PARAM_REAL, .unit = "1", .defaultValue = 1.0, .minValue = 0, .maxValue = 100,
-		.flags = SS_PARAM_NO_DISPERSION,
-		.doc = "Baumgarte damping ratio of the drift correction, dimensionless.",
-	},
+	[P_T_RELEASE] = SS_AUX_PARAM_T_RELEASE("Release at this time, s, if the angle limit has not released it before.", NULL),
+	[P_AFTER] = SS_AUX_PARAM_AFTER("Release when this instance's forcing is over (its last breakpoint), listed before the hinge.",
+	                               NULL),
+	[P_AFTER_DELAY] = SS_AUX_PARAM_AFTER_DELAY,
+	[P_FREQUENCY] = SS_AUX_PARAM_BAUMGARTE_FREQUENCY,
+	[P_DAMPING] = SS_AUX_PARAM_BAUMGARTE_DAMPING,
 };
 
 enum { CH_ANGLE, CH_RATE, CH_FX, CH_FY, CH_FZ, CH_F, CH_MOMENT, CH_GAP, CH_AXIS_ERR, CH_ATTACHED, CH_RELEASE, CH_COUNT };
@@ -114,17 +83,13 @@ static const char *const kChanNames[CH_COUNT] = {"angle",        "angle_rate", "
 static const char *const kChanUnits[CH_COUNT] = {"rad", "rad/s", "N", "N", "N", "N", "N m", "m", "rad", "1", "s"};
 static const char *const kStateNames[1] = {"angle"};
 
-typedef struct ssHinge {
-	int a, b;
-	double dA[3], dB[3];
+typedef struct Hinge {
+	ssJointBase j;
 	double axisA[3], axisB[3], u[2][3];
 	double limit;
 	int haveLimit;
 	double tRel;
-	double omega, zeta;
-	int released;
-	double tReleased;
-} ssHinge;
+} Hinge;
 
 static int unitVector(const double *in, double out[3])
 {
@@ -142,31 +107,17 @@ static void hinge_destroy(void *instance)
 static void *hinge_create(const ssInstanceConfig *cfg, const ssHost *host, ssInstanceInfo *info, char *err,
                           size_t errSize)
 {
-	int a = (int)cfg->real[P_BODY_A][0], b = (int)cfg->real[P_BODY_B][0];
-	if (a < 0 || b < 0 || a >= cfg->bodyCount || b >= cfg->bodyCount) {
-		snprintf(err, errSize, "body_a/body_b: body index out of range");
+	ssJointBase base;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) ||
+	    ssJoint_FromConfig(cfg, P_BODY_A, P_BODY_B, P_POINT_A, P_POINT_B, P_FREQUENCY, P_DAMPING, &base, err, errSize))
 		return NULL;
-	}
-	if (a == b) {
-		snprintf(err, errSize, "body_a and body_b must be two different bodies");
-		return NULL;
-	}
-	ssHinge *h = calloc(1, sizeof *h);
-	if (!h) {
-		snprintf(err, errSize, "out of memory");
-		return NULL;
-	}
-	h->a = a;
-	h->b = b;
-	for (int k = 0; k < 3; ++k) {
-		h->dA[k] = cfg->real[P_POINT_A][k];
-		h->dB[k] = cfg->real[P_POINT_B][k];
-	}
+	Hinge *h = calloc(1, sizeof *h);
+	if (!h) return ssAux_Refuse(err, errSize, "out of memory");
+	h->j = base;
 	if (unitVector(cfg->real[P_AXIS_A], h->axisA) != 0 ||
 	    unitVector(cfg->given[P_AXIS_B] ? cfg->real[P_AXIS_B] : cfg->real[P_AXIS_A], h->axisB) != 0) {
 		hinge_destroy(h);
-		snprintf(err, errSize, "axis and axis_b must be nonzero finite vectors");
-		return NULL;
+		return ssAux_Refuse(err, errSize, "axis and axis_b must be nonzero finite vectors");
 	}
 	/* u_1: the body axis least aligned with the hinge axis, made normal to it; u_2 = a x u_1 */
 	int least = 0;
@@ -181,18 +132,14 @@ static void *hinge_create(const ssInstanceConfig *cfg, const ssHost *host, ssIns
 	h->limit = cfg->real[P_ANGLE_LIMIT][0];
 	if (h->haveLimit && !(fabs(h->limit) > 0)) {
 		hinge_destroy(h);
-		snprintf(err, errSize, "angle_limit must be nonzero (its sign gives the direction of opening)");
-		return NULL;
+		return ssAux_Refuse(err, errSize, "angle_limit must be nonzero (its sign gives the direction of opening)");
 	}
-	if (ssJointRelease_Time(host, cfg->given[P_T_RELEASE], cfg->real[P_T_RELEASE][0],
-	                        cfg->given[P_AFTER] ? cfg->text[P_AFTER] : NULL, cfg->real[P_AFTER_DELAY][0], 1, &h->tRel,
-	                        err, errSize) != 0) {
+	if (ssAux_ReleaseTime(host, cfg->given[P_T_RELEASE], cfg->real[P_T_RELEASE][0],
+	                      cfg->given[P_AFTER] ? cfg->text[P_AFTER] : NULL, cfg->real[P_AFTER_DELAY][0], 1, &h->tRel, err,
+	                      errSize) != 0) {
 		hinge_destroy(h);
 		return NULL;
 	}
-	h->omega = cfg->real[P_FREQUENCY][0];
-	h->zeta = cfg->real[P_DAMPING][0];
-	h->tReleased = -1.0;
 	info->stateCount = 1;
 	info->stateNames = kStateNames;
 	info->eventCount = 2;
@@ -210,7 +157,7 @@ static void hinge_initialStates(void *instance, double *states)
 }
 
 /* n_i = C_A u_i and m = C_B a_B in E */
-static void hingeAxes(const ssHinge *h, const ssBodyState *A, const ssBodyState *B, double n[2][3], double m[3],
+static void hingeAxes(const Hinge *h, const ssBodyState *A, const ssBodyState *B, double n[2][3], double m[3],
                       double aE[3])
 {
 	ssBody_ToInertial(A, h->u[0], n[0]);
@@ -221,10 +168,10 @@ static void hingeAxes(const ssHinge *h, const ssBodyState *A, const ssBodyState 
 
 static int hinge_evaluate(void *instance, const ssEvalContext *ctx)
 {
-	const ssHinge *h = instance;
-	const ssBodyState *A = &ctx->bodies[h->a], *B = &ctx->bodies[h->b];
+	const Hinge *h = instance;
+	const ssBodyState *A = ssEval_Body(ctx, h->j.a), *B = ssEval_Body(ctx, h->j.b);
 	ssJointKin k;
-	ssJoint_Kinematics(A, B, h->dA, h->dB, &k);
+	ssJoint_Of(ctx, &h->j, &k);
 	double n[2][3], m[3], aE[3];
 	hingeAxes(h, A, B, n, m, aE);
 	double dw[3] = {k.wB[0] - k.wA[0], k.wB[1] - k.wA[1], k.wB[2] - k.wA[2]};
@@ -238,46 +185,43 @@ static int hinge_evaluate(void *instance, const ssEvalContext *ctx)
 		double c[3];
 		ssJ_Cross(aE, m, c);
 		ch[CH_AXIS_ERR] = asin(fmin(1.0, sqrt(ssJ_Dot(c, c))));
-		ch[CH_ATTACHED] = h->released ? 0.0 : 1.0;
-		ch[CH_RELEASE] = h->tReleased;
+		ch[CH_ATTACHED] = h->j.released ? 0.0 : 1.0;
+		ch[CH_RELEASE] = h->j.tReleased;
 	}
 	return 0;
 }
 
 static void hinge_events(void *instance, const ssEvalContext *ctx, double *g)
 {
-	const ssHinge *h = instance;
-	g[0] = h->released || !isfinite(h->tRel) ? -1.0 : h->tRel - ctx->t;
-	g[1] = h->released || !h->haveLimit ? -1.0 : (h->limit - ctx->states[0]) * (h->limit > 0 ? 1.0 : -1.0);
+	const Hinge *h = instance;
+	g[0] = h->j.released || !isfinite(h->tRel) ? -1.0 : h->tRel - ctx->t;
+	g[1] = h->j.released || !h->haveLimit ? -1.0 : (h->limit - ctx->states[0]) * (h->limit > 0 ? 1.0 : -1.0);
 }
 
 static ssEventAction hinge_onEvent(void *instance, int index, const ssEvalContext *ctx)
 {
-	ssHinge *h = instance;
-	(void)index;
-	if (!h->released) {
-		h->released = 1;
-		h->tReleased = ctx->t;
-	}
+	Hinge *h = instance;
+	(void)index; /* either event releases */
+	ssJoint_Release(&h->j, ctx->t);
 	return SS_EVENT_CONTINUE;
 }
 
 static int hinge_constraints(void *instance, const ssEvalContext *ctx, ssConstraintRow *rows)
 {
-	const ssHinge *h = instance;
-	if (h->released) return 0;
-	const ssBodyState *A = &ctx->bodies[h->a], *B = &ctx->bodies[h->b];
+	const Hinge *h = instance;
+	if (h->j.released) return 0;
+	const ssBodyState *A = ssEval_Body(ctx, h->j.a), *B = ssEval_Body(ctx, h->j.b);
 	ssJointKin k;
-	ssJoint_Kinematics(A, B, h->dA, h->dB, &k);
+	ssJoint_Of(ctx, &h->j, &k);
 	for (int axis = 0; axis < 3; ++axis)
-		ssJoint_TranslationRow(&k, axis, h->a, h->b, h->omega, h->zeta, &rows[axis], NULL);
+		ssJoint_TranslationRow(&k, axis, h->j.a, h->j.b, h->j.omega, h->j.zeta, ssEval_Row(ctx, rows, axis), NULL);
 	double n[2][3], m[3], aE[3];
 	hingeAxes(h, A, B, n, m, aE);
 	double dw[3] = {k.wA[0] - k.wB[0], k.wA[1] - k.wB[1], k.wA[2] - k.wB[2]}; /* wA - wB */
 	double wBm[3];
 	ssJ_Cross(k.wB, m, wBm);
 	for (int i = 0; i < 2; ++i) {
-		ssConstraintRow *r = &rows[3 + i];
+		ssConstraintRow *r = ssEval_Row(ctx, rows, 3 + i);
 		double nm[3], wAn[3], t1[3], t2[3];
 		ssJ_Cross(n[i], m, nm);
 		ssJ_Cross(k.wA, n[i], wAn);
@@ -286,15 +230,15 @@ static int hinge_constraints(void *instance, const ssEvalContext *ctx, ssConstra
 		double C = ssJ_Dot(n[i], m);
 		double Cd = ssJ_Dot(nm, dw);
 		double gamma = (t1[0] + t2[0]) * dw[0] + (t1[1] + t2[1]) * dw[1] + (t1[2] + t2[2]) * dw[2];
-		r->bodyA = h->a;
-		r->bodyB = h->b;
+		r->bodyA = h->j.a;
+		r->bodyB = h->j.b;
 		for (int j = 0; j < 3; ++j) {
 			r->jacA[j] = 0.0;
 			r->jacB[j] = 0.0;
 			r->jacA[3 + j] = nm[j];
 			r->jacB[3 + j] = -nm[j];
 		}
-		r->rhs = -gamma - 2.0 * h->zeta * h->omega * Cd - h->omega * h->omega * C;
+		r->rhs = -gamma - 2.0 * h->j.zeta * h->j.omega * Cd - h->j.omega * h->j.omega * C;
 	}
 	return 5;
 }
@@ -302,16 +246,11 @@ static int hinge_constraints(void *instance, const ssEvalContext *ctx, ssConstra
 /* Writes the reaction channels from the multipliers (adds no force). */
 static int hinge_constraintForces(void *instance, const ssEvalContext *ctx, const double *lambda, int rowCount)
 {
-	const ssHinge *h = instance;
+	const Hinge *h = instance;
 	if (!ctx->channels || rowCount < 5) return 0;
-	const ssBodyState *A = &ctx->bodies[h->a], *B = &ctx->bodies[h->b];
-	ssJointKin k;
-	ssJoint_Kinematics(A, B, h->dA, h->dB, &k);
-	double fE[3] = {0, 0, 0};
-	for (int axis = 0; axis < 3; ++axis)
-		for (int j = 0; j < 3; ++j) fE[j] += lambda[axis] * k.n[axis][j];
+	const ssBodyState *A = ssEval_Body(ctx, h->j.a), *B = ssEval_Body(ctx, h->j.b);
 	double fA[3];
-	ssBody_ToBody(A, fE, fA);
+	double force = ssJoint_Reaction(A, lambda, fA);
 	double n[2][3], m[3], aE[3];
 	hingeAxes(h, A, B, n, m, aE);
 	double mom[3] = {0, 0, 0};
@@ -324,7 +263,7 @@ static int hinge_constraintForces(void *instance, const ssEvalContext *ctx, cons
 	ch[CH_FX] = fA[0];
 	ch[CH_FY] = fA[1];
 	ch[CH_FZ] = fA[2];
-	ch[CH_F] = sqrt(ssJ_Dot(fE, fE));
+	ch[CH_F] = force;
 	ch[CH_MOMENT] = sqrt(ssJ_Dot(mom, mom));
 	return 0;
 }

@@ -34,7 +34,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "stagesep/plugin.h"
+#include "stagesep/plugin_aux.h"
 
 enum {
 	P_BODY,
@@ -61,11 +61,7 @@ enum {
 };
 
 static const ssParamDef kParams[P_COUNT] = {
-	[P_BODY] = {
-		.name = "body", .type = SS_PARAM_BODY, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
-		.flags = SS_PARAM_REQUIRED | SS_PARAM_NO_DISPERSION,
-		.doc = "Body the motors are mounted on.",
-	},
+	[P_BODY] = SS_AUX_PARAM_BODY("Body the motors are mounted on."),
 	[P_PRESET] = {
 		.name = "preset", .type = SS_PARAM_STRING, .unit = "1", .defaultValue = 0, .minValue = 0, .maxValue = 0,
 		.flags = SS_PARAM_NO_DISPERSION,
@@ -128,16 +124,8 @@ static const ssParamDef kParams[P_COUNT] = {
 		.flags = SS_PARAM_PER_COPY,
 		.doc = "Axial location L of the nozzle, body frame (from the CG, + forward), m (eq 23).",
 	},
-	[P_RADIUS] = {
-		.name = "radius", .type = SS_PARAM_REAL, .unit = "m", .defaultValue = 0, .minValue = 0, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_PER_COPY,
-		.doc = "Radial location d of the nozzle from the body x axis, m (eq 23).",
-	},
-	[P_AZIMUTH] = {
-		.name = "azimuth", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -HUGE_VAL, .maxValue = HUGE_VAL,
-		.flags = SS_PARAM_AZIMUTH,
-		.doc = "Azimuth phi about body x, from body y towards body z, rad (eq 22).",
-	},
+	[P_RADIUS] = SS_AUX_PARAM_RADIUS("Radial location d of the nozzle from the body x axis, m (eq 23)."),
+	[P_AZIMUTH] = SS_AUX_PARAM_AZIMUTH("Azimuth phi about body x, from body y towards body z, rad (eq 22)."),
 	[P_CANT] = {
 		.name = "cant", .type = SS_PARAM_REAL, .unit = "rad", .defaultValue = 0, .minValue = -3.141592653589793, .maxValue = 3.141592653589793,
 		.flags = SS_PARAM_PER_COPY,
@@ -257,11 +245,8 @@ static void *solid_rocket_create(const ssInstanceConfig *cfg, const ssHost *host
 	(void)host;
 	char msg[256];
 	int n = cfg->copies > 0 ? cfg->copies : 1;
-	int body = (int)cfg->real[P_BODY][0];
-	if (body < 0 || body >= cfg->bodyCount) {
-		snprintf(err, errSize, "body: index out of range");
-		return NULL;
-	}
+	int body;
+	if (ssAux_CheckConfig(cfg, P_COUNT, err, errSize) || ssAux_OneBody(cfg, P_BODY, &body, err, errSize)) return NULL;
 	/* preset -> defaults of direction, cant plane and cant */
 	const char *preset = cfg->text[P_PRESET] ? cfg->text[P_PRESET] : "none";
 	double sx = 1.0, defCant = 0.0;
