@@ -109,3 +109,9 @@ add_dependencies(abi_check ${check_targets} stagesep_all_plugins)
 ss_add_test(abi_lifetime SOURCES lifetime.c TIMEOUT 120)
 target_compile_definitions(abi_lifetime PRIVATE SS_CHECK_DIR="${check_dir}")
 add_dependencies(abi_lifetime ${check_targets} stagesep_all_plugins)
+
+# Out of memory in the registry (issue 14): every allocation fails in turn, never a crash
+# nor a silent "not found".
+ss_add_test(abi_registry_oom SOURCES registry_oom.c TIMEOUT 300)
+target_link_options(abi_registry_oom PRIVATE "LINKER:--wrap=malloc,--wrap=calloc,--wrap=realloc")
+add_dependencies(abi_registry_oom stagesep_all_plugins)

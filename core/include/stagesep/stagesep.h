@@ -46,7 +46,8 @@ const char *ssDiag_Message(const ssDiag *d, int i);
  *  every scenario loaded with it holds one; ssRegistry_Destroy gives the caller's back and
  *  the last one frees it, so scenarios and the registry may be destroyed in either order. */
 ssRegistry *ssCreateRegistry(int searchDefault);
-void ssRegistry_AddFolder(ssRegistry *reg, const char *folder);
+/** Adds a folder of plugins to search first; 0, or -1 when out of memory. */
+int ssRegistry_AddFolder(ssRegistry *reg, const char *folder);
 void ssRegistry_Destroy(ssRegistry *reg);
 
 /* ---- scenarios ------------------------------------------------------------------------- */

@@ -46,6 +46,16 @@ struct ssRegistry {
 	int notesGiven;
 };
 
+/* A copy of text (NULL when out of memory). malloc, not strdup, so that the allocation
+ * failure tests (tests/abi/test_registry_oom.c) can make it fail. */
+static char *copyText(const char *text)
+{
+	size_t n = strlen(text) + 1;
+	char *c = malloc(n);
+	if (c) memcpy(c, text, n);
+	return c;
+}
+
 /* A refusal goes to the caller's diag and is remembered, so a later lookup of a missing
  * plugin can still say why a file on the path did not load. */
 __attribute__((format(printf, 4, 5))) static void refuse(ssRegistry *reg, ssDiag *diag, const char *file,
@@ -58,8 +68,8 @@ __attribute__((format(printf, 4, 5))) static void refuse(ssRegistry *reg, ssDiag
 	va_end(ap);
 	ssDiag_Add(diag, SS_DIAG_ERROR, file, 0, 0, NULL, "%s", msg);
 	for (int i = 0; i < reg->refusals.count; ++i)
-		if (!strcmp(reg->refusals.items[i].message, msg) && reg->refusals.items[i].file &&
-		    !strcmp(reg->refusals.items[i].file, file))
+		if (reg->refusals.items[i].message && !strcmp(reg->refusals.items[i].message, msg) &&
+		    reg->refusals.items[i].file && !strcmp(reg->refusals.items[i].file, file))
 			return;
 	ssDiag_Add(&reg->refusals, SS_DIAG_ERROR, file, 0, 0, NULL, "%s", msg);
 }
@@ -128,23 +138,29 @@ void ssRegistry_Destroy(ssRegistry *reg)
 	free(reg);
 }
 
-static void addFolderAt(ssRegistry *reg, const char *folder, int front)
+/* 0, or -1 when out of memory (the folder is not added) */
+static int addFolderAt(ssRegistry *reg, const char *folder, int front)
 {
 	char real[PATH_MAX];
 	const char *f = realpath(folder, real) ? real : folder;
 	for (int i = 0; i < reg->folderCount; ++i)
-		if (strcmp(reg->folders[i], f) == 0) return;
-	char **nf = realloc(reg->folders, (size_t)(reg->folderCount + 1) * sizeof *nf);
-	if (!nf) return;
+		if (strcmp(reg->folders[i], f) == 0) return 0;
+	char *copy = copyText(f);
+	char **nf = copy ? realloc(reg->folders, (size_t)(reg->folderCount + 1) * sizeof *nf) : NULL;
+	if (!nf) {
+		free(copy);
+		return -1;
+	}
 	reg->folders = nf;
 	if (front) {
 		memmove(reg->folders + 1, reg->folders, (size_t)reg->folderCount * sizeof *nf);
-		reg->folders[0] = strdup(f);
+		reg->folders[0] = copy;
 	} else {
-		reg->folders[reg->folderCount] = strdup(f);
+		reg->folders[reg->folderCount] = copy;
 	}
 	reg->folderCount++;
 	reg->scanned = 0;
+	return 0;
 }
 
 /* Scenario folders first, then STAGESEP_PLUGIN_PATH, then the build/install folder. A
@@ -157,7 +173,10 @@ static void addDefaults(ssRegistry *reg)
 	reg->defaultsAdded = 1;
 	const char *env = getenv("STAGESEP_PLUGIN_PATH");
 	if (env && *env) {
-		char *copy = strdup(env);
+		char *copy = copyText(env);
+		if (!copy)
+			ssDiag_Add(&reg->notes, SS_DIAG_ERROR, NULL, 0, 0, NULL,
+			           "out of memory while reading STAGESEP_PLUGIN_PATH: its folders are not searched");
 		for (char *save = NULL, *tok = copy ? strtok_r(copy, ":", &save) : NULL; tok; tok = strtok_r(NULL, ":", &save)) {
 			if (tok[0] != '/') {
 				ssDiag_Add(&reg->notes, SS_DIAG_WARNING, NULL, 0, 0, NULL,
@@ -165,12 +184,16 @@ static void addDefaults(ssRegistry *reg)
 				           "(relative entries would depend on the current directory)", tok);
 				continue;
 			}
-			addFolderAt(reg, tok, 0);
+			if (addFolderAt(reg, tok, 0) != 0)
+				ssDiag_Add(&reg->notes, SS_DIAG_ERROR, NULL, 0, 0, NULL,
+				           "out of memory: the plugin folder '%s' is not searched", tok);
 		}
 		free(copy);
 	}
 	const char *def = ssDefaultPluginFolder();
-	if (def) addFolderAt(reg, def, 0);
+	if (def && addFolderAt(reg, def, 0) != 0)
+		ssDiag_Add(&reg->notes, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory: the plugin folder '%s' is not searched",
+		           def);
 }
 
 /* The search path's own warnings go to the first caller that looks something up. */
@@ -223,7 +246,7 @@ static int untrusted(const char *path, int isFolder, char *why, size_t whySize)
 	return 0;
 }
 
-void ssRegistry_AddFolder(ssRegistry *reg, const char *folder) { addFolderAt(reg, folder, 1); }
+int ssRegistry_AddFolder(ssRegistry *reg, const char *folder) { return addFolderAt(reg, folder, 1); }
 
 /* Element size of a descriptor's params: the rule of ssDescriptor_Param in plugin.h (no 1.0
  * descriptor has paramStride; 0 in a 1.1 one means 1.1's ssParamDef). */
@@ -464,10 +487,15 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 	}
 	const ssLoadedPlugin *dup = findLoaded(reg, d->name);
 	if (dup) {
-		char **nd = realloc(reg->dupNames, (size_t)(reg->dupCount + 1) * sizeof *nd);
+		/* remembered so that Find refuses the name later; out of memory, the name is only
+		 * refused here (the first file stays the one loaded) */
+		char *name = copyText(d->name);
+		char **nd = name ? realloc(reg->dupNames, (size_t)(reg->dupCount + 1) * sizeof *nd) : NULL;
 		if (nd) {
 			reg->dupNames = nd;
-			reg->dupNames[reg->dupCount++] = strdup(d->name);
+			reg->dupNames[reg->dupCount++] = name;
+		} else {
+			free(name);
 		}
 		refuse(reg, diag, real, "duplicate plugin name '%s': already loaded from %s",
 		           d->name, dup->file);
@@ -486,7 +514,7 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 		reg->capacity = cap;
 	}
 	ssPluginDescriptor *copy = normalisedCopy(d);
-	char *fileCopy = strdup(real);
+	char *fileCopy = copyText(real);
 	ssLoadedPlugin *lp = malloc(sizeof *lp);
 	if (!copy || !fileCopy || !lp) {
 		if (copy) {
@@ -533,30 +561,47 @@ static int scanFolder(ssRegistry *reg, const char *folder, ssDiag *diag)
 	DIR *dir = opendir(folder);
 	if (!dir) return 0;
 	char **names = NULL;
-	int n = 0, cap = 0;
+	int n = 0, cap = 0, lost = 0;
 	for (struct dirent *de; (de = readdir(dir));) {
 		if (!endsWithSo(de->d_name)) continue;
 		if (n == cap) {
-			cap = cap ? 2 * cap : 16;
-			char **nn = realloc(names, (size_t)cap * sizeof *nn);
-			if (!nn) break;
+			int newCap = cap ? 2 * cap : 16;
+			char **nn = realloc(names, (size_t)newCap * sizeof *nn);
+			if (!nn) {
+				lost = 1;
+				break;
+			}
 			names = nn;
+			cap = newCap;
 		}
-		names[n++] = strdup(de->d_name);
+		char *name = copyText(de->d_name);
+		if (!name) {
+			lost = 1;
+			break;
+		}
+		names[n++] = name;
 	}
 	closedir(dir);
-	qsort(names, (size_t)n, sizeof *names, cmpStr);
+	if (n) qsort(names, (size_t)n, sizeof *names, cmpStr);
 	int loaded = 0;
 	for (int i = 0; i < n; ++i) {
-		char *path = malloc(strlen(folder) + strlen(names[i]) + 2);
-		sprintf(path, "%s/%s", folder, names[i]);
-		/* A file already loaded under the same path is fine; a second file with the same
-		 * plugin name is refused with both paths named. */
-		if (ssRegistry_LoadFile(reg, path, diag)) loaded++;
+		size_t size = strlen(folder) + strlen(names[i]) + 2;
+		char *path = malloc(size);
+		if (path) {
+			snprintf(path, size, "%s/%s", folder, names[i]);
+			/* A file already loaded under the same path is fine; a second file with the
+			 * same plugin name is refused with both paths named. */
+			if (ssRegistry_LoadFile(reg, path, diag)) loaded++;
+		} else {
+			lost = 1;
+		}
 		free(path);
 		free(names[i]);
 	}
 	free(names);
+	if (lost)
+		ssDiag_Add(diag, SS_DIAG_ERROR, folder, 0, 0, NULL,
+		           "out of memory while listing the plugin folder: some of its plugins were not loaded");
 	return loaded;
 }
 
@@ -589,7 +634,7 @@ const ssLoadedPlugin *ssRegistry_Find(ssRegistry *reg, const char *name, ssDiag 
 			snprintf(key, sizeof key, "duplicate plugin name '%s'", name);
 			for (int k = 0; k < reg->refusals.count; ++k) {
 				const ssDiagItem *it = &reg->refusals.items[k];
-				if (strstr(it->message, key)) ssDiag_Add(diag, SS_DIAG_ERROR, it->file, 0, 0, NULL, "%s", it->message);
+				if (it->message && strstr(it->message, key)) ssDiag_Add(diag, SS_DIAG_ERROR, it->file, 0, 0, NULL, "%s", it->message);
 			}
 			ssDiag_Add(diag, SS_DIAG_ERROR, p ? p->file : NULL, 0, 0, NULL,
 			           "plugin '%s' is offered by more than one file on the plugin path; remove one", name);
@@ -608,7 +653,12 @@ const ssLoadedPlugin *ssRegistry_Find(ssRegistry *reg, const char *name, ssDiag 
 		struct stat st;
 		if (stat(path, &st) != 0 || !S_ISREG(st.st_mode) || !realpath(path, real)) continue;
 		if (nFound == 1 && !strcmp(found[0], real)) continue;
-		found[nFound++] = strdup(real);
+		if (!(found[nFound] = copyText(real))) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory while looking for plugin '%s'", name);
+			free(found[0]);
+			return NULL;
+		}
+		nFound++;
 	}
 	if (nFound == 2) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, found[1], 0, 0, NULL,

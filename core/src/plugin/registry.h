@@ -49,8 +49,9 @@ ssRegistry *ssRegistry_Retain(ssRegistry *reg);
  *  records (NULL: nothing). */
 void ssRegistry_Destroy(ssRegistry *reg);
 
-/** Adds a folder to search (before the defaults). Duplicate folders are ignored. */
-void ssRegistry_AddFolder(ssRegistry *reg, const char *folder);
+/** Adds a folder to search (before the defaults). Duplicate folders are ignored. Returns 0,
+ *  or -1 when out of memory (the folder is not added). */
+int ssRegistry_AddFolder(ssRegistry *reg, const char *folder);
 
 /** Loads one shared object; on refusal writes the reason to diag and returns NULL. */
 const ssLoadedPlugin *ssRegistry_LoadFile(ssRegistry *reg, const char *file, ssDiag *diag);

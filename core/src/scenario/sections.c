@@ -575,7 +575,8 @@ void parseTop(P *p, ssYNode *root)
 			}
 			free(joined);
 			s->pluginPaths[s->pluginPathCount++] = real;
-			if (p->reg) ssRegistry_AddFolder(p->reg, real);
+			if (p->reg && ssRegistry_AddFolder(p->reg, real) != 0)
+				perr(p, x, ep, "out of memory while adding the plugin folder '%s'", t);
 		}
 	}
 
