@@ -12,3 +12,4 @@ ss_add_test(report_csvfields SOURCES test_csvfields.c TIMEOUT 30)
 # The core's malloc/calloc/realloc go through the test's wrappers (failed one at a time).
 ss_add_test(report_plot_oom SOURCES test_plot_oom.c TIMEOUT 120)
 target_link_options(report_plot_oom PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
+ss_add_test(report_nbody SOURCES test_nbody.c TIMEOUT 600)

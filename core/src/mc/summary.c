@@ -402,6 +402,11 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 		if (q->kind == SS_REQ_MIN_DISTANCE) ssJson_SetNumber(j, o, "at", q->at);
 		if (q->kind == SS_REQ_MAX_TIPOFF || q->kind == SS_REQ_MAX_CONING)
 			ssJson_SetString(j, o, "body", q->body >= 0 && q->body < s->bodyCount ? s->bodies[q->body].name : "all");
+		if (q->kind == SS_REQ_MIN_CLEARANCE && q->pair >= 0 && q->pair < s->clearancePairCount) {
+			char pair[160];
+			ssScenario_PairName(s, s->clearancePairs[q->pair][0], s->clearancePairs[q->pair][1], pair, sizeof pair);
+			ssJson_SetString(j, o, "pair", pair);
+		}
 		ssJson_SetInt(j, o, "runs", reqRuns[r]);
 		ssJson_SetInt(j, o, "failures", reqFail[r]);
 		if (q->kind == SS_REQ_MAX_CONING) ssJson_SetInt(j, o, "not_applicable_runs", reqNa[r]);

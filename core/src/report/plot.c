@@ -141,7 +141,11 @@ static void readOneLimit(struct fy_node *item, const char *key, ssReqLimits *lim
 	if (!r.kind[0] || !isfinite(r.limit)) return;
 	sfmt(r.name, sizeof r.name, "%s", name ? name : r.kind);
 	const char *body = ssJsonRead_String(item, "/body");
-	if (body) sfmt(r.body, sizeof r.body, "%s", body);
+	if (body && strcmp(body, "all") != 0) sfmt(r.body, sizeof r.body, "%s", body);
+	/* a clearance requirement of one body pair applies to that pair's quantity only, as a
+	 * body's to the body's: the pair name ("core-booster_1") takes the body's place */
+	const char *pair = ssJsonRead_String(item, "/pair");
+	if (pair) sfmt(r.body, sizeof r.body, "%s", pair);
 	ssJsonRead_Number(item, "/at", &r.at);
 	lim->items[lim->count++] = r;
 }
@@ -1342,6 +1346,14 @@ static void plotSingle(Ctx *x)
 		series(f, p, &t, file, "rel.distance[m]", &cd, "CG distance |r2 - r1|", sty(0, 0), 0);
 		series(f, p, &t, file, "rel.axial[m]", &cd, "axial (along stage 1 x)", sty(1, 2), 0);
 		series(f, p, &t, file, "rel.gap[m]", &cd, "interface gap (separation planes)", sty(2, 0), 0);
+		/* further relative pairs (relative: [[a, b], [c, d]]): their CG distance */
+		for (int i = 0, k = 0; i < t.cols; ++i) {
+			const char *s = t.names[i], *leaf = strstr(s, ".distance[");
+			if (strncmp(s, "rel.", 4) != 0 || !leaf || leaf == s + 3) continue;
+			char lab[160];
+			sfmt(lab, sizeof lab, "CG distance %.*s", (int)(leaf - s - 4), s + 4);
+			series(f, p, &t, file, s, &cd, lab, sty(3 + k++, 0), 0);
+		}
 		const ssReqLimit *r = NULL;
 		double v = ssReqLimits_For(&lim, "min_distance", NULL, &r);
 		if (isfinite(v)) {
@@ -1494,7 +1506,7 @@ static void plotSingle(Ctx *x)
 	for (int i = 0; i < t.cols; ++i) {
 		const char *s = t.names[i];
 		if (strncmp(s, "time[", 5) == 0 || strncmp(s, "rel.", 4) == 0 || strncmp(s, "clearance[", 10) == 0 ||
-		    isBodyColumn(s, bodies, nb))
+		    strncmp(s, "clearance.", 10) == 0 || isBodyColumn(s, bodies, nb))
 			continue;
 		char unit[32];
 		ssCsv_SplitName(s, NULL, 0, unit, sizeof unit);
@@ -1527,7 +1539,7 @@ static void plotSingle(Ctx *x)
 		for (int i = 0; i < t.cols && nc < 64; ++i) {
 			const char *s = t.names[i];
 			if (strncmp(s, "time[", 5) == 0 || strncmp(s, "rel.", 4) == 0 || strncmp(s, "clearance[", 10) == 0 ||
-			    isBodyColumn(s, bodies, nb))
+			    strncmp(s, "clearance.", 10) == 0 || isBodyColumn(s, bodies, nb))
 				continue;
 			char unit[32];
 			ssCsv_SplitName(s, NULL, 0, unit, sizeof unit);
@@ -1567,7 +1579,11 @@ static void plotSingle(Ctx *x)
 	}
 	/* clearance */
 	Conv ccl = convFor("m", 1);
-	if ((f = figNew(x, "clearance", "Minimum clearance between the stages"))) {
+	int pairCol[64], npairs = 0;
+	for (int i = 0; i < t.cols && npairs < 64; ++i)
+		if (strncmp(t.names[i], "clearance.", 10) == 0 && hasData(&t, t.names[i])) pairCol[npairs++] = i;
+	if ((f = figNew(x, "clearance", npairs ? "Minimum clearance between the bodies, each pair and overall"
+	                                       : "Minimum clearance between the stages"))) {
 		char *sp = ssPathJoin(x->dir, "summary.json");
 		struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
 		free(sp);
@@ -1579,7 +1595,29 @@ static void plotSingle(Ctx *x)
 			ssJsonRead_Number(r, "/clearance/min", &vmin);
 			ssJsonRead_Free(doc);
 		}
-		double v = ssReqLimits_For(&lim, "min_clearance", NULL, NULL);
+		const ssReqLimit *vr = NULL;
+		double v = ssReqLimits_For(&lim, "min_clearance", NULL, &vr);
+		/* requirements of single pairs only (`pair:`): the strictest of them */
+		for (int k = 0; k < npairs && !isfinite(v); ++k) {
+			char nm[160];
+			ssCsv_SplitName(t.names[pairCol[k]], nm, sizeof nm, NULL, 0);
+			const ssReqLimit *r = NULL;
+			double w = ssReqLimits_For(&lim, "min_clearance", nm + 10, &r);
+			if (isfinite(w) && r && r->body[0]) {
+				for (int j = 0; j < npairs; ++j) {
+					char nj[160];
+					ssCsv_SplitName(t.names[pairCol[j]], nj, sizeof nj, NULL, 0);
+					const ssReqLimit *rj = NULL;
+					double wj = ssReqLimits_For(&lim, "min_clearance", nj + 10, &rj);
+					if (isfinite(wj) && wj > w) {
+						w = wj;
+						r = rj;
+					}
+				}
+				v = w;
+				vr = r;
+			}
+		}
 		/* a second panel zoomed on the limit, where the margin is read */
 		int zoom = isfinite(v) && hasData(&t, "clearance[m]");
 		if (zoom) panelLayout(f, 2, 1, 0);
@@ -1599,10 +1637,21 @@ static void plotSingle(Ctx *x)
 				p->x0 = zt0;
 				p->x1 = zt1;
 			}
-			if (!series(f, p, &t, file, "clearance[m]", &ccl, "clearance", sty(0, 0), 0)) break;
+			if (!series(f, p, &t, file, "clearance[m]", &ccl, npairs ? "clearance (least over the pairs)" : "clearance",
+			            sty(0, 0), 0))
+				break;
+			/* three or more bodies: each pair's own clearance (clearance.<a>-<b>[m]), dashed */
+			for (int k = 0; k < npairs; ++k) {
+				char nm[160];
+				ssCsv_SplitName(t.names[pairCol[k]], nm, sizeof nm, NULL, 0);
+				series(f, p, &t, file, t.names[pairCol[k]], &ccl, nm + 10, sty(1 + k, 1), 0);
+			}
 			char tt[200];
 			if (isfinite(v)) {
-				sfmt(tt, sizeof tt, "requirement: clearance >= %.4g cm", v * 100);
+				if (vr && vr->body[0])
+					sfmt(tt, sizeof tt, "requirement %s: clearance %s >= %.4g cm", vr->name, vr->body, v * 100);
+				else
+					sfmt(tt, sizeof tt, "requirement: clearance >= %.4g cm", v * 100);
 				hline(p, v * 100, kReqColor, 2, tt);
 			}
 			if (isfinite(tmin) && isfinite(vmin)) {
@@ -1694,6 +1743,16 @@ static void prettyQuantity(char *out, size_t n, const char *base)
 	else if (strcmp(base, "rel.axial") == 0) sfmt(out, n, "Relative axial distance");
 	else if (strcmp(base, "rel.gap") == 0) sfmt(out, n, "Interface gap");
 	else if (strcmp(base, "clearance") == 0) sfmt(out, n, "Clearance");
+	else if (strncmp(base, "clearance.", 10) == 0) sfmt(out, n, "Clearance %s", base + 10);
+	else if (strncmp(base, "rel.", 4) == 0 && dot > base + 4) {
+		/* a further relative pair: rel.<a>-<b>.<quantity> */
+		char q[96];
+		prettyQuantity(q, sizeof q, strcmp(leaf, "gap") == 0 ? "rel.gap" : strcmp(leaf, "distance") == 0 ? "rel.distance"
+		                                 : strcmp(leaf, "speed") == 0 ? "rel.speed"
+		                                 : strcmp(leaf, "axial_velocity") == 0 ? "rel.axial_velocity"
+		                                 : strcmp(leaf, "axis_angle") == 0 ? "rel.axis_angle" : leaf);
+		sfmt(out, n, "%s %.*s", q, (int)(dot - base - 4), base + 4);
+	}
 	else if (strcmp(base, "rel.axis_angle") == 0) sfmt(out, n, "Angle between the stage axes");
 	else if (strcmp(base, "rel.rotation_angle") == 0) sfmt(out, n, "Relative rotation angle");
 	else if (strcmp(leaf, "angular_acceleration") == 0) sfmt(out, n, "Angular acceleration of %.*s", pre, base);
@@ -1727,6 +1786,11 @@ static double limitOf(const ssReqLimits *lim, const char *base, const char **kin
 	if (dot) sfmt(body, sizeof body, "%.*s", (int)(dot - base), base);
 	*kind = NULL;
 	if (!strcmp(base, "clearance") || !strcmp(base, "min_clearance")) *kind = "min_clearance";
+	else if (!strncmp(base, "clearance.", 10) || !strncmp(base, "min_clearance.", 14)) {
+		/* one pair's clearance: its own requirements and the overall ones */
+		*kind = "min_clearance";
+		return ssReqLimits_For(lim, *kind, strchr(base, '.') + 1, which);
+	}
 	else if (!strcmp(leaf, "tipoff") || !strcmp(leaf, "max_tipoff")) *kind = "max_tipoff_rate";
 	else if (!strcmp(leaf, "coning") || !strcmp(leaf, "max_coning")) *kind = "max_coning";
 	else if (!strcmp(base, "rel.distance")) *kind = "min_distance";
@@ -1753,7 +1817,7 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		sfmt(cmin, sizeof cmin, "%s.min[%s]", base, unit);
 		sfmt(cmax, sizeof cmax, "%s.max[%s]", base, unit);
 		if (!hasData(t, cm)) continue;
-		int isClear = strcmp(base, "clearance") == 0;
+		int isClear = strcmp(base, "clearance") == 0 || strncmp(base, "clearance.", 10) == 0;
 		Conv cv = convFor(unit, isClear || (strcmp(unit, "m") == 0 && absMax(t, cmax) < 1.0));
 		char name[200], title[300], pretty[160], ylab[200], sb[160];
 		sanitize(sb, sizeof sb, base);
@@ -2280,7 +2344,13 @@ static void plotMc(Ctx *x)
 				if (dot) sfmt(body, sizeof body, "%.*s", (int)(dot - nm), nm);
 				const ssReqLimit *r = NULL;
 				char rl[160];
-				if (strcmp(nm, "min_clearance") == 0 && strcmp(unit, "m") == 0) {
+				if (strncmp(nm, "min_clearance.", 14) == 0 && strcmp(unit, "m") == 0) {
+					/* one body pair's minimum (three or more bodies): its own requirement */
+					double L = ssReqLimits_For(&lim, "min_clearance", nm + 14, &r);
+					sfmt(rl, sizeof rl, "%s (clearance >= %.4g cm)", r ? r->name : "", L * 100);
+					sfmt(title, sizeof title, "Minimum clearance %s of each run", nm + 14);
+					histogram(x, &t, "../runs.csv", i, name, title, "minimum clearance", 1, L, 1, rl);
+				} else if (strcmp(nm, "min_clearance") == 0 && strcmp(unit, "m") == 0) {
 					double L = ssReqLimits_For(&lim, "min_clearance", NULL, &r);
 					sfmt(rl, sizeof rl, "%s (clearance >= %.4g cm)", r ? r->name : "", L * 100);
 					sfmt(title, sizeof title, "Minimum clearance of each run");

@@ -165,6 +165,17 @@ static void writeSingle(FILE *fp, const char *dir)
 		const char *pa = ssJsonRead_String(r, "/clearance/part_a"), *pb = ssJsonRead_String(r, "/clearance/part_b");
 		fprintf(fp, "| minimum clearance (at t = %s s, %s / %s) | %s | cm |\n", num(b2, sizeof b2, t),
 		        pa ? pa : "?", pb ? pb : "?", num(b1, sizeof b1, v * 100.0));
+		/* three or more bodies: each pair's own minimum (issue 15) */
+		struct fy_node *pairs = ssJsonRead_Node(r, "/clearance/pairs");
+		for (int k = 0; k < ssJsonRead_Count(pairs); ++k) {
+			struct fy_node *q = ssJsonRead_Item(pairs, k);
+			double pv = NAN, pt = NAN;
+			ssJsonRead_Number(q, "/min", &pv);
+			ssJsonRead_Number(q, "/t_min", &pt);
+			const char *pn = ssJsonRead_String(q, "/pair");
+			fprintf(fp, "| minimum clearance of %s (at t = %s s) | %s | cm |\n", pn ? pn : "?", num(b2, sizeof b2, pt),
+			        num(b1, sizeof b1, pv * 100.0));
+		}
 	} else {
 		fprintf(fp, "| minimum clearance | no geometry | |\n");
 	}
@@ -488,6 +499,13 @@ static void writeMc(FILE *fp, const char *dir)
 	for (size_t k = 0; k < sizeof relCols / sizeof relCols[0]; ++k) {
 		int ci = ssCsv_Find(&t, relCols[k][0]);
 		if (ci >= 0) pctRow(fp, relCols[k][1], relCols[k][2], &t, ci, !strcmp(relCols[k][0], "min_clearance[m]"));
+	}
+	/* three or more bodies: each pair's minimum (min_clearance.<a>-<b>[m], issue 15) */
+	for (int ci = 0; ci < t.cols; ++ci) {
+		if (strncmp(t.names[ci], "min_clearance.", 14) != 0) continue;
+		char label[200];
+		snprintf(label, sizeof label, "minimum clearance of %.*s", (int)strcspn(t.names[ci] + 14, "["), t.names[ci] + 14);
+		pctRow(fp, label, "m", &t, ci, 1);
 	}
 
 	/* probabilities */

@@ -1,0 +1,165 @@
+/*
+ * plot, report and compare with three bodies and several pairs (issue 15): a small scenario
+ * of three spheres in free flight (the closed forms of tests/results/test_pairs.c: pair A-B
+ * comes within 0.7 m at t = 2 s, A-C and B-C only recede), a requirement on pair A-B, two
+ * relative pairs. Run, a 4-run campaign and a comparison of two variants go through
+ * `stagesep plot --scripts-only` (rendering is report_plot's subject), and the gnuplot
+ * scripts and report.md must name each pair:
+ *   - single run: the clearance figure has a curve per pair (A-B, A-C, B-C) and the pair
+ *     requirement's line, the relative distance figure a curve for the second pair (A-C),
+ *     and no per-pair clearance column is mistaken for a plugin channel (no channels_m);
+ *   - campaign: an envelope figure per pair (envelope_clearance_A-B ...) titled with its
+ *     pair, the second relative pair's envelope, a histogram of each pair's minimum;
+ *   - compare: the table has every stage (A, B, C) and the minimum clearance;
+ *   - report.md of the run and of the campaign list each pair's minimum.
+ */
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "sstest.h"
+
+#define SCEN \
+	"name: %s\n" \
+	"time: {end: 4 s, output_step: 0.1 s}\n" \
+	"integrator: {plugin: dopri5, rtol: 1e-10, atol: 1e-12}\n" \
+	"bodies:\n" \
+	"  - name: A\n" \
+	"    mass: {nominal: 100 kg, tol: 1 %%}\n" \
+	"    inertia: {Ix: 10 kg m^2, Iy: 10 kg m^2, Iz: 10 kg m^2}\n" \
+	"    initial: {position: [0 m, 0 m, 0 m], velocity: [0 m/s, 0 m/s, 0 m/s]}\n" \
+	"    geometry: [{name: ball, shape: sphere, radius: 0.5 m}]\n" \
+	"  - name: B\n" \
+	"    mass: 100 kg\n" \
+	"    inertia: {Ix: 10 kg m^2, Iy: 10 kg m^2, Iz: 10 kg m^2}\n" \
+	"    initial: {position: [-2 m, %s, 0 m], velocity: [1 m/s, 0 m/s, 0 m/s]}\n" \
+	"    geometry: [{name: ball, shape: sphere, radius: 0.3 m}]\n" \
+	"  - name: C\n" \
+	"    mass: 100 kg\n" \
+	"    inertia: {Ix: 10 kg m^2, Iy: 10 kg m^2, Iz: 10 kg m^2}\n" \
+	"    initial: {position: [0 m, -3 m, 0 m], velocity: [0 m/s, -0.5 m/s, 0 m/s]}\n" \
+	"    geometry: [{name: ball, shape: sphere, radius: 0.2 m}]\n" \
+	"relative: [[A, B], [A, C]]\n" \
+	"requirements:\n" \
+	"  - {name: ab, min_clearance: 60 cm, pair: [A, B]}\n" \
+	"monte_carlo: {runs: 4, seed: 3}\n"
+
+/* the whole text of file dir/name (a new string; "" when missing) */
+static char *slurp(const char *dir, const char *name)
+{
+	char path[4096];
+	snprintf(path, sizeof path, "%s/%s", dir, name);
+	FILE *fp = fopen(path, "rb");
+	if (!fp) return strdup("");
+	fseek(fp, 0, SEEK_END);
+	long n = ftell(fp);
+	fseek(fp, 0, SEEK_SET);
+	char *s = malloc((size_t)n + 1);
+	size_t got = s ? fread(s, 1, (size_t)n, fp) : 0;
+	fclose(fp);
+	if (!s) exit(1);
+	s[got] = 0;
+	return s;
+}
+
+static int exists(const char *dir, const char *name)
+{
+	char path[4096];
+	snprintf(path, sizeof path, "%s/%s", dir, name);
+	FILE *fp = fopen(path, "rb");
+	if (fp) fclose(fp);
+	return fp != NULL;
+}
+
+static void expectIn(const char *dir, const char *file, const char *want, const char *what)
+{
+	char *text = slurp(dir, file);
+	char msg[512];
+	snprintf(msg, sizeof msg, "%s: %s/%s has '%s'", what, dir, file, want);
+	sst_check(strstr(text, want) != NULL, msg, NULL);
+	free(text);
+}
+
+int main(void)
+{
+	const char *dir = sst_mkdtemp("nbody_");
+	char path[4096], args[8192], *out = NULL;
+	char scen[4096];
+	snprintf(scen, sizeof scen, SCEN, "three", "1.5 m");
+	snprintf(path, sizeof path, "%s/three.yaml", dir);
+	sst_writeText(path, scen);
+	snprintf(scen, sizeof scen, SCEN, "three_wide", "2.5 m");
+	snprintf(path, sizeof path, "%s/three_wide.yaml", dir);
+	sst_writeText(path, scen);
+
+	/* a single run */
+	snprintf(args, sizeof args, "run '%s/three.yaml' -q -o '%s/run'", dir, dir);
+	int rc = sst_runTool(120, args, &out);
+	sst_check(rc == 0, "run of the three-body scenario", out);
+	free(out);
+	snprintf(args, sizeof args, "plot '%s/run' --scripts-only", dir);
+	rc = sst_runTool(120, args, &out);
+	sst_check(rc == 0, "plot --scripts-only of the run", out);
+	free(out);
+	char figs[4096];
+	snprintf(figs, sizeof figs, "%s/run/figures", dir);
+	static const char *const pairs[3] = {"A-B", "A-C", "B-C"};
+	for (int k = 0; k < 3; ++k) {
+		char want[64];
+		snprintf(want, sizeof want, "title \"%s\"", pairs[k]);
+		expectIn(figs, "clearance.gp", want, "run: the clearance figure has a curve per pair");
+	}
+	expectIn(figs, "clearance.gp", "requirement ab: clearance A-B >= 60 cm", "run: the pair requirement's line");
+	expectIn(figs, "relative_distance.gp", "CG distance A-C", "run: the second relative pair's distance");
+	sst_check(!exists(figs, "channels_m.gp"), "run: no per-pair clearance taken for a plugin channel", NULL);
+	for (int k = 0; k < 3; ++k) {
+		char want[96];
+		snprintf(want, sizeof want, "minimum clearance of %s", pairs[k]);
+		expectIn(dir, "run/report.md", want, "run: report.md lists each pair's minimum");
+	}
+
+	/* a campaign of 4 runs */
+	snprintf(args, sizeof args, "mc '%s/three.yaml' -n 4 -j 1 -q -o '%s/camp'", dir, dir);
+	rc = sst_runTool(300, args, &out);
+	sst_check(rc == 0, "mc of the three-body scenario", out);
+	free(out);
+	snprintf(args, sizeof args, "plot '%s/camp' --scripts-only", dir);
+	rc = sst_runTool(120, args, &out);
+	sst_check(rc == 0, "plot --scripts-only of the campaign", out);
+	free(out);
+	snprintf(figs, sizeof figs, "%s/camp/figures", dir);
+	for (int k = 0; k < 3; ++k) {
+		char file[96], want[96];
+		snprintf(file, sizeof file, "envelope_clearance_%s.gp", pairs[k]);
+		snprintf(want, sizeof want, "Clearance %s over the runs", pairs[k]);
+		expectIn(figs, file, want, "campaign: an envelope per pair, titled with it");
+		snprintf(file, sizeof file, "hist_min_clearance_%s.gp", pairs[k]);
+		snprintf(want, sizeof want, "Minimum clearance %s of each run", pairs[k]);
+		expectIn(figs, file, want, "campaign: a histogram of each pair's minimum");
+	}
+	expectIn(figs, "envelope_clearance_A-B.gp", "60", "campaign: the A-B envelope shows its requirement");
+	expectIn(figs, "envelope_rel_A-C_distance.gp", "Relative distance A-C", "campaign: the second relative pair");
+	expectIn(dir, "camp/runs.csv", "min_clearance.A-B[m]", "campaign: runs.csv per pair");
+	expectIn(dir, "camp/report.md", "minimum clearance of B-C", "campaign: report.md has each pair's percentiles");
+	expectIn(dir, "camp/summary.json", "\"pair\": \"A-B\"", "campaign: summary.json names the requirement's pair");
+
+	/* a comparison of two variants */
+	snprintf(args, sizeof args, "compare '%s/three.yaml' '%s/three_wide.yaml' --no-plot --quiet -o '%s/cmp'", dir, dir,
+	         dir);
+	rc = sst_runTool(300, args, &out);
+	sst_check(rc == 0, "compare of two three-body scenarios", out);
+	free(out);
+	snprintf(args, sizeof args, "plot '%s/cmp' --scripts-only", dir);
+	rc = sst_runTool(120, args, &out);
+	sst_check(rc == 0, "plot --scripts-only of the comparison", out);
+	free(out);
+	static const char *const bodies[3] = {"A", "B", "C"};
+	for (int b = 0; b < 3; ++b) {
+		char want[64];
+		snprintf(want, sizeof want, "%s.max_tipoff", bodies[b]);
+		expectIn(dir, "cmp/compare.csv", want, "compare: every stage");
+	}
+	expectIn(dir, "cmp/compare.csv", "min_clearance", "compare: the minimum clearance");
+	sst_check(exists(dir, "cmp/report.md"), "compare: report.md", NULL);
+	return sst_finish(sst_failures);
+}
