@@ -150,15 +150,9 @@ static inline int sst_finish(int failures)
 		fprintf(stderr, "FAIL: cannot remove the test folder %s: %s\n", dir, strerror(errno));
 		return 1;
 	}
-	/* and the area's tmp/ when it is now empty (another test of the area may still use it:
-	 * then it stays, and rmdir says so harmlessly) */
-	char parent[4096];
-	snprintf(parent, sizeof parent, "%s", dir);
-	char *slash = strrchr(parent, '/');
-	if (slash && slash != parent) {
-		*slash = 0;
-		(void)rmdir(parent);
-	}
+	/* The area's tmp/ stays, empty: removing it raced with another test of the area making
+	 * its folder in it between sst_mkdirs' two mkdir calls (physics_breakpoints_events
+	 * failed once with "cannot create the test folder ...: No such file or directory"). */
 	return 0;
 }
 
