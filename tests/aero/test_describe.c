@@ -32,7 +32,7 @@ int main(void)
 	sst_check(rc == 0, "plugins --describe aero exits 0", out);
 	static const char *const names[2] = {"ref_span", "ref_chord"};
 	for (int i = 0; i < 2; ++i) {
-		char line[512], what[128];
+		char line[512], what[640]; /* room for the whole line: -Wformat-truncation in the Debug build */
 		lineOf(out, names[i], line, sizeof line);
 		snprintf(what, sizeof what, "%s: listed", names[i]);
 		sst_check(line[0] != 0, what, out);
