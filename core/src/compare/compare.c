@@ -16,16 +16,8 @@
 #include "report/compare_tables.h"
 #include "sim/sim.h"
 #include "util/fsutil.h"
+#include "util/strfmt.h"
 
-/* snprintf that truncates silently (labels only). */
-static void sfmt(char *buf, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void sfmt(char *buf, size_t n, const char *fmt, ...)
-{
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(buf, n, fmt, ap);
-	va_end(ap);
-}
 
 
 /* ------------------------------------------------------------ vehicle check ---- */
@@ -112,13 +104,13 @@ int ssCompare_VehicleDiff(const ssScenario *a, const ssScenario *b, char *msg, s
 static void nameOf(const ssScenario *s, const char *path, char *out, size_t n)
 {
 	if (s->name && *s->name) {
-		sfmt(out, n, "%s", s->name);
+		ssStr_Format(out, n, "%s", s->name);
 		return;
 	}
 	const char *b = strrchr(path, '/');
 	b = b ? b + 1 : path;
 	size_t l = strcspn(b, ".");
-	sfmt(out, n, "%.*s", (int)l, b);
+	ssStr_Format(out, n, "%.*s", (int)l, b);
 }
 
 static void folderOf(const char *name, char *out, size_t n)
@@ -130,7 +122,7 @@ static void folderOf(const char *name, char *out, size_t n)
 		               ? *c
 		               : '_';
 	out[o] = 0;
-	if (o == 0 || !strcmp(out, ".") || !strcmp(out, "..") || !strcmp(out, "figures")) sfmt(out, n, "scenario_%s", name);
+	if (o == 0 || !strcmp(out, ".") || !strcmp(out, "..") || !strcmp(out, "figures")) ssStr_Format(out, n, "scenario_%s", name);
 }
 
 /* ------------------------------------------------------------------- driver ---- */
@@ -182,14 +174,14 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 			if (!clash) break;
 			char base[128];
 			nameOf(e[i].s, e[i].path, base, sizeof base);
-			sfmt(e[i].name, sizeof e[i].name, "%s_%d", base, k);
+			ssStr_Format(e[i].name, sizeof e[i].name, "%s_%d", base, k);
 			folderOf(e[i].name, e[i].folder, sizeof e[i].folder);
 		}
 		e[i].dir = ssPathJoin(opt->outDir, e[i].folder);
 		if (i > 0) {
 			char msg[400];
 			if (ssCompare_VehicleDiff(e[0].s, e[i].s, msg, sizeof msg) > 0) {
-				sfmt(warn[nwarn++], sizeof warn[0], "%s: %s", e[i].name, msg);
+				ssStr_Format(warn[nwarn++], sizeof warn[0], "%s: %s", e[i].name, msg);
 				res->vehicleDifferences++;
 				ssDiag_Add(diag, SS_DIAG_WARNING, e[i].path, 0, 0, NULL,
 				           "the vehicle differs from %s's (%s); compare is meant for mechanisms on one vehicle",
@@ -240,9 +232,9 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 				/* Ctrl-C (or SIGTERM): stop here, saying where, rather than go on to the
 				 * next scenario or write tables of a campaign that did not finish */
 				res->interruptSignal = mr.interruptSignal;
-				sfmt(res->interruptedName, sizeof res->interruptedName, "%s", e[i].name);
+				ssStr_Format(res->interruptedName, sizeof res->interruptedName, "%s", e[i].name);
 				res->interruptedRuns = mr.runs;
-				sfmt(res->interruptedDir, sizeof res->interruptedDir, "%s", mcDir);
+				ssStr_Format(res->interruptedDir, sizeof res->interruptedDir, "%s", mcDir);
 				free(mcDir);
 				rc = 2;
 				goto out;

@@ -7,27 +7,18 @@
 
 #include <errno.h>
 #include <math.h>
-#include <stdarg.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "mc/mc.h"
 #include "output/runfolder.h"
 #include "report/runstats.h"
-#include "util/grow.h"
 #include "util/fsutil.h"
+#include "util/grow.h"
+#include "util/strfmt.h"
 
 static const double kDeg = 57.295779513082320876798; /* 180 / pi */
 
-/* snprintf that truncates silently (labels only). */
-static void sfmt(char *buf, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void sfmt(char *buf, size_t n, const char *fmt, ...)
-{
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(buf, n, fmt, ap);
-	va_end(ap);
-}
 
 
 /* ------------------------------------------------------------------ tables ---- */
@@ -62,7 +53,7 @@ static Col *colGet(Tables *t, const char *key, int isText)
 	if (SS_GROW(t->cols, t->capCols, t->ncols + 1L, 32) != 0) return NULL;
 	Col *c = &t->cols[t->ncols++];
 	memset(c, 0, sizeof *c);
-	sfmt(c->key, sizeof c->key, "%s", key);
+	ssStr_Format(c->key, sizeof c->key, "%s", key);
 	c->isText = isText;
 	for (int i = 0; i < SS_COMPARE_MAX; ++i) c->v[i] = NAN;
 	return c;
@@ -75,17 +66,17 @@ static DRow *rowGet(Tables *t, const char *label, const char *unit, int section)
 	if (SS_GROW(t->rows, t->capRows, t->nrows + 1L, 32) != 0) return NULL;
 	DRow *r = &t->rows[t->nrows++];
 	memset(r, 0, sizeof *r);
-	sfmt(r->label, sizeof r->label, "%s", label);
-	sfmt(r->unit, sizeof r->unit, "%s", unit);
+	ssStr_Format(r->label, sizeof r->label, "%s", label);
+	ssStr_Format(r->unit, sizeof r->unit, "%s", unit);
 	r->section = section;
-	for (int i = 0; i < SS_COMPARE_MAX; ++i) sfmt(r->cell[i], sizeof r->cell[i], "-");
+	for (int i = 0; i < SS_COMPARE_MAX; ++i) ssStr_Format(r->cell[i], sizeof r->cell[i], "-");
 	return r;
 }
 
 static void dispNum(char *out, size_t n, double v)
 {
-	if (!isfinite(v)) sfmt(out, n, "-");
-	else sfmt(out, n, "%.6g", v == 0 ? 0.0 : v);
+	if (!isfinite(v)) ssStr_Format(out, n, "-");
+	else ssStr_Format(out, n, "%.6g", v == 0 ? 0.0 : v);
 }
 
 /* A numeric quantity: CSV column key (SI) and a display row (value * scale, unit). */
@@ -104,8 +95,8 @@ static void putText(Tables *t, int i, const char *key, const char *label, const 
 	Col *c = colGet(t, key, 1);
 	DRow *r = label ? rowGet(t, label, "", section) : NULL;
 	if (!c) return;
-	sfmt(c->text[i], sizeof c->text[i], "%s", text);
-	if (r) sfmt(r->cell[i], sizeof r->cell[i], "%s", text);
+	ssStr_Format(c->text[i], sizeof c->text[i], "%s", text);
+	if (r) ssStr_Format(r->cell[i], sizeof r->cell[i], "%s", text);
 }
 
 static void freeTables(Tables *t)
@@ -158,13 +149,13 @@ static void putMc(Tables *t, int i, const ssCsvTable *runs, const char *column, 
 	double mean = m.n > 0 ? m.mean : NAN;
 	if (m.n == 0) sd = NAN;
 	char key[200];
-	sfmt(key, sizeof key, "mc.%s.mean[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.mean[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = mean;
-	sfmt(key, sizeof key, "mc.%s.sd[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.sd[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = sd;
-	sfmt(key, sizeof key, "mc.%s.mean-3sd[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.mean-3sd[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = mean - 3 * sd;
-	sfmt(key, sizeof key, "mc.%s.mean+3sd[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.mean+3sd[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = mean + 3 * sd;
 	const char *lab = unit;
 	double s = 1.0;
@@ -188,21 +179,21 @@ static void putMc(Tables *t, int i, const ssCsvTable *runs, const char *column, 
 	}
 	if (v && n > 0) qsort(v, (size_t)n, sizeof *v, cmpDouble);
 	double p1 = v ? pct7(v, n, 0.135) : NAN, p2 = v ? pct7(v, n, 99.865) : NAN;
-	sfmt(key, sizeof key, "mc.%s.p0.135[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.p0.135[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = p1;
-	sfmt(key, sizeof key, "mc.%s.p99.865[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.p99.865[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = p2;
-	sfmt(key, sizeof key, "mc.%s.min[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.min[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = n > 0 ? v[0] : NAN;
-	sfmt(key, sizeof key, "mc.%s.max[%s]", name, unit);
+	ssStr_Format(key, sizeof key, "mc.%s.max[%s]", name, unit);
 	colGet(t, key, 0)->v[i] = n > 0 ? v[n - 1] : NAN;
 	char l2[200];
-	sfmt(l2, sizeof l2, "%s, 0.135 %% .. 99.865 %% [min, max]", label);
+	ssStr_Format(l2, sizeof l2, "%s, 0.135 %% .. 99.865 %% [min, max]", label);
 	DRow *r = rowGet(t, l2, lab, 1);
 	if (r) {
-		if (n == 0) sfmt(r->cell[i], sizeof r->cell[i], "-");
+		if (n == 0) ssStr_Format(r->cell[i], sizeof r->cell[i], "-");
 		else
-			sfmt(r->cell[i], sizeof r->cell[i], "%.4g .. %.4g [%.4g, %.4g]", p1 * s, p2 * s, v[0] * s, v[n - 1] * s);
+			ssStr_Format(r->cell[i], sizeof r->cell[i], "%.4g .. %.4g [%.4g, %.4g]", p1 * s, p2 * s, v[0] * s, v[n - 1] * s);
 	}
 	free(v);
 }
@@ -233,23 +224,23 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 			tc = o->tMaxConing[k];
 		}
 		char key[160], label[160];
-		sfmt(key, sizeof key, "%s.max_tipoff[rad/s]", bodies[b]);
-		sfmt(label, sizeof label, "max tip-off rate, %s", bodies[b]);
+		ssStr_Format(key, sizeof key, "%s.max_tipoff[rad/s]", bodies[b]);
+		ssStr_Format(label, sizeof label, "max tip-off rate, %s", bodies[b]);
 		putNum(t, i, key, label, "deg/s", kDeg, mt, 0);
-		sfmt(key, sizeof key, "%s.t_max_tipoff[s]", bodies[b]);
-		sfmt(label, sizeof label, "time of max tip-off rate, %s", bodies[b]);
+		ssStr_Format(key, sizeof key, "%s.t_max_tipoff[s]", bodies[b]);
+		ssStr_Format(label, sizeof label, "time of max tip-off rate, %s", bodies[b]);
 		putNum(t, i, key, label, "s", 1.0, tt, 0);
-		sfmt(key, sizeof key, "%s.max_coning[rad]", bodies[b]);
-		sfmt(label, sizeof label, "max coning angle, %s", bodies[b]);
+		ssStr_Format(key, sizeof key, "%s.max_coning[rad]", bodies[b]);
+		ssStr_Format(label, sizeof label, "max coning angle, %s", bodies[b]);
 		putNum(t, i, key, label, "deg", kDeg, mc, 0);
-		sfmt(key, sizeof key, "%s.t_max_coning[s]", bodies[b]);
-		sfmt(label, sizeof label, "time of max coning angle, %s", bodies[b]);
+		ssStr_Format(key, sizeof key, "%s.t_max_coning[s]", bodies[b]);
+		ssStr_Format(label, sizeof label, "time of max coning angle, %s", bodies[b]);
 		putNum(t, i, key, label, "s", 1.0, tc, 0);
 	}
 	putNum(t, i, "min_clearance[m]", "minimum clearance", "cm", 100.0, o->hasGeometry ? o->minClearance : NAN, 0);
 	putNum(t, i, "t_min_clearance[s]", "time of minimum clearance", "s", 1.0, o->hasGeometry ? o->tMinClearance : NAN, 0);
 	char parts[160];
-	sfmt(parts, sizeof parts, "%s / %s", o->minPartA, o->minPartB);
+	ssStr_Format(parts, sizeof parts, "%s / %s", o->minPartA, o->minPartB);
 	putText(t, i, "min_clearance_parts", "parts at minimum clearance", o->hasGeometry ? parts : "-", 0);
 	putNum(t, i, "contact[1]", "contact (1 yes, 0 no)", "", 1.0, o->contact ? 1.0 : 0.0, 0);
 	putNum(t, i, "t_contact[s]", "first contact time", "s", 1.0, o->contact ? o->tContact : NAN, 0);
@@ -258,8 +249,8 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 	putNum(t, i, "contact_energy[J]", "contact energy", "J", 1.0, o->contact ? o->contactEnergy : NAN, 0);
 	for (int q = 0; q < nr; ++q) {
 		char key[160], label[160];
-		sfmt(key, sizeof key, "req.%s", reqs[q]);
-		sfmt(label, sizeof label, "requirement %s", reqs[q]);
+		ssStr_Format(key, sizeof key, "req.%s", reqs[q]);
+		ssStr_Format(label, sizeof label, "requirement %s", reqs[q]);
 		const char *v = "-";
 		for (int r = 0; r < e->s->requirementCount && r < o->requirementCount; ++r)
 			if (e->s->requirements[r].name && !strcmp(e->s->requirements[r].name, reqs[q]))
@@ -274,8 +265,8 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 			const char *u;
 			double sc = reqScale(rq->kind, &u);
 			char key[160], label[160];
-			sfmt(key, sizeof key, "req.%s.margin", reqs[q]);
-			sfmt(label, sizeof label, "margin of %s (positive: met)", reqs[q]);
+			ssStr_Format(key, sizeof key, "req.%s.margin", reqs[q]);
+			ssStr_Format(label, sizeof label, "margin of %s (positive: met)", reqs[q]);
 			double m = o->status == SS_RUN_OK && o->requirementApplicable[r] ? o->requirementMargin[r] : NAN;
 			putNum(t, i, key, label, u, sc, m, 0);
 		}
@@ -294,7 +285,7 @@ static double reqValue(const ssScenario *s, const ssRequirement *q, const ssCsvT
 		double worst = NAN;
 		for (int b = 0; b < s->bodyCount; ++b) {
 			if (q->body >= 0 && b != q->body) continue;
-			sfmt(col, sizeof col, q->kind == SS_REQ_MAX_TIPOFF ? "%s.max_tipoff[rad/s]" : "%s.max_coning[rad]",
+			ssStr_Format(col, sizeof col, q->kind == SS_REQ_MAX_TIPOFF ? "%s.max_tipoff[rad/s]" : "%s.max_coning[rad]",
 			     s->bodies[b].name ? s->bodies[b].name : "?");
 			double v = ssCsv_At(r, row, ssCsv_Find(r, col));
 			if (isfinite(v) && !(v <= worst)) worst = v;
@@ -319,16 +310,16 @@ static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64],
 		for (int j = 0; j < e->s->requirementCount; ++j)
 			if (e->s->requirements[j].name && !strcmp(e->s->requirements[j].name, reqs[k])) q = &e->s->requirements[j];
 		char col[160], label[200], key[200];
-		sfmt(col, sizeof col, "req.%s", reqs[k]);
+		ssStr_Format(col, sizeof col, "req.%s", reqs[k]);
 		int rc = ssCsv_Find(r, col);
 		if (!q || rc < 0) continue;
 		ssFailureStats fs;
 		ssRunStats_Failures(r, rc, &fs);
-		sfmt(key, sizeof key, "mc.req.%s.failures[1]", reqs[k]);
-		sfmt(label, sizeof label, "requirement %s: failures / runs", reqs[k]);
+		ssStr_Format(key, sizeof key, "mc.req.%s.failures[1]", reqs[k]);
+		ssStr_Format(label, sizeof label, "requirement %s: failures / runs", reqs[k]);
 		colGet(t, key, 0)->v[i] = (double)fs.failures;
 		DRow *row = rowGet(t, label, "", 1);
-		if (row) sfmt(row->cell[i], sizeof row->cell[i], "%ld / %ld%s", fs.failures, fs.runs, fs.failures ? " FAIL" : "");
+		if (row) ssStr_Format(row->cell[i], sizeof row->cell[i], "%ld / %ld%s", fs.failures, fs.runs, fs.failures ? " FAIL" : "");
 		const char *u;
 		double sc = reqScale(q->kind, &u);
 		double worst = NAN;
@@ -343,11 +334,11 @@ static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64],
 				worstRun = ic >= 0 ? (long)ssCsv_At(r, rr, ic) : rr;
 			}
 		}
-		sfmt(key, sizeof key, "mc.req.%s.worst_margin", reqs[k]);
+		ssStr_Format(key, sizeof key, "mc.req.%s.worst_margin", reqs[k]);
 		colGet(t, key, 0)->v[i] = worst;
-		sfmt(label, sizeof label, "requirement %s: worst margin (run)", reqs[k]);
+		ssStr_Format(label, sizeof label, "requirement %s: worst margin (run)", reqs[k]);
 		row = rowGet(t, label, u, 1);
-		if (row && isfinite(worst)) sfmt(row->cell[i], sizeof row->cell[i], "%.4g (run %ld)", worst * sc, worstRun);
+		if (row && isfinite(worst)) ssStr_Format(row->cell[i], sizeof row->cell[i], "%.4g (run %ld)", worst * sc, worstRun);
 	}
 	ssFailureStats f;
 	ssRunStats_Failures(r, -1, &f);
@@ -358,18 +349,18 @@ static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64],
 	colGet(t, "mc.p_failure.lo95[1]", 0)->v[i] = f.lo;
 	colGet(t, "mc.p_failure.hi95[1]", 0)->v[i] = f.hi;
 	DRow *row = rowGet(t, "failure probability [95 % interval]", "", 1);
-	if (row) sfmt(row->cell[i], sizeof row->cell[i], "%.4g [%.3g, %.3g]", f.p, f.lo, f.hi);
+	if (row) ssStr_Format(row->cell[i], sizeof row->cell[i], "%.4g [%.3g, %.3g]", f.p, f.lo, f.hi);
 	putMc(t, i, r, "separation_time[s]", "separation time", 0);
 	putMc(t, i, r, "rel.final_distance[m]", "relative distance at the end", 0);
 	putMc(t, i, r, "rel.final_speed[m/s]", "relative speed at the end", 0);
 	putMc(t, i, r, "rel.final_axial_velocity[m/s]", "relative axial velocity at the end", 0);
 	for (int b = 0; b < nb; ++b) {
 		char col[160], label[160];
-		sfmt(col, sizeof col, "%s.max_tipoff[rad/s]", bodies[b]);
-		sfmt(label, sizeof label, "max tip-off rate, %s", bodies[b]);
+		ssStr_Format(col, sizeof col, "%s.max_tipoff[rad/s]", bodies[b]);
+		ssStr_Format(label, sizeof label, "max tip-off rate, %s", bodies[b]);
 		putMc(t, i, r, col, label, 0);
-		sfmt(col, sizeof col, "%s.max_coning[rad]", bodies[b]);
-		sfmt(label, sizeof label, "max coning angle, %s", bodies[b]);
+		ssStr_Format(col, sizeof col, "%s.max_coning[rad]", bodies[b]);
+		ssStr_Format(label, sizeof label, "max coning angle, %s", bodies[b]);
 		putMc(t, i, r, col, label, 0);
 	}
 	putMc(t, i, r, "min_clearance[m]", "minimum clearance", 1);
@@ -388,7 +379,7 @@ static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64],
 		colGet(t, "mc.p_contact.lo95[1]", 0)->v[i] = lo;
 		colGet(t, "mc.p_contact.hi95[1]", 0)->v[i] = hi;
 		DRow *rr = rowGet(t, "collision probability [95 % interval]", "", 1);
-		if (rr) sfmt(rr->cell[i], sizeof rr->cell[i], "%.4g [%.3g, %.3g]", p, lo, hi);
+		if (rr) ssStr_Format(rr->cell[i], sizeof rr->cell[i], "%.4g [%.3g, %.3g]", p, lo, hi);
 	}
 }
 
@@ -564,13 +555,13 @@ int ssCompareTables_Write(const ssCompareEntry *e, int n, const ssCompareTablesS
 			const char *bn = e[i].s->bodies[b].name ? e[i].s->bodies[b].name : "?";
 			int k = 0;
 			while (k < nb && strcmp(bodies[k], bn)) ++k;
-			if (k == nb && nb < SS_MAX_BODIES * 2) sfmt(bodies[nb++], 64, "%s", bn);
+			if (k == nb && nb < SS_MAX_BODIES * 2) ssStr_Format(bodies[nb++], 64, "%s", bn);
 		}
 		for (int r = 0; r < e[i].s->requirementCount; ++r) {
 			const char *qn = e[i].s->requirements[r].name ? e[i].s->requirements[r].name : "?";
 			int k = 0;
 			while (k < nr && strcmp(reqs[k], qn)) ++k;
-			if (k == nr && nr < SS_MAX_REQUIREMENTS * 2) sfmt(reqs[nr++], 64, "%s", qn);
+			if (k == nr && nr < SS_MAX_REQUIREMENTS * 2) ssStr_Format(reqs[nr++], 64, "%s", qn);
 		}
 	}
 	t.n = n;

@@ -17,6 +17,7 @@
 #include "report/runstats.h"
 #include "report/spawn.h"
 #include "util/fsutil.h"
+#include "util/strfmt.h"
 
 static const double kPi = 3.14159265358979323846;
 /* A reduced curve stays within this many pixels (vertically) of every row the min/max
@@ -26,15 +27,6 @@ static const double kReduceTolPx = 0.25;
  * separation quantity is physically this small. */
 static const double kRoundOff = 1e-9;
 
-/* snprintf that truncates silently (every buffer here is ample; a truncated label is harmless). */
-static void sfmt(char *buf, size_t n, const char *fmt, ...) __attribute__((format(printf, 3, 4)));
-static void sfmt(char *buf, size_t n, const char *fmt, ...)
-{
-	va_list ap;
-	va_start(ap, fmt);
-	vsnprintf(buf, n, fmt, ap);
-	va_end(ap);
-}
 
 /* ---------------------------------------------------------------- folder kinds ---- */
 
@@ -98,8 +90,8 @@ static ssFigure *figAdd(ssFigureList *l, const char *name, const char *title)
 	}
 	ssFigure *f = &l->items[l->count++];
 	memset(f, 0, sizeof *f);
-	sfmt(f->name, sizeof f->name, "%s", name);
-	sfmt(f->title, sizeof f->title, "%s", title);
+	ssStr_Format(f->name, sizeof f->name, "%s", name);
+	ssStr_Format(f->title, sizeof f->title, "%s", title);
 	return f;
 }
 
@@ -128,24 +120,24 @@ static void readOneLimit(struct fy_node *item, const char *key, ssReqLimits *lim
 	                                      {"/min_distance", "min_distance"}};
 	for (size_t k = 0; k < sizeof keyed / sizeof keyed[0]; ++k)
 		if (ssJsonRead_Number(item, keyed[k][0], &r.limit)) {
-			sfmt(r.kind, sizeof r.kind, "%s", keyed[k][1]);
+			ssStr_Format(r.kind, sizeof r.kind, "%s", keyed[k][1]);
 			break;
 		}
 	if (!r.kind[0] && ssJsonRead_Number(item, "/limit", &r.limit)) {
-		if (containsWord(probe, "clearance")) sfmt(r.kind, sizeof r.kind, "min_clearance");
+		if (containsWord(probe, "clearance")) ssStr_Format(r.kind, sizeof r.kind, "min_clearance");
 		else if (containsWord(probe, "tipoff") || containsWord(probe, "tip_off"))
-			sfmt(r.kind, sizeof r.kind, "max_tipoff_rate");
-		else if (containsWord(probe, "coning")) sfmt(r.kind, sizeof r.kind, "max_coning");
-		else if (containsWord(probe, "distance")) sfmt(r.kind, sizeof r.kind, "min_distance");
+			ssStr_Format(r.kind, sizeof r.kind, "max_tipoff_rate");
+		else if (containsWord(probe, "coning")) ssStr_Format(r.kind, sizeof r.kind, "max_coning");
+		else if (containsWord(probe, "distance")) ssStr_Format(r.kind, sizeof r.kind, "min_distance");
 	}
 	if (!r.kind[0] || !isfinite(r.limit)) return;
-	sfmt(r.name, sizeof r.name, "%s", name ? name : r.kind);
+	ssStr_Format(r.name, sizeof r.name, "%s", name ? name : r.kind);
 	const char *body = ssJsonRead_String(item, "/body");
-	if (body && strcmp(body, "all") != 0) sfmt(r.body, sizeof r.body, "%s", body);
+	if (body && strcmp(body, "all") != 0) ssStr_Format(r.body, sizeof r.body, "%s", body);
 	/* a clearance requirement of one body pair applies to that pair's quantity only, as a
 	 * body's to the body's: the pair name ("core-booster_1") takes the body's place */
 	const char *pair = ssJsonRead_String(item, "/pair");
-	if (pair) sfmt(r.body, sizeof r.body, "%s", pair);
+	if (pair) ssStr_Format(r.body, sizeof r.body, "%s", pair);
 	ssJsonRead_Number(item, "/at", &r.at);
 	lim->items[lim->count++] = r;
 }
@@ -277,23 +269,23 @@ static Conv convFor(const char *unit, int preferCm)
 	Conv c;
 	c.factor[0] = 0;
 	c.scale = 1.0;
-	sfmt(c.label, sizeof c.label, "%s", unit);
+	ssStr_Format(c.label, sizeof c.label, "%s", unit);
 	if (strcmp(unit, "rad/s") == 0) {
-		sfmt(c.factor, sizeof c.factor, "*180/pi");
+		ssStr_Format(c.factor, sizeof c.factor, "*180/pi");
 		c.scale = 180.0 / kPi;
-		sfmt(c.label, sizeof c.label, "deg/s");
+		ssStr_Format(c.label, sizeof c.label, "deg/s");
 	} else if (strcmp(unit, "rad/s^2") == 0 || strcmp(unit, "rad/s2") == 0) {
-		sfmt(c.factor, sizeof c.factor, "*180/pi");
+		ssStr_Format(c.factor, sizeof c.factor, "*180/pi");
 		c.scale = 180.0 / kPi;
-		sfmt(c.label, sizeof c.label, "deg/s^2");
+		ssStr_Format(c.label, sizeof c.label, "deg/s^2");
 	} else if (strcmp(unit, "rad") == 0) {
-		sfmt(c.factor, sizeof c.factor, "*180/pi");
+		ssStr_Format(c.factor, sizeof c.factor, "*180/pi");
 		c.scale = 180.0 / kPi;
-		sfmt(c.label, sizeof c.label, "deg");
+		ssStr_Format(c.label, sizeof c.label, "deg");
 	} else if (strcmp(unit, "m") == 0 && preferCm) {
-		sfmt(c.factor, sizeof c.factor, "*100");
+		ssStr_Format(c.factor, sizeof c.factor, "*100");
 		c.scale = 100.0;
-		sfmt(c.label, sizeof c.label, "cm");
+		ssStr_Format(c.label, sizeof c.label, "cm");
 	}
 	return c;
 }
@@ -330,11 +322,11 @@ static int sampledUnitConv(const char *dir, const char *col, Conv *c)
 		if (unit && isfinite(k) && k > 0) {
 			/* a round factor (1000 for ms, 180/pi for deg) to 1e-9 relative is written so */
 			double deg = 180.0 / kPi;
-			if (fabs(k / deg - 1) < 1e-9) sfmt(c->factor, sizeof c->factor, "*180/pi"), k = deg;
+			if (fabs(k / deg - 1) < 1e-9) ssStr_Format(c->factor, sizeof c->factor, "*180/pi"), k = deg;
 			else if (fabs(k - 1) < 1e-12) c->factor[0] = 0, k = 1;
-			else sfmt(c->factor, sizeof c->factor, "*%.10g", k);
+			else ssStr_Format(c->factor, sizeof c->factor, "*%.10g", k);
 			c->scale = k;
-			sfmt(c->label, sizeof c->label, "%s", *unit ? unit : "1");
+			ssStr_Format(c->label, sizeof c->label, "%s", *unit ? unit : "1");
 			ok = 1;
 		}
 		break;
@@ -347,7 +339,7 @@ static int sampledUnitConv(const char *dir, const char *col, Conv *c)
 static const char *colx(char *buf, size_t n, const char *col, const char *factor)
 {
 	char q[300];
-	sfmt(buf, n, "(column(%s)%s)", gq(q, sizeof q, col), factor);
+	ssStr_Format(buf, n, "(column(%s)%s)", gq(q, sizeof q, col), factor);
 	return buf;
 }
 
@@ -381,7 +373,7 @@ static int findBodies(const ssCsvTable *t, char bodies[][64], int max)
 		const char *suffix = ".tipoff[rad/s]";
 		size_t ls = strlen(s), lf = strlen(suffix);
 		if (ls > lf && strcmp(s + ls - lf, suffix) == 0 && ls - lf < 64) {
-			sfmt(bodies[n], 64, "%.*s", (int)(ls - lf), s);
+			ssStr_Format(bodies[n], 64, "%.*s", (int)(ls - lf), s);
 			++n;
 		}
 	}
@@ -509,7 +501,7 @@ static Fig *figNew(Ctx *x, const char *name, const char *title)
 	}
 	f->x = x;
 	sanitize(f->name, sizeof f->name, name);
-	sfmt(f->title, sizeof f->title, "%s", title);
+	ssStr_Format(f->title, sizeof f->title, "%s", title);
 	for (int i = 0; i < MAX_PANELS; ++i)
 		for (int k = 0; k < MAX_Q; ++k) f->p[i].bandOf[k] = -1;
 	panelLayout(f, 1, 1, 0);
@@ -531,9 +523,9 @@ static void figFree(Fig *f)
 
 static void panelLabels(Panel *p, const char *title, const char *xl, const char *yl)
 {
-	sfmt(p->title, sizeof p->title, "%s", title ? title : "");
-	sfmt(p->xlabel, sizeof p->xlabel, "%s", xl ? xl : "");
-	sfmt(p->ylabel, sizeof p->ylabel, "%s", yl ? yl : "");
+	ssStr_Format(p->title, sizeof p->title, "%s", title ? title : "");
+	ssStr_Format(p->xlabel, sizeof p->xlabel, "%s", xl ? xl : "");
+	ssStr_Format(p->ylabel, sizeof p->ylabel, "%s", yl ? yl : "");
 }
 
 /* The source index of table t (added on first use). decimate: a time series (reduced copy). */
@@ -545,7 +537,7 @@ static int figSrc(Fig *f, const ssCsvTable *t, const char *orig, int decimate)
 	Src *s = &f->src[f->nsrc];
 	memset(s, 0, sizeof *s);
 	s->t = t;
-	sfmt(s->orig, sizeof s->orig, "%s", orig);
+	ssStr_Format(s->orig, sizeof s->orig, "%s", orig);
 	s->tcol = decimate ? ssCsv_Find(t, "time[s]") : -1;
 	if (decimate && s->tcol < 0) return -1;
 	if (s->tcol >= 0) s->used[s->nused++] = s->tcol;
@@ -669,7 +661,7 @@ static int series(Fig *f, Panel *p, const ssCsvTable *t, const char *orig, const
 	int c = ssCsv_Find(t, col);
 	if (qAdd(f, p, src, c, -1, 0, cv->scale, -HUGE_VAL, HUGE_VAL, y2) < 0) return 0;
 	char y[400], tt[300], dt[16] = "";
-	if (st.dt) sfmt(dt, sizeof dt, " dt %d", st.dt);
+	if (st.dt) ssStr_Format(dt, sizeof dt, " dt %d", st.dt);
 	clauseAdd(p, 1, "d%d using (column(\"time[s]\")):%s%s with %s lw %.3g lc rgb \"%s\"%s title %s", src,
 	          colx(y, sizeof y, col, cv->factor), y2 ? " axes x1y2" : "", st.with ? st.with : "lines",
 	          st.lw > 0 ? st.lw : 2, st.color, dt, gq(tt, sizeof tt, title));
@@ -700,24 +692,24 @@ static int band(Fig *f, Panel *p, const ssCsvTable *t, const char *orig, const c
 		p->bandOf[q2] = q1;
 	}
 	char e1[1200], e2[1200], qa[300], qb[300], tt[300], lo[40], hi[400];
-	sfmt(lo, sizeof lo, "%.10g", isfinite(clipLo) ? clipLo : -1e300);
-	sfmt(hi, sizeof hi, "%.10g", isfinite(clipHi) ? clipHi : 1e300);
+	ssStr_Format(lo, sizeof lo, "%.10g", isfinite(clipLo) ? clipLo : -1e300);
+	ssStr_Format(hi, sizeof hi, "%.10g", isfinite(clipHi) ? clipHi : 1e300);
 	if (hc >= 0) {
 		char qh[300];
-		sfmt(hi, sizeof hi, "column(%s)%s", gq(qh, sizeof qh, clipHiCol), cv->factor);
+		ssStr_Format(hi, sizeof hi, "column(%s)%s", gq(qh, sizeof qh, clipHiCol), cv->factor);
 	}
 	if (lb >= 0)
-		sfmt(e1, sizeof e1, "(clip((column(%s) + %.10g*column(%s))%s, %s, %s))", gq(qa, sizeof qa, loA), kbLo,
+		ssStr_Format(e1, sizeof e1, "(clip((column(%s) + %.10g*column(%s))%s, %s, %s))", gq(qa, sizeof qa, loA), kbLo,
 		     gq(qb, sizeof qb, loB), cv->factor, lo, hi);
 	else
-		sfmt(e1, sizeof e1, "(clip(column(%s)%s, %s, %s))", gq(qa, sizeof qa, loA), cv->factor, lo, hi);
+		ssStr_Format(e1, sizeof e1, "(clip(column(%s)%s, %s, %s))", gq(qa, sizeof qa, loA), cv->factor, lo, hi);
 	if (hb >= 0)
-		sfmt(e2, sizeof e2, "(clip((column(%s) + %.10g*column(%s))%s, %s, %s))", gq(qa, sizeof qa, hiA), kbHi,
+		ssStr_Format(e2, sizeof e2, "(clip((column(%s) + %.10g*column(%s))%s, %s, %s))", gq(qa, sizeof qa, hiA), kbHi,
 		     gq(qb, sizeof qb, hiB), cv->factor, lo, hi);
 	else
-		sfmt(e2, sizeof e2, "(clip(column(%s)%s, %s, %s))", gq(qa, sizeof qa, hiA), cv->factor, lo, hi);
+		ssStr_Format(e2, sizeof e2, "(clip(column(%s)%s, %s, %s))", gq(qa, sizeof qa, hiA), cv->factor, lo, hi);
 	char dts[16] = "";
-	if (dt) sfmt(dts, sizeof dts, " dt %d", dt);
+	if (dt) ssStr_Format(dts, sizeof dts, " dt %d", dt);
 	if (fill) {
 		clauseAdd(p, 1, "d%d using (column(\"time[s]\")):%s:%s with filledcurves fc rgb \"%s\" fs transparent solid 0.15 noborder notitle",
 		          src, e1, e2, color);
@@ -963,7 +955,7 @@ static int panelLayoutData(Fig *f, Panel *p)
 	}
 	/* the key: the first corner free of data, else room made above the data */
 	if (p->keyN == 0) {
-		sfmt(p->keyAt, sizeof p->keyAt, "none");
+		ssStr_Format(p->keyAt, sizeof p->keyAt, "none");
 		return 0;
 	}
 	Occ occ = {0};
@@ -1008,7 +1000,7 @@ static int panelLayoutData(Fig *f, Panel *p)
 		if (p->hasY2 && !p->y2Fixed) p->y21 = p->y20 + (p->y21 - p->y20) / (1 - grow);
 		chosen = 0;
 	}
-	sfmt(p->keyAt, sizeof p->keyAt, "%s", corner[chosen]);
+	ssStr_Format(p->keyAt, sizeof p->keyAt, "%s", corner[chosen]);
 	free(occ.xy);
 	return occ.failed ? -1 : 0;
 }
@@ -1017,7 +1009,7 @@ static int writeData(Fig *f, int s)
 {
 	Src *src = &f->src[s];
 	char file[160];
-	sfmt(file, sizeof file, "%s.d%d.csv", f->name, s);
+	ssStr_Format(file, sizeof file, "%s.d%d.csv", f->name, s);
 	char *path = ssPathJoin(f->x->figDir, file);
 	if (!path) return -1;
 	ssAtomicFile af;
@@ -1081,7 +1073,7 @@ static void figFinish(Fig *f)
 	int err = 0;
 	for (int s = 0; s < f->nsrc && !err; ++s) err = writeData(f, s) != 0;
 	char file[128];
-	sfmt(file, sizeof file, "%s.gp", f->name);
+	ssStr_Format(file, sizeof file, "%s.gp", f->name);
 	char *path = ssPathJoin(x->figDir, file);
 	ssAtomicFile af;
 	FILE *fp = !err && path ? ssAtomic_Open(&af, path) : NULL;
@@ -1219,7 +1211,7 @@ static void bodyLimitLines(Panel *p, const ssReqLimits *lim, const char *kind, c
 		for (int b = 1; b < nb && same; ++b) same = ssReqLimits_For(lim, kind, bodies[b], NULL) == v0;
 		if (same) {
 			char tt[240];
-			sfmt(tt, sizeof tt, "requirement on every stage: %s <= %.4g %s", what, v0 * cv->scale, cv->label);
+			ssStr_Format(tt, sizeof tt, "requirement on every stage: %s <= %.4g %s", what, v0 * cv->scale, cv->label);
 			hline(p, v0 * cv->scale, kReqColor, 2, tt);
 			return;
 		}
@@ -1244,9 +1236,9 @@ static void bodyLimitLines(Panel *p, const ssReqLimits *lim, const char *kind, c
 		drawn[nd++] = v;
 		char tt[240];
 		if (r->body[0] && nb > 1)
-			sfmt(tt, sizeof tt, "requirement on %s: %s <= %.4g %s", r->body, what, v, cv->label);
+			ssStr_Format(tt, sizeof tt, "requirement on %s: %s <= %.4g %s", r->body, what, v, cv->label);
 		else
-			sfmt(tt, sizeof tt, "requirement: %s <= %.4g %s", what, v, cv->label);
+			ssStr_Format(tt, sizeof tt, "requirement: %s <= %.4g %s", what, v, cv->label);
 		/* a requirement on one body of several is drawn in that body's colour */
 		hline(p, v, r->body[0] && nb > 1 ? kPalette[colour % PALETTE_N] : kReqColor, 2, tt);
 	}
@@ -1339,7 +1331,7 @@ static void plotSingle(Ctx *x)
 	double dmax = fmax(absMax(&t, "rel.distance[m]"), absMax(&t, "rel.axial[m]"));
 	Conv cd = convFor("m", dmax < 1.0);
 	char yl[96];
-	sfmt(yl, sizeof yl, "relative distance (%s)", cd.label);
+	ssStr_Format(yl, sizeof yl, "relative distance (%s)", cd.label);
 	if ((f = figNew(x, "relative_distance", "Relative distance in separation"))) {
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", yl);
@@ -1351,7 +1343,7 @@ static void plotSingle(Ctx *x)
 			const char *s = t.names[i], *leaf = strstr(s, ".distance[");
 			if (strncmp(s, "rel.", 4) != 0 || !leaf || leaf == s + 3) continue;
 			char lab[160];
-			sfmt(lab, sizeof lab, "CG distance %.*s", (int)(leaf - s - 4), s + 4);
+			ssStr_Format(lab, sizeof lab, "CG distance %.*s", (int)(leaf - s - 4), s + 4);
 			series(f, p, &t, file, s, &cd, lab, sty(3 + k++, 0), 0);
 		}
 		const ssReqLimit *r = NULL;
@@ -1360,7 +1352,7 @@ static void plotSingle(Ctx *x)
 			int tc = ssCsv_Find(&t, "time[s]");
 			double at = r && isfinite(r->at) ? r->at : ssCsv_At(&t, t.rows - 1, tc);
 			char tt[200];
-			sfmt(tt, sizeof tt, "requirement: CG distance >= %.4g %s at %.4g s", v * cd.scale, cd.label, at);
+			ssStr_Format(tt, sizeof tt, "requirement: CG distance >= %.4g %s at %.4g s", v * cd.scale, cd.label, at);
 			point(f, p, at, v * cd.scale, "pt 9 ps 2", kReqColor, tt);
 		}
 		figFinish(f);
@@ -1370,7 +1362,7 @@ static void plotSingle(Ctx *x)
 		double gmax = absMax(&t, "rel.gap[m]");
 		Conv cg = convFor("m", gmax < 1.0);
 		char gl[96];
-		sfmt(gl, sizeof gl, "interface gap (%s)", cg.label);
+		ssStr_Format(gl, sizeof gl, "interface gap (%s)", cg.label);
 		if (hasData(&t, "rel.gap[m]") &&
 		    (f = figNew(x, "interface_gap", "Interface gap: distance between the separation planes"))) {
 			panelLabels(&f->p[0], NULL, "time (s)", gl);
@@ -1404,7 +1396,7 @@ static void plotSingle(Ctx *x)
 		p->floorZero = 1;
 		for (int b = 0; b < nb; ++b) {
 			char col[96];
-			sfmt(col, sizeof col, "%s.tipoff[rad/s]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.tipoff[rad/s]", bodies[b]);
 			series(f, p, &t, file, col, &ct, bodies[b], sty(b, 0), 0);
 		}
 		bodyLimitLines(p, &lim, "max_tipoff_rate", bodies, nb, &ct, "tip-off");
@@ -1417,7 +1409,7 @@ static void plotSingle(Ctx *x)
 		int gaps = 0;
 		for (int b = 0; b < nb; ++b) {
 			char col[96];
-			sfmt(col, sizeof col, "%s.coning[rad]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.coning[rad]", bodies[b]);
 			series(f, p, &t, file, col, &cc, bodies[b], sty(b, 0), 0);
 			int k = ssCsv_Find(&t, col);
 			for (int r = 0; k >= 0 && r < t.rows; ++r) gaps |= isnan(ssCsv_At(&t, r, k));
@@ -1434,50 +1426,50 @@ static void plotSingle(Ctx *x)
 	/* body rates and attitude per stage (Figs 13, 23; 14, 24-26) */
 	for (int b = 0; b < nb; ++b) {
 		char name[96], title[160], col[96];
-		sfmt(name, sizeof name, "rates_%s", bodies[b]);
-		sfmt(title, sizeof title, "Body rates of %s (p on the right axis)", bodies[b]);
+		ssStr_Format(name, sizeof name, "rates_%s", bodies[b]);
+		ssStr_Format(title, sizeof title, "Body rates of %s (p on the right axis)", bodies[b]);
 		if ((f = figNew(x, name, title))) {
 			panelLayout(f, 1, 1, 1);
 			Panel *p = &f->p[0];
 			panelLabels(p, NULL, "time (s)", "q, r (deg/s)");
-			sfmt(p->y2label, sizeof p->y2label, "p (deg/s)");
-			sfmt(col, sizeof col, "%s.q[rad/s]", bodies[b]);
+			ssStr_Format(p->y2label, sizeof p->y2label, "p (deg/s)");
+			ssStr_Format(col, sizeof col, "%s.q[rad/s]", bodies[b]);
 			series(f, p, &t, file, col, &ct, "q", sty(0, 0), 0);
-			sfmt(col, sizeof col, "%s.r[rad/s]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.r[rad/s]", bodies[b]);
 			series(f, p, &t, file, col, &ct, "r", sty(1, 0), 0);
-			sfmt(col, sizeof col, "%s.p[rad/s]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.p[rad/s]", bodies[b]);
 			series(f, p, &t, file, col, &ct, "p (right axis)", sty(2, 2), 1);
 			figFinish(f);
 		}
 		/* roll on its own panel: a spinning stage's wrapped roll is a sawtooth that would
 		 * flatten pitch and yaw */
-		sfmt(name, sizeof name, "attitude_%s", bodies[b]);
-		sfmt(title, sizeof title, "Euler angles (3-2-1) of %s", bodies[b]);
+		ssStr_Format(name, sizeof name, "attitude_%s", bodies[b]);
+		ssStr_Format(title, sizeof title, "Euler angles (3-2-1) of %s", bodies[b]);
 		if ((f = figNew(x, name, title))) {
 			panelLayout(f, 2, 1, 0);
 			Panel *p = &f->p[0];
 			char rl[120];
 			/* the unwrapped roll when the history has it: a continuous line, no sawtooth */
-			sfmt(col, sizeof col, "%s.phi_unwrapped[rad]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.phi_unwrapped[rad]", bodies[b]);
 			int unwrapped = hasData(&t, col);
-			if (!unwrapped) sfmt(col, sizeof col, "%s.phi[rad]", bodies[b]);
-			sfmt(rl, sizeof rl, "roll phi (deg%s)", unwrapped ? ", unwrapped" : rollConvention(&t, col));
+			if (!unwrapped) ssStr_Format(col, sizeof col, "%s.phi[rad]", bodies[b]);
+			ssStr_Format(rl, sizeof rl, "roll phi (deg%s)", unwrapped ? ", unwrapped" : rollConvention(&t, col));
 			panelLabels(p, "roll", "", rl);
 			series(f, p, &t, file, col, &cc, unwrapped ? "phi (roll, unwrapped)" : "phi (roll)", sty(0, 0), 0);
 			p = &f->p[1];
 			panelLabels(p, "pitch and yaw", "time (s)", "angle (deg)");
-			sfmt(col, sizeof col, "%s.theta[rad]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.theta[rad]", bodies[b]);
 			series(f, p, &t, file, col, &cc, "theta (pitch)", sty(1, 0), 0);
-			sfmt(col, sizeof col, "%s.psi_unwrapped[rad]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.psi_unwrapped[rad]", bodies[b]);
 			unwrapped = hasData(&t, col);
-			if (!unwrapped) sfmt(col, sizeof col, "%s.psi[rad]", bodies[b]);
+			if (!unwrapped) ssStr_Format(col, sizeof col, "%s.psi[rad]", bodies[b]);
 			series(f, p, &t, file, col, &cc, unwrapped ? "psi (yaw, unwrapped)" : "psi (yaw)", sty(2, 2), 0);
 			figFinish(f);
 		}
 		/* accelerations (Figs 20-27 quantities): lateral CG acceleration and the angular
 		 * acceleration magnitude, each on its own panel (different units) */
-		sfmt(name, sizeof name, "accelerations_%s", bodies[b]);
-		sfmt(title, sizeof title, "Accelerations of %s", bodies[b]);
+		ssStr_Format(name, sizeof name, "accelerations_%s", bodies[b]);
+		ssStr_Format(title, sizeof title, "Accelerations of %s", bodies[b]);
 		if ((f = figNew(x, name, title))) {
 			panelLayout(f, 2, 1, 0);
 			Conv ca = convFor("m/s^2", 0), cw = convFor("rad/s^2", 0);
@@ -1485,12 +1477,12 @@ static void plotSingle(Ctx *x)
 			panelLabels(p, "lateral acceleration of the CG, sqrt(ay^2 + az^2), body axes", "",
 			            "lateral acceleration (m/s^2)");
 			p->floorZero = 1;
-			sfmt(col, sizeof col, "%s.lateral_acceleration[m/s^2]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.lateral_acceleration[m/s^2]", bodies[b]);
 			series(f, p, &t, file, col, &ca, "lateral acceleration", sty(0, 0), 0);
 			p = &f->p[1];
 			panelLabels(p, "angular acceleration |(p', q', r')|", "time (s)", "angular acceleration (deg/s^2)");
 			p->floorZero = 1;
-			sfmt(col, sizeof col, "%s.angular_acceleration[rad/s^2]", bodies[b]);
+			ssStr_Format(col, sizeof col, "%s.angular_acceleration[rad/s^2]", bodies[b]);
 			series(f, p, &t, file, col, &cw, "angular acceleration", sty(1, 0), 0);
 			if (f->p[0].ndata == 0 || f->p[1].ndata == 0) {
 				figFree(f); /* a history without them (older files) */
@@ -1512,7 +1504,7 @@ static void plotSingle(Ctx *x)
 		ssCsv_SplitName(s, NULL, 0, unit, sizeof unit);
 		int k = 0;
 		while (k < nu && strcmp(units[k], unit) != 0) ++k;
-		if (k == nu && nu < 16) sfmt(units[nu++], 32, "%s", unit);
+		if (k == nu && nu < 16) ssStr_Format(units[nu++], 32, "%s", unit);
 	}
 	for (int k = 0; k < nu; ++k) {
 		const char *u = units[k];
@@ -1521,19 +1513,19 @@ static void plotSingle(Ctx *x)
 		int isMoment = strcmp(u, "N m") == 0 || strcmp(u, "N*m") == 0 || strcmp(u, "N.m") == 0 || strcmp(u, "Nm") == 0;
 		Conv cu = convFor(u, 0);
 		if (isForce) {
-			sfmt(name, sizeof name, "forces");
-			sfmt(title, sizeof title, "Mechanism and force-model forces");
-			sfmt(ylab, sizeof ylab, "force (N)");
+			ssStr_Format(name, sizeof name, "forces");
+			ssStr_Format(title, sizeof title, "Mechanism and force-model forces");
+			ssStr_Format(ylab, sizeof ylab, "force (N)");
 		} else if (isMoment) {
-			sfmt(name, sizeof name, "moments");
-			sfmt(title, sizeof title, "Mechanism and force-model moments (PM)");
-			sfmt(ylab, sizeof ylab, "moment (%s)", u);
+			ssStr_Format(name, sizeof name, "moments");
+			ssStr_Format(title, sizeof title, "Mechanism and force-model moments (PM)");
+			ssStr_Format(ylab, sizeof ylab, "moment (%s)", u);
 		} else {
 			char su[40];
 			sanitize(su, sizeof su, *u ? u : "none");
-			sfmt(name, sizeof name, "channels_%s", su);
-			sfmt(title, sizeof title, "Plugin channels in %s", *u ? u : "(no unit)");
-			sfmt(ylab, sizeof ylab, "value (%s)", *cu.label ? cu.label : "-");
+			ssStr_Format(name, sizeof name, "channels_%s", su);
+			ssStr_Format(title, sizeof title, "Plugin channels in %s", *u ? u : "(no unit)");
+			ssStr_Format(ylab, sizeof ylab, "value (%s)", *cu.label ? cu.label : "-");
 		}
 		int cols[64], nc = 0;
 		for (int i = 0; i < t.cols && nc < 64; ++i) {
@@ -1557,9 +1549,9 @@ static void plotSingle(Ctx *x)
 			Panel *p = &f->p[pi];
 			char pt[160];
 			if (pi == 1)
-				sfmt(pt, sizeof pt, "the brief pulses on their own time scale (output rows every %.3g ms: dots)",
+				ssStr_Format(pt, sizeof pt, "the brief pulses on their own time scale (output rows every %.3g ms: dots)",
 				     step * 1e3);
-			else sfmt(pt, sizeof pt, "whole run");
+			else ssStr_Format(pt, sizeof pt, "whole run");
 			panelLabels(p, pt, pi == 1 || !pulses ? "time (s)" : "", ylab);
 			if (pi == 1) {
 				p->xFixed = 1;
@@ -1627,7 +1619,7 @@ static void plotSingle(Ctx *x)
 		if (zoom) {
 			ssCsv_Range(&t, ssCsv_Find(&t, "clearance[m]"), &zlo, &zhi);
 			ztime = zoomTimeWindow(&t, ssCsv_Find(&t, "clearance[m]"), 100, zlo * 100, v * 100, &zt0, &zt1);
-			if (ztime) sfmt(ztitle, sizeof ztitle, "zoomed on the requirement (t = %.3g to %.3g s)", zt0, zt1);
+			if (ztime) ssStr_Format(ztitle, sizeof ztitle, "zoomed on the requirement (t = %.3g to %.3g s)", zt0, zt1);
 		}
 		for (int pi = 0; pi <= zoom; ++pi) {
 			Panel *p = &f->p[pi];
@@ -1649,17 +1641,17 @@ static void plotSingle(Ctx *x)
 			char tt[200];
 			if (isfinite(v)) {
 				if (vr && vr->body[0])
-					sfmt(tt, sizeof tt, "requirement %s: clearance %s >= %.4g cm", vr->name, vr->body, v * 100);
+					ssStr_Format(tt, sizeof tt, "requirement %s: clearance %s >= %.4g cm", vr->name, vr->body, v * 100);
 				else
-					sfmt(tt, sizeof tt, "requirement: clearance >= %.4g cm", v * 100);
+					ssStr_Format(tt, sizeof tt, "requirement: clearance >= %.4g cm", v * 100);
 				hline(p, v * 100, kReqColor, 2, tt);
 			}
 			if (isfinite(tmin) && isfinite(vmin)) {
-				sfmt(tt, sizeof tt, "minimum %.4g cm at %.4g s", vmin * 100.0, tmin);
+				ssStr_Format(tt, sizeof tt, "minimum %.4g cm at %.4g s", vmin * 100.0, tmin);
 				point(f, p, tmin, vmin * 100.0, "pt 7 ps 1.5", "#000000", tt);
 			}
 			if (isfinite(tc)) {
-				sfmt(tt, sizeof tt, "first contact at %.6g s", tc);
+				ssStr_Format(tt, sizeof tt, "first contact at %.6g s", tc);
 				vline(p, tc, "#ff7f00", 1, tt);
 			}
 			if (pi == 1) {
@@ -1726,10 +1718,10 @@ void ssReport_CampaignNote(const char *dir, char *out, size_t n)
 	long done, req;
 	int intr;
 	ssReport_CampaignRuns(dir, &done, &req, &intr);
-	if (done < 0) sfmt(out, n, "no runs.csv");
-	else if (intr && req > 0) sfmt(out, n, "%ld of %ld runs, interrupted", done, req);
-	else if (intr) sfmt(out, n, "%ld runs, interrupted (the requested number is not recorded)", done);
-	else sfmt(out, n, "%ld runs", done);
+	if (done < 0) ssStr_Format(out, n, "no runs.csv");
+	else if (intr && req > 0) ssStr_Format(out, n, "%ld of %ld runs, interrupted", done, req);
+	else if (intr) ssStr_Format(out, n, "%ld runs, interrupted (the requested number is not recorded)", done);
+	else ssStr_Format(out, n, "%ld runs", done);
 }
 
 static void prettyQuantity(char *out, size_t n, const char *base)
@@ -1737,13 +1729,13 @@ static void prettyQuantity(char *out, size_t n, const char *base)
 	const char *dot = strrchr(base, '.');
 	const char *leaf = dot ? dot + 1 : base;
 	int pre = dot ? (int)(dot - base) : 0;
-	if (strcmp(base, "rel.distance") == 0) sfmt(out, n, "Relative distance");
-	else if (strcmp(base, "rel.speed") == 0) sfmt(out, n, "Relative speed");
-	else if (strcmp(base, "rel.axial_velocity") == 0) sfmt(out, n, "Relative axial velocity");
-	else if (strcmp(base, "rel.axial") == 0) sfmt(out, n, "Relative axial distance");
-	else if (strcmp(base, "rel.gap") == 0) sfmt(out, n, "Interface gap");
-	else if (strcmp(base, "clearance") == 0) sfmt(out, n, "Clearance");
-	else if (strncmp(base, "clearance.", 10) == 0) sfmt(out, n, "Clearance %s", base + 10);
+	if (strcmp(base, "rel.distance") == 0) ssStr_Format(out, n, "Relative distance");
+	else if (strcmp(base, "rel.speed") == 0) ssStr_Format(out, n, "Relative speed");
+	else if (strcmp(base, "rel.axial_velocity") == 0) ssStr_Format(out, n, "Relative axial velocity");
+	else if (strcmp(base, "rel.axial") == 0) ssStr_Format(out, n, "Relative axial distance");
+	else if (strcmp(base, "rel.gap") == 0) ssStr_Format(out, n, "Interface gap");
+	else if (strcmp(base, "clearance") == 0) ssStr_Format(out, n, "Clearance");
+	else if (strncmp(base, "clearance.", 10) == 0) ssStr_Format(out, n, "Clearance %s", base + 10);
 	else if (strncmp(base, "rel.", 4) == 0 && dot > base + 4) {
 		/* a further relative pair: rel.<a>-<b>.<quantity> */
 		char q[96];
@@ -1751,15 +1743,15 @@ static void prettyQuantity(char *out, size_t n, const char *base)
 		                                 : strcmp(leaf, "speed") == 0 ? "rel.speed"
 		                                 : strcmp(leaf, "axial_velocity") == 0 ? "rel.axial_velocity"
 		                                 : strcmp(leaf, "axis_angle") == 0 ? "rel.axis_angle" : leaf);
-		sfmt(out, n, "%s %.*s", q, (int)(dot - base - 4), base + 4);
+		ssStr_Format(out, n, "%s %.*s", q, (int)(dot - base - 4), base + 4);
 	}
-	else if (strcmp(base, "rel.axis_angle") == 0) sfmt(out, n, "Angle between the stage axes");
-	else if (strcmp(base, "rel.rotation_angle") == 0) sfmt(out, n, "Relative rotation angle");
-	else if (strcmp(leaf, "angular_acceleration") == 0) sfmt(out, n, "Angular acceleration of %.*s", pre, base);
-	else if (strcmp(leaf, "lateral_acceleration") == 0) sfmt(out, n, "Lateral acceleration of %.*s", pre, base);
-	else if (strcmp(leaf, "tipoff") == 0) sfmt(out, n, "Tip-off rate of %.*s", pre, base);
-	else if (strcmp(leaf, "coning") == 0) sfmt(out, n, "Coning angle of %.*s", pre, base);
-	else sfmt(out, n, "%s", base);
+	else if (strcmp(base, "rel.axis_angle") == 0) ssStr_Format(out, n, "Angle between the stage axes");
+	else if (strcmp(base, "rel.rotation_angle") == 0) ssStr_Format(out, n, "Relative rotation angle");
+	else if (strcmp(leaf, "angular_acceleration") == 0) ssStr_Format(out, n, "Angular acceleration of %.*s", pre, base);
+	else if (strcmp(leaf, "lateral_acceleration") == 0) ssStr_Format(out, n, "Lateral acceleration of %.*s", pre, base);
+	else if (strcmp(leaf, "tipoff") == 0) ssStr_Format(out, n, "Tip-off rate of %.*s", pre, base);
+	else if (strcmp(leaf, "coning") == 0) ssStr_Format(out, n, "Coning angle of %.*s", pre, base);
+	else ssStr_Format(out, n, "%s", base);
 }
 
 /* The physically possible range of a quantity, display units (after conv). */
@@ -1783,7 +1775,7 @@ static double limitOf(const ssReqLimits *lim, const char *base, const char **kin
 	const char *dot = strrchr(base, '.');
 	const char *leaf = dot ? dot + 1 : base;
 	char body[64] = "";
-	if (dot) sfmt(body, sizeof body, "%.*s", (int)(dot - base), base);
+	if (dot) ssStr_Format(body, sizeof body, "%.*s", (int)(dot - base), base);
 	*kind = NULL;
 	if (!strcmp(base, "clearance") || !strcmp(base, "min_clearance")) *kind = "min_clearance";
 	else if (!strncmp(base, "clearance.", 10) || !strncmp(base, "min_clearance.", 14)) {
@@ -1808,23 +1800,23 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		size_t l = strlen(nm);
 		if (l < 6 || strcmp(nm + l - 5, ".mean") != 0) continue;
 		char base[160];
-		sfmt(base, sizeof base, "%.*s", (int)(l - 5), nm);
+		ssStr_Format(base, sizeof base, "%.*s", (int)(l - 5), nm);
 		char cm[200], csd[200], cmin[200], cmax[200], cplo[200], cphi[200];
-		sfmt(cm, sizeof cm, "%s", t->names[i]);
-		sfmt(csd, sizeof csd, "%s.sd[%s]", base, unit);
-		sfmt(cplo, sizeof cplo, "%s.p0.135[%s]", base, unit);
-		sfmt(cphi, sizeof cphi, "%s.p99.865[%s]", base, unit);
-		sfmt(cmin, sizeof cmin, "%s.min[%s]", base, unit);
-		sfmt(cmax, sizeof cmax, "%s.max[%s]", base, unit);
+		ssStr_Format(cm, sizeof cm, "%s", t->names[i]);
+		ssStr_Format(csd, sizeof csd, "%s.sd[%s]", base, unit);
+		ssStr_Format(cplo, sizeof cplo, "%s.p0.135[%s]", base, unit);
+		ssStr_Format(cphi, sizeof cphi, "%s.p99.865[%s]", base, unit);
+		ssStr_Format(cmin, sizeof cmin, "%s.min[%s]", base, unit);
+		ssStr_Format(cmax, sizeof cmax, "%s.max[%s]", base, unit);
 		if (!hasData(t, cm)) continue;
 		int isClear = strcmp(base, "clearance") == 0 || strncmp(base, "clearance.", 10) == 0;
 		Conv cv = convFor(unit, isClear || (strcmp(unit, "m") == 0 && absMax(t, cmax) < 1.0));
 		char name[200], title[300], pretty[160], ylab[200], sb[160];
 		sanitize(sb, sizeof sb, base);
-		sfmt(name, sizeof name, "envelope_%s", sb);
+		ssStr_Format(name, sizeof name, "envelope_%s", sb);
 		prettyQuantity(pretty, sizeof pretty, base);
-		sfmt(title, sizeof title, "%s over the runs (%s)", pretty, x->campaignNote);
-		sfmt(ylab, sizeof ylab, "%s (%s)", pretty, cv.label);
+		ssStr_Format(title, sizeof title, "%s over the runs (%s)", pretty, x->campaignNote);
+		ssStr_Format(ylab, sizeof ylab, "%s (%s)", pretty, cv.label);
 		Fig *f = figNew(x, name, title);
 		if (!f) continue;
 		const char *kind;
@@ -1840,7 +1832,7 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 			double lo = 0, hi = 0;
 			ssCsv_Range(t, ssCsv_Find(t, cmin), &lo, &hi);
 			ztime = zoomTimeWindow(t, ssCsv_Find(t, cmin), cv.scale, lo * cv.scale, v * cv.scale, &zt0, &zt1);
-			if (ztime) sfmt(ztitle, sizeof ztitle, "zoomed on the requirement (t = %.3g to %.3g s)", zt0, zt1);
+			if (ztime) ssStr_Format(ztitle, sizeof ztitle, "zoomed on the requirement (t = %.3g to %.3g s)", zt0, zt1);
 		}
 		for (int pi = 0; pi <= zoom; ++pi) {
 			Panel *p = &f->p[pi];
@@ -1865,7 +1857,7 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 				     "0.135 % to 99.865 % of the runs (percentiles)", "#2171b5", 2, 0);
 			} else if (hasData(t, csd)) {
 				char tt[200];
-				sfmt(tt, sizeof tt, "mean +- 3 sd (the paper's bound%s)",
+				ssStr_Format(tt, sizeof tt, "mean +- 3 sd (the paper's bound%s)",
 				     isClear ? ", at most the runs' max" : plo == 0 ? ", clipped at 0" : "");
 				band(f, p, t, file, cm, csd, -3, cm, csd, 3, &cv, plo, phi, isClear ? cmax : NULL, tt, "#2171b5", 2, 0);
 			}
@@ -1876,23 +1868,23 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 			if (strstr(base, "acceleration") && pi == 0 && t->rows > 1 && tc >= 0) {
 				double step = (ssCsv_At(t, t->rows - 1, tc) - ssCsv_At(t, 0, tc)) / (t->rows - 1);
 				char tt[240];
-				sfmt(tt, sizeof tt, "values every %.3g ms (envelope_step): shorter pulses not resolved;", step * 1e3);
+				ssStr_Format(tt, sizeof tt, "values every %.3g ms (envelope_step): shorter pulses not resolved;", step * 1e3);
 				clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title \"%s\"", tt);
 				keyEntry(p, tt);
-				sfmt(tt, sizeof tt, "each run's maximum: runs.csv max_%s", strchr(base, '.') ? strchr(base, '.') + 1 : base);
+				ssStr_Format(tt, sizeof tt, "each run's maximum: runs.csv max_%s", strchr(base, '.') ? strchr(base, '.') + 1 : base);
 				clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title \"%s\"", tt);
 				keyEntry(p, tt);
 			}
 			/* the coning statistics count only the runs in which the stage spins */
 			char cn[200];
-			sfmt(cn, sizeof cn, "%s.n[1]", base);
+			ssStr_Format(cn, sizeof cn, "%s.n[1]", base);
 			int nc = ssCsv_Find(t, cn), rc = ssCsv_Find(t, "runs");
 			double nlo = 0, nhi = 0;
 			if (nc >= 0 && ssCsv_Range(t, nc, &nlo, &nhi) > 0) {
 				double rlo = 0, rhi = 0;
 				if (rc < 0 || ssCsv_Range(t, rc, &rlo, &rhi) == 0 || nlo < rhi) {
 					char tt[200];
-					sfmt(tt, sizeof tt, "statistics over the runs where it applies: %.0f to %.0f", nlo, nhi);
+					ssStr_Format(tt, sizeof tt, "statistics over the runs where it applies: %.0f to %.0f", nlo, nhi);
 					clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title \"%s\"", tt);
 					keyEntry(p, tt);
 				}
@@ -1901,10 +1893,10 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 				char tt[200];
 				if (!strcmp(kind, "min_distance")) {
 					double at = r && isfinite(r->at) ? r->at : ssCsv_At(t, t->rows - 1, tc);
-					sfmt(tt, sizeof tt, "requirement: >= %.4g %s at %.4g s", v * cv.scale, cv.label, at);
+					ssStr_Format(tt, sizeof tt, "requirement: >= %.4g %s at %.4g s", v * cv.scale, cv.label, at);
 					point(f, p, at, v * cv.scale, "pt 9 ps 2", kReqColor, tt);
 				} else {
-					sfmt(tt, sizeof tt, "requirement%s%s: %s %.4g %s", r && r->body[0] ? " on " : "",
+					ssStr_Format(tt, sizeof tt, "requirement%s%s: %s %.4g %s", r && r->body[0] ? " on " : "",
 					     r && r->body[0] ? r->body : "", kind[1] == 'i' ? ">=" : "<=", v * cv.scale, cv.label);
 					hline(p, v * cv.scale, kReqColor, 2, tt);
 				}
@@ -2002,8 +1994,8 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 		if (isfinite(L) && (limitIsMin ? v < L : v > L)) ++fails;
 	}
 	char xlab[200], fullTitle[400];
-	sfmt(xlab, sizeof xlab, "%s (%s)", what, cv.label);
-	sfmt(fullTitle, sizeof fullTitle, "%s (%s)", title, x->campaignNote);
+	ssStr_Format(xlab, sizeof xlab, "%s (%s)", what, cv.label);
+	ssStr_Format(fullTitle, sizeof fullTitle, "%s (%s)", title, x->campaignNote);
 	Fig *f = figNew(x, name, fullTitle);
 	if (!f) {
 		free(cnt);
@@ -2042,22 +2034,22 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 	char tt[300], tq[320];
 	if (isfinite(L)) {
 		panelSet(p, "L = origin");
-		sfmt(tt, sizeof tt, "%ld runs meet %s", (long)n - fails, reqLabel);
+		ssStr_Format(tt, sizeof tt, "%ld runs meet %s", (long)n - fails, reqLabel);
 		/* every run in every clause (a skipped point would split the frequency sums): a run
 		 * counts 1 in its side's clause, 0 in the other */
 		clauseAdd(p, 1, "d%d using (v = column(%s)%s, bin(v)):(v %s L ? 1 : 0) smooth frequency with boxes lc rgb \"#3182bd\" title %s",
 		          src, q, cv.factor, limitIsMin ? ">=" : "<=", gq(tq, sizeof tq, tt));
 		keyEntry(p, tt);
 		if (fails > 0) {
-			sfmt(tt, sizeof tt, "%ld runs fail it", fails);
+			ssStr_Format(tt, sizeof tt, "%ld runs fail it", fails);
 			clauseAdd(p, 1, "d%d using (v = column(%s)%s, bin(v)):(v %s L ? 1 : 0) smooth frequency with boxes lc rgb \"%s\" title %s",
 			          src, q, cv.factor, limitIsMin ? "<" : ">", kFailColor, gq(tq, sizeof tq, tt));
 			keyEntry(p, tt);
 		}
-		sfmt(tt, sizeof tt, "limit %.4g %s", L, cv.label);
+		ssStr_Format(tt, sizeof tt, "limit %.4g %s", L, cv.label);
 		vline(p, L, kReqColor, 2, tt);
 	} else {
-		sfmt(tt, sizeof tt, "%d runs", n);
+		ssStr_Format(tt, sizeof tt, "%d runs", n);
 		clauseAdd(p, 1, "d%d using (bin(column(%s)%s)):(1.0) smooth frequency with boxes lc rgb \"#3182bd\" title %s", src,
 		          q, cv.factor, gq(tq, sizeof tq, tt));
 		keyEntry(p, tt);
@@ -2068,11 +2060,11 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 	       p2 = outcomePercentile(x->dir, t->names[col], "99.865", &oom);
 	if (oom) p->set.failed = 1; /* the figure is then reported, not written (figFinish) */
 	if (isfinite(p1) && isfinite(p2)) {
-		sfmt(tt, sizeof tt, "0.135 %% .. 99.865 %%: %.4g .. %.4g %s", p1 * cv.scale, p2 * cv.scale, cv.label);
+		ssStr_Format(tt, sizeof tt, "0.135 %% .. 99.865 %%: %.4g .. %.4g %s", p1 * cv.scale, p2 * cv.scale, cv.label);
 		vlineUntitled(p, p1 * cv.scale, "#000000", 3);
 		vline(p, p2 * cv.scale, "#000000", 3, tt);
 	}
-	sfmt(tt, sizeof tt, "min %.4g, max %.4g %s", lo * cv.scale, hi * cv.scale, cv.label);
+	ssStr_Format(tt, sizeof tt, "min %.4g, max %.4g %s", lo * cv.scale, hi * cv.scale, cv.label);
 	clauseAdd(p, 0, "NaN with points pt -1 lc rgb \"#ffffff\" title %s", gq(q, sizeof q, tt));
 	keyEntry(p, tt);
 	figFinish(f);
@@ -2212,17 +2204,17 @@ static void scatterPanel(Fig *f, Panel *p, const ssCsvTable *t, const char *file
 			else ++meets;
 		}
 		panelSet(p, "L = %.10g", L);
-		sfmt(tt, sizeof tt, "%ld meet it", meets);
+		ssStr_Format(tt, sizeof tt, "%ld meet it", meets);
 		clauseAdd(p, 1, "d%d using (column(%s)%s):(v = column(%s)%s, v %s L ? v : NaN) with points pt 7 ps 0.6 lc rgb \"#1f77b4\" title %s",
 		          src, qx, cx->factor, qy, cy->factor, limitIsMin ? ">=" : "<=", gq(tq, sizeof tq, tt));
 		keyEntry(p, tt);
 		if (fails > 0) {
-			sfmt(tt, sizeof tt, "%ld fail", fails);
+			ssStr_Format(tt, sizeof tt, "%ld fail", fails);
 			clauseAdd(p, 1, "d%d using (column(%s)%s):(v = column(%s)%s, v %s L ? v : NaN) with points pt 7 ps 0.8 lc rgb \"%s\" title %s",
 			          src, qx, cx->factor, qy, cy->factor, limitIsMin ? "<" : ">", kFailColor, gq(tq, sizeof tq, tt));
 			keyEntry(p, tt);
 		}
-		sfmt(tt, sizeof tt, "limit %.4g %s", L, cy->label);
+		ssStr_Format(tt, sizeof tt, "limit %.4g %s", L, cy->label);
 		hline(p, L, kReqColor, 2, tt);
 	} else {
 		clauseAdd(p, 1, "d%d using (column(%s)%s):(column(%s)%s) with points pt 7 ps 0.6 lc rgb \"#1f77b4\" title \"runs\"",
@@ -2280,25 +2272,25 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 	ssCsv_SplitName(t->names[yc], nm, sizeof nm, unit, sizeof unit);
 	Conv cy = convFor(unit, preferCm);
 	sanitize(sn, sizeof sn, nm);
-	sfmt(name, sizeof name, "scatter_%s", sn);
-	sfmt(title, sizeof title, "%s against its most influential sampled inputs (%s)", what, x->campaignNote);
+	ssStr_Format(name, sizeof name, "scatter_%s", sn);
+	ssStr_Format(title, sizeof title, "%s against its most influential sampled inputs (%s)", what, x->campaignNote);
 	Fig *f = figNew(x, name, title);
 	if (!f) return;
 	panelLayout(f, 1, np, 0);
-	sfmt(ylab, sizeof ylab, "%s (%s)", what, cy.label);
+	ssStr_Format(ylab, sizeof ylab, "%s (%s)", what, cy.label);
 	for (int k = 0; k < np; ++k) {
 		Panel *p = &f->p[k];
 		int xc = in[best[k]];
 		char xn[160], xu[32], xl[200], pt[200];
 		ssCsv_SplitName(t->names[xc], xn, sizeof xn, xu, sizeof xu);
 		if (xu[0] >= '0' && xu[0] <= '9') { /* "impulse[0]": an index (sampled values are SI, no unit) */
-			sfmt(xn, sizeof xn, "%s", t->names[xc]);
+			ssStr_Format(xn, sizeof xn, "%s", t->names[xc]);
 			xu[0] = 0;
 		}
 		Conv cx = convFor(xu, 0);
 		int inUnit = sampledUnitConv(x->dir, t->names[xc], &cx);
 		if (inUnit < 0) f->p[k].set.failed = 1; /* out of memory: the figure is reported, not written */
-		sfmt(xl, sizeof xl, "%s (%s)", xn, inUnit || *xu ? cx.label : "SI");
+		ssStr_Format(xl, sizeof xl, "%s (%s)", xn, inUnit || *xu ? cx.label : "SI");
 		/* with n runs, |rho| of independent inputs is below 1.96 / sqrt(n - 1) in 95 % of
 		 * campaigns: said, so that the "most influential" of many inputs is not read as an
 		 * influence when it is within that noise */
@@ -2307,7 +2299,7 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 			nOk += ssRunStats_RowOk(t, r) && isfinite(ssCsv_At(t, r, xc)) && isfinite(ssCsv_At(t, r, yc));
 		double noise = nOk > 1 ? 1.96 / sqrt((double)(nOk - 1)) : NAN;
 		/* short: three panels share the width (the x label names the input) */
-		sfmt(pt, sizeof pt, "rank corr. %.2f, %snoise +-%.2f", rho[best[k]], fabs(rho[best[k]]) < noise ? "in " : "", noise);
+		ssStr_Format(pt, sizeof pt, "rank corr. %.2f, %snoise +-%.2f", rho[best[k]], fabs(rho[best[k]]) < noise ? "in " : "", noise);
 		panelLabels(p, pt, xl, k == 0 ? ylab : "");
 		scatterPanel(f, p, t, file, xc, yc, &cx, &cy, limitSI, limitIsMin);
 	}
@@ -2339,28 +2331,28 @@ static void plotMc(Ctx *x)
 				char nm[160], unit[32], sn[160], name[200], title[240], body[64] = "";
 				ssCsv_SplitName(t.names[i], nm, sizeof nm, unit, sizeof unit);
 				sanitize(sn, sizeof sn, nm);
-				sfmt(name, sizeof name, "hist_%s", sn);
+				ssStr_Format(name, sizeof name, "hist_%s", sn);
 				const char *dot = strchr(nm, '.');
-				if (dot) sfmt(body, sizeof body, "%.*s", (int)(dot - nm), nm);
+				if (dot) ssStr_Format(body, sizeof body, "%.*s", (int)(dot - nm), nm);
 				const ssReqLimit *r = NULL;
 				char rl[160];
 				if (strncmp(nm, "min_clearance.", 14) == 0 && strcmp(unit, "m") == 0) {
 					/* one body pair's minimum (three or more bodies): its own requirement */
 					double L = ssReqLimits_For(&lim, "min_clearance", nm + 14, &r);
-					sfmt(rl, sizeof rl, "%s (clearance >= %.4g cm)", r ? r->name : "", L * 100);
-					sfmt(title, sizeof title, "Minimum clearance %s of each run", nm + 14);
+					ssStr_Format(rl, sizeof rl, "%s (clearance >= %.4g cm)", r ? r->name : "", L * 100);
+					ssStr_Format(title, sizeof title, "Minimum clearance %s of each run", nm + 14);
 					histogram(x, &t, "../runs.csv", i, name, title, "minimum clearance", 1, L, 1, rl);
 				} else if (strcmp(nm, "min_clearance") == 0 && strcmp(unit, "m") == 0) {
 					double L = ssReqLimits_For(&lim, "min_clearance", NULL, &r);
-					sfmt(rl, sizeof rl, "%s (clearance >= %.4g cm)", r ? r->name : "", L * 100);
-					sfmt(title, sizeof title, "Minimum clearance of each run");
+					ssStr_Format(rl, sizeof rl, "%s (clearance >= %.4g cm)", r ? r->name : "", L * 100);
+					ssStr_Format(title, sizeof title, "Minimum clearance of each run");
 					histogram(x, &t, "../runs.csv", i, name, title, "minimum clearance", 1, L, 1, rl);
 					if (isfinite(L)) scatterOutcome(x, &t, "../runs.csv", i, "minimum clearance", 1, L, 1);
 					int tc = ssCsv_Find(&t, "t_min_clearance[s]");
 					if (tc >= 0) {
 						Fig *f = figNew(x, "scatter_min_clearance_time", "");
 						if (f) {
-							sfmt(f->title, sizeof f->title, "Minimum clearance of each run against its time (%s)",
+							ssStr_Format(f->title, sizeof f->title, "Minimum clearance of each run against its time (%s)",
 							     x->campaignNote);
 							Conv cs = convFor("s", 0), cm = convFor("m", 1);
 							panelLabels(&f->p[0], NULL, "time of the minimum clearance (s)", "minimum clearance (cm)");
@@ -2370,14 +2362,14 @@ static void plotMc(Ctx *x)
 					}
 				} else if (strstr(nm, ".max_tipoff") && strcmp(unit, "rad/s") == 0) {
 					double L = ssReqLimits_For(&lim, "max_tipoff_rate", body, &r);
-					sfmt(rl, sizeof rl, "%s (tip-off <= %.4g deg/s)", r ? r->name : "", L * 180 / kPi);
-					sfmt(title, sizeof title, "Maximum tip-off rate of %s in each run", body);
+					ssStr_Format(rl, sizeof rl, "%s (tip-off <= %.4g deg/s)", r ? r->name : "", L * 180 / kPi);
+					ssStr_Format(title, sizeof title, "Maximum tip-off rate of %s in each run", body);
 					histogram(x, &t, "../runs.csv", i, name, title, "maximum tip-off rate", 0, L, 0, rl);
 					if (isfinite(L)) scatterOutcome(x, &t, "../runs.csv", i, "maximum tip-off rate", 0, L, 0);
 				} else if (strstr(nm, ".max_coning") && strcmp(unit, "rad") == 0) {
 					double L = ssReqLimits_For(&lim, "max_coning", body, &r);
-					sfmt(rl, sizeof rl, "%s (coning <= %.4g deg)", r ? r->name : "", L * 180 / kPi);
-					sfmt(title, sizeof title, "Maximum coning angle of %s in each run", body);
+					ssStr_Format(rl, sizeof rl, "%s (coning <= %.4g deg)", r ? r->name : "", L * 180 / kPi);
+					ssStr_Format(title, sizeof title, "Maximum coning angle of %s in each run", body);
 					histogram(x, &t, "../runs.csv", i, name, title, "maximum coning angle", 0, L, 0, rl);
 					if (isfinite(L)) scatterOutcome(x, &t, "../runs.csv", i, "maximum coning angle", 0, L, 0);
 				}
@@ -2417,14 +2409,14 @@ static void compareLimitLines(Panel *p, const Cmp *c, const char *kind, const ch
 	const char *rel = kind[1] == 'i' ? ">=" : "<=";
 	char tt[300];
 	if (same) {
-		sfmt(tt, sizeof tt, "requirement%s%s: %s %s %.4g %s", body ? " on " : "", body ? body : "", what, rel,
+		ssStr_Format(tt, sizeof tt, "requirement%s%s: %s %s %.4g %s", body ? " on " : "", body ? body : "", what, rel,
 		     v[0] * cv->scale, cv->label);
 		hline(p, v[0] * cv->scale, kReqColor, 2, tt);
 		return;
 	}
 	for (int i = 0; i < c->n; ++i) {
 		if (!isfinite(v[i])) continue;
-		sfmt(tt, sizeof tt, "%s requirement%s%s: %s %.4g %s", c->label[i], body ? " on " : "", body ? body : "", rel,
+		ssStr_Format(tt, sizeof tt, "%s requirement%s%s: %s %.4g %s", c->label[i], body ? " on " : "", body ? body : "", rel,
 		     v[i] * cv->scale, cv->label);
 		hline(p, v[i] * cv->scale, kPalette[i % PALETTE_N], 4, tt);
 	}
@@ -2492,7 +2484,7 @@ static void plotCompare(Ctx *x)
 		if (!sc || !fo) continue;
 		int n = c->n;
 		char rel[300];
-		sfmt(rel, sizeof rel, "%s/history.csv", fo);
+		ssStr_Format(rel, sizeof rel, "%s/history.csv", fo);
 		char *hp = ssPathJoin(x->dir, rel);
 		if (!hp || ssCsv_Read(hp, &c->h[n], why, sizeof why) != 0) {
 			ssDiag_Add(x->diag, SS_DIAG_WARNING, NULL, 0, 0, NULL, "%s (skipped in the figures)",
@@ -2501,8 +2493,8 @@ static void plotCompare(Ctx *x)
 			continue;
 		}
 		free(hp);
-		sfmt(c->label[n], sizeof c->label[n], "%s", sc);
-		sfmt(c->file[n], sizeof c->file[n], "../%s", rel);
+		ssStr_Format(c->label[n], sizeof c->label[n], "%s", sc);
+		ssStr_Format(c->file[n], sizeof c->file[n], "../%s", rel);
 		/* each scenario's own requirements, from its run folder */
 		char *fd = ssPathJoin(x->dir, fo);
 		if (!fd || readLimits(x, fd, &c->lim[n]) != 0) {
@@ -2515,11 +2507,11 @@ static void plotCompare(Ctx *x)
 			break;
 		}
 		free(fd);
-		sfmt(rel, sizeof rel, "%s/mc/envelope.csv", fo);
+		ssStr_Format(rel, sizeof rel, "%s/mc/envelope.csv", fo);
 		char *ep = ssPathJoin(x->dir, rel);
 		c->hasEnv[n] = ep && access(ep, R_OK) == 0 && ssCsv_Read(ep, &c->env[n], why, sizeof why) == 0;
 		free(ep);
-		sfmt(c->envFile[n], sizeof c->envFile[n], "../%s", rel);
+		ssStr_Format(c->envFile[n], sizeof c->envFile[n], "../%s", rel);
 		c->n++;
 	}
 	ssCsv_Free(&cmp);
@@ -2529,7 +2521,7 @@ static void plotCompare(Ctx *x)
 	for (int i = 0; i < n; ++i) dmax = fmax(dmax, absMax(&c->h[i], "rel.distance[m]"));
 	Conv cd = convFor("m", dmax < 1.0), cv = convFor("m/s", 0), ct = convFor("rad/s", 0), cc = convFor("rad", 0);
 	char yl[96];
-	sfmt(yl, sizeof yl, "relative distance (%s)", cd.label);
+	ssStr_Format(yl, sizeof yl, "relative distance (%s)", cd.label);
 	if ((f = figNew(x, "compare_distance", "Relative distance, scenarios compared"))) {
 		panelLabels(&f->p[0], NULL, "time (s)", yl);
 		f->p[0].floorZero = 1;
@@ -2545,10 +2537,10 @@ static void plotCompare(Ctx *x)
 	static const char *const what[2] = {"tipoff", "coning"};
 	for (int w = 0; w < 2; ++w) {
 		char name[64], title[160], ylab[64];
-		sfmt(name, sizeof name, "compare_%s", what[w]);
-		sfmt(title, sizeof title, "%s per stage, scenarios compared (line style: stage)",
+		ssStr_Format(name, sizeof name, "compare_%s", what[w]);
+		ssStr_Format(title, sizeof title, "%s per stage, scenarios compared (line style: stage)",
 		     w ? "Coning angle" : "Tip-off rate");
-		sfmt(ylab, sizeof ylab, "%s", w ? "coning angle (deg)" : "tip-off rate (deg/s)");
+		ssStr_Format(ylab, sizeof ylab, "%s", w ? "coning angle (deg)" : "tip-off rate (deg/s)");
 		if (!(f = figNew(x, name, title))) continue;
 		Panel *pp = &f->p[0];
 		panelLabels(pp, NULL, "time (s)", ylab);
@@ -2560,12 +2552,12 @@ static void plotCompare(Ctx *x)
 			int nb = findBodies(&c->h[i], bodies, MAX_BODIES_PLOT);
 			for (int b = 0; b < nb; ++b) {
 				char col[96], tt[200];
-				sfmt(col, sizeof col, w ? "%s.coning[rad]" : "%s.tipoff[rad/s]", bodies[b]);
-				sfmt(tt, sizeof tt, "%s: %s", c->label[i], bodies[b]);
+				ssStr_Format(col, sizeof col, w ? "%s.coning[rad]" : "%s.tipoff[rad/s]", bodies[b]);
+				ssStr_Format(tt, sizeof tt, "%s: %s", c->label[i], bodies[b]);
 				series(f, pp, &c->h[i], c->file[i], col, w ? &cc : &ct, tt, sty(i, b ? 2 + b : 0), 0);
 				int seen = 0;
 				for (int k = 0; k < nall; ++k) seen |= !strcmp(allBodies[k], bodies[b]);
-				if (!seen && nall < MAX_BODIES_PLOT) sfmt(allBodies[nall++], 64, "%s", bodies[b]);
+				if (!seen && nall < MAX_BODIES_PLOT) ssStr_Format(allBodies[nall++], 64, "%s", bodies[b]);
 			}
 		}
 		/* requirements on one body each, then those on every body */
@@ -2585,15 +2577,15 @@ static void plotCompare(Ctx *x)
 			size_t l = strlen(nm);
 			if (l < 6 || strcmp(nm + l - 5, ".mean") != 0) continue;
 			char base[160], sb[160], name[200], title[240], pretty[160], ylab[200];
-			sfmt(base, sizeof base, "%.*s", (int)(l - 5), nm);
+			ssStr_Format(base, sizeof base, "%.*s", (int)(l - 5), nm);
 			sanitize(sb, sizeof sb, base);
 			int isClear = strcmp(base, "clearance") == 0;
 			Conv cu = convFor(unit, isClear);
 			prettyQuantity(pretty, sizeof pretty, base);
-			sfmt(ylab, sizeof ylab, "%s (%s)", pretty, cu.label);
+			ssStr_Format(ylab, sizeof ylab, "%s (%s)", pretty, cu.label);
 			for (int zoom = 0; zoom <= isClear; ++zoom) {
-				sfmt(name, sizeof name, "compare_envelope_%s%s", sb, zoom ? "_zoom" : "");
-				sfmt(title, sizeof title, "%s: mean and min/max of the runs per scenario%s", pretty,
+				ssStr_Format(name, sizeof name, "compare_envelope_%s%s", sb, zoom ? "_zoom" : "");
+				ssStr_Format(title, sizeof title, "%s: mean and min/max of the runs per scenario%s", pretty,
 				     zoom ? ", zoomed on the requirement" : "");
 				if (!(f = figNew(x, name, title))) continue;
 				Panel *pp = &f->p[0];
@@ -2605,14 +2597,14 @@ static void plotCompare(Ctx *x)
 				for (int i = 0; i < n; ++i) {
 					if (!c->hasEnv[i]) continue;
 					char cm[200], cmin[200], cmax[200], tt[240];
-					sfmt(cm, sizeof cm, "%s", c->env[0].names[k]);
-					sfmt(cmin, sizeof cmin, "%s.min[%s]", base, unit);
-					sfmt(cmax, sizeof cmax, "%s.max[%s]", base, unit);
+					ssStr_Format(cm, sizeof cm, "%s", c->env[0].names[k]);
+					ssStr_Format(cmin, sizeof cmin, "%s.min[%s]", base, unit);
+					ssStr_Format(cmax, sizeof cmax, "%s.max[%s]", base, unit);
 					if (!hasData(&c->env[i], cm)) continue;
-					sfmt(tt, sizeof tt, "%s min / max", c->label[i]);
+					ssStr_Format(tt, sizeof tt, "%s min / max", c->label[i]);
 					band(f, pp, &c->env[i], c->envFile[i], cmin, NULL, 0, cmax, NULL, 0, &cu, -HUGE_VAL, HUGE_VAL, NULL, tt,
 					     kPalette[i % PALETTE_N], 0, 1);
-					sfmt(tt, sizeof tt, "%s mean", c->label[i]);
+					ssStr_Format(tt, sizeof tt, "%s mean", c->label[i]);
 					series(f, pp, &c->env[i], c->envFile[i], cm, &cu, tt, sty(i, 2), 0);
 					int kc = ssCsv_Find(&c->env[i], cmin);
 					double lo = 0, hi = 0;
@@ -2621,7 +2613,7 @@ static void plotCompare(Ctx *x)
 				const char *kind;
 				const char *dot = strrchr(base, '.');
 				char body[64] = "";
-				if (dot) sfmt(body, sizeof body, "%.*s", (int)(dot - base), base);
+				if (dot) ssStr_Format(body, sizeof body, "%.*s", (int)(dot - base), base);
 				double dummy = limitOf(&c->lim[0], base, &kind, NULL);
 				(void)dummy;
 				if (kind && strcmp(kind, "min_distance") != 0) {
@@ -2728,7 +2720,7 @@ typedef struct RenderBatch {
 static int pngExists(const char *figDir, const ssFigure *f)
 {
 	char png[128];
-	sfmt(png, sizeof png, "%s.png", f->name);
+	ssStr_Format(png, sizeof png, "%s.png", f->name);
 	char *pngPath = ssPathJoin(figDir, png);
 	struct stat st;
 	int ok = pngPath && stat(pngPath, &st) == 0 && st.st_size > 0;
@@ -2761,9 +2753,9 @@ static int runBatches(const char *exe, const char *figDir, const ssPlotOptions *
 			const char **argv = calloc((size_t)n + 2, sizeof *argv);
 			char log[140];
 			if (n == 1)
-				sfmt(log, sizeof log, "%s.log", figs->items[b->first].name);
+				ssStr_Format(log, sizeof log, "%s.log", figs->items[b->first].name);
 			else
-				sfmt(log, sizeof log, ".render%d.log", k);
+				ssStr_Format(log, sizeof log, ".render%d.log", k);
 			char *logPath = ssPathJoin(figDir, log);
 			char why[512] = "out of memory";
 			int started = -1;
@@ -2771,10 +2763,10 @@ static int runBatches(const char *exe, const char *figDir, const ssPlotOptions *
 				argv[0] = exe;
 				for (int i = 0; i < n; ++i) {
 					ssFigure *f = &figs->items[b->first + i];
-					sfmt(script[i], sizeof script[i], "%s.gp", f->name);
+					ssStr_Format(script[i], sizeof script[i], "%s.gp", f->name);
 					argv[1 + i] = script[i];
 					char png[128];
-					sfmt(png, sizeof png, "%s.png", f->name);
+					ssStr_Format(png, sizeof png, "%s.png", f->name);
 					char *pngPath = ssPathJoin(figDir, png);
 					if (pngPath) unlink(pngPath);
 					free(pngPath);
@@ -2810,9 +2802,9 @@ static int runBatches(const char *exe, const char *figDir, const ssPlotOptions *
 			++finished;
 			char log[140];
 			if (b->count == 1)
-				sfmt(log, sizeof log, "%s.log", figs->items[b->first].name);
+				ssStr_Format(log, sizeof log, "%s.log", figs->items[b->first].name);
 			else
-				sfmt(log, sizeof log, ".render%d.log", k);
+				ssStr_Format(log, sizeof log, ".render%d.log", k);
 			char *logPath = ssPathJoin(figDir, log);
 			int all = rc == 0;
 			for (int i = 0; i < b->count && all; ++i) all = pngExists(figDir, &figs->items[b->first + i]);
@@ -2832,7 +2824,7 @@ static int runBatches(const char *exe, const char *figDir, const ssPlotOptions *
 				if (txt) {
 					char *s = txt;
 					while (*s == '\n' || *s == ' ') ++s;
-					sfmt(first, sizeof first, "%.*s", (int)strcspn(s, "\n"), s);
+					ssStr_Format(first, sizeof first, "%.*s", (int)strcspn(s, "\n"), s);
 					free(txt);
 				}
 				ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "%s/%s.gp: %s%s%s (log in %s)", figDir,
