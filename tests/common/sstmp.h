@@ -130,6 +130,10 @@ static inline int sst_removeOne(const char *path, const struct stat *st, int fla
 static inline int sst_removeTree(const char *path)
 {
 	struct stat st;
+	if (!path) {
+		errno = EINVAL;
+		return -1;
+	}
 	if (lstat(path, &st) != 0) return errno == ENOENT ? 0 : -1;
 	return nftw(path, sst_removeOne, 16, FTW_DEPTH | FTW_PHYS);
 }

@@ -95,8 +95,19 @@ static char *snapshot(const char *dir)
  * whether the diagnostics hold an error. */
 static int writeScripts(const char *dir, int *hasError)
 {
+	/* the test's own clean-up allocates with the injection off (an armed failAt = 1 made
+	 * this path NULL: UBSan's nonnull check in lstat) */
+	long keepAt = failAt;
+	size_t keepAbove = failAbove;
+	failAt = -1;
+	failAbove = 0;
 	char *fd = ssPathJoin(dir, "figures");
-	sst_removeTree(fd);
+	failAt = keepAt;
+	failAbove = keepAbove;
+	if (!fd || sst_removeTree(fd) != 0) {
+		fprintf(stderr, "FAIL: cannot clear %s/figures\n", dir);
+		exit(1);
+	}
 	free(fd);
 	ssPlotOptions opt = ssDefaultPlotOptions();
 	ssFigureList figs = {0};
