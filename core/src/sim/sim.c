@@ -1298,6 +1298,22 @@ static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome
 	}
 }
 
+/* One relative pair's history columns (the rel.* names of buildColumns, in their order)
+ * from row[c] on; returns the next column. */
+static int relativeColumns(const Relative *r, double *row, int c)
+{
+	for (int k = 0; k < 3; ++k) row[c++] = r->d[k];
+	row[c++] = r->distance;
+	row[c++] = r->axial;
+	for (int k = 0; k < 3; ++k) row[c++] = r->dv[k];
+	row[c++] = r->speed;
+	row[c++] = r->axialVelocity;
+	row[c++] = r->gap;
+	row[c++] = r->axisAngle;
+	row[c++] = r->rotationAngle;
+	return c;
+}
+
 /* Computes kinematics at (t, y), the channels if wanted, and the row. The outcome is not
  * tracked here (trackExtremes, trackClearance on the steps), so it does not depend on the
  * output step. clearance: the value for the history when already known (interpolated inside
@@ -1377,26 +1393,10 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 	if (sim->bodyCount >= 2) {
 		Relative r;
 		relativeMotion(sim, &r);
-		for (int k = 0; k < 3; ++k) row[c++] = r.d[k];
-		row[c++] = r.distance;
-		row[c++] = r.axial;
-		for (int k = 0; k < 3; ++k) row[c++] = r.dv[k];
-		row[c++] = r.speed;
-		row[c++] = r.axialVelocity;
-		row[c++] = r.gap;
-		row[c++] = r.axisAngle;
-		row[c++] = r.rotationAngle;
+		c = relativeColumns(&r, row, c);
 		for (int p = 1; p < sim->s->relPairCount; ++p) {
 			relativeMotionOf(sim, p, &r);
-			for (int k = 0; k < 3; ++k) row[c++] = r.d[k];
-			row[c++] = r.distance;
-			row[c++] = r.axial;
-			for (int k = 0; k < 3; ++k) row[c++] = r.dv[k];
-			row[c++] = r.speed;
-			row[c++] = r.axialVelocity;
-			row[c++] = r.gap;
-			row[c++] = r.axisAngle;
-			row[c++] = r.rotationAngle;
+			c = relativeColumns(&r, row, c);
 		}
 	}
 	if (sim->geom) row[c++] = clearance;
