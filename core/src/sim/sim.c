@@ -1711,11 +1711,63 @@ static int wrapStateAtol(const Sim *sim, const ssIntegratorVTable **iv, void **i
 	return rc;
 }
 
-int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder *rec, ssRunOutcome *out,
-               ssDiag *diag)
+/* The state of one run between its steps (ssSimulate): the simulation, the integrator, the
+ * history, the trajectory's position in time and what the clearance tracking carries from
+ * one step to the next. The loop in ssSimulate is a sequence of named steps over it, each a
+ * function below, in the order they run. */
+typedef struct Run {
+	Sim sim;
+	ssRunOptions defaults; /* the options when the caller gave none (sim.opt may point here) */
+	const ssScenario *s;
+	const ssRunOptions *opt;
+	const ssRecorder *rec;
+	ssRunOutcome *out;
+	const ssIntegratorVTable *iv;
+	void *integ;
+	ssOdeSystem sys;
+	History hist;
+	ssOutputClock clock;
+	int clockReady;
+	double *y, *yTmp;
+	double *yStart; /* the state at the step's start (certified skipping) */
+	double *bps;    /* the plugins' breakpoints (collectBreakpoints) and the next one's index */
+	int nbp, ibp;
+	double lastMechanismBreakpoint, lastMechanismEvent;
+	double t;
+	int sampling; /* output samples feed the recorder only (the outcome is tracked on the steps) */
+	int stopped, failed, contactSeen;
+	double lastRecorded;
+	long stepCount, maxSteps;
+	/* the clearance at the step's start; certified skipping (docs/contact.md): the clearance at
+	 * the start of the step is at least anchorClearance - slack (the last exact value and what
+	 * the rate bound lets it lose since); startKnown: prevClearance and gPrev hold the exact
+	 * value at the step's start */
+	double prevClearance, anchorClearance, slack;
+	int startKnown;
+	/* the pairs' clearances (issue 15) at the step's start, middle and end, and their anchors
+	 * of certified skipping (as prevClearance, Step.midClearance, Step.endC, anchorClearance) */
+	ssClearance *prevPairs, *midPairs, *endPairs, *anchorPairs;
+	double distanceAt[SS_MAX_REQUIREMENTS]; /* rel.distance at each min_distance requirement's time */
+} Run;
+
+/* What one step found: its span, whether its clearance queries are skipped, the event that
+ * ends it early and the clearance probes inside it. */
+typedef struct Step {
+	double tOld;    /* the step's start; Run.t is its end */
+	double tMid;    /* its midpoint, where the clearance is probed */
+	double tSeg;    /* where it ends: the event's time when one fired, else Run.t */
+	int skip;       /* the step's clearance queries are left out (certified skipping) */
+	double lowerBound; /* the clearance's certified lower bound at the step's end, m */
+	int fired;      /* the earliest event in (tOld, t], -1 when none */
+	double tEvent, gAfter; /* its time and its value just past the crossing */
+	int haveMid;
+	double midClearance, endClearance; /* HUGE_VAL until queried */
+	ssClearance endC; /* the query at the step's end, valid when endClearance is set */
+} Step;
+
+/* The outcome's fields before the first point of the trajectory. */
+static void initOutcome(ssRunOutcome *out)
 {
-	ssRunOptions defaults = ssDefaultRunOptions();
-	const ssRunOptions *opt = optIn ? optIn : &defaults;
 	memset(out, 0, sizeof *out);
 	out->separationTime = -1;
 	out->minClearance = HUGE_VAL;
@@ -1730,22 +1782,14 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 		out->tPairMinClearance[k] = NAN;
 		out->pairMinPart[k][0] = out->pairMinPart[k][1] = -1;
 	}
+}
 
-	Sim sim;
-	int setupRc = setupSimLogged(&sim, s, opt, diag, NULL);
-	sim.work = &out->work;
-	if (setupRc != 0) {
-		destroySim(&sim);
-		return -1;
-	}
+/* The scenario's integrator instance (ssSimulate and ssSimulate_Check); NULL with the
+ * refusal in diag. */
+static void *createIntegrator(Sim *sim, const ssIntegratorVTable *iv, ssDiag *diag)
+{
+	const ssScenario *s = sim->s;
 	const ssPluginUse *iu = &s->integrator;
-	if (!iu->plugin || !iu->plugin->desc->integrator) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, iu->loc.line, iu->loc.column, "integrator",
-		           "no integrator plugin is available (name one under 'integrator:', or install dopri5)");
-		destroySim(&sim);
-		return -1;
-	}
-	const ssIntegratorVTable *iv = iu->plugin->desc->integrator;
 	ssInstanceConfig icfg = {.structSize = sizeof icfg,
 	                         .instanceName = iu->name,
 	                         .copies = 1,
@@ -1756,510 +1800,646 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *optIn, const ssRecorder 
 	                         .given = iu->given,
 	                         .bodyCount = s->bodyCount};
 	char err[512] = "";
-	void *integ = iv->create(&icfg, &sim.host, sim.size, err, sizeof err);
-	if (!integ) {
+	void *integ = iv->create(&icfg, &sim->host, sim->size, err, sizeof err);
+	if (!integ)
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, iu->loc.line, iu->loc.column, "integrator", "integrator '%s' refused: %s",
 		           iu->plugin->desc->name, err[0] ? err : "create failed");
-		destroySim(&sim);
+	return integ;
+}
+
+static void freeRun(Run *r)
+{
+	if (r->integ) r->iv->destroy(r->integ);
+	if (r->clockReady) ssOutClock_Free(&r->clock);
+	free(r->y);
+	free(r->yTmp);
+	free(r->yStart);
+	free(r->prevPairs);
+	free(r->bps);
+	freeColumns(&r->hist);
+	destroySim(&r->sim);
+}
+
+/* Everything before the first step: the simulation and its plugins, the integrator, the
+ * history's columns (handed to the recorder), the breakpoints, the output clock. 0, or -1
+ * on a setup error (in diag; the run is freed). */
+static int setupRun(Run *r, const ssScenario *s, const ssRunOptions *optIn, const ssRecorder *rec, ssRunOutcome *out,
+                    ssDiag *diag)
+{
+	memset(r, 0, sizeof *r);
+	r->defaults = ssDefaultRunOptions();
+	r->opt = optIn ? optIn : &r->defaults;
+	r->s = s;
+	r->rec = rec;
+	r->out = out;
+	initOutcome(out);
+	Sim *sim = &r->sim;
+	int setupRc = setupSimLogged(sim, s, r->opt, diag, NULL);
+	sim->work = &out->work;
+	if (setupRc != 0) {
+		destroySim(sim);
 		return -1;
 	}
-
-	if (s->hasStateAtol && wrapStateAtol(&sim, &iv, &integ) != 0) {
+	const ssPluginUse *iu = &s->integrator;
+	if (!iu->plugin || !iu->plugin->desc->integrator) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, iu->loc.line, iu->loc.column, "integrator",
+		           "no integrator plugin is available (name one under 'integrator:', or install dopri5)");
+		destroySim(sim);
+		return -1;
+	}
+	r->iv = iu->plugin->desc->integrator;
+	r->integ = createIntegrator(sim, r->iv, diag);
+	if (!r->integ) {
+		destroySim(sim);
+		return -1;
+	}
+	if (s->hasStateAtol && wrapStateAtol(sim, &r->iv, &r->integ) != 0) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, iu->loc.line, iu->loc.column, "integrator.atol", "out of memory");
-		iv->destroy(integ);
-		destroySim(&sim);
+		freeRun(r);
 		return -1;
 	}
+	buildColumns(sim, &r->hist);
+	if (rec && rec->header) rec->header(rec->context, r->hist.columns, (const char *const *)r->hist.names);
 
-	History hist;
-	memset(&hist, 0, sizeof hist);
-	buildColumns(&sim, &hist);
-	if (rec && rec->header) rec->header(rec->context, hist.columns, (const char *const *)hist.names);
-
-	double *y = calloc((size_t)sim.size, sizeof *y);
-	double *yTmp = calloc((size_t)sim.size, sizeof *yTmp);
-	double *yStart = calloc((size_t)sim.size, sizeof *yStart); /* the state at the step's start */
-	double *bps = NULL;
-	double lastMechanismBreakpoint;
-	int nbp = collectBreakpoints(&sim, s->tEnd, &bps, &lastMechanismBreakpoint), ibp = 0;
-	ssOdeSystem sys = {.size = sim.size, .context = &sim, .derivative = derivative};
-	double t = 0.0, dtOut = opt->outputStep > 0 ? opt->outputStep : s->outputStep;
+	r->y = calloc((size_t)sim->size, sizeof *r->y);
+	r->yTmp = calloc((size_t)sim->size, sizeof *r->yTmp);
+	r->yStart = calloc((size_t)sim->size, sizeof *r->yStart);
+	r->nbp = collectBreakpoints(sim, s->tEnd, &r->bps, &r->lastMechanismBreakpoint);
+	r->sys = (ssOdeSystem){.size = sim->size, .context = sim, .derivative = derivative};
+	double dtOut = r->opt->outputStep > 0 ? r->opt->outputStep : s->outputStep;
 	if (!(dtOut > 0)) dtOut = s->tEnd > 0 ? s->tEnd / 1000 : 1e-3;
-	/* output samples feed the recorder only (the outcome is tracked on the steps) */
-	const int sampling = rec && rec->row;
+	r->sampling = rec && rec->row;
 	/* the scenario's extra output times apply on its own grid; a caller's output step (the
 	 * Monte Carlo envelope grid) means that grid alone */
-	ssOutputClock clock;
-	if (ssOutClock_Init(&clock, s, dtOut, !(opt->outputStep > 0)) != 0) {
+	r->clockReady = ssOutClock_Init(&r->clock, s, dtOut, !(r->opt->outputStep > 0)) == 0;
+	/* the pairs' clearances at the step's start, middle and end and their anchors */
+	int pairs = sim->pairCount > 0 ? sim->pairCount : 1;
+	r->prevPairs = calloc((size_t)(4 * pairs), sizeof *r->prevPairs);
+	if (!r->clockReady || !r->y || !r->yTmp || !r->yStart || !r->prevPairs) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "time", "out of memory");
-		iv->destroy(integ);
-		freeColumns(&hist);
-		free(y);
-		free(yTmp);
-		free(bps);
-		destroySim(&sim);
+		freeRun(r);
 		return -1;
 	}
-	int stopped = 0, failed = 0, contactSeen = 0;
-	double lastMechanismEvent = -1;
+	r->midPairs = r->prevPairs + sim->pairCount;
+	r->endPairs = r->midPairs + sim->pairCount;
+	r->anchorPairs = r->endPairs + sim->pairCount;
+	r->lastMechanismEvent = -1;
+	r->maxSteps = r->opt->maxSteps != 0 ? r->opt->maxSteps : s->maxSteps > 0 ? s->maxSteps : SS_DEFAULT_MAX_STEPS;
+	for (int q = 0; q < SS_MAX_REQUIREMENTS; ++q) r->distanceAt[q] = NAN;
+	return 0;
+}
 
-	initialState(&sim, y);
-	separationPlanes(&sim, y);
-	sim.segmentEnd = HUGE_VAL;
-	if (iv->start(integ, &sys, t, y) != 0) {
-		failed = 1;
-		if (!sim.failure[0]) snprintf(sim.failure, sizeof sim.failure, "integrator failed to start at t = 0 s");
+/* The first point of the trajectory: the initial state, the integrator started, the events'
+ * and clearance's values at t = 0, the outcome's extremes and the first history row. */
+static void startTrajectory(Run *r)
+{
+	Sim *sim = &r->sim;
+	ssRunOutcome *out = r->out;
+	initialState(sim, r->y);
+	separationPlanes(sim, r->y);
+	sim->segmentEnd = HUGE_VAL;
+	if (r->iv->start(r->integ, &r->sys, r->t, r->y) != 0) {
+		r->failed = 1;
+		if (!sim->failure[0]) snprintf(sim->failure, sizeof sim->failure, "integrator failed to start at t = 0 s");
 	}
-	if (!failed) {
-		computeEvents(&sim, t, y, sim.gPrev);
-		if (sim.geom) trackClearance(&sim, t, out);
-		trackPairs(&sim, t, out);
-		trackUnwrap(&sim, 1);
-		trackExtremes(&sim, t, out);
-		trackAccelerations(&sim, t, y, out);
-		if (recordSample(&sim, rec, &hist, t, y, sim.geom ? sim.clearance.distance : NAN) != 0) failed = 1;
+	if (!r->failed) {
+		computeEvents(sim, r->t, r->y, sim->gPrev);
+		if (sim->geom) trackClearance(sim, r->t, out);
+		trackPairs(sim, r->t, out);
+		trackUnwrap(sim, 1);
+		trackExtremes(sim, r->t, out);
+		trackAccelerations(sim, r->t, r->y, out);
+		if (recordSample(sim, r->rec, &r->hist, r->t, r->y, sim->geom ? sim->clearance.distance : NAN) != 0)
+			r->failed = 1;
 	}
-	double lastRecorded = 0.0;
-	double prevClearance = sim.geom ? sim.clearance.distance : HUGE_VAL;
-	/* the pairs' clearances (issue 15) at the step's start, middle and end, and their anchors
-	 * of certified skipping (as prevClearance, midClearance, endC, anchorClearance) */
-	ssClearance *prevPairs = calloc((size_t)(4 * (sim.pairCount > 0 ? sim.pairCount : 1)), sizeof *prevPairs);
-	ssClearance *midPairs = prevPairs + sim.pairCount, *endPairs = midPairs + sim.pairCount,
-	            *anchorPairs = endPairs + sim.pairCount;
-	if (!prevPairs) {
-		failed = 1;
-		snprintf(sim.failure, sizeof sim.failure, "out of memory");
-	} else if (sim.pairCount > 0) {
-		keepPairs(&sim, prevPairs);
-		keepPairs(&sim, anchorPairs);
+	r->lastRecorded = 0.0;
+	r->prevClearance = sim->geom ? sim->clearance.distance : HUGE_VAL;
+	if (sim->pairCount > 0) {
+		keepPairs(sim, r->prevPairs);
+		keepPairs(sim, r->anchorPairs);
 	}
-	/* certified skipping (docs/contact.md): the clearance at the start of the step is at least
-	 * anchorClearance - slack (the last exact value and what the rate bound lets it lose since);
-	 * startKnown: prevClearance and gPrev hold the exact value at the step's start */
-	double anchorClearance = prevClearance, slack = 0;
-	int startKnown = 1;
-	double distanceAt[SS_MAX_REQUIREMENTS];
-	for (int r = 0; r < SS_MAX_REQUIREMENTS; ++r) distanceAt[r] = NAN;
+	r->anchorClearance = r->prevClearance;
+	r->slack = 0;
+	r->startKnown = 1;
+}
 
-	long stepCount = 0;
-	const long maxSteps = opt->maxSteps != 0 ? opt->maxSteps : s->maxSteps > 0 ? s->maxSteps : SS_DEFAULT_MAX_STEPS;
-	while (!failed && !stopped && t < s->tEnd) {
-		double tLimit = (ibp < nbp && bps[ibp] < s->tEnd) ? bps[ibp] : s->tEnd;
-		double tOld = t;
-		sim.segmentEnd = tLimit < s->tEnd ? tLimit : HUGE_VAL;
-		if (sim.skipping) memcpy(yStart, y, sizeof(double) * (size_t)sim.size);
-		if (iv->step(integ, &sys, tLimit, &t, y) != 0) {
-			failed = 1;
-			if (!sim.failure[0] && !nameNonFinitePlugin(&sim, tOld, tLimit, y, yTmp))
-				snprintf(sim.failure, sizeof sim.failure,
-				         "integrator step failed at t = %.9g s; every plugin returns finite values at that state, so "
-				         "the step size likely underflowed (a stiff model: a very large stiffness or damping, a "
-				         "tiny time constant)",
-				         tOld);
-			break;
+/* Step: one integrator step towards the next breakpoint (or the end), checked: a failed
+ * step, a non-finite state and the step limit fail the run with the reason. 0, or -1 when
+ * the run failed. */
+static int integrateStep(Run *r, Step *st)
+{
+	Sim *sim = &r->sim;
+	const ssScenario *s = r->s;
+	double tLimit = (r->ibp < r->nbp && r->bps[r->ibp] < s->tEnd) ? r->bps[r->ibp] : s->tEnd;
+	const double tOld = r->t;
+	sim->segmentEnd = tLimit < s->tEnd ? tLimit : HUGE_VAL;
+	if (sim->skipping) memcpy(r->yStart, r->y, sizeof(double) * (size_t)sim->size);
+	if (r->iv->step(r->integ, &r->sys, tLimit, &r->t, r->y) != 0) {
+		r->failed = 1;
+		if (!sim->failure[0] && !nameNonFinitePlugin(sim, tOld, tLimit, r->y, r->yTmp))
+			snprintf(sim->failure, sizeof sim->failure,
+			         "integrator step failed at t = %.9g s; every plugin returns finite values at that state, so "
+			         "the step size likely underflowed (a stiff model: a very large stiffness or damping, a "
+			         "tiny time constant)",
+			         tOld);
+		return -1;
+	}
+	const double t = r->t;
+	int bad = 0;
+	for (int i = 0; i < sim->size; ++i) bad |= !isfinite(r->y[i]);
+	if (bad) {
+		r->failed = 1;
+		/* the step's start, from the dense output, is the last finite state */
+		double *yOld = calloc((size_t)sim->size, sizeof *yOld), *rates = calloc((size_t)sim->size, sizeof *rates);
+		int named = 0;
+		if (yOld && rates) {
+			r->iv->interpolate(r->integ, tOld, yOld);
+			int finite = 1;
+			for (int i = 0; i < sim->size; ++i) finite &= isfinite(yOld[i]) != 0;
+			if (finite) named = nameNonFinitePlugin(sim, tOld, t, yOld, rates);
 		}
-		int bad = 0;
-		for (int i = 0; i < sim.size; ++i) bad |= !isfinite(y[i]);
-		if (bad) {
-			failed = 1;
-			/* the step's start, from the dense output, is the last finite state */
-			double *yOld = calloc((size_t)sim.size, sizeof *yOld), *rates = calloc((size_t)sim.size, sizeof *rates);
-			int named = 0;
-			if (yOld && rates) {
-				iv->interpolate(integ, tOld, yOld);
-				int finite = 1;
-				for (int i = 0; i < sim.size; ++i) finite &= isfinite(yOld[i]) != 0;
-				if (finite) named = nameNonFinitePlugin(&sim, tOld, t, yOld, rates);
+		free(yOld);
+		free(rates);
+		if (!named) snprintf(sim->failure, sizeof sim->failure, "state became non-finite at t = %.9g s", t);
+		return -1;
+	}
+	++r->stepCount;
+	if (r->opt->progress) {
+		r->opt->progress->t = t;
+		r->opt->progress->steps = r->stepCount;
+	}
+	if (r->maxSteps > 0 && r->stepCount >= r->maxSteps && t < s->tEnd) {
+		r->failed = 1;
+		snprintf(sim->failure, sizeof sim->failure,
+		         "stopped after %ld integrator steps at t = %.9g s of %.9g s (mean step %.3g s): the step size "
+		         "collapsed, likely a stiff model (a very large stiffness or damping, a tiny time constant) or "
+		         "a step-size underflow; check those parameters or raise the limit (time.max_steps, run --max-steps)",
+		         r->stepCount, t, s->tEnd, t / (double)r->stepCount);
+		return -1;
+	}
+	if (sim->geom) r->out->work.steps++;
+	memset(st, 0, sizeof *st);
+	st->tOld = tOld;
+	st->tMid = 0.5 * (tOld + t);
+	st->tSeg = t;
+	st->lowerBound = -HUGE_VAL;
+	st->fired = -1;
+	st->tEvent = t;
+	st->midClearance = st->endClearance = HUGE_VAL;
+	return 0;
+}
+
+/* Certified skipping: when the clearance's lower bound at the step's end (where it is lowest)
+ * is positive and not below the minimum so far, no query of this step can find contact or a
+ * new minimum: the step's queries are left out. A step with more than one output sample
+ * keeps them (its samples interpolate the step's values). */
+static void decideSkipping(Run *r, Step *st)
+{
+	Sim *sim = &r->sim;
+	ssRunOutcome *out = r->out;
+	if (!sim->skipping) return;
+	const double t = r->t, tOld = st->tOld;
+	int samplesIn = r->sampling ? ssOutClock_CountUpTo(&r->clock, fmin(t * (1 + 1e-15), r->s->tEnd)) : 0;
+	double drop = stepRateBound(sim, r->iv, r->integ, tOld, t, r->yTmp) * (t - tOld);
+	st->lowerBound = r->anchorClearance - r->slack - drop;
+	st->skip = st->lowerBound > 0 && st->lowerBound >= out->minClearance && samplesIn <= 1;
+	/* and no pair can reach a new minimum of its own: each pair's clearance falls no faster
+	 * than the bound on all pairs */
+	for (int k = 0; st->skip && k < sim->pairCount; ++k)
+		st->skip = r->anchorPairs[k].distance - r->slack - drop >= out->pairMinClearance[k];
+	if (st->skip) {
+		r->slack += drop;
+		out->work.skippedSteps++;
+	} else if (!r->startKnown) { /* the exact start value, as the previous step would have had it */
+		computeBodies(sim, tOld, r->yStart);
+		queryContacts(sim);
+		r->prevClearance = sim->clearance.distance;
+		keepPairs(sim, r->prevPairs);
+		if (sim->clearanceEvent >= 0) sim->gPrev[sim->clearanceEvent] = r->prevClearance;
+		r->startKnown = 1;
+	}
+}
+
+/* One clearance probe at mid-step: finds a local minimum inside the step and a grazing
+ * contact whose both step ends are clear. */
+static void probeMidStep(Run *r, Step *st)
+{
+	Sim *sim = &r->sim;
+	if (!sim->geom || st->skip) return;
+	st->midClearance = clearanceAt(sim, r->iv, r->integ, st->tMid, r->yTmp);
+	st->haveMid = 1;
+	keepPairs(sim, r->midPairs);
+}
+
+/* The clearance at the step's end, queried unless the event values already hold it. */
+static void ensureEndClearance(Run *r, Step *st)
+{
+	if (st->endClearance != HUGE_VAL) return;
+	Sim *sim = &r->sim;
+	st->endClearance = clearanceAt(sim, r->iv, r->integ, r->t, r->yTmp);
+	st->endC = sim->clearance;
+	keepPairs(sim, r->endPairs);
+}
+
+/* Locate events: the earliest crossing in (tOld, t] of any event (plugin events, the
+ * clearance's zero), located on the dense output; sets st->fired, tEvent, gAfter, tSeg. */
+static void locateStepEvents(Run *r, Step *st)
+{
+	Sim *sim = &r->sim;
+	const double t = r->t;
+	if (sim->eventCount > 0) {
+		sim->suppressClearance = st->skip;
+		computeEvents(sim, t, r->y, sim->g);
+		sim->suppressClearance = 0;
+		if (st->skip && sim->clearanceEvent >= 0) sim->g[sim->clearanceEvent] = st->lowerBound; /* > 0: no crossing */
+		if (sim->geom && !st->skip) {
+			st->endC = sim->clearance;
+			keepPairs(sim, r->endPairs);
+			st->endClearance = st->endC.distance;
+		}
+		for (int i = 0; i < sim->eventCount; ++i) {
+			int s0 = sgn(sim->gPrev[i]), s1 = sgn(sim->g[i]);
+			double tb = t, gb = sim->g[i];
+			if (i == sim->clearanceEvent && s0 > 0 && s1 > 0 && st->midClearance <= 0) {
+				tb = st->tMid; /* grazing: in and out within the step */
+				gb = st->midClearance;
+				s1 = sgn(gb);
 			}
-			free(yOld);
-			free(rates);
-			if (!named) snprintf(sim.failure, sizeof sim.failure, "state became non-finite at t = %.9g s", t);
-			break;
-		}
-		++stepCount;
-		if (opt->progress) {
-			opt->progress->t = t;
-			opt->progress->steps = stepCount;
-		}
-		if (maxSteps > 0 && stepCount >= maxSteps && t < s->tEnd) {
-			failed = 1;
-			snprintf(sim.failure, sizeof sim.failure,
-			         "stopped after %ld integrator steps at t = %.9g s of %.9g s (mean step %.3g s): the step size "
-			         "collapsed, likely a stiff model (a very large stiffness or damping, a tiny time constant) or "
-			         "a step-size underflow; check those parameters or raise the limit (time.max_steps, run --max-steps)",
-			         stepCount, t, s->tEnd, t / (double)stepCount);
-			break;
-		}
-		if (sim.geom) out->work.steps++;
-		/* Certified skipping: when the clearance's lower bound at the step's end (where it is
-		 * lowest) is positive and not below the minimum so far, no query of this step can
-		 * find contact or a new minimum: the step's queries are left out. A step with more
-		 * than one output sample keeps them (its samples interpolate the step's values). */
-		int skip = 0;
-		double lowerBound = -HUGE_VAL;
-		if (sim.skipping) {
-			int samplesIn = sampling ? ssOutClock_CountUpTo(&clock, fmin(t * (1 + 1e-15), s->tEnd)) : 0;
-			double drop = stepRateBound(&sim, iv, integ, tOld, t, yTmp) * (t - tOld);
-			lowerBound = anchorClearance - slack - drop;
-			skip = lowerBound > 0 && lowerBound >= out->minClearance && samplesIn <= 1;
-			/* and no pair can reach a new minimum of its own: each pair's clearance falls no
-			 * faster than the bound on all pairs */
-			for (int k = 0; skip && k < sim.pairCount; ++k)
-				skip = anchorPairs[k].distance - slack - drop >= out->pairMinClearance[k];
-			if (skip) {
-				slack += drop;
-				out->work.skippedSteps++;
-			} else if (!startKnown) { /* the exact start value, as the previous step would have had it */
-				computeBodies(&sim, tOld, yStart);
-				queryContacts(&sim);
-				prevClearance = sim.clearance.distance;
-				keepPairs(&sim, prevPairs);
-				if (sim.clearanceEvent >= 0) sim.gPrev[sim.clearanceEvent] = prevClearance;
-				startKnown = 1;
+			if (s0 == 0 || s0 == s1) continue;
+			double ga;
+			double te = locateEvent(sim, r->iv, r->integ, i, st->tOld, sim->gPrev[i], tb, gb, r->yTmp, &ga);
+			/* the side it crossed to, never exactly 0 (a 0 would hide the next crossing) */
+			if (ga == 0.0) ga = -s0 * DBL_MIN;
+			if (st->fired < 0 || te < st->tEvent) {
+				st->fired = i;
+				st->tEvent = te;
+				st->gAfter = ga;
 			}
 		}
-		/* events: earliest crossing in (tOld, t] */
-		int fired = -1;
-		double tEvent = t, gAfter = 0;
-		/* one clearance probe at mid-step: finds a local minimum inside the step and a grazing
-		 * contact whose both step ends are clear */
-		int haveMid = 0;
-		double midClearance = HUGE_VAL, tMid = 0.5 * (tOld + t), endClearance = HUGE_VAL;
-		if (sim.geom && !skip) {
-			midClearance = clearanceAt(&sim, iv, integ, tMid, yTmp);
-			haveMid = 1;
-			keepPairs(&sim, midPairs);
-		}
-		ssClearance endC;
-		memset(&endC, 0, sizeof endC);
-		if (sim.eventCount > 0) {
-			sim.suppressClearance = skip;
-			computeEvents(&sim, t, y, sim.g);
-			sim.suppressClearance = 0;
-			if (skip && sim.clearanceEvent >= 0) sim.g[sim.clearanceEvent] = lowerBound; /* > 0: no crossing */
-			if (sim.geom && !skip) {
-				endC = sim.clearance;
-				keepPairs(&sim, endPairs);
-				endClearance = endC.distance;
-			}
-			for (int i = 0; i < sim.eventCount; ++i) {
-				int s0 = sgn(sim.gPrev[i]), s1 = sgn(sim.g[i]);
-				double tb = t, gb = sim.g[i];
-				if (i == sim.clearanceEvent && s0 > 0 && s1 > 0 && midClearance <= 0) {
-					tb = tMid; /* grazing: in and out within the step */
-					gb = midClearance;
-					s1 = sgn(gb);
-				}
-				if (s0 == 0 || s0 == s1) continue;
-				double ga;
-				double te = locateEvent(&sim, iv, integ, i, tOld, sim.gPrev[i], tb, gb, yTmp, &ga);
-				/* the side it crossed to, never exactly 0 (a 0 would hide the next crossing) */
-				if (ga == 0.0) ga = -s0 * DBL_MIN;
-				if (fired < 0 || te < tEvent) {
-					fired = i;
-					tEvent = te;
-					gAfter = ga;
-				}
-			}
-		}
-		double tSeg = fired >= 0 ? tEvent : t;
-		/* minimum clearance inside the step: golden section on the dense output, only when
-		 * the midpoint probe shows a local minimum inside (each query costs microseconds) */
-		int searchMin = 0;
-		if (sim.geom && haveMid && fired < 0 && midClearance < fmin(prevClearance, endClearance)) {
-			if (endClearance == HUGE_VAL) {
-				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
-				endC = sim.clearance;
-				keepPairs(&sim, endPairs);
-			}
-			/* only when the parabola through the three values dips below the minimum so far
-			 * (a flat clearance, a nozzle sliding coaxially, must not trigger 80 queries) */
-			double f0 = prevClearance, fm = midClearance, f1 = endClearance, curv = f0 - 2 * fm + f1;
-			double vertex = curv > 0 ? fm - (f1 - f0) * (f1 - f0) / (16 * curv) : fm;
-			searchMin = vertex < out->minClearance - 1e-12 * (1 + fabs(out->minClearance));
-		}
-		if (searchMin) {
-			double a = tOld, b = tSeg, gr = 0.5 * (sqrt(5.0) - 1.0);
-			double c = b - gr * (b - a), d = a + gr * (b - a);
-			double fc = clearanceAt(&sim, iv, integ, c, yTmp), fd = clearanceAt(&sim, iv, integ, d, yTmp);
-			for (int it = 0; it < 80 && (b - a) > 1e-10; ++it) {
-				if (fc < fd) {
-					b = d;
-					d = c;
-					fd = fc;
-					c = b - gr * (b - a);
-					fc = clearanceAt(&sim, iv, integ, c, yTmp);
-				} else {
-					a = c;
-					c = d;
-					fc = fd;
-					d = a + gr * (b - a);
-					fd = clearanceAt(&sim, iv, integ, d, yTmp);
-				}
-			}
-			clearanceAt(&sim, iv, integ, 0.5 * (a + b), yTmp);
-			trackClearance(&sim, 0.5 * (a + b), out);
-			trackPairs(&sim, 0.5 * (a + b), out);
-		}
-		if (sim.pairCount > 0 && haveMid && fired < 0) {
-			if (endClearance == HUGE_VAL) {
-				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
-				endC = sim.clearance;
-				keepPairs(&sim, endPairs);
-			}
-			trackPairsOf(&sim, midPairs, tMid, out);
-			stepPairMinima(&sim, iv, integ, tOld, t, prevPairs, midPairs, endPairs, yTmp, out);
-		}
-		/* relative distance at the times requirements ask for */
-		for (int r = 0; r < s->requirementCount && r < SS_MAX_REQUIREMENTS; ++r) {
-			const ssRequirement *q = &s->requirements[r];
-			if (q->kind != SS_REQ_MIN_DISTANCE || !(q->at > tOld && q->at <= tSeg) || sim.bodyCount < 2) continue;
-			iv->interpolate(integ, q->at, yTmp);
-			computeBodies(&sim, q->at, yTmp);
-			Relative rm;
-			relativeMotion(&sim, &rm);
-			distanceAt[r] = rm.distance;
-		}
-		/* output samples up to the end of this (possibly truncated) step. Their clearance is
-		 * the quadratic through the step's start, middle and end values (a query costs
-		 * microseconds and there may be thousands of samples per run); the minimum and the
-		 * first contact are located on the dense output above, not from these samples. */
-		stepExtremes(&sim, iv, integ, tOld, tSeg, yTmp, out);
-		int interpClearance = sim.geom && haveMid && fired < 0 && sampling;
-		if (interpClearance && endClearance == HUGE_VAL) {
-			endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
-			endC = sim.clearance;
-			keepPairs(&sim, endPairs);
-		}
-		for (; sampling;) {
-			double ts = ssOutClock_Peek(&clock);
-			if (ts > tSeg * (1 + 1e-15) || ts > s->tEnd) break;
-			if (ts > tSeg) ts = tSeg;
-			iv->interpolate(integ, ts, yTmp);
-			double cl = NAN;
-			if (interpClearance && t > tOld) {
-				double u = (ts - tOld) / (t - tOld); /* Lagrange basis on 0, 1/2, 1 */
-				cl = prevClearance * 2 * (u - 0.5) * (u - 1) - midClearance * 4 * u * (u - 1) +
-				     endClearance * 2 * u * (u - 0.5);
-			}
-			if (recordSample(&sim, rec, &hist, ts, yTmp, cl) != 0) {
-				failed = 1;
-				break;
-			}
-			lastRecorded = ts;
-			ssOutClock_Advance(&clock);
-		}
-		if (failed) break;
-		if (fired >= 0) {
-			t = tEvent;
-			iv->interpolate(integ, t, y);
-			computeBodies(&sim, t, y);
-			trackExtremes(&sim, t, out);
-			trackAccelerations(&sim, t, y, out);
-			/* which source fired */
-			if (fired == sim.clearanceEvent) {
-				if (!contactSeen && gAfter < 0) { /* closing: from clear to touching */
-					contactSeen = 1;
-					/* The normal and point of first contact from a state just before it: at
-					 * the touching state the nearest points coincide and an overlap's normal is
-					 * the direction of a depth search at depth ~0, so either is arbitrary
-					 * there (a tilted cylinder edge on a tube's end face gave a normal 30 deg
-					 * off the face's). Back along the dense output from t, a step growing
-					 * 4-fold, to a clearance of at least 1e-9 m (the nearest points' round-off
-					 * is then far below it); never before the step's start. */
-					ssClearance apart = sim.clearance;
-					int haveApart = 0;
-					for (double dt = 1e-12; dt < 1.0 && t - dt > tOld; dt *= 4.0) {
-						if (clearanceAt(&sim, iv, integ, t - dt, yTmp) >= 1e-9) {
-							apart = sim.clearance;
-							haveApart = 1;
-							break;
-						}
-					}
-					computeBodies(&sim, t, y);
-					computeEvents(&sim, t, y, sim.gScratch);
-					if (haveApart && apart.bodyA == sim.clearance.bodyA && apart.bodyB == sim.clearance.bodyB) {
-						memcpy(sim.clearance.normal, apart.normal, sizeof apart.normal);
-						memcpy(sim.clearance.pointA, apart.pointA, sizeof apart.pointA);
-						memcpy(sim.clearance.pointB, apart.pointB, sizeof apart.pointB);
-					}
-					const ssClearance *c = &sim.clearance;
-					out->contact = 1;
-					out->tContact = t;
-					double vA[3], vB[3], rA[3], rB[3], vn = 0;
-					const ssBodyState *A = &sim.bodies[c->bodyA], *B = &sim.bodies[c->bodyB];
-					for (int k = 0; k < 3; ++k) {
-						out->contactPoint[k] = 0.5 * (c->pointA[k] + c->pointB[k]);
-						rA[k] = out->contactPoint[k] - A->position[k];
-						rB[k] = out->contactPoint[k] - B->position[k];
-					}
-					double rAB[3], rBB[3];
-					ssBody_ToBody(A, rA, rAB);
-					ssBody_ToBody(B, rB, rBB);
-					ssBody_PointVelocity(A, rAB, vA);
-					ssBody_PointVelocity(B, rBB, vB);
-					for (int k = 0; k < 3; ++k) vn += (vB[k] - vA[k]) * c->normal[k];
-					/* closing speed: the clearance just crossed zero downwards, so the bodies
-					 * approach along the normal (its sign is taken off: the apart-side normal
-					 * is missing when the step started already within 1e-9 m) */
-					out->contactNormalVelocity = fabs(vn);
-					double mu = A->mass * B->mass / (A->mass + B->mass);
-					out->contactEnergy = 0.5 * mu * vn * vn;
-					if (s->contactMode == SS_CONTACT_STOP) stopped = 1;
-				}
+	}
+	st->tSeg = st->fired >= 0 ? st->tEvent : t;
+}
+
+/* Clearance search: the minimum clearance inside the step, overall and per pair. A golden
+ * section on the dense output, only when the midpoint probe shows a local minimum inside
+ * (each query costs microseconds). */
+static void searchClearanceMinimum(Run *r, Step *st)
+{
+	Sim *sim = &r->sim;
+	ssRunOutcome *out = r->out;
+	const ssIntegratorVTable *iv = r->iv;
+	void *integ = r->integ;
+	int searchMin = 0;
+	if (sim->geom && st->haveMid && st->fired < 0 && st->midClearance < fmin(r->prevClearance, st->endClearance)) {
+		ensureEndClearance(r, st);
+		/* only when the parabola through the three values dips below the minimum so far (a
+		 * flat clearance, a nozzle sliding coaxially, must not trigger 80 queries) */
+		double f0 = r->prevClearance, fm = st->midClearance, f1 = st->endClearance, curv = f0 - 2 * fm + f1;
+		double vertex = curv > 0 ? fm - (f1 - f0) * (f1 - f0) / (16 * curv) : fm;
+		searchMin = vertex < out->minClearance - 1e-12 * (1 + fabs(out->minClearance));
+	}
+	if (searchMin) {
+		double a = st->tOld, b = st->tSeg, gr = 0.5 * (sqrt(5.0) - 1.0);
+		double c = b - gr * (b - a), d = a + gr * (b - a);
+		double fc = clearanceAt(sim, iv, integ, c, r->yTmp), fd = clearanceAt(sim, iv, integ, d, r->yTmp);
+		for (int it = 0; it < 80 && (b - a) > 1e-10; ++it) {
+			if (fc < fd) {
+				b = d;
+				d = c;
+				fd = fc;
+				c = b - gr * (b - a);
+				fc = clearanceAt(sim, iv, integ, c, r->yTmp);
 			} else {
-				for (int i = 0; i < sim.instanceCount; ++i) {
-					Instance *in = &sim.inst[i];
-					if (fired < in->eventOffset || fired >= in->eventOffset + in->info.eventCount) continue;
-					if (in->isMechanism) lastMechanismEvent = t;
-					if (in->vt->onEvent) {
-						ssEvalContext ctx;
-						fillContext(&sim, in, &ctx, t, y, NULL, NULL);
-						if (in->vt->onEvent(in->handle, fired - in->eventOffset, &ctx) == SS_EVENT_STOP) stopped = 1;
-						sim.lastEvalValid = 0; /* the plugin's state may have changed */
-					}
-				}
-				/* Plugin events that crossed together with the fired one (the hinges of a
-				 * symmetric fairing reaching their limits at once, two joints released at one
-				 * t_release): the search above keeps only the earliest, and at the restart the
-				 * others' g would already be 0 or across, so they would never fire. Each plugin
-				 * event whose sign at t differs from the step start's (sim.gPrev still holds
-				 * those) fires here too, in index order. */
-				computeEvents(&sim, t, y, sim.g);
-				memcpy(sim.gScratch, sim.gPrev, sizeof(double) * (size_t)sim.eventCount);
-				for (int e = 0; e < sim.eventCount; ++e) {
-					int s0 = sgn(sim.gScratch[e]);
-					if (e == fired || e == sim.clearanceEvent || s0 == 0 || sgn(sim.g[e]) == s0) continue;
-					for (int i = 0; i < sim.instanceCount; ++i) {
-						Instance *in = &sim.inst[i];
-						if (e < in->eventOffset || e >= in->eventOffset + in->info.eventCount) continue;
-						if (in->isMechanism) lastMechanismEvent = t;
-						if (in->vt->onEvent) {
-							ssEvalContext ctx;
-							fillContext(&sim, in, &ctx, t, y, NULL, NULL);
-							if (in->vt->onEvent(in->handle, e - in->eventOffset, &ctx) == SS_EVENT_STOP) stopped = 1;
-							sim.lastEvalValid = 0; /* the plugin's state may have changed */
-						}
-					}
-				}
-			}
-			computeEvents(&sim, t, y, sim.gPrev);
-			if (fired != sim.clearanceEvent)
-				for (int e = 0; e < sim.eventCount; ++e) /* a simultaneous one exactly at 0: on its new side */
-					if (e != sim.clearanceEvent && sim.gPrev[e] == 0.0 && sgn(sim.gScratch[e]) != 0)
-						sim.gPrev[e] = -sgn(sim.gScratch[e]) * DBL_MIN;
-			if (sim.geom) {
-				prevClearance = sim.clearance.distance;
-				trackClearance(&sim, t, out);
-				trackPairs(&sim, t, out);
-				keepPairs(&sim, prevPairs);
-				keepPairs(&sim, anchorPairs);
-				anchorClearance = prevClearance;
-				slack = 0;
-				startKnown = 1;
-			}
-			sim.gPrev[fired] = gAfter; /* the side it crossed to, so it does not fire again at once */
-			sim.segmentEnd = HUGE_VAL;
-			if (!stopped && iv->start(integ, &sys, t, y) != 0) {
-				failed = 1;
-				snprintf(sim.failure, sizeof sim.failure, "integrator failed to restart at t = %.9g s", t);
-			}
-			continue;
-		}
-		if (sim.eventCount > 0) memcpy(sim.gPrev, sim.g, sizeof(double) * (size_t)sim.eventCount);
-		if (sim.geom && skip) {
-			startKnown = 0; /* the next step starts from the bound */
-		} else if (sim.geom) {
-			if (endClearance == HUGE_VAL) {
-				endClearance = clearanceAt(&sim, iv, integ, t, yTmp);
-				endC = sim.clearance;
-				keepPairs(&sim, endPairs);
-			}
-			trackClearanceOf(&sim, &endC, t, out);
-			trackPairsOf(&sim, endPairs, t, out);
-			if (sim.pairCount > 0) {
-				memcpy(prevPairs, endPairs, sizeof *prevPairs * (size_t)sim.pairCount);
-				memcpy(anchorPairs, endPairs, sizeof *prevPairs * (size_t)sim.pairCount);
-			}
-			prevClearance = endClearance;
-			anchorClearance = endClearance;
-			slack = 0;
-		}
-		computeBodies(&sim, t, y);
-		trackExtremes(&sim, t, out);
-		trackAccelerations(&sim, t, y, out);
-		if (ibp < nbp && t >= bps[ibp]) {
-			while (ibp < nbp && bps[ibp] <= t) ibp++;
-			sim.segmentEnd = HUGE_VAL;
-			if (iv->start(integ, &sys, t, y) != 0) {
-				failed = 1;
-				snprintf(sim.failure, sizeof sim.failure, "integrator failed to restart at t = %.9g s", t);
+				a = c;
+				c = d;
+				fc = fd;
+				d = a + gr * (b - a);
+				fd = clearanceAt(sim, iv, integ, d, r->yTmp);
 			}
 		}
+		clearanceAt(sim, iv, integ, 0.5 * (a + b), r->yTmp);
+		trackClearance(sim, 0.5 * (a + b), out);
+		trackPairs(sim, 0.5 * (a + b), out);
 	}
-	/* the final state is always in the history, even when the run stopped early */
-	if (!failed && t > lastRecorded) {
-		if (recordSample(&sim, rec, &hist, t, y, NAN) != 0) failed = 1;
+	if (sim->pairCount > 0 && st->haveMid && st->fired < 0) {
+		ensureEndClearance(r, st);
+		trackPairsOf(sim, r->midPairs, st->tMid, out);
+		stepPairMinima(sim, iv, integ, st->tOld, r->t, r->prevPairs, r->midPairs, r->endPairs, r->yTmp, out);
 	}
+}
 
-	out->tFinal = t;
-	out->bodyCount = sim.bodyCount;
-	out->status = failed ? SS_RUN_FAILED : SS_RUN_OK;
-	if (failed) snprintf(out->message, sizeof out->message, "%s", sim.failure[0] ? sim.failure : "run failed");
-	computeBodies(&sim, t, y);
-	trackExtremes(&sim, t, out); /* the final state (already tracked unless the run failed) */
-	for (int b = 0; b < sim.bodyCount; ++b) {
-		out->phiUnwrapped[b] = sim.unwrapped[b][0];
-		out->psiUnwrapped[b] = sim.unwrapped[b][1];
+/* The relative distance at the times min_distance requirements ask for, inside the step. */
+static void requirementDistances(Run *r, const Step *st)
+{
+	Sim *sim = &r->sim;
+	const ssScenario *s = r->s;
+	for (int q = 0; q < s->requirementCount && q < SS_MAX_REQUIREMENTS; ++q) {
+		const ssRequirement *req = &s->requirements[q];
+		if (req->kind != SS_REQ_MIN_DISTANCE || !(req->at > st->tOld && req->at <= st->tSeg) || sim->bodyCount < 2)
+			continue;
+		r->iv->interpolate(r->integ, req->at, r->yTmp);
+		computeBodies(sim, req->at, r->yTmp);
+		Relative rm;
+		relativeMotion(sim, &rm);
+		r->distanceAt[q] = rm.distance;
 	}
-	for (int b = 0; b < sim.bodyCount; ++b) {
-		const ssBodyState *bs = &sim.bodies[b];
+}
+
+/* Emit samples: the history rows up to the end of this (possibly truncated) step. Their
+ * clearance is the quadratic through the step's start, middle and end values (a query costs
+ * microseconds and there may be thousands of samples per run); the minimum and the first
+ * contact are located on the dense output, not from these samples. 0, or -1 when the
+ * recorder or an evaluation failed. */
+static int emitSamples(Run *r, Step *st)
+{
+	Sim *sim = &r->sim;
+	const double t = r->t, tOld = st->tOld;
+	int interpClearance = sim->geom && st->haveMid && st->fired < 0 && r->sampling;
+	if (interpClearance) ensureEndClearance(r, st);
+	while (r->sampling) {
+		double ts = ssOutClock_Peek(&r->clock);
+		if (ts > st->tSeg * (1 + 1e-15) || ts > r->s->tEnd) break;
+		if (ts > st->tSeg) ts = st->tSeg;
+		r->iv->interpolate(r->integ, ts, r->yTmp);
+		double cl = NAN;
+		if (interpClearance && t > tOld) {
+			double u = (ts - tOld) / (t - tOld); /* Lagrange basis on 0, 1/2, 1 */
+			cl = r->prevClearance * 2 * (u - 0.5) * (u - 1) - st->midClearance * 4 * u * (u - 1) +
+			     st->endClearance * 2 * u * (u - 0.5);
+		}
+		if (recordSample(sim, r->rec, &r->hist, ts, r->yTmp, cl) != 0) {
+			r->failed = 1;
+			return -1;
+		}
+		r->lastRecorded = ts;
+		ssOutClock_Advance(&r->clock);
+	}
+	return 0;
+}
+
+/* The first contact (the clearance event crossed from clear to touching at r->t): its time,
+ * point, closing speed and energy into the outcome; a `stop` contact mode ends the run. */
+static void recordFirstContact(Run *r, const Step *st)
+{
+	Sim *sim = &r->sim;
+	ssRunOutcome *out = r->out;
+	const double t = r->t;
+	r->contactSeen = 1;
+	/* The normal and point of first contact from a state just before it: at the touching state
+	 * the nearest points coincide and an overlap's normal is the direction of a depth search at
+	 * depth ~0, so either is arbitrary there (a tilted cylinder edge on a tube's end face gave a
+	 * normal 30 deg off the face's). Back along the dense output from t, a step growing 4-fold,
+	 * to a clearance of at least 1e-9 m (the nearest points' round-off is then far below it);
+	 * never before the step's start. */
+	ssClearance apart = sim->clearance;
+	int haveApart = 0;
+	for (double dt = 1e-12; dt < 1.0 && t - dt > st->tOld; dt *= 4.0) {
+		if (clearanceAt(sim, r->iv, r->integ, t - dt, r->yTmp) >= 1e-9) {
+			apart = sim->clearance;
+			haveApart = 1;
+			break;
+		}
+	}
+	computeBodies(sim, t, r->y);
+	computeEvents(sim, t, r->y, sim->gScratch);
+	if (haveApart && apart.bodyA == sim->clearance.bodyA && apart.bodyB == sim->clearance.bodyB) {
+		memcpy(sim->clearance.normal, apart.normal, sizeof apart.normal);
+		memcpy(sim->clearance.pointA, apart.pointA, sizeof apart.pointA);
+		memcpy(sim->clearance.pointB, apart.pointB, sizeof apart.pointB);
+	}
+	const ssClearance *c = &sim->clearance;
+	out->contact = 1;
+	out->tContact = t;
+	double vA[3], vB[3], rA[3], rB[3], vn = 0;
+	const ssBodyState *A = &sim->bodies[c->bodyA], *B = &sim->bodies[c->bodyB];
+	for (int k = 0; k < 3; ++k) {
+		out->contactPoint[k] = 0.5 * (c->pointA[k] + c->pointB[k]);
+		rA[k] = out->contactPoint[k] - A->position[k];
+		rB[k] = out->contactPoint[k] - B->position[k];
+	}
+	double rAB[3], rBB[3];
+	ssBody_ToBody(A, rA, rAB);
+	ssBody_ToBody(B, rB, rBB);
+	ssBody_PointVelocity(A, rAB, vA);
+	ssBody_PointVelocity(B, rBB, vB);
+	for (int k = 0; k < 3; ++k) vn += (vB[k] - vA[k]) * c->normal[k];
+	/* closing speed: the clearance just crossed zero downwards, so the bodies approach along
+	 * the normal (its sign is taken off: the apart-side normal is missing when the step
+	 * started already within 1e-9 m) */
+	out->contactNormalVelocity = fabs(vn);
+	double mu = A->mass * B->mass / (A->mass + B->mass);
+	out->contactEnergy = 0.5 * mu * vn * vn;
+	if (r->s->contactMode == SS_CONTACT_STOP) r->stopped = 1;
+}
+
+/* Hands plugin event e (a global event index) to the instance that owns it. */
+static void firePluginEvent(Run *r, int e)
+{
+	Sim *sim = &r->sim;
+	for (int i = 0; i < sim->instanceCount; ++i) {
+		Instance *in = &sim->inst[i];
+		if (e < in->eventOffset || e >= in->eventOffset + in->info.eventCount) continue;
+		if (in->isMechanism) r->lastMechanismEvent = r->t;
+		if (in->vt->onEvent) {
+			ssEvalContext ctx;
+			fillContext(sim, in, &ctx, r->t, r->y, NULL, NULL);
+			if (in->vt->onEvent(in->handle, e - in->eventOffset, &ctx) == SS_EVENT_STOP) r->stopped = 1;
+			sim->lastEvalValid = 0; /* the plugin's state may have changed */
+		}
+	}
+}
+
+/* The plugin event that fired, then those that crossed together with it (the hinges of a
+ * symmetric fairing reaching their limits at once, two joints released at one t_release):
+ * the search keeps only the earliest, and at the restart the others' g would already be 0
+ * or across, so they would never fire. Each plugin event whose sign at t differs from the
+ * step start's (sim->gPrev still holds those) fires here too, in index order; sim->gScratch
+ * is left with the step start's values. */
+static void firePluginEvents(Run *r, int fired)
+{
+	Sim *sim = &r->sim;
+	firePluginEvent(r, fired);
+	computeEvents(sim, r->t, r->y, sim->g);
+	memcpy(sim->gScratch, sim->gPrev, sizeof(double) * (size_t)sim->eventCount);
+	for (int e = 0; e < sim->eventCount; ++e) {
+		int s0 = sgn(sim->gScratch[e]);
+		if (e == fired || e == sim->clearanceEvent || s0 == 0 || sgn(sim->g[e]) == s0) continue;
+		firePluginEvent(r, e);
+	}
+}
+
+/* Handle event: the run moves to the event's time, the outcome is tracked there, the event
+ * is handled (first contact, or the plugins' onEvent), and the integrator restarts from the
+ * new state with the events' values taken afresh. */
+static void handleEvent(Run *r, const Step *st)
+{
+	Sim *sim = &r->sim;
+	ssRunOutcome *out = r->out;
+	const int fired = st->fired;
+	r->t = st->tEvent;
+	const double t = r->t;
+	r->iv->interpolate(r->integ, t, r->y);
+	computeBodies(sim, t, r->y);
+	trackExtremes(sim, t, out);
+	trackAccelerations(sim, t, r->y, out);
+	if (fired == sim->clearanceEvent) {
+		if (!r->contactSeen && st->gAfter < 0) recordFirstContact(r, st); /* closing: from clear to touching */
+	} else {
+		firePluginEvents(r, fired);
+	}
+	/* Restart */
+	computeEvents(sim, t, r->y, sim->gPrev);
+	if (fired != sim->clearanceEvent)
+		for (int e = 0; e < sim->eventCount; ++e) /* a simultaneous one exactly at 0: on its new side */
+			if (e != sim->clearanceEvent && sim->gPrev[e] == 0.0 && sgn(sim->gScratch[e]) != 0)
+				sim->gPrev[e] = -sgn(sim->gScratch[e]) * DBL_MIN;
+	if (sim->geom) {
+		r->prevClearance = sim->clearance.distance;
+		trackClearance(sim, t, out);
+		trackPairs(sim, t, out);
+		keepPairs(sim, r->prevPairs);
+		keepPairs(sim, r->anchorPairs);
+		r->anchorClearance = r->prevClearance;
+		r->slack = 0;
+		r->startKnown = 1;
+	}
+	sim->gPrev[fired] = st->gAfter; /* the side it crossed to, so it does not fire again at once */
+	sim->segmentEnd = HUGE_VAL;
+	if (!r->stopped && r->iv->start(r->integ, &r->sys, t, r->y) != 0) {
+		r->failed = 1;
+		snprintf(sim->failure, sizeof sim->failure, "integrator failed to restart at t = %.9g s", t);
+	}
+}
+
+/* A step without an event: its end becomes the next step's start (events' values, the
+ * clearance and its skipping anchor), the outcome is tracked there, and the integrator
+ * restarts when the step reached a breakpoint. */
+static void acceptStep(Run *r, Step *st)
+{
+	Sim *sim = &r->sim;
+	ssRunOutcome *out = r->out;
+	const double t = r->t;
+	if (sim->eventCount > 0) memcpy(sim->gPrev, sim->g, sizeof(double) * (size_t)sim->eventCount);
+	if (sim->geom && st->skip) {
+		r->startKnown = 0; /* the next step starts from the bound */
+	} else if (sim->geom) {
+		ensureEndClearance(r, st);
+		trackClearanceOf(sim, &st->endC, t, out);
+		trackPairsOf(sim, r->endPairs, t, out);
+		if (sim->pairCount > 0) {
+			memcpy(r->prevPairs, r->endPairs, sizeof *r->prevPairs * (size_t)sim->pairCount);
+			memcpy(r->anchorPairs, r->endPairs, sizeof *r->prevPairs * (size_t)sim->pairCount);
+		}
+		r->prevClearance = st->endClearance;
+		r->anchorClearance = st->endClearance;
+		r->slack = 0;
+	}
+	computeBodies(sim, t, r->y);
+	trackExtremes(sim, t, out);
+	trackAccelerations(sim, t, r->y, out);
+	if (r->ibp < r->nbp && t >= r->bps[r->ibp]) { /* Restart at the breakpoint */
+		while (r->ibp < r->nbp && r->bps[r->ibp] <= t) r->ibp++;
+		sim->segmentEnd = HUGE_VAL;
+		if (r->iv->start(r->integ, &r->sys, t, r->y) != 0) {
+			r->failed = 1;
+			snprintf(sim->failure, sizeof sim->failure, "integrator failed to restart at t = %.9g s", t);
+		}
+	}
+}
+
+/* The run's end: the final history row, the final state and relative motion, the
+ * separation time, the requirements. */
+static void finishRun(Run *r)
+{
+	Sim *sim = &r->sim;
+	const ssScenario *s = r->s;
+	ssRunOutcome *out = r->out;
+	const double t = r->t;
+	/* the final state is always in the history, even when the run stopped early */
+	if (!r->failed && t > r->lastRecorded) {
+		if (recordSample(sim, r->rec, &r->hist, t, r->y, NAN) != 0) r->failed = 1;
+	}
+	out->tFinal = t;
+	out->bodyCount = sim->bodyCount;
+	out->status = r->failed ? SS_RUN_FAILED : SS_RUN_OK;
+	if (r->failed) snprintf(out->message, sizeof out->message, "%s", sim->failure[0] ? sim->failure : "run failed");
+	computeBodies(sim, t, r->y);
+	trackExtremes(sim, t, out); /* the final state (already tracked unless the run failed) */
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		out->phiUnwrapped[b] = sim->unwrapped[b][0];
+		out->psiUnwrapped[b] = sim->unwrapped[b][1];
+	}
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const ssBodyState *bs = &sim->bodies[b];
 		ssBodyFinal *f = &out->final[b];
 		memcpy(f->position, bs->position, sizeof f->position);
 		ssDcm_ToEuler(bs->dcm, f->euler);
 		memcpy(f->velocity, bs->velocity, sizeof f->velocity);
 		memcpy(f->rate, bs->rate, sizeof f->rate);
 	}
-	if (sim.bodyCount >= 2) {
-		Relative r;
-		relativeMotion(&sim, &r);
-		out->finalDistance = r.distance;
-		out->finalRelSpeed = r.speed;
-		out->finalAxialVelocity = r.axialVelocity;
-		out->finalGap = r.gap;
+	if (sim->bodyCount >= 2) {
+		Relative rel;
+		relativeMotion(sim, &rel);
+		out->finalDistance = rel.distance;
+		out->finalRelSpeed = rel.speed;
+		out->finalAxialVelocity = rel.axialVelocity;
+		out->finalGap = rel.gap;
 		out->relPairCount = s->relPairCount;
 		for (int p = 1; p < s->relPairCount; ++p) {
-			relativeMotionOf(&sim, p, &r);
-			out->relFinalDistance[p] = r.distance;
-			out->relFinalSpeed[p] = r.speed;
-			out->relFinalAxialVelocity[p] = r.axialVelocity;
-			out->relFinalGap[p] = r.gap;
+			relativeMotionOf(sim, p, &rel);
+			out->relFinalDistance[p] = rel.distance;
+			out->relFinalSpeed[p] = rel.speed;
+			out->relFinalAxialVelocity[p] = rel.axialVelocity;
+			out->relFinalGap[p] = rel.gap;
 		}
 	}
-	out->pairCount = sim.pairCount;
+	out->pairCount = sim->pairCount;
 	/* the end of the mechanisms' action: their last event or last breakpoint reached */
-	out->separationTime = lastMechanismEvent;
-	if (lastMechanismBreakpoint <= t && lastMechanismBreakpoint > out->separationTime)
-		out->separationTime = lastMechanismBreakpoint;
-	out->hasGeometry = sim.geom != NULL;
-	if (!sim.geom) out->minClearance = 0;
-	if (sim.geom) {
+	out->separationTime = r->lastMechanismEvent;
+	if (r->lastMechanismBreakpoint <= t && r->lastMechanismBreakpoint > out->separationTime)
+		out->separationTime = r->lastMechanismBreakpoint;
+	out->hasGeometry = sim->geom != NULL;
+	if (!sim->geom) out->minClearance = 0;
+	if (sim->geom) {
 		ssGeometryStats gs;
-		ssGeometry_Stats(sim.geom, &gs);
+		ssGeometry_Stats(sim->geom, &gs);
 		out->work.cappedSearches = gs.searchCapped;
 	}
-	iv->stats(integ, &out->stats);
-	evaluateRequirements(s, out, distanceAt);
+	r->iv->stats(r->integ, &out->stats);
+	evaluateRequirements(s, out, r->distanceAt);
+}
 
-	iv->destroy(integ);
-	ssOutClock_Free(&clock);
-	free(y);
-	free(yTmp);
-	free(yStart);
-	free(prevPairs);
-	free(bps);
-	freeColumns(&hist);
-	destroySim(&sim);
+int ssSimulate(const ssScenario *s, const ssRunOptions *opt, const ssRecorder *rec, ssRunOutcome *out, ssDiag *diag)
+{
+	Run *r = malloc(sizeof *r);
+	if (!r) {
+		memset(out, 0, sizeof *out);
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "run", "out of memory");
+		return -1;
+	}
+	if (setupRun(r, s, opt, rec, out, diag) != 0) {
+		free(r);
+		return -1;
+	}
+	startTrajectory(r);
+	while (!r->failed && !r->stopped && r->t < s->tEnd) {
+		Step st;
+		if (integrateStep(r, &st) != 0) break; /* step */
+		decideSkipping(r, &st);
+		probeMidStep(r, &st);
+		locateStepEvents(r, &st);              /* locate events */
+		searchClearanceMinimum(r, &st);        /* clearance search */
+		requirementDistances(r, &st);
+		stepExtremes(&r->sim, r->iv, r->integ, st.tOld, st.tSeg, r->yTmp, out); /* outcome tracking */
+		if (emitSamples(r, &st) != 0) break;   /* emit samples */
+		if (st.fired >= 0)
+			handleEvent(r, &st);               /* handle event, restart */
+		else
+			acceptStep(r, &st);                /* restart at a breakpoint */
+	}
+	finishRun(r);
+	freeRun(r);
+	free(r);
 	return 0;
 }
 
@@ -2279,24 +2459,11 @@ int ssSimulate_Check(const ssScenario *s, ssSetupCheck *chk, ssDiag *diag)
 		const ssPluginUse *iu = &s->integrator;
 		if (iu->plugin && iu->plugin->desc->integrator) {
 			const ssIntegratorVTable *iv = iu->plugin->desc->integrator;
-			ssInstanceConfig icfg = {.structSize = sizeof icfg,
-			                         .instanceName = iu->name,
-			                         .copies = 1,
-			                         .paramCount = iu->plugin->desc->paramCount,
-			                         .real = (const double *const *)iu->real,
-			                         .text = (const char *const *)iu->text,
-			                         .tables = iu->tables,
-			                         .given = iu->given,
-			                         .bodyCount = s->bodyCount};
-			char err[512] = "";
-			void *integ = iv->create(&icfg, &sim.host, sim.size, err, sizeof err);
-			if (!integ) {
-				ssDiag_Add(diag, SS_DIAG_ERROR, s->path, iu->loc.line, iu->loc.column, "integrator",
-				           "integrator '%s' refused: %s", iu->plugin->desc->name, err[0] ? err : "create failed");
+			void *integ = createIntegrator(&sim, iv, diag);
+			if (!integ)
 				rc = -1;
-			} else {
+			else
 				iv->destroy(integ);
-			}
 		}
 		History hist;
 		memset(&hist, 0, sizeof hist);
