@@ -167,6 +167,7 @@ typedef struct Ctx {
 	long reused;
 	long done;
 	int progress;
+	const ssMessageLog *log;
 	int jobs;
 	double *values, *outcomes;
 	char journalError[256];
@@ -319,7 +320,7 @@ static int limitState(void *ctx, int count, int dim, const double *u, const ssRa
 	free(got);
 	fflush(c->samples);
 	if (c->progress)
-		fprintf(stderr, "\rstagesep rare: %ld runs (%ld from the journal)   ", c->done, c->reused);
+		ssMessage_Send(c->log, SS_MESSAGE_PROGRESS, "%ld runs (%ld from the journal)", c->done, c->reused);
 	return rc;
 }
 
@@ -716,6 +717,7 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 	memset(&c, 0, sizeof c);
 	c.s = s;
 	c.progress = opt->progress;
+	c.log = &opt->log;
 	c.jobs = opt->jobs > 0 ? opt->jobs : 1;
 	int r = findRequirement(s, opt->requirement, diag);
 	if (r < 0) return -1;
@@ -798,7 +800,7 @@ int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
 	sigaction(SIGTERM, &sa, &oldTerm);
 	handlers = 1;
 	int erc = ssRare_Estimate(limitState, &c, c.map.dim, &opt->estimator, &res->estimate);
-	if (c.progress) fputc('\n', stderr);
+	if (c.progress) ssMessage_EndProgress(c.log);
 	int closeRc = fclose(c.samples);
 	c.samples = NULL;
 	res->reusedRuns = c.reused;

@@ -15,6 +15,7 @@
 #include "analysis/rare.h"
 #include "scenario/scenario.h"
 #include "util/diag.h"
+#include "util/message.h"
 
 typedef struct ssRareScenarioOptions {
 	const char *requirement; /**< name; NULL: the scenario's only requirement */
@@ -22,7 +23,8 @@ typedef struct ssRareScenarioOptions {
 	const char *outDir;
 	int resume;              /**< reuse the runs of samples.csv in outDir (same seed, method,
 	                              scenario and requirement), run only the missing ones */
-	int progress;            /**< 1: a line per batch on stderr */
+	int progress;            /**< 1: a progress line per batch to log */
+	ssMessageLog log;        /**< where the progress line goes (the library prints nothing) */
 	int render;              /**< render the figure with gnuplot (0: script only) */
 	int jobs;                /**< workers for each batch of runs (ssMc_RunPoints, MPI ranks
 	                              included); 1 without MPI ranks: in this process */

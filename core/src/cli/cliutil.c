@@ -113,3 +113,22 @@ void ssCli_PrintRunSummary(FILE *out, const ssScenario *s, const ssRunOutcome *o
 	}
 	fprintf(out, "results    %s/history.csv, %s/summary.json\n", dir, dir);
 }
+
+const ssCliMessageStyle ssCliMcMessages = {"stagesep mc: ", ""};
+const ssCliMessageStyle ssCliRareMessages = {"stagesep rare: ", "stagesep rare: "};
+
+void ssCli_PrintMessage(void *context, ssMessageKind kind, const char *text)
+{
+	const ssCliMessageStyle *style = context ? context : &ssCliMcMessages;
+	switch (kind) {
+	case SS_MESSAGE_NOTE: fprintf(stderr, "%s%s\n", style->linePrefix, text); break;
+	case SS_MESSAGE_WARNING: fprintf(stderr, "%swarning: %s\n", style->linePrefix, text); break;
+	case SS_MESSAGE_PROGRESS:
+	case SS_MESSAGE_PROGRESS_END:
+		/* the three spaces erase the end of a longer earlier state */
+		if (text) fprintf(stderr, "\r%s%s   ", style->progressPrefix, text);
+		if (kind == SS_MESSAGE_PROGRESS_END) fputc('\n', stderr);
+		break;
+	}
+	fflush(stderr);
+}

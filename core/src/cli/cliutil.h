@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "sim/sim.h"
+#include "util/message.h"
 
 /** Parses a whole decimal integer; returns 0 or -1. */
 int ssCli_ParseLong(const char *s, long *out);
@@ -19,5 +20,17 @@ const char *ssCli_Nearest(const char *word, const char *const *candidates, int n
 void ssCli_PrintShellWord(FILE *out, const char *s);
 /** The short summary `stagesep run` prints, in the paper's units (cm, deg, deg/s). */
 void ssCli_PrintRunSummary(FILE *out, const ssScenario *s, const ssRunOutcome *o, const char *dir);
+
+/** How the tool prints the library's messages (util/message.h) on stderr: lines start with
+ *  linePrefix ("stagesep mc: "), the progress line with progressPrefix. */
+typedef struct ssCliMessageStyle {
+	const char *linePrefix;
+	const char *progressPrefix;
+} ssCliMessageStyle;
+extern const ssCliMessageStyle ssCliMcMessages;   /**< campaigns: "stagesep mc: ", the bar bare */
+extern const ssCliMessageStyle ssCliRareMessages; /**< rare: "stagesep rare: " on both */
+/** An ssMessageFn; context: a const ssCliMessageStyle *. Warnings read "PREFIXwarning: TEXT",
+ *  the progress line is redrawn in place ("\r") with room to erase a longer one. */
+void ssCli_PrintMessage(void *context, ssMessageKind kind, const char *text);
 
 #endif

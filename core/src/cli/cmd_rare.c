@@ -204,6 +204,7 @@ int ssCmd_Rare(int argc, char **argv)
 	opt.outDir = outDir;
 	opt.resume = resume;
 	opt.progress = !quiet && isatty(2);
+	opt.log = (ssMessageLog){ssCli_PrintMessage, (void *)&ssCliRareMessages};
 	opt.render = render;
 	opt.jobs = jobs > 0 ? (int)jobs : 1;
 	ssDiag_Init(&diag);

@@ -58,6 +58,8 @@ int main(int argc, char **argv)
 {
 	/* every rank: the other ranks run campaign runs too, whose plugins log as before */
 	ssSetDefaultRunLog(printRunLog, NULL);
+	/* the campaigns' warnings and progress bar (also those compare runs) */
+	ssMessage_SetDefaultLog(ssCli_PrintMessage, (void *)&ssCliMcMessages);
 	int rank = ssMc_DistributedInit(&argc, &argv);
 	if (rank < 0) {
 		fprintf(stderr, "stagesep: MPI_Init failed (started by mpirun/srun?)\n");

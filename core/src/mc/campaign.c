@@ -77,8 +77,8 @@ int ssMcCampaign_FlushReady(Campaign *c)
 			ssize_t got = c->replayFp ? getline(&line, &cap, c->replayFp) : -1;
 			if (got < 0 || strcmp(line, p->row) != 0) {
 				if (c->mismatches++ < 5)
-					fprintf(stderr, "stagesep mc: warning: run %ld does not replay its runs.csv row identically\n",
-					        index);
+					ssMessage_Send(&c->opt->log, SS_MESSAGE_WARNING,
+					               "run %ld does not replay its runs.csv row identically", index);
 			}
 			free(line);
 		} else {
@@ -166,6 +166,7 @@ void ssMc_DefaultOptions(ssMcOptions *opt, const ssScenario *s)
 	opt->jobs = 0;
 	opt->outDir = "mc";
 	opt->progress = -1;
+	opt->log = ssMessage_DefaultLog();
 	opt->report = NULL;
 }
 
@@ -325,8 +326,9 @@ int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssD
 	}
 	ssMcProgress_Draw(&c, 1);
 	if (c.mismatches > 0)
-		fprintf(stderr, "stagesep mc: warning: %ld resumed runs did not replay identically "
-		        "(plugins or build changed?)\n", c.mismatches);
+		ssMessage_Send(&opt->log, SS_MESSAGE_WARNING,
+		               "%ld resumed runs did not replay identically (plugins or build changed?)",
+		               c.mismatches);
 	if (ssMcEnvelope_WriteCsv(&c.env, s, c.envPath, diag) != 0) goto out;
 	close(c.runsFd);
 	c.runsFd = -1;

@@ -8,7 +8,7 @@
  *   campaign_points.c      ssMc_RunPoints: analysis points over the same workers and ranks
  *   campaign_envelope.c    the envelope grid, the workers' recorder, envelope.csv
  *   campaign_checkpoint.c  the checkpoint and --resume (runs.csv read back)
- *   campaign_progress.c    the progress bar on stderr
+ *   campaign_progress.c    the progress bar (to the options' message log)
  * Not installed, not used outside mc/.
  */
 #ifndef SS_MC_CAMPAIGN_H

@@ -186,8 +186,8 @@ int ssMcCheckpoint_Resume(Campaign *c, const char *header)
 				           strerror(errno));
 				return -1;
 			}
-			fprintf(stderr, "stagesep mc: retrying %ld failed run%s: runs %ld to %ld are run again\n", failedCount,
-			        failedCount == 1 ? "" : "s", first, c->N - 1);
+			ssMessage_Send(&c->opt->log, SS_MESSAGE_NOTE, "retrying %ld failed run%s: runs %ld to %ld are run again",
+			               failedCount, failedCount == 1 ? "" : "s", first, c->N - 1);
 			existing = first;
 		}
 	}

@@ -1,4 +1,5 @@
-/* The campaign's progress bar on stderr (only the process that writes the results draws it). */
+/* The campaign's progress bar, sent to the options' message log (only the process that writes
+ * the results draws it). */
 #include "mc/campaign.h"
 
 #include <stdio.h>
@@ -23,8 +24,6 @@ void ssMcProgress_Draw(Campaign *c, int final)
 	} else if (done >= c->N) {
 		snprintf(eta, sizeof eta, "done");
 	}
-	fprintf(stderr, "\r[%s] %ld/%ld runs, %ld failed, ETA %s   ", bar, done, c->N,
-	        c->failedSoFar, eta);
-	if (final) fputc('\n', stderr);
-	fflush(stderr);
+	ssMessage_Send(&c->opt->log, final ? SS_MESSAGE_PROGRESS_END : SS_MESSAGE_PROGRESS,
+	               "[%s] %ld/%ld runs, %ld failed, ETA %s", bar, done, c->N, c->failedSoFar, eta);
 }

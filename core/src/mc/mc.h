@@ -17,6 +17,7 @@
 #include "scenario/scenario.h"
 #include "sim/sim.h"
 #include "util/diag.h"
+#include "util/message.h"
 
 /* ------------------------------------------------------------------------------------ */
 /* Random streams and distributions (mc/random.c)                                       */
@@ -222,7 +223,10 @@ typedef struct ssMcOptions {
 	const char *outDir;
 	int resume;           /**< continue the campaign in outDir */
 	int overwrite;        /**< replace an existing campaign in outDir */
-	int progress;         /**< 1 always, 0 never, -1 when stderr is a terminal */
+	int progress;         /**< 1 always, 0 never, -1 when stderr is a terminal: whether the
+	                           progress line is sent to log */
+	ssMessageLog log;     /**< the campaign's warnings, notes and progress line (the library
+	                           prints nothing); ssMc_DefaultOptions: ssMessage_DefaultLog() */
 	FILE *report;         /**< where the Table 3 and requirement summary go (NULL: none) */
 	long stopAfter;       /**< testing: stop (as if killed) after this many rows; 0: never */
 	/** Called once, as soon as the driver sees SIGINT/SIGTERM and before it stops its
