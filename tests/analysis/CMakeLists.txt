@@ -21,8 +21,10 @@ ss_add_test(analysis_screen SOURCES test_screen.c TIMEOUT 120)
 # The shared option parser of the analysis commands (cli/anaopts.c): the same refusals, exit
 # statuses and usage in each of them.
 ss_add_test(analysis_options SOURCES test_options.c TIMEOUT 60)
-# ssSens_Compute out of memory: -2 and a diagnostic, never abort() (each of its allocations
-# before the first run fails in turn through linker-wrapped calloc).
-ss_add_test(analysis_sens_oom SOURCES test_sens_oom.c TIMEOUT 60)
-target_link_options(analysis_sens_oom PRIVATE "LINKER:--wrap=calloc")
-add_dependencies(analysis_sens_oom stagesep_all_plugins)
+# The analyses out of memory: an error and a diagnostic, never abort() and never a silently
+# different result (each of their allocations outside the runs fails in turn through
+# linker-wrapped calloc; the per-run functions are wrapped to leave the runs' own alone).
+ss_add_test(analysis_oom SOURCES test_oom.c TIMEOUT 120)
+target_link_options(analysis_oom PRIVATE "LINKER:--wrap=calloc" "LINKER:--wrap=ssMc_RunAtValues"
+                    "LINKER:--wrap=ssMc_RunText")
+add_dependencies(analysis_oom stagesep_all_plugins)

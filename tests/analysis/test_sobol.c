@@ -73,7 +73,8 @@ int main(void)
 	double s1[K] = {V1 / V, V2 / V, 0.0}, st[K] = {(V1 + V13) / V, V2 / V, V13 / V};
 	ssSobolIndex idx[K];
 	long used = 0;
-	double var = ssSobol_Estimate(fA, fB, fAB, N, K, 500, 7, idx, &used);
+	double var = NAN;
+	CHECK(ssSobol_Estimate(fA, fB, fAB, N, K, 500, 7, idx, &used, &var) == 0, "estimate");
 	CHECK(used == N, "every row used (%ld)", used);
 	printf("V %.4f (analytic %.4f)\n", var, V);
 	for (int i = 0; i < K; ++i) {
@@ -87,7 +88,7 @@ int main(void)
 	}
 	/* a row with a NaN is left out, not propagated */
 	fA[5] = NAN;
-	ssSobol_Estimate(fA, fB, fAB, N, K, 0, 7, idx, &used);
+	ssSobol_Estimate(fA, fB, fAB, N, K, 0, 7, idx, &used, NULL);
 	CHECK(used == N - 1 && isfinite(idx[0].s1), "NaN row left out (%ld rows)", used);
 	free(a), free(b), free(fA), free(fB), free(fAB);
 

@@ -28,14 +28,14 @@ long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *ou
 	int distributed = jobs != 1 || ssMc_DistributedRanks() > 1;
 	long chunk = distributed ? CHUNK : 1;
 	ssRunOutcome *runs = calloc((size_t)chunk, sizeof *runs);
-	if (!runs) { /* out of memory: every point counts as a failed run, with the reason */
+	if (!runs) { /* out of memory: no run; every point marked failed, with the reason */
 		for (long i = 0; i < count; ++i) {
 			if (failed) failed[i] = 1;
 			for (int k = 0; k < no; ++k) outcomes[(size_t)i * no + k] = NAN;
 			for (int r = 0; requirementValues && r < nr; ++r) requirementValues[(size_t)i * nr + r] = NAN;
 		}
 		if (message && messageSize) snprintf(message, messageSize, "out of memory for the runs' outcomes");
-		return count;
+		return -1;
 	}
 	ssMcPointsOptions opt;
 	ssMc_DefaultPointsOptions(&opt);

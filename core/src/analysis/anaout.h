@@ -21,7 +21,9 @@
  * message (may be NULL) the first failed run's message. jobs: 1 in this process (a
  * scenario changed in memory, which worker ranks could not load), else over the campaign's
  * workers and ranks (ssMc_RunPoints, 0: one worker per core); every point is
- * ssMc_RunAtValues bit for bit either way. Returns the number of failed runs.
+ * ssMc_RunAtValues bit for bit either way. Returns the number of failed runs, or -1 out of
+ * memory (no run made: every point marked failed, NaN outcomes, the reason in message), so
+ * that an analysis stops with an error instead of going on with runs it never made.
  */
 long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
                      double *requirementValues, int *failed, char *message, size_t messageSize, int jobs);

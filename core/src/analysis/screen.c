@@ -9,12 +9,8 @@
 #include "report/runstats.h"
 #include "util/fsutil.h"
 
-static void *xcalloc(size_t n, size_t size)
-{
-	void *p = calloc(n ? n : 1, size);
-	if (!p) abort(); /* out of memory: nothing sane to do */
-	return p;
-}
+/* calloc that never returns NULL for a zero count (so NULL means out of memory) */
+static void *zcalloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
 
 /* the sampled inputs: columns after status up to the first outcome (<body>.x[m]) that vary;
  * a column equal to an earlier one (a shared draw's copies) counts once */
@@ -87,10 +83,12 @@ static double pearson(const double *a, const double *b, long n)
 	return saa > 0 && sbb > 0 ? sab / sqrt(saa * sbb) : NAN;
 }
 
-/* inverts the m x m matrix a in place (Gauss-Jordan, partial pivoting); -1 when singular */
+/* inverts the m x m matrix a in place (Gauss-Jordan, partial pivoting); -1 when singular,
+ * -2 out of memory */
 static int invert(double *a, int m)
 {
-	double *inv = xcalloc((size_t)m * m, sizeof *inv);
+	double *inv = zcalloc((size_t)m * m, sizeof *inv);
+	if (!inv) return -2;
 	for (int i = 0; i < m; ++i) inv[i * m + i] = 1.0;
 	int rc = 0;
 	for (int c = 0; c < m && rc == 0; ++c) {
@@ -212,17 +210,22 @@ static void grow(const TreeData *d, ssScreenRequirement *q, int at, long *idx, l
 	grow(d, q, r, idx + nl, n - nl);
 }
 
-/* The tree of requirement q over the rows with isFail >= 0. */
-static void growTree(const ssCsvTable *t, const ssScreenResult *res, ssScreenRequirement *q, const int *isFail)
+/* The tree of requirement q over the rows with isFail >= 0. 0, or -1 out of memory. */
+static int growTree(const ssCsvTable *t, const ssScreenResult *res, ssScreenRequirement *q, const int *isFail)
 {
 	int k = res->inputCount;
 	long m = 0;
 	for (long r = 0; r < t->rows; ++r) m += isFail[r] >= 0;
-	if (q->fail == 0 || q->pass == 0 || m == 0) return;
-	double *x = xcalloc((size_t)k * m, sizeof *x);
-	int *fail = xcalloc((size_t)m, sizeof *fail);
-	long *idx = xcalloc((size_t)m, sizeof *idx), *scratch = xcalloc((size_t)m, sizeof *scratch);
-	Pair *tmp = xcalloc((size_t)m, sizeof *tmp);
+	if (q->fail == 0 || q->pass == 0 || m == 0) return 0;
+	double *x = zcalloc((size_t)k * m, sizeof *x);
+	int *fail = zcalloc((size_t)m, sizeof *fail);
+	long *idx = zcalloc((size_t)m, sizeof *idx), *scratch = zcalloc((size_t)m, sizeof *scratch);
+	Pair *tmp = zcalloc((size_t)m, sizeof *tmp);
+	q->nodes = zcalloc((size_t)(1 << (SS_SCREEN_TREE_DEPTH + 1)) - 1, sizeof *q->nodes);
+	if (!x || !fail || !idx || !scratch || !tmp || !q->nodes) {
+		free(x), free(fail), free(idx), free(scratch), free(tmp);
+		return -1;
+	}
 	for (long r = 0, j = 0; r < t->rows; ++r) {
 		if (isFail[r] < 0) continue;
 		for (int i = 0; i < k; ++i) x[(size_t)i * m + j] = ssCsv_At(t, (int)r, res->inputs[i]);
@@ -233,11 +236,11 @@ static void growTree(const ssCsvTable *t, const ssScreenResult *res, ssScreenReq
 	long minLeaf = (long)ceil(SS_SCREEN_TREE_LEAF_FRACTION * (double)m);
 	if (minLeaf < SS_SCREEN_TREE_MIN_LEAF) minLeaf = SS_SCREEN_TREE_MIN_LEAF;
 	TreeData d = {k, m, minLeaf, x, fail, tmp, scratch};
-	q->nodes = xcalloc((size_t)(1 << (SS_SCREEN_TREE_DEPTH + 1)) - 1, sizeof *q->nodes);
 	q->nodes[0] = (ssScreenNode){-1, 0, 0, -1, NAN, -1, -1, 0, 0};
 	q->nodeCount = 1;
 	grow(&d, q, 0, idx, m);
 	free(x), free(fail), free(idx), free(scratch), free(tmp);
+	return 0;
 }
 
 const char *ssScreen_NodeRule(const ssCsvTable *t, const ssScreenResult *res, const ssScreenRequirement *r, int n,
@@ -262,21 +265,28 @@ int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCoun
                      char *why, size_t whySize)
 {
 	memset(res, 0, sizeof *res);
-	res->inputs = xcalloc((size_t)t->cols, sizeof *res->inputs);
+	int rc = 0;
+	const char *what = "the input list";
+	int *ocols = NULL, *ok = NULL, *isFail = NULL;
+	double *x = NULL, *rk = NULL, *R = NULL, *Rxx = NULL, *fv = NULL, *pv = NULL;
+	Pair *tmp = NULL;
+	res->inputs = zcalloc((size_t)t->cols, sizeof *res->inputs);
+	ocols = zcalloc((size_t)t->cols + (size_t)nameCount, sizeof *ocols);
+	if (!res->inputs || !ocols) goto outOfMemory;
 	res->inputCount = findInputs(t, res->inputs);
 	int k = res->inputCount;
 	if (k == 0) {
 		snprintf(why, whySize, "no sampled input varies in runs.csv (a campaign of a scenario with dispersions?)");
-		return -1;
+		rc = -1;
+		goto done;
 	}
-	int *ocols = xcalloc((size_t)t->cols + (size_t)nameCount, sizeof *ocols);
 	int no = 0;
 	for (int i = 0; i < nameCount; ++i) {
 		int c = findColumn(t, names[i]);
 		if (c < 0) {
 			snprintf(why, whySize, "--outcome '%s' is not a column of runs.csv", names[i]);
-			free(ocols);
-			return -1;
+			rc = -1;
+			goto done;
 		}
 		ocols[no++] = c;
 	}
@@ -285,23 +295,31 @@ int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCoun
 			if (isDefaultOutcome(t->names[c])) ocols[no++] = c;
 	long n = t->rows;
 	res->rows = n;
-	int *ok = xcalloc((size_t)n, sizeof *ok);
+	what = "the rank tables";
+	ok = zcalloc((size_t)n, sizeof *ok);
+	x = zcalloc((size_t)(k + 1) * n, sizeof *x);
+	rk = zcalloc((size_t)(k + 1) * n, sizeof *rk);
+	tmp = zcalloc((size_t)n, sizeof *tmp);
+	R = zcalloc((size_t)(k + 1) * (k + 1), sizeof *R);
+	Rxx = zcalloc((size_t)k * k, sizeof *Rxx);
+	fv = zcalloc((size_t)n, sizeof *fv);
+	pv = zcalloc((size_t)n, sizeof *pv);
+	isFail = zcalloc((size_t)n, sizeof *isFail);
+	res->outcomes = zcalloc((size_t)no, sizeof *res->outcomes);
+	if (!ok || !x || !rk || !tmp || !R || !Rxx || !fv || !pv || !isFail || !res->outcomes) goto outOfMemory;
 	for (long r = 0; r < n; ++r) {
 		ok[r] = ssRunStats_RowOk(t, (int)r);
 		for (int i = 0; i < k && ok[r]; ++i) ok[r] = isfinite(ssCsv_At(t, (int)r, res->inputs[i]));
 		res->okRows += ok[r];
 	}
-	double *x = xcalloc((size_t)(k + 1) * n, sizeof *x), *rk = xcalloc((size_t)(k + 1) * n, sizeof *rk);
-	Pair *tmp = xcalloc((size_t)n, sizeof *tmp);
-	double *R = xcalloc((size_t)(k + 1) * (k + 1), sizeof *R);
-	res->outcomes = xcalloc((size_t)no, sizeof *res->outcomes);
 	res->outcomeCount = no;
 	for (int o = 0; o < no; ++o) {
 		ssScreenOutcome *so = &res->outcomes[o];
 		so->column = ocols[o];
-		so->spearman = xcalloc((size_t)k, sizeof(double));
-		so->srrc = xcalloc((size_t)k, sizeof(double));
-		so->prcc = xcalloc((size_t)k, sizeof(double));
+		so->spearman = zcalloc((size_t)k, sizeof(double));
+		so->srrc = zcalloc((size_t)k, sizeof(double));
+		so->prcc = zcalloc((size_t)k, sizeof(double));
+		if (!so->spearman || !so->srrc || !so->prcc) goto outOfMemory;
 		long m = 0;
 		for (long r = 0; r < n; ++r) {
 			double y = ssCsv_At(t, (int)r, so->column);
@@ -323,10 +341,11 @@ int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCoun
 		for (int i = 0; i < k; ++i) so->spearman[i] = R[i * (k + 1) + k];
 		if (!finite) continue; /* a constant outcome: no regression */
 		/* SRRC: beta = Rxx^-1 r_xy; R^2 = r_xy . beta */
-		double *Rxx = xcalloc((size_t)k * k, sizeof *Rxx);
 		for (int i = 0; i < k; ++i)
 			for (int j = 0; j < k; ++j) Rxx[i * k + j] = R[i * (k + 1) + j];
-		if (invert(Rxx, k) == 0) {
+		int inv = invert(Rxx, k);
+		if (inv == -2) goto outOfMemory;
+		if (inv == 0) {
 			double r2 = 0;
 			for (int i = 0; i < k; ++i) {
 				double b = 0;
@@ -336,28 +355,29 @@ int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCoun
 			}
 			so->r2 = r2;
 		}
-		free(Rxx);
 		/* PRCC from the inverse of the whole rank correlation matrix */
-		if (invert(R, k + 1) == 0)
+		inv = invert(R, k + 1);
+		if (inv == -2) goto outOfMemory;
+		if (inv == 0)
 			for (int i = 0; i < k; ++i)
 				so->prcc[i] = -R[i * (k + 1) + k] / sqrt(R[i * (k + 1) + i] * R[k * (k + 1) + k]);
 	}
-	free(R);
 	/* failing against passing runs, per requirement */
+	what = "the failure statistics";
 	int nreq = 0;
 	for (int c = 0; c < t->cols; ++c) nreq += !strncmp(t->names[c], "req.", 4);
-	res->requirements = xcalloc((size_t)nreq, sizeof *res->requirements);
-	double *fv = xcalloc((size_t)n, sizeof *fv), *pv = xcalloc((size_t)n, sizeof *pv);
+	res->requirements = zcalloc((size_t)nreq, sizeof *res->requirements);
+	if (!res->requirements) goto outOfMemory;
 	for (int c = 0; c < t->cols; ++c) {
 		if (strncmp(t->names[c], "req.", 4)) continue;
 		ssScreenRequirement *q = &res->requirements[res->requirementCount++];
 		q->column = c;
-		q->auc = xcalloc((size_t)k, sizeof(double));
-		q->z = xcalloc((size_t)k, sizeof(double));
-		q->p = xcalloc((size_t)k, sizeof(double));
-		q->failMedian = xcalloc((size_t)k, sizeof(double));
-		q->passMedian = xcalloc((size_t)k, sizeof(double));
-		int *isFail = xcalloc((size_t)n, sizeof *isFail);
+		q->auc = zcalloc((size_t)k, sizeof(double));
+		q->z = zcalloc((size_t)k, sizeof(double));
+		q->p = zcalloc((size_t)k, sizeof(double));
+		q->failMedian = zcalloc((size_t)k, sizeof(double));
+		q->passMedian = zcalloc((size_t)k, sizeof(double));
+		if (!q->auc || !q->z || !q->p || !q->failMedian || !q->passMedian) goto outOfMemory;
 		for (long r = 0; r < n; ++r) {
 			const char *v = ssCsv_Text(t, (int)r, c);
 			isFail[r] = !ok[r] ? -1 : v && !strcmp(v, "fail") ? 1 : 0; /* pass and n/a hold */
@@ -390,12 +410,18 @@ int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCoun
 			q->failMedian[i] = median(fv, nf, tmp);
 			q->passMedian[i] = median(pv, np, tmp);
 		}
-		growTree(t, res, q, isFail);
-		free(isFail);
+		what = "the classification tree";
+		if (growTree(t, res, q, isFail) != 0) goto outOfMemory;
 	}
-	free(fv), free(pv), free(x), free(rk), free(tmp), free(ok), free(ocols);
-	return 0;
+	goto done;
+outOfMemory:
+	snprintf(why, whySize, "out of memory (%s)", what);
+	rc = -2;
+done:
+	free(fv), free(pv), free(x), free(rk), free(tmp), free(ok), free(ocols), free(R), free(Rxx), free(isFail);
+	return rc;
 }
+
 
 static void num(FILE *fp, double v)
 {
@@ -489,11 +515,15 @@ static void byMagnitude(const double *v, int k, int *ord)
 	}
 }
 
-void ssScreen_Print(const ssCsvTable *t, const ssScreenResult *res, FILE *out)
+int ssScreen_Print(const ssCsvTable *t, const ssScreenResult *res, FILE *out)
 {
 	int k = res->inputCount;
-	int *ord = xcalloc((size_t)k, sizeof *ord);
-	double *d = xcalloc((size_t)k, sizeof *d);
+	int *ord = zcalloc((size_t)k, sizeof *ord);
+	double *d = zcalloc((size_t)k, sizeof *d);
+	if (!ord || !d) {
+		free(ord), free(d);
+		return -1;
+	}
 	int shown = k < 10 ? k : 10;
 	for (int o = 0; o < res->outcomeCount; ++o) {
 		const ssScreenOutcome *so = &res->outcomes[o];
@@ -549,6 +579,7 @@ void ssScreen_Print(const ssCsvTable *t, const ssScreenResult *res, FILE *out)
 		}
 	}
 	free(ord), free(d);
+	return 0;
 }
 
 void ssScreen_Free(ssScreenResult *res)

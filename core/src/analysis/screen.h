@@ -59,7 +59,8 @@ typedef struct ssScreenResult {
 
 /** Screens table t (a runs.csv): outcomes by column name (names NULL: every value.* column,
  *  min_clearance, each max_tipoff, rel.final_distance, rel.final_speed). Returns 0, -1 with
- *  why (no sampled input, an unknown outcome). */
+ *  why (no sampled input, an unknown outcome), -2 out of memory (why; res holds what was
+ *  made, for ssScreen_Free). */
 int ssScreen_Compute(const ssCsvTable *t, const char *const *names, int nameCount, ssScreenResult *res,
                      char *why, size_t whySize);
 /** The rule of node n of r's tree ("a.x1 > 0.8 and a.x2 <= 0.3"; "all runs" at the root). */
@@ -67,7 +68,8 @@ const char *ssScreen_NodeRule(const ssCsvTable *t, const ssScreenResult *res, co
                               char *buf, size_t size);
 /** DIR/screening.csv, DIR/failures.csv and DIR/failure_tree.csv. 0 or -1 (errno). */
 int ssScreen_Write(const ssCsvTable *t, const ssScreenResult *res, const char *dir);
-void ssScreen_Print(const ssCsvTable *t, const ssScreenResult *res, FILE *out);
+/** The tables on out; 0, or -1 out of memory (part printed). */
+int ssScreen_Print(const ssCsvTable *t, const ssScreenResult *res, FILE *out);
 void ssScreen_Free(ssScreenResult *res);
 
 #endif

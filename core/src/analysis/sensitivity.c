@@ -457,8 +457,14 @@ int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount
 				v[par->members[m]] = d->nominal + at[i] * relStep * standardDeviation(d);
 			}
 		}
+	long failedPoints = ssAna_RunPoints(s, points, batch, batchOut, nr ? batchReq : NULL, batchFailed, NULL, 0, ssAna_Jobs());
+	if (failedPoints < 0) {
+		outOfMemory(diag, "the runs' outcomes");
+		rc = -2;
+		goto done;
+	}
 	res->runs += points;
-	res->failedRuns += ssAna_RunPoints(s, points, batch, batchOut, nr ? batchReq : NULL, batchFailed, NULL, 0, ssAna_Jobs());
+	res->failedRuns += failedPoints;
 	for (int p = 0; p < np; ++p)
 		for (int i = 0, j = 0; i < 5; ++i) {
 			if (i == 2) {

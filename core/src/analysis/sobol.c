@@ -9,12 +9,8 @@
 #include "mc/mc.h"
 #include "util/fsutil.h"
 
-static void *xcalloc(size_t n, size_t size)
-{
-	void *p = calloc(n ? n : 1, size);
-	if (!p) abort(); /* out of memory: nothing sane to do */
-	return p;
-}
+/* calloc that never returns NULL for a zero count (so NULL means out of memory) */
+static void *zcalloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
 
 /* the indices over the rows rows[0..n) (a bootstrap resample repeats rows) */
 static double indices(const double *fA, const double *fB, const double *fAB, long N, int k, const long *rows,
@@ -62,10 +58,24 @@ static double quantile(double *v, long n, double p)
 	return v[lo] + (h - lo) * (v[hi] - v[lo]);
 }
 
-double ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, long N, int k, int bootstrap,
-                        uint64_t seed, ssSobolIndex *out, long *used)
+int ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, long N, int k, int bootstrap,
+                     uint64_t seed, ssSobolIndex *out, long *used, double *variance)
 {
-	long *rows = xcalloc((size_t)N, sizeof *rows);
+	for (int i = 0; i < k; ++i) out[i].s1 = out[i].st = out[i].s1Lo = out[i].s1Hi = out[i].stLo = out[i].stHi = NAN;
+	if (used) *used = 0;
+	if (variance) *variance = NAN;
+	long *rows = zcalloc((size_t)N, sizeof *rows);
+	double *s1 = zcalloc((size_t)k, sizeof *s1), *st = zcalloc((size_t)k, sizeof *st);
+	double *bs1 = NULL, *bst = NULL;
+	long *pick = NULL;
+	int rc = -1;
+	if (!rows || !s1 || !st) goto done;
+	if (bootstrap > 0) {
+		bs1 = zcalloc((size_t)bootstrap * k, sizeof *bs1);
+		bst = zcalloc((size_t)bootstrap * k, sizeof *bst);
+		pick = zcalloc((size_t)N, sizeof *pick);
+		if (!bs1 || !bst || !pick) goto done;
+	}
 	long n = 0;
 	for (long j = 0; j < N; ++j) {
 		int ok = isfinite(fA[j]) && isfinite(fB[j]);
@@ -73,16 +83,14 @@ double ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, l
 		if (ok) rows[n++] = j;
 	}
 	if (used) *used = n;
-	double *s1 = xcalloc((size_t)k, sizeof *s1), *st = xcalloc((size_t)k, sizeof *st);
 	double var = n > 1 ? indices(fA, fB, fAB, N, k, rows, n, s1, st) : NAN;
 	for (int i = 0; i < k; ++i) {
 		out[i].s1 = n > 1 ? s1[i] : NAN;
 		out[i].st = n > 1 ? st[i] : NAN;
 		out[i].s1Lo = out[i].s1Hi = out[i].stLo = out[i].stHi = NAN;
 	}
+	if (variance) *variance = var;
 	if (bootstrap > 0 && n > 1) {
-		double *bs1 = xcalloc((size_t)bootstrap * k, sizeof *bs1), *bst = xcalloc((size_t)bootstrap * k, sizeof *bst);
-		long *pick = xcalloc((size_t)n, sizeof *pick);
 		for (int b = 0; b < bootstrap; ++b) {
 			/* resample b: row j of it is rows[u * n], u from Philox {seed, b} counter j */
 			for (long j = 0; j < n; j += 4) {
@@ -111,10 +119,11 @@ double ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, l
 			out[i].stLo = quantile(c, nc, 0.025);
 			out[i].stHi = quantile(c, nc, 0.975);
 		}
-		free(bs1), free(bst), free(pick);
 	}
-	free(rows), free(s1), free(st);
-	return var;
+	rc = 0;
+done:
+	free(rows), free(s1), free(st), free(bs1), free(bst), free(pick);
+	return rc;
 }
 
 int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char *const *names, int nameCount,
@@ -128,7 +137,7 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 	if (res->paramCount < 0) {
 		res->paramCount = 0;
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (the parameter list)");
-		return -1;
+		return -2;
 	}
 	int k = res->paramCount;
 	if (k == 0) {
@@ -136,21 +145,29 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 		return -1;
 	}
 	res->outcomeCount = ssSens_Outcomes(s, names, nameCount, &res->outcomes, diag);
-	if (res->outcomeCount < 0) return -1;
+	if (res->outcomeCount < 0) {
+		res->outcomeCount = 0;
+		return res->outcomes ? -1 : -2; /* no list: out of memory (diag) */
+	}
 	int no = res->outcomeCount, nd = s->dispersionCount, nc = ssMc_OutcomeCount(s), nr = s->requirementCount;
+	long points = N * (k + 2L);
+	int rc = 0;
+	const char *what = "the design";
+	double *A = zcalloc((size_t)N * nd, sizeof *A), *B = zcalloc((size_t)N * nd, sizeof *B);
+	double *values = zcalloc((size_t)points * nd, sizeof *values);
+	double *outc = NULL, *reqv = NULL, *f = NULL;
+	int *failed = NULL;
+	if (!A || !B || !values) goto outOfMemory;
 	/* A and B: two independent Latin hypercubes of the scenario (mc's sampler, so shared
 	 * draws, truncation and groups are as in a campaign); B from another seed */
 	uint64_t seedB = seed ^ 0x9e3779b97f4a7c15ULL;
-	double *A = xcalloc((size_t)N * nd, sizeof *A), *B = xcalloc((size_t)N * nd, sizeof *B);
 	for (long j = 0; j < N; ++j)
 		if (ssMc_Draw(s, seed, j, N, SS_SAMPLING_LHS, A + (size_t)j * nd, diag) != 0 ||
 		    ssMc_Draw(s, seedB, j, N, SS_SAMPLING_LHS, B + (size_t)j * nd, diag) != 0) {
-			free(A), free(B);
-			return -1;
+			rc = -1;
+			goto done;
 		}
 	/* the k + 2 blocks of N points: A, B, AB_1 .. AB_k */
-	long points = N * (k + 2L);
-	double *values = xcalloc((size_t)points * nd, sizeof *values);
 	memcpy(values, A, (size_t)N * nd * sizeof *A);
 	memcpy(values + (size_t)N * nd, B, (size_t)N * nd * sizeof *B);
 	for (int i = 0; i < k; ++i) {
@@ -162,18 +179,28 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 				blk[(size_t)j * nd + par->members[m]] = B[(size_t)j * nd + par->members[m]];
 	}
 	free(A), free(B);
-	double *outc = xcalloc((size_t)points * nc, sizeof *outc);
-	double *reqv = xcalloc((size_t)points * (nr ? nr : 1), sizeof *reqv);
-	int *failed = xcalloc((size_t)points, sizeof *failed);
-	res->runs = points;
+	A = B = NULL;
+	what = "the runs' outcomes";
+	outc = zcalloc((size_t)points * nc, sizeof *outc);
+	reqv = zcalloc((size_t)points * (nr ? nr : 1), sizeof *reqv);
+	failed = zcalloc((size_t)points, sizeof *failed);
+	if (!outc || !reqv || !failed) goto outOfMemory;
 	res->failedRuns = ssAna_RunPoints(s, points, values, outc, nr ? reqv : NULL, failed, res->message, sizeof res->message,
 	                                  ssAna_Jobs());
+	if (res->failedRuns < 0) {
+		res->failedRuns = 0;
+		goto outOfMemory;
+	}
+	res->runs = points;
 	free(values);
-	res->index = xcalloc((size_t)no * k, sizeof *res->index);
-	res->variance = xcalloc((size_t)no, sizeof(double));
-	res->mean = xcalloc((size_t)no, sizeof(double));
-	res->rowsUsed = xcalloc((size_t)no, sizeof(long));
-	double *f = xcalloc((size_t)points, sizeof *f);
+	values = NULL;
+	what = "the indices";
+	res->index = zcalloc((size_t)no * k, sizeof *res->index);
+	res->variance = zcalloc((size_t)no, sizeof(double));
+	res->mean = zcalloc((size_t)no, sizeof(double));
+	res->rowsUsed = zcalloc((size_t)no, sizeof(long));
+	f = zcalloc((size_t)points, sizeof *f);
+	if (!res->index || !res->variance || !res->mean || !res->rowsUsed || !f) goto outOfMemory;
 	for (int o = 0; o < no; ++o) {
 		const ssSensOutcome *oc = &res->outcomes[o];
 		double sum = 0;
@@ -181,12 +208,18 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 			f[q] = failed[q] ? NAN : oc->column >= 0 ? outc[(size_t)q * nc + oc->column] : reqv[(size_t)q * nr + oc->requirement];
 			if (q < 2 * N && isfinite(f[q])) sum += f[q];
 		}
-		res->variance[o] = ssSobol_Estimate(f, f + N, f + 2 * N, N, k, bootstrap, seed + (uint64_t)o,
-		                                    res->index + (size_t)o * k, &res->rowsUsed[o]);
+		if (ssSobol_Estimate(f, f + N, f + 2 * N, N, k, bootstrap, seed + (uint64_t)o, res->index + (size_t)o * k,
+		                     &res->rowsUsed[o], &res->variance[o]) != 0)
+			goto outOfMemory;
 		res->mean[o] = sum / (2.0 * N);
 	}
-	free(f), free(outc), free(reqv), free(failed);
-	return 0;
+	goto done;
+outOfMemory:
+	ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (%s)", what);
+	rc = -2;
+done:
+	free(A), free(B), free(values), free(f), free(outc), free(reqv), free(failed);
+	return rc;
 }
 
 static void jsonNumber(FILE *fp, double v)
@@ -279,7 +312,8 @@ static void order(const ssSobolResult *res, int o, int *ord)
 int ssSobol_WriteFigures(const ssScenario *s, const ssSobolResult *res, const char *dir, ssFigureList *figs)
 {
 	int k = res->paramCount;
-	int *ord = xcalloc((size_t)k, sizeof *ord);
+	int *ord = zcalloc((size_t)k, sizeof *ord);
+	if (!ord) return -1;
 	for (int o = 0; o < res->outcomeCount; ++o) {
 		const ssSensOutcome *oc = &res->outcomes[o];
 		char stem[180], fig[200], title[400], q[480];
@@ -328,10 +362,11 @@ int ssSobol_WriteFigures(const ssScenario *s, const ssSobolResult *res, const ch
 	return 0;
 }
 
-void ssSobol_Print(const ssScenario *s, const ssSobolResult *res, FILE *out)
+int ssSobol_Print(const ssScenario *s, const ssSobolResult *res, FILE *out)
 {
 	int k = res->paramCount;
-	int *ord = xcalloc((size_t)k, sizeof *ord);
+	int *ord = zcalloc((size_t)k, sizeof *ord);
+	if (!ord) return -1;
 	for (int o = 0; o < res->outcomeCount; ++o) {
 		const ssSensOutcome *oc = &res->outcomes[o];
 		double sum1 = 0;
@@ -355,6 +390,7 @@ void ssSobol_Print(const ssScenario *s, const ssSobolResult *res, FILE *out)
 		}
 	}
 	free(ord);
+	return 0;
 }
 
 void ssSobol_Free(ssSobolResult *res)

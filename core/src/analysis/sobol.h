@@ -27,10 +27,11 @@ typedef struct ssSobolIndex {
 /**
  * The estimators on given model values: fA[N], fB[N], fAB[i * N + j] (parameter i, row j).
  * Rows where any of the k + 2 values is not finite are left out (*used: the rows kept).
- * bootstrap resamples (>= 0; 0: no intervals, NaN) from seed. out[k]. Returns the variance V.
+ * bootstrap resamples (>= 0; 0: no intervals, NaN) from seed. out[k]; *variance: V (used and
+ * variance may be NULL). Returns 0, or -1 out of memory (then every index is NaN).
  */
-double ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, long N, int k, int bootstrap,
-                        uint64_t seed, ssSobolIndex *out, long *used);
+int ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, long N, int k, int bootstrap,
+                     uint64_t seed, ssSobolIndex *out, long *used, double *variance);
 
 typedef struct ssSobolResult {
 	int paramCount;
@@ -48,7 +49,8 @@ typedef struct ssSobolResult {
 } ssSobolResult;
 
 /** Runs the N (k + 2) design of s and estimates the indices of the outcomes (names NULL:
- *  the default set of ssSens_Outcomes). Returns 0, -1 on bad input (diag). */
+ *  the default set of ssSens_Outcomes). Returns 0, -1 on bad input, -2 out of memory (diag;
+ *  res holds what was made, for ssSobol_Free). */
 int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char *const *names, int nameCount,
                 ssSobolResult *res, ssDiag *diag);
 
@@ -56,7 +58,8 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 int ssSobol_WriteJson(const ssScenario *s, const ssSobolResult *res, const char *path);
 /** Bar charts DIR/figures/sobol_<outcome>.gp (S_i and ST_i with their intervals). */
 int ssSobol_WriteFigures(const ssScenario *s, const ssSobolResult *res, const char *dir, ssFigureList *figs);
-void ssSobol_Print(const ssScenario *s, const ssSobolResult *res, FILE *out);
+/** The table of indices; 0, or -1 out of memory (part printed). */
+int ssSobol_Print(const ssScenario *s, const ssSobolResult *res, FILE *out);
 void ssSobol_Free(ssSobolResult *res);
 
 #endif

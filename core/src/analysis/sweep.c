@@ -13,12 +13,8 @@
 #include "util/fsutil.h"
 #include "util/units.h"
 
-static void *xcalloc(size_t n, size_t size)
-{
-	void *p = calloc(n ? n : 1, size);
-	if (!p) abort(); /* out of memory: nothing sane to do */
-	return p;
-}
+/* calloc that never returns NULL for a zero count (so NULL means out of memory) */
+static void *zcalloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
 
 /* ---- finding the value in the text ---------------------------------------------------- */
 
@@ -159,7 +155,8 @@ static char *pointText(const char *text, size_t len, const ssSweepAxis *axes, in
 	/* replace from the last value in the text to the first, so offsets stay valid */
 	int order[SS_SWEEP_MAX_AXES] = {0, 1};
 	if (axisCount == 2 && axes[1].offset < axes[0].offset) order[0] = 1, order[1] = 0;
-	char *buf = xcalloc(len + 1 + 160 * SS_SWEEP_MAX_AXES, 1);
+	char *buf = zcalloc(len + 1 + 160 * SS_SWEEP_MAX_AXES, 1);
+	if (!buf) return NULL; /* out of memory */
 	memcpy(buf, text, len);
 	size_t cur = len;
 	for (int j = axisCount - 1; j >= 0; --j) {
@@ -193,7 +190,7 @@ static void stepsOf(const ssSweepAxis *axes, int axisCount, long i, int *step)
 	step[1] = axisCount > 1 ? (int)(i / axes[0].steps) : 0;
 }
 
-/* point i's scenario text (ssMcTextMaker) */
+/* point i's scenario text (ssMcTextMaker); NULL: out of memory */
 static char *sweepText(void *context, long i, size_t *len)
 {
 	const SweepTexts *st = context;
@@ -212,12 +209,20 @@ int ssSweep_Run(const char *path, const char *text, size_t len, ssRegistry *reg,
 	for (int a = 0; a < axisCount; ++a) res->points *= axes[a].steps;
 	size_t pl = strlen(path);
 	SweepTexts st = {text, len, axes, axisCount, pl > 5 && !strcmp(path + pl - 5, ".json")};
-	res->failed = xcalloc((size_t)res->points, sizeof *res->failed);
-	res->messages = xcalloc((size_t)res->points, sizeof *res->messages);
+	res->failed = zcalloc((size_t)res->points, sizeof *res->failed);
+	res->messages = zcalloc((size_t)res->points, sizeof *res->messages);
+	if (!res->failed || !res->messages) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory (the sweep's %ld points)", res->points);
+		return -2;
+	}
 	/* the first point is the user's input: loaded here, its problems are bad input, its
 	 * warnings are shown once, and it gives the names, units and limits (res->first) */
 	size_t tl;
 	char *t = sweepText(&st, 0, &tl);
+	if (!t) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory (the first point's text)");
+		return -2;
+	}
 	ssDiag local;
 	ssDiag_Init(&local);
 	ssScenario *s = ssLoadScenarioText(t, tl, path, reg, lopt, &local);
@@ -230,12 +235,14 @@ int ssSweep_Run(const char *path, const char *text, size_t len, ssRegistry *reg,
 	res->first = s;
 	res->outcomeCount = ssMc_OutcomeCount(s);
 	res->requirementCount = s->requirementCount;
-	res->outcomes = xcalloc((size_t)res->points * res->outcomeCount, sizeof(double));
-	res->reqValues = xcalloc((size_t)res->points * (res->requirementCount ? res->requirementCount : 1), sizeof(double));
+	res->outcomes = zcalloc((size_t)res->points * res->outcomeCount, sizeof(double));
+	res->reqValues = zcalloc((size_t)res->points * (res->requirementCount ? res->requirementCount : 1), sizeof(double));
 	/* every point (the first too) is its text loaded and run at its nominal values by
 	 * ssMc_RunText: over the workers and, under mpirun, the ranks (they load the texts
 	 * themselves), or one after the other here with -j 1 alone; the same numbers either way */
-	ssMcTextOutcome *results = xcalloc((size_t)res->points, sizeof *results);
+	ssMcTextOutcome *results = zcalloc((size_t)res->points, sizeof *results);
+	const char *what = "the points' outcomes";
+	if (!res->outcomes || !res->reqValues || !results) goto outOfMemory;
 	long rc = -1;
 	int jobs = ssAna_Jobs();
 	if (jobs != 1 || ssMc_DistributedRanks() > 1) {
@@ -248,21 +255,29 @@ int ssSweep_Run(const char *path, const char *text, size_t len, ssRegistry *reg,
 		                   results, res->outcomes, res->reqValues, &d);
 		ssDiag_Free(&d);
 	}
+	what = "a point's scenario text";
 	for (long i = 0; rc < 0 && i < res->points; ++i) { /* here (also when no worker could start) */
 		t = sweepText(&st, i, &tl);
+		if (!t) goto outOfMemory;
 		ssMc_RunText(reg, path, lopt, t, tl, res->outcomeCount, res->requirementCount, &results[i],
 		             res->outcomes + (size_t)i * res->outcomeCount,
 		             res->reqValues + (size_t)i * res->requirementCount);
 		free(t);
 	}
+	what = "the failed points' messages";
 	for (long i = 0; i < res->points; ++i) {
 		if (results[i].state == 0) continue;
 		res->failed[i] = results[i].state == 1 ? 1 : 2;
 		res->messages[i] = strdup(results[i].message);
+		if (!res->messages[i]) goto outOfMemory;
 		++res->failedPoints;
 	}
 	free(results);
 	return 0;
+outOfMemory:
+	ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory (%s)", what);
+	free(results);
+	return -2;
 }
 
 /* ---- output -------------------------------------------------------------------------- */

@@ -49,8 +49,9 @@ typedef struct ssSweepResult {
 } ssSweepResult;
 
 /**
- * Runs every point. Returns 0, or -1 when the first point's scenario does not load (bad
- * input: its diagnostics in diag).
+ * Runs every point. Returns 0, -1 when the first point's scenario does not load (bad
+ * input: its diagnostics in diag), -2 out of memory (diag; res holds what was made, for
+ * ssSweep_Free).
  */
 int ssSweep_Run(const char *path, const char *text, size_t len, ssRegistry *reg,
                 const ssLoadOptions *lopt, ssSweepAxis *axes, int axisCount, ssSweepResult *res,

@@ -11,12 +11,8 @@
 #include "mc/stdnormal.h"
 #include "util/fsutil.h"
 
-static void *xcalloc(size_t n, size_t size)
-{
-	void *p = calloc(n ? n : 1, size);
-	if (!p) abort(); /* out of memory: nothing sane to do */
-	return p;
-}
+/* calloc that never returns NULL for a zero count (so NULL means out of memory) */
+static void *zcalloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
 
 void ssWc_DefaultOptions(ssWcOptions *o)
 {
@@ -124,18 +120,26 @@ static void toT(const Batch *b, const double *x, double *t)
 	}
 }
 
-/* Runs count points x[count][P] of the search space. */
-static void batchRun(Batch *b, const double *x, long count)
+/* Runs count points x[count][P] of the search space. -1: out of memory for the batch (no
+ * run made). */
+static int batchRun(Batch *b, const double *x, long count)
 {
 	ssScenario *s = b->s;
 	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
 	if (count > b->cap) {
 		free(b->values), free(b->outcomes), free(b->reqValues), free(b->failed);
+		b->values = zcalloc((size_t)count * nd, sizeof(double));
+		b->outcomes = zcalloc((size_t)count * no, sizeof(double));
+		b->reqValues = zcalloc((size_t)count * nr, sizeof(double));
+		b->failed = zcalloc((size_t)count, sizeof(int));
+		if (!b->values || !b->outcomes || !b->reqValues || !b->failed) {
+			free(b->values), free(b->outcomes), free(b->reqValues), free(b->failed);
+			b->values = b->outcomes = b->reqValues = NULL;
+			b->failed = NULL;
+			b->cap = 0;
+			return -1;
+		}
 		b->cap = count;
-		b->values = xcalloc((size_t)count * nd, sizeof(double));
-		b->outcomes = xcalloc((size_t)count * no, sizeof(double));
-		b->reqValues = xcalloc((size_t)count * nr, sizeof(double));
-		b->failed = xcalloc((size_t)count, sizeof(int));
 	}
 	for (long i = 0; i < count; ++i) {
 		toT(b, x + (size_t)i * b->res->paramCount, b->t);
@@ -143,9 +147,11 @@ static void batchRun(Batch *b, const double *x, long count)
 	}
 	char msg[256];
 	long failed = ssAna_RunPoints(s, count, b->values, b->outcomes, b->reqValues, b->failed, msg, sizeof msg, ssAna_Jobs());
+	if (failed < 0) return -1;
 	b->res->runs += count;
 	b->res->failedRuns += failed;
 	if (failed && !b->res->message[0]) snprintf(b->res->message, sizeof b->res->message, "%s", msg);
+	return 0;
 }
 
 static double marginOf(const Batch *b, long i, int r, double *value)
@@ -163,8 +169,8 @@ static double marginOf(const Batch *b, long i, int r, double *value)
  * the first step (their effect was judged alone at the nominal point; at the worst point
  * found it can be larger): those that improve become active and the search goes on from
  * the first step; it ends when none does. Budget: opt->maxRuns, else
- * SS_WC_RUNS_PER_ACTIVE runs per active parameter (growing with them). */
-static void localSearch(Batch *b, int r, const ssWcOptions *opt)
+ * SS_WC_RUNS_PER_ACTIVE runs per active parameter (growing with them). -1: out of memory. */
+static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 {
 	ssWcResult *res = b->res;
 	ssWcRequirement *q = &res->req[r];
@@ -175,12 +181,14 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt)
 	double fx = key(q->cornerMargin);
 	q->worstMargin = q->cornerMargin;
 	q->worstValue = q->cornerValue;
-	double *polls = xcalloc((size_t)(2 * np + 1) * np, sizeof *polls);
-	int *pollParam = xcalloc((size_t)(2 * np + 1), sizeof *pollParam);
-	int *bestPoll = xcalloc((size_t)np, sizeof *bestPoll);
+	double *polls = zcalloc((size_t)(2 * np + 1) * np, sizeof *polls);
+	int *pollParam = zcalloc((size_t)(2 * np + 1), sizeof *pollParam);
+	int *bestPoll = zcalloc((size_t)np, sizeof *bestPoll);
+	double *pollKey = zcalloc((size_t)(2 * np + 1), sizeof *pollKey);
+	int rc = polls && pollParam && bestPoll && pollKey ? 0 : -1;
 	double frac = 0.25;
 	int checking = 0; /* polling the inactive parameters */
-	while (isfinite(fx)) {
+	while (rc == 0 && isfinite(fx)) {
 		if (frac < opt->minStep) {
 			int inactive = 0;
 			for (int p = 0; p < np; ++p) inactive += !active[p] && b->xHi[p] > b->xLo[p];
@@ -204,14 +212,16 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt)
 			}
 		}
 		if (n == 0 || q->searchRuns + n > budget) break;
-		batchRun(b, polls, n);
+		if (batchRun(b, polls, n) != 0) {
+			rc = -1;
+			break;
+		}
 		q->searchRuns += n;
 		/* an improvement must beat integration noise: 1e-10 of the margin's scale */
 		double eps = 1e-10 * fmax(fabs(fx), fabs(q->nominalMargin));
 		long best = -1;
 		double fBest = fx - eps;
 		for (int p = 0; p < np; ++p) bestPoll[p] = -1;
-		double *pollKey = xcalloc((size_t)n, sizeof *pollKey);
 		for (long i = 0; i < n; ++i) {
 			pollKey[i] = key(marginOf(b, i, r, NULL));
 			int p = pollParam[i];
@@ -222,7 +232,6 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt)
 			}
 		}
 		if (best < 0) {
-			free(pollKey);
 			if (checking) break; /* no inactive parameter matters here either */
 			frac *= 0.5;
 			continue;
@@ -246,9 +255,11 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt)
 				combined[p] = polls[(size_t)bestPoll[p] * np + p];
 				++moved;
 			}
-		free(pollKey);
 		if (moved > 1 && q->searchRuns + 1 <= budget) {
-			batchRun(b, combined, 1);
+			if (batchRun(b, combined, 1) != 0) {
+				rc = -1;
+				break;
+			}
 			q->searchRuns += 1;
 			double cv, cm = marginOf(b, 0, r, &cv);
 			if (key(cm) < fBest) {
@@ -263,24 +274,30 @@ static void localSearch(Batch *b, int r, const ssWcOptions *opt)
 		q->worstValue = bestValue;
 		++q->improvements;
 	}
-	free(polls), free(pollParam), free(bestPoll);
+	free(polls), free(pollParam), free(bestPoll), free(pollKey);
 	toT(b, x, q->worstT);
+	return rc;
 }
 
 /* The sigma level where the margin crosses zero along the worst direction: margin(0) >= 0
- * (the nominal), margin(1) < 0 (the worst case); 14 halvings: the level to 1e-4 of K. */
-static void bisectFailure(Batch *b, int r)
+ * (the nominal), margin(1) < 0 (the worst case); 14 halvings: the level to 1e-4 of K.
+ * -1: out of memory. */
+static int bisectFailure(Batch *b, int r)
 {
 	ssWcResult *res = b->res;
 	ssWcRequirement *q = &res->req[r];
 	int np = res->paramCount;
-	double *t = xcalloc((size_t)np, sizeof *t);
+	double *t = zcalloc((size_t)np, sizeof *t);
+	if (!t) return -1;
 	const double *xWorst = b->xWorst + (size_t)r * np;
 	double lo = 0.0, hi = 1.0;
 	for (int it = 0; it < 14; ++it) {
 		double mid = 0.5 * (lo + hi);
 		for (int p = 0; p < np; ++p) t[p] = mid * xWorst[p];
-		batchRun(b, t, 1);
+		if (batchRun(b, t, 1) != 0) {
+			free(t);
+			return -1;
+		}
 		q->searchRuns += 1;
 		double m = marginOf(b, 0, r, NULL);
 		if (isnan(m) || m >= 0) lo = mid;
@@ -290,6 +307,7 @@ static void bisectFailure(Batch *b, int r)
 	for (int p = 0; p < np; ++p) reach = fmax(reach, fabs(q->worstT[p]));
 	q->failSigma = hi * reach;
 	free(t);
+	return 0;
 }
 
 int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag *diag)
@@ -308,7 +326,7 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 	if (res->paramCount < 0) {
 		res->paramCount = 0;
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (the parameter list)");
-		return -1;
+		return -2;
 	}
 	int np = res->paramCount, nr = s->requirementCount;
 	if (np == 0) {
@@ -317,26 +335,33 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 		return -1;
 	}
 	ssStdNormalMap map;
-	if (ssStdNormal_Build(s, &map, diag) != 0) return -1;
-	res->tLo = xcalloc((size_t)np, sizeof(double));
-	res->tHi = xcalloc((size_t)np, sizeof(double));
+	if (ssStdNormal_Build(s, &map, diag) != 0) return -2; /* its only failure: out of memory (diag) */
+	int rc = 0;
+	const char *what = "the search's tables";
+	res->tLo = zcalloc((size_t)np, sizeof(double));
+	res->tHi = zcalloc((size_t)np, sizeof(double));
+	res->req = zcalloc((size_t)nr, sizeof *res->req);
+	Batch b = {s, res, NULL, NULL, NULL, NULL, 0, &map, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
+	b.xLo = zcalloc((size_t)np, sizeof(double));
+	b.xHi = zcalloc((size_t)np, sizeof(double));
+	b.u = zcalloc((size_t)map.dim, sizeof(double));
+	b.t = zcalloc((size_t)np, sizeof(double));
+	b.xCorner = zcalloc((size_t)nr * np, sizeof(double));
+	b.xWorst = zcalloc((size_t)nr * np, sizeof(double));
+	b.active = zcalloc((size_t)nr * np, 1);
+	double *t = zcalloc((size_t)(2 * np + nr + 1) * np, sizeof *t);
+	if (!res->tLo || !res->tHi || !res->req || !b.xLo || !b.xHi || !b.u || !b.t || !b.xCorner || !b.xWorst ||
+	    !b.active || !t)
+		goto outOfMemory;
 	for (int p = 0; p < np; ++p) paramRange(s, &res->params[p], opt->sigma, &res->tLo[p], &res->tHi[p]);
 	res->requirementCount = nr;
-	res->req = xcalloc((size_t)nr, sizeof *res->req);
 	for (int r = 0; r < nr; ++r) {
-		res->req[r].cornerT = xcalloc((size_t)np, sizeof(double));
-		res->req[r].worstT = xcalloc((size_t)np, sizeof(double));
-		res->req[r].worstValues = xcalloc((size_t)s->dispersionCount, sizeof(double));
+		res->req[r].cornerT = zcalloc((size_t)np, sizeof(double));
+		res->req[r].worstT = zcalloc((size_t)np, sizeof(double));
+		res->req[r].worstValues = zcalloc((size_t)s->dispersionCount, sizeof(double));
 		res->req[r].failSigma = NAN;
+		if (!res->req[r].cornerT || !res->req[r].worstT || !res->req[r].worstValues) goto outOfMemory;
 	}
-	Batch b = {s, res, NULL, NULL, NULL, NULL, 0, &map, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
-	b.xLo = xcalloc((size_t)np, sizeof(double));
-	b.xHi = xcalloc((size_t)np, sizeof(double));
-	b.u = xcalloc((size_t)map.dim, sizeof(double));
-	b.t = xcalloc((size_t)np, sizeof(double));
-	b.xCorner = xcalloc((size_t)nr * np, sizeof(double));
-	b.xWorst = xcalloc((size_t)nr * np, sizeof(double));
-	b.active = xcalloc((size_t)nr * np, 1);
 	for (int p = 0; p < np; ++p) {
 		int k = res->params[p].first;
 		if (map.groupOf[k] < 0) { /* its own t */
@@ -349,14 +374,12 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 			b.xHi[p] = lim;
 		} /* else determined by the group's other members: no variable, range 0 */
 	}
-	double *t = xcalloc((size_t)(2 * np + nr + 1) * np, sizeof *t);
+	what = "the runs' values and outcomes";
 	/* the nominal point */
-	batchRun(&b, t, 1);
+	if (batchRun(&b, t, 1) != 0) goto outOfMemory;
 	if (b.failed[0]) {
-		free(t), free(b.values), free(b.outcomes), free(b.reqValues), free(b.failed);
-		free(b.xLo), free(b.xHi), free(b.u), free(b.t), free(b.xCorner), free(b.xWorst), free(b.active);
-		ssStdNormal_Free(&map);
-		return 1;
+		rc = 1;
+		goto done;
 	}
 	for (int r = 0; r < nr; ++r) res->req[r].nominalMargin = marginOf(&b, 0, r, &res->req[r].nominalValue);
 	/* each variable alone at both ends of its range */
@@ -364,7 +387,7 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 		t[(size_t)(2 * p) * np + p] = b.xLo[p];
 		t[(size_t)(2 * p + 1) * np + p] = b.xHi[p];
 	}
-	batchRun(&b, t, 2L * np);
+	if (batchRun(&b, t, 2L * np) != 0) goto outOfMemory;
 	for (int r = 0; r < nr; ++r) {
 		ssWcRequirement *q = &res->req[r];
 		double k0 = key(q->nominalMargin), largest = 0.0;
@@ -394,11 +417,12 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 		memcpy(t + (size_t)r * np, b.xCorner + (size_t)r * np, (size_t)np * sizeof *t);
 		toT(&b, b.xCorner + (size_t)r * np, res->req[r].cornerT);
 	}
-	batchRun(&b, t, nr);
+	if (batchRun(&b, t, nr) != 0) goto outOfMemory;
 	for (int r = 0; r < nr; ++r) res->req[r].cornerMargin = marginOf(&b, r, r, &res->req[r].cornerValue);
 	for (int r = 0; r < nr; ++r) {
 		ssWcRequirement *q = &res->req[r];
-		localSearch(&b, r, opt);
+		what = "the local search";
+		if (localSearch(&b, r, opt) != 0) goto outOfMemory;
 		if (!isnan(q->nominalMargin) && q->nominalMargin < 0) {
 			q->verdict = SS_WC_FAILS_NOMINAL;
 			q->failSigma = 0.0;
@@ -406,16 +430,22 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 			q->verdict = SS_WC_UNDEFINED;
 		} else if (q->worstMargin < 0) {
 			q->verdict = SS_WC_FAILS_WORST;
-			bisectFailure(&b, r);
+			what = "the bisection of the failing sigma level";
+			if (bisectFailure(&b, r) != 0) goto outOfMemory;
 		} else {
 			q->verdict = SS_WC_PASSES;
 		}
 		fillValues(s, res, q->worstT, q->worstValues);
 	}
+	goto done;
+outOfMemory:
+	ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (%s)", what);
+	rc = -2;
+done:
 	free(b.xLo), free(b.xHi), free(b.u), free(b.t), free(b.xCorner), free(b.xWorst), free(b.active);
 	ssStdNormal_Free(&map);
 	free(t), free(b.values), free(b.outcomes), free(b.reqValues), free(b.failed);
-	return 0;
+	return rc;
 }
 
 /* ---- output -------------------------------------------------------------------------- */
@@ -537,7 +567,7 @@ int ssWc_Write(const ssScenario *s, const ssWcResult *res, const char *dir)
 	return 0;
 }
 
-void ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FILE *out)
+int ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FILE *out)
 {
 	for (int r = 0; r < res->requirementCount; ++r) {
 		const ssRequirement *q = &s->requirements[r];
@@ -562,7 +592,8 @@ void ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FIL
 			fprintf(out, "  fails at the nominal point already\n");
 		/* the parameters that are not at their nominal, largest excursion first */
 		int np = res->paramCount, shown = 0;
-		char *done = xcalloc((size_t)np, 1);
+		char *done = zcalloc((size_t)np, 1);
+		if (!done) return -1;
 		for (;;) {
 			int best = -1;
 			for (int p = 0; p < np; ++p)
@@ -589,6 +620,7 @@ void ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FIL
 		fprintf(out, "  replay: stagesep run %s --case %s/worstcase_%s.yaml\n", s->path ? s->path : "SCENARIO",
 		        dir, stem);
 	}
+	return 0;
 }
 
 void ssWc_Free(ssWcResult *res)

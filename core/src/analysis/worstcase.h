@@ -68,7 +68,8 @@ typedef struct ssWcResult {
 } ssWcResult;
 
 /** Computes the worst case of every requirement of s. Returns 0, 1 when the nominal run
- *  failed (res->message), -1 on bad input (no requirement, no dispersion: diag). */
+ *  failed (res->message), -1 on bad input (no requirement, no dispersion: diag), -2 out of
+ *  memory (diag; res holds what was made, for ssWc_Free). */
 int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag *diag);
 
 const char *ssWc_VerdictName(ssWcVerdict v);
@@ -79,8 +80,8 @@ const char *ssWc_VerdictName(ssWcVerdict v);
  *  least relative margin. Returns 0 or -1 (errno). */
 int ssWc_Write(const ssScenario *s, const ssWcResult *res, const char *dir);
 
-/** The table on stdout in the scenario's units. */
-void ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FILE *out);
+/** The table on stdout in the scenario's units. 0, or -1 out of memory (part printed). */
+int ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FILE *out);
 
 void ssWc_Free(ssWcResult *res);
 

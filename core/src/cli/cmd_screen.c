@@ -52,9 +52,10 @@ int ssCmd_Screen(int argc, char **argv)
 		status = SS_EXIT_INPUT;
 		goto done;
 	}
-	if (ssScreen_Compute(&t, names, nameCount, &res, why, sizeof why) != 0) {
+	int rc = ssScreen_Compute(&t, names, nameCount, &res, why, sizeof why);
+	if (rc != 0) {
 		fprintf(stderr, "stagesep screen: %s: %s\n", runs, why);
-		status = SS_EXIT_INPUT;
+		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory */
 		goto done;
 	}
 	if (ssMkdirP(outDir) != 0 || ssScreen_Write(&t, &res, outDir) != 0) {
@@ -63,7 +64,11 @@ int ssCmd_Screen(int argc, char **argv)
 		goto done;
 	}
 	if (!quiet) {
-		ssScreen_Print(&t, &res, stdout);
+		if (ssScreen_Print(&t, &res, stdout) != 0) {
+			fprintf(stderr, "stagesep screen: out of memory (the printed tables)\n");
+			status = SS_EXIT_INTERNAL;
+			goto done;
+		}
 		printf("\n%ld runs (%ld used), %d sampled inputs, %d outcomes; results in %s (screening.csv, failures.csv)\n",
 		       res.rows, res.okRows, res.inputCount, res.outcomeCount, outDir);
 	}

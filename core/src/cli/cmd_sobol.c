@@ -101,9 +101,10 @@ int ssCmd_McSobol(int argc, char **argv)
 			break;
 		}
 	double t0 = ssAna_Now();
-	if (ssSobol_Run(s, N, seed, (int)bootstrap, names, nameCount, &res, &diag) != 0) {
+	int rc = ssSobol_Run(s, N, seed, (int)bootstrap, names, nameCount, &res, &diag);
+	if (rc != 0) {
 		ssDiag_Print(&diag, stderr);
-		status = SS_EXIT_INPUT;
+		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory */
 		goto done;
 	}
 	double seconds = (ssAna_Now() - t0) / 1e3;
@@ -121,7 +122,11 @@ int ssCmd_McSobol(int argc, char **argv)
 			fprintf(stderr, "stagesep mc: warning: %s\n", why[0] ? why : "a figure did not render");
 	}
 	if (!quiet) {
-		ssSobol_Print(s, &res, stdout);
+		if (ssSobol_Print(s, &res, stdout) != 0) {
+			fprintf(stderr, "stagesep mc: out of memory (the printed table)\n");
+			status = SS_EXIT_INTERNAL;
+			goto done;
+		}
 		printf("\n%d parameters, N = %ld, %ld runs (%ld failed), %.1f s; results in %s (sensitivity.json%s)\n",
 		       res.paramCount, N, res.runs, res.failedRuns, seconds, outDir, figs.count ? ", figures/" : "");
 	}

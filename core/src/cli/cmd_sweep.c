@@ -200,7 +200,7 @@ int ssCmd_Sweep(int argc, char **argv)
 	int rc = ssSweep_Run(path, text, len, reg, &lopt, axes, axisCount, &res, &diag);
 	ssDiag_Print(&diag, stderr);
 	if (rc != 0) {
-		status = SS_EXIT_INPUT;
+		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory */
 		goto done;
 	}
 	const ssScenario *s = res.first;

@@ -95,7 +95,7 @@ int ssCmd_Worstcase(int argc, char **argv)
 	int rc = ssWc_Compute(s, &opt, &res, &diag);
 	ssDiag_Print(&diag, stderr);
 	if (rc < 0) {
-		status = SS_EXIT_INPUT;
+		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory */
 		goto done;
 	}
 	if (rc == 1) {
@@ -109,7 +109,11 @@ int ssCmd_Worstcase(int argc, char **argv)
 		goto done;
 	}
 	if (!quiet) {
-		ssWc_Print(s, &res, outDir, stdout);
+		if (ssWc_Print(s, &res, outDir, stdout) != 0) {
+			fprintf(stderr, "stagesep worstcase: out of memory (the printed table)\n");
+			status = SS_EXIT_INTERNAL;
+			goto done;
+		}
 		printf("\n%d parameters, %d requirements, %ld runs (%ld failed), %.1f s; range: %s; results in %s\n",
 		       res.paramCount, res.requirementCount, res.runs, res.failedRuns, (ssAna_Now() - t0) / 1e3,
 		       opt.sigma > 0 ? "--sigma" : "the scenario's tolerances", outDir);
