@@ -24,3 +24,6 @@ ss_add_test(scenario_frames_output SOURCES test_frames_output.c TIMEOUT 120)
 ss_add_test(scenario_schema_plugins SOURCES test_schema_plugins.c TIMEOUT 60)
 add_dependencies(scenario_schema_plugins sstest_mech sstest_force)
 ss_add_test(scenario_validate_setup SOURCES test_validate_setup.c TIMEOUT 120)
+# The key tables of the core's sections against the parser (issue 14).
+ss_add_test(scenario_keys SOURCES test_keys.c TIMEOUT 60)
+add_dependencies(scenario_keys sstest_mech sstest_force)

@@ -9,7 +9,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 #include <unistd.h>
 
 #include "util/fsutil.h"
@@ -126,8 +125,6 @@ static void checkInertia(P *p, ssYNode *node, const char *path, const double in[
 	}
 }
 
-static const char *const kShapes[] = {"sphere", "box", "capsule", "cylinder", "cone",
-                                      "frustum", "tube", "hull", "mesh"};
 
 static int geomLength(P *p, Map *m, const char *key, double *out, int required, double lo, int loExclusive)
 {
@@ -158,23 +155,29 @@ static void parsePart(P *p, ssYNode *node, const char *path, int index, ssGeomPa
 {
 	Map m;
 	g->loc = locOf(node);
-	if (mapOpen(p, &m, node, path, "a geometry part") != 0) return;
+	if (mapOpen(p, &m, node, path, "a geometry part", &ssKeys_Part) != 0) return;
 	ssYNode *v;
 	char kp[PATH_LEN];
 	const char *shape = NULL;
-	int si = -1;
+	/* the shapes in the table's order, which the switch below follows */
+	const ssKeyDef *shapeKey = ssKeys_Find(&ssKeys_Part, "shape");
+	const char *const *kShapes = shapeKey->values;
+	int nShapes = ssKeys_ValueCount(shapeKey), si = -1;
+	char shapeList[200];
+	joinList(shapeList, sizeof shapeList, kShapes, nShapes);
 	joinPath(kp, path, "shape");
 	if ((v = mapGetValue(&m, "shape")) == NULL) {
-		perr(p, m.node, kp, "missing 'shape' (sphere, box, capsule, cylinder, cone, frustum, tube, hull, mesh)");
+		perr(p, m.node, kp, "missing 'shape' (%s)", shapeList);
 	} else if (getString(p, v, kp, &shape) == 0) {
-		for (int i = 0; i < 9; ++i)
-			if (strcasecmp(shape, kShapes[i]) == 0) si = i;
+		si = ssKeys_ValueIndex(shapeKey, shape);
 		if (si < 0) {
-			const char *near = ssSpelling_Nearest(shape, kShapes, 9);
+			const char *near = ssSpelling_Nearest(shape, kShapes, nShapes);
 			if (near)
 				perr(p, v, kp, "unknown shape '%s'; did you mean '%s'?", shape, near);
 			else
-				perr(p, v, kp, "unknown shape '%s' (sphere, box, capsule, cylinder, cone, frustum, tube, hull, mesh)", shape);
+				perr(p, v, kp, "unknown shape '%s' (%s)", shape, shapeList);
+		} else {
+			mapUseVariant(&m, ssKeys_Variant(&ssKeys_Part, kShapes[si]));
 		}
 	}
 	const char *name = NULL;
@@ -230,9 +233,10 @@ static void parsePart(P *p, ssYNode *node, const char *path, int index, ssGeomPa
 		if ((v = mapGetValue(&m, "apex")) != NULL) {
 			const char *a = NULL;
 			if (getString(p, v, kp, &a) == 0) {
-				if (strcasecmp(a, "back") == 0)
+				int ai = ssKeys_ValueIndex(ssKeys_Find(ssKeys_Variant(&ssKeys_Part, "cone"), "apex"), a);
+				if (ai == 1)
 					front = 0;
-				else if (strcasecmp(a, "front") != 0)
+				else if (ai != 0)
 					perr(p, v, kp, "apex must be 'front' (+x) or 'back' (-x), got '%s'", a);
 			}
 		}
@@ -299,7 +303,7 @@ void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index)
 {
 	Map m;
 	b->loc = locOf(node);
-	if (mapOpen(p, &m, node, path, "a body") != 0) return;
+	if (mapOpen(p, &m, node, path, "a body", &ssKeys_Body) != 0) return;
 	ssYNode *v;
 	char kp[PATH_LEN], base[PATH_LEN];
 	joinPath(kp, path, "name");
@@ -327,7 +331,7 @@ void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index)
 		perr(p, m.node, kp, "missing 'inertia' {Ix, Iy, Iz, Ixy, Ixz, Iyz} (kg m^2, about the CG, body axes)");
 	} else {
 		Map im;
-		if (mapOpen(p, &im, v, kp, "the inertia {Ix, Iy, Iz, Ixy, Ixz, Iyz}") == 0) {
+		if (mapOpen(p, &im, v, kp, "the inertia {Ix, Iy, Iz, Ixy, Ixz, Iyz}", &ssKeys_Inertia) == 0) {
 			static const char *const keys[6] = {"Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz"};
 			static const char *const lower[6] = {"ix", "iy", "iz", "ixy", "ixz", "iyz"};
 			char ibase[PATH_LEN];
@@ -349,7 +353,7 @@ void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index)
 	joinPath(kp, path, "initial");
 	if ((v = mapGetValue(&m, "initial")) != NULL) {
 		Map im;
-		if (mapOpen(p, &im, v, kp, "the initial state {position, velocity | velocity_E | velocity_B, euler, rate}") == 0) {
+		if (mapOpen(p, &im, v, kp, "the initial state {position, velocity | velocity_E | velocity_B, euler, rate}", &ssKeys_Initial) == 0) {
 			/* the initial velocity in E (velocity, or velocity_E to say so) or in the body axes
 			 * at t = 0 (velocity_B): one of them (docs/frames.md) */
 			static const char *const keys[6] = {"position", "velocity", "velocity_E", "velocity_B", "euler", "rate"};

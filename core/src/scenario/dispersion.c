@@ -9,7 +9,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "util/grow.h"
 #include "util/units.h"
@@ -89,7 +88,7 @@ int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispRule rul
 		return -1;
 	}
 	Map m;
-	if (mapOpen(p, &m, v, path, "a dispersion") != 0) return -1;
+	if (mapOpen(p, &m, v, path, "a dispersion", &ssKeys_Dispersion) != 0) return -1;
 	int bad = 0;
 	d->node = v;
 	d->loc = locOf(v);
@@ -111,24 +110,25 @@ int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispRule rul
 	}
 
 	if ((x = mapGetValue(&m, "dist")) != NULL) {
-		static const char *const names[] = {"normal", "uniform", "truncnormal", "fixed"};
+		/* the table's values in the order of ssDistKind from SS_DIST_NORMAL */
+		const ssKeyDef *distKey = ssKeys_Find(&ssKeys_Dispersion, "dist");
+		int nNames = ssKeys_ValueCount(distKey);
 		joinPath(kp, path, "dist");
 		const char *t = NULL;
 		if (getString(p, x, kp, &t) != 0) {
 			bad = 1;
 		} else {
-			int found = 0;
-			for (int i = 0; i < 4; ++i)
-				if (strcasecmp(t, names[i]) == 0) {
-					d->kind = (ssDistKind)(SS_DIST_NORMAL + i);
-					found = 1;
-				}
-			if (!found) {
-				const char *near = ssSpelling_Nearest(t, names, 4);
+			int i = ssKeys_ValueIndex(distKey, t);
+			if (i >= 0) {
+				d->kind = (ssDistKind)(SS_DIST_NORMAL + i);
+			} else {
+				char list[120];
+				joinList(list, sizeof list, distKey->values, nNames);
+				const char *near = ssSpelling_Nearest(t, distKey->values, nNames);
 				if (near)
-					perr(p, x, kp, "unknown distribution '%s'; did you mean '%s'? (normal, uniform, truncnormal, fixed)", t, near);
+					perr(p, x, kp, "unknown distribution '%s'; did you mean '%s'? (%s)", t, near, list);
 				else
-					perr(p, x, kp, "unknown distribution '%s' (normal, uniform, truncnormal, fixed)", t);
+					perr(p, x, kp, "unknown distribution '%s' (%s)", t, list);
 				bad = 1;
 			}
 		}

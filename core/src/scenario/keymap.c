@@ -220,8 +220,26 @@ static void mapCollect(P *p, Map *m, ssYNode *node, int merged, int depth)
 	}
 }
 
+static const ssKeyTable *tableOf(const Map *m, const char *key, int aliasToo)
+{
+	for (int t = 0; t < m->tableCount; ++t) {
+		const ssKeyDef *k = ssKeys_Find(m->tables[t], key);
+		if (k && (aliasToo || !strcmp(k->name, key))) return m->tables[t];
+	}
+	return NULL;
+}
+
+static void askTable(Map *m, const ssKeyTable *keys)
+{
+	if (!keys || m->tableCount >= 2) return;
+	m->tables[m->tableCount++] = keys;
+	for (int i = 0; i < keys->count; ++i) mapAsk(m, keys->keys[i].name);
+}
+
+void mapUseVariant(Map *m, const ssKeyTable *variant) { askTable(m, variant); }
+
 /* Opens node (alias-resolved) as a mapping; reports when it is not one. what: "a body". */
-int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what)
+int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what, const ssKeyTable *keys)
 {
 	memset(m, 0, sizeof *m);
 	spf(m->path, sizeof m->path, "%s", path ? path : "");
@@ -233,6 +251,7 @@ int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what)
 	}
 	mapCollect(p, m, m->node, 0, 0);
 	m->ok = 1;
+	askTable(m, keys);
 	return 0;
 }
 
@@ -241,6 +260,11 @@ void mapAsk(Map *m, const char *key)
 	for (int i = 0; i < m->nasked; ++i)
 		if (strcmp(m->asked[i], key) == 0) return;
 	if (m->nasked < MAX_ASKED) m->asked[m->nasked++] = key;
+	/* a key the parser reads must be in the tables (but a plugin use's parameters come from
+	 * the plugin's own table) */
+	int open = m->tableCount == 0;
+	for (int t = 0; t < m->tableCount; ++t) open |= m->tables[t]->open;
+	if (!open && !tableOf(m, key, 1) && m->undescribedCount < 4) m->undescribed[m->undescribedCount++] = key;
 }
 
 /* The value of key (aliases resolved) or NULL; marks the key valid and used. */
@@ -263,10 +287,21 @@ ssYNode *mapGetValue(Map *m, const char *key)
 /* Reports every key nobody asked for, with the nearest valid one; frees the map. */
 void mapClose(P *p, Map *m, const char *context)
 {
+	/* the tables and the parser disagree: a defect of stagesep, not of the scenario, said
+	 * as such so the tests' scenarios catch it (tests/scenario/test_keys.c) */
+	for (int i = 0; i < m->undescribedCount; ++i)
+		perr(p, m->node, m->path, "internal error: the parser reads the key '%s', which the key table '%s' "
+		     "(scenario/keys.c) does not describe", m->undescribed[i], m->tables[m->tableCount - 1]->name);
 	for (int i = 0; i < m->n; ++i) {
 		if (m->e[i].used || m->e[i].merged) continue;
 		char kp[PATH_LEN];
 		joinPath(kp, m->path, m->e[i].key);
+		const ssKeyTable *described = tableOf(m, m->e[i].key, 0);
+		if (described) {
+			perr(p, m->e[i].k, kp, "internal error: the key '%s' is in the key table '%s' (scenario/keys.c) but "
+			     "the parser did not read it", m->e[i].key, described->name);
+			continue;
+		}
 		const char *near = ssSpelling_Nearest(m->e[i].key, m->asked, m->nasked);
 		char list[600];
 		joinList(list, sizeof list, m->asked, m->nasked);

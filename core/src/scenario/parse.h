@@ -10,6 +10,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "scenario/keys.h"
 #include "scenario/scenario.h"
 #include "scenario/ytree.h"
 #include "util/hash.h"
@@ -58,6 +59,13 @@ typedef struct Map {
 	int nasked;
 	char path[PATH_LEN];
 	int ok;
+	/* the key tables of this mapping (scenario/keys.h): the section's, and a variant's once
+	 * chosen (a part's shape); their keys are asked for when the map opens, so the
+	 * unknown-key message lists them */
+	const ssKeyTable *tables[2];
+	int tableCount;
+	const char *undescribed[4]; /* keys the parser asked for that no table describes */
+	int undescribedCount;
 } Map;
 
 typedef struct Disp {
@@ -101,7 +109,11 @@ const char *kindName(const ssYNode *n);
 void joinPath(char *out, const char *base, const char *key);
 void indexPath(char *out, const char *base, int i);
 MapEntry *mapFindEntry(Map *m, const char *key);
-int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what);
+/** Opens node as a mapping whose keys keys describes (NULL: none, as the integrator's
+ *  stand-in map); reports when it is not a mapping. */
+int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what, const ssKeyTable *keys);
+/** Adds the keys of a variant of the map's table (a part's shape, a requirement's kind). */
+void mapUseVariant(Map *m, const ssKeyTable *variant);
 void mapAsk(Map *m, const char *key);
 ssYNode *mapGetValue(Map *m, const char *key);
 void mapClose(P *p, Map *m, const char *context);

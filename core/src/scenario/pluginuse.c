@@ -432,7 +432,7 @@ void parseModel(P *p, ssYNode *node, const char *listName, int index, ssPluginKi
 	spf(path, sizeof path, "%s[%d]", listName, index);
 	u->loc = locOf(node);
 	Map m;
-	if (mapOpen(p, &m, node, path, "a plugin use {plugin: NAME, ...parameters}") != 0) return;
+	if (mapOpen(p, &m, node, path, "a plugin use {plugin: NAME, ...parameters}", &ssKeys_PluginUse) != 0) return;
 	ssYNode *v;
 	const char *pname = NULL, *iname = NULL;
 	joinPath(kp, path, "plugin");
@@ -498,7 +498,8 @@ static int parseStateAtol(P *p, ssYNode *v, const ssPluginDescriptor *d)
 		return -1;
 	}
 	Map m;
-	if (mapOpen(p, &m, v, "integrator.atol", "the absolute tolerances {position, attitude, velocity, rate, other}") != 0)
+	if (mapOpen(p, &m, v, "integrator.atol", "the absolute tolerances {position, attitude, velocity, rate, other}",
+	            &ssKeys_Atol) != 0)
 		return -1;
 	static const char *const keys[SS_STATE_KINDS] = {"position", "attitude", "velocity", "rate", "other"};
 	static const char *const units[SS_STATE_KINDS] = {"m", "1", "m/s", "rad/s", "1"};
@@ -543,7 +544,7 @@ void parseIntegrator(P *p, ssYNode *v)
 	ssYNode *pnode = NULL;
 	if (v) {
 		u->loc = locOf(v);
-		if (mapOpen(p, &m, v, "integrator", "the integrator {plugin: NAME, ...parameters}") != 0) return;
+		if (mapOpen(p, &m, v, "integrator", "the integrator {plugin: NAME, ...parameters}", &ssKeys_Integrator) != 0) return;
 		haveMap = 1;
 		if ((pnode = mapGetValue(&m, "plugin")) != NULL && getString(p, pnode, "integrator.plugin", &pname) != 0) {
 			mapClose(p, &m, NULL);

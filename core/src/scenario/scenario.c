@@ -5,10 +5,13 @@
  * The YAML tree comes from scenario/ytree.c, which keeps source positions and refuses alias
  * bombs before anything here walks the tree. Key lookups go through Map (keymap.c), which
  * records the keys asked for: whatever the file has that nobody asked for is an unknown key,
- * reported with the nearest valid key at that level (so the list of valid keys can never
- * drift from the code that reads them).
+ * reported with the nearest valid key at that level. Each mapping is opened with its key
+ * table (keys.c), whose keys are the valid ones; a key read that the table lacks, or listed
+ * there but not read, is an internal error (tests/scenario/test_keys.c), so the tables, the
+ * parser and the generated JSON Schema cannot drift apart.
  *
- * One concept per file, sharing scenario/parse.h: keymap.c (key map and messages), values.c
+ * One concept per file, sharing scenario/parse.h: keys.c (the key tables of the sections,
+ * scenario/keys.h: every mapping is opened with its table), keymap.c (key map and messages), values.c
  * (scalars and bounds), dispersion.c (the dispersion grammar), bodies.c (bodies, inertia and
  * geometry), tables.c (tables and CSV files), pluginuse.c (plugin uses and their parameters,
  * the integrator), sections.c (the top-level sections). This file: loading a scenario from

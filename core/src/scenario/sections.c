@@ -11,7 +11,6 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
-#include <strings.h>
 
 #include "sim/sim.h"
 #include "util/units.h"
@@ -66,7 +65,7 @@ static void parseOutputWindows(P *p, ssYNode *v)
 		char ep[PATH_LEN], kp[PATH_LEN];
 		indexPath(ep, "time.output_windows", i);
 		Map m;
-		if (mapOpen(p, &m, v->items[i], ep, "an output window {from, to, step}") != 0) continue;
+		if (mapOpen(p, &m, v->items[i], ep, "an output window {from, to, step}", &ssKeys_OutputWindow) != 0) continue;
 		static const char *const keys[3] = {"from", "to", "step"};
 		double val[3] = {0, 0, 0};
 		int bad = 0;
@@ -105,7 +104,8 @@ static void parseTime(P *p, ssYNode *v)
 		return;
 	}
 	Map m;
-	if (mapOpen(p, &m, v, "time", "the time settings {end, output_step, output_times, output_windows, max_steps}") != 0) return;
+	if (mapOpen(p, &m, v, "time", "the time settings {end, output_step, output_times, output_windows, max_steps}",
+	            &ssKeys_Time) != 0) return;
 	ssYNode *x;
 	if ((x = mapGetValue(&m, "end")) == NULL)
 		perr(p, m.node, "time.end", "missing 'end' (the end of the simulation, s)");
@@ -211,16 +211,28 @@ static void requirementPair(P *p, ssYNode *v, const char *path, const char *name
 	r->pair = -1; /* the only pair that can touch: the overall clearance is its own */
 }
 
+/* A key given with a value, found without asking for it (so without making it a valid key
+ * of this requirement: the limit keys of the other kinds are not). */
+static int given(Map *m, const char *key)
+{
+	MapEntry *e = mapFindEntry(m, key);
+	return e && !ssYaml_IsNull(ssYaml_Deref(e->v));
+}
+
 static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 {
-	static const char *const kinds[] = {"clearance", "tipoff", "coning", "distance", "no_contact"};
+	/* the kinds in the table's order, which limitKey, limitUnit and kindOf below follow */
+	const ssKeyDef *kindKey = ssKeys_Find(&ssKeys_Requirement, "kind");
+	const char *const *kinds = kindKey->values;
+	const int nKinds = ssKeys_ValueCount(kindKey);
 	char path[PATH_LEN], kp[PATH_LEN];
 	spf(path, sizeof path, "requirements[%d]", index);
 	r->loc = locOf(node);
 	r->body = -1;
 	r->pair = -1;
 	Map m;
-	if (mapOpen(p, &m, node, path, "a requirement {name: clearance|tipoff|coning|distance|no_contact, ...}") != 0) return;
+	if (mapOpen(p, &m, node, path, "a requirement {name: clearance|tipoff|coning|distance|no_contact, ...}",
+	            &ssKeys_Requirement) != 0) return;
 	ssYNode *v;
 	const char *name = NULL;
 	int k = -1;
@@ -236,12 +248,11 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 		joinPath(kkp, path, "kind");
 		if (kv && getString(p, kv, kkp, &kindText) != 0) kindText = NULL;
 		const char *probe = kindText ? kindText : name;
-		for (int i = 0; i < 5; ++i)
-			if (strcasecmp(probe, kinds[i]) == 0) k = i;
+		k = ssKeys_ValueIndex(kindKey, probe);
 		static const char *const keys[] = {"min_clearance", "max_tipoff_rate", "max_coning", "min_distance"};
 		if (k < 0 && !kindText)
 			for (int i = 0; i < 4; ++i)
-				if (mapGetValue(&m, keys[i])) {
+				if (given(&m, keys[i])) {
 					if (k >= 0) {
 						perr(p, v, kp, "requirement '%s' has both '%s' and '%s': one limit per requirement", name,
 						     keys[k], keys[i]);
@@ -253,11 +264,11 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 		if (k == -2) {
 			k = -1;
 		} else if (k < 0 && kindText) {
-			const char *near = ssSpelling_Nearest(kindText, kinds, 5);
+			const char *near = ssSpelling_Nearest(kindText, kinds, nKinds);
 			perr(p, kv, kkp, "unknown requirement kind '%s'%s%s%s (clearance, tipoff, coning, distance, no_contact)",
 			     kindText, near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
 		} else if (k < 0) {
-			const char *near = ssSpelling_Nearest(name, kinds, 5);
+			const char *near = ssSpelling_Nearest(name, kinds, nKinds);
 			if (near)
 				perr(p, v, kp, "requirement '%s' has no limit key and is not a kind; did you mean '%s'?", name, near);
 			else
@@ -273,6 +284,7 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 	static const ssReqKind kindOf[] = {SS_REQ_MIN_CLEARANCE, SS_REQ_MAX_TIPOFF, SS_REQ_MAX_CONING, SS_REQ_MIN_DISTANCE,
 	                                   SS_REQ_NO_CONTACT};
 	if (k >= 0) {
+		mapUseVariant(&m, ssKeys_Variant(&ssKeys_Requirement, kinds[k]));
 		r->kind = kindOf[k];
 		spf(r->unit, sizeof r->unit, "m"); /* no_contact: its margin is the minimum clearance */
 		r->unitScale = 1.0;
@@ -316,7 +328,8 @@ static void parseMonteCarlo(P *p, ssYNode *v)
 {
 	ssScenario *s = p->s;
 	Map m;
-	if (mapOpen(p, &m, v, "monte_carlo", "the Monte Carlo settings {runs, seed, sampling, run_timeout, envelope_step}") != 0) return;
+	if (mapOpen(p, &m, v, "monte_carlo", "the Monte Carlo settings {runs, seed, sampling, run_timeout, envelope_step}",
+	            &ssKeys_MonteCarlo) != 0) return;
 	ssYNode *x;
 	double d;
 	if ((x = mapGetValue(&m, "runs")) != NULL && getNumber(p, x, "monte_carlo.runs", "1", &d) == 0) {
@@ -338,9 +351,10 @@ static void parseMonteCarlo(P *p, ssYNode *v)
 	if ((x = mapGetValue(&m, "sampling")) != NULL) {
 		const char *t;
 		if (getString(p, x, "monte_carlo.sampling", &t) == 0) {
-			if (strcasecmp(t, "mc") == 0)
+			int i = ssKeys_ValueIndex(ssKeys_Find(&ssKeys_MonteCarlo, "sampling"), t); /* mc, lhs */
+			if (i == 0)
 				s->mcSampling = SS_SAMPLING_MC;
-			else if (strcasecmp(t, "lhs") == 0)
+			else if (i == 1)
 				s->mcSampling = SS_SAMPLING_LHS;
 			else
 				perr(p, x, "monte_carlo.sampling", "sampling must be 'mc' (plain random) or 'lhs' (Latin hypercube), got '%s'", t);
@@ -363,7 +377,7 @@ static void parseConing(P *p, ssYNode *v)
 	s->coningMinSpinRate = 30.0 * (3.14159265358979323846 / 180.0); /* 5 rpm: docs/results.md */
 	if (!v) return;
 	Map m;
-	if (mapOpen(p, &m, v, "coning", "the coning settings {min_spin_ratio, min_spin_rate}") != 0) return;
+	if (mapOpen(p, &m, v, "coning", "the coning settings {min_spin_ratio, min_spin_rate}", &ssKeys_Coning) != 0) return;
 	ssYNode *x;
 	double d;
 	if ((x = mapGetValue(&m, "min_spin_ratio")) != NULL && getNumber(p, x, "coning.min_spin_ratio", "1", &d) == 0 &&
@@ -510,19 +524,21 @@ static void parseContact(P *p, ssYNode *v)
 		return;
 	}
 	Map m;
-	if (mapOpen(p, &m, v, "contact", "the contact settings {mode, never_touch}") != 0) return;
+	if (mapOpen(p, &m, v, "contact", "the contact settings {mode, never_touch}", &ssKeys_Contact) != 0) return;
 	ssYNode *x;
-	static const char *const modes[] = {"none", "stop", "record", "force"};
+	/* the modes in the table's order, that of ssContactMode */
+	const ssKeyDef *modeKey = ssKeys_Find(&ssKeys_Contact, "mode");
 	if ((x = mapGetValue(&m, "mode")) != NULL) {
 		const char *t;
 		if (getString(p, x, "contact.mode", &t) == 0) {
-			int k = -1;
-			for (int i = 0; i < 4; ++i)
-				if (strcasecmp(t, modes[i]) == 0) k = i;
+			int k = ssKeys_ValueIndex(modeKey, t);
 			if (k < 0) {
-				const char *near = ssSpelling_Nearest(t, modes, 4);
-				perr(p, x, "contact.mode", "unknown contact mode '%s'%s%s%s (none, stop, record, force)", t,
-				     near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "");
+				int n = ssKeys_ValueCount(modeKey);
+				char list[120];
+				joinList(list, sizeof list, modeKey->values, n);
+				const char *near = ssSpelling_Nearest(t, modeKey->values, n);
+				perr(p, x, "contact.mode", "unknown contact mode '%s'%s%s%s (%s)", t,
+				     near ? "; did you mean '" : "", near ? near : "", near ? "'?" : "", list);
 			} else {
 				s->contactMode = (ssContactMode)k;
 				if (k != 0 && !p->anyGeometry)
@@ -539,7 +555,7 @@ void parseTop(P *p, ssYNode *root)
 {
 	ssScenario *s = p->s;
 	Map m;
-	if (mapOpen(p, &m, root, "", "a scenario") != 0) return;
+	if (mapOpen(p, &m, root, "", "a scenario", &ssKeys_Scenario) != 0) return;
 	p->top = m.node;
 	ssYNode *v;
 	const char *t;

@@ -179,7 +179,7 @@ int parseTable(P *p, ssYNode *v, const char *path, const char *unit, ssTable *t,
 	int want = countUnits(unit);
 	if (v->kind == SS_Y_MAP) {
 		Map m;
-		if (mapOpen(p, &m, v, path, "a table") != 0) return -1;
+		if (mapOpen(p, &m, v, path, "a table", &ssKeys_TableFile) != 0) return -1;
 		char kp[PATH_LEN];
 		joinPath(kp, path, "file");
 		ssYNode *f = mapGetValue(&m, "file");
