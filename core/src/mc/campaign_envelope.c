@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "output/runfolder.h"
+#include "sim/columns.h"
 #include "util/fsutil.h"
 
 /* ---- envelope ---------------------------------------------------------------------- */
@@ -36,39 +37,31 @@ int ssMcEnvelope_Init(Envelope *e, const ssScenario *s)
 	int cap = 6 + 4 * s->bodyCount + 5 * s->relPairCount + s->clearancePairCount;
 	e->names = calloc((size_t)cap, sizeof *e->names);
 	if (!e->names) return -1;
-	char buf[256];
-	e->names[e->K++] = strdup("rel.distance[m]");
-	e->names[e->K++] = strdup("rel.speed[m/s]");
-	e->names[e->K++] = strdup("rel.axial_velocity[m/s]");
-	e->names[e->K++] = strdup("rel.gap[m]");
-	e->names[e->K++] = strdup("rel.axis_angle[rad]");
-	for (int p = 1; p < s->relPairCount; ++p) { /* the further relative pairs (issue 15) */
-		static const char *const perPair[] = {"distance[m]", "speed[m/s]", "axial_velocity[m/s]", "gap[m]",
-		                                      "axis_angle[rad]"};
-		char pair[160];
-		ssScenario_PairName(s, s->relPairs[p][0], s->relPairs[p][1], pair, sizeof pair);
-		for (int q = 0; q < 5; ++q) {
-			snprintf(buf, sizeof buf, "rel.%s.%s", pair, perPair[q]);
-			e->names[e->K++] = strdup(buf);
-		}
+	/* the history quantities (sim/columns.h) the envelope follows: per relative pair its
+	 * distance, speed, axial velocity, gap and axis angle; per body the tip-off rate, coning
+	 * angle and accelerations; the clearances */
+	static const ssHistId perPair[] = {SS_HC_REL_DISTANCE, SS_HC_REL_SPEED, SS_HC_REL_AXIAL_VELOCITY, SS_HC_REL_GAP,
+	                                   SS_HC_REL_AXIS_ANGLE};
+	static const ssHistId perBody[] = {SS_HC_TIPOFF, SS_HC_CONING, SS_HC_ANGULAR_ACCELERATION,
+	                                   SS_HC_LATERAL_ACCELERATION};
+	char buf[256], pair[160];
+	for (int p = 0; p < (s->relPairCount > 1 ? s->relPairCount : 1); ++p) { /* further pairs: issue 15 */
+		if (p > 0) ssScenario_PairName(s, s->relPairs[p][0], s->relPairs[p][1], pair, sizeof pair);
+		for (size_t q = 0; q < sizeof perPair / sizeof *perPair; ++q)
+			e->names[e->K++] = strdup(ssHist_Format(perPair[q], p > 0 ? pair : NULL, buf, sizeof buf));
 	}
-	for (int b = 0; b < s->bodyCount; ++b) {
-		static const char *const perBody[] = {"tipoff[rad/s]", "coning[rad]", "angular_acceleration[rad/s^2]",
-		                                      "lateral_acceleration[m/s^2]"};
-		for (int q = 0; q < 4; ++q) {
-			snprintf(buf, sizeof buf, "%s.%s", s->bodies[b].name, perBody[q]);
-			e->names[e->K++] = strdup(buf);
-		}
-	}
+	for (int b = 0; b < s->bodyCount; ++b)
+		for (size_t q = 0; q < sizeof perBody / sizeof *perBody; ++q)
+			e->names[e->K++] = strdup(ssHist_Format(perBody[q], s->bodies[b].name, buf, sizeof buf));
 	int geom = 0;
 	for (int b = 0; b < s->bodyCount; ++b) geom += s->bodies[b].partCount > 0;
-	if (geom >= 2) e->names[e->K++] = strdup("clearance[m]");
+	if (geom >= 2) e->names[e->K++] = strdup(ssHist_Name(SS_HC_CLEARANCE));
 	for (int k = 0; k < s->clearancePairCount; ++k) {
-		char pair[160];
 		ssScenario_PairName(s, s->clearancePairs[k][0], s->clearancePairs[k][1], pair, sizeof pair);
-		snprintf(buf, sizeof buf, "clearance.%s[m]", pair);
-		e->names[e->K++] = strdup(buf);
+		e->names[e->K++] = strdup(ssHist_Format(SS_HC_CLEARANCE, pair, buf, sizeof buf));
 	}
+	for (int k = 0; k < e->K; ++k)
+		if (!e->names[k]) return -1;
 	e->acc = malloc((size_t)e->T * (size_t)e->K * sizeof *e->acc);
 	if (!e->acc) return -1;
 	for (long i = 0; i < (long)e->T * e->K; ++i) ssMoments_Init(&e->acc[i]);
@@ -77,31 +70,31 @@ int ssMcEnvelope_Init(Envelope *e, const ssScenario *s)
 
 /* Quantities not defined in every run at every time (the coning angle of a body that does
  * not spin, NaN then) get a count column: how many runs the statistics are over. */
-static int envCounted(const char *name) { return strstr(name, ".coning[") != NULL; }
+static int envCounted(const char *name)
+{
+	const ssHistColumn *c = ssHist_Find(name, NULL, 0);
+	return c && c->id == SS_HC_CONING;
+}
 
 /* The physically possible range of an envelope quantity, for its mean -+ 3 sd columns (the
  * paper's statistical bound; a skewed quantity near a bound, such as a tip-off rate near 0,
- * would otherwise get a negative magnitude): magnitudes >= 0, the angle between the axes in
- * [0, pi], the coning angle in [0, pi/2] (eq 30: atan2 of two magnitudes), the clearance at
- * most the largest any run had at that time (runMax). Signed quantities are not bounded. */
+ * would otherwise get a negative magnitude): the column table's range (magnitudes >= 0, the
+ * angle between the axes in [0, pi], the coning angle in [0, pi/2]), the clearance at most
+ * the largest any run had at that time (runMax). Signed quantities are not bounded. */
 static void envBounds(const char *name, double runMax, double *lo, double *hi)
 {
 	const double pi = 3.14159265358979323846;
 	*lo = -HUGE_VAL;
 	*hi = HUGE_VAL;
-	if (strstr(name, ".coning[")) {
-		*lo = 0;
-		*hi = 0.5 * pi;
-	} else if (strstr(name, "rel.axis_angle[") || (!strncmp(name, "rel.", 4) && strstr(name, ".axis_angle["))) {
-		*lo = 0;
-		*hi = pi;
-	} else if (strstr(name, ".tipoff[") || strstr(name, "acceleration[") || strstr(name, "rel.distance[") ||
-	           strstr(name, "rel.speed[") ||
-	           (!strncmp(name, "rel.", 4) && (strstr(name, ".distance[") || strstr(name, ".speed[")))) {
-		*lo = 0;
-	} else if (!strncmp(name, "clearance[", 10) || !strncmp(name, "clearance.", 10)) {
-		*hi = runMax;
+	const ssHistColumn *c = ssHist_Find(name, NULL, 0);
+	if (!c) return;
+	switch (c->range) {
+	case SS_RANGE_SIGNED: break;
+	case SS_RANGE_MAGNITUDE: *lo = 0; break;
+	case SS_RANGE_ANGLE_PI: *lo = 0; *hi = pi; break;
+	case SS_RANGE_HALF_PI: *lo = 0; *hi = 0.5 * pi; break;
 	}
+	if (c->id == SS_HC_CLEARANCE) *hi = runMax;
 }
 
 void ssMcEnvelope_Free(Envelope *e)

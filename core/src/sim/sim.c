@@ -22,6 +22,7 @@
 #include "body/rigidbody.h"
 #include "contact/contact.h"
 #include "sim/atolscale.h"
+#include "sim/columns.h"
 #include "sim/constraints.h"
 #include "sim/outclock.h"
 
@@ -743,56 +744,37 @@ typedef struct History {
 	double *row;
 } History;
 
-static char *joinName(const char *a, const char *b)
-{
-	char buf[256];
-	snprintf(buf, sizeof buf, "%s.%s", a, b);
-	return strdup(buf);
-}
-
+/* The history's column names, from the column table (sim/columns.h) in its order; the
+ * recorder's rows (recordSample) follow it. */
 static void buildColumns(Sim *sim, History *h)
 {
-	int cap = 1 + sim->bodyCount * 26 + 14 * sim->s->relPairCount + 14 + 1 + sim->pairCount + sim->channelCount;
+	const ssScenario *s = sim->s;
+	int cap = SS_HC_COUNT * (1 + sim->bodyCount + s->relPairCount + sim->pairCount) + sim->channelCount;
 	h->names = calloc((size_t)cap, sizeof *h->names);
 	h->row = calloc((size_t)cap, sizeof *h->row);
+	if (!h->names || !h->row) return; /* h->columns 0: the run fails at its first sample */
 	int c = 0;
-	h->names[c++] = strdup("time[s]");
-	static const char *bodyCols[] = {"x[m]", "y[m]", "z[m]", "phi[rad]", "theta[rad]", "psi[rad]",
-	                                 "u[m/s]", "v[m/s]", "w[m/s]", "p[rad/s]", "q[rad/s]", "r[rad/s]",
-	                                 "mass[kg]", "tipoff[rad/s]", "coning[rad]", "phi_unwrapped[rad]",
-	                                 "psi_unwrapped[rad]", "ax[m/s^2]", "ay[m/s^2]", "az[m/s^2]",
-	                                 "lateral_acceleration[m/s^2]", "pdot[rad/s^2]", "qdot[rad/s^2]",
-	                                 "rdot[rad/s^2]", "angular_acceleration[rad/s^2]"};
+	char buf[256], pair[160];
+	h->names[c++] = strdup(ssHist_Name(SS_HC_TIME));
 	for (int b = 0; b < sim->bodyCount; ++b)
-		for (size_t k = 0; k < sizeof bodyCols / sizeof *bodyCols; ++k)
-			h->names[c++] = joinName(sim->s->bodies[b].name, bodyCols[k]);
+		for (int id = SS_HC_X; id <= SS_HC_ANGULAR_ACCELERATION; ++id)
+			h->names[c++] = strdup(ssHist_Format((ssHistId)id, s->bodies[b].name, buf, sizeof buf));
 	if (sim->bodyCount >= 2) {
-		static const char *relCols[] = {"rel.dx[m]", "rel.dy[m]", "rel.dz[m]", "rel.distance[m]", "rel.axial[m]",
-		                                "rel.dvx[m/s]", "rel.dvy[m/s]", "rel.dvz[m/s]", "rel.speed[m/s]",
-		                                "rel.axial_velocity[m/s]", "rel.gap[m]", "rel.axis_angle[rad]",
-		                                "rel.rotation_angle[rad]"};
-		for (size_t k = 0; k < sizeof relCols / sizeof *relCols; ++k) h->names[c++] = strdup(relCols[k]);
-		/* the further relative pairs: rel.<a>-<b>.dx[m], ... */
-		for (int p = 1; p < sim->s->relPairCount; ++p) {
-			char pair[160], buf[256];
-			ssScenario_PairName(sim->s, sim->s->relPairs[p][0], sim->s->relPairs[p][1], pair, sizeof pair);
-			for (size_t k = 0; k < sizeof relCols / sizeof *relCols; ++k) {
-				snprintf(buf, sizeof buf, "rel.%s.%s", pair, relCols[k] + 4);
-				h->names[c++] = strdup(buf);
-			}
+		/* the first relative pair: rel.dx[m], ...; the further ones rel.<a>-<b>.dx[m], ... */
+		for (int p = 0; p < (s->relPairCount > 1 ? s->relPairCount : 1); ++p) {
+			if (p > 0) ssScenario_PairName(s, s->relPairs[p][0], s->relPairs[p][1], pair, sizeof pair);
+			for (int id = SS_HC_REL_DX; id <= SS_HC_REL_ROTATION_ANGLE; ++id)
+				h->names[c++] = strdup(ssHist_Format((ssHistId)id, p > 0 ? pair : NULL, buf, sizeof buf));
 		}
 	}
-	if (sim->geom) h->names[c++] = strdup("clearance[m]");
+	if (sim->geom) h->names[c++] = strdup(ssHist_Name(SS_HC_CLEARANCE));
 	for (int k = 0; k < sim->pairCount; ++k) {
-		char pair[160], buf[256];
-		ssScenario_PairName(sim->s, sim->s->clearancePairs[k][0], sim->s->clearancePairs[k][1], pair, sizeof pair);
-		snprintf(buf, sizeof buf, "clearance.%s[m]", pair);
-		h->names[c++] = strdup(buf);
+		ssScenario_PairName(s, s->clearancePairs[k][0], s->clearancePairs[k][1], pair, sizeof pair);
+		h->names[c++] = strdup(ssHist_Format(SS_HC_CLEARANCE, pair, buf, sizeof buf));
 	}
 	for (int i = 0; i < sim->instanceCount; ++i) {
 		Instance *in = &sim->inst[i];
 		for (int k = 0; k < in->info.channelCount; ++k) {
-			char buf[256];
 			const char *unit = in->info.channelUnits ? in->info.channelUnits[k] : "1";
 			snprintf(buf, sizeof buf, "%s.%s[%s]", in->use->name, in->info.channelNames[k], unit ? unit : "1");
 			h->names[c++] = strdup(buf);
@@ -1321,6 +1303,10 @@ static int relativeColumns(const Relative *r, double *row, int c)
 static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, const double *y, double clearance)
 {
 	if (!rec || !rec->row) return 0;
+	if (!h->row) {
+		snprintf(sim->failure, sizeof sim->failure, "out of memory for the history's columns");
+		return -1;
+	}
 	double t0 = gProfiling ? nowSeconds() : 0.0;
 	/* accelerations from the state derivative at the sample (Figs 20-27): one more
 	 * evaluation per recorded sample */
