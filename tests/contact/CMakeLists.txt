@@ -5,8 +5,8 @@ ss_add_test(contact_clearance SOURCES test_clearance.c TIMEOUT 300)
 ss_add_test(contact_stl SOURCES test_stl.c TIMEOUT 60)
 ss_add_test(contact_force SOURCES test_force.c TIMEOUT 120)
 ss_add_test(contact_fastpaths SOURCES test_fastpaths.c TIMEOUT 120)
-# contact_oracle: ~40 s CPU at its default 20 poses per class; wall time on the loaded shared
-# machine is several times that (a load average of 23-30 on 2 cores timed it out at 600 s).
+# contact_oracle: ~15 s CPU at its default 400 poses per class (7200 poses against the exact
+# oracle of sor_exact.h); wall time on the loaded shared machine is several times that.
 ss_add_test(contact_oracle SOURCES test_oracle.c TIMEOUT 1500)
 # 1-D search budgets: a stopped search errs on the safe side and is counted and reported
 ss_add_test(contact_search_budget SOURCES test_budget.c ${CMAKE_SOURCE_DIR}/core/src/cli/cliutil.c TIMEOUT 120)

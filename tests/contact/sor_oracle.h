@@ -1,6 +1,7 @@
 /*
- * Independent clearance oracle for a solid of revolution (frustum, cone, cylinder) against a
- * tube (issue 12). Shares no code with core/src/contact: only <math.h>.
+ * Dense brute-force clearance of a solid of revolution (frustum, cone, cylinder) against a
+ * tube (issue 12): the reference that sor_exact.h (the test oracle) is checked against on a
+ * subset of poses. Shares no code with core/src/contact: only <math.h>. About 1 ms a call.
  *
  * Exactness argument. The tube T is axisymmetric, so the nearest tube point to a point x lies
  * in x's meridian half-plane, and dist(x, T) is the 2-D distance from (z, rho) (axial position
@@ -356,7 +357,7 @@ static inline double or_rimDepthInSolid(const orSolid *S, const orTube *T)
  *  of T in S: the tube's thin edge can poke into S in a patch too small for the surface
  *  grid, the rim check cannot miss it): minus the larger of the two depths, a lower bound
  *  of the penetration depth. where: as or_surfaceMin. */
-static inline double or_clearance(const orSolid *S, const orTube *T, double where[3])
+static inline double or_bruteClearance(const orSolid *S, const orTube *T, double where[3])
 {
 	double surf = or_surfaceMin(S, T, where), rim = or_rimDepthInSolid(S, T);
 	if (surf > 0 && rim < 0)
@@ -372,33 +373,6 @@ static inline orSolid or_moved(const orSolid *S, const double n[3], double s)
 	for (int i = 0; i < 3; ++i)
 		m.c[i] += s * n[i];
 	return m;
-}
-
-/** Smallest translation along unit n (found by bisection to 1e-11 m + 1e-3 of it, on the separated side)
- *  after which S and T are apart: an upper bound of the penetration depth. smax: search
- *  limit; returns HUGE_VAL when S is still overlapping at smax. */
-static inline double or_escape(const orSolid *S, const orTube *T, const double n[3], double s0, double smax)
-{
-	double lo = 0, hi = s0 > 1e-9 ? s0 : 1e-9;
-	for (;;) {
-		orSolid m = or_moved(S, n, hi);
-		if (or_clearance(&m, T, 0) > 0)
-			break;
-		lo = hi;
-		hi *= 2;
-		if (hi > smax)
-			return HUGE_VAL;
-	}
-	/* relative 1e-3: an upper bound needs no more (hi stays on the separated side) */
-	while (hi - lo > 1e-11 + 1e-3 * hi) {
-		double mid = 0.5 * (lo + hi);
-		orSolid m = or_moved(S, n, mid);
-		if (or_clearance(&m, T, 0) > 0)
-			hi = mid;
-		else
-			lo = mid;
-	}
-	return hi;
 }
 
 #endif

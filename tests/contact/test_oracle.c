@@ -1,23 +1,25 @@
 /*
  * Clearance of solids of revolution (frustum, cone, cylinder nozzle) against a tube (skirt),
- * checked against the independent oracle of sor_oracle.h (issue 12). The oracle is checked
- * first against closed forms; then the contact code is compared with it on thousands of
+ * checked against the independent exact oracle of sor_exact.h (issue 12: a certified branch
+ * and bound over the tube's meridian edges, about 0.1-0.3 ms a value). The oracle is checked
+ * first against closed forms and against the dense brute force of sor_oracle.h (on a subset:
+ * it costs about 1 ms a call); then the contact code is compared with it on thousands of
  * poses per shape pair, concentrated on the classes issue 12 found wrong, plus the issue's
  * poses as named regressions.
  *
  * Tolerances (metres):
- *   ORACLE_TOL 1e-10  oracle vs closed forms. The oracle's compass search stops at 1e-13 in
- *                     its parameters; at a smooth minimum the distance error is quadratic in
- *                     that, at a minimum on an edge linear: ~1e-13 m. 1e-10 leaves room for
- *                     the round-off of the pose arithmetic (coordinates up to ~10 m).
+ *   ORACLE_TOL 1e-10  oracle vs closed forms and vs the brute force. The oracle is certified
+ *                     to ORX_EPS = 1e-13 m (never below the distance); the brute force's
+ *                     compass search stops at 1e-13 in its parameters (~1e-13 m). 1e-10
+ *                     leaves room for the round-off of the pose arithmetic (coordinates up to
+ *                     ~10 m).
  *   EXACT 1e-9        code vs oracle when apart, and frame invariance: the accuracy
  *                     issue 12 requires (docs/contact.md states it per shape pair).
  *   Signs are exact: the code must be > 0 whenever the oracle says apart by more than the
  *   oracle's own error (1e-10 m), and <= 0 whenever the oracle finds overlap deeper than that.
  *   Depth: the code's depth d must satisfy lb - EXACT <= d <= ub + EXACT, where lb is the
- *   larger of the deepest point of the nozzle's surface in the tube and the deepest point
- *   of the tube's rim circles in the nozzle (every separating translation is at least that
- *   long), and ub the shortest of the oracle's escape translations along its candidate
+ *   depth in the nozzle of the tube's deepest boundary point (the oracle's value; every
+ *   separating translation is at least that long), and ub the shortest of the oracle's escape translations along its candidate
  *   directions (radially in, axially out either way). That bracket is what makes the depth
  *   continuous from 0 at first touch (ub -> 0). Translating the nozzle by d + EXACT along
  *   the code's own normal must separate the parts (the depth is not an underestimate).
@@ -30,6 +32,7 @@
 #include <time.h>
 
 #include "geomtest.h"
+#include "sor_exact.h"
 #include "sor_oracle.h"
 
 #define ORACLE_TOL 1e-10
@@ -190,7 +193,7 @@ static void comparePose(Pair *p, const double pos[2][3], const double dcm[2][3][
 	orSolid S;
 	orTube T;
 	pairOracle(p, pos, dcm, &S, &T);
-	double ref = or_clearance(&S, &T, NULL);
+	double ref = orx_clearance(&S, &T, NULL);
 	ssClearance c;
 	double got = pairQuery(p, pos, dcm, &c);
 	if (ref > ORACLE_TOL) {
@@ -201,19 +204,18 @@ static void comparePose(Pair *p, const double pos[2][3], const double dcm[2][3][
 		check(got > 0 && e <= EXACT, "%s %s #%d apart: code %.12g oracle %.12g err %.2e", p->name, cls, idx, got,
 		      ref, e);
 	} else {
-		double rim = or_rimDepthInSolid(&S, &T);
-		double lb = fmax(-ref, rim);
-		if (ref < -ORACLE_TOL || rim > ORACLE_TOL) {
+		double lb = -ref;
+		if (ref < -ORACLE_TOL) {
 			st->overlap++;
-			check(got <= 0, "%s %s #%d overlap (surface depth %.3g, rim depth %.3g): code says apart %.12g", p->name,
-			      cls, idx, -ref, rim, got);
+			check(got <= 0, "%s %s #%d overlap (depth of the tube's deepest boundary point %.3g): code says apart %.12g",
+			      p->name, cls, idx, -ref, got);
 			double depth = -got;
 			check(depth >= lb - EXACT, "%s %s #%d depth %.12g below the lower bound %.12g", p->name, cls, idx, depth,
 			      lb);
 			/* the code's own escape: translate the upper body (B) along the normal A -> B
 			 * (checked up to 1 cm deep: deeper, the parts are through the wall) */
 			orSolid m = or_moved(&S, c.normal, depth + EXACT);
-			double after = depth <= 1e-2 ? or_clearance(&m, &T, NULL) : 1;
+			double after = depth <= 1e-2 ? orx_clearanceEx(&m, &T, 1, NULL) : 1;
 			if (!(after > 0) && getenv("ORACLE_DEBUG"))
 				for (double e = -4e-9; e <= 4e-9; e += 1e-9) {
 					double p2[2][3];
@@ -225,17 +227,17 @@ static void comparePose(Pair *p, const double pos[2][3], const double dcm[2][3][
 					double g3 = pairQuery(p, (const double(*)[3])p2, dcm, &c3);
 					unsetenv("SS_DBG");
 					orSolid m3 = or_moved(&S, c.normal, depth + e);
-					printf("   moved %+.1e: code %.3e oracle %.3e (surface %.3e)\n", e, g3, or_clearance(&m3, &T, NULL),
-					       or_surfaceMin(&m3, &T, NULL));
+					printf("   moved %+.1e: code %.3e oracle %.3e (brute force %.3e)\n", e, g3,
+					       orx_clearance(&m3, &T, NULL), or_bruteClearance(&m3, &T, NULL));
 				}
 			check(after > 0, "%s %s #%d moving by the depth %.12g along the normal leaves %.3g (not separated)",
 			      p->name, cls, idx, depth, after);
 			if (withBracket) {
 				st->bracketed++;
-				/* candidate escapes: radially inward at the deepest surface point's azimuth,
+				/* candidate escapes: radially inward at the deepest boundary point's azimuth,
 				 * outward, and axially either way */
 				double w[3];
-				or_clearance(&S, &T, w);
+				orx_clearance(&S, &T, w);
 				double z, rho, l[3], d[3] = {w[0] - T.c[0], w[1] - T.c[1], w[2] - T.c[2]};
 				or_local(T.R, T.c, w, &z, &rho);
 				for (int i = 0; i < 3; ++i)
@@ -245,7 +247,7 @@ static void comparePose(Pair *p, const double pos[2][3], const double dcm[2][3][
 				for (int q = 0; q < 4; ++q) {
 					double n[3];
 					mv(T.R, dirsL[q], n);
-					double s = or_escape(&S, &T, n, fmax(lb, 1e-9), fmin(ub, 0.5));
+					double s = orx_escape(&S, &T, n, fmax(lb, 1e-9), fmin(ub, 0.5));
 					if (s < ub)
 						ub = s;
 				}
@@ -304,7 +306,7 @@ static int toTarget(Pair *p, double pos[2][3], const double dcm[2][3][3], const 
 	memcpy(base, pos[1], sizeof base);
 	double a = 0, fa, b = 0, fb;
 	pairOracle(p, pos, dcm, &S, &T);
-	fa = or_clearance(&S, &T, NULL) - target;
+	fa = orx_clearance(&S, &T, NULL) - target;
 	if (fromApart == 1 && fa + target <= 0)
 		return 0; /* start apart: the first contact along n is then the one aimed at */
 	/* march to a sign change */
@@ -319,7 +321,7 @@ static int toTarget(Pair *p, double pos[2][3], const double dcm[2][3][3], const 
 		for (int k = 0; k < 3; ++k)
 			pos[1][k] = base[k] + b * n[k];
 		pairOracle(p, pos, dcm, &S, &T);
-		fb = or_clearance(&S, &T, NULL) - target;
+		fb = orx_clearance(&S, &T, NULL) - target;
 	}
 	if (fa * fb > 0)
 		return 0;
@@ -330,7 +332,7 @@ static int toTarget(Pair *p, double pos[2][3], const double dcm[2][3][3], const 
 		for (int k = 0; k < 3; ++k)
 			pos[1][k] = base[k] + m * n[k];
 		pairOracle(p, pos, dcm, &S, &T);
-		double fm = or_clearance(&S, &T, NULL) - target;
+		double fm = orx_clearance(&S, &T, NULL) - target;
 		if (fabs(fm) < 1e-12 * (1 + fabs(target)) + 1e-14 || fabs(b - a) < 1e-14)
 			return 1;
 		if (fm * fb > 0) {
@@ -369,6 +371,62 @@ static double polyDist(const double (*a)[2], int na, const double (*b)[2], int n
 			}
 	}
 	return d;
+}
+
+/* 6. the oracle against the dense brute force (sor_oracle.h: a 72 x 28 grid over S's surface,
+ * a compass search from every grid minimum, the tube's rim circles sampled in S) on random
+ * poses of the three nozzle shapes: in the bore, through either end, beyond it, tilted up to
+ * 25 deg, outside the skirt, offset into the wall. Apart: the same value to ORACLE_TOL. A
+ * sign: the brute force's overlap (its deepest surface or rim point) deeper than 1e-9 m must
+ * be one for the oracle, and the oracle's depth is at least the brute force's rim depth (the
+ * rim circles are on the tube's boundary). */
+static void bruteCheck(unsigned long long *seed)
+{
+#if defined(__SANITIZE_ADDRESS__)
+	const int n = 40;
+#else
+	const int n = 300;
+#endif
+	orTube T = {0.6, 0.62, 0.5, {{0}}, {0}};
+	double worst = 0;
+	int apart = 0, over = 0;
+	for (int i = 0; i < n; ++i) {
+		double Rm[3][3], tm[3] = {10 * urand(seed) - 5, 10 * urand(seed) - 5, 10 * urand(seed) - 5};
+		randRot(seed, Rm);
+		memcpy(T.R, Rm, sizeof Rm);
+		memcpy(T.c, tm, sizeof tm);
+		orSolid S;
+		S.rb = 0.45;
+		S.rf = i % 3 == 0 ? 0 : (i % 3 == 1 ? 0.45 : 0.25);
+		S.h = 0.45;
+		double ax[3] = {0, 2 * urand(seed) - 1, 2 * urand(seed) - 1}, Rl[3][3];
+		gt_axis_angle(ax, 0.44 * urand(seed), Rl);
+		double cl[3] = {2.4 * urand(seed) - 1.2, 0, 0}, off = (i % 5 == 4 ? 0.9 : 0.2) * urand(seed),
+		       az = 2 * GT_PI * urand(seed);
+		cl[1] = off * cos(az);
+		cl[2] = off * sin(az);
+		mul(Rm, Rl, S.R);
+		mv(Rm, cl, S.c);
+		for (int k = 0; k < 3; ++k)
+			S.c[k] += tm[k];
+		double brute = or_bruteClearance(&S, &T, NULL), exact = orx_clearance(&S, &T, NULL);
+		if (brute > ORACLE_TOL && exact > ORACLE_TOL) {
+			apart++;
+			worst = fmax(worst, fabs(brute - exact));
+			check(fabs(brute - exact) <= ORACLE_TOL, "oracle vs brute force #%d: %.15g brute force %.15g", i, exact,
+			      brute);
+		} else {
+			over++;
+			check(!(brute < -1e-9) || exact < 0, "oracle vs brute force #%d: brute force overlap %.3g, oracle %.15g", i,
+			      brute, exact);
+			check(!(exact < -1e-9) || brute <= 1e-9, "oracle vs brute force #%d: oracle overlap %.3g, brute force %.15g",
+			      i, exact, brute);
+			double rim = or_rimDepthInSolid(&S, &T);
+			check(-exact >= rim - ORACLE_TOL, "oracle vs brute force #%d: depth %.15g below the rim depth %.15g", i,
+			      -exact, rim);
+		}
+	}
+	printf("oracle against the brute force: %d apart (worst difference %.2e m), %d overlapping\n", apart, worst, over);
 }
 
 static void oracleSelfCheck(void)
@@ -414,7 +472,7 @@ static void oracleSelfCheck(void)
 		}
 		if (!apart || want < 1e-6)
 			continue;
-		double got = or_clearance(&S, &Tm, NULL);
+		double got = orx_clearance(&S, &Tm, NULL);
 		worst = fmax(worst, fabs(got - want));
 		check(fabs(got - want) <= ORACLE_TOL, "oracle coaxial #%d: %.15g closed form %.15g", i, got, want);
 	}
@@ -427,7 +485,7 @@ static void oracleSelfCheck(void)
 		S.c[0] = (T.H - S.h) * (2 * urand(&seed) - 1);
 		S.c[1] = e * cos(az);
 		S.c[2] = e * sin(az);
-		double want = T.ri - e - S.rb, got = or_clearance(&S, &T, NULL);
+		double want = T.ri - e - S.rb, got = orx_clearance(&S, &T, NULL);
 		if (want < 1e-6)
 			continue;
 		worst = fmax(worst, fabs(got - want));
@@ -444,7 +502,7 @@ static void oracleSelfCheck(void)
 		double want = T.ri - wide;
 		if (want < 1e-6 || fabs(zc) > T.H)
 			continue;
-		double got = or_clearance(&S, &T, NULL);
+		double got = orx_clearance(&S, &T, NULL);
 		worst = fmax(worst, fabs(got - want));
 		check(fabs(got - want) <= ORACLE_TOL, "oracle tilted cylinder #%d: %.15g closed form %.15g", i, got, want);
 	}
@@ -461,7 +519,7 @@ static void oracleSelfCheck(void)
 		gt_axis_angle(ez, az, Rx);
 		mul(Rx, Rz, S.R);
 		S.c[0] = T.H + gap + S.rb;
-		double want = gap, got = or_clearance(&S, &T, NULL);
+		double want = gap, got = orx_clearance(&S, &T, NULL);
 		worst = fmax(worst, fabs(got - want));
 		check(fabs(got - want) <= ORACLE_TOL, "oracle cylinder across the end #%d: %.15g closed form %.15g", i, got,
 		      want);
@@ -495,6 +553,7 @@ static void oracleSelfCheck(void)
 		check(fabs(got - want) <= ORACLE_TOL, "oracle point-tube #%d: %.15g brute force %.15g", i, got, want);
 	}
 	printf("oracle self-check against closed forms: worst error %.2e m (tolerance %.0e)\n", worst, ORACLE_TOL);
+	bruteCheck(&seed);
 }
 
 /* ------------------------------------------------------------------------------------ */
@@ -529,7 +588,7 @@ static void issuePoses(Pair *paper, Pair *tight, Stats *st, unsigned long long *
 		orSolid S;
 		orTube T;
 		pairOracle(paper, (const double(*)[3])pos, (const double(*)[3][3])dcm, &S, &T);
-		double ref = or_clearance(&S, &T, NULL);
+		double ref = orx_clearance(&S, &T, NULL);
 		ssClearance c;
 		double got = pairQuery(paper, (const double(*)[3])pos, (const double(*)[3][3])dcm, &c);
 		printf("named: %-46s code %.12f oracle %.12f\n", cases[i].name, got, ref);
@@ -553,7 +612,7 @@ static void issuePoses(Pair *paper, Pair *tight, Stats *st, unsigned long long *
 			memcpy(p2, pos, sizeof p2);
 			if (toTarget(paper, p2, (const double(*)[3][3])dcm, ax, -1e-6, 0)) {
 				got = pairQuery(paper, (const double(*)[3])p2, (const double(*)[3][3])dcm, &c);
-				printf("named: %-46s code %.12f (oracle surface depth 1e-6)\n", "rim depth moved out to ~1e-6 m", got);
+				printf("named: %-46s code %.12f (oracle depth 1e-6)\n", "rim depth moved out to ~1e-6 m", got);
 				check(got <= 0 && got >= -2e-5, "rim depth at 1e-6 m: code %.9g", got);
 				comparePose(paper, (const double(*)[3])p2, (const double(*)[3][3])dcm, "named-1e-6", (int)i, 1, seed,
 				            st);
@@ -700,10 +759,13 @@ int main(int argc, char **argv)
 	const char *env = getenv("SS_ORACLE_POSES");
 #if defined(__SANITIZE_ADDRESS__)
 	/* the sanitizer pass checks memory safety of the same paths; -O0 + ASan runs the exact
-	 * queries ~10x slower, so it takes fewer poses (the optimised pass keeps 20) */
-	const int defaultPoses = 4;
+	 * queries ~10x slower, so it takes fewer poses (the optimised pass keeps 400) */
+	const int defaultPoses = 30;
 #else
-	const int defaultPoses = 20;
+	/* 400 per class: 1800 poses per shape pair, 7200 in all (about 15 s CPU in the optimised
+	 * build; the exact oracle costs about 0.2 ms a value, the code's escape depths most of
+	 * the rest) */
+	const int defaultPoses = 400;
 #endif
 	int n = argc > 1 ? atoi(argv[1]) : (env ? atoi(env) : defaultPoses);
 	double tStart = nowSec();
@@ -725,8 +787,10 @@ int main(int argc, char **argv)
 		randomClass(&pairs[i], n, &seed, &st);
 	printf("%d checks, %d failures; apart %d (worst %.2e m), overlapping %d; frame invariance worst %.2e m\n", gChecks,
 	       gFail, st.apart, st.worst, st.overlap, st.worstFrame);
-	printf("%ld code queries, %.1f us each on average (overlaps: the escape depth); %.1f s in all\n", gQueries,
-	       1e6 * gQueryTime / (gQueries ? gQueries : 1), nowSec() - tStart);
+	check(orx_budgetHits == 0, "the oracle stopped at its budget %ld times", orx_budgetHits);
+	printf("%ld code queries, %.1f us each on average (overlaps: the escape depth); oracle %ld segment solves; "
+	       "%.1f s in all\n",
+	       gQueries, 1e6 * gQueryTime / (gQueries ? gQueries : 1), orx_solves, nowSec() - tStart);
 	for (size_t i = 0; i < sizeof pairs / sizeof pairs[0]; ++i)
 		gt_free(pairs[i].t);
 	return gFail ? 1 : 0;

@@ -1129,31 +1129,40 @@ static int tubeGeneral(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 		double th;
 		memset(m.dir, 0, sizeof m.dir);
 		/* Brent on the fast distance (no dual polish: values up to ~1e-8 m high near long
-		 * edges), then one parabola through three precise values 1e-3 rad apart: f is
-		 * smooth at its local minima (a minimum of one smooth feature-pair branch), so the
-		 * vertex is good to ~1e-9 rad, i.e. ~1e-13 m in f. */
+		 * edges; so its minimiser can be ~5e-4 rad off), then a golden section of the
+		 * precise distance on 2e-3 rad either side down to 1e-12 rad. The minimum need not be smooth: an edge against
+		 * an edge (a cylinder's rim circle over the tube's outer rim circle) makes f a V,
+		 * where the earlier parabola through three values 1e-3 rad apart stayed ~1e-6 rad
+		 * off, i.e. ~1.5e-9 m high, and reported a gap for parts overlapping by 1.5e-9 m
+		 * (found by the exact oracle of tests/contact/sor_exact.h). */
 		m.fast = 1;
-		double fv = brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-6, &th);
+		brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-6, &th);
 		m.fast = 0;
-		const double hp = 1e-3;
-		double fm = merDist(&m, th - hp), fp = merDist(&m, th + hp), f0 = merDist(&m, th);
-		double den = fp - 2 * f0 + fm;
-		double thv = th;
-		if (den > 0 && fm > 0 && fp > 0 && f0 > 0) {
-			thv = th - 0.5 * hp * (fp - fm) / den;
-			if (fabs(thv - th) > hp)
-				thv = th;
-		}
-		if (thv != th) {
-			fv = merDist(&m, thv);
-			if (!(fv <= f0)) {
-				th = thv = th;
-				fv = merDist(&m, th);
+		const double cg = 0.3819660112501051;
+		double lo = th - 2e-3, hi = th + 2e-3, x1 = lo + cg * (hi - lo), x2 = hi - cg * (hi - lo);
+		double f1 = merDist(&m, x1), f2 = merDist(&m, x2);
+		int overlapSeen = f1 <= 0 || f2 <= 0;
+		while (hi - lo > 1e-12 && !overlapSeen) {
+			if (f1 <= f2) {
+				hi = x2;
+				x2 = x1;
+				f2 = f1;
+				x1 = lo + cg * (hi - lo);
+				f1 = merDist(&m, x1);
+				overlapSeen = f1 <= 0;
+			} else {
+				lo = x1;
+				x1 = x2;
+				f1 = f2;
+				x2 = hi - cg * (hi - lo);
+				f2 = merDist(&m, x2);
+				overlapSeen = f2 <= 0;
 			}
-		} else {
-			fv = f0;
 		}
-		th = thv;
+		if (overlapSeen)
+			return 0;
+		th = f1 <= f2 ? x1 : x2;
+		double fv = merDist(&m, th); /* m.last: the GJK result at th */
 		if (fv <= 0 || m.last.overlap)
 			return 0;
 		if (fv < best) {
