@@ -10,9 +10,15 @@
  *     and no per-pair clearance column is mistaken for a plugin channel (no channels_m);
  *   - campaign: an envelope figure per pair (envelope_clearance_A-B ...) titled with its
  *     pair, the second relative pair's envelope, a histogram of each pair's minimum;
- *   - compare: the table has every stage (A, B, C) and the minimum clearance;
+ *   - compare: the table has every stage (A, B, C) and the minimum clearance, each pair's
+ *     minimum, and a pair requirement's margins (nominal, worst run) from that pair's
+ *     clearance against the closed form; a clearance figure per pair;
+ *   - two pair requirements of one limit share one line naming both; coinciding curves
+ *     (every body's zero tip-off rate) are dashed over the first and say so;
+ *   - the requirement lines of stdout and report.md name the pair.
  *   - report.md of the run and of the campaign list each pair's minimum.
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +48,7 @@
 	"relative: [[A, B], [A, C]]\n" \
 	"requirements:\n" \
 	"  - {name: ab, min_clearance: 60 cm, pair: [A, B]}\n" \
+	"  - {name: bc, min_clearance: 60 cm, pair: [B, C]}\n" \
 	"monte_carlo: {runs: 4, seed: 3}\n"
 
 /* the whole text of file dir/name (a new string; "" when missing) */
@@ -74,7 +81,7 @@ static int exists(const char *dir, const char *name)
 static void expectIn(const char *dir, const char *file, const char *want, const char *what)
 {
 	char *text = slurp(dir, file);
-	char msg[512];
+	char msg[9000];
 	snprintf(msg, sizeof msg, "%s: %s/%s has '%s'", what, dir, file, want);
 	sst_check(strstr(text, want) != NULL, msg, NULL);
 	free(text);
@@ -109,7 +116,22 @@ int main(void)
 		snprintf(want, sizeof want, "title \"%s\"", pairs[k]);
 		expectIn(figs, "clearance.gp", want, "run: the clearance figure has a curve per pair");
 	}
-	expectIn(figs, "clearance.gp", "requirement ab: clearance A-B >= 60 cm", "run: the pair requirement's line");
+	/* two pair requirements of one limit: one line that names both (two lines drawn on one
+	 * another would show one colour and hide the other's name) */
+	expectIn(figs, "clearance.gp", "requirements ab, bc: clearance A-B, B-C >= 60 cm", "run: the pair requirements' line");
+	/* no body rotates: every tip-off curve is zero, the later ones dashed over the first */
+	expectIn(figs, "tipoff.gp", "dt 2 title \"B (same curve as A)\"", "run: a coinciding curve is dashed and says so");
+	expectIn(figs, "tipoff.gp", "dt 2 title \"C (same curve as A)\"", "run: a coinciding curve is dashed and says so");
+	/* the requirement line of stdout and report.md names its pair; B-C's minimum is at t = 0
+	 * (d/dt |B - C|^2 = 2.5 t + 0.5 > 0): sqrt(2^2 + 4.5^2) - 0.3 - 0.2 = 4.4244 m */
+	snprintf(args, sizeof args, "run '%s/three.yaml' -o '%s/run_stdout'", dir, dir);
+	rc = sst_runTool(120, args, &out);
+	sst_check(rc == 0 && strstr(out, "bc: clearance B-C 442.4 cm, limit 60 cm, margin 382.4 cm: met") != NULL,
+	          "run: the pair requirement's line names its pair, in cm", out);
+	free(out);
+	expectIn(dir, "run/report.md", "| bc | min_clearance B-C | 60 |", "run: report.md names the requirement's pair");
+	expectIn(dir, "run/report.md", "| maximum coning angle, A | not applicable: does not spin | |",
+	         "run: report.md says a stage that does not spin has no coning angle");
 	expectIn(figs, "relative_distance.gp", "CG distance A-C", "run: the second relative pair's distance");
 	sst_check(!exists(figs, "channels_m.gp"), "run: no per-pair clearance taken for a plugin channel", NULL);
 	for (int k = 0; k < 3; ++k) {
@@ -161,5 +183,63 @@ int main(void)
 	}
 	expectIn(dir, "cmp/compare.csv", "min_clearance", "compare: the minimum clearance");
 	sst_check(exists(dir, "cmp/report.md"), "compare: report.md", NULL);
+	/* each pair's clearance figure, with its requirement */
+	snprintf(figs, sizeof figs, "%s/cmp/figures", dir);
+	expectIn(figs, "compare_clearance_A-B.gp", "requirement on A-B: clearance >= 60 cm", "compare: pair A-B's figure");
+	expectIn(figs, "compare_clearance_B-C_zoom.gp", "Clearance B-C, scenarios compared", "compare: pair B-C's zoom");
+
+	/* compare with campaigns: per pair minimum, and a pair requirement's margins judge that
+	 * pair's clearance, not the overall minimum (A-B's, 0.7 m: a margin of 0.1 m). B-C is
+	 * the same in every run (only A's mass is dispersed, no forces act): 4.4244 m at t = 0
+	 * in `three` (B at y = 1.5 m), sqrt(2^2 + 5.5^2) - 0.5 = 5.3523 m in `three_wide`. */
+	snprintf(args, sizeof args, "compare '%s/three.yaml' '%s/three_wide.yaml' -n 4 -j 1 --no-plot --quiet -o '%s/cmpmc'",
+	         dir, dir, dir);
+	rc = sst_runTool(300, args, &out);
+	sst_check(rc == 0, "compare -n 4 of two three-body scenarios", out);
+	free(out);
+	char *csv = slurp(dir, "cmpmc/compare.csv");
+	char *nl = strchr(csv, '\n');
+	int checked = 0;
+	if (nl) {
+		*nl = 0;
+		/* the value of column `key` in data row `row` (1, 2) */
+		static const char *const keys[] = {"min_clearance.B-C[m]", "req.bc.margin", "mc.req.bc.worst_margin",
+		                                   "mc.min_clearance.B-C.min[m]"};
+		static const double want[2][4] = {{4.424428900898052, 3.824428900898052, 3.824428900898052, 4.424428900898052},
+		                                  {5.352349955359813, 4.752349955359813, 4.752349955359813, 5.352349955359813}};
+		for (int k = 0; k < 4; ++k) {
+			int col = -1, c = 0;
+			for (char *h = csv, *e; h; h = e ? e + 1 : NULL, ++c) {
+				e = strchr(h, ',');
+				size_t len = e ? (size_t)(e - h) : strlen(h);
+				if (len == strlen(keys[k]) && strncmp(h, keys[k], len) == 0) col = c;
+			}
+			char msg[256];
+			snprintf(msg, sizeof msg, "compare.csv has the column %s", keys[k]);
+			sst_check(col >= 0, msg, NULL);
+			if (col < 0) continue;
+			char *row = nl + 1;
+			for (int r = 0; r < 2 && row && *row; ++r) {
+				char *end = strchr(row, '\n');
+				char *cell = row;
+				for (int c2 = 0; c2 < col && cell; ++c2) {
+					cell = strchr(cell, ',');
+					if (cell) ++cell;
+				}
+				double v = cell ? strtod(cell, NULL) : 0;
+				/* the sphere distance is exact (closed form to round-off); 1e-9 m covers the
+				 * integration of a force-free motion at rtol 1e-10 */
+				snprintf(msg, sizeof msg, "compare.csv %s of scenario %d: %.12g, closed form %.12g", keys[k], r + 1, v,
+				         want[r][k]);
+				sst_check(fabs(v - want[r][k]) < 1e-9, msg, NULL);
+				++checked;
+				row = end ? end + 1 : NULL;
+			}
+		}
+	}
+	sst_check(checked == 8, "compare.csv: two scenarios, four pair columns each", NULL);
+	free(csv);
+	expectIn(dir, "cmpmc/compare.md", "requirement bc (B-C): worst margin (run)", "compare.md names the requirement's pair");
+	expectIn(dir, "cmpmc/compare.md", "minimum clearance, B-C, 0.135 % .. 99.865 %", "compare.md: each pair's percentiles");
 	return sst_finish(sst_failures);
 }

@@ -105,8 +105,8 @@ static void writeSummary(const char *dir, const char *name)
 	         " \"plugins\": [{\"instance\": \"springs\", \"plugin\": \"spring\", \"version\": \"1.0.0\", \"file\": \"spring.so\"}],\n"
 	         " \"status\": \"ok\", \"message\": \"\", \"t_final\": 2,\n"
 	         " \"final\": {\"lower\": {\"x\": -0.3, \"y\": 0, \"z\": 0, \"phi\": 1, \"theta\": 0, \"psi\": 0, \"u\": -0.18,"
-	         " \"v\": 0, \"w\": 0, \"p\": 18.85, \"q\": 0.001, \"r\": 0.002},\n"
-	         "   \"upper\": {\"x\": 1.2, \"y\": 0, \"z\": 0, \"phi\": 0, \"theta\": 0, \"psi\": 0, \"u\": 0.75, \"v\": 0,"
+	         " \"v\": 0, \"w\": 3e-4, \"p\": 18.85, \"q\": 0.001, \"r\": 0.002},\n"
+	         "   \"upper\": {\"x\": 1.2, \"y\": 2.3e-17, \"z\": 0, \"phi\": 0, \"theta\": 0, \"psi\": 0, \"u\": 0.75, \"v\": -4e-18,"
 	         " \"w\": 0, \"p\": 0, \"q\": 0.003, \"r\": 0.001}},\n"
 	         " \"extremes\": {\"lower\": {\"max_tipoff\": 0.005, \"t_max_tipoff\": 0.26, \"max_coning\": 0.0003,"
 	         " \"t_max_coning\": 0.26}, \"upper\": {\"max_tipoff\": 0.0049, \"t_max_tipoff\": 1.3, \"max_coning\": 0.02,"
@@ -171,6 +171,7 @@ static void writeMcFolder(const char *dir, double *meanDistance)
 	          " \"seed\": 42, \"runs\": 40, \"requirements\": [{\"name\": \"clear\", \"kind\": \"min_clearance\","
 	          " \"limit\": 0.03}, {\"name\": \"tip\", \"kind\": \"max_tipoff_rate\", \"limit\": 0.0055,"
 	          " \"body\": \"upper\"}],"
+	          " \"outcomes\": {\"min_clearance[m]\": {\"percentiles\": {\"0.135\": 0.0105, \"99.865\": 0.04974}}},"
 	          " \"sampled\": {\"mechanisms.springs.stiffness[2]\": {\"mean\": 201000, \"min\": 200000, \"max\": 201950,"
 	          " \"in_unit\": {\"unit\": \"N/mm\", \"mean\": 201, \"min\": 200, \"max\": 201.95}}}}\n");
 }
@@ -309,6 +310,12 @@ int main(void)
 	CHECK(contains(run, "report.md", "| tip | max_tipoff_rate |") && contains(run, "report.md", "**NOT MET**"),
 	      "report: verdicts");
 	CHECK(contains(run, "report.md", "![Coning angle per stage](figures/coning.png)"), "report: figures");
+	/* final state: a value zero to round-off (below 1e-9 of the largest of its kind: y =
+	 * 2.3e-17 m next to x = 1.2 m, v = -4e-18 m/s next to u = 0.75 m/s) prints as 0; a
+	 * small real one (w = 3e-4 m/s) keeps its digits */
+	CHECK(contains(run, "report.md", "| y (m) | 0 | 0 |") && contains(run, "report.md", "| v (m/s) | 0 | 0 |") &&
+	          contains(run, "report.md", "| w (m/s) | 0.0003 | 0 |"),
+	      "report: final state values zero to round-off print as 0, small real ones keep their digits");
 	/* figures read a reduced copy of the data, and say how to read the full table */
 	CHECK(contains(run, "figures/tipoff.gp", "d0 = \"tipoff.d0.csv\"") &&
 	          contains(run, "figures/tipoff.gp", "set d0 = \"../history.csv\" to read every row"),
@@ -463,6 +470,33 @@ int main(void)
 		for (const char *c = dt; c && *c; ++c) lines += *c == '\n';
 		CHECK(dt && !strstr(dt, "NaN") && lines == 40, "histogram data: %d lines (header + 39 runs expected)%s", lines,
 		      dt && strstr(dt, "NaN") ? ", with NaN" : "");
+		/* the vertical lines (limit, percentiles) cross every height, so no corner is free
+		 * for the key: the y range grows above the bars, and each line ends under the
+		 * opaque key instead of running under it (its top hidden). The key's height is
+		 * gnuplot's, not known here; its bottom is above the bars, so a line ending at
+		 * graph G must end above the tallest bar (G > bars' top / y range) and below 1. */
+		{
+			double ymax = NAN;
+			const char *yr = txt ? strstr(txt, "set yrange [") : NULL;
+			if (yr) ymax = strtod(strchr(yr, ':') + 1, NULL);
+			long tallest = 0, bins[64] = {0};
+			for (const char *c = dt ? strchr(dt, '\n') : NULL; c && c[1]; c = strchr(c + 1, '\n')) {
+				double v = strtod(c + 1, NULL) * 100; /* cm */
+				long k = (long)floor((v - origin) / w);
+				if (k >= -32 && k < 32 && ++bins[k + 32] > tallest) tallest = bins[k + 32];
+			}
+			int arrows = 0, ok = 1;
+			for (const char *a = txt ? strstr(txt, "set arrow from first") : NULL; a; a = strstr(a + 1, "set arrow from first")) {
+				const char *g = strstr(a, " to first ");
+				g = g ? strstr(g, "graph ") : NULL;
+				double top = g ? strtod(g + 6, NULL) : NAN;
+				ok &= top < 1 && top * ymax > (double)tallest;
+				++arrows;
+			}
+			CHECK(arrows >= 3 && ok && contains(mc, "figures/hist_min_clearance.gp", "set key inside top"),
+			      "histogram: %d vertical lines, each ending under the key above the %ld-run bar (y range to %g): %s",
+			      arrows, tallest, ymax, ok ? "yes" : "no");
+		}
 		free(dt);
 		free(dp);
 		free(txt);

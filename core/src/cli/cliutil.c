@@ -108,7 +108,7 @@ void ssCli_PrintRunSummary(FILE *out, const ssScenario *s, const ssRunOutcome *o
 	for (int r = 0; r < o->requirementCount; ++r) {
 		char line[400];
 		fprintf(out, "requirement %s\n",
-		        ssFormat_Requirement(line, sizeof line, &s->requirements[r], o->requirementValue[r],
+		        ssFormat_Requirement(line, sizeof line, s, &s->requirements[r], o->requirementValue[r],
 		                             o->requirementMargin[r], o->requirementApplicable[r], o->requirementPass[r]));
 	}
 	fprintf(out, "results    %s/history.csv, %s/summary.json\n", dir, dir);

@@ -448,7 +448,7 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 				        q->name, reqFail[r], reqRuns[r], (double)reqFail[r] / (double)reqRuns[r], lo, hi);
 			if (haveWorst) {
 				char text[400]; /* "name: quantity ...": the name is already on the line above */
-				ssFormat_Requirement(text, sizeof text, q, wv, wm, 1, wm >= 0);
+				ssFormat_Requirement(text, sizeof text, s, q, wv, wm, 1, wm >= 0);
 				size_t skip = strlen(q->name) + 2;
 				fprintf(rep, "  %-16s worst run %ld: %s\n", "", worstRun[r], strlen(text) > skip ? text + skip : text);
 			}
@@ -480,7 +480,7 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 			const ssRequirement *q = &s->requirements[failing[i].requirement];
 			char text[400];
 			fprintf(rep, "  run %-6ld %s\n", failing[i].index,
-			        ssFormat_Requirement(text, sizeof text, q, failing[i].value, failing[i].margin, 1, 0));
+			        ssFormat_Requirement(text, sizeof text, s, q, failing[i].value, failing[i].margin, 1, 0));
 		}
 		/* --sampling when the campaign's differs from the scenario's (mc --sampling) */
 		fprintf(rep, "  replay one: stagesep run %s --sample I --seed %llu --runs %ld%s\n", s->path,

@@ -26,9 +26,15 @@ const char *ssFormat_RequirementQuantity(const ssRequirement *q)
 	return "value";
 }
 
-const char *ssFormat_Requirement(char *buf, size_t size, const ssRequirement *q, double value, double margin,
-                                 int applicable, int pass)
+const char *ssFormat_Requirement(char *buf, size_t size, const ssScenario *s, const ssRequirement *q, double value,
+                                 double margin, int applicable, int pass)
 {
+	/* the pair of a pair requirement, after the quantity: "clearance core-booster_1" */
+	char pair[160] = "";
+	if (s && q->pair >= 0 && q->pair < s->clearancePairCount) {
+		pair[0] = ' ';
+		ssScenario_PairName(s, s->clearancePairs[q->pair][0], s->clearancePairs[q->pair][1], pair + 1, sizeof pair - 1);
+	}
 	double k = q->unitScale > 0 ? q->unitScale : 1.0;
 	const char *u = q->unit[0] ? q->unit : "SI";
 	char v[32], l[32], m[32];
@@ -46,7 +52,7 @@ const char *ssFormat_Requirement(char *buf, size_t size, const ssRequirement *q,
 		return buf;
 	}
 	ssFormat_Number(l, sizeof l, q->limit / k, scale);
-	snprintf(buf, size, "%s: %s %s %s, limit %s %s, margin %s %s: %s", q->name, ssFormat_RequirementQuantity(q), v, u,
-	         l, u, m, u, pass ? "met" : "NOT MET");
+	snprintf(buf, size, "%s: %s%s %s %s, limit %s %s, margin %s %s: %s", q->name, ssFormat_RequirementQuantity(q), pair,
+	         v, u, l, u, m, u, pass ? "met" : "NOT MET");
 	return buf;
 }

@@ -19,10 +19,11 @@
  *  Returns buf. */
 const char *ssFormat_Number(char *buf, size_t size, double v, double scale);
 
-/** "name: clearance 3.07 cm, limit 5 cm, margin -1.93 cm: NOT MET" for requirement q with
- *  the SI value and margin of one run (NaN value: not applicable). Returns buf. */
-const char *ssFormat_Requirement(char *buf, size_t size, const ssRequirement *q, double value, double margin,
-                                 int applicable, int pass);
+/** "name: clearance 3.07 cm, limit 5 cm, margin -1.93 cm: NOT MET" for requirement q of
+ *  scenario s with the SI value and margin of one run (NaN value: not applicable); a
+ *  requirement on one body pair names it ("clearance core-booster_1 3.07 cm"). Returns buf. */
+const char *ssFormat_Requirement(char *buf, size_t size, const ssScenario *s, const ssRequirement *q, double value,
+                                 double margin, int applicable, int pass);
 
 /** What the requirement measures ("clearance", "tip-off rate", ...). */
 const char *ssFormat_RequirementQuantity(const ssRequirement *q);

@@ -44,6 +44,7 @@ typedef struct Tables {
 	int ncols, capCols;
 	DRow *rows;
 	int nrows, capRows;
+	char (*reqShown)[192]; /* each requirement's name in labels, with its pair when it has one */
 } Tables;
 
 static Col *colGet(Tables *t, const char *key, int isText)
@@ -198,7 +199,8 @@ static void putMc(Tables *t, int i, const ssCsvTable *runs, const char *column, 
 	free(v);
 }
 
-static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[][64], int nb, char reqs[][64], int nr)
+static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[][64], int nb, char reqs[][64], int nr,
+                        char pairs[][128], int np)
 {
 	const ssRunOutcome *o = &e->out;
 	putText(t, i, "scenario", NULL, e->name, 0);
@@ -239,6 +241,25 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 	}
 	putNum(t, i, "min_clearance[m]", "minimum clearance", "cm", 100.0, o->hasGeometry ? o->minClearance : NAN, 0);
 	putNum(t, i, "t_min_clearance[s]", "time of minimum clearance", "s", 1.0, o->hasGeometry ? o->tMinClearance : NAN, 0);
+	/* three or more bodies: each pair's own minimum (issue 15), by pair name */
+	for (int k = 0; k < np; ++k) {
+		double v = NAN, at = NAN;
+		for (int j = 0; j < o->pairCount && j < e->s->clearancePairCount; ++j) {
+			char pn[128];
+			ssScenario_PairName(e->s, e->s->clearancePairs[j][0], e->s->clearancePairs[j][1], pn, sizeof pn);
+			if (strcmp(pn, pairs[k]) == 0) {
+				v = o->pairMinClearance[j];
+				at = o->tPairMinClearance[j];
+			}
+		}
+		char key[200], label[200];
+		ssStr_Format(key, sizeof key, "min_clearance.%s[m]", pairs[k]);
+		ssStr_Format(label, sizeof label, "minimum clearance, %s", pairs[k]);
+		putNum(t, i, key, label, "cm", 100.0, v, 0);
+		ssStr_Format(key, sizeof key, "t_min_clearance.%s[s]", pairs[k]);
+		ssStr_Format(label, sizeof label, "time of minimum clearance, %s", pairs[k]);
+		putNum(t, i, key, label, "s", 1.0, at, 0);
+	}
 	char parts[160];
 	ssStr_Format(parts, sizeof parts, "%s / %s", o->minPartA, o->minPartB);
 	putText(t, i, "min_clearance_parts", "parts at minimum clearance", o->hasGeometry ? parts : "-", 0);
@@ -250,7 +271,7 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 	for (int q = 0; q < nr; ++q) {
 		char key[160], label[160];
 		ssStr_Format(key, sizeof key, "req.%s", reqs[q]);
-		ssStr_Format(label, sizeof label, "requirement %s", reqs[q]);
+		ssStr_Format(label, sizeof label, "requirement %s", t->reqShown[q]);
 		const char *v = "-";
 		for (int r = 0; r < e->s->requirementCount && r < o->requirementCount; ++r)
 			if (e->s->requirements[r].name && !strcmp(e->s->requirements[r].name, reqs[q]))
@@ -266,7 +287,7 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 			double sc = reqScale(rq->kind, &u);
 			char key[160], label[160];
 			ssStr_Format(key, sizeof key, "req.%s.margin", reqs[q]);
-			ssStr_Format(label, sizeof label, "margin of %s (positive: met)", reqs[q]);
+			ssStr_Format(label, sizeof label, "margin of %s (positive: met)", t->reqShown[q]);
 			double m = o->status == SS_RUN_OK && o->requirementApplicable[r] ? o->requirementMargin[r] : NAN;
 			putNum(t, i, key, label, u, sc, m, 0);
 		}
@@ -277,8 +298,22 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 static double reqValue(const ssScenario *s, const ssRequirement *q, const ssCsvTable *r, int row)
 {
 	char col[160];
+	/* the value the campaign judged (runs.csv value.<name>[unit]) when the table has it */
+	if (q->name) {
+		int n = snprintf(col, sizeof col, "value.%s[", q->name);
+		for (int c = 0; n > 0 && (size_t)n < sizeof col && c < r->cols; ++c)
+			if (strncmp(r->names[c], col, (size_t)n) == 0) return ssCsv_At(r, row, c);
+	}
 	switch (q->kind) {
 	case SS_REQ_MIN_CLEARANCE:
+		if (q->pair >= 0 && q->pair < s->clearancePairCount) {
+			/* a pair's requirement judges that pair's minimum, not the overall one */
+			char pair[128];
+			ssScenario_PairName(s, s->clearancePairs[q->pair][0], s->clearancePairs[q->pair][1], pair, sizeof pair);
+			ssStr_Format(col, sizeof col, "min_clearance.%s[m]", pair);
+			return ssCsv_At(r, row, ssCsv_Find(r, col));
+		}
+		return ssCsv_At(r, row, ssCsv_Find(r, "min_clearance[m]"));
 	case SS_REQ_NO_CONTACT: return ssCsv_At(r, row, ssCsv_Find(r, "min_clearance[m]"));
 	case SS_REQ_MAX_TIPOFF:
 	case SS_REQ_MAX_CONING: {
@@ -300,7 +335,8 @@ static double reqValue(const ssScenario *s, const ssRequirement *q, const ssCsvT
 	}
 }
 
-static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64], int nb, char reqs[][64], int nr)
+static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64], int nb, char reqs[][64], int nr,
+                   char pairs[][128], int np)
 {
 	const ssCsvTable *r = &e->runs;
 	/* each requirement: how often it failed, and the worst run's margin (positive: met) */
@@ -316,7 +352,7 @@ static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64],
 		ssFailureStats fs;
 		ssRunStats_Failures(r, rc, &fs);
 		ssStr_Format(key, sizeof key, "mc.req.%s.failures[1]", reqs[k]);
-		ssStr_Format(label, sizeof label, "requirement %s: failures / runs", reqs[k]);
+		ssStr_Format(label, sizeof label, "requirement %s: failures / runs", t->reqShown[k]);
 		colGet(t, key, 0)->v[i] = (double)fs.failures;
 		DRow *row = rowGet(t, label, "", 1);
 		if (row) ssStr_Format(row->cell[i], sizeof row->cell[i], "%ld / %ld%s", fs.failures, fs.runs, fs.failures ? " FAIL" : "");
@@ -336,7 +372,7 @@ static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64],
 		}
 		ssStr_Format(key, sizeof key, "mc.req.%s.worst_margin", reqs[k]);
 		colGet(t, key, 0)->v[i] = worst;
-		ssStr_Format(label, sizeof label, "requirement %s: worst margin (run)", reqs[k]);
+		ssStr_Format(label, sizeof label, "requirement %s: worst margin (run)", t->reqShown[k]);
 		row = rowGet(t, label, u, 1);
 		if (row && isfinite(worst)) ssStr_Format(row->cell[i], sizeof row->cell[i], "%.4g (run %ld)", worst * sc, worstRun);
 	}
@@ -364,6 +400,12 @@ static void fillMc(Tables *t, int i, const ssCompareEntry *e, char bodies[][64],
 		putMc(t, i, r, col, label, 0);
 	}
 	putMc(t, i, r, "min_clearance[m]", "minimum clearance", 1);
+	for (int k = 0; k < np; ++k) {
+		char col[200], label[200];
+		ssStr_Format(col, sizeof col, "min_clearance.%s[m]", pairs[k]);
+		ssStr_Format(label, sizeof label, "minimum clearance, %s", pairs[k]);
+		putMc(t, i, r, col, label, 1);
+	}
 	int cc = ssCsv_Find(r, "contact[1]");
 	if (cc >= 0) {
 		long k = 0, n = 0;
@@ -564,10 +606,39 @@ int ssCompareTables_Write(const ssCompareEntry *e, int n, const ssCompareTablesS
 			if (k == nr && nr < SS_MAX_REQUIREMENTS * 2) ssStr_Format(reqs[nr++], 64, "%s", qn);
 		}
 	}
-	t.n = n;
-	for (int i = 0; i < n; ++i) fillNominal(&t, i, &e[i], bodies, nb, reqs, nr);
+	/* a pair requirement shows its pair in the tables: "clearance_1 (core-booster_1)" */
+	char reqShown[SS_MAX_REQUIREMENTS * 2][192];
+	for (int q = 0; q < nr; ++q) {
+		ssStr_Format(reqShown[q], sizeof reqShown[q], "%s", reqs[q]);
+		for (int i = 0, found = 0; i < n && !found; ++i)
+			for (int r = 0; r < e[i].s->requirementCount && !found; ++r) {
+				const ssRequirement *rq = &e[i].s->requirements[r];
+				if (!rq->name || strcmp(rq->name, reqs[q]) != 0) continue;
+				found = 1;
+				if (rq->pair >= 0 && rq->pair < e[i].s->clearancePairCount) {
+					char pn[128];
+					ssScenario_PairName(e[i].s, e[i].s->clearancePairs[rq->pair][0], e[i].s->clearancePairs[rq->pair][1], pn,
+					                    sizeof pn);
+					ssStr_Format(reqShown[q], sizeof reqShown[q], "%s (%s)", reqs[q], pn);
+				}
+			}
+	}
+	t.reqShown = reqShown;
+	/* the union of the body pairs with their own clearance (three or more bodies) */
+	char pairs[SS_MAX_PAIRS * 2][128];
+	int np = 0;
 	for (int i = 0; i < n; ++i)
-		if (e[i].mcDone) fillMc(&t, i, &e[i], bodies, nb, reqs, nr);
+		for (int k = 0; k < e[i].out.pairCount && k < e[i].s->clearancePairCount; ++k) {
+			char pn[128];
+			ssScenario_PairName(e[i].s, e[i].s->clearancePairs[k][0], e[i].s->clearancePairs[k][1], pn, sizeof pn);
+			int j = 0;
+			while (j < np && strcmp(pairs[j], pn)) ++j;
+			if (j == np && np < SS_MAX_PAIRS * 2) ssStr_Format(pairs[np++], 128, "%s", pn);
+		}
+	t.n = n;
+	for (int i = 0; i < n; ++i) fillNominal(&t, i, &e[i], bodies, nb, reqs, nr, pairs, np);
+	for (int i = 0; i < n; ++i)
+		if (e[i].mcDone) fillMc(&t, i, &e[i], bodies, nb, reqs, nr, pairs, np);
 	if (writeCsv(opt->outDir, &t, diag) != 0) goto out;
 	if (writeMd(opt->outDir, &t, e, opt, warn, nwarn, diag) != 0) goto out;
 	if (opt->table) {

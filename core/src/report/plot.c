@@ -17,6 +17,7 @@
 #include "report/runstats.h"
 #include "report/spawn.h"
 #include "util/fsutil.h"
+#include "util/grow.h"
 #include "util/strfmt.h"
 
 static const double kPi = 3.14159265358979323846;
@@ -81,13 +82,7 @@ void ssFigureList_Free(ssFigureList *l)
 
 static ssFigure *figAdd(ssFigureList *l, const char *name, const char *title)
 {
-	if (l->count == l->capacity) {
-		int cap = l->capacity ? 2 * l->capacity : 16;
-		ssFigure *n = realloc(l->items, (size_t)cap * sizeof *n);
-		if (!n) return NULL;
-		l->items = n;
-		l->capacity = cap;
-	}
+	if (SS_GROW(l->items, l->capacity, l->count + 1L, 16) != 0) return NULL;
 	ssFigure *f = &l->items[l->count++];
 	memset(f, 0, sizeof *f);
 	ssStr_Format(f->name, sizeof f->name, "%s", name);
@@ -433,6 +428,11 @@ typedef struct Q {
 	int occupies; /* counts for the key placement */
 } Q;
 
+/* A point of a panel, in its display units or in fractions of its frame. */
+typedef struct XY {
+	double x, y;
+} XY;
+
 typedef struct Panel {
 	Buf clauses;
 	int nclauses, ndata;
@@ -446,7 +446,14 @@ typedef struct Panel {
 	int nhl;
 	double vl[16];     /* vertical lines (display units) */
 	int nvl;
-	double *occ;      /* extra occupied points (x, y), display units */
+	struct {
+		char color[16];
+		int dt;
+		double lw;
+	} vlStyle[16];
+	double vlTop;      /* the vertical lines end here (graph fraction): under the key when the
+	                    * key could not go in a free corner; 0 until laid out: the top */
+	XY *occ;          /* extra occupied points, display units */
 	int nocc, capOcc;
 	int occFailed;    /* an occupied point could not be stored (out of memory) */
 	int keyN, keyW;   /* entries, widest title (chars) */
@@ -607,19 +614,11 @@ static void panelSet(Panel *p, const char *fmt, ...)
 static void occAdd(Panel *p, double x, double y)
 {
 	if (!isfinite(x) || !isfinite(y)) return;
-	if (p->nocc == p->capOcc) {
-		int cap = p->capOcc ? 2 * p->capOcc : 256;
-		double *n = realloc(p->occ, (size_t)cap * 2 * sizeof *n);
-		if (!n) {
-			p->occFailed = 1;
-			return;
-		}
-		p->occ = n;
-		p->capOcc = cap;
+	if (SS_GROW(p->occ, p->capOcc, p->nocc + 1L, 256) != 0) {
+		p->occFailed = 1;
+		return;
 	}
-	p->occ[2 * p->nocc] = x;
-	p->occ[2 * p->nocc + 1] = y;
-	p->nocc++;
+	p->occ[p->nocc++] = (XY){x, y};
 }
 
 /* Registers a plotted value; returns its index or -1. */
@@ -733,25 +732,36 @@ static void hline(Panel *p, double valueDisplay, const char *color, int dt, cons
 	if (p->nhl < 16) p->hl[p->nhl++] = valueDisplay;
 }
 
+/* A vertical line across the panel: kept for the layout (it may have to end under the key,
+ * figFinish draws it), or drawn at once to the top when the panel holds 16 already. */
+static void vlineAdd(Panel *p, double xDisplay, const char *color, int dt, double lw)
+{
+	if (p->nvl < 16) {
+		ssStr_Format(p->vlStyle[p->nvl].color, sizeof p->vlStyle[p->nvl].color, "%s", color);
+		p->vlStyle[p->nvl].dt = dt;
+		p->vlStyle[p->nvl].lw = lw;
+		p->vl[p->nvl++] = xDisplay;
+		return;
+	}
+	panelSet(p, "set arrow from first %.10g, graph 0 to first %.10g, graph 1 nohead lw %g dt %d lc rgb \"%s\" front",
+	         xDisplay, xDisplay, lw, dt, color);
+}
+
 /* A vertical line at x (display units), named in the key. */
 static void vline(Panel *p, double xDisplay, const char *color, int dt, const char *title)
 {
 	if (!isfinite(xDisplay)) return;
 	char tt[300];
-	panelSet(p, "set arrow from first %.10g, graph 0 to first %.10g, graph 1 nohead lw 2 dt %d lc rgb \"%s\" front",
-	         xDisplay, xDisplay, dt, color);
+	vlineAdd(p, xDisplay, color, dt, 2);
 	clauseAdd(p, 0, "NaN with lines lw 2 dt %d lc rgb \"%s\" title %s", dt, color, gq(tt, sizeof tt, title));
 	keyEntry(p, title);
-	if (p->nvl < 16) p->vl[p->nvl++] = xDisplay;
 }
 
 /* A vertical line at x without a key entry (the pair of a named one). */
 static void vlineUntitled(Panel *p, double xDisplay, const char *color, int dt)
 {
 	if (!isfinite(xDisplay)) return;
-	panelSet(p, "set arrow from first %.10g, graph 0 to first %.10g, graph 1 nohead lw 1.5 dt %d lc rgb \"%s\" front",
-	         xDisplay, xDisplay, dt, color);
-	if (p->nvl < 16) p->vl[p->nvl++] = xDisplay;
+	vlineAdd(p, xDisplay, color, dt, 1.5);
 }
 
 /* A marked point (display units) named in the key, through an inline data block. */
@@ -813,34 +823,26 @@ static void padRange(double *lo, double *hi, int floorZero)
 
 /* Counts occupied points inside the normalised box [bx0, bx1] x [by0, by1] of a panel. */
 typedef struct Occ {
-	double *xy;
-	long n, cap;
+	XY *pts;
+	int n, cap;
 	int failed; /* a point could not be stored: the key could be placed over data */
 } Occ;
 
 static void occPush(Occ *o, double x, double y)
 {
 	if (!isfinite(x) || !isfinite(y)) return;
-	if (o->n == o->cap) {
-		long cap = o->cap ? 2 * o->cap : 1024;
-		double *n = realloc(o->xy, (size_t)cap * 2 * sizeof *n);
-		if (!n) {
-			o->failed = 1;
-			return;
-		}
-		o->xy = n;
-		o->cap = cap;
+	if (SS_GROW(o->pts, o->cap, o->n + 1L, 1024) != 0) {
+		o->failed = 1;
+		return;
 	}
-	o->xy[2 * o->n] = x;
-	o->xy[2 * o->n + 1] = y;
-	o->n++;
+	o->pts[o->n++] = (XY){x, y};
 }
 
 static long occCount(const Occ *o, double bx0, double bx1, double by0, double by1)
 {
 	long c = 0;
-	for (long i = 0; i < o->n; ++i) {
-		double x = o->xy[2 * i], y = o->xy[2 * i + 1];
+	for (int i = 0; i < o->n; ++i) {
+		double x = o->pts[i].x, y = o->pts[i].y;
 		if (x >= bx0 && x <= bx1 && y >= by0 && y <= by1) ++c;
 	}
 	return c;
@@ -868,8 +870,8 @@ static int panelLayoutData(Fig *f, Panel *p)
 			}
 		}
 		for (int i = 0; i < p->nocc; ++i) {
-			lo = fmin(lo, p->occ[2 * i]);
-			hi = fmax(hi, p->occ[2 * i]);
+			lo = fmin(lo, p->occ[i].x);
+			hi = fmax(hi, p->occ[i].x);
 		}
 		if (!(lo < hi)) {
 			double c = isfinite(lo) ? lo : 0;
@@ -888,8 +890,8 @@ static int panelLayoutData(Fig *f, Panel *p)
 			hi = fmax(hi, p->extraY[i]);
 		}
 		for (int i = 0; i < p->nocc; ++i) {
-			lo = fmin(lo, p->occ[2 * i + 1]);
-			hi = fmax(hi, p->occ[2 * i + 1]);
+			lo = fmin(lo, p->occ[i].y);
+			hi = fmax(hi, p->occ[i].y);
 		}
 		double dataLo = HUGE_VAL, dataHi = -HUGE_VAL;
 		qRange(f, p, 0, p->x0, p->x1, &dataLo, &dataHi);
@@ -976,7 +978,7 @@ static int panelLayoutData(Fig *f, Panel *p)
 		}
 	}
 	for (int i = 0; i < p->nocc; ++i)
-		occPush(&occ, (p->occ[2 * i] - p->x0) / xs, (p->occ[2 * i + 1] - p->y0) / ys);
+		occPush(&occ, (p->occ[i].x - p->x0) / xs, (p->occ[i].y - p->y0) / ys);
 	for (int i = 0; i < p->nhl; ++i)
 		for (int j = 0; j <= 100; ++j) occPush(&occ, j / 100.0, (p->hl[i] - p->y0) / ys);
 	for (int i = 0; i < p->nvl; ++i)
@@ -998,10 +1000,13 @@ static int panelLayoutData(Fig *f, Panel *p)
 		double grow = kh + 0.03 < 0.6 ? kh + 0.03 : 0.6;
 		if (!p->yFixed) p->y1 = p->y0 + (p->y1 - p->y0) / (1 - grow);
 		if (p->hasY2 && !p->y2Fixed) p->y21 = p->y20 + (p->y21 - p->y20) / (1 - grow);
+		/* a vertical line (a limit, a percentile) spans every height: it ends under the
+		 * key, which would otherwise hide its top (the key is opaque) */
+		p->vlTop = 1 - kh - 0.01;
 		chosen = 0;
 	}
 	ssStr_Format(p->keyAt, sizeof p->keyAt, "%s", corner[chosen]);
-	free(occ.xy);
+	free(occ.pts);
 	return occ.failed ? -1 : 0;
 }
 
@@ -1141,6 +1146,11 @@ static void figFinish(Fig *f)
 		fprintf(fp, "  set grid\n");
 		if (strcmp(p->keyAt, "none") == 0) fprintf(fp, "  unset key\n");
 		else fprintf(fp, "  set key inside %s Left reverse box opaque samplen 3\n", p->keyAt);
+		for (int k = 0; k < p->nvl; ++k)
+			fprintf(fp,
+			        "  set arrow from first %.10g, graph 0 to first %.10g, graph %.4g nohead lw %g dt %d lc rgb \"%s\" front\n",
+			        p->vl[k], p->vl[k], p->vlTop > 0 ? p->vlTop : 1.0, p->vlStyle[k].lw, p->vlStyle[k].dt,
+			        p->vlStyle[k].color);
 		if (p->set.s) fputs(p->set.s, fp);
 		fprintf(fp, "  plot %s\n", p->clauses.s);
 		fprintf(fp, "  unset arrow\n  unset label\n  unset y2tics\n  unset y2label\n  set ytics mirror\n"
@@ -1199,6 +1209,40 @@ static Style sty(int colorIndex, int dt)
 	return s;
 }
 
+/* Requirement lines of one quantity grouped by limit: requirements with equal limits on
+ * several bodies (or pairs) are one line whose key entry names them all (two lines drawn on
+ * one another would show one colour and hide the other's label). */
+typedef struct LimitLine {
+	double v;          /* display units */
+	int every;         /* a requirement without a body (or pair): it applies to all shown */
+	int nwho, colour;  /* bodies named, the colour index of the (first) one */
+	char who[200];     /* "booster_1, booster_2" */
+	char names[200];   /* the requirements' names, "clearance_1, clearance_2" */
+} LimitLine;
+
+static void limitLineAdd(LimitLine *g, int *ng, int max, double v, const char *who, int colour, const char *name)
+{
+	int k = 0;
+	while (k < *ng && g[k].v != v) ++k;
+	if (k == *ng) {
+		if (*ng >= max) return;
+		memset(&g[k], 0, sizeof g[k]);
+		g[k].v = v;
+		g[k].colour = colour;
+		++*ng;
+	}
+	if (!who || !who[0]) g[k].every = 1;
+	else if (!strstr(g[k].who, who)) {
+		size_t n = strlen(g[k].who);
+		ssStr_Format(g[k].who + n, sizeof g[k].who - n, "%s%s", n ? ", " : "", who);
+		g[k].nwho++;
+	}
+	if (name && name[0]) {
+		size_t n = strlen(g[k].names);
+		ssStr_Format(g[k].names + n, sizeof g[k].names - n, "%s%s", n ? ", " : "", name);
+	}
+}
+
 /* The requirement line(s) of a per-body quantity on a figure that shows the given bodies:
  * only the requirements that apply to one of them, named with the body when it is one. */
 static void bodyLimitLines(Panel *p, const ssReqLimits *lim, const char *kind, char bodies[][64], int nb,
@@ -1216,8 +1260,8 @@ static void bodyLimitLines(Panel *p, const ssReqLimits *lim, const char *kind, c
 			return;
 		}
 	}
-	double drawn[SS_MAX_REQ_LIMITS];
-	int nd = 0;
+	LimitLine g[SS_MAX_REQ_LIMITS];
+	int ng = 0;
 	for (int i = 0; i < lim->count; ++i) {
 		const ssReqLimit *r = &lim->items[i];
 		if (strcmp(r->kind, kind) != 0) continue;
@@ -1228,19 +1272,88 @@ static void bodyLimitLines(Panel *p, const ssReqLimits *lim, const char *kind, c
 				applies = 1;
 				colour = b;
 			}
-		if (!applies) continue;
-		double v = r->limit * cv->scale;
-		int dup = 0;
-		for (int k = 0; k < nd; ++k) dup |= drawn[k] == v && !r->body[0];
-		if (dup) continue;
-		drawn[nd++] = v;
-		char tt[240];
-		if (r->body[0] && nb > 1)
-			ssStr_Format(tt, sizeof tt, "requirement on %s: %s <= %.4g %s", r->body, what, v, cv->label);
+		if (applies) limitLineAdd(g, &ng, SS_MAX_REQ_LIMITS, r->limit * cv->scale, r->body, colour, r->name);
+	}
+	for (int k = 0; k < ng; ++k) {
+		char tt[320];
+		if (g[k].every || g[k].nwho == 0 || nb == 1)
+			ssStr_Format(tt, sizeof tt, "requirement: %s <= %.4g %s", what, g[k].v, cv->label);
 		else
-			ssStr_Format(tt, sizeof tt, "requirement: %s <= %.4g %s", what, v, cv->label);
+			ssStr_Format(tt, sizeof tt, "requirement on %s: %s <= %.4g %s", g[k].who, what, g[k].v, cv->label);
 		/* a requirement on one body of several is drawn in that body's colour */
-		hline(p, v, r->body[0] && nb > 1 ? kPalette[colour % PALETTE_N] : kReqColor, 2, tt);
+		int own = !g[k].every && g[k].nwho == 1 && nb > 1;
+		hline(p, g[k].v, own ? kPalette[g[k].colour % PALETTE_N] : kReqColor, 2, tt);
+	}
+}
+
+/* Whether two columns draw the same curve: equal to a thousandth of the larger magnitude
+ * at every row (under one pixel of a frame that holds them both: a 600-pixel frame is at
+ * least that magnitude high), or both zero to round-off (kRoundOff in the display unit,
+ * scale: SI to display), empty at the same rows. */
+static int sameCurve(const ssCsvTable *t, int a, int b, double scale)
+{
+	if (a < 0 || b < 0) return 0;
+	double lo, hi, m = 0;
+	if (ssCsv_Range(t, a, &lo, &hi) > 0) m = fmax(m, fmax(fabs(lo), fabs(hi)));
+	if (ssCsv_Range(t, b, &lo, &hi) > 0) m = fmax(m, fmax(fabs(lo), fabs(hi)));
+	double tol = fmax(1e-3 * m, kRoundOff / fabs(scale));
+	for (int r = 0; r < t->rows; ++r) {
+		double va = ssCsv_At(t, r, a), vb = ssCsv_At(t, r, b);
+		if (isnan(va) != isnan(vb)) return 0;
+		if (!isnan(va) && !(fabs(va - vb) <= tol)) return 0;
+	}
+	return 1;
+}
+
+/* One curve per body of the quantity leaf ("tipoff[rad/s]": columns <body>.<leaf>), in the body's colour. A
+ * curve that coincides with an earlier body's is drawn dashed over it and says so in the
+ * key ("booster_2 (same curve as booster_1)"): a solid line on top would hide the other
+ * body's. notSpinning: the quantity is the coning angle, empty where a body does not spin:
+ * a body with no value at all gets a key entry saying it is not applicable, one with gaps
+ * a note naming it. */
+static void bodySeries(Fig *f, Panel *p, const ssCsvTable *t, const char *file, const char *leaf, char bodies[][64],
+                       int nb, const Conv *cv, int notSpinning)
+{
+	char gaps[256] = "";
+	for (int b = 0; b < nb; ++b) {
+		char col[96];
+		ssStr_Format(col, sizeof col, "%s.%s", bodies[b], leaf);
+		int c = ssCsv_Find(t, col);
+		if (c < 0) continue;
+		if (!hasData(t, col)) {
+			if (notSpinning) {
+				char note[160];
+				ssStr_Format(note, sizeof note, "%s: not applicable, does not spin", bodies[b]);
+				char tq[200];
+				clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title %s", gq(tq, sizeof tq, note));
+				keyEntry(p, note);
+			}
+			continue;
+		}
+		int same = -1;
+		for (int a = 0; a < b && same < 0; ++a) {
+			char ca[96];
+			ssStr_Format(ca, sizeof ca, "%s.%s", bodies[a], leaf);
+			if (hasData(t, ca) && sameCurve(t, ssCsv_Find(t, ca), c, cv->scale)) same = a;
+		}
+		char title[160];
+		if (same >= 0) ssStr_Format(title, sizeof title, "%s (same curve as %s)", bodies[b], bodies[same]);
+		else ssStr_Format(title, sizeof title, "%s", bodies[b]);
+		series(f, p, t, file, col, cv, title, sty(b, same >= 0 ? 2 : 0), 0);
+		if (notSpinning)
+			for (int r = 0; r < t->rows; ++r)
+				if (isnan(ssCsv_At(t, r, c))) {
+					size_t n = strlen(gaps);
+					ssStr_Format(gaps + n, sizeof gaps - n, "%s%s", n ? ", " : "", bodies[b]);
+					break;
+				}
+	}
+	if (gaps[0]) {
+		/* empty cells: the stage does not spin then, coning is not defined (docs/results.md) */
+		char note[320], tq[360];
+		ssStr_Format(note, sizeof note, "no line where %s does not spin: coning not applicable", gaps);
+		clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title %s", gq(tq, sizeof tq, note));
+		keyEntry(p, note);
 	}
 }
 
@@ -1394,11 +1507,7 @@ static void plotSingle(Ctx *x)
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", "tip-off rate (deg/s)");
 		p->floorZero = 1;
-		for (int b = 0; b < nb; ++b) {
-			char col[96];
-			ssStr_Format(col, sizeof col, "%s.tipoff[rad/s]", bodies[b]);
-			series(f, p, &t, file, col, &ct, bodies[b], sty(b, 0), 0);
-		}
+		bodySeries(f, p, &t, file, "tipoff[rad/s]", bodies, nb, &ct, 0);
 		bodyLimitLines(p, &lim, "max_tipoff_rate", bodies, nb, &ct, "tip-off");
 		figFinish(f);
 	}
@@ -1406,20 +1515,7 @@ static void plotSingle(Ctx *x)
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", "coning angle (deg)");
 		p->floorZero = 1;
-		int gaps = 0;
-		for (int b = 0; b < nb; ++b) {
-			char col[96];
-			ssStr_Format(col, sizeof col, "%s.coning[rad]", bodies[b]);
-			series(f, p, &t, file, col, &cc, bodies[b], sty(b, 0), 0);
-			int k = ssCsv_Find(&t, col);
-			for (int r = 0; k >= 0 && r < t.rows; ++r) gaps |= isnan(ssCsv_At(&t, r, k));
-		}
-		if (gaps) {
-			/* empty cells: the stage does not spin, coning is not defined (docs/results.md) */
-			const char *note = "no line: stage not spinning, coning not applicable";
-			clauseAdd(p, 0, "NaN with lines lc rgb \"#ffffff\" title \"%s\"", note);
-			keyEntry(p, note);
-		}
+		bodySeries(f, p, &t, file, "coning[rad]", bodies, nb, &cc, 1);
 		bodyLimitLines(p, &lim, "max_coning", bodies, nb, &cc, "coning");
 		figFinish(f);
 	}
@@ -1636,15 +1732,42 @@ static void plotSingle(Ctx *x)
 			for (int k = 0; k < npairs; ++k) {
 				char nm[160];
 				ssCsv_SplitName(t.names[pairCol[k]], nm, sizeof nm, NULL, 0);
-				series(f, p, &t, file, t.names[pairCol[k]], &ccl, nm + 10, sty(1 + k, 1), 0);
+				int same = -1;
+				for (int j = 0; j < k && same < 0; ++j)
+					if (sameCurve(&t, pairCol[j], pairCol[k], ccl.scale)) same = j;
+				char lab[400];
+				if (same >= 0) {
+					char nj[160];
+					ssCsv_SplitName(t.names[pairCol[same]], nj, sizeof nj, NULL, 0);
+					ssStr_Format(lab, sizeof lab, "%s (same curve as %s)", nm + 10, nj + 10);
+				} else {
+					ssStr_Format(lab, sizeof lab, "%s", nm + 10);
+				}
+				series(f, p, &t, file, t.names[pairCol[k]], &ccl, lab, sty(1 + k, same >= 0 ? 3 : 1), 0);
 			}
-			char tt[200];
-			if (isfinite(v)) {
-				if (vr && vr->body[0])
-					ssStr_Format(tt, sizeof tt, "requirement %s: clearance %s >= %.4g cm", vr->name, vr->body, v * 100);
-				else
-					ssStr_Format(tt, sizeof tt, "requirement: clearance >= %.4g cm", v * 100);
+			char tt[400];
+			if (isfinite(v) && !(vr && vr->body[0])) {
+				ssStr_Format(tt, sizeof tt, "requirement: clearance >= %.4g cm", v * 100);
 				hline(p, v * 100, kReqColor, 2, tt);
+			} else if (isfinite(v)) {
+				/* no overall requirement: every pair's own, equal limits on one line that
+				 * names them all */
+				LimitLine g[SS_MAX_REQ_LIMITS];
+				int ng = 0;
+				for (int k = 0; k < npairs; ++k) {
+					char nm[160];
+					ssCsv_SplitName(t.names[pairCol[k]], nm, sizeof nm, NULL, 0);
+					for (int i = 0; i < lim.count; ++i) {
+						const ssReqLimit *r = &lim.items[i];
+						if (strcmp(r->kind, "min_clearance") == 0 && strcmp(r->body, nm + 10) == 0)
+							limitLineAdd(g, &ng, SS_MAX_REQ_LIMITS, r->limit * 100, r->body, 1 + k, r->name);
+					}
+				}
+				for (int k = 0; k < ng; ++k) {
+					ssStr_Format(tt, sizeof tt, "requirement%s %s: clearance %s >= %.4g cm", strchr(g[k].names, ',') ? "s" : "",
+					             g[k].names, g[k].who, g[k].v);
+					hline(p, g[k].v, g[k].nwho > 1 || ng == 1 ? kReqColor : kPalette[g[k].colour % PALETTE_N], 2, tt);
+				}
 			}
 			if (isfinite(tmin) && isfinite(vmin)) {
 				ssStr_Format(tt, sizeof tt, "minimum %.4g cm at %.4g s", vmin * 100.0, tmin);
@@ -2422,25 +2545,40 @@ static void compareLimitLines(Panel *p, const Cmp *c, const char *kind, const ch
 	}
 }
 
-static void compareClearance(Ctx *x, Cmp *c, int zoom)
+/* The scenarios' clearance: the overall minimum (pair NULL), or one body pair's
+ * (clearance.<pair>[m], three or more bodies) with that pair's requirement. */
+static void compareClearance(Ctx *x, Cmp *c, int zoom, const char *pair)
 {
 	Conv ccl = convFor("m", 1);
-	Fig *f = figNew(x, zoom ? "compare_clearance_zoom" : "compare_clearance",
-	                zoom ? "Clearance, scenarios compared: zoomed on the requirement" : "Clearance, scenarios compared");
+	char col[200], name[200], title[240], yl[200];
+	if (pair) {
+		ssStr_Format(col, sizeof col, "clearance.%s[m]", pair);
+		ssStr_Format(name, sizeof name, "compare_clearance_%s%s", pair, zoom ? "_zoom" : "");
+		ssStr_Format(title, sizeof title, "Clearance %s, scenarios compared%s", pair,
+		             zoom ? ": zoomed on the requirement" : "");
+		ssStr_Format(yl, sizeof yl, "clearance %s (cm)", pair);
+	} else {
+		ssStr_Format(col, sizeof col, "clearance[m]");
+		ssStr_Format(name, sizeof name, "%s", zoom ? "compare_clearance_zoom" : "compare_clearance");
+		ssStr_Format(title, sizeof title, "%s",
+		             zoom ? "Clearance, scenarios compared: zoomed on the requirement" : "Clearance, scenarios compared");
+		ssStr_Format(yl, sizeof yl, "clearance (cm)");
+	}
+	Fig *f = figNew(x, name, title);
 	if (!f) return;
 	Panel *p = &f->p[0];
-	panelLabels(p, NULL, "time (s)", "clearance (cm)");
+	panelLabels(p, NULL, "time (s)", yl);
 	double mn = HUGE_VAL;
 	for (int i = 0; i < c->n; ++i) {
-		series(f, p, &c->h[i], c->file[i], "clearance[m]", &ccl, c->label[i], sty(i, 0), 0);
-		int k = ssCsv_Find(&c->h[i], "clearance[m]");
+		series(f, p, &c->h[i], c->file[i], col, &ccl, c->label[i], sty(i, 0), 0);
+		int k = ssCsv_Find(&c->h[i], col);
 		double lo = 0, hi = 0;
 		if (k >= 0 && ssCsv_Range(&c->h[i], k, &lo, &hi) > 0) mn = fmin(mn, lo * 100);
 	}
-	compareLimitLines(p, c, "min_clearance", NULL, &ccl, "clearance");
+	compareLimitLines(p, c, "min_clearance", pair, &ccl, "clearance");
 	double L = HUGE_VAL;
 	for (int i = 0; i < c->n; ++i) {
-		double v = ssReqLimits_For(&c->lim[i], "min_clearance", NULL, NULL);
+		double v = ssReqLimits_For(&c->lim[i], "min_clearance", pair, NULL);
 		if (isfinite(v)) L = fmin(L, v * 100);
 	}
 	if (zoom) {
@@ -2566,8 +2704,29 @@ static void plotCompare(Ctx *x)
 			                  w ? "coning" : "tip-off");
 		figFinish(f);
 	}
-	compareClearance(x, c, 0);
-	compareClearance(x, c, 1);
+	compareClearance(x, c, 0, NULL);
+	compareClearance(x, c, 1, NULL);
+	/* three or more bodies: each body pair's clearance (clearance.<a>-<b>[m]) with its own
+	 * requirement, the union over the scenarios */
+	{
+		char pairs[32][128];
+		int npairs = 0;
+		for (int i = 0; i < c->n; ++i)
+			for (int k = 0; k < c->h[i].cols; ++k) {
+				const char *nm = c->h[i].names[k];
+				const char *br = strstr(nm, "[m]");
+				if (strncmp(nm, "clearance.", 10) != 0 || !br || br[3] || !hasData(&c->h[i], nm)) continue;
+				char pn[128];
+				ssStr_Format(pn, sizeof pn, "%.*s", (int)(br - nm - 10), nm + 10);
+				int j = 0;
+				while (j < npairs && strcmp(pairs[j], pn)) ++j;
+				if (j == npairs && npairs < 32) ssStr_Format(pairs[npairs++], sizeof pairs[0], "%s", pn);
+			}
+		for (int k = 0; k < npairs; ++k) {
+			compareClearance(x, c, 0, pairs[k]);
+			compareClearance(x, c, 1, pairs[k]);
+		}
+	}
 	/* Monte Carlo envelopes overlaid: each scenario's min/max band (outline and a light fill
 	 * in its colour) and mean */
 	if (n > 0 && c->hasEnv[0]) {

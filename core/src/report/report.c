@@ -7,6 +7,7 @@
 #include <string.h>
 #include <sys/stat.h>
 
+#include "output/format.h"
 #include "report/csvtable.h"
 #include "report/jsonread.h"
 #include "report/runstats.h"
@@ -153,10 +154,16 @@ static void writeSingle(FILE *fp, const char *dir)
 		ssJsonRead_Number(bv, "/t_max_tipoff", &t);
 		fprintf(fp, "| maximum tip-off rate, %s (at t = %s s) | %s | deg/s |\n", body, num(b2, sizeof b2, t),
 		        num(b1, sizeof b1, a * kDeg));
+		a = NAN;
+		t = NAN;
 		ssJsonRead_Number(bv, "/max_coning", &a);
 		ssJsonRead_Number(bv, "/t_max_coning", &t);
-		fprintf(fp, "| maximum coning angle, %s (at t = %s s) | %s | deg |\n", body, num(b2, sizeof b2, t),
-		        num(b1, sizeof b1, a * kDeg));
+		const char *applicable = ssJsonRead_String(bv, "/coning_applicable");
+		if (applicable && !strcmp(applicable, "false"))
+			fprintf(fp, "| maximum coning angle, %s | not applicable: does not spin | |\n", body);
+		else
+			fprintf(fp, "| maximum coning angle, %s (at t = %s s) | %s | deg |\n", body, num(b2, sizeof b2, t),
+			        num(b1, sizeof b1, a * kDeg));
 	}
 	if (ssJsonRead_IsObject(r, "/clearance")) {
 		double t = NAN;
@@ -206,6 +213,19 @@ static void writeSingle(FILE *fp, const char *dir)
 		fprintf(fp, "\n|---|");
 		for (int b = 0; b < nb; ++b) fprintf(fp, "---|");
 		fputc('\n', fp);
+		/* values zero to round-off print as 0: below SS_FORMAT_ZERO_REL of the scale of their
+		 * kind (the largest position, angle, velocity or rate of any body; angles at least
+		 * a turn), as stdout does; "y = -1.4e-18 m" next to 5.4 m is no motion */
+		double scale[4] = {0, 2 * 3.14159265358979323846, 0, 0};
+		for (int k = 0; k < 12; ++k) {
+			it = NULL;
+			while ((body = ssJsonRead_NextKey(fin, &it, &bv)) != NULL) {
+				char p[32];
+				snprintf(p, sizeof p, "/%s", keys[k]);
+				v = NAN;
+				if (ssJsonRead_Number(bv, p, &v) && isfinite(v)) scale[k / 3] = fmax(scale[k / 3], fabs(v));
+			}
+		}
 		for (int k = 0; k < 12; ++k) {
 			fprintf(fp, "| %s (%s) |", keys[k], units[k]);
 			it = NULL;
@@ -215,6 +235,7 @@ static void writeSingle(FILE *fp, const char *dir)
 				v = NAN;
 				if (!ssJsonRead_Number(bv, p, &v) && (k == 3 || k == 5)) /* an older summary.json */
 					ssJsonRead_Number(bv, k == 3 ? "/phi" : "/psi", &v);
+				if (isfinite(v) && fabs(v) <= SS_FORMAT_ZERO_REL * scale[k / 3]) v = 0;
 				fprintf(fp, " %s |", num(b1, sizeof b1, k >= 3 && k < 6 ? v * kDeg : (k >= 9 ? v * kDeg : v)));
 			}
 			fputc('\n', fp);
@@ -229,7 +250,8 @@ static void writeSingle(FILE *fp, const char *dir)
 	                 "|---|---|---|---|---|---|---|\n");
 	for (int i = 0; i < nr; ++i) {
 		struct fy_node *q = ssJsonRead_Item(reqs, i);
-		const char *qn = ssJsonRead_String(q, "/name"), *qk = ssJsonRead_String(q, "/kind");
+		const char *qn = ssJsonRead_String(q, "/name"), *qk = ssJsonRead_String(q, "/kind"),
+		           *qp = ssJsonRead_String(q, "/pair");
 		const char *pass = ssJsonRead_String(q, "/pass"), *appl = ssJsonRead_String(q, "/applicable");
 		/* in the unit the scenario wrote the limit in (SI for an older summary.json) */
 		const char *unit = ssJsonRead_String(q, "/in_unit/unit");
@@ -238,7 +260,9 @@ static void writeSingle(FILE *fp, const char *dir)
 		ssJsonRead_Number(q, unit ? "/in_unit/value" : "/value", &val);
 		ssJsonRead_Number(q, unit ? "/in_unit/margin" : "/margin", &mar);
 		int na = appl && !strcmp(appl, "false");
-		fprintf(fp, "| %s | %s | %s | %s | %s | %s | %s |\n", qn ? qn : "?", qk ? qk : "?", num(b1, sizeof b1, lim),
+		/* a requirement on one body pair names it: "min_clearance core-booster_1" */
+		fprintf(fp, "| %s | %s%s%s | %s | %s | %s | %s | %s |\n", qn ? qn : "?", qk ? qk : "?", qp ? " " : "", qp ? qp : "",
+		        num(b1, sizeof b1, lim),
 		        na ? "not applicable" : num(b2, sizeof b2, val), num(b3, sizeof b3, mar), unit ? unit : "SI",
 		        na ? "met (not applicable: no spin)" : pass && !strcmp(pass, "true") ? "met" : "**NOT MET**");
 	}
