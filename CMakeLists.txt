@@ -57,6 +57,18 @@ else()
   endif()
 endif()
 
+# GSL's quasi-random sequences (gsl_qrng_sobol): the base samples of mc --sampling sobol.
+# Optional: without it the Sobol' design uses Latin hypercube base samples and says so.
+find_package(GSL QUIET)
+set(STAGESEP_HAVE_GSL OFF)
+if(GSL_FOUND)
+  set(STAGESEP_HAVE_GSL ON)
+  message(STATUS "Sobol' sequence for mc --sampling sobol: on (GSL ${GSL_VERSION})")
+else()
+  message(STATUS "Sobol' sequence for mc --sampling sobol: off (GSL not found; the design uses Latin "
+    "hypercube base samples; scripts/install-deps.sh installs libgsl-dev)")
+endif()
+
 if(STAGESEP_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -24,6 +24,11 @@ if(STAGESEP_HAVE_MPI)
   set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/mc/campaign_ranks.c APPEND PROPERTY
     COMPILE_DEFINITIONS SS_HAVE_MPI=1)
 endif()
+if(STAGESEP_HAVE_GSL)
+  target_link_libraries(stagesep_core PUBLIC GSL::gsl)
+  set_property(SOURCE ${CMAKE_CURRENT_SOURCE_DIR}/src/analysis/sobol.c APPEND PROPERTY
+    COMPILE_DEFINITIONS SS_HAVE_GSL=1)
+endif()
 target_compile_definitions(stagesep_core PUBLIC
   SS_VERSION="${PROJECT_VERSION}"
   SS_PLUGIN_SUBDIR="${STAGESEP_PLUGIN_SUBDIR}"

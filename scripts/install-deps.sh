@@ -11,12 +11,13 @@
 # clang with its libFuzzer runtime (the fuzz tests, tests/fuzz: libclang-rt-14-dev holds
 # libclang_rt.fuzzer and the sanitizer runtimes; clang only recommends it, and
 # recommendations are not installed here, so it is named; without it the fuzz tests are
-# reported skipped). The scripts use only POSIX sh, coreutils (nproc, dirname, id), grep and
+# reported skipped), GSL (libgsl-dev: the Sobol' sequence of mc --sampling sobol; without it
+# that design uses Latin hypercube base samples). The scripts use only POSIX sh, coreutils (nproc, dirname, id), grep and
 # dpkg-query, all in every Debian base system; none uses git.
 set -eu
 pkgs="cmake gcc make pkg-config libode-dev libccd-dev libfyaml-dev libudunits2-dev \
 librandom123-dev libcmocka-dev gnuplot-nox zlib1g-dev python3 python3-jsonschema python3-yaml \
-libopenmpi-dev openmpi-bin clang libclang-rt-14-dev"
+libopenmpi-dev openmpi-bin clang libclang-rt-14-dev libgsl-dev"
 missing=""
 for p in $pkgs; do
   if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then

@@ -187,7 +187,12 @@ static int attemptSobol(void *context, Print *print, int *oom)
 	ssSobolResult r;
 	ssDiag d;
 	ssDiag_Init(&d);
-	int rc = ssSobol_Run(springs, 8, 3, 20, NULL, 0, &r, &d);
+	ssSobolOptions opt;
+	ssSobol_DefaultOptions(&opt);
+	opt.base = 8;
+	opt.seed = 3;
+	opt.bootstrap = 20;
+	int rc = ssSobol_Run(springs, &opt, NULL, 0, &r, &d);
 	*oom = rc == -2 && saysOutOfMemory(&d);
 	if (rc == 0) {
 		put(print, (double)r.runs);

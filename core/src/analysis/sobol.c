@@ -7,10 +7,87 @@
 
 #include "analysis/anaout.h"
 #include "mc/mc.h"
+#include "mc/stdnormal.h"
 #include "util/fsutil.h"
+
+#ifdef SS_HAVE_GSL
+#include <gsl/gsl_errno.h>
+#include <gsl/gsl_qrng.h>
+#endif
 
 /* calloc that never returns NULL for a zero count (so NULL means out of memory) */
 static void *zcalloc(size_t n, size_t size) { return calloc(n ? n : 1, size); }
+
+const char *ssSobol_BaseName(ssSobolBase base)
+{
+	switch (base) {
+	case SS_SOBOL_BASE_AUTO: return "auto";
+	case SS_SOBOL_BASE_SEQUENCE: return "sobol";
+	case SS_SOBOL_BASE_LHS: return "lhs";
+	}
+	return "?";
+}
+
+void ssSobol_DefaultOptions(ssSobolOptions *o)
+{
+	o->base = 1024;
+	o->seed = 1;
+	o->bootstrap = 200;
+	o->sampling = SS_SOBOL_BASE_AUTO;
+}
+
+/* ---- the Sobol' sequence (GSL) --------------------------------------------------------- */
+
+/* GSL 2.7's limit; the shift and point buffers below are this size */
+enum { SEQUENCE_MAX_DIM = 40 };
+
+int ssSobol_SequenceMaxDim(void)
+{
+#ifdef SS_HAVE_GSL
+	unsigned gslMax = gsl_qrng_sobol->max_dimension;
+	return gslMax < SEQUENCE_MAX_DIM ? (int)gslMax : SEQUENCE_MAX_DIM;
+#else
+	return 0;
+#endif
+}
+
+int ssSobol_SequencePoints(int dim, long N, uint64_t seed, double *u)
+{
+	if (dim < 1 || dim > ssSobol_SequenceMaxDim()) return -1;
+#ifdef SS_HAVE_GSL
+	/* GSL's coordinates are multiples of 2^-30 (SOBOL_BIT_COUNT), so x 2^30 is exact */
+	const double scale = 1073741824.0;
+	uint32_t shift[SEQUENCE_MAX_DIM];
+	for (int v = 0; v < dim; v += 4) {
+		uint64_t w[4];
+		ssMc_Philox(seed, 0x7172736869667400ULL /* "qrshift" */, (uint64_t)v, 0, 0, 0, w);
+		for (int q = 0; q < 4 && v + q < dim; ++q) shift[v + q] = (uint32_t)(w[q] >> 34); /* 30 bits */
+	}
+	/* GSL's default error handler aborts; the library never does: errors are return codes */
+	gsl_error_handler_t *previous = gsl_set_error_handler_off();
+	gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)dim);
+	int rc = q ? 0 : -2;
+	double x[SEQUENCE_MAX_DIM];
+	for (long j = 0; j < N && rc == 0; ++j) {
+		if (j == 0) /* the sequence's point 0, which GSL skips: with it the first 2^m points are a net */
+			for (int v = 0; v < dim; ++v) x[v] = 0.0;
+		else if (gsl_qrng_get(q, x) != 0)
+			rc = -2;
+		for (int v = 0; v < dim && rc == 0; ++v) {
+			uint32_t bits = (uint32_t)(x[v] * scale) ^ shift[v];
+			u[(size_t)j * dim + v] = ((double)bits + 0.5) / scale;
+		}
+	}
+	if (q) gsl_qrng_free(q);
+	gsl_set_error_handler(previous);
+	return rc;
+#else
+	(void)N, (void)seed, (void)u;
+	return -1;
+#endif
+}
+
+/* ---- the estimators -------------------------------------------------------------------- */
 
 /* the indices over the rows rows[0..n) (a bootstrap resample repeats rows) */
 static double indices(const double *fA, const double *fB, const double *fAB, long N, int k, const long *rows,
@@ -126,10 +203,37 @@ done:
 	return rc;
 }
 
-int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char *const *names, int nameCount,
+/* A and B (N rows of nd values each) from the Sobol' sequence: row j of A is the standard
+ * normal map of rare (mc/stdnormal.h) at the normal quantiles of point j's first dim
+ * coordinates, B's at its other dim; the map gives each dispersion its campaign
+ * distribution (shared draws one variable, truncation, groups). 0, -1 bad input, -2 out of
+ * memory. */
+static int sequenceBase(const ssScenario *s, const ssStdNormalMap *map, long N, uint64_t seed, double *A, double *B)
+{
+	int dim = map->dim, nd = s->dispersionCount;
+	double *x = calloc((size_t)N * 2 * dim + 1, sizeof *x);
+	double *z = calloc((size_t)dim + 1, sizeof *z);
+	int rc = x && z ? ssSobol_SequencePoints(2 * dim, N, seed, x) : -2;
+	for (long j = 0; rc == 0 && j < N; ++j)
+		for (int half = 0; half < 2; ++half) {
+			const double *p = x + (size_t)j * 2 * dim + (size_t)half * dim;
+			for (int v = 0; v < dim; ++v) z[v] = ssMc_NormalQuantile(p[v]);
+			ssStdNormal_ToValues(map, z, (half ? B : A) + (size_t)j * nd);
+		}
+	free(x), free(z);
+	return rc;
+}
+
+int ssSobol_Run(ssScenario *s, const ssSobolOptions *opt, const char *const *names, int nameCount,
                 ssSobolResult *res, ssDiag *diag)
 {
 	memset(res, 0, sizeof *res);
+	ssSobolOptions def;
+	ssSobol_DefaultOptions(&def);
+	if (!opt) opt = &def;
+	long N = opt->base;
+	uint64_t seed = opt->seed;
+	int bootstrap = opt->bootstrap;
 	res->base = N;
 	res->bootstrap = bootstrap;
 	res->seed = seed;
@@ -157,16 +261,50 @@ int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char 
 	double *values = zcalloc((size_t)points * nd, sizeof *values);
 	double *outc = NULL, *reqv = NULL, *f = NULL;
 	int *failed = NULL;
+	ssStdNormalMap map;
+	int haveMap = 0;
 	if (!A || !B || !values) goto outOfMemory;
-	/* A and B: two independent Latin hypercubes of the scenario (mc's sampler, so shared
-	 * draws, truncation and groups are as in a campaign); B from another seed */
-	uint64_t seedB = seed ^ 0x9e3779b97f4a7c15ULL;
-	for (long j = 0; j < N; ++j)
-		if (ssMc_Draw(s, seed, j, N, SS_SAMPLING_LHS, A + (size_t)j * nd, diag) != 0 ||
-		    ssMc_Draw(s, seedB, j, N, SS_SAMPLING_LHS, B + (size_t)j * nd, diag) != 0) {
+	if (ssStdNormal_Build(s, &map, diag) != 0) goto outOfMemory; /* its only failure */
+	haveMap = 1;
+	res->dim = map.dim;
+	res->sampling = opt->sampling;
+	if (res->sampling != SS_SOBOL_BASE_LHS && 2 * map.dim > ssSobol_SequenceMaxDim()) {
+		char why[200];
+		if (ssSobol_SequenceMaxDim() == 0)
+			snprintf(why, sizeof why, "this build has no Sobol' sequence (GSL was not found when it was configured)");
+		else
+			snprintf(why, sizeof why, "the Sobol' sequence (GSL) has at most %d dimensions and the design needs 2 x %d",
+			         ssSobol_SequenceMaxDim(), map.dim);
+		if (res->sampling == SS_SOBOL_BASE_SEQUENCE) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "--base sobol: %s; use --base lhs", why);
 			rc = -1;
 			goto done;
 		}
+		ssDiag_Add(diag, SS_DIAG_WARNING, s->path, 0, 0, NULL,
+		           "%s: the base samples are two Latin hypercubes instead (less even, so the indices "
+		           "scatter more at the same N)", why);
+		res->sampling = SS_SOBOL_BASE_LHS;
+	}
+	if (res->sampling != SS_SOBOL_BASE_LHS) {
+		res->sampling = SS_SOBOL_BASE_SEQUENCE;
+		int got = sequenceBase(s, &map, N, seed, A, B);
+		if (got == -2) goto outOfMemory;
+		if (got != 0) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "the Sobol' sequence refused %d dimensions", 2 * map.dim);
+			rc = -1;
+			goto done;
+		}
+	} else {
+		/* two independent Latin hypercubes of the scenario (mc's sampler, so shared draws,
+		 * truncation and groups are as in a campaign); B from another seed */
+		uint64_t seedB = seed ^ 0x9e3779b97f4a7c15ULL;
+		for (long j = 0; j < N; ++j)
+			if (ssMc_Draw(s, seed, j, N, SS_SAMPLING_LHS, A + (size_t)j * nd, diag) != 0 ||
+			    ssMc_Draw(s, seedB, j, N, SS_SAMPLING_LHS, B + (size_t)j * nd, diag) != 0) {
+				rc = -1;
+				goto done;
+			}
+	}
 	/* the k + 2 blocks of N points: A, B, AB_1 .. AB_k */
 	memcpy(values, A, (size_t)N * nd * sizeof *A);
 	memcpy(values + (size_t)N * nd, B, (size_t)N * nd * sizeof *B);
@@ -218,6 +356,7 @@ outOfMemory:
 	ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (%s)", what);
 	rc = -2;
 done:
+	if (haveMap) ssStdNormal_Free(&map);
 	free(A), free(B), free(values), free(f), free(outc), free(reqv), free(failed);
 	return rc;
 }
@@ -247,12 +386,16 @@ int ssSobol_WriteJson(const ssScenario *s, const ssSobolResult *res, const char 
 	fprintf(fp, "{\n  \"kind\": \"sobol\",\n  \"scenario\": {\"path\": ");
 	jsonString(fp, s->path);
 	fprintf(fp, ", \"hash\": \"%s\"},\n", s->hash);
-	fprintf(fp, "  \"method\": {\"design\": \"Saltelli, A and B independent Latin hypercubes\", "
+	fprintf(fp, "  \"method\": {\"design\": \"%s\", \"base_samples\": \"%s\", "
 	            "\"first_order\": \"Saltelli 2010, centred: mean((fB - f0) (fABi - fA)) / V\", "
 	            "\"total\": \"Jansen 1999: mean((fA - fABi)^2) / (2 V)\", "
 	            "\"interval\": \"95 %% bootstrap percentile\", \"bootstrap\": %d, \"base\": %ld, "
 	            "\"runs\": %ld, \"failed_runs\": %ld, \"seed\": %llu},\n",
-	        res->bootstrap, res->base, res->runs, res->failedRuns, (unsigned long long)res->seed);
+	        res->sampling == SS_SOBOL_BASE_SEQUENCE
+	            ? "Saltelli, A and B the two halves of a digitally shifted Sobol' sequence (GSL gsl_qrng_sobol)"
+	            : "Saltelli, A and B independent Latin hypercubes",
+	        ssSobol_BaseName(res->sampling), res->bootstrap, res->base, res->runs, res->failedRuns,
+	        (unsigned long long)res->seed);
 	fprintf(fp, "  \"outcomes\": [\n");
 	for (int o = 0; o < res->outcomeCount; ++o) {
 		const ssSensOutcome *oc = &res->outcomes[o];

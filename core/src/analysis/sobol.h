@@ -1,8 +1,10 @@
 /*
  * Variance-based (Sobol') global sensitivity (issue 11; docs/analysis.md): Saltelli's
- * scheme, N (k + 2) runs: base matrices A and B (two independent Latin hypercubes of the
- * scenario's dispersions, drawn by mc's own sampler), and for each parameter i the matrix
- * AB_i (A with parameter i taken from B). Estimators (Saltelli et al. 2010, Table 2):
+ * scheme, N (k + 2) runs: base matrices A and B (the two halves of one 2d-dimensional
+ * Sobol' low-discrepancy point set, GSL's gsl_qrng_sobol with a random digital shift, when
+ * 2d fits its 40 dimensions; else two independent Latin hypercubes of the scenario's
+ * dispersions, drawn by mc's own sampler), and for each parameter i the matrix AB_i (A with
+ * parameter i taken from B). Estimators (Saltelli et al. 2010, Table 2):
  *     first order  S_i  = mean((f_B - f0) (f_ABi - f_A)) / V    (f0: the mean over A and B;
  *                                                                centred, see sobol.c)
  *     total        ST_i = mean((f_A - f_ABi)^2) / (2 V)            (Jansen 1999)
@@ -33,6 +35,40 @@ typedef struct ssSobolIndex {
 int ssSobol_Estimate(const double *fA, const double *fB, const double *fAB, long N, int k, int bootstrap,
                      uint64_t seed, ssSobolIndex *out, long *used, double *variance);
 
+/** The base samples A and B. */
+typedef enum ssSobolBase {
+	SS_SOBOL_BASE_AUTO = 0,   /**< the Sobol' sequence when it is built in and fits, else LHS (a warning) */
+	SS_SOBOL_BASE_SEQUENCE,   /**< the Sobol' sequence; refused (bad input) when it cannot be had */
+	SS_SOBOL_BASE_LHS,        /**< two independent Latin hypercubes (mc's sampler) */
+} ssSobolBase;
+
+const char *ssSobol_BaseName(ssSobolBase base);
+
+/** Dimensions of the Sobol' sequence built in (GSL's gsl_qrng_sobol: 40), 0 when the
+ *  build has no GSL. The design takes 2 d of them, d the independent variables of the
+ *  scenario's dispersions. */
+int ssSobol_SequenceMaxDim(void);
+
+/**
+ * Points 0 .. N-1 of the dim-dimensional Sobol' sequence (point 0 is the origin, then GSL's
+ * points in order), each coordinate digitally shifted (XOR of its 30 bits) by a shift drawn
+ * from seed and centred in its cell of width 2^-30: u[j * dim + v] in (0, 1), never 0 or 1.
+ * A digital shift keeps the net property of the first 2^m points, and different seeds give
+ * independent randomisations of the same point set (which is what an estimator's spread
+ * over seeds measures). Returns 0, -1 when dim exceeds ssSobol_SequenceMaxDim(), -2 out of
+ * memory.
+ */
+int ssSobol_SequencePoints(int dim, long N, uint64_t seed, double *u);
+
+typedef struct ssSobolOptions {
+	long base;                /**< N */
+	uint64_t seed;
+	int bootstrap;            /**< resamples for the intervals */
+	ssSobolBase sampling;     /**< the base samples */
+} ssSobolOptions;
+
+void ssSobol_DefaultOptions(ssSobolOptions *o);
+
 typedef struct ssSobolResult {
 	int paramCount;
 	ssSensParam *params;
@@ -45,13 +81,15 @@ typedef struct ssSobolResult {
 	long runs, failedRuns;
 	int bootstrap;
 	uint64_t seed;
+	ssSobolBase sampling;     /**< the base samples used: SS_SOBOL_BASE_SEQUENCE or _LHS */
+	int dim;                  /**< independent variables per base row (the sequence's 2 dim) */
 	char message[256];
 } ssSobolResult;
 
 /** Runs the N (k + 2) design of s and estimates the indices of the outcomes (names NULL:
  *  the default set of ssSens_Outcomes). Returns 0, -1 on bad input, -2 out of memory (diag;
  *  res holds what was made, for ssSobol_Free). */
-int ssSobol_Run(ssScenario *s, long N, uint64_t seed, int bootstrap, const char *const *names, int nameCount,
+int ssSobol_Run(ssScenario *s, const ssSobolOptions *opt, const char *const *names, int nameCount,
                 ssSobolResult *res, ssDiag *diag);
 
 /** DIR/sensitivity.json. 0 or -1 (errno). */

@@ -4,6 +4,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 #include "analysis/anaout.h"
 #include "analysis/sobol.h"
@@ -15,15 +16,20 @@
 static void help(FILE *out)
 {
 	fprintf(out,
-	        "usage: stagesep mc SCENARIO --sampling sobol [-n N] [--seed S] [-o DIR] [--outcome NAME ...]\n"
-	        "                  [--bootstrap B] [--no-plot] [--quiet] [--strict-units]\n"
-	        "  Sobol' indices by Saltelli's scheme: base matrices A and B of N runs each (two\n"
-	        "  independent Latin hypercubes of the dispersions) and, per parameter, A with that\n"
-	        "  parameter from B: N (k + 2) runs for k parameters. First-order (Saltelli 2010) and\n"
-	        "  total (Jansen) indices of each outcome per parameter, 95 %% bootstrap intervals.\n"
-	        "  -n N            base sample size (default 1024)\n"
-	        "  --seed S        seed (default: the scenario's monte_carlo.seed, else 1)\n"
-	        "  -o DIR          result folder (default: <scenario name>.sobol): sensitivity.json, figures/\n"
+	        "usage: stagesep mc SCENARIO --sampling sobol [-n N] [--seed S] [--base sobol|lhs] [-o DIR]\n"
+	        "                  [--outcome NAME ...] [--bootstrap B] [--no-plot] [--quiet] [--strict-units]\n"
+	        "  Sobol' indices by Saltelli's scheme: base matrices A and B of N runs each and, per\n"
+	        "  parameter, A with that parameter from B: N (k + 2) runs for k parameters. First-order\n"
+	        "  (Saltelli 2010) and total (Jansen) indices of each outcome per parameter, 95 %% bootstrap\n"
+	        "  intervals.\n"
+	        "  -n N            base sample size (default 1024; a power of 2 suits the Sobol' sequence)\n"
+	        "  --base B        sobol: A and B are the two halves of a digitally shifted Sobol' sequence\n"
+	        "                  (GSL; at most 20 independent dispersions); lhs: two independent Latin\n"
+	        "                  hypercubes. Default: sobol when it fits, else lhs with a warning\n"
+	        "  --seed S        seed of the shift or the hypercubes and of the bootstrap (default: the\n"
+	        "                  scenario's monte_carlo.seed, else 1)\n"
+	        "  -o DIR          result folder (default: <scenario name>.sobol): sensitivity.json, runs.csv\n"
+	        "                  (every run of the design), figures/\n"
 	        "  --outcome NAME  as in `stagesep sensitivity` (repeatable; default: every requirement's\n"
 	        "                  value, min_clearance, each body's max_tipoff, rel.final_distance/speed)\n"
 	        "  -j N            worker processes (0, the default: one per core; 1: in this process); under\n"
@@ -35,6 +41,7 @@ static void help(FILE *out)
 int ssCmd_McSobol(int argc, char **argv)
 {
 	long N = 1024, bootstrap = 200;
+	ssSobolBase base = SS_SOBOL_BASE_AUTO;
 	uint64_t seed = 0;
 	int haveSeed = 0, status = SS_EXIT_OK;
 	ssAnaOpts o;
@@ -58,6 +65,14 @@ int ssCmd_McSobol(int argc, char **argv)
 		} else if (!strcmp(a, "--seed") && more) {
 			if (ssCli_ParseU64(argv[++i], &seed) != 0) bad = "--seed needs an unsigned integer";
 			haveSeed = 1;
+		} else if (!strcmp(a, "--base") && more) {
+			++i;
+			if (!strcasecmp(argv[i], "sobol"))
+				base = SS_SOBOL_BASE_SEQUENCE;
+			else if (!strcasecmp(argv[i], "lhs"))
+				base = SS_SOBOL_BASE_LHS;
+			else
+				bad = "--base is sobol or lhs";
 		} else if (!strcmp(a, "--bootstrap") && more) {
 			if (ssCli_ParseLong(argv[++i], &bootstrap) != 0 || bootstrap < 0 || bootstrap > 100000)
 				bad = "--bootstrap needs a count in [0, 100000]";
@@ -101,9 +116,15 @@ int ssCmd_McSobol(int argc, char **argv)
 			break;
 		}
 	double t0 = ssAna_Now();
-	int rc = ssSobol_Run(s, N, seed, (int)bootstrap, names, nameCount, &res, &diag);
+	ssSobolOptions so;
+	ssSobol_DefaultOptions(&so);
+	so.base = N;
+	so.seed = seed;
+	so.bootstrap = (int)bootstrap;
+	so.sampling = base;
+	int rc = ssSobol_Run(s, &so, names, nameCount, &res, &diag);
+	ssDiag_Print(&diag, stderr); /* errors, or the warning of a base that fell back to LHS */
 	if (rc != 0) {
-		ssDiag_Print(&diag, stderr);
 		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory */
 		goto done;
 	}
@@ -127,8 +148,11 @@ int ssCmd_McSobol(int argc, char **argv)
 			status = SS_EXIT_INTERNAL;
 			goto done;
 		}
-		printf("\n%d parameters, N = %ld, %ld runs (%ld failed), %.1f s; results in %s (sensitivity.json%s)\n",
-		       res.paramCount, N, res.runs, res.failedRuns, seconds, outDir, figs.count ? ", figures/" : "");
+		printf("\n%d parameters, N = %ld, base samples: %s, %ld runs (%ld failed), %.1f s; results in %s "
+		       "(sensitivity.json%s)\n",
+		       res.paramCount, N,
+		       res.sampling == SS_SOBOL_BASE_SEQUENCE ? "Sobol' sequence" : "Latin hypercubes", res.runs,
+		       res.failedRuns, seconds, outDir, figs.count ? ", figures/" : "");
 	}
 	if (res.failedRuns > 0) {
 		fprintf(stderr, "stagesep mc: %ld of %ld runs failed; their rows are left out; first: %s\n", res.failedRuns,
