@@ -355,7 +355,7 @@ int main(void)
 		char *msg = parse(text, path, &ok);
 		const char *unknown = msg ? strstr(msg, "unknown key 'zzqx'") : NULL;
 		const char *list = unknown ? strstr(unknown, "valid keys: ") : NULL;
-		char where[64];
+		char where[700]; /* the expected key list is up to 599 bytes */
 		snprintf(where, sizeof where, "line %d column %d: %s", c->line, c->column, c->expected);
 		check(!ok && list, "an unknown key is refused with the valid keys", where);
 		if (list) {
