@@ -240,6 +240,14 @@ int main(void)
 	sst_check(checked == 8, "compare.csv: two scenarios, four pair columns each", NULL);
 	free(csv);
 	expectIn(dir, "cmpmc/compare.md", "requirement bc (B-C): worst margin (run)", "compare.md names the requirement's pair");
+	/* no sphere rotates: the coning angle is not defined (eq 30 needs a spin), and the time
+	 * of a tip-off maximum of 0 tells nothing */
+	expectIn(dir, "cmpmc/compare.md", "| max coning angle, A | deg | n/a (no spin) | n/a (no spin) |",
+	         "compare.md: no coning angle for a stage that does not spin");
+	expectIn(dir, "cmpmc/compare.md", "| time of max tip-off rate, A | s | - (0 throughout) | - (0 throughout) |",
+	         "compare.md: no time for a maximum of 0");
+	expectIn(dir, "cmpmc/compare.md", "| max coning angle, A, 0.135 % .. 99.865 % [min, max] | deg | n/a (no spin) |",
+	         "compare.md: no coning statistics for a stage that never spins");
 	expectIn(dir, "cmpmc/compare.md", "minimum clearance, B-C, 0.135 % .. 99.865 %", "compare.md: each pair's percentiles");
 	return sst_finish(sst_failures);
 }

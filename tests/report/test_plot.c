@@ -143,7 +143,7 @@ static void writeMcFolder(const char *dir, double *meanDistance)
 		}
 		double clr = i == 12 ? 0.01 : 0.04 + 0.01 * u;
 		fprintf(fp, "%d,ok,%.17g,%.17g,-0.3,%.17g,%.17g,%.17g,%.17g,%.17g,0.07,0,%s,\n", i, 2000 + u, 2e5 * (1 + 0.01 * u),
-		        0.004 + 0.001 * u, 0.003 + 0.002 * u, 0.02 + 0.004 * u, dist, clr, i == 12 ? "fail" : "pass");
+		        i == 12 ? 0.05 : 0.004 + 0.001 * u, 0.003 + 0.002 * u, 0.02 + 0.004 * u, dist, clr, i == 12 ? "fail" : "pass");
 		sum += dist;
 		++n;
 	}
@@ -517,6 +517,23 @@ int main(void)
 	char needle[256];
 	snprintf(needle, sizeof needle, "| relative distance at the end (m) | ");
 	CHECK(contains(mc, "report.md", needle), "report: no distance statistics row");
+	/* Table 3's mean - 3 sigma of a magnitude: run 12's lower tip-off rate of 0.05 rad/s
+	 * among 0.004-0.005 gives a mean of 0.0056 and a sigma of 0.0072 rad/s, so mean - 3
+	 * sigma < 0, marked as no bound; upper's coning (0.02-0.024 rad) keeps a plain number */
+	CHECK(contains(mc, "report.md", "(< 0: no bound) |"), "report: a negative mean - 3 sigma of a tip-off rate unmarked");
+	{
+		char *rp = ssPathJoin(mc, "report.md");
+		size_t sz = 0;
+		char *txt = ssReadFile(rp, &sz);
+		const char *up = txt ? strstr(txt, "### upper") : NULL;
+		const char *row = up ? strstr(up, "| maximum coning angle (deg) | ") : NULL;
+		const char *eol = row ? strchr(row, '\n') : NULL;
+		const char *mark = row ? strstr(row, "no bound") : NULL;
+		CHECK(row && eol && (!mark || mark > eol),
+		      "report: upper's coning row marked though its mean - 3 sigma is positive");
+		free(txt);
+		free(rp);
+	}
 	snprintf(needle, sizeof needle, "| %.6g |", meanDist);
 	CHECK(contains(mc, "report.md", needle), "report: mean distance %s missing", needle);
 	/* failures: run 7 (did not finish) and run 12 (clearance) = 2 of 40, Clopper-Pearson */

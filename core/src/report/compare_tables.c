@@ -11,6 +11,7 @@
 #include <string.h>
 
 #include "mc/mc.h"
+#include "output/format.h"
 #include "output/runfolder.h"
 #include "report/runstats.h"
 #include "util/fsutil.h"
@@ -80,7 +81,10 @@ static void dispNum(char *out, size_t n, double v)
 	else ssStr_Format(out, n, "%.6g", v == 0 ? 0.0 : v);
 }
 
-/* A numeric quantity: CSV column key (SI) and a display row (value * scale, unit). */
+/* A numeric quantity: CSV column key (SI) and a display row (value * scale, unit). A rate
+ * or an angle within SS_FORMAT_ZERO_REL of 1 deg/s or 1 deg (the scale stdout uses) shows as
+ * 0: a nominal symmetric run's 2.5e-16 deg/s tip-off rate is round-off, not a motion (the
+ * CSV keeps the value). */
 static void putNum(Tables *t, int i, const char *key, const char *label, const char *unit, double scale, double v,
                    int section)
 {
@@ -88,7 +92,18 @@ static void putNum(Tables *t, int i, const char *key, const char *label, const c
 	DRow *r = rowGet(t, label, unit, section);
 	if (!c || !r) return;
 	c->v[i] = v;
-	dispNum(r->cell[i], sizeof r->cell[i], v * scale);
+	double shown = v * scale;
+	if ((!strcmp(unit, "deg/s") || !strcmp(unit, "deg")) && fabs(shown) <= SS_FORMAT_ZERO_REL) shown = 0;
+	dispNum(r->cell[i], sizeof r->cell[i], shown);
+}
+
+/* The time of a maximum that is zero to round-off (shown 0 by putNum) tells nothing: the
+ * display cell says so (the CSV keeps the time). */
+static void zeroThroughout(Tables *t, int i, const char *timeLabel, double maxShown)
+{
+	if (!(fabs(maxShown) <= SS_FORMAT_ZERO_REL)) return;
+	DRow *r = rowGet(t, timeLabel, "s", 0);
+	if (r) ssStr_Format(r->cell[i], sizeof r->cell[i], "- (0 throughout)");
 }
 
 static void putText(Tables *t, int i, const char *key, const char *label, const char *text, int section)
@@ -192,7 +207,8 @@ static void putMc(Tables *t, int i, const ssCsvTable *runs, const char *column, 
 	ssStr_Format(l2, sizeof l2, "%s, 0.135 %% .. 99.865 %% [min, max]", label);
 	DRow *r = rowGet(t, l2, lab, 1);
 	if (r) {
-		if (n == 0) ssStr_Format(r->cell[i], sizeof r->cell[i], "-");
+		if (n == 0) /* a coning column empty in every run: no stage spun */
+			ssStr_Format(r->cell[i], sizeof r->cell[i], "%s", strstr(column, ".max_coning[") ? "n/a (no spin)" : "-");
 		else
 			ssStr_Format(r->cell[i], sizeof r->cell[i], "%.4g .. %.4g [%.4g, %.4g]", p1 * s, p2 * s, v[0] * s, v[n - 1] * s);
 	}
@@ -232,12 +248,19 @@ static void fillNominal(Tables *t, int i, const ssCompareEntry *e, char bodies[]
 		ssStr_Format(key, sizeof key, "%s.t_max_tipoff[s]", bodies[b]);
 		ssStr_Format(label, sizeof label, "time of max tip-off rate, %s", bodies[b]);
 		putNum(t, i, key, label, "s", 1.0, tt, 0);
+		zeroThroughout(t, i, label, mt * kDeg);
 		ssStr_Format(key, sizeof key, "%s.max_coning[rad]", bodies[b]);
 		ssStr_Format(label, sizeof label, "max coning angle, %s", bodies[b]);
 		putNum(t, i, key, label, "deg", kDeg, mc, 0);
+		if (k >= 0 && k < o->bodyCount && isnan(mc)) {
+			/* eq 30 defines no coning angle for a stage that never spun (docs/results.md) */
+			DRow *na = rowGet(t, label, "deg", 0);
+			if (na) ssStr_Format(na->cell[i], sizeof na->cell[i], "n/a (no spin)");
+		}
 		ssStr_Format(key, sizeof key, "%s.t_max_coning[s]", bodies[b]);
 		ssStr_Format(label, sizeof label, "time of max coning angle, %s", bodies[b]);
 		putNum(t, i, key, label, "s", 1.0, tc, 0);
+		zeroThroughout(t, i, label, mc * kDeg);
 	}
 	putNum(t, i, "min_clearance[m]", "minimum clearance", "cm", 100.0, o->hasGeometry ? o->minClearance : NAN, 0);
 	putNum(t, i, "t_min_clearance[s]", "time of minimum clearance", "s", 1.0, o->hasGeometry ? o->tMinClearance : NAN, 0);

@@ -12,6 +12,7 @@
 #include "report/jsonread.h"
 #include "report/runstats.h"
 #include "util/fsutil.h"
+#include "util/strfmt.h"
 
 static const double kDeg = 57.295779513082320876798; /* 180 / pi */
 
@@ -272,7 +273,11 @@ static void writeSingle(FILE *fp, const char *dir)
 
 /* ----------------------------------------------------------------- Monte Carlo ---- */
 
-static void statsRow(FILE *fp, const char *label, const char *unit, const ssCsvTable *t, int col, int preferCm)
+/* A Table 3 row: mean -+ 3 sigma as the paper gives them. magnitude: the quantity is >= 0
+ * (a maximum tip-off rate or coning angle), so a mean - 3 sigma below 0 is marked as no bound
+ * (the percentiles below the table give what the runs show). */
+static void statsRow(FILE *fp, const char *label, const char *unit, const ssCsvTable *t, int col, int preferCm,
+                     int magnitude)
 {
 	ssMoments m;
 	ssRunStats_Column(t, col, &m);
@@ -280,8 +285,13 @@ static void statsRow(FILE *fp, const char *label, const char *unit, const ssCsvT
 	const char *lab;
 	double s = ssReport_DisplayUnit(unit, preferCm, &lab);
 	double sd = ssMoments_Sd(&m);
-	char a[32], b[32], c[32], d[32], e[32], f[32];
-	fprintf(fp, "| %s (%s) | %s | %s | %s | %s | %s (run %ld) | %s (run %ld) |\n", label, lab, num(a, sizeof a, (m.mean - 3 * sd) * s),
+	char a[64], b[32], c[32], d[32], e[32], f[32];
+	num(a, sizeof a, (m.mean - 3 * sd) * s);
+	if (magnitude && m.mean - 3 * sd < 0) {
+		size_t n = strlen(a);
+		ssStr_Format(a + n, sizeof a - n, " (< 0: no bound)");
+	}
+	fprintf(fp, "| %s (%s) | %s | %s | %s | %s | %s (run %ld) | %s (run %ld) |\n", label, lab, a,
 	        num(b, sizeof b, m.mean * s), num(c, sizeof c, (m.mean + 3 * sd) * s), num(d, sizeof d, sd * s),
 	        num(e, sizeof e, m.min * s), m.minIndex, num(f, sizeof f, m.max * s), m.maxIndex);
 }
@@ -493,14 +503,14 @@ static void writeMc(FILE *fp, const char *dir)
 			char col[160];
 			snprintf(col, sizeof col, "%s.%s[%s]", body, dof[k], dofUnit[k]);
 			int ci = ssCsv_Find(&t, col);
-			if (ci >= 0) statsRow(fp, dof[k], dofUnit[k], &t, ci, 0);
+			if (ci >= 0) statsRow(fp, dof[k], dofUnit[k], &t, ci, 0, 0);
 		}
 		char col[160];
 		snprintf(col, sizeof col, "%s.max_tipoff[rad/s]", body);
-		statsRow(fp, "maximum tip-off rate", "rad/s", &t, ssCsv_Find(&t, col), 0);
+		statsRow(fp, "maximum tip-off rate", "rad/s", &t, ssCsv_Find(&t, col), 0, 1);
 		snprintf(col, sizeof col, "%s.max_coning[rad]", body);
 		int ci = ssCsv_Find(&t, col);
-		if (ci >= 0) statsRow(fp, "maximum coning angle", "rad", &t, ci, 0);
+		if (ci >= 0) statsRow(fp, "maximum coning angle", "rad", &t, ci, 0, 1);
 		/* the same two without assuming a normal law: they are bounded below by 0 and skewed */
 		fprintf(fp, "\nPercentiles of %s's separation measures (bounded and skewed: mean +- 3 sigma above is "
 		            "the paper's Table 3 convention, these are what the runs show):\n\n%s",
