@@ -201,6 +201,20 @@ int main(void)
 	if (haveSequence)
 		CHECK(run("grep -q '\"base_samples\": \"sobol\"' sobol_out/sensitivity.json") == 0,
 		      "5 parameters: the Sobol' sequence by default");
+	/* runs.csv: one row per run in mc's format; a run of the design (AB_2, row 3: index
+	 * 2 N + 2 N + 3 = 259) replays through run --case runs.csv:I to the same row bit for bit
+	 * (every number %.17g), the index column aside */
+	CHECK(run("test $(wc -l < sobol_out/runs.csv) -eq 449 && head -1 sobol_out/runs.csv | grep -q '^index,status,'") == 0,
+	      "runs.csv: the header and 448 rows");
+	snprintf(cmd, sizeof cmd, "rm -rf sobol_replay && \"%s\" run sobol_springs.yaml --case sobol_out/runs.csv:259 "
+	         "-o sobol_replay --quiet && tail -1 sobol_replay/case.csv | cut -d, -f2- > sobol_replayed.txt && "
+	         "grep '^259,' sobol_out/runs.csv | cut -d, -f2- > sobol_design.txt && test -s sobol_design.txt && "
+	         "cmp sobol_replayed.txt sobol_design.txt", SS_TOOL);
+	CHECK(run(cmd) == 0, "run 259 of the design replays exactly with run --case runs.csv:259");
+	snprintf(cmd, sizeof cmd, "\"%s\" run sobol_springs.yaml --case sobol_out/runs.csv:448 -o sobol_replay --quiet "
+	         "2> sobol_replay_err.txt", SS_TOOL);
+	CHECK(run(cmd) == 2 && run("grep -q 'runs.csv:449:1: .*no run with index 448' sobol_replay_err.txt") == 0,
+	      "a run the design does not have: exit 2, located");
 	snprintf(cmd, sizeof cmd, "rm -rf sobol_lhs && \"%s\" mc sobol_springs.yaml --sampling sobol -n 16 --base lhs "
 	         "-o sobol_lhs --outcome rel.final_speed --quiet", SS_TOOL);
 	CHECK(run(cmd) == 0 && run("grep -q '\"base_samples\": \"lhs\"' sobol_lhs/sensitivity.json") == 0,

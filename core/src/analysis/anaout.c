@@ -21,6 +21,28 @@ enum { CHUNK = 1024 };
 long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
                      double *requirementValues, int *failed, char *message, size_t messageSize, int jobs)
 {
+	return ssAna_RunPointsRows(s, count, values, outcomes, requirementValues, failed, message, messageSize, jobs, 0,
+	                           NULL, NULL);
+}
+
+/* point i's runs.csv row, as ssMc_RunAtValuesWith formats it (so `stagesep run --case`
+ * gives the same row): the unwrapped final angles are the run's own */
+static char *pointRow(const ssScenario *s, long index, const double *values, const ssRunOutcome *run)
+{
+	ssMcExtras ex;
+	memset(&ex, 0, sizeof ex);
+	ex.valid = run->status == SS_RUN_OK;
+	for (int b = 0; ex.valid && b < s->bodyCount && b < run->bodyCount && b < SS_MAX_BODIES; ++b) {
+		ex.phiUnwrapped[b] = run->phiUnwrapped[b];
+		ex.psiUnwrapped[b] = run->psiUnwrapped[b];
+	}
+	return ssMc_FormatRow(s, index, values, run, &ex, NULL);
+}
+
+long ssAna_RunPointsRows(ssScenario *s, long count, const double *values, double *outcomes,
+                         double *requirementValues, int *failed, char *message, size_t messageSize, int jobs,
+                         long firstIndex, ssAnaRowSink sink, void *context)
+{
 	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
 	long failedRuns = 0;
 	if (message && messageSize) message[0] = 0;
@@ -69,6 +91,18 @@ long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *ou
 			for (int r = 0; requirementValues && r < nr; ++r)
 				requirementValues[(size_t)(first + i) * nr + r] =
 				    bad ? NAN : ssMc_RequirementValue(&s->requirements[r], &runs[i], r);
+			if (sink) {
+				char *row = pointRow(s, firstIndex + first + i, v + (size_t)i * nd, &runs[i]);
+				int refused = row ? sink(context, first + i, row) : 0;
+				free(row);
+				if (!row || refused) {
+					if (message && messageSize)
+						snprintf(message, messageSize, "%s",
+						         row ? "the row could not be written" : "out of memory for a runs.csv row");
+					free(runs);
+					return -1;
+				}
+			}
 		}
 	}
 	free(runs);

@@ -28,6 +28,17 @@
 long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
                      double *requirementValues, int *failed, char *message, size_t messageSize, int jobs);
 
+/** Receives point i's runs.csv row (ssMc_FormatRow: the format of mc's runs.csv, its index
+ *  column firstIndex + i), in point order; nonzero stops the runs (a write error). */
+typedef int (*ssAnaRowSink)(void *context, long point, const char *row);
+
+/** ssAna_RunPoints that also hands each point's runs.csv row to sink (when not NULL).
+ *  Returns as ssAna_RunPoints, and -1 too when a row could not be formatted (out of memory:
+ *  message says so) or the sink refused one (message: "the row could not be written"). */
+long ssAna_RunPointsRows(ssScenario *s, long count, const double *values, double *outcomes,
+                         double *requirementValues, int *failed, char *message, size_t messageSize, int jobs,
+                         long firstIndex, ssAnaRowSink sink, void *context);
+
 /** The jobs the analyses (sensitivity, worstcase, sobol) hand ssAna_RunPoints: set by the
  *  command's -j (default 0: one worker per core; 1: in this process). */
 void ssAna_SetJobs(int jobs);

@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
+#include <stdio.h>
 #include <string.h>
 
 #include "scenario/ytree.h"
@@ -125,4 +126,113 @@ int ssCase_Read(const char *path, const ssScenario *s, double *values, ssDiag *d
 	free(seen);
 	ssYaml_Free(&doc);
 	return bad ? -1 : 0;
+}
+
+int ssCase_RunsRowSpec(const char *spec, size_t *pathLength, long *index)
+{
+	const char *colon = strrchr(spec, ':');
+	if (!colon || colon - spec < 5 || strncmp(colon - 4, ".csv", 4) || !colon[1]) return 0;
+	char *end = NULL;
+	errno = 0;
+	long i = strtol(colon + 1, &end, 10);
+	if (*end || errno || i < 0 || colon[1] == '-' || colon[1] == '+') return 0;
+	*pathLength = (size_t)(colon - spec);
+	*index = i;
+	return 1;
+}
+
+/* The next comma-separated field of *line (numbers and names: never quoted in the columns
+ * read here); *column (1-based) advances. NULL at the end of the line. */
+static char *nextField(char **line, int *column, int *fieldColumn)
+{
+	if (!*line) return NULL;
+	char *start = *line, *comma = strchr(start, ',');
+	*fieldColumn = *column;
+	if (comma) {
+		*comma = 0;
+		*line = comma + 1;
+		*column += (int)(comma - start) + 1;
+	} else {
+		start[strcspn(start, "\r\n")] = 0;
+		*line = NULL;
+	}
+	return start;
+}
+
+int ssCase_ReadRunsRow(const char *path, long index, const ssScenario *s, double *values, ssDiag *diag)
+{
+	int nd = s->dispersionCount;
+	for (int k = 0; k < nd; ++k) values[k] = s->dispersions[k].nominal;
+	FILE *fp = fopen(path, "r");
+	if (!fp) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "cannot read the runs.csv: %s", strerror(errno));
+		return -1;
+	}
+	int *columnOf = calloc((size_t)nd + 1, sizeof *columnOf); /* dispersion -> field number */
+	char *line = NULL;
+	size_t cap = 0;
+	int rc = -1, fields = 0;
+	if (!columnOf) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 0, 0, NULL, "out of memory reading the runs.csv");
+		goto done;
+	}
+	if (getline(&line, &cap, fp) < 0 || strncmp(line, "index,status,", 13)) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, path, 1, 1, NULL,
+		           "not a runs.csv: its first line must be the header 'index,status,...' of stagesep mc");
+		goto done;
+	}
+	for (int k = 0; k < nd; ++k) columnOf[k] = -1;
+	{
+		char *rest = line, *field;
+		int column = 1, at;
+		while ((field = nextField(&rest, &column, &at)) != NULL) {
+			for (int k = 0; k < nd; ++k)
+				if (columnOf[k] < 0 && s->dispersions[k].path && !strcmp(field, s->dispersions[k].path)) {
+					columnOf[k] = fields;
+					break;
+				}
+			++fields;
+		}
+	}
+	for (int k = 0; k < nd; ++k)
+		if (columnOf[k] < 0) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, path, 1, 1, NULL,
+			           "no column %s: a campaign of another scenario than %s?", s->dispersions[k].path,
+			           s->path ? s->path : "this one");
+			goto done;
+		}
+	long lineNo = 1;
+	while (getline(&line, &cap, fp) >= 0) {
+		++lineNo;
+		char *end = NULL;
+		long i = strtol(line, &end, 10);
+		if (end == line || *end != ',' || i != index) continue;
+		/* the row: its fields up to the last sampled column */
+		char *rest = line, *field;
+		int column = 1, at, f = 0, bad = 0;
+		double *got = values;
+		while (f < fields && (field = nextField(&rest, &column, &at)) != NULL) {
+			for (int k = 0; k < nd; ++k) {
+				if (columnOf[k] != f) continue;
+				char *e = NULL;
+				double v = strtod(field, &e);
+				if (e == field || *e || !isfinite(v)) {
+					ssDiag_Add(diag, SS_DIAG_ERROR, path, (int)lineNo, at, s->dispersions[k].path,
+					           "run %ld: '%s' is not a number", index, field);
+					bad = 1;
+				} else {
+					got[k] = v;
+				}
+			}
+			++f;
+		}
+		rc = bad ? -1 : 0;
+		goto done;
+	}
+	ssDiag_Add(diag, SS_DIAG_ERROR, path, (int)lineNo, 1, NULL, "no run with index %ld in this runs.csv", index);
+done:
+	free(line);
+	free(columnOf);
+	fclose(fp);
+	return rc;
 }

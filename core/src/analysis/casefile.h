@@ -27,4 +27,15 @@ int ssCase_Write(const char *path, const ssScenario *s, const double *values, co
  *  Returns 0 or -1. */
 int ssCase_Read(const char *path, const ssScenario *s, double *values, ssDiag *diag);
 
+/** Reads the sampled values of the row whose index column is `index` from a runs.csv (mc's
+ *  format: mc, mc --sampling sobol) for s: values[k] gets the column named as dispersion k
+ *  (every dispersion of s must have one). Problems (not a runs.csv, a missing column, no
+ *  such row, a value that is not a number) go to diag with file:line:column. Returns 0 or
+ *  -1. */
+int ssCase_ReadRunsRow(const char *path, long index, const ssScenario *s, double *values, ssDiag *diag);
+
+/** Splits "FILE.csv:I" (a run of a runs.csv) into *index and the length of FILE.csv; 0 when
+ *  spec is not of that form (then it is a case file). */
+int ssCase_RunsRowSpec(const char *spec, size_t *pathLength, long *index);
+
 #endif

@@ -1,6 +1,7 @@
 /* Sobol' indices by Saltelli's scheme (analysis/sobol.h, docs/analysis.md). */
 #include "analysis/sobol.h"
 
+#include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
@@ -34,6 +35,13 @@ void ssSobol_DefaultOptions(ssSobolOptions *o)
 	o->seed = 1;
 	o->bootstrap = 200;
 	o->sampling = SS_SOBOL_BASE_AUTO;
+	o->runsPath = NULL;
+}
+
+static int writeRow(void *context, long point, const char *row)
+{
+	(void)point;
+	return fputs(row, context) < 0;
 }
 
 /* ---- the Sobol' sequence (GSL) --------------------------------------------------------- */
@@ -263,6 +271,8 @@ int ssSobol_Run(ssScenario *s, const ssSobolOptions *opt, const char *const *nam
 	int *failed = NULL;
 	ssStdNormalMap map;
 	int haveMap = 0;
+	ssAtomicFile runsFile;
+	FILE *runsFp = NULL;
 	if (!A || !B || !values) goto outOfMemory;
 	if (ssStdNormal_Build(s, &map, diag) != 0) goto outOfMemory; /* its only failure */
 	haveMap = 1;
@@ -323,11 +333,39 @@ int ssSobol_Run(ssScenario *s, const ssSobolOptions *opt, const char *const *nam
 	reqv = zcalloc((size_t)points * (nr ? nr : 1), sizeof *reqv);
 	failed = zcalloc((size_t)points, sizeof *failed);
 	if (!outc || !reqv || !failed) goto outOfMemory;
-	res->failedRuns = ssAna_RunPoints(s, points, values, outc, nr ? reqv : NULL, failed, res->message, sizeof res->message,
-	                                  ssAna_Jobs());
+	if (opt->runsPath) {
+		runsFp = ssAtomic_Open(&runsFile, opt->runsPath);
+		char *header = runsFp ? ssMc_RunsHeader(s) : NULL;
+		if (header) fputs(header, runsFp);
+		free(header);
+		if (!runsFp || !header) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, opt->runsPath, 0, 0, NULL, "cannot write runs.csv: %s",
+			           runsFp ? "out of memory for its header" : strerror(errno));
+			rc = runsFp ? -2 : -3;
+			goto done;
+		}
+	}
+	res->failedRuns = ssAna_RunPointsRows(s, points, values, outc, nr ? reqv : NULL, failed, res->message,
+	                                      sizeof res->message, ssAna_Jobs(), 0, runsFp ? writeRow : NULL, runsFp);
 	if (res->failedRuns < 0) {
 		res->failedRuns = 0;
+		if (runsFp && ferror(runsFp)) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, opt->runsPath, 0, 0, NULL, "cannot write runs.csv: %s", strerror(errno));
+			rc = -3;
+			goto done;
+		}
 		goto outOfMemory;
+	}
+	if (runsFp) {
+		int bad = ferror(runsFp);
+		if (bad) ssAtomic_Abort(&runsFile);
+		if (bad || ssAtomic_Commit(&runsFile) != 0) {
+			runsFp = NULL;
+			ssDiag_Add(diag, SS_DIAG_ERROR, opt->runsPath, 0, 0, NULL, "cannot write runs.csv: %s", strerror(errno));
+			rc = -3;
+			goto done;
+		}
+		runsFp = NULL;
 	}
 	res->runs = points;
 	free(values);
@@ -356,6 +394,7 @@ outOfMemory:
 	ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory (%s)", what);
 	rc = -2;
 done:
+	if (runsFp) ssAtomic_Abort(&runsFile);
 	if (haveMap) ssStdNormal_Free(&map);
 	free(A), free(B), free(values), free(f), free(outc), free(reqv), free(failed);
 	return rc;

@@ -65,6 +65,8 @@ typedef struct ssSobolOptions {
 	uint64_t seed;
 	int bootstrap;            /**< resamples for the intervals */
 	ssSobolBase sampling;     /**< the base samples */
+	const char *runsPath;     /**< runs.csv of the design (mc's format; index: the design point,
+	                               A rows 0..N-1, B N..2N-1, AB_i 2N + i N + j), NULL: none */
 } ssSobolOptions;
 
 void ssSobol_DefaultOptions(ssSobolOptions *o);
@@ -87,8 +89,9 @@ typedef struct ssSobolResult {
 } ssSobolResult;
 
 /** Runs the N (k + 2) design of s and estimates the indices of the outcomes (names NULL:
- *  the default set of ssSens_Outcomes). Returns 0, -1 on bad input, -2 out of memory (diag;
- *  res holds what was made, for ssSobol_Free). */
+ *  the default set of ssSens_Outcomes). Returns 0, -1 on bad input, -2 out of memory, -3
+ *  runs.csv could not be written (diag; res holds what was made, for ssSobol_Free; a
+ *  runs.csv is written atomically: after a failure an earlier one is intact). */
 int ssSobol_Run(ssScenario *s, const ssSobolOptions *opt, const char *const *names, int nameCount,
                 ssSobolResult *res, ssDiag *diag);
 

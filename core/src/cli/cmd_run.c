@@ -35,6 +35,8 @@ static void help(FILE *out)
 	        "  --runs N     the campaign's size, needed to replay a Latin hypercube sample\n"
 	        "  --case FILE  run at the parameter values of a case file (stagesep worstcase writes\n"
 	        "               them): the analysis' run bit for bit; DIR/case.csv holds its runs.csv row\n"
+	        "  --case RUNS.csv:I  run at the sampled values of run I of a runs.csv (mc --sampling\n"
+	        "               sobol's design, whose runs are not a campaign's draws): that run bit for bit\n"
 	        "  --replay RAREDIR:TAG  run at the parameter values of one run of a `stagesep rare`\n"
 	        "               journal (RAREDIR/samples.csv; TAG: its row's first four fields, e.g.\n"
 	        "               S,3,12,7): the analysis' run bit for bit, its margin is the journal's\n"
@@ -505,7 +507,15 @@ int ssCmd_Run(int argc, char **argv)
 	if (casePath || replaySpec) {
 		caseValues = calloc((size_t)s->dispersionCount + 1, sizeof *caseValues);
 		int read = -1;
-		if (caseValues && casePath) {
+		size_t runsPathLength = 0;
+		long runsRow = -1;
+		if (caseValues && casePath && ssCase_RunsRowSpec(casePath, &runsPathLength, &runsRow)) {
+			/* run I of a runs.csv (mc --sampling sobol's design, or a campaign's): its values */
+			char *runsPath = strndup(casePath, runsPathLength);
+			read = runsPath ? ssCase_ReadRunsRow(runsPath, runsRow, s, caseValues, &diag) : -1;
+			if (read == 0 && !quiet) printf("replaying run %ld of %s\n", runsRow, runsPath);
+			free(runsPath);
+		} else if (caseValues && casePath) {
 			read = ssCase_Read(casePath, s, caseValues, &diag);
 		} else if (caseValues) {
 			/* a rare-event run: the same per-run function as the analysis' (ssMc_RunAtValues) */

@@ -122,10 +122,13 @@ int ssCmd_McSobol(int argc, char **argv)
 	so.seed = seed;
 	so.bootstrap = (int)bootstrap;
 	so.sampling = base;
-	int rc = ssSobol_Run(s, &so, names, nameCount, &res, &diag);
+	char *runsPath = ssPathJoin(outDir, "runs.csv");
+	so.runsPath = runsPath;
+	int rc = runsPath ? ssSobol_Run(s, &so, names, nameCount, &res, &diag) : -2;
+	free(runsPath);
 	ssDiag_Print(&diag, stderr); /* errors, or the warning of a base that fell back to LHS */
 	if (rc != 0) {
-		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory */
+		status = rc == -2 ? SS_EXIT_INTERNAL : SS_EXIT_INPUT; /* -2: out of memory; -3: runs.csv unwritable */
 		goto done;
 	}
 	double seconds = (ssAna_Now() - t0) / 1e3;
@@ -149,10 +152,10 @@ int ssCmd_McSobol(int argc, char **argv)
 			goto done;
 		}
 		printf("\n%d parameters, N = %ld, base samples: %s, %ld runs (%ld failed), %.1f s; results in %s "
-		       "(sensitivity.json%s)\n",
+		       "(sensitivity.json, runs.csv%s); replay run I: stagesep run SCENARIO --case %s/runs.csv:I\n",
 		       res.paramCount, N,
 		       res.sampling == SS_SOBOL_BASE_SEQUENCE ? "Sobol' sequence" : "Latin hypercubes", res.runs,
-		       res.failedRuns, seconds, outDir, figs.count ? ", figures/" : "");
+		       res.failedRuns, seconds, outDir, figs.count ? ", figures/" : "", outDir);
 	}
 	if (res.failedRuns > 0) {
 		fprintf(stderr, "stagesep mc: %ld of %ld runs failed; their rows are left out; first: %s\n", res.failedRuns,
