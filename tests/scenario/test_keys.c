@@ -231,6 +231,71 @@ static void collect(const ssKeyTable *t)
 	for (int i = 0; i < t->variantCount; ++i) collect(t->variants[i]);
 }
 
+/* ---- the generated schema --------------------------------------------------------------- */
+
+static ssYNode *gSchemaRoot;
+
+static ssYNode *member(ssYNode *n, const char *key) { return value(n, key); }
+
+/* Follows "$ref": "#/$defs/NAME". */
+static ssYNode *resolve(ssYNode *n)
+{
+	ssYNode *r = member(n, "$ref");
+	if (!r || r->kind != SS_Y_SCALAR || strncmp(r->text, "#/$defs/", 8) != 0) return n;
+	return member(member(gSchemaRoot, "$defs"), r->text + 8);
+}
+
+static int gSchemaKeys;
+
+static void walkSchema(ssYNode *o, const ssKeyTable *t, const char *where);
+
+/* Every key of t is a property of the schema object o, with "[unit]" in its description
+ * when it has a unit and its frame when it has one; sections and lists of mappings are
+ * followed to their own tables. */
+static void checkKeys(ssYNode *o, const ssKeyTable *t, const char *where)
+{
+	ssYNode *props = member(o, "properties");
+	check(props != NULL, "the schema has the table's object", where);
+	for (int i = 0; props && i < t->count; ++i) {
+		const ssKeyDef *k = &t->keys[i];
+		char here[200];
+		snprintf(here, sizeof here, "%s.%s", where, k->name);
+		ssYNode *p = member(props, k->name);
+		check(p != NULL, "every key of the tables is in the schema", here);
+		if (!p) continue;
+		gSchemaKeys++;
+		/* the selector of a variant is checked once, at the top of the variants */
+		int selector = t->selectKey && !strcmp(k->name, t->selectKey) && !member(p, "description");
+		ssYNode *desc = member(p, "description");
+		check(selector || (desc && desc->kind == SS_Y_SCALAR), "every key has a description in the schema", here);
+		char unit[80] = "";
+		if (k->unit) snprintf(unit, sizeof unit, "[%s]", k->unit);
+		else if (k->flags & SS_KEY_VALUE_UNIT) snprintf(unit, sizeof unit, "[the unit of the value]");
+		if (unit[0] && desc) check(strstr(desc->text, unit) != NULL, "the description gives the key's unit", here);
+		if (k->frame && desc) check(strstr(desc->text, k->frame) != NULL, "the description gives the key's frame", here);
+		if (k->kind == SS_KEY_SECTION) walkSchema(p, k->child, here);
+		if (k->kind == SS_KEY_LIST && k->item == SS_KEY_SECTION) walkSchema(member(p, "items"), k->child, here);
+	}
+}
+
+/* A table with variants: branch v of allOf has the table's keys and those of variant v. */
+static void walkSchema(ssYNode *o, const ssKeyTable *t, const char *where)
+{
+	o = resolve(o);
+	if (t->variantCount == 0) {
+		checkKeys(o, t, where);
+		return;
+	}
+	ssYNode *all = member(o, "allOf");
+	for (int v = 0; v < t->variantCount; ++v) {
+		ssYNode *branch = all && all->kind == SS_Y_SEQ && v < all->count ? member(all->items[v], "then") : NULL;
+		check(branch != NULL, "each variant has its branch", t->variants[v]->name);
+		if (!branch) continue;
+		checkKeys(branch, t, t->variants[v]->name);
+		checkKeys(branch, t->variants[v], t->variants[v]->name);
+	}
+}
+
 /* ---- parsing ------------------------------------------------------------------------------ */
 
 static ssRegistry *gReg;
@@ -296,7 +361,8 @@ int main(void)
 		for (int a = 0; a < t->count; ++a) {
 			const ssKeyDef *k = &t->keys[a];
 			check(k->doc && *k->doc, "every key has a description", k->name);
-			int number = k->kind == SS_KEY_REAL || k->kind == SS_KEY_INT || k->kind == SS_KEY_VECTOR ||
+			/* a quantity (not a count: an INT is a number of things) */
+			int number = k->kind == SS_KEY_REAL || k->kind == SS_KEY_VECTOR ||
 			             (k->kind == SS_KEY_LIST && (k->item == SS_KEY_REAL || k->item == SS_KEY_VECTOR));
 			check(!number || k->unit || (k->flags & SS_KEY_VALUE_UNIT), "every number has a unit", k->name);
 			check(number || !k->unit, "only numbers have a unit", k->name);
@@ -374,6 +440,40 @@ int main(void)
 	printf("ok   %d mappings: an unknown key lists exactly the table's keys\n", cases);
 	ssYaml_Free(&doc);
 	ssDiag_Free(&yd);
+
+	/* the generated schema: every key, with its unit */
+	char schemaPath[700], cmd[1600];
+	snprintf(schemaPath, sizeof schemaPath, "%s/schema.json", dir);
+	snprintf(cmd, sizeof cmd, "unset STAGESEP_PLUGIN_PATH; '%s' schema -o '%s'", SS_TOOL, schemaPath);
+	check(system(cmd) == 0, "stagesep schema runs", cmd);
+	FILE *sf = fopen(schemaPath, "rb");
+	char *schemaText = NULL;
+	size_t schemaSize = 0;
+	if (sf) {
+		fseek(sf, 0, SEEK_END);
+		schemaSize = (size_t)ftell(sf);
+		fseek(sf, 0, SEEK_SET);
+		schemaText = calloc(schemaSize + 1, 1);
+		if (schemaText && fread(schemaText, 1, schemaSize, sf) != schemaSize) schemaSize = 0;
+		fclose(sf);
+	}
+	ssYDoc sdoc;
+	memset(&sdoc, 0, sizeof sdoc);
+	if (schemaText && ssYaml_Parse(schemaText, schemaSize, 1, schemaPath, &yd, &sdoc) == 0 && sdoc.root) {
+		gSchemaRoot = sdoc.root;
+		walkSchema(sdoc.root, &ssKeys_Scenario, "scenario");
+		ssYNode *defs = member(sdoc.root, "$defs");
+		walkSchema(member(defs, "dispersion"), &ssKeys_Dispersion, "dispersion");
+		walkSchema(member(defs, "atol"), &ssKeys_Atol, "atol");
+		ssYNode *table = member(member(defs, "table"), "anyOf");
+		walkSchema(table && table->kind == SS_Y_SEQ && table->count == 2 ? table->items[1] : NULL, &ssKeys_TableFile,
+		           "table");
+		printf("ok   %d keys of the tables are in the generated schema with their units and frames\n", gSchemaKeys);
+		ssYaml_Free(&sdoc);
+	} else {
+		check(0, "the generated schema reads as JSON", schemaPath);
+	}
+	free(schemaText);
 
 	/* the examples: no internal error */
 	glob_t g;

@@ -21,8 +21,8 @@
 /* ---- time ------------------------------------------------------------------------ */
 
 static const ssKeyDef kOutputWindowKeys[] = {
-	{.name = "from", .kind = SS_KEY_REAL, .unit = "s", .flags = SS_KEY_REQUIRED | SS_KEY_MIN, .doc = "start, in [0, end]"},
-	{.name = "to", .kind = SS_KEY_REAL, .unit = "s", .flags = SS_KEY_REQUIRED | SS_KEY_MIN, .doc = "end, in (from, end]"},
+	{.name = "from", .kind = SS_KEY_REAL, .unit = "s", .flags = SS_KEY_REQUIRED | SS_KEY_MIN, .doc = "start (in [0, end])"},
+	{.name = "to", .kind = SS_KEY_REAL, .unit = "s", .flags = SS_KEY_REQUIRED | SS_KEY_MIN, .doc = "end (in (from, end])"},
 	{.name = "step", .kind = SS_KEY_REAL, .unit = "s", .flags = SS_KEY_REQUIRED | POSITIVE, .doc = "spacing"},
 };
 const ssKeyTable ssKeys_OutputWindow = {.name = "output window", .doc = "dense history rows from + k step up to to",
@@ -33,10 +33,10 @@ static const ssKeyDef kTimeKeys[] = {
 	{.name = "output_step", .kind = SS_KEY_REAL, .unit = "s", .flags = POSITIVE, .defaultText = "1 ms",
 	 .doc = "history sampling step"},
 	{.name = "output_times", .kind = SS_KEY_LIST, .item = SS_KEY_REAL, .unit = "s", .flags = SS_KEY_MIN,
-	 .doc = "extra history rows at these times, in [0, end]"},
+	 .doc = "extra history rows at these times (in [0, end])"},
 	{.name = "output_windows", .kind = SS_KEY_LIST, .item = SS_KEY_SECTION, .child = &ssKeys_OutputWindow,
 	 .doc = "windows of dense history output (a short pulse)"},
-	{.name = "max_steps", .kind = SS_KEY_INT, .unit = "1", .flags = SS_KEY_MIN | SS_KEY_MAX, .minValue = 1, .maxValue = 1e15,
+	{.name = "max_steps", .kind = SS_KEY_INT, .flags = SS_KEY_MIN | SS_KEY_MAX, .minValue = 1, .maxValue = 1e15,
 	 .defaultText = "1e7", .doc = "integrator steps before a run fails as hopeless (a stiff model)"},
 };
 const ssKeyTable ssKeys_Time = {.name = "time", .doc = "simulated time", .keys = KEYS(kTimeKeys)};
@@ -160,11 +160,12 @@ const ssKeyTable ssKeys_Part = {.name = "part",
                                 .variantCount = (int)(sizeof kShapeVariants / sizeof kShapeVariants[0])};
 
 static const ssKeyDef kBodyKeys[] = {
-	{.name = "name", .kind = SS_KEY_BODY, .flags = SS_KEY_REQUIRED, .doc = "body name, unique; letters, digits, '_' and '-'"},
+	{.name = "name", .kind = SS_KEY_BODY, .flags = SS_KEY_REQUIRED, .doc = "body name, unique (letters, digits, '_' and '-')"},
 	{.name = "mass", .kind = SS_KEY_REAL, .unit = "kg", .flags = SS_KEY_REQUIRED | SS_KEY_DISPERSIBLE | POSITIVE, .doc = "mass"},
 	{.name = "inertia", .kind = SS_KEY_SECTION, .child = &ssKeys_Inertia, .flags = SS_KEY_REQUIRED,
 	 .doc = "inertia about the CG in body axes; products Ixy = +sum(m x y) (NESC convention)"},
-	{.name = "initial", .kind = SS_KEY_SECTION, .child = &ssKeys_Initial, .doc = "initial state"},
+	{.name = "initial", .kind = SS_KEY_SECTION, .child = &ssKeys_Initial,
+	 .doc = "initial state (default all zero); one of velocity, velocity_E, velocity_B"},
 	{.name = "separation_plane", .kind = SS_KEY_REAL, .unit = "m", .frame = "B",
 	 .doc = "station of the separation plane along the body x axis from the CG (rel.gap)"},
 	{.name = "geometry", .kind = SS_KEY_LIST, .item = SS_KEY_SECTION, .child = &ssKeys_Part,
@@ -212,7 +213,7 @@ static const ssKeyDef kDistanceReqKeys[] = {
 	{.name = "min_distance", .kind = SS_KEY_REAL, .unit = "m", .flags = SS_KEY_REQUIRED | SS_KEY_MIN,
 	 .doc = "least CG distance allowed"},
 	{.name = "at", .kind = SS_KEY_REAL, .unit = "s", .flags = SS_KEY_MIN, .defaultText = "time.end",
-	 .doc = "time of the check, in [0, end]"},
+	 .doc = "time of the check (in [0, end])"},
 };
 static const ssKeyTable kClearanceReq = {.name = "requirement.clearance", .doc = "minimum clearance between the stages",
                                          .keys = KEYS(kClearanceReqKeys), .selectValue = "clearance"};
@@ -245,9 +246,9 @@ const ssKeyTable ssKeys_Requirement = {.name = "requirement",
 
 static const char *const kSampling[] = {"mc", "lhs", NULL};
 static const ssKeyDef kMonteCarloKeys[] = {
-	{.name = "runs", .kind = SS_KEY_INT, .unit = "1", .flags = SS_KEY_MIN | SS_KEY_MAX, .minValue = 1, .maxValue = 2147483647.0,
+	{.name = "runs", .kind = SS_KEY_INT, .flags = SS_KEY_MIN | SS_KEY_MAX, .minValue = 1, .maxValue = 2147483647.0,
 	 .defaultText = "100", .doc = "number of runs"},
-	{.name = "seed", .kind = SS_KEY_INT, .unit = "1", .flags = SS_KEY_MIN | SS_KEY_MAX, .minValue = 0,
+	{.name = "seed", .kind = SS_KEY_INT, .flags = SS_KEY_MIN | SS_KEY_MAX, .minValue = 0,
 	 .maxValue = 18446744073709551615.0, .defaultText = "1", .doc = "random seed, 0 .. 2^64-1"},
 	{.name = "sampling", .kind = SS_KEY_ENUM, .values = kSampling, .defaultText = "mc",
 	 .doc = "mc (plain random) or lhs (Latin hypercube)"},
@@ -266,8 +267,8 @@ static const ssKeyDef kDispersionKeys[] = {
 	{.name = "nominal", .kind = SS_KEY_REAL, .flags = SS_KEY_REQUIRED | SS_KEY_VALUE_UNIT,
 	 .doc = "nominal value (the value of a single run)"},
 	{.name = "tol", .kind = SS_KEY_REAL, .flags = SS_KEY_VALUE_UNIT | SS_KEY_PERCENT | SS_KEY_MIN,
-	 .doc = "tolerance: absolute or \"5 %\" of the nominal; at `sigma` sigma for normal, half width for uniform; "
-	        "required unless dist is fixed"},
+	 .doc = "tolerance, absolute or \"5 %\" of the nominal (at `sigma` sigma for normal, half width for uniform; "
+	        "required unless dist is fixed)"},
 	{.name = "sigma", .kind = SS_KEY_REAL, .unit = "1", .flags = POSITIVE, .defaultText = "3",
 	 .doc = "sigma level of the tolerance"},
 	{.name = "dist", .kind = SS_KEY_ENUM, .values = kDists, .defaultText = "normal", .doc = "distribution"},
@@ -309,7 +310,7 @@ static const ssKeyDef kPluginUseKeys[] = {
 	{.name = "plugin", .kind = SS_KEY_TEXT, .flags = SS_KEY_REQUIRED, .doc = "plugin name"},
 	{.name = "name", .kind = SS_KEY_TEXT, .defaultText = "the plugin name, then _2, _3 ...",
 	 .doc = "instance name, unique in the scenario"},
-	{.name = "count", .kind = SS_KEY_INT, .unit = "1", .flags = SS_KEY_MIN, .minValue = 1, .defaultText = "1",
+	{.name = "count", .kind = SS_KEY_INT, .flags = SS_KEY_MIN, .minValue = 1, .defaultText = "1",
 	 .doc = "copies replicated around the body x axis (at most the plugin's maxCopies)"},
 };
 const ssKeyTable ssKeys_PluginUse = {.name = "plugin use",
@@ -335,14 +336,15 @@ static const ssKeyDef kScenarioKeys[] = {
 	 .minItems = 1, .maxItems = SS_MAX_BODIES, .doc = "the rigid bodies (stages)"},
 	{.name = "relative", .kind = SS_KEY_PAIR, .flags = SS_KEY_ONE_OR_LIST, .maxItems = SS_MAX_REL_PAIRS,
 	 .defaultText = "the first two bodies",
-	 .doc = "body pair(s) for relative outputs; of several, the first's outputs are rel.*, the others' rel.<a>-<b>.*"},
+	 .doc = "body pair(s) for relative outputs (of several, the first's outputs are rel.*, the others' rel.<a>-<b>.*)"},
 	{.name = "integrator", .kind = SS_KEY_PLUGIN, .pluginKind = SS_PLUGIN_INTEGRATOR, .defaultText = "dopri5",
 	 .doc = "the ODE integrator plugin and its settings"},
 	{.name = "mechanisms", .kind = SS_KEY_PLUGINS, .pluginKind = SS_PLUGIN_MECHANISM,
 	 .doc = "separation mechanisms (plugin uses)"},
 	{.name = "forces", .kind = SS_KEY_PLUGINS, .pluginKind = SS_PLUGIN_FORCE, .doc = "force models (plugin uses)"},
 	{.name = "contact", .kind = SS_KEY_SECTION, .child = &ssKeys_Contact, .doc = "contact handling"},
-	{.name = "coning", .kind = SS_KEY_SECTION, .child = &ssKeys_Coning, .doc = "when the coning angle applies"},
+	{.name = "coning", .kind = SS_KEY_SECTION, .child = &ssKeys_Coning,
+	 .doc = "when the coning angle (eq 30) applies: |p| >= max(min_spin_ratio |wT|, min_spin_rate)"},
 	{.name = "requirements", .kind = SS_KEY_LIST, .item = SS_KEY_SECTION, .child = &ssKeys_Requirement,
 	 .doc = "pass criteria of a run"},
 	{.name = "monte_carlo", .kind = SS_KEY_SECTION, .child = &ssKeys_MonteCarlo,

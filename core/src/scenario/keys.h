@@ -46,7 +46,8 @@ typedef struct ssKeyDef {
 	const char *name;
 	ssKeyKind kind;
 	ssKeyKind item;             /* SS_KEY_LIST: the kind of an entry */
-	const char *unit;           /* SI, UDUNITS spelling; "1" unitless; NULL for what is not a number */
+	const char *unit;           /* SI, UDUNITS spelling; "1" unitless; NULL for what is not a
+	                               quantity (text, names, counts) */
 	const char *frame;          /* the frame a position, velocity, rate or attitude is in; NULL: none */
 	unsigned flags;             /* SS_KEY_* */
 	double minValue, maxValue;  /* with SS_KEY_MIN / SS_KEY_MIN_EXCLUSIVE / SS_KEY_MAX */
