@@ -133,6 +133,8 @@ int main(void)
 	expectIn(dir, "run/report.md", "| maximum coning angle, A | not applicable: does not spin | |",
 	         "run: report.md says a stage that does not spin has no coning angle");
 	expectIn(figs, "relative_distance.gp", "CG distance A-C", "run: the second relative pair's distance");
+	expectIn(figs, "relative_distance.gp", "title \"CG distance A-B\"", "run: the first relative pair named too");
+	expectIn(figs, "relative_velocity.gp", "Relative velocity in separation, A-B", "run: the first pair's velocity figure");
 	sst_check(!exists(figs, "channels_m.gp"), "run: no per-pair clearance taken for a plugin channel", NULL);
 	for (int k = 0; k < 3; ++k) {
 		char want[96];
@@ -161,6 +163,8 @@ int main(void)
 	}
 	expectIn(figs, "envelope_clearance_A-B.gp", "60", "campaign: the A-B envelope shows its requirement");
 	expectIn(figs, "envelope_rel_A-C_distance.gp", "Relative distance A-C", "campaign: the second relative pair");
+	expectIn(figs, "envelope_rel_distance.gp", "Relative distance (first pair of relative:) over the runs",
+	         "campaign: the first relative pair's envelope says it is the first pair's");
 	expectIn(dir, "camp/runs.csv", "min_clearance.A-B[m]", "campaign: runs.csv per pair");
 	expectIn(dir, "camp/report.md", "minimum clearance of B-C", "campaign: report.md has each pair's percentiles");
 	expectIn(dir, "camp/summary.json", "\"pair\": \"A-B\"", "campaign: summary.json names the requirement's pair");

@@ -1440,6 +1440,23 @@ static void plotSingle(Ctx *x)
 	Fig *f;
 
 	Conv cc0 = convFor("rad", 0);
+	/* several relative pairs (relative: [[a, b], [c, d]]): the first pair's curves (rel.*)
+	 * are named with their pair ("CG distance core-booster_1"), as the others are; one pair:
+	 * no name (it is "the stages") */
+	char firstPair[160] = "";
+	for (int i = 0; i < t.cols && !firstPair[0]; ++i) {
+		const char *leaf = strstr(t.names[i], ".distance[");
+		if (strncmp(t.names[i], "rel.", 4) != 0 || !leaf || leaf == t.names[i] + 3) continue;
+		char *sp = ssPathJoin(x->dir, "summary.json");
+		struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
+		free(sp);
+		const char *a = doc ? ssJsonRead_String(ssJsonRead_Root(doc), "/relative/body_a") : NULL;
+		const char *b = doc ? ssJsonRead_String(ssJsonRead_Root(doc), "/relative/body_b") : NULL;
+		ssStr_Format(firstPair, sizeof firstPair, " %s-%s", a ? a : "?", b ? b : "?");
+		if (!a || !b) ssStr_Format(firstPair, sizeof firstPair, " (first pair of relative:)");
+		ssJsonRead_Free(doc);
+	}
+	char lab0[240];
 	/* relative distance (Fig 6) and the interface gap when the history has it */
 	double dmax = fmax(absMax(&t, "rel.distance[m]"), absMax(&t, "rel.axial[m]"));
 	Conv cd = convFor("m", dmax < 1.0);
@@ -1448,16 +1465,23 @@ static void plotSingle(Ctx *x)
 	if ((f = figNew(x, "relative_distance", "Relative distance in separation"))) {
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", yl);
-		series(f, p, &t, file, "rel.distance[m]", &cd, "CG distance |r2 - r1|", sty(0, 0), 0);
-		series(f, p, &t, file, "rel.axial[m]", &cd, "axial (along stage 1 x)", sty(1, 2), 0);
-		series(f, p, &t, file, "rel.gap[m]", &cd, "interface gap (separation planes)", sty(2, 0), 0);
-		/* further relative pairs (relative: [[a, b], [c, d]]): their CG distance */
+		ssStr_Format(lab0, sizeof lab0, "CG distance%s", firstPair[0] ? firstPair : " |r2 - r1|");
+		series(f, p, &t, file, "rel.distance[m]", &cd, lab0, sty(0, 0), 0);
+		ssStr_Format(lab0, sizeof lab0, "axial%s (along %s x)", firstPair, firstPair[0] ? "its first body's" : "stage 1");
+		series(f, p, &t, file, "rel.axial[m]", &cd, lab0, sty(1, 2), 0);
+		ssStr_Format(lab0, sizeof lab0, "interface gap%s (separation planes)", firstPair);
+		series(f, p, &t, file, "rel.gap[m]", &cd, lab0, sty(2, 0), 0);
+		/* further relative pairs (relative: [[a, b], [c, d]]): their CG distance, dashed
+		 * over an earlier pair's when it is the same curve (symmetric boosters) */
+		int c0 = ssCsv_Find(&t, "rel.distance[m]");
 		for (int i = 0, k = 0; i < t.cols; ++i) {
 			const char *s = t.names[i], *leaf = strstr(s, ".distance[");
 			if (strncmp(s, "rel.", 4) != 0 || !leaf || leaf == s + 3) continue;
-			char lab[160];
-			ssStr_Format(lab, sizeof lab, "CG distance %.*s", (int)(leaf - s - 4), s + 4);
-			series(f, p, &t, file, s, &cd, lab, sty(3 + k++, 0), 0);
+			char lab[240];
+			int same = sameCurve(&t, c0, i, cd.scale);
+			ssStr_Format(lab, sizeof lab, "CG distance %.*s%s%s%s", (int)(leaf - s - 4), s + 4,
+			             same ? " (same curve as" : "", same ? firstPair : "", same ? ")" : "");
+			series(f, p, &t, file, s, &cd, lab, sty(3 + k++, same ? 2 : 0), 0);
 		}
 		const ssReqLimit *r = NULL;
 		double v = ssReqLimits_For(&lim, "min_distance", NULL, &r);
@@ -1476,16 +1500,18 @@ static void plotSingle(Ctx *x)
 		Conv cg = convFor("m", gmax < 1.0);
 		char gl[96];
 		ssStr_Format(gl, sizeof gl, "interface gap (%s)", cg.label);
-		if (hasData(&t, "rel.gap[m]") &&
-		    (f = figNew(x, "interface_gap", "Interface gap: distance between the separation planes"))) {
+		char gt[240];
+		ssStr_Format(gt, sizeof gt, "Interface gap%s: distance between the separation planes", firstPair);
+		if (hasData(&t, "rel.gap[m]") && (f = figNew(x, "interface_gap", gt))) {
 			panelLabels(&f->p[0], NULL, "time (s)", gl);
-			series(f, &f->p[0], &t, file, "rel.gap[m]", &cg, "interface gap", sty(0, 0), 0);
+			ssStr_Format(lab0, sizeof lab0, "interface gap%s", firstPair);
+			series(f, &f->p[0], &t, file, "rel.gap[m]", &cg, lab0, sty(0, 0), 0);
 			figFinish(f);
 		}
 	}
 	/* relative attitude of the stages */
-	if (hasData(&t, "rel.axis_angle[rad]") &&
-	    (f = figNew(x, "relative_attitude", "Relative attitude of the stages"))) {
+	ssStr_Format(lab0, sizeof lab0, "Relative attitude of %s", firstPair[0] ? firstPair + 1 : "the stages");
+	if (hasData(&t, "rel.axis_angle[rad]") && (f = figNew(x, "relative_attitude", lab0))) {
 		panelLabels(&f->p[0], NULL, "time (s)", "angle (deg)");
 		f->p[0].floorZero = 1;
 		series(f, &f->p[0], &t, file, "rel.axis_angle[rad]", &cc0, "angle between the stage axes", sty(0, 0), 0);
@@ -1494,7 +1520,9 @@ static void plotSingle(Ctx *x)
 	}
 	/* relative velocity (Fig 7) */
 	Conv cv = convFor("m/s", 0);
-	if ((f = figNew(x, "relative_velocity", "Relative velocity in separation"))) {
+	ssStr_Format(lab0, sizeof lab0, "Relative velocity in separation%s%s", firstPair[0] ? ", " : "",
+	             firstPair[0] ? firstPair + 1 : "");
+	if ((f = figNew(x, "relative_velocity", lab0))) {
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", "relative velocity (m/s)");
 		series(f, p, &t, file, "rel.speed[m/s]", &cv, "speed |v2 - v1|", sty(0, 0), 0);
@@ -1938,6 +1966,19 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		sanitize(sb, sizeof sb, base);
 		ssStr_Format(name, sizeof name, "envelope_%s", sb);
 		prettyQuantity(pretty, sizeof pretty, base);
+		/* several relative pairs: the first pair's quantities (rel.<q>) are said to be the
+		 * first pair's (envelope.csv does not name it; the others are rel.<a>-<b>.<q>) */
+		const char *lastDot = strrchr(base, '.');
+		int firstOfSeveral = 0;
+		if (strncmp(base, "rel.", 4) == 0 && lastDot == base + 3)
+			for (int k = 0; k < t->cols && !firstOfSeveral; ++k) {
+				const char *d = strstr(t->names[k], ".distance.mean[");
+				firstOfSeveral = strncmp(t->names[k], "rel.", 4) == 0 && d && d > t->names[k] + 3;
+			}
+		if (firstOfSeveral) {
+			size_t pl = strlen(pretty);
+			ssStr_Format(pretty + pl, sizeof pretty - pl, " (first pair of relative:)");
+		}
 		ssStr_Format(title, sizeof title, "%s over the runs (%s)", pretty, x->campaignNote);
 		ssStr_Format(ylab, sizeof ylab, "%s (%s)", pretty, cv.label);
 		Fig *f = figNew(x, name, title);
