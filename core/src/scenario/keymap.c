@@ -249,10 +249,32 @@ int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what, con
 		m->node = NULL;
 		return -1;
 	}
+	if (p->openMapCount < MAP_OPEN_DEPTH) p->openMaps[p->openMapCount++] = m;
 	mapCollect(p, m, m->node, 0, 0);
 	m->ok = 1;
 	askTable(m, keys);
 	return 0;
+}
+
+static void forgetOpen(P *p, const Map *m)
+{
+	for (int i = p->openMapCount - 1; i >= 0; --i)
+		if (p->openMaps[i] == m) {
+			memmove(&p->openMaps[i], &p->openMaps[i + 1], (size_t)(p->openMapCount - 1 - i) * sizeof p->openMaps[0]);
+			--p->openMapCount;
+			return;
+		}
+}
+
+void mapReleaseOpen(P *p)
+{
+	for (int i = 0; i < p->openMapCount; ++i) {
+		free(p->openMaps[i]->e);
+		free(p->openMaps[i]->slots);
+		p->openMaps[i]->e = NULL;
+		p->openMaps[i]->slots = NULL;
+	}
+	p->openMapCount = 0;
 }
 
 void mapAsk(Map *m, const char *key)
@@ -312,6 +334,7 @@ void mapClose(P *p, Map *m, const char *context)
 			perr(p, m->e[i].k, kp, "unknown key '%s'%s%s; valid keys: %s", m->e[i].key,
 			     context ? " " : "", context ? context : "", list);
 	}
+	forgetOpen(p, m);
 	free(m->e);
 	free(m->slots);
 	memset(m, 0, sizeof *m);

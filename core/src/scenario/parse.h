@@ -22,6 +22,8 @@
 #define MAX_ASKED 128
 #define SS_TABLE_MAX_BYTES (64u << 20) /* a CSV table file: 64 MiB (millions of rows) */
 
+#define MAP_OPEN_DEPTH 64 /* mappings open at once: the nesting depth of the scenario's sections */
+
 typedef struct P {
 	const char *file;
 	ssDiag *diag;
@@ -35,6 +37,10 @@ typedef struct P {
 	int strictUnits;        /* a bare number for a dimensional value is an error, not a warning */
 	ssYNode atolNode;       /* integrator.atol as the plugin sees it when given per state */
 	char atolText[40];
+	/* the mappings opened and not yet closed, innermost last: an allocation failure jumps
+	 * out of their frames, and mapReleaseOpen frees what they hold */
+	struct Map *openMaps[MAP_OPEN_DEPTH];
+	int openMapCount;
 } P;
 
 typedef struct MapEntry {
@@ -117,6 +123,8 @@ void mapUseVariant(Map *m, const ssKeyTable *variant);
 void mapAsk(Map *m, const char *key);
 ssYNode *mapGetValue(Map *m, const char *key);
 void mapClose(P *p, Map *m, const char *context);
+/** After an allocation failure: frees what the mappings still open hold. */
+void mapReleaseOpen(P *p);
 
 /* values.c */
 int isScalar(const ssYNode *v);

@@ -182,6 +182,7 @@ static int parseGuarded(P *p, const char *text, size_t size, const char *path, c
 	jmp_buf oom;
 	if (setjmp(oom)) {
 		setOutOfMemoryTarget(NULL);
+		mapReleaseOpen(p); /* their frames are gone; what they allocated is not */
 		return -1;
 	}
 	setOutOfMemoryTarget(&oom);
