@@ -49,6 +49,7 @@
 	"requirements:\n" \
 	"  - {name: ab, min_clearance: 60 cm, pair: [A, B]}\n" \
 	"  - {name: bc, min_clearance: 60 cm, pair: [B, C]}\n" \
+	"  - {name: tip, max_tipoff_rate: 1 deg/s}\n" \
 	"monte_carlo: {runs: 4, seed: 3}\n"
 
 /* the whole text of file dir/name (a new string; "" when missing) */
@@ -191,6 +192,9 @@ int main(void)
 	snprintf(figs, sizeof figs, "%s/cmp/figures", dir);
 	expectIn(figs, "compare_clearance_A-B.gp", "requirement on A-B: clearance >= 60 cm", "compare: pair A-B's figure");
 	expectIn(figs, "compare_clearance_B-C_zoom.gp", "Clearance B-C, scenarios compared", "compare: pair B-C's zoom");
+	/* one tip-off limit on every stage: one line naming them all, not three drawn on one
+	 * another */
+	expectIn(figs, "compare_tipoff.gp", "requirement on A, B, C: tip-off <= 1 deg/s", "compare: equal limits, one line");
 
 	/* compare with campaigns: per pair minimum, and a pair requirement's margins judge that
 	 * pair's clearance, not the overall minimum (A-B's, 0.7 m: a margin of 0.1 m). B-C is

@@ -2559,8 +2559,8 @@ typedef struct Cmp {
 
 /* Requirement lines of the compared scenarios: once when every scenario states the same
  * limit, else one per scenario in its colour. body NULL: quantities of no body. */
-static void compareLimitLines(Panel *p, const Cmp *c, const char *kind, const char *body, const Conv *cv,
-                              const char *what)
+static void compareLimitLinesShown(Panel *p, const Cmp *c, const char *kind, const char *body, const char *shown,
+                                   const Conv *cv, const char *what)
 {
 	double v[MAX_CMP];
 	int same = 1, any = 0;
@@ -2573,16 +2573,49 @@ static void compareLimitLines(Panel *p, const Cmp *c, const char *kind, const ch
 	const char *rel = kind[1] == 'i' ? ">=" : "<=";
 	char tt[300];
 	if (same) {
-		ssStr_Format(tt, sizeof tt, "requirement%s%s: %s %s %.4g %s", body ? " on " : "", body ? body : "", what, rel,
+		ssStr_Format(tt, sizeof tt, "requirement%s%s: %s %s %.4g %s", shown ? " on " : "", shown ? shown : "", what, rel,
 		     v[0] * cv->scale, cv->label);
 		hline(p, v[0] * cv->scale, kReqColor, 2, tt);
 		return;
 	}
 	for (int i = 0; i < c->n; ++i) {
 		if (!isfinite(v[i])) continue;
-		ssStr_Format(tt, sizeof tt, "%s requirement%s%s: %s %.4g %s", c->label[i], body ? " on " : "", body ? body : "", rel,
+		ssStr_Format(tt, sizeof tt, "%s requirement%s%s: %s %.4g %s", c->label[i], shown ? " on " : "", shown ? shown : "", rel,
 		     v[i] * cv->scale, cv->label);
 		hline(p, v[i] * cv->scale, kPalette[i % PALETTE_N], 4, tt);
+	}
+}
+
+static void compareLimitLines(Panel *p, const Cmp *c, const char *kind, const char *body, const Conv *cv,
+                              const char *what)
+{
+	compareLimitLinesShown(p, c, kind, body, body, cv, what);
+}
+
+/* The requirement lines of a per-body quantity for several bodies: bodies under the same
+ * limits in every scenario share one line that names them all ("requirement on booster_1,
+ * booster_2"); two lines drawn on one another would hide one's name. */
+static void compareBodyLimitLines(Panel *p, const Cmp *c, const char *kind, char bodies[][64], int nb, const Conv *cv,
+                                  const char *what)
+{
+	int done[MAX_BODIES_PLOT] = {0};
+	for (int b = 0; b < nb && b < MAX_BODIES_PLOT; ++b) {
+		if (done[b]) continue;
+		char shown[400];
+		ssStr_Format(shown, sizeof shown, "%s", bodies[b]);
+		for (int o = b + 1; o < nb && o < MAX_BODIES_PLOT; ++o) {
+			int same = 1;
+			for (int i = 0; i < c->n && same; ++i) {
+				double x1 = ssReqLimits_For(&c->lim[i], kind, bodies[b], NULL),
+				       x2 = ssReqLimits_For(&c->lim[i], kind, bodies[o], NULL);
+				same = x1 == x2 || (isnan(x1) && isnan(x2));
+			}
+			if (!same) continue;
+			done[o] = 1;
+			size_t n = strlen(shown);
+			ssStr_Format(shown + n, sizeof shown - n, ", %s", bodies[o]);
+		}
+		compareLimitLinesShown(p, c, kind, bodies[b], shown, cv, what);
 	}
 }
 
@@ -2739,10 +2772,9 @@ static void plotCompare(Ctx *x)
 				if (!seen && nall < MAX_BODIES_PLOT) ssStr_Format(allBodies[nall++], 64, "%s", bodies[b]);
 			}
 		}
-		/* requirements on one body each, then those on every body */
-		for (int b = 0; b < nall; ++b)
-			compareLimitLines(pp, c, w ? "max_coning" : "max_tipoff_rate", allBodies[b], w ? &cc : &ct,
-			                  w ? "coning" : "tip-off");
+		/* each body's requirements, bodies under equal limits on one line */
+		compareBodyLimitLines(pp, c, w ? "max_coning" : "max_tipoff_rate", allBodies, nall, w ? &cc : &ct,
+		                      w ? "coning" : "tip-off");
 		figFinish(f);
 	}
 	compareClearance(x, c, 0, NULL);
