@@ -9,7 +9,8 @@
  *    put in that mapping; the parser's message must list as valid keys exactly the table's
  *    keys (a key the parser reads that the table lacks would be listed too, and is an
  *    "internal error" as well);
- *  - each example parses with no internal error;
+ *  - each example parses with no internal error, nor does a scenario broken in most
+ *    sections (after an error the parser may leave keys unread: not a defect there);
  *  - the tables themselves: every enumerated selector names its variants in order, numbers
  *    carry a unit, no key twice in a table.
  * The oracle is the parser's own behaviour (its messages and what it accepts); the walk uses
@@ -474,6 +475,36 @@ int main(void)
 		check(0, "the generated schema reads as JSON", schemaPath);
 	}
 	free(schemaText);
+
+	/* a scenario with a bad value in most sections: refused, each value named, and no key
+	 * the parser skips after an error shows as an internal error (a tube's outer radius
+	 * was left unread after a bad inner one) */
+	static const char *const kBroken =
+		"time: {end: -1 s, output_step: 0 s}\n"
+		"integrator: {plugin: dopri5, atol: {position: -1 m, attitude: 0, rate: 1 m}}\n"
+		"bodies:\n"
+		"  - name: a\n"
+		"    mass: -2 kg\n"
+		"    inertia: {ix: 0, Iy: 1 kg m^2, Iz: 1 kg m^2, Ixy: 5 kg}\n"
+		"    geometry:\n"
+		"      - {shape: tube, inner_radius: -1 m, outer_radius: 0 m, length: 0 m}\n"
+		"      - {shape: frustum, back_radius: -1 m, front_radius: 0 m}\n"
+		"  - {name: b, mass: {nominal: 0 kg, tol: 1 kg}, inertia: {Ix: 1 kg m^2, Iy: 1 kg m^2}}\n"
+		"coning: {min_spin_ratio: -1, min_spin_rate: -1 deg/s}\n"
+		"requirements: [{name: t, max_tipoff_rate: -1 deg/s}, {name: c, max_coning: 5 m}]\n"
+		"monte_carlo: {run_timeout: 0 s, envelope_step: -1 s}\n";
+	out = parse(kBroken, path, &ok);
+	check(!ok, "the broken scenario is refused", out);
+	check(out && !strstr(out, "internal error"), "no internal error in a broken scenario", out);
+	static const char *const kNamed[] = {"time.end: end = -1 s", "integrator.atol.position:", "bodies[0].mass: mass = -2 kg",
+	                                     "bodies[0].inertia.ix: ix = 0", "geometry[0].outer_radius: outer_radius = 0 m",
+	                                     "geometry[1].length: missing 'length'", "bodies[1].inertia.Iz: missing",
+	                                     "coning.min_spin_ratio:", "requirements[0].max_tipoff_rate:",
+	                                     "requirements[1].max_coning: unit 'm'", "monte_carlo.envelope_step:"};
+	for (size_t i = 0; i < sizeof kNamed / sizeof kNamed[0]; ++i)
+		check(out && strstr(out, kNamed[i]), "the broken scenario's message names the value", kNamed[i]);
+	free(out);
+	printf("ok   a broken scenario is refused value by value, with no internal error\n");
 
 	/* the examples: no internal error */
 	glob_t g;

@@ -54,10 +54,16 @@ static int parseVec3(P *p, ssYNode *v, const char *path, const char *unit, doubl
 	return bad ? -1 : 0;
 }
 
-/* A number of a body: may be dispersed (record bodies.<name>.<key>). */
-static int bodyReal(P *p, Map *m, const char *key, const char *recKey, const char *unit, double *slot,
-                    const char *dispBase, int required, double lo, int loExclusive, const char *what)
+/* A number of a body: may be dispersed (record bodies.<name>.<key>); its unit, bounds and
+ * whether it is required from its table. */
+static int bodyReal(P *p, Map *m, const char *key, const char *recKey, double *slot, const char *dispBase,
+                    const char *what)
 {
+	const ssKeyDef *kd = mapKey(m, key);
+	const char *unit = keyUnit(kd);
+	int required = kd && (kd->flags & SS_KEY_REQUIRED);
+	int loExclusive = kd && (kd->flags & SS_KEY_MIN_EXCLUSIVE);
+	double lo = kd && (kd->flags & (SS_KEY_MIN | SS_KEY_MIN_EXCLUSIVE)) ? kd->minValue : -HUGE_VAL;
 	char kp[PATH_LEN], rp[PATH_LEN];
 	joinPath(kp, m->path, key);
 	ssYNode *v = mapGetValue(m, key);
@@ -70,7 +76,7 @@ static int bodyReal(P *p, Map *m, const char *key, const char *recKey, const cha
 	}
 	Disp d;
 	if (parseReal(p, v, kp, unit, DISP_YES, NULL, slot, &d) != 0) return -1;
-	if (checkBounds(p, v, kp, key, *slot, lo, HUGE_VAL, loExclusive, unit) != 0) return -1;
+	if (checkKeyBounds(p, v, kp, key, kd, *slot) != 0) return -1;
 	if (d.present) {
 		joinPath(rp, dispBase, recKey);
 		addDispersion(p, &d, slot, *slot, rp, 0, loExclusive ? nextafter(lo, HUGE_VAL) : lo, HUGE_VAL, kp, unit);
@@ -126,8 +132,11 @@ static void checkInertia(P *p, ssYNode *node, const char *path, const double in[
 }
 
 
-static int geomLength(P *p, Map *m, const char *key, double *out, int required, double lo, int loExclusive)
+/* A length of a part: required or not and its bounds from the shape's table. */
+static int geomLength(P *p, Map *m, const char *key, double *out)
 {
+	const ssKeyDef *kd = mapKey(m, key);
+	int required = kd && (kd->flags & SS_KEY_REQUIRED);
 	char kp[PATH_LEN];
 	joinPath(kp, m->path, key);
 	ssYNode *v = mapGetValue(m, key);
@@ -140,7 +149,7 @@ static int geomLength(P *p, Map *m, const char *key, double *out, int required, 
 	}
 	Disp d;
 	if (parseReal(p, v, kp, "m", DISP_NO, "(geometry is not dispersed)", out, &d) != 0) return -1;
-	return checkBounds(p, v, kp, key, *out, lo, HUGE_VAL, loExclusive, "m");
+	return checkKeyBounds(p, v, kp, key, kd, *out);
 }
 
 char *resolveFile(const char *dir, const char *name)
@@ -198,7 +207,7 @@ static void parsePart(P *p, ssYNode *node, const char *path, int index, ssGeomPa
 	switch (si) {
 	case 0:
 		g->kind = SS_SHAPE_SPHERE;
-		geomLength(p, &m, "radius", &g->dims[0], 1, 0, 1);
+		geomLength(p, &m, "radius", &g->dims[0]);
 		break;
 	case 1:
 		g->kind = SS_SHAPE_BOX;
@@ -215,19 +224,19 @@ static void parsePart(P *p, ssYNode *node, const char *path, int index, ssGeomPa
 		break;
 	case 2:
 		g->kind = SS_SHAPE_CAPSULE;
-		geomLength(p, &m, "radius", &g->dims[0], 1, 0, 1);
-		geomLength(p, &m, "length", &g->dims[1], 1, 0, 0);
+		geomLength(p, &m, "radius", &g->dims[0]);
+		geomLength(p, &m, "length", &g->dims[1]);
 		break;
 	case 3:
 		g->kind = SS_SHAPE_CYLINDER;
-		geomLength(p, &m, "radius", &g->dims[0], 1, 0, 1);
-		geomLength(p, &m, "length", &g->dims[1], 1, 0, 1);
+		geomLength(p, &m, "radius", &g->dims[0]);
+		geomLength(p, &m, "length", &g->dims[1]);
 		break;
 	case 4: {
 		g->kind = SS_SHAPE_FRUSTUM;
 		double r = 0;
-		geomLength(p, &m, "radius", &r, 1, 0, 1);
-		geomLength(p, &m, "length", &g->dims[2], 1, 0, 1);
+		geomLength(p, &m, "radius", &r);
+		geomLength(p, &m, "length", &g->dims[2]);
 		int front = 1;
 		joinPath(kp, path, "apex");
 		if ((v = mapGetValue(&m, "apex")) != NULL) {
@@ -246,20 +255,22 @@ static void parsePart(P *p, ssYNode *node, const char *path, int index, ssGeomPa
 	}
 	case 5:
 		g->kind = SS_SHAPE_FRUSTUM;
-		geomLength(p, &m, "back_radius", &g->dims[0], 1, 0, 0);
-		geomLength(p, &m, "front_radius", &g->dims[1], 1, 0, 0);
-		geomLength(p, &m, "length", &g->dims[2], 1, 0, 1);
+		geomLength(p, &m, "back_radius", &g->dims[0]);
+		geomLength(p, &m, "front_radius", &g->dims[1]);
+		geomLength(p, &m, "length", &g->dims[2]);
 		if (g->dims[0] == 0 && g->dims[1] == 0) perr(p, m.node, path, "a frustum needs one radius > 0");
 		break;
 	case 6:
 		g->kind = SS_SHAPE_TUBE;
-		if (geomLength(p, &m, "inner_radius", &g->dims[0], 1, 0, 0) == 0 &&
-		    geomLength(p, &m, "outer_radius", &g->dims[1], 1, 0, 1) == 0 && !(g->dims[1] > g->dims[0])) {
+		/* both read, so a bad inner radius does not leave the outer one unread */
+		int innerOk = geomLength(p, &m, "inner_radius", &g->dims[0]) == 0;
+		int outerOk = geomLength(p, &m, "outer_radius", &g->dims[1]) == 0;
+		if (innerOk && outerOk && !(g->dims[1] > g->dims[0])) {
 			joinPath(kp, path, "outer_radius");
 			perr(p, mapGetValue(&m, "outer_radius"), kp, "outer_radius (%g m) must exceed inner_radius (%g m)",
 			     g->dims[1], g->dims[0]);
 		}
-		geomLength(p, &m, "length", &g->dims[2], 1, 0, 1);
+		geomLength(p, &m, "length", &g->dims[2]);
 		break;
 	case 7:
 		g->kind = SS_SHAPE_HULL;
@@ -324,7 +335,7 @@ void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index)
 	b->name = xstrdup(name ? name : defName);
 	spf(base, sizeof base, "bodies.%s", b->name);
 
-	bodyReal(p, &m, "mass", "mass", "kg", &b->mass, base, 1, 0, 1, "body");
+	bodyReal(p, &m, "mass", "mass", &b->mass, base, "body");
 
 	joinPath(kp, path, "inertia");
 	if ((v = mapGetValue(&m, "inertia")) == NULL) {
@@ -341,8 +352,7 @@ void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index)
 				/* the canonical spelling is Ix ...; lower case is accepted too */
 				const char *key = mapFindEntry(&im, lower[k]) && !mapFindEntry(&im, keys[k]) ? lower[k] : keys[k];
 				if (key == lower[k]) mapAsk(&im, keys[k]);
-				if (bodyReal(p, &im, key, keys[k], "kg m^2", &b->inertia[k], ibase, k < 3, k < 3 ? 0 : -HUGE_VAL, k < 3,
-				             "moment of inertia") != 0)
+				if (bodyReal(p, &im, key, keys[k], &b->inertia[k], ibase, "moment of inertia") != 0)
 					bad = 1;
 			}
 			mapClose(p, &im, "in inertia");
@@ -385,7 +395,8 @@ void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index)
 	}
 
 	joinPath(kp, path, "separation_plane");
-	if ((v = mapGetValue(&m, "separation_plane")) != NULL && getNumber(p, v, kp, "m", &b->separationPlane) == 0)
+	if ((v = mapGetValue(&m, "separation_plane")) != NULL &&
+	    getNumber(p, v, kp, keyUnit(mapKey(&m, "separation_plane")), &b->separationPlane) == 0)
 		b->hasSeparationPlane = 1;
 
 	joinPath(kp, path, "geometry");

@@ -238,6 +238,12 @@ static void askTable(Map *m, const ssKeyTable *keys)
 
 void mapUseVariant(Map *m, const ssKeyTable *variant) { askTable(m, variant); }
 
+const ssKeyDef *mapKey(const Map *m, const char *key)
+{
+	const ssKeyTable *t = tableOf(m, key, 1);
+	return t ? ssKeys_Find(t, key) : NULL;
+}
+
 /* Opens node (alias-resolved) as a mapping; reports when it is not one. what: "a body". */
 int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what, const ssKeyTable *keys)
 {
@@ -318,10 +324,13 @@ void mapClose(P *p, Map *m, const char *context)
 		if (m->e[i].used || m->e[i].merged) continue;
 		char kp[PATH_LEN];
 		joinPath(kp, m->path, m->e[i].key);
+		/* a valid key left unread: after an error the parser may skip the rest of a mapping,
+		 * so it is a defect only in a file with no error so far */
 		const ssKeyTable *described = tableOf(m, m->e[i].key, 0);
 		if (described) {
-			perr(p, m->e[i].k, kp, "internal error: the key '%s' is in the key table '%s' (scenario/keys.c) but "
-			     "the parser did not read it", m->e[i].key, described->name);
+			if (!ssDiag_HasErrors(p->diag))
+				perr(p, m->e[i].k, kp, "internal error: the key '%s' is in the key table '%s' (scenario/keys.c) but "
+				     "the parser did not read it", m->e[i].key, described->name);
 			continue;
 		}
 		const char *near = ssSpelling_Nearest(m->e[i].key, m->asked, m->nasked);

@@ -121,6 +121,8 @@ int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what, con
 /** Adds the keys of a variant of the map's table (a part's shape, a requirement's kind). */
 void mapUseVariant(Map *m, const ssKeyTable *variant);
 void mapAsk(Map *m, const char *key);
+/** The description of key in the map's tables (by name or alias), or NULL. */
+const ssKeyDef *mapKey(const Map *m, const char *key);
 ssYNode *mapGetValue(Map *m, const char *key);
 void mapClose(P *p, Map *m, const char *context);
 /** After an allocation failure: frees what the mappings still open hold. */
@@ -139,6 +141,13 @@ int isBareNumber(ssYNode *v, const char *unit, double x);
 void formatBounds(char *buf, size_t size, double lo, double hi, int loExclusive, const char *unit);
 int checkBounds(P *p, ssYNode *v, const char *path, const char *name, double x, double lo,
                        double hi, int loExclusive, const char *unit);
+/* The SI unit a key is read in, from its table ("1" for a count or text). */
+const char *keyUnit(const ssKeyDef *k);
+/* checkBounds with the bounds of key k's table; name: as the user wrote it (an alias). */
+int checkKeyBounds(P *p, ssYNode *v, const char *path, const char *name, const ssKeyDef *k, double x);
+/* The number at key of m in its table's unit, checked against its table's bounds:
+ * 1 when absent (or null), 0 read, -1 refused (after a message). */
+int getKeyNumber(P *p, Map *m, const char *key, const char *path, double *out);
 
 /* dispersion.c */
 int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispRule rule,

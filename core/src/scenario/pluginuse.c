@@ -502,17 +502,15 @@ static int parseStateAtol(P *p, ssYNode *v, const ssPluginDescriptor *d)
 	            &ssKeys_Atol) != 0)
 		return -1;
 	static const char *const keys[SS_STATE_KINDS] = {"position", "attitude", "velocity", "rate", "other"};
-	static const char *const units[SS_STATE_KINDS] = {"m", "1", "m/s", "rad/s", "1"};
 	double val[SS_STATE_KINDS];
 	int given[SS_STATE_KINDS] = {0}, bad = 0, any = 0;
 	for (int k = 0; k < SS_STATE_KINDS; ++k) {
 		char kp[PATH_LEN];
 		joinPath(kp, "integrator.atol", keys[k]);
-		ssYNode *x = mapGetValue(&m, keys[k]);
-		if (!x) continue;
+		int got = getKeyNumber(p, &m, keys[k], kp, &val[k]); /* unit and bounds: ssKeys_Atol */
+		if (got == 1) continue;
 		any = 1;
-		if (getNumber(p, x, kp, units[k], &val[k]) != 0 ||
-		    checkBounds(p, x, kp, keys[k], val[k], 0, HUGE_VAL, 1, units[k]) != 0)
+		if (got != 0)
 			bad = 1;
 		else
 			given[k] = 1;

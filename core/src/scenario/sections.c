@@ -109,11 +109,10 @@ static void parseTime(P *p, ssYNode *v)
 	ssYNode *x;
 	if ((x = mapGetValue(&m, "end")) == NULL)
 		perr(p, m.node, "time.end", "missing 'end' (the end of the simulation, s)");
-	else if (getNumber(p, x, "time.end", "s", &s->tEnd) == 0)
-		checkBounds(p, x, "time.end", "end", s->tEnd, 0, HUGE_VAL, 1, "s");
-	if ((x = mapGetValue(&m, "output_step")) != NULL && getNumber(p, x, "time.output_step", "s", &s->outputStep) == 0 &&
-	    checkBounds(p, x, "time.output_step", "output_step", s->outputStep, 0, HUGE_VAL, 1, "s") == 0 && s->tEnd > 0 &&
-	    s->outputStep > s->tEnd)
+	else
+		getKeyNumber(p, &m, "end", "time.end", &s->tEnd);
+	if ((x = mapGetValue(&m, "output_step")) != NULL && getKeyNumber(p, &m, "output_step", "time.output_step", &s->outputStep) == 0 &&
+	    s->tEnd > 0 && s->outputStep > s->tEnd)
 		pwarn(p, x, "time.output_step", "output_step (%g s) is longer than the run (%g s): only the ends are recorded",
 		      s->outputStep, s->tEnd);
 	if ((x = mapGetValue(&m, "output_times")) != NULL) parseOutputTimes(p, x);
@@ -280,7 +279,6 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 	}
 	r->name = xstrdup(name ? name : "?");
 	static const char *const limitKey[] = {"min_clearance", "max_tipoff_rate", "max_coning", "min_distance", NULL};
-	static const char *const limitUnit[] = {"m", "rad/s", "rad", "m", NULL};
 	static const ssReqKind kindOf[] = {SS_REQ_MIN_CLEARANCE, SS_REQ_MAX_TIPOFF, SS_REQ_MAX_CONING, SS_REQ_MIN_DISTANCE,
 	                                   SS_REQ_NO_CONTACT};
 	if (k >= 0) {
@@ -292,12 +290,14 @@ static void parseRequirement(P *p, ssYNode *node, int index, ssRequirement *r)
 			pwarn(p, m.node, path, "requirement '%s' needs body geometry, and no body has any: it fails in every run",
 			      name ? name : "?");
 		if (limitKey[k]) {
+			/* the limit's unit and bounds: its kind's table */
+			const char *unit = keyUnit(mapKey(&m, limitKey[k]));
 			joinPath(kp, path, limitKey[k]);
 			if ((v = mapGetValue(&m, limitKey[k])) == NULL)
-				perr(p, m.node, kp, "requirement '%s' needs '%s' (%s)", name, limitKey[k], limitUnit[k]);
-			else if (getNumber(p, v, kp, limitUnit[k], &r->limit) == 0) {
-				if (k != 0) checkBounds(p, v, kp, limitKey[k], r->limit, 0, HUGE_VAL, 0, limitUnit[k]);
-				requirementUnit(v, limitUnit[k], r);
+				perr(p, m.node, kp, "requirement '%s' needs '%s' (%s)", name, limitKey[k], unit);
+			else if (getNumber(p, v, kp, unit, &r->limit) == 0) {
+				checkKeyBounds(p, v, kp, limitKey[k], mapKey(&m, limitKey[k]), r->limit);
+				requirementUnit(v, unit, r);
 			}
 		}
 		if (k == 1 || k == 2) {
@@ -360,12 +360,8 @@ static void parseMonteCarlo(P *p, ssYNode *v)
 				perr(p, x, "monte_carlo.sampling", "sampling must be 'mc' (plain random) or 'lhs' (Latin hypercube), got '%s'", t);
 		}
 	}
-	if ((x = mapGetValue(&m, "run_timeout")) != NULL && getNumber(p, x, "monte_carlo.run_timeout", "s", &d) == 0 &&
-	    checkBounds(p, x, "monte_carlo.run_timeout", "run_timeout", d, 0, HUGE_VAL, 1, "s") == 0)
-		s->mcRunTimeout = d;
-	if ((x = mapGetValue(&m, "envelope_step")) != NULL && getNumber(p, x, "monte_carlo.envelope_step", "s", &d) == 0 &&
-	    checkBounds(p, x, "monte_carlo.envelope_step", "envelope_step", d, 0, HUGE_VAL, 1, "s") == 0)
-		s->mcEnvelopeStep = d;
+	if (getKeyNumber(p, &m, "run_timeout", "monte_carlo.run_timeout", &d) == 0) s->mcRunTimeout = d;
+	if (getKeyNumber(p, &m, "envelope_step", "monte_carlo.envelope_step", &d) == 0) s->mcEnvelopeStep = d;
 	mapClose(p, &m, "in monte_carlo");
 }
 
@@ -378,14 +374,9 @@ static void parseConing(P *p, ssYNode *v)
 	if (!v) return;
 	Map m;
 	if (mapOpen(p, &m, v, "coning", "the coning settings {min_spin_ratio, min_spin_rate}", &ssKeys_Coning) != 0) return;
-	ssYNode *x;
 	double d;
-	if ((x = mapGetValue(&m, "min_spin_ratio")) != NULL && getNumber(p, x, "coning.min_spin_ratio", "1", &d) == 0 &&
-	    checkBounds(p, x, "coning.min_spin_ratio", "min_spin_ratio", d, 0, HUGE_VAL, 0, "1") == 0)
-		s->coningMinSpinRatio = d;
-	if ((x = mapGetValue(&m, "min_spin_rate")) != NULL && getNumber(p, x, "coning.min_spin_rate", "rad/s", &d) == 0 &&
-	    checkBounds(p, x, "coning.min_spin_rate", "min_spin_rate", d, 0, HUGE_VAL, 0, "rad/s") == 0)
-		s->coningMinSpinRate = d;
+	if (getKeyNumber(p, &m, "min_spin_ratio", "coning.min_spin_ratio", &d) == 0) s->coningMinSpinRatio = d;
+	if (getKeyNumber(p, &m, "min_spin_rate", "coning.min_spin_rate", &d) == 0) s->coningMinSpinRate = d;
 	mapClose(p, &m, "in coning");
 }
 

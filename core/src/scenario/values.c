@@ -133,6 +133,25 @@ void formatBounds(char *buf, size_t size, double lo, double hi, int loExclusive,
 		spf(buf, size, "has no bounds");
 }
 
+const char *keyUnit(const ssKeyDef *k) { return k && k->unit ? k->unit : "1"; }
+
+int checkKeyBounds(P *p, ssYNode *v, const char *path, const char *name, const ssKeyDef *k, double x)
+{
+	if (!k) return 0;
+	double lo = (k->flags & (SS_KEY_MIN | SS_KEY_MIN_EXCLUSIVE)) ? k->minValue : -HUGE_VAL;
+	double hi = (k->flags & SS_KEY_MAX) ? k->maxValue : HUGE_VAL;
+	return checkBounds(p, v, path, name, x, lo, hi, (k->flags & SS_KEY_MIN_EXCLUSIVE) != 0, keyUnit(k));
+}
+
+int getKeyNumber(P *p, Map *m, const char *key, const char *path, double *out)
+{
+	const ssKeyDef *k = mapKey(m, key);
+	ssYNode *v = mapGetValue(m, key);
+	if (!v) return 1;
+	if (getNumber(p, v, path, keyUnit(k), out) != 0) return -1;
+	return checkKeyBounds(p, v, path, key, k, *out);
+}
+
 int checkBounds(P *p, ssYNode *v, const char *path, const char *name, double x, double lo,
                        double hi, int loExclusive, const char *unit)
 {
