@@ -484,7 +484,10 @@ static ssJsonNode *closedObject(S *s, const char *description, const ssKeyTable 
 	int nreq = addKeys(s, props, req, base, own, ownSchema);
 	nreq += addKeys(s, props, req, variant, NULL, NULL);
 	ssJson_Set(s->j, o, "properties", props);
-	if (nreq > 0) ssJson_Set(s->j, o, "required", req);
+	if (nreq > 0)
+		ssJson_Set(s->j, o, "required", req);
+	else
+		ssJson_FreeDetached(req);
 	ssJson_SetBool(s->j, o, "additionalProperties", 0);
 	/* at most one of these keys: not (any two of them) */
 	const char *const *one = base->atMostOneOf;
@@ -531,6 +534,7 @@ static ssJsonNode *variantSchema(S *s, const ssKeyTable *t, const char *descript
 	}
 	ssJson_Set(j, o, "required", req);
 	ssJsonNode *anyLimit = ssJson_Array(j);
+	int anyLimitUsed = 0;
 	for (int v = 0; v < t->variantCount; ++v) {
 		const ssKeyTable *vt = t->variants[v];
 		char pat[200];
@@ -567,12 +571,14 @@ static ssJsonNode *variantSchema(S *s, const ssKeyTable *t, const char *descript
 			ssJson_Set(j, branch, "anyOf", any);
 			ssJsonNode *b = obj(s), *iff = obj(s), *none = obj(s);
 			ssJson_Set(j, none, "anyOf", anyLimit);
+			anyLimitUsed = 1;
 			ssJson_Set(j, iff, "not", none);
 			ssJson_Set(j, b, "if", iff);
 			ssJson_Set(j, b, "then", branch);
 			ssJson_Push(j, sel, b);
 		}
 	}
+	if (!anyLimitUsed) ssJson_FreeDetached(anyLimit);
 	ssJson_Set(j, o, "allOf", sel);
 	return o;
 }

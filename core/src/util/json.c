@@ -33,6 +33,7 @@ void ssJson_Destroy(ssJson *j)
 
 ssJsonNode *ssJson_Object(ssJson *j) { return fy_node_create_mapping(j->doc); }
 ssJsonNode *ssJson_Array(ssJson *j) { return fy_node_create_sequence(j->doc); }
+void ssJson_FreeDetached(ssJsonNode *node) { fy_node_free(node); }
 void ssJson_SetRoot(ssJson *j, ssJsonNode *root) { fy_document_set_root(j->doc, root); }
 
 ssJsonNode *ssJson_Number(ssJson *j, double v)

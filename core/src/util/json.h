@@ -15,6 +15,8 @@ ssJson *ssJson_Create(void);
 void ssJson_Destroy(ssJson *j);
 ssJsonNode *ssJson_Object(ssJson *j);
 ssJsonNode *ssJson_Array(ssJson *j);
+/* Frees a node that was built but never attached to the document (attached ones belong to it). */
+void ssJson_FreeDetached(ssJsonNode *node);
 void ssJson_SetRoot(ssJson *j, ssJsonNode *root);
 
 /* Members of an object (key is copied). */
