@@ -289,14 +289,10 @@ static Conv convFor(const char *unit, int preferCm)
  * conversion of runs.csv's SI column: the factor is the ratio of the spreads in both units
  * (the unit's scale: every unit the scenario accepts for a dispersion is a multiple of its SI
  * unit). 0 when summary.json does not say (an older folder; the axis then says SI). */
-/* 1 when summary.json gives the sampled column's unit (c set), 0 when not, -1 when memory
- * ran out. */
-static int sampledUnitConv(const char *dir, const char *col, Conv *c)
+/* 1 when summary.json (doc, parsed; NULL: none) gives the sampled column's unit (c set), 0
+ * when not. */
+static int sampledUnitConv(struct fy_document *doc, const char *col, Conv *c)
 {
-	char *sp = ssPathJoin(dir, "summary.json");
-	if (!sp) return -1;
-	struct fy_document *doc = ssJsonRead_File(sp);
-	free(sp);
 	if (!doc) return 0;
 	int ok = 0;
 	struct fy_node *o = ssJsonRead_Node(ssJsonRead_Root(doc), "/sampled");
@@ -326,7 +322,6 @@ static int sampledUnitConv(const char *dir, const char *col, Conv *c)
 		}
 		break;
 	}
-	ssJsonRead_Free(doc);
 	return ok;
 }
 
@@ -401,7 +396,28 @@ typedef struct Ctx {
 	ssDiag *diag;
 	int failed;
 	char campaignNote[160]; /* "500 runs" / "412 of 1000 runs, interrupted" (campaigns) */
+	/* dir's summary.json, parsed once for the figures that read it (a campaign's is 125 kB
+	 * at 500 runs; parsing it per histogram and scatter panel was 40 % of plot's own time) */
+	struct fy_document *summary;
+	int summaryRead; /* 1: summary is what there is (NULL: no file) */
 } Ctx;
+
+/* dir's summary.json (NULL when it has none), read on first use; *oom set when the path
+ * cannot be made. */
+static struct fy_document *ctxSummary(Ctx *x, int *oom)
+{
+	if (!x->summaryRead) {
+		char *sp = ssPathJoin(x->dir, "summary.json");
+		if (!sp) {
+			*oom = 1;
+			return NULL;
+		}
+		x->summary = ssJsonRead_File(sp);
+		free(sp);
+		x->summaryRead = 1;
+	}
+	return x->summary;
+}
 
 #define MAX_SRC 20
 #define MAX_Q 64
@@ -2078,12 +2094,9 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 /* Percentile p ("0.135") of an outcome from summary.json's outcomes, NaN when absent. */
 /* The outcome's percentile from summary.json (NaN when it has none); *oom set when memory
  * ran out (the histogram would silently lack its percentile lines). */
-static double outcomePercentile(const char *dir, const char *col, const char *pct, int *oom)
+static double outcomePercentile(Ctx *x, const char *col, const char *pct, int *oom)
 {
-	char *sp = ssPathJoin(dir, "summary.json");
-	if (!sp) *oom = 1;
-	struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
-	free(sp);
+	struct fy_document *doc = ctxSummary(x, oom);
 	double v = NAN;
 	if (!doc) return v;
 	struct fy_node *o = ssJsonRead_Node(ssJsonRead_Root(doc), "/outcomes");
@@ -2100,7 +2113,6 @@ static double outcomePercentile(const char *dir, const char *col, const char *pc
 			if (strcmp(pk, pct) == 0) ssJsonRead_Number(pv, "", &v);
 		break;
 	}
-	ssJsonRead_Free(doc);
 	return v;
 }
 
@@ -2220,8 +2232,8 @@ static void histogram(Ctx *x, const ssCsvTable *t, const char *file, int col, co
 	}
 	/* the 0.135 % and 99.865 % percentiles (the +-3 sigma coverage without assuming a normal law) */
 	int oom = 0;
-	double p1 = outcomePercentile(x->dir, t->names[col], "0.135", &oom),
-	       p2 = outcomePercentile(x->dir, t->names[col], "99.865", &oom);
+	double p1 = outcomePercentile(x, t->names[col], "0.135", &oom),
+	       p2 = outcomePercentile(x, t->names[col], "99.865", &oom);
 	if (oom) p->set.failed = 1; /* the figure is then reported, not written (figFinish) */
 	if (isfinite(p1) && isfinite(p2)) {
 		ssStr_Format(tt, sizeof tt, "0.135 %% .. 99.865 %%: %.4g .. %.4g %s", p1 * cv.scale, p2 * cv.scale, cv.label);
@@ -2452,7 +2464,9 @@ static void scatterOutcome(Ctx *x, const ssCsvTable *t, const char *file, int yc
 			xu[0] = 0;
 		}
 		Conv cx = convFor(xu, 0);
-		int inUnit = sampledUnitConv(x->dir, t->names[xc], &cx);
+		int sumOom = 0;
+		struct fy_document *sum = ctxSummary(x, &sumOom);
+		int inUnit = sumOom ? -1 : sampledUnitConv(sum, t->names[xc], &cx);
 		if (inUnit < 0) f->p[k].set.failed = 1; /* out of memory: the figure is reported, not written */
 		ssStr_Format(xl, sizeof xl, "%s (%s)", xn, inUnit || *xu ? cx.label : "SI");
 		/* with n runs, |rho| of independent inputs is below 1.96 / sqrt(n - 1) in 95 % of
@@ -2941,6 +2955,7 @@ int ssPlot_WriteScripts(const char *dir, ssResultKind kind, const ssPlotOptions 
 		x.failed = 1;
 	}
 	free(x.figDir);
+	ssJsonRead_Free(x.summary);
 	return x.failed ? -1 : figs->count - before;
 }
 
