@@ -342,18 +342,18 @@ void parseBody(P *p, ssYNode *node, const char *path, ssBodyDef *b, int index)
 		perr(p, m.node, kp, "missing 'inertia' {Ix, Iy, Iz, Ixy, Ixz, Iyz} (kg m^2, about the CG, body axes)");
 	} else {
 		Map im;
-		if (mapOpen(p, &im, v, kp, "the inertia {Ix, Iy, Iz, Ixy, Ixz, Iyz}", &ssKeys_Inertia) == 0) {
-			static const char *const keys[6] = {"Ix", "Iy", "Iz", "Ixy", "Ixz", "Iyz"};
-			static const char *const lower[6] = {"ix", "iy", "iz", "ixy", "ixz", "iyz"};
+		char what[160];
+		if (mapOpen(p, &im, v, kp, tableWhat(what, sizeof what, "the inertia", &ssKeys_Inertia), &ssKeys_Inertia) == 0) {
 			char ibase[PATH_LEN];
 			joinPath(ibase, base, "inertia");
 			int bad = 0;
-			for (int k = 0; k < 6; ++k) {
-				/* the canonical spelling is Ix ...; lower case is accepted too */
-				const char *key = mapFindEntry(&im, lower[k]) && !mapFindEntry(&im, keys[k]) ? lower[k] : keys[k];
-				if (key == lower[k]) mapAsk(&im, keys[k]);
-				if (bodyReal(p, &im, key, keys[k], &b->inertia[k], ibase, "moment of inertia") != 0)
-					bad = 1;
+			/* the table's keys in the order of ssBodyDef.inertia: Ix, Iy, Iz, Ixy, Ixz, Iyz */
+			for (int k = 0; k < 6 && k < ssKeys_Inertia.count; ++k) {
+				/* the canonical spelling is Ix ...; the table's alias (lower case) is accepted too */
+				const ssKeyDef *kd = &ssKeys_Inertia.keys[k];
+				const char *key = kd->alias && mapFindEntry(&im, kd->alias) && !mapFindEntry(&im, kd->name) ? kd->alias
+				                                                                                         : kd->name;
+				if (bodyReal(p, &im, key, kd->name, &b->inertia[k], ibase, "moment of inertia") != 0) bad = 1;
 			}
 			mapClose(p, &im, "in inertia");
 			if (!bad) checkInertia(p, v, kp, b->inertia);

@@ -238,6 +238,17 @@ static void askTable(Map *m, const ssKeyTable *keys)
 
 void mapUseVariant(Map *m, const ssKeyTable *variant) { askTable(m, variant); }
 
+const char *tableWhat(char *buf, size_t size, const char *what, const ssKeyTable *t)
+{
+	const char *names[64];
+	int n = 0;
+	for (int i = 0; i < t->count && n < 64; ++i) names[n++] = t->keys[i].name;
+	char list[600];
+	joinList(list, sizeof list, names, n);
+	spf(buf, size, "%s {%s}", what, list);
+	return buf;
+}
+
 const ssKeyDef *mapKey(const Map *m, const char *key)
 {
 	const ssKeyTable *t = tableOf(m, key, 1);

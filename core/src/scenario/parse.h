@@ -121,6 +121,8 @@ int mapOpen(P *p, Map *m, ssYNode *node, const char *path, const char *what, con
 /** Adds the keys of a variant of the map's table (a part's shape, a requirement's kind). */
 void mapUseVariant(Map *m, const ssKeyTable *variant);
 void mapAsk(Map *m, const char *key);
+/** "what {key, key, ...}" with the keys of t: how mapOpen names a section it expected. */
+const char *tableWhat(char *buf, size_t size, const char *what, const ssKeyTable *t);
 /** The description of key in the map's tables (by name or alias), or NULL. */
 const ssKeyDef *mapKey(const Map *m, const char *key);
 ssYNode *mapGetValue(Map *m, const char *key);

@@ -498,7 +498,8 @@ static int parseStateAtol(P *p, ssYNode *v, const ssPluginDescriptor *d)
 		return -1;
 	}
 	Map m;
-	if (mapOpen(p, &m, v, "integrator.atol", "the absolute tolerances {position, attitude, velocity, rate, other}",
+	char what[160];
+	if (mapOpen(p, &m, v, "integrator.atol", tableWhat(what, sizeof what, "the absolute tolerances", &ssKeys_Atol),
 	            &ssKeys_Atol) != 0)
 		return -1;
 	static const char *const keys[SS_STATE_KINDS] = {"position", "attitude", "velocity", "rate", "other"};

@@ -65,7 +65,9 @@ static void parseOutputWindows(P *p, ssYNode *v)
 		char ep[PATH_LEN], kp[PATH_LEN];
 		indexPath(ep, "time.output_windows", i);
 		Map m;
-		if (mapOpen(p, &m, v->items[i], ep, "an output window {from, to, step}", &ssKeys_OutputWindow) != 0) continue;
+		char what[160];
+		tableWhat(what, sizeof what, "an output window", &ssKeys_OutputWindow);
+		if (mapOpen(p, &m, v->items[i], ep, what, &ssKeys_OutputWindow) != 0) continue;
 		static const char *const keys[3] = {"from", "to", "step"};
 		double val[3] = {0, 0, 0};
 		int bad = 0;
@@ -104,8 +106,9 @@ static void parseTime(P *p, ssYNode *v)
 		return;
 	}
 	Map m;
-	if (mapOpen(p, &m, v, "time", "the time settings {end, output_step, output_times, output_windows, max_steps}",
-	            &ssKeys_Time) != 0) return;
+	char what[200];
+	if (mapOpen(p, &m, v, "time", tableWhat(what, sizeof what, "the time settings", &ssKeys_Time), &ssKeys_Time) != 0)
+		return;
 	ssYNode *x;
 	if ((x = mapGetValue(&m, "end")) == NULL)
 		perr(p, m.node, "time.end", "missing 'end' (the end of the simulation, s)");
@@ -328,8 +331,10 @@ static void parseMonteCarlo(P *p, ssYNode *v)
 {
 	ssScenario *s = p->s;
 	Map m;
-	if (mapOpen(p, &m, v, "monte_carlo", "the Monte Carlo settings {runs, seed, sampling, run_timeout, envelope_step}",
-	            &ssKeys_MonteCarlo) != 0) return;
+	char what[200];
+	if (mapOpen(p, &m, v, "monte_carlo", tableWhat(what, sizeof what, "the Monte Carlo settings", &ssKeys_MonteCarlo),
+	            &ssKeys_MonteCarlo) != 0)
+		return;
 	ssYNode *x;
 	double d;
 	if ((x = mapGetValue(&m, "runs")) != NULL && getNumber(p, x, "monte_carlo.runs", "1", &d) == 0) {
@@ -373,7 +378,9 @@ static void parseConing(P *p, ssYNode *v)
 	s->coningMinSpinRate = 30.0 * (3.14159265358979323846 / 180.0); /* 5 rpm: docs/results.md */
 	if (!v) return;
 	Map m;
-	if (mapOpen(p, &m, v, "coning", "the coning settings {min_spin_ratio, min_spin_rate}", &ssKeys_Coning) != 0) return;
+	char what[160];
+	if (mapOpen(p, &m, v, "coning", tableWhat(what, sizeof what, "the coning settings", &ssKeys_Coning), &ssKeys_Coning) != 0)
+		return;
 	double d;
 	if (getKeyNumber(p, &m, "min_spin_ratio", "coning.min_spin_ratio", &d) == 0) s->coningMinSpinRatio = d;
 	if (getKeyNumber(p, &m, "min_spin_rate", "coning.min_spin_rate", &d) == 0) s->coningMinSpinRate = d;
@@ -515,7 +522,10 @@ static void parseContact(P *p, ssYNode *v)
 		return;
 	}
 	Map m;
-	if (mapOpen(p, &m, v, "contact", "the contact settings {mode, never_touch}", &ssKeys_Contact) != 0) return;
+	char what[160];
+	if (mapOpen(p, &m, v, "contact", tableWhat(what, sizeof what, "the contact settings", &ssKeys_Contact), &ssKeys_Contact) !=
+	    0)
+		return;
 	ssYNode *x;
 	/* the modes in the table's order, that of ssContactMode */
 	const ssKeyDef *modeKey = ssKeys_Find(&ssKeys_Contact, "mode");
