@@ -185,7 +185,9 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 	int *pollParam = zcalloc((size_t)(2 * np + 1), sizeof *pollParam);
 	int *bestPoll = zcalloc((size_t)np, sizeof *bestPoll);
 	double *pollKey = zcalloc((size_t)(2 * np + 1), sizeof *pollKey);
-	int rc = polls && pollParam && bestPoll && pollKey ? 0 : -1;
+	double *trial = zcalloc((size_t)np, sizeof *trial);
+	int *moveDir = zcalloc((size_t)np, sizeof *moveDir);
+	int rc = polls && pollParam && bestPoll && pollKey && trial && moveDir ? 0 : -1;
 	double frac = 0.25;
 	int checking = 0; /* polling the inactive parameters */
 	while (rc == 0 && isfinite(fx)) {
@@ -268,13 +270,46 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 				bestValue = cv;
 			}
 		}
+		for (int p = 0; p < np; ++p) moveDir[p] = next[p] > x[p] ? 1 : next[p] < x[p] ? -1 : 0;
 		memcpy(x, next, (size_t)np * sizeof *x);
 		fx = key(bestMargin);
 		q->worstMargin = bestMargin;
 		q->worstValue = bestValue;
 		++q->improvements;
+		/* The pattern move (Hooke & Jeeves 1961): the same move again, one run, as long as
+		 * it improves; a poll round costs one run per direction of every active parameter,
+		 * and the margin often keeps falling the same way until a bound (paper_cold's
+		 * clearance: five rounds of 29 runs moved one parameter one more step each). The
+		 * coordinates are those a poll would have (x + dir frac range, clamped). */
+		for (;;) {
+			int any = 0;
+			memcpy(trial, x, (size_t)np * sizeof *x);
+			for (int p = 0; p < np; ++p) {
+				if (!moveDir[p]) continue;
+				double range = b->xHi[p] - b->xLo[p];
+				double t = x[p] + moveDir[p] * frac * range;
+				if (t < b->xLo[p]) t = b->xLo[p];
+				if (t > b->xHi[p]) t = b->xHi[p];
+				if (t != x[p]) trial[p] = t, any = 1;
+			}
+			if (!any || q->searchRuns + 1 > budget) break;
+			if (batchRun(b, trial, 1) != 0) {
+				rc = -1;
+				break;
+			}
+			q->searchRuns += 1;
+			double tv, tm = marginOf(b, 0, r, &tv);
+			double teps = 1e-10 * fmax(fabs(fx), fabs(q->nominalMargin));
+			if (!(key(tm) < fx - teps)) break;
+			memcpy(x, trial, (size_t)np * sizeof *x);
+			fx = key(tm);
+			q->worstMargin = tm;
+			q->worstValue = tv;
+			++q->improvements;
+			++q->patternMoves;
+		}
 	}
-	free(polls), free(pollParam), free(bestPoll), free(pollKey);
+	free(polls), free(pollParam), free(bestPoll), free(pollKey), free(trial), free(moveDir);
 	toT(b, x, q->worstT);
 	return rc;
 }

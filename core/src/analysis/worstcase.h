@@ -52,6 +52,7 @@ typedef struct ssWcRequirement {
 	                           NaN otherwise */
 	long searchRuns;      /**< runs of the local search and the bisection */
 	int improvements;     /**< accepted moves of the local search */
+	int patternMoves;     /**< of them, pattern moves (the previous move repeated: one run) */
 	int activeParams;     /**< parameters the search moves (the rest stay at their corner) */
 	long failedRuns;      /**< of its runs */
 } ssWcRequirement;
