@@ -94,7 +94,17 @@ typedef struct Batch {
 	double *u, *t;       /* scratch: dim and paramCount */
 	double *xCorner, *xWorst; /* per requirement, paramCount each */
 	char *active;        /* per requirement and parameter: searched (1) or frozen at its corner */
+	/* the points run so far (a ring of WC_CACHE): a point the search asks for again (the
+	 * poll back to where a move came from, a pattern move's failed trial polled once more)
+	 * is not run twice; a run is a pure function of its values, so the result is the same */
+	double *cacheX, *cacheReq;
+	char *cacheFailed;
+	int cacheCount, cacheNext;
+	double *missX;       /* scratch: the points of a request not in the cache */
+	long *missOf;
 } Batch;
+
+enum { WC_CACHE = 512 };
 
 /* The parameters' standard-deviation offsets t of a point x of the search space. An
  * uncorrelated parameter's variable is its own t. A parameter in a correlation group takes
@@ -148,6 +158,15 @@ static int batchRun(Batch *b, const double *x, long count)
 	char msg[256];
 	long failed = ssAna_RunPoints(s, count, b->values, b->outcomes, b->reqValues, b->failed, msg, sizeof msg, ssAna_Jobs());
 	if (failed < 0) return -1;
+	int np = b->res->paramCount;
+	for (long i = 0; i < count; ++i) {
+		int c = b->cacheNext;
+		b->cacheNext = (b->cacheNext + 1) % WC_CACHE;
+		if (b->cacheCount < WC_CACHE) ++b->cacheCount;
+		memcpy(b->cacheX + (size_t)c * np, x + (size_t)i * np, (size_t)np * sizeof *x);
+		memcpy(b->cacheReq + (size_t)c * nr, b->reqValues + (size_t)i * nr, (size_t)nr * sizeof(double));
+		b->cacheFailed[c] = (char)b->failed[i];
+	}
 	b->res->runs += count;
 	b->res->failedRuns += failed;
 	if (failed && !b->res->message[0]) snprintf(b->res->message, sizeof b->res->message, "%s", msg);
@@ -160,6 +179,52 @@ static double marginOf(const Batch *b, long i, int r, double *value)
 	double v = b->failed[i] ? NAN : b->reqValues[(size_t)i * s->requirementCount + r];
 	if (value) *value = v;
 	return b->failed[i] ? NAN : ssRequirement_Margin(&s->requirements[r], v);
+}
+
+static int cacheFind(const Batch *b, const double *x)
+{
+	int np = b->res->paramCount;
+	for (int c = 0; c < b->cacheCount; ++c)
+		if (!memcmp(b->cacheX + (size_t)c * np, x, (size_t)np * sizeof *x)) return c;
+	return -1;
+}
+
+/* The margin (and value) of requirement r at points pts[n][P]: from the cache, the others
+ * run (as one batch). Runs nothing and returns 1 when that would take searchRuns past
+ * budget; -1 out of memory; 0 done (*ran: the runs made). */
+static int evalPoints(Batch *b, const double *pts, long n, int r, long searchRuns, long budget, double *margin,
+                      double *value, long *ran)
+{
+	const ssScenario *s = b->s;
+	int np = b->res->paramCount, nr = s->requirementCount;
+	long m = 0;
+	for (long i = 0; i < n; ++i) {
+		int c = cacheFind(b, pts + (size_t)i * np);
+		b->missOf[i] = -1;
+		if (c >= 0) {
+			double v = b->cacheFailed[c] ? NAN : b->cacheReq[(size_t)c * nr + r];
+			value[i] = v;
+			margin[i] = b->cacheFailed[c] ? NAN : ssRequirement_Margin(&s->requirements[r], v);
+			continue;
+		}
+		int again = -1; /* asked twice in this request */
+		for (long j = 0; j < m && again < 0; ++j)
+			if (!memcmp(b->missX + (size_t)j * np, pts + (size_t)i * np, (size_t)np * sizeof *pts)) again = (int)j;
+		if (again >= 0) {
+			b->missOf[i] = again;
+			continue;
+		}
+		memcpy(b->missX + (size_t)m * np, pts + (size_t)i * np, (size_t)np * sizeof *pts);
+		b->missOf[i] = m++;
+	}
+	*ran = 0;
+	if (m == 0) return 0;
+	if (searchRuns + m > budget) return 1;
+	if (batchRun(b, b->missX, m) != 0) return -1;
+	*ran = m;
+	for (long i = 0; i < n; ++i)
+		if (b->missOf[i] >= 0) margin[i] = marginOf(b, b->missOf[i], r, &value[i]);
+	return 0;
 }
 
 /* The pattern search from the corner: poll every active parameter one step either way
@@ -187,7 +252,9 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 	double *pollKey = zcalloc((size_t)(2 * np + 1), sizeof *pollKey);
 	double *trial = zcalloc((size_t)np, sizeof *trial);
 	int *moveDir = zcalloc((size_t)np, sizeof *moveDir);
-	int rc = polls && pollParam && bestPoll && pollKey && trial && moveDir ? 0 : -1;
+	double *pollMargin = zcalloc((size_t)(2 * np + 1), sizeof *pollMargin);
+	double *pollValue = zcalloc((size_t)(2 * np + 1), sizeof *pollValue);
+	int rc = polls && pollParam && bestPoll && pollKey && trial && moveDir && pollMargin && pollValue ? 0 : -1;
 	double frac = 0.25;
 	int checking = 0; /* polling the inactive parameters */
 	while (rc == 0 && isfinite(fx)) {
@@ -213,19 +280,19 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 				pollParam[n++] = p;
 			}
 		}
-		if (n == 0 || q->searchRuns + n > budget) break;
-		if (batchRun(b, polls, n) != 0) {
-			rc = -1;
-			break;
-		}
-		q->searchRuns += n;
+		if (n == 0) break;
+		long ran = 0;
+		int got = evalPoints(b, polls, n, r, q->searchRuns, budget, pollMargin, pollValue, &ran);
+		if (got < 0) rc = -1;
+		if (got != 0) break; /* out of memory, or the budget is spent */
+		q->searchRuns += ran;
 		/* an improvement must beat integration noise: 1e-10 of the margin's scale */
 		double eps = 1e-10 * fmax(fabs(fx), fabs(q->nominalMargin));
 		long best = -1;
 		double fBest = fx - eps;
 		for (int p = 0; p < np; ++p) bestPoll[p] = -1;
 		for (long i = 0; i < n; ++i) {
-			pollKey[i] = key(marginOf(b, i, r, NULL));
+			pollKey[i] = key(pollMargin[i]);
 			int p = pollParam[i];
 			if (pollKey[i] < fx - eps && (bestPoll[p] < 0 || pollKey[i] < pollKey[bestPoll[p]])) bestPoll[p] = (int)i;
 			if (pollKey[i] < fBest) {
@@ -246,8 +313,7 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 				}
 			checking = 0;
 		}
-		double bestValue;
-		double bestMargin = marginOf(b, best, r, &bestValue);
+		double bestValue = pollValue[best], bestMargin = pollMargin[best];
 		double *next = polls + (size_t)best * np; /* the batch's point array stays valid */
 		double *combined = polls + (size_t)n * np;
 		int moved = 0;
@@ -257,13 +323,13 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 				combined[p] = polls[(size_t)bestPoll[p] * np + p];
 				++moved;
 			}
-		if (moved > 1 && q->searchRuns + 1 <= budget) {
-			if (batchRun(b, combined, 1) != 0) {
+		double cv, cm;
+		if (moved > 1 && (got = evalPoints(b, combined, 1, r, q->searchRuns, budget, &cm, &cv, &ran)) <= 0) {
+			if (got < 0) {
 				rc = -1;
 				break;
 			}
-			q->searchRuns += 1;
-			double cv, cm = marginOf(b, 0, r, &cv);
+			q->searchRuns += ran;
 			if (key(cm) < fBest) {
 				next = combined;
 				bestMargin = cm;
@@ -292,13 +358,12 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 				if (t > b->xHi[p]) t = b->xHi[p];
 				if (t != x[p]) trial[p] = t, any = 1;
 			}
-			if (!any || q->searchRuns + 1 > budget) break;
-			if (batchRun(b, trial, 1) != 0) {
-				rc = -1;
-				break;
-			}
-			q->searchRuns += 1;
-			double tv, tm = marginOf(b, 0, r, &tv);
+			if (!any) break;
+			double tv, tm;
+			got = evalPoints(b, trial, 1, r, q->searchRuns, budget, &tm, &tv, &ran);
+			if (got < 0) rc = -1;
+			if (got != 0) break;
+			q->searchRuns += ran;
 			double teps = 1e-10 * fmax(fabs(fx), fabs(q->nominalMargin));
 			if (!(key(tm) < fx - teps)) break;
 			memcpy(x, trial, (size_t)np * sizeof *x);
@@ -309,7 +374,8 @@ static int localSearch(Batch *b, int r, const ssWcOptions *opt)
 			++q->patternMoves;
 		}
 	}
-	free(polls), free(pollParam), free(bestPoll), free(pollKey), free(trial), free(moveDir);
+	free(polls), free(pollParam), free(bestPoll), free(pollKey), free(trial), free(moveDir), free(pollMargin),
+	    free(pollValue);
 	toT(b, x, q->worstT);
 	return rc;
 }
@@ -376,7 +442,11 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 	res->tLo = zcalloc((size_t)np, sizeof(double));
 	res->tHi = zcalloc((size_t)np, sizeof(double));
 	res->req = zcalloc((size_t)nr, sizeof *res->req);
-	Batch b = {s, res, NULL, NULL, NULL, NULL, 0, &map, NULL, NULL, NULL, NULL, NULL, NULL, NULL};
+	Batch b;
+	memset(&b, 0, sizeof b);
+	b.s = s;
+	b.res = res;
+	b.map = &map;
 	b.xLo = zcalloc((size_t)np, sizeof(double));
 	b.xHi = zcalloc((size_t)np, sizeof(double));
 	b.u = zcalloc((size_t)map.dim, sizeof(double));
@@ -384,9 +454,14 @@ int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag 
 	b.xCorner = zcalloc((size_t)nr * np, sizeof(double));
 	b.xWorst = zcalloc((size_t)nr * np, sizeof(double));
 	b.active = zcalloc((size_t)nr * np, 1);
+	b.cacheX = zcalloc((size_t)WC_CACHE * np, sizeof(double));
+	b.cacheReq = zcalloc((size_t)WC_CACHE * nr, sizeof(double));
+	b.cacheFailed = zcalloc(WC_CACHE, 1);
+	b.missX = zcalloc((size_t)(2 * np + 1) * np, sizeof(double));
+	b.missOf = zcalloc((size_t)(2 * np + 1), sizeof(long));
 	double *t = zcalloc((size_t)(2 * np + nr + 1) * np, sizeof *t);
 	if (!res->tLo || !res->tHi || !res->req || !b.xLo || !b.xHi || !b.u || !b.t || !b.xCorner || !b.xWorst ||
-	    !b.active || !t)
+	    !b.active || !b.cacheX || !b.cacheReq || !b.cacheFailed || !b.missX || !b.missOf || !t)
 		goto outOfMemory;
 	for (int p = 0; p < np; ++p) paramRange(s, &res->params[p], opt->sigma, &res->tLo[p], &res->tHi[p]);
 	res->requirementCount = nr;
@@ -478,6 +553,7 @@ outOfMemory:
 	rc = -2;
 done:
 	free(b.xLo), free(b.xHi), free(b.u), free(b.t), free(b.xCorner), free(b.xWorst), free(b.active);
+	free(b.cacheX), free(b.cacheReq), free(b.cacheFailed), free(b.missX), free(b.missOf);
 	ssStdNormal_Free(&map);
 	free(t), free(b.values), free(b.outcomes), free(b.reqValues), free(b.failed);
 	return rc;
@@ -615,10 +691,10 @@ int ssWc_Print(const ssScenario *s, const ssWcResult *res, const char *dir, FILE
 		fprintf(out, "  %-34s %14s %14s\n", "", "value", "margin");
 		fprintf(out, "  %-34s %14.6g %14.6g %s\n", "nominal", w->nominalValue / us, w->nominalMargin / us, u);
 		fprintf(out, "  %-34s %14.6g %14.6g %s\n", "sign-stacked corner", w->cornerValue / us, w->cornerMargin / us, u);
-		fprintf(out, "  %-34s %14.6g %14.6g %s  (local search over %d of %d parameters: %d moves, %ld runs; "
-		             "%+.4g %s beyond the corner)\n",
+		fprintf(out, "  %-34s %14.6g %14.6g %s  (local search over %d of %d parameters: %d moves, %d of them "
+		             "pattern moves, %ld runs; %+.4g %s beyond the corner)\n",
 		        "worst case found", w->worstValue / us, w->worstMargin / us, u, w->activeParams, res->paramCount,
-		        w->improvements, w->searchRuns, (w->worstMargin - w->cornerMargin) / us, u);
+		        w->improvements, w->patternMoves, w->searchRuns, (w->worstMargin - w->cornerMargin) / us, u);
 		if (w->verdict == SS_WC_FAILS_WORST)
 			fprintf(out, "  holds at the nominal point, fails at the worst case: starts to fail at %.3g sigma "
 			             "(the largest parameter excursion at the first failing point along the worst "
