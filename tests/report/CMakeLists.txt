@@ -10,6 +10,6 @@ ss_add_test(report_compare SOURCES test_compare.c TIMEOUT 600)
 ss_add_test(report_decimate SOURCES test_decimate.c)
 ss_add_test(report_csvfields SOURCES test_csvfields.c TIMEOUT 30)
 # The core's malloc/calloc/realloc go through the test's wrappers (failed one at a time).
-ss_add_test(report_plot_oom SOURCES test_plot_oom.c TIMEOUT 120)
+ss_add_test(report_plot_oom SOURCES test_plot_oom.c TIMEOUT 600) # 10-11 s CPU, but 136 s wall at load 16 (gnuplot per figure)
 target_link_options(report_plot_oom PRIVATE -Wl,--wrap=malloc -Wl,--wrap=calloc -Wl,--wrap=realloc)
 ss_add_test(report_nbody SOURCES test_nbody.c TIMEOUT 600)
