@@ -169,6 +169,7 @@ int main(void)
 	expectIn(dir, "camp/runs.csv", "min_clearance.A-B[m]", "campaign: runs.csv per pair");
 	expectIn(dir, "camp/report.md", "minimum clearance of B-C", "campaign: report.md has each pair's percentiles");
 	expectIn(dir, "camp/summary.json", "\"pair\": \"A-B\"", "campaign: summary.json names the requirement's pair");
+	expectIn(dir, "camp/report.md", "| ab (A-B) | 60 |", "campaign: report.md's margins name the requirement's pair");
 
 	/* a comparison of two variants */
 	snprintf(args, sizeof args, "compare '%s/three.yaml' '%s/three_wide.yaml' --no-plot --quiet -o '%s/cmp'", dir, dir,

@@ -371,7 +371,10 @@ static void writeMarginsAndFailingRuns(FILE *fp, struct fy_node *r)
 		char rb[32];
 		if (isfinite(run)) snprintf(rb, sizeof rb, "%.0f", run);
 		else snprintf(rb, sizeof rb, "-");
-		fprintf(fp, "| %s | %s | %s | %s%s%s | %s | %s |\n", name ? name : "?", num(a, sizeof a, lim),
+		/* a pair requirement names its pair: "clearance_1 (core-booster_1)" */
+		const char *pair = ssJsonRead_String(q, "/pair");
+		fprintf(fp, "| %s%s%s%s | %s | %s | %s%s%s | %s | %s |\n", name ? name : "?", pair ? " (" : "", pair ? pair : "",
+		        pair ? ")" : "", num(a, sizeof a, lim),
 		        num(b, sizeof b, wv), isfinite(wm) && wm < 0 ? "**" : "", num(c, sizeof c, wm),
 		        isfinite(wm) && wm < 0 ? "**" : "", unit ? unit : "SI", rb);
 	}
@@ -397,7 +400,13 @@ static void writeMarginsAndFailingRuns(FILE *fp, struct fy_node *r)
 		ssJsonRead_Number(f, "/value_in_unit", &v);
 		ssJsonRead_Number(f, "/margin_in_unit", &m);
 		const char *rq = ssJsonRead_String(f, "/requirement"), *unit = ssJsonRead_String(f, "/unit");
-		fprintf(fp, "| %.0f | %s | %s | %s | %s |\n", idx, rq ? rq : "?", num(a, sizeof a, v), num(b, sizeof b, m),
+		const char *pair = NULL;
+		for (int k = 0; rq && k < nr && !pair; ++k) {
+			const char *qn = ssJsonRead_String(ssJsonRead_Item(reqs, k), "/name");
+			if (qn && !strcmp(qn, rq)) pair = ssJsonRead_String(ssJsonRead_Item(reqs, k), "/pair");
+		}
+		fprintf(fp, "| %.0f | %s%s%s%s | %s | %s | %s |\n", idx, rq ? rq : "?", pair ? " (" : "", pair ? pair : "",
+		        pair ? ")" : "", num(a, sizeof a, v), num(b, sizeof b, m),
 		        unit ? unit : "SI");
 	}
 }
