@@ -115,6 +115,13 @@ typedef struct Sim {
 	 * (t >= tb) would already be on. HUGE_VAL when the segment ends at no breakpoint. */
 	double segmentEnd;
 	double coningNum[SS_MAX_BODIES], coningDen[SS_MAX_BODIES]; /* the largest coning ratio so far */
+	/* the dense output at the last step's end (denseKinematics): the state and the bodies'
+	 * kinematics, valid while endCached equals stepSerial (bumped by every step and restart) */
+	long stepSerial, endCached;
+	double stepEnd, endT, *endY;
+	ssBodyState endBodies[SS_MAX_BODIES];
+	double massT;  /* the time of the mass properties in bodies[] (with a plugin's massChange) */
+	int massValid; /* 0 until computed and after an event (computeMassProperties) */
 	double inertiaInv[SS_MAX_BODIES][3][3]; /* of bodies[b].inertia, valid when inertiaInvValid[b] */
 	int inertiaInvValid[SS_MAX_BODIES];
 	double bodyMass[SS_MAX_BODIES];       /* t = 0 mass properties handed to plugins */
@@ -222,9 +229,10 @@ static const char *hostResolvePath(void *context, const char *path, char *buf, s
 
 /* ---------------- kinematics and dynamics ---------------- */
 
-static void computeBodies(Sim *sim, double t, const double *y)
+/* The bodies' kinematics from the state y: position, unit quaternion, DCM, velocities in B
+ * and E, rates. The mass properties are left as they are (computeMassProperties). */
+static void computeKinematics(Sim *sim, const double *y)
 {
-	const ssScenario *s = sim->s;
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const double *yb = y + BODY_STATES * b;
 		ssBodyState *bs = &sim->bodies[b];
@@ -235,7 +243,20 @@ static void computeBodies(Sim *sim, double t, const double *y)
 		memcpy(bs->rate, yb + 10, 3 * sizeof(double));
 		ssQuat_ToDcmUnit(bs->quat, bs->dcm);
 		ssBody_ToInertial(bs, bs->velocity, bs->velocityE);
-		if (sim->massCount == 0) continue; /* constant mass properties: set once in setupSim */
+	}
+}
+
+/* The bodies' mass properties at time t from the plugins' mass changes. A plugin's
+ * massChange is a function of t and of the instance's mode, which only onEvent changes
+ * (evaluate must not change an instance), so the values of the last t are kept until t
+ * changes or an event is handled (massValid): the tracking and output at a step's end ask
+ * for the same t several times. Constant mass properties are set once in setupSim. */
+static void computeMassProperties(Sim *sim, double t)
+{
+	if (sim->massCount == 0 || (sim->massValid && sim->massT == t)) return;
+	const ssScenario *s = sim->s;
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		ssBodyState *bs = &sim->bodies[b];
 		double mp[6];
 		memcpy(mp, s->bodies[b].inertia, sizeof mp);
 		double mass = s->bodies[b].mass, irate[6] = {0};
@@ -256,6 +277,43 @@ static void computeBodies(Sim *sim, double t, const double *y)
 		ssInertia_Tensor(irate, sim->inertiaRate[b]);
 		sim->inertiaInvValid[b] = 0;
 	}
+	sim->massT = t;
+	sim->massValid = 1;
+}
+
+static void computeBodies(Sim *sim, double t, const double *y)
+{
+	computeKinematics(sim, y);
+	computeMassProperties(sim, t);
+}
+
+/* The dense output at tq into yTmp and the bodies' kinematics there. The step's end is asked
+ * for by the clearance rate bound, the extremes and the end clearance: it is interpolated
+ * and its kinematics computed once a step (the same operations on the same numbers, so the
+ * same values), then copied. */
+static void denseKinematics(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
+{
+	const size_t kinematics = offsetof(ssBodyState, mass); /* position .. velocityE */
+	if (sim->endCached == sim->stepSerial && tq == sim->endT) {
+		memcpy(yTmp, sim->endY, sizeof(double) * (size_t)sim->size);
+		for (int b = 0; b < sim->bodyCount; ++b) memcpy(&sim->bodies[b], &sim->endBodies[b], kinematics);
+		return;
+	}
+	iv->interpolate(integ, tq, yTmp);
+	computeKinematics(sim, yTmp);
+	if (tq == sim->stepEnd && sim->endY) {
+		memcpy(sim->endY, yTmp, sizeof(double) * (size_t)sim->size);
+		for (int b = 0; b < sim->bodyCount; ++b) memcpy(&sim->endBodies[b], &sim->bodies[b], kinematics);
+		sim->endT = tq;
+		sim->endCached = sim->stepSerial;
+	}
+}
+
+/* The dense output at tq into yTmp and the bodies there (computeBodies). */
+static void denseBodies(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
+{
+	denseKinematics(sim, iv, integ, tq, yTmp);
+	computeMassProperties(sim, tq);
 }
 
 static void fillContext(Sim *sim, Instance *in, ssEvalContext *ctx, double t, const double *y, double *dydt,
@@ -451,7 +509,7 @@ static int bodyDynamics(Sim *sim, double t, const double *y, double *dydt, doubl
 				         sim->s->bodies[b].name, t);
 				return -1;
 			}
-			sim->inertiaInvValid[b] = sim->massCount == 0; /* reused only while constant */
+			sim->inertiaInvValid[b] = 1; /* until computeMassProperties changes the inertia */
 		}
 		mat3Vec(sim->inertiaInv[b], h, d + 10);
 		if (sim->maxRows > 0) {
@@ -687,8 +745,7 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 	double v[5], best = 0, jump = 0;
 	for (int k = 0; k < 5; ++k) {
 		double tq = k == 4 ? t : tOld + 0.25 * (double)k * (t - tOld);
-		iv->interpolate(integ, tq, yTmp);
-		computeBodies(sim, tq, yTmp);
+		denseKinematics(sim, iv, integ, tq, yTmp); /* the bound needs velocities and rates only */
 		v[k] = clearanceRateBound(sim);
 		best = fmax(best, v[k]);
 		if (k > 0) jump = fmax(jump, fabs(v[k] - v[k - 1]));
@@ -699,8 +756,7 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 /* Clearance at time tq inside the last step (dense output); leaves sim->clearance set. */
 static double clearanceAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
 {
-	iv->interpolate(integ, tq, yTmp);
-	computeBodies(sim, tq, yTmp);
+	denseBodies(sim, iv, integ, tq, yTmp);
 	queryContacts(sim);
 	return sim->clearance.distance;
 }
@@ -835,6 +891,26 @@ static void relativeMotionOf(const Sim *sim, int p, Relative *r)
 
 static void relativeMotion(const Sim *sim, Relative *r) { relativeMotionOf(sim, 0, r); }
 
+/* The interface gap of relative pair p and, when axisAngle is not NULL, the angle between
+ * the x axes: the same operations as relativeMotionOf, so the same values, without the rest
+ * of the relative motion (the per-step tracking needs only these; a step's tracking ran
+ * three atan2 and four square roots more with the whole of it). */
+static double relativeGapOf(const Sim *sim, int p, double *axisAngle)
+{
+	const ssBodyState *A = &sim->bodies[sim->s->relPairs[p][0]], *B = &sim->bodies[sim->s->relPairs[p][1]];
+	double axis[3] = {A->dcm[0][0], A->dcm[1][0], A->dcm[2][0]};
+	double axisB[3] = {B->dcm[0][0], B->dcm[1][0], B->dcm[2][0]};
+	double axial = 0, dot = 0;
+	for (int k = 0; k < 3; ++k) axial += axis[k] * (B->position[k] - A->position[k]);
+	for (int k = 0; k < 3; ++k) dot += axis[k] * axisB[k];
+	if (axisAngle) {
+		double c[3];
+		cross3(axis, axisB, c);
+		*axisAngle = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), dot);
+	}
+	return axial + sim->planeB[p] * dot - sim->planeA[p];
+}
+
 /* The separation planes' stations (m along each body's x axis). A `separation_plane` given
  * on a body is used; a missing one is placed where the other body's plane is at t = 0, and
  * with none given both are at the midpoint of the two CGs at t = 0 (so the gap starts at 0
@@ -917,18 +993,37 @@ static double extremeQuantity(const Sim *sim, int b, int q)
 	                                        sim->s->coningMinSpinRate);
 }
 
+/* remainder(d, 2 pi), the change of a wrapped angle folded into [-pi, pi]: d itself when
+ * |d| < pi (remainder is exact, and its quotient rounds to 0 there), which is nearly every
+ * step, so the library call runs only for the rare wrap across +-pi. */
+static double foldAngle(double d)
+{
+	const double twoPi = 2.0 * 3.14159265358979323846;
+	return fabs(d) < 0.5 * twoPi ? d : remainder(d, twoPi);
+}
+
+/* The roll and yaw angles of a DCM as ssDcm_ToEuler gives them (the same operations), without
+ * the pitch angle's asin: what the unwrapping follows. */
+static void rollYaw(const double m[3][3], double e[2])
+{
+	e[0] = atan2(m[2][1], m[2][2]);
+	e[1] = atan2(m[1][0], m[0][0]);
+	/* atan2 gives -pi for a negative zero; the documented range is (-pi, pi] */
+	for (int k = 0; k < 2; ++k)
+		if (e[k] <= -3.14159265358979323846) e[k] = 3.14159265358979323846;
+}
+
 /* Roll and yaw followed without the +-pi wrap: the wrapped angles' change since the last
  * point, folded into (-pi, pi], is added. Correct while a body turns less than pi between two
  * points (stepExtremes adds points in steps that turn more than 1 rad). */
 static void trackUnwrap(Sim *sim, int first)
 {
 	for (int b = 0; b < sim->bodyCount; ++b) {
-		double e[3];
-		ssDcm_ToEuler(sim->bodies[b].dcm, e);
-		double raw[2] = {e[0], e[2]};
+		double raw[2];
+		rollYaw(sim->bodies[b].dcm, raw);
 		for (int a = 0; a < 2; ++a) {
 			sim->unwrapped[b][a] =
-			    first ? raw[a] : sim->unwrapped[b][a] + remainder(raw[a] - sim->unwrapRaw[b][a], 2.0 * 3.14159265358979323846);
+			    first ? raw[a] : sim->unwrapped[b][a] + foldAngle(raw[a] - sim->unwrapRaw[b][a]);
 			sim->unwrapRaw[b][a] = raw[a];
 		}
 	}
@@ -940,17 +1035,16 @@ static void trackUnwrap(Sim *sim, int first)
 static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 {
 	if (sim->bodyCount >= 2) {
-		Relative r;
-		relativeMotion(sim, &r);
-		if (!(r.gap >= out->minGap)) { /* also the first time (NaN) */
-			out->minGap = r.gap;
+		double axisAngle, gap = relativeGapOf(sim, 0, &axisAngle);
+		if (!(gap >= out->minGap)) { /* also the first time (NaN) */
+			out->minGap = gap;
 			out->tMinGap = t;
 		}
-		if (!(r.axisAngle <= out->maxAxisAngle)) {
-			out->maxAxisAngle = r.axisAngle;
+		if (!(axisAngle <= out->maxAxisAngle)) {
+			out->maxAxisAngle = axisAngle;
 			out->tMaxAxisAngle = t;
 		}
-		sim->gapLast = r.gap;
+		sim->gapLast = gap;
 	} else {
 		sim->gapLast = NAN;
 	}
@@ -1016,8 +1110,7 @@ static void trackPairs(Sim *sim, double t, ssRunOutcome *out) { trackPairsOf(sim
 /* Pair k's clearance at time tq inside the last step (dense output). */
 static double pairClearanceAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp, int k)
 {
-	iv->interpolate(integ, tq, yTmp);
-	computeBodies(sim, tq, yTmp);
+	denseBodies(sim, iv, integ, tq, yTmp);
 	queryContacts(sim);
 	return sim->pairClear[k].distance;
 }
@@ -1061,8 +1154,7 @@ static void stepPairMinima(Sim *sim, const ssIntegratorVTable *iv, void *integ, 
 /* Quantity q of body b (extremeQuantity) at time tq of the last step's dense output. */
 static double extremeAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp, int b, int q)
 {
-	iv->interpolate(integ, tq, yTmp);
-	computeBodies(sim, tq, yTmp);
+	denseBodies(sim, iv, integ, tq, yTmp);
 	return extremeQuantity(sim, b, q);
 }
 
@@ -1076,11 +1168,8 @@ static double extremeAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, dou
 /* The interface gap at time tq of the last step's dense output. */
 static double gapAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
 {
-	iv->interpolate(integ, tq, yTmp);
-	computeBodies(sim, tq, yTmp);
-	Relative r;
-	relativeMotion(sim, &r);
-	return r.gap;
+	denseBodies(sim, iv, integ, tq, yTmp);
+	return relativeGapOf(sim, 0, NULL);
 }
 
 /* The smallest interface gap inside the step [tOld, tEnd] on the dense output, as the
@@ -1131,37 +1220,28 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 	memcpy(f0, sim->extremeLast, sizeof f0);
 	double spin = sim->spinLast;
 	double tMid = tOld + 0.5 * h;
-	iv->interpolate(integ, tMid, yTmp);
-	computeBodies(sim, tMid, yTmp);
+	denseBodies(sim, iv, integ, tMid, yTmp);
 	spin = fmax(spin, maxBodyRate(sim));
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		for (int q = 0; q < 2; ++q) fm[b][q] = extremeQuantity(sim, b, q);
 		trackExtremesOf(sim, b, tMid, out);
 	}
 	double gapMid = NAN, gapEnd = NAN;
-	if (sim->bodyCount >= 2) {
-		Relative r;
-		relativeMotion(sim, &r);
-		gapMid = r.gap;
-	}
-	iv->interpolate(integ, tEnd, yTmp);
-	computeBodies(sim, tEnd, yTmp);
+	if (sim->bodyCount >= 2) gapMid = relativeGapOf(sim, 0, NULL);
+	denseBodies(sim, iv, integ, tEnd, yTmp);
 	spin = fmax(spin, maxBodyRate(sim));
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		for (int q = 0; q < 2; ++q) f1[b][q] = extremeQuantity(sim, b, q);
 	}
 	if (sim->bodyCount >= 2) {
-		Relative r;
-		relativeMotion(sim, &r);
-		gapEnd = r.gap;
+		gapEnd = relativeGapOf(sim, 0, NULL);
 		stepMinGap(sim, iv, integ, tOld, tEnd, gapMid, gapEnd, yTmp, out);
 	}
 	/* unwrap points: the step's turn estimated from the largest rate seen, with margin */
 	int sub = (int)fmin(ceil(1.25 * spin * h), 10000.0);
 	for (int k = 1; k < sub; ++k) {
 		double tk = tOld + h * (double)k / (double)sub;
-		iv->interpolate(integ, tk, yTmp);
-		computeBodies(sim, tk, yTmp);
+		denseBodies(sim, iv, integ, tk, yTmp);
 		trackUnwrap(sim, 0);
 		for (int b = 0; b < sim->bodyCount; ++b) trackExtremesOf(sim, b, tk, out);
 	}
@@ -1214,8 +1294,7 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 				}
 			}
 			double tb = fc > fd ? c : d;
-			iv->interpolate(integ, tb, yTmp);
-			computeBodies(sim, tb, yTmp);
+			denseBodies(sim, iv, integ, tb, yTmp);
 			trackExtremesOf(sim, b, tb, out);
 		}
 }
@@ -1313,14 +1392,15 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 	double *dydt = sim->scratchRates;
 	double acc[SS_MAX_BODIES][3];
 	if (accelerationsAt(sim, t, y, dydt, acc) != 0) return -1;
+	double euler[SS_MAX_BODIES][3]; /* of the sample's state, for the unwrapping and the row */
 	for (int b = 0; b < sim->bodyCount; ++b) {
-		double e[3];
+		double *e = euler[b];
 		ssDcm_ToEuler(sim->bodies[b].dcm, e);
 		for (int a = 0; a < 2; ++a) {
 			double v = e[2 * a];
 			sim->histUnwrapped[b][a] = sim->samplesRecorded == 0
 			                               ? v
-			                               : sim->histUnwrapped[b][a] + remainder(v - sim->histPrev[b][a], 2.0 * M_PI);
+			                               : sim->histUnwrapped[b][a] + foldAngle(v - sim->histPrev[b][a]);
 			sim->histPrev[b][a] = v;
 		}
 	}
@@ -1358,8 +1438,7 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 	row[c++] = t;
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const ssBodyState *bs = &sim->bodies[b];
-		double e[3];
-		ssDcm_ToEuler(bs->dcm, e);
+		const double *e = euler[b];
 		for (int k = 0; k < 3; ++k) row[c++] = bs->position[k];
 		for (int k = 0; k < 3; ++k) row[c++] = e[k];
 		for (int k = 0; k < 3; ++k) row[c++] = bs->velocity[k];
@@ -1412,6 +1491,7 @@ static void destroySim(Sim *sim)
 	free(sim->scratchRates);
 	free(sim->lastEvalY);
 	free(sim->lastEvalRates);
+	free(sim->endY);
 	free(sim->partBounds);
 	free(sim->pairClear);
 	if (sim->geom) ssGeometry_Destroy(sim->geom);
@@ -1536,6 +1616,8 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 	sim->scratchRates = calloc((size_t)sim->size, sizeof(double));
 	sim->lastEvalY = calloc((size_t)sim->size, sizeof(double));
 	sim->lastEvalRates = calloc((size_t)sim->size, sizeof(double));
+	sim->endY = calloc((size_t)sim->size, sizeof(double));
+	sim->endCached = -1;
 	if (!sim->g || !sim->gPrev || !sim->gScratch || !sim->channels || !sim->rows || !sim->lambda || !sim->scratchRates)
 		return -1;
 	return 0;
@@ -1931,6 +2013,8 @@ static int integrateStep(Run *r, Step *st)
 		return -1;
 	}
 	const double t = r->t;
+	sim->stepSerial++; /* a new dense output */
+	sim->stepEnd = t;
 	int bad = 0;
 	for (int i = 0; i < sim->size; ++i) bad |= !isfinite(r->y[i]);
 	if (bad) {
@@ -2230,7 +2314,8 @@ static void firePluginEvent(Run *r, int e)
 			ssEvalContext ctx;
 			fillContext(sim, in, &ctx, r->t, r->y, NULL, NULL);
 			if (in->vt->onEvent(in->handle, e - in->eventOffset, &ctx) == SS_EVENT_STOP) r->stopped = 1;
-			sim->lastEvalValid = 0; /* the plugin's state may have changed */
+			sim->lastEvalValid = 0; /* the plugin's state may have changed, */
+			sim->massValid = 0;     /* and with it its mass changes */
 		}
 	}
 }
