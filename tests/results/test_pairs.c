@@ -16,6 +16,8 @@
  */
 #include "sstest.h"
 
+#include "mc/mc.h"
+
 #define THREE \
 	"name: three\n" \
 	"time: {end: 4 s, output_step: 0.15 s}\n" \
@@ -138,6 +140,88 @@ static void neverTouch(ssRegistry *reg)
 	ssScenario_Destroy(s);
 }
 
+/* The relative pairs' own minima (issue 15): three bodies in free flight, no geometry, each
+ * line and rotation followed to round-off, against closed forms written here:
+ *   P at rest at the origin; Q from (-3, 1, 0) m at (1.5, 0, 0) m/s; R from (2, -2, 1) m at
+ *   (-0.5, 1, 0) m/s (E) turning at 0.1 rad/s about its z axis (isotropic inertia: the rate
+ *   stays constant, R's x axis turns in the E x-y plane by 0.1 t).
+ *   P-Q: |d| = sqrt((1.5 t - 3)^2 + 1), least 1 m at t = 2 s (inside the run, between steps
+ *        and samples: located on the dense output); gap (planes at the t = 0 midpoint) 1.5 t,
+ *        least 0 at t = 0; axis angle 0.
+ *   P-R: |d|^2 = (2 - 0.5 t)^2 + (t - 2)^2 + 1 = 1.25 t^2 - 6 t + 9, least sqrt(1.8) m at
+ *        t = 2.4 s; gap = (2 - 0.5 t) + (-1) cos(0.1 t) - 1 (planes at the midpoint: -1 m on
+ *        R's axis, 1 m on P's), falling, least at the end t = 4 s; axis angle 0.1 t, largest
+ *        0.4 rad at t = 4 s.
+ * Checked: the outcome's per-pair minima and times, the first pair's gap unchanged in meaning
+ * (minGap), and runs.csv's columns named by pair (rel.P-R.min_distance[m], ...). */
+#define FREE3 \
+	"name: free3\n" \
+	"time: {end: 4 s, output_step: 0.15 s}\n" \
+	"integrator: {plugin: dopri5, rtol: 1e-12, atol: 1e-14}\n" \
+	"bodies:\n" \
+	"  - name: P\n" \
+	"    mass: 100 kg\n" \
+	"    inertia: {Ix: 10 kg m^2, Iy: 10 kg m^2, Iz: 10 kg m^2}\n" \
+	"    initial: {position: [0 m, 0 m, 0 m], velocity: [0 m/s, 0 m/s, 0 m/s]}\n" \
+	"  - name: Q\n" \
+	"    mass: 100 kg\n" \
+	"    inertia: {Ix: 10 kg m^2, Iy: 10 kg m^2, Iz: 10 kg m^2}\n" \
+	"    initial: {position: [-3 m, 1 m, 0 m], velocity: [1.5 m/s, 0 m/s, 0 m/s]}\n" \
+	"  - name: R\n" \
+	"    mass: 100 kg\n" \
+	"    inertia: {Ix: 10 kg m^2, Iy: 10 kg m^2, Iz: 10 kg m^2}\n" \
+	"    initial: {position: [2 m, -2 m, 1 m], velocity: [-0.5 m/s, 1 m/s, 0 m/s], rate: [0 rad/s, 0 rad/s, 0.1 rad/s]}\n" \
+	"relative: [[P, Q], [P, R]]\n"
+
+static void relativeMinima(ssRegistry *reg)
+{
+	char *path = sst_write_temp(FREE3);
+	ssScenario *s = sst_load(path, reg);
+	unlink(path);
+	free(path);
+	SST_CHECK(s != NULL, "free3 scenario loads");
+	if (!s) return;
+	sstRun r;
+	SST_CHECK(sst_run(s, &r) == 0, "run succeeds");
+	/* distances: straight lines integrated at rtol 1e-12 on metre-sized values, so 1e-9 m is
+	 * far above the round-off. Times of interior minima: the distance is flat there (curvature
+	 * 2.25 and 1.25 / sqrt(1.8) per s^2), so double precision places the minimum within
+	 * sqrt(2e-16 / 0.9) ~ 1.5e-8 s whatever the golden section's 1e-9 of a step: 1e-6 s. */
+	SST_NEAR(r.out.relMinDistance[0], 1.0, 1e-9, "P-Q least CG distance (m)");
+	SST_NEAR(r.out.relTMinDistance[0], 2.0, 1e-6, "P-Q least distance at t = 2 s");
+	SST_NEAR(r.out.minGap, 0.0, 1e-12, "P-Q (first pair) least gap at the start (m)");
+	SST_NEAR(r.out.tMinGap, 0.0, 0.0, "P-Q least gap at t = 0");
+	SST_NEAR(r.out.relMinDistance[1], sqrt(1.8), 1e-9, "P-R least CG distance (m)");
+	SST_NEAR(r.out.relTMinDistance[1], 2.4, 1e-6, "P-R least distance at t = 2.4 s");
+	/* the end values: the run's last point, t = 4 s exactly; the rotation integrated at rtol
+	 * 1e-12: 1e-9 */
+	SST_NEAR(r.out.relMinGap[1], -1.0 - cos(0.4), 1e-9, "P-R least gap, at the end (m)");
+	SST_NEAR(r.out.relTMinGap[1], 4.0, 0.0, "P-R least gap at t = 4 s");
+	SST_NEAR(r.out.relMaxAxisAngle[1], 0.4, 1e-9, "P-R largest axis angle (rad)");
+	SST_NEAR(r.out.relTMaxAxisAngle[1], 4.0, 0.0, "P-R largest axis angle at t = 4 s");
+	/* runs.csv: the further pair's columns by name hold the outcome's values */
+	int n = ssMc_OutcomeCount(s);
+	double *v = calloc((size_t)n, sizeof *v);
+	if (v) {
+		ssMc_Outcomes(s, &r.out, NULL, v);
+		const char *want[] = {"rel.P-R.min_distance[m]", "rel.P-R.t_min_distance[s]", "rel.P-R.min_gap[m]",
+		                      "rel.P-R.t_min_gap[s]", "rel.P-R.max_axis_angle[rad]", "rel.P-R.t_max_axis_angle[s]"};
+		double value[] = {r.out.relMinDistance[1], r.out.relTMinDistance[1], r.out.relMinGap[1],
+		                  r.out.relTMinGap[1], r.out.relMaxAxisAngle[1], r.out.relTMaxAxisAngle[1]};
+		for (int w = 0; w < 6; ++w) {
+			int found = -1;
+			for (int k = 0; k < n; ++k) {
+				char buf[256];
+				if (!strcmp(ssMc_OutcomeName(s, k, buf, sizeof buf), want[w])) found = k;
+			}
+			SST_CHECK(found >= 0 && v[found] == value[w], "runs.csv column %s = the outcome's %.17g", want[w], value[w]);
+		}
+		free(v);
+	}
+	sst_free(&r);
+	ssScenario_Destroy(s);
+}
+
 /* a refusal: the message names the file position of the pair and says why */
 static void refused(ssRegistry *reg, const char *tail, const char *want, const char *what)
 {
@@ -165,6 +249,7 @@ int main(void)
 	ssRegistry *reg = ssCreateRegistry(1);
 	pairs(reg);
 	neverTouch(reg);
+	relativeMinima(reg);
 	refused(reg, "requirements:\n  - {name: ab, min_clearance: 60 cm, pair: [A, D]}\n", "'D'", "unknown body");
 	refused(reg, "requirements:\n  - {name: ab, min_clearance: 60 cm, pair: [A, A]}\n", "two different bodies",
 	        "a body paired with itself");

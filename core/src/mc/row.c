@@ -107,9 +107,12 @@ static int hasGeometry(const ssScenario *s)
 }
 
 /* per further relative pair (ssScenario.relPairs[1..]): rel.<a>-<b>.<column> */
-enum { REL_PAIR_COLS = 4 };
+enum { REL_PAIR_COLS = 10 };
 static const char *const relPairCols[REL_PAIR_COLS] = {"final_distance[m]", "final_speed[m/s]",
-                                                       "final_axial_velocity[m/s]", "final_gap[m]"};
+                                                       "final_axial_velocity[m/s]", "final_gap[m]",
+                                                       "min_gap[m]", "t_min_gap[s]",
+                                                       "max_axis_angle[rad]", "t_max_axis_angle[s]",
+                                                       "min_distance[m]", "t_min_distance[s]"};
 /* per body pair with a clearance of its own (ssScenario.clearancePairs) */
 enum { PAIR_COLS = 2 };
 
@@ -191,6 +194,12 @@ void ssMc_Outcomes(const ssScenario *s, const ssRunOutcome *out, const ssMcExtra
 		v[k++] = ok ? out->relFinalSpeed[p] : NAN;
 		v[k++] = ok ? out->relFinalAxialVelocity[p] : NAN;
 		v[k++] = ok ? out->relFinalGap[p] : NAN;
+		v[k++] = ok ? out->relMinGap[p] : NAN;
+		v[k++] = ok ? out->relTMinGap[p] : NAN;
+		v[k++] = ok ? out->relMaxAxisAngle[p] : NAN;
+		v[k++] = ok ? out->relTMaxAxisAngle[p] : NAN;
+		v[k++] = ok ? out->relMinDistance[p] : NAN;
+		v[k++] = ok ? out->relTMinDistance[p] : NAN;
 	}
 	for (int p = 0; p < s->clearancePairCount; ++p) {
 		int ok = p < out->pairCount && isfinite(out->pairMinClearance[p]);

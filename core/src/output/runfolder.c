@@ -121,6 +121,10 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 	ssJson_SetNumber(j, rel, "final_gap", out->finalGap);
 	ssJson_SetNumber(j, rel, "max_axis_angle", out->maxAxisAngle);
 	ssJson_SetNumber(j, rel, "t_max_axis_angle", out->tMaxAxisAngle);
+	if (s->bodyCount > 1) { /* issue 15: the least CG distance, per pair as for the further ones */
+		ssJson_SetNumber(j, rel, "min_distance", out->relMinDistance[0]);
+		ssJson_SetNumber(j, rel, "t_min_distance", out->relTMinDistance[0]);
+	}
 	ssJson_Set(j, root, "relative", rel);
 	if (s->relPairCount > 1) { /* the further relative pairs (issue 15) */
 		ssJsonNode *arr = ssJson_Array(j);
@@ -132,6 +136,12 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 			ssJson_SetNumber(j, o, "final_speed", out->relFinalSpeed[p]);
 			ssJson_SetNumber(j, o, "final_axial_velocity", out->relFinalAxialVelocity[p]);
 			ssJson_SetNumber(j, o, "final_gap", out->relFinalGap[p]);
+			ssJson_SetNumber(j, o, "min_gap", out->relMinGap[p]);
+			ssJson_SetNumber(j, o, "t_min_gap", out->relTMinGap[p]);
+			ssJson_SetNumber(j, o, "max_axis_angle", out->relMaxAxisAngle[p]);
+			ssJson_SetNumber(j, o, "t_max_axis_angle", out->relTMaxAxisAngle[p]);
+			ssJson_SetNumber(j, o, "min_distance", out->relMinDistance[p]);
+			ssJson_SetNumber(j, o, "t_min_distance", out->relTMinDistance[p]);
 			ssJson_Push(j, arr, o);
 		}
 		ssJson_Set(j, root, "relative_pairs", arr);

@@ -128,7 +128,9 @@ typedef struct Sim {
 	double bodyInertia[SS_MAX_BODIES][6];
 	double extremeLast[SS_MAX_BODIES][2]; /* tip-off (rad/s) and coning (rad) at the last tracked point */
 	double spinLast;                      /* largest body rate magnitude there, rad/s */
-	double gapLast;                       /* interface gap (rel.gap) there, m; NaN with one body */
+	/* each relative pair's interface gap and CG distance (PAIR_GAP, PAIR_DISTANCE) there, m;
+	 * NaN with one body */
+	double pairLast[SS_MAX_REL_PAIRS][2];
 	double unwrapped[SS_MAX_BODIES][2];   /* roll and yaw without the +-pi wrap, rad */
 	double unwrapRaw[SS_MAX_BODIES][2];   /* their wrapped values at the last tracked point, rad */
 	/* separation planes of the relative pairs: stations along each body's x axis (m, B) */
@@ -911,6 +913,21 @@ static double relativeGapOf(const Sim *sim, int p, double *axisAngle)
 	return axial + sim->planeB[p] * dot - sim->planeA[p];
 }
 
+/* The CG distance |r_B - r_A| of relative pair p, as relativeMotionOf computes it. */
+static double pairDistanceOf(const Sim *sim, int p)
+{
+	const ssBodyState *A = &sim->bodies[sim->s->relPairs[p][0]], *B = &sim->bodies[sim->s->relPairs[p][1]];
+	double d2 = 0;
+	for (int k = 0; k < 3; ++k) {
+		double d = B->position[k] - A->position[k];
+		d2 += d * d;
+	}
+	return sqrt(d2);
+}
+
+/* The quantities of a relative pair followed to their minima through the run. */
+enum { PAIR_GAP, PAIR_DISTANCE };
+
 /* The separation planes' stations (m along each body's x axis). A `separation_plane` given
  * on a body is used; a missing one is placed where the other body's plane is at t = 0, and
  * with none given both are at the midpoint of the two CGs at t = 0 (so the gap starts at 0
@@ -1044,9 +1061,29 @@ static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 			out->maxAxisAngle = axisAngle;
 			out->tMaxAxisAngle = t;
 		}
-		sim->gapLast = gap;
+		sim->pairLast[0][PAIR_GAP] = gap;
+		for (int p = 0; p < sim->s->relPairCount; ++p) { /* the further pairs' own, every pair's distance */
+			if (p > 0) {
+				double angle, g = relativeGapOf(sim, p, &angle);
+				if (!(g >= out->relMinGap[p])) {
+					out->relMinGap[p] = g;
+					out->relTMinGap[p] = t;
+				}
+				if (!(angle <= out->relMaxAxisAngle[p])) {
+					out->relMaxAxisAngle[p] = angle;
+					out->relTMaxAxisAngle[p] = t;
+				}
+				sim->pairLast[p][PAIR_GAP] = g;
+			}
+			double d = pairDistanceOf(sim, p);
+			if (!(d >= out->relMinDistance[p])) {
+				out->relMinDistance[p] = d;
+				out->relTMinDistance[p] = t;
+			}
+			sim->pairLast[p][PAIR_DISTANCE] = d;
+		}
 	} else {
-		sim->gapLast = NAN;
+		sim->pairLast[0][PAIR_GAP] = NAN;
 	}
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		trackExtremesOf(sim, b, t, out);
@@ -1158,59 +1195,68 @@ static double extremeAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, dou
 	return extremeQuantity(sim, b, q);
 }
 
-/* Extremes and unwrapping inside the step [tOld, tEnd] on the dense output (the ends are
- * tracked by the loop). A peak of the tip-off rate or coning angle inside the step shows as
- * a parabola through the start, middle and end values with its vertex inside; when that
- * vertex exceeds the maximum so far, a golden-section search locates the peak to 1e-9 of
- * the step (the coning angle only where the body spins: NaN values skip the search; the
- * edges of the spinning intervals are located by bisection). A step in which a body turns
- * more than about 1 rad gets intermediate unwrap points. */
-/* The interface gap at time tq of the last step's dense output. */
-static double gapAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
+/* Relative pair p's quantity q (PAIR_GAP, PAIR_DISTANCE) at the current bodies. */
+static double pairQuantity(const Sim *sim, int p, int q)
 {
-	denseBodies(sim, iv, integ, tq, yTmp);
-	return relativeGapOf(sim, 0, NULL);
+	return q == PAIR_GAP ? relativeGapOf(sim, p, NULL) : pairDistanceOf(sim, p);
 }
 
-/* The smallest interface gap inside the step [tOld, tEnd] on the dense output, as the
- * clearance's minimum is located: when the parabola through the gap at the start, middle and
- * end has its vertex inside the step below the minimum so far, a golden-section search finds
- * it to 1e-9 of the step (a gap that closes and reopens between two steps, a rebound of the
- * stages, is then not missed by the step points). */
-static void stepMinGap(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double tEnd, double gapMid,
-                       double gapEnd, double *yTmp, ssRunOutcome *out)
+/* Relative pair p's quantity q at time tq of the last step's dense output. */
+static double pairQuantityAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp, int p, int q)
 {
-	double g0 = sim->gapLast, h = tEnd - tOld;
-	if (!(h > 0) || !isfinite(g0) || !isfinite(gapMid) || !isfinite(gapEnd)) return;
-	double a2 = 2 * (g0 - 2 * gapMid + gapEnd), b1 = gapEnd - g0 - a2;
+	denseBodies(sim, iv, integ, tq, yTmp);
+	return pairQuantity(sim, p, q);
+}
+
+/* The smallest value of relative pair p's quantity q (the interface gap, the CG distance)
+ * inside the step [tOld, tEnd] on the dense output, as the clearance's minimum is located:
+ * when the parabola through its values f0, fMid, fEnd at the start, middle and end has its
+ * vertex inside the step below the minimum so far (*best, NaN: none yet), a golden-section
+ * search finds it to 1e-9 of the step (a gap that closes and reopens between two steps, a
+ * rebound of the stages, or bodies passing each other, are then not missed by the step
+ * points). */
+static void stepPairMinimum(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double tEnd, int p,
+                            int q, double f0, double fMid, double fEnd, double *yTmp, double *best, double *tBest)
+{
+	double h = tEnd - tOld;
+	if (!(h > 0) || !isfinite(f0) || !isfinite(fMid) || !isfinite(fEnd)) return;
+	double a2 = 2 * (f0 - 2 * fMid + fEnd), b1 = fEnd - f0 - a2;
 	if (!(a2 > 0)) return; /* no interior minimum */
-	double u = -b1 / (2 * a2), vertex = g0 - b1 * b1 / (4 * a2);
-	if (!(u > 0 && u < 1 && (vertex < out->minGap || isnan(out->minGap)))) return;
+	double u = -b1 / (2 * a2), vertex = f0 - b1 * b1 / (4 * a2);
+	if (!(u > 0 && u < 1 && (vertex < *best || isnan(*best)))) return;
 	const double gr = 0.5 * (sqrt(5.0) - 1.0);
 	double lo = tOld, hi = tEnd, c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
-	double fc = gapAt(sim, iv, integ, c, yTmp), fd = gapAt(sim, iv, integ, d, yTmp);
+	double fc = pairQuantityAt(sim, iv, integ, c, yTmp, p, q), fd = pairQuantityAt(sim, iv, integ, d, yTmp, p, q);
 	for (int it = 0; it < 60 && hi - lo > 1e-9 * h; ++it) {
 		if (fc < fd) {
 			hi = d;
 			d = c;
 			fd = fc;
 			c = hi - gr * (hi - lo);
-			fc = gapAt(sim, iv, integ, c, yTmp);
+			fc = pairQuantityAt(sim, iv, integ, c, yTmp, p, q);
 		} else {
 			lo = c;
 			c = d;
 			fc = fd;
 			d = lo + gr * (hi - lo);
-			fd = gapAt(sim, iv, integ, d, yTmp);
+			fd = pairQuantityAt(sim, iv, integ, d, yTmp, p, q);
 		}
 	}
 	double tb = fc < fd ? c : d, gb = fc < fd ? fc : fd;
-	if (gb < out->minGap || isnan(out->minGap)) {
-		out->minGap = gb;
-		out->tMinGap = tb;
+	if (gb < *best || isnan(*best)) {
+		*best = gb;
+		*tBest = tb;
 	}
 }
 
+/* Extremes and unwrapping inside the step [tOld, tEnd] on the dense output (the ends are
+ * tracked by the loop). A peak of the tip-off rate or coning angle inside the step shows as
+ * a parabola through the start, middle and end values with its vertex inside; when that
+ * vertex exceeds the maximum so far, a golden-section search locates the peak to 1e-9 of
+ * the step (the coning angle only where the body spins: NaN values skip the search; the
+ * edges of the spinning intervals are located by bisection). The relative pairs' gaps and
+ * distances get their minima the same way (stepPairMinimum). A step in which a body turns
+ * more than about 1 rad gets intermediate unwrap points. */
 static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double tEnd, double *yTmp,
                          ssRunOutcome *out)
 {
@@ -1226,16 +1272,25 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 		for (int q = 0; q < 2; ++q) fm[b][q] = extremeQuantity(sim, b, q);
 		trackExtremesOf(sim, b, tMid, out);
 	}
-	double gapMid = NAN, gapEnd = NAN;
-	if (sim->bodyCount >= 2) gapMid = relativeGapOf(sim, 0, NULL);
+	const int pairs = sim->bodyCount >= 2 ? sim->s->relPairCount : 0;
+	double pairMid[SS_MAX_REL_PAIRS][2], pairEnd[SS_MAX_REL_PAIRS][2];
+	for (int p = 0; p < pairs; ++p)
+		for (int q = 0; q < 2; ++q) pairMid[p][q] = pairQuantity(sim, p, q);
 	denseBodies(sim, iv, integ, tEnd, yTmp);
 	spin = fmax(spin, maxBodyRate(sim));
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		for (int q = 0; q < 2; ++q) f1[b][q] = extremeQuantity(sim, b, q);
 	}
-	if (sim->bodyCount >= 2) {
-		gapEnd = relativeGapOf(sim, 0, NULL);
-		stepMinGap(sim, iv, integ, tOld, tEnd, gapMid, gapEnd, yTmp, out);
+	for (int p = 0; p < pairs; ++p)
+		for (int q = 0; q < 2; ++q) pairEnd[p][q] = pairQuantity(sim, p, q);
+	for (int p = 0; p < pairs; ++p) {
+		/* the first pair's gap minimum is the outcome's minGap */
+		stepPairMinimum(sim, iv, integ, tOld, tEnd, p, PAIR_GAP, sim->pairLast[p][PAIR_GAP], pairMid[p][PAIR_GAP],
+		                pairEnd[p][PAIR_GAP], yTmp, p == 0 ? &out->minGap : &out->relMinGap[p],
+		                p == 0 ? &out->tMinGap : &out->relTMinGap[p]);
+		stepPairMinimum(sim, iv, integ, tOld, tEnd, p, PAIR_DISTANCE, sim->pairLast[p][PAIR_DISTANCE],
+		                pairMid[p][PAIR_DISTANCE], pairEnd[p][PAIR_DISTANCE], yTmp, &out->relMinDistance[p],
+		                &out->relTMinDistance[p]);
 	}
 	/* unwrap points: the step's turn estimated from the largest rate seen, with margin */
 	int sub = (int)fmin(ceil(1.25 * spin * h), 10000.0);
@@ -1845,6 +1900,9 @@ static void initOutcome(ssRunOutcome *out)
 		out->maxLateralAcc[b] = out->tMaxLateralAcc[b] = out->maxAngularAcc[b] = out->tMaxAngularAcc[b] = NAN;
 	}
 	out->minGap = out->tMinGap = out->finalGap = out->maxAxisAngle = out->tMaxAxisAngle = NAN;
+	for (int p = 0; p < SS_MAX_REL_PAIRS; ++p)
+		out->relMinGap[p] = out->relTMinGap[p] = out->relMaxAxisAngle[p] = out->relTMaxAxisAngle[p] =
+		    out->relMinDistance[p] = out->relTMinDistance[p] = NAN;
 	for (int k = 0; k < SS_MAX_PAIRS; ++k) {
 		out->pairMinClearance[k] = HUGE_VAL;
 		out->tPairMinClearance[k] = NAN;

@@ -88,6 +88,14 @@ typedef struct ssRunOutcome {
 	int relPairCount;
 	double relFinalDistance[SS_MAX_REL_PAIRS], relFinalSpeed[SS_MAX_REL_PAIRS];
 	double relFinalAxialVelocity[SS_MAX_REL_PAIRS], relFinalGap[SS_MAX_REL_PAIRS];
+	/** the further relative pairs' own least interface gap (m) and largest axis angle (rad)
+	 *  with their times (s), tracked as the first pair's minGap and maxAxisAngle (p >= 1; index
+	 *  0 unused: those are minGap, maxAxisAngle); and every relative pair's least CG distance
+	 *  |r_B - r_A| (m) and its time (s), index 0 the first pair, located on the dense output as
+	 *  the gap's minimum (issue 15). NaN with one body. */
+	double relMinGap[SS_MAX_REL_PAIRS], relTMinGap[SS_MAX_REL_PAIRS];
+	double relMaxAxisAngle[SS_MAX_REL_PAIRS], relTMaxAxisAngle[SS_MAX_REL_PAIRS];
+	double relMinDistance[SS_MAX_REL_PAIRS], relTMinDistance[SS_MAX_REL_PAIRS];
 	ssIntegratorStats stats;
 	/* requirements of the scenario, in its order (ssScenario.requirements) */
 	int requirementCount;
