@@ -77,6 +77,21 @@ int main(void)
 	char *bytes = NULL;
 	int bcap = 0;
 	CHECK(ssGrow(&bytes, &bcap, 16, SIZE_MAX / 4, 1) == -1 && bytes == NULL && bcap == 0, "beyond SIZE_MAX bytes");
+	/* 5. the size_t capacity (byte buffers): the same doubling, the same failure rules */
+	unsigned char *buf = NULL;
+	size_t scap = 0;
+	CHECK(SS_GROW_SIZE(buf, scap, 100000, 65536) == 0 && scap == 131072, "size_t capacity: 65536 doubled once");
+	if (buf) memset(buf, 7, scap);
+	unsigned char *bufBefore = buf;
+	failNextRealloc = 1;
+	CHECK(SS_GROW_SIZE(buf, scap, scap + 1, 65536) == -1 && buf == bufBefore && scap == 131072,
+	      "size_t capacity: a failing realloc leaves the buffer as it was");
+	failNextRealloc = 0;
+	CHECK(buf && buf[131071] == 7, "size_t capacity: contents intact after the failure");
+	double *wide = NULL;
+	size_t wcap = 0;
+	CHECK(SS_GROW_SIZE(wide, wcap, SIZE_MAX / 4, 1) == -1 && wide == NULL && wcap == 0, "size_t capacity: beyond SIZE_MAX bytes");
+	free(buf);
 	free(items);
 	printf("%s\n", failures ? "FAILED" : "util_grow: all checks passed");
 	return failures ? 1 : 0;

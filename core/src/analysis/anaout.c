@@ -8,6 +8,7 @@
 #include <time.h>
 
 #include "mc/mc.h"
+#include "util/grow.h"
 
 static int defaultJobs = 0;
 
@@ -156,13 +157,8 @@ int ssAna_GpEnd(FILE *fp, ssAtomicFile *af)
 
 void ssAna_FigureAdd(ssFigureList *figs, const char *name, const char *title)
 {
-	if (figs->count == figs->capacity) {
-		int cap = figs->capacity ? 2 * figs->capacity : 8;
-		ssFigure *n = realloc(figs->items, (size_t)cap * sizeof *n);
-		if (!n) return; /* out of memory: the figure is left out of the list (not rendered) */
-		figs->items = n;
-		figs->capacity = cap;
-	}
+	/* out of memory: the figure is left out of the list (not rendered) */
+	if (SS_GROW(figs->items, figs->capacity, figs->count + 1L, 8) != 0) return;
 	ssFigure *f = &figs->items[figs->count++];
 	memset(f, 0, sizeof *f);
 	snprintf(f->name, sizeof f->name, "%s", name);

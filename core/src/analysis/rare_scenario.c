@@ -17,6 +17,7 @@
 #include "report/report.h"
 #include "sim/sim.h"
 #include "util/fsutil.h"
+#include "util/grow.h"
 #include "util/json.h"
 
 /* ---- interruption ------------------------------------------------------------------- */
@@ -36,7 +37,8 @@ typedef struct Entry {
 
 typedef struct Journal {
 	Entry *items;
-	long count, capacity;
+	long count;
+	size_t capacity;
 	long *slots;   /* open addressing on the tag: index + 1, 0 empty */
 	long slotCount;
 } Journal;
@@ -138,16 +140,10 @@ static int journalRead(Journal *j, const char *path, int dim, ssDiag *diag)
 			free(text);
 			return -1;
 		}
-		if (j->count == j->capacity) {
-			long cap = j->capacity ? 2 * j->capacity : 1024;
-			Entry *n = realloc(j->items, (size_t)cap * sizeof *n);
-			if (!n) {
-				free(e.u);
-				free(text);
-				return -1;
-			}
-			j->items = n;
-			j->capacity = cap;
+		if (SS_GROW_SIZE(j->items, j->capacity, (size_t)j->count + 1, 1024) != 0) {
+			free(e.u);
+			free(text);
+			return -1;
 		}
 		j->items[j->count++] = e;
 		line = end;

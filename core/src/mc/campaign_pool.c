@@ -11,6 +11,7 @@
  * {uint64 POOL_MAGIC, int64 task, int64 outLen, out bytes}.
  */
 #include "mc/campaign.h"
+#include "util/grow.h"
 
 #include <errno.h>
 #include <poll.h>
@@ -78,12 +79,7 @@ static void workerLoop(const ssMcTaskKind *kind, int cmdFd, int resFd)
 	size_t inCap = 0;
 	while (ssMcCampaign_ReadAll(cmdFd, head, sizeof head) == 0 && head[0] >= 0) {
 		size_t inLen = head[1] > 0 ? (size_t)head[1] : 0;
-		if (inLen > inCap) {
-			unsigned char *b = realloc(in, inLen);
-			if (!b) _exit(70);
-			in = b;
-			inCap = inLen;
-		}
+		if (SS_GROW_SIZE(in, inCap, inLen, 4096) != 0) _exit(70);
 		if (inLen && ssMcCampaign_ReadAll(cmdFd, in, inLen) != 0) _exit(71);
 		unsigned char *out = NULL;
 		size_t outLen = 0;
@@ -254,13 +250,8 @@ static void deathReason(int status, int gotAll, char *why, size_t size)
 
 static int readSlot(ssMcPool *p, Slot *sl)
 {
-	if (sl->cap - sl->len < 65536) {
-		size_t cap = sl->cap ? sl->cap * 2 : 262144;
-		unsigned char *b = realloc(sl->buf, cap);
-		if (!b) return -1;
-		sl->buf = b;
-		sl->cap = cap;
-	}
+	/* room for a 64 KiB read */
+	if (SS_GROW_SIZE(sl->buf, sl->cap, sl->len + 65536, 262144) != 0) return -1;
 	ssize_t r = read(sl->resFd, sl->buf + sl->len, sl->cap - sl->len);
 	if (r < 0 && (errno == EINTR || errno == EAGAIN)) return 0;
 	if (r <= 0) { /* the worker died: its task (if any) failed */

@@ -26,6 +26,7 @@
 #endif
 
 #include "plugin/registry.h"
+#include "util/grow.h"
 
 #ifdef SS_HAVE_MPI
 #include <mpi.h>
@@ -138,14 +139,7 @@ struct ssMcRanks {
 
 static int ensure(unsigned char **buf, size_t *cap, size_t need)
 {
-	if (need <= *cap) return 0;
-	size_t c = *cap ? *cap : 65536;
-	while (c < need) c *= 2;
-	unsigned char *b = realloc(*buf, c);
-	if (!b) return -1;
-	*buf = b;
-	*cap = c;
-	return 0;
+	return ssGrowSize(buf, cap, need, 1, 65536);
 }
 
 ssMcRanks *ssMcRanks_Begin(const ssMcRanksBegin *b, const ssScenario *s, ssMcPoolDone done,
@@ -319,6 +313,12 @@ typedef struct Outgoing {
 	unsigned char *bytes;
 } Outgoing;
 
+typedef struct Queued {
+	int64_t task;
+	unsigned char *in; /* owned copy of the task's input */
+	size_t len;
+} Queued;
+
 typedef struct Serve {
 	int64_t id;
 	int rank;
@@ -326,10 +326,8 @@ typedef struct Serve {
 	size_t cap;
 	Outgoing *out;
 	int outCount, outCap;
-	/* tasks received, not yet given to a worker */
-	int64_t *queue;
-	unsigned char **queueIn;
-	size_t *queueLen;
+	/* tasks received, not yet given to a worker, oldest first */
+	Queued *queue;
 	int queued, queueCap;
 } Serve;
 
@@ -356,13 +354,7 @@ static int sendResult(void *context, int64_t task, const unsigned char *out, siz
 {
 	Serve *sv = context;
 	size_t len = 2 * sizeof(int64_t) + outLen;
-	if (sv->outCount == sv->outCap) {
-		int cap = sv->outCap ? 2 * sv->outCap : 16;
-		Outgoing *o = realloc(sv->out, (size_t)cap * sizeof *o);
-		if (!o) return -1;
-		sv->out = o;
-		sv->outCap = cap;
-	}
+	if (SS_GROW(sv->out, sv->outCap, sv->outCount + 1L, 16) != 0) return -1;
 	unsigned char *bytes = malloc(len);
 	if (!bytes) return -1;
 	int64_t head[2] = {sv->id, task};
@@ -420,23 +412,11 @@ static ssScenario *loadScenario(Loaded *ld, const char *path, const char *hash, 
 
 static int pushTask(Serve *sv, int64_t task, const unsigned char *in, size_t inLen)
 {
-	if (sv->queued == sv->queueCap) {
-		int cap = sv->queueCap ? 2 * sv->queueCap : 64;
-		int64_t *q = realloc(sv->queue, (size_t)cap * sizeof *q);
-		if (q) sv->queue = q;
-		unsigned char **qi = realloc(sv->queueIn, (size_t)cap * sizeof *qi);
-		if (qi) sv->queueIn = qi;
-		size_t *ql = realloc(sv->queueLen, (size_t)cap * sizeof *ql);
-		if (ql) sv->queueLen = ql;
-		if (!q || !qi || !ql) return -1;
-		sv->queueCap = cap;
-	}
+	if (SS_GROW(sv->queue, sv->queueCap, sv->queued + 1L, 64) != 0) return -1;
 	unsigned char *copy = malloc(inLen ? inLen : 1);
 	if (!copy) return -1;
 	if (inLen) memcpy(copy, in, inLen);
-	sv->queue[sv->queued] = task;
-	sv->queueIn[sv->queued] = copy;
-	sv->queueLen[sv->queued] = inLen;
+	sv->queue[sv->queued] = (Queued){task, copy, inLen};
 	sv->queued++;
 	return 0;
 }
@@ -527,23 +507,21 @@ static int serveCampaign(Serve *sv, Loaded *ld, const ssMcRanksBegin *b, const c
 		if (ended) break;
 		reapSends(sv, 0);
 		while (pool && sv->queued > 0 && ssMcPool_Idle(pool) > 0) {
-			if (ssMcPool_Start(pool, sv->queue[0], sv->queueIn[0], sv->queueLen[0]) != 0) {
+			if (ssMcPool_Start(pool, sv->queue[0].task, sv->queue[0].in, sv->queue[0].len) != 0) {
 				/* no worker process: the run fails (rank 0 must not wait for it) */
 				char why[256];
 				snprintf(why, sizeof why, "MPI rank %d cannot start a worker process: %s", sv->rank, strerror(errno));
 				size_t len = 0;
-				unsigned char *res = kind.failed(kind.context, sv->queue[0], sv->queueIn[0], sv->queueLen[0], why, &len);
-				int sr = res ? sendResult(sv, sv->queue[0], res, len) : -1;
+				unsigned char *res = kind.failed(kind.context, sv->queue[0].task, sv->queue[0].in, sv->queue[0].len, why, &len);
+				int sr = res ? sendResult(sv, sv->queue[0].task, res, len) : -1;
 				free(res);
 				if (sr != 0) {
 					rc = -1;
 					break;
 				}
 			}
-			free(sv->queueIn[0]);
+			free(sv->queue[0].in);
 			memmove(sv->queue, sv->queue + 1, (size_t)(sv->queued - 1) * sizeof *sv->queue);
-			memmove(sv->queueIn, sv->queueIn + 1, (size_t)(sv->queued - 1) * sizeof *sv->queueIn);
-			memmove(sv->queueLen, sv->queueLen + 1, (size_t)(sv->queued - 1) * sizeof *sv->queueLen);
 			sv->queued--;
 		}
 		if (rc != 0) break;
@@ -557,7 +535,7 @@ static int serveCampaign(Serve *sv, Loaded *ld, const ssMcRanksBegin *b, const c
 		}
 	}
 	ssMcPool_Destroy(pool);
-	for (int i = 0; i < sv->queued; ++i) free(sv->queueIn[i]);
+	for (int i = 0; i < sv->queued; ++i) free(sv->queue[i].in);
 	sv->queued = 0;
 	if (b->type == SS_MC_TASK_RUN && c.env.names) ssMcEnvelope_Free(&c.env);
 	if (kind.context && (b->type == SS_MC_TASK_POINT || b->type == SS_MC_TASK_TEXT)) ssMc_PointTaskKindFree(&kind);
@@ -618,8 +596,6 @@ int ssMc_DistributedServe(void)
 	free(ld.path);
 	free(sv.buf);
 	free(sv.queue);
-	free(sv.queueIn);
-	free(sv.queueLen);
 	free(sv.out);
 	MPI_Finalize();
 	mpiActive = 0;

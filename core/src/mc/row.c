@@ -1,6 +1,7 @@
 /* The runs.csv layout: outcome columns, requirement verdicts, the row of one run, and one
  * Monte Carlo run done exactly as the campaign does it (shared with `run --sample`). */
 #include "mc/mc.h"
+#include "util/grow.h"
 
 #include <math.h>
 #include <stdarg.h>
@@ -20,16 +21,9 @@ typedef struct Str {
 static void strAppend(Str *s, const char *text, size_t n)
 {
 	if (s->failed) return;
-	if (s->len + n + 1 > s->cap) {
-		size_t cap = s->cap ? s->cap : 256;
-		while (cap < s->len + n + 1) cap *= 2;
-		char *p = realloc(s->p, cap);
-		if (!p) {
-			s->failed = 1;
-			return;
-		}
-		s->p = p;
-		s->cap = cap;
+	if (SS_GROW_SIZE(s->p, s->cap, s->len + n + 1, 256) != 0) {
+		s->failed = 1;
+		return;
 	}
 	memcpy(s->p + s->len, text, n);
 	s->len += n;

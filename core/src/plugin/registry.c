@@ -12,6 +12,8 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include "util/grow.h"
+
 /* Sizes of the ABI 1.0 structs. A plugin built for ABI 1.0 knows no strides: it reads the
  * bodies, contacts and constraint rows with these element sizes. The host passes its own
  * arrays unchanged, which is right only while the elements have not grown; the asserts stop
@@ -34,12 +36,12 @@ struct ssRegistry {
 	int count, capacity;
 	/* one allocation per plugin, so an ssLoadedPlugin stays where it is when more load */
 	ssLoadedPlugin **plugins;
-	int folderCount;
+	int folderCount, folderCap;
 	char **folders;
 	int defaultsAdded;
 	int searchDefault;
 	int scanned; /* all folders scanned (LoadAll) */
-	int dupCount;
+	int dupCount, dupCap;
 	char **dupNames; /* plugin names offered by more than one file: never used */
 	ssDiag refusals; /* every file refused so far, once each, with the reason */
 	ssDiag notes;    /* about the search path itself (relative entries): given once */
@@ -146,14 +148,12 @@ static int addFolderAt(ssRegistry *reg, const char *folder, int front)
 	for (int i = 0; i < reg->folderCount; ++i)
 		if (strcmp(reg->folders[i], f) == 0) return 0;
 	char *copy = copyText(f);
-	char **nf = copy ? realloc(reg->folders, (size_t)(reg->folderCount + 1) * sizeof *nf) : NULL;
-	if (!nf) {
+	if (!copy || SS_GROW(reg->folders, reg->folderCap, reg->folderCount + 1L, 8) != 0) {
 		free(copy);
 		return -1;
 	}
-	reg->folders = nf;
 	if (front) {
-		memmove(reg->folders + 1, reg->folders, (size_t)reg->folderCount * sizeof *nf);
+		memmove(reg->folders + 1, reg->folders, (size_t)reg->folderCount * sizeof *reg->folders);
 		reg->folders[0] = copy;
 	} else {
 		reg->folders[reg->folderCount] = copy;
@@ -490,9 +490,7 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 		/* remembered so that Find refuses the name later; out of memory, the name is only
 		 * refused here (the first file stays the one loaded) */
 		char *name = copyText(d->name);
-		char **nd = name ? realloc(reg->dupNames, (size_t)(reg->dupCount + 1) * sizeof *nd) : NULL;
-		if (nd) {
-			reg->dupNames = nd;
+		if (name && SS_GROW(reg->dupNames, reg->dupCap, reg->dupCount + 1L, 4) == 0) {
 			reg->dupNames[reg->dupCount++] = name;
 		} else {
 			free(name);
@@ -502,16 +500,10 @@ static const ssLoadedPlugin *loadFile(ssRegistry *reg, const char *file, const c
 		dlclose(h);
 		return NULL;
 	}
-	if (reg->count == reg->capacity) {
-		int cap = reg->capacity ? 2 * reg->capacity : 16;
-		ssLoadedPlugin **np = realloc(reg->plugins, (size_t)cap * sizeof *np);
-		if (!np) {
-			refuse(reg, diag, real, "out of memory while loading the plugin");
-			dlclose(h);
-			return NULL;
-		}
-		reg->plugins = np;
-		reg->capacity = cap;
+	if (SS_GROW(reg->plugins, reg->capacity, reg->count + 1L, 16) != 0) {
+		refuse(reg, diag, real, "out of memory while loading the plugin");
+		dlclose(h);
+		return NULL;
 	}
 	ssPluginDescriptor *copy = normalisedCopy(d);
 	char *fileCopy = copyText(real);
@@ -564,15 +556,9 @@ static int scanFolder(ssRegistry *reg, const char *folder, ssDiag *diag)
 	int n = 0, cap = 0, lost = 0;
 	for (struct dirent *de; (de = readdir(dir));) {
 		if (!endsWithSo(de->d_name)) continue;
-		if (n == cap) {
-			int newCap = cap ? 2 * cap : 16;
-			char **nn = realloc(names, (size_t)newCap * sizeof *nn);
-			if (!nn) {
-				lost = 1;
-				break;
-			}
-			names = nn;
-			cap = newCap;
+		if (SS_GROW(names, cap, n + 1L, 16) != 0) {
+			lost = 1;
+			break;
 		}
 		char *name = copyText(de->d_name);
 		if (!name) {
@@ -689,16 +675,7 @@ int ssRegistry_FileNames(ssRegistry *reg, char ***names)
 			if (!stem) continue;
 			int skip = !plainName(stem);
 			for (int k = 0; k < n && !skip; ++k) skip = !strcmp((*names)[k], stem);
-			if (!skip && n == cap) {
-				int newCap = cap ? 2 * cap : 32;
-				char **grown = realloc(*names, (size_t)newCap * sizeof *grown);
-				if (grown) {
-					*names = grown;
-					cap = newCap;
-				} else {
-					skip = 1;
-				}
-			}
+			if (!skip && SS_GROW(*names, cap, n + 1L, 32) != 0) skip = 1;
 			if (skip) {
 				free(stem);
 				continue;

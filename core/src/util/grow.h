@@ -18,4 +18,11 @@ int ssGrow(void *itemsPtr, int *cap, long need, size_t elemSize, int first);
 /** ssGrow for an array variable and its int capacity: SS_GROW(d->items, d->capacity, n + 1, 8). */
 #define SS_GROW(items, cap, need, first) ssGrow(&(items), &(cap), (need), sizeof *(items), (first))
 
+/** ssGrow with a size_t capacity, for byte buffers that may pass INT_MAX elements (message
+ *  buffers of the worker pool and the MPI ranks). Same rules; first >= 1. */
+int ssGrowSize(void *itemsPtr, size_t *cap, size_t need, size_t elemSize, size_t first);
+
+/** ssGrowSize for an array variable and its size_t capacity. */
+#define SS_GROW_SIZE(items, cap, need, first) ssGrowSize(&(items), &(cap), (need), sizeof *(items), (first))
+
 #endif
