@@ -56,7 +56,10 @@ int main(void)
 	SST_CHECK(rc == 0 && ok.status == SS_RUN_OK, "nominal run: %s", ok.message);
 	double *values = calloc((size_t)s->dispersionCount + 1, sizeof *values);
 	if (!values) return 1;
-	for (int k = 0; k < s->dispersionCount; ++k) values[k] = s->dispersions[k].target ? *s->dispersions[k].target : 0;
+	for (int k = 0; k < s->dispersionCount; ++k) {
+		const double *nominal = ssScenario_ValueSlot(s, &s->dispersions[k].target);
+		values[k] = nominal ? *nominal : 0;
+	}
 	/* a message longer than the first buffer (256 bytes), so the row grows more than once */
 	char message[1200];
 	memset(message, 'm', sizeof message - 1);

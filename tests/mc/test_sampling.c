@@ -1,6 +1,6 @@
 /* Sampling of dispersions: moments of each distribution within their statistical
  * tolerance, Latin hypercube strata, correlation groups, shared copies, stream independence
- * (adding a parameter leaves the others' draws unchanged), ApplySample and bounds. */
+ * (adding a parameter leaves the others' draws unchanged), DrawSample and bounds. */
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -21,7 +21,6 @@ static int failures;
 	} while (0)
 
 enum { NPAR = 8 };
-static double targets[NPAR];
 
 static ssDispersion disp(const char *path, ssDistKind kind, double nominal, double spread, int copy)
 {
@@ -222,15 +221,13 @@ static void testStreamIndependence(void)
 	CHECK(y1 == y2, "plain MC draw depends on N");
 }
 
-static void testApply(void)
+static void testDrawSample(void)
 {
 	ssDispersion d[2];
 	d[0] = disp("bodies.lower.mass", SS_DIST_NORMAL, 2000, 1, 0);
 	d[1] = disp("mechanisms.springs.stroke", SS_DIST_NORMAL, 0.01, 1.0, 0);
 	d[1].minValue = 0.0; /* the plugin's bound: a negative stroke is refused */
 	d[1].maxValue = HUGE_VAL;
-	d[0].target = &targets[0];
-	d[1].target = &targets[1];
 	ssScenario s;
 	memset(&s, 0, sizeof s);
 	s.path = (char *)"test.yaml";
@@ -240,21 +237,21 @@ static void testApply(void)
 	for (long i = 0; i < n; ++i) {
 		ssDiag diag;
 		ssDiag_Init(&diag);
-		double v[2];
+		double v[2], w[2] = {NAN, NAN};
 		ssMc_Draw(&s, 5, i, n, SS_SAMPLING_MC, v, NULL);
-		int rc = ssMc_ApplySample(&s, 5, i, n, SS_SAMPLING_MC, &diag);
-		CHECK(targets[0] == v[0] && targets[1] == v[1], "ApplySample must write the draws");
-		CHECK(rc == (v[1] < 0.0 ? 1 : 0), "ApplySample status %d for stroke %g", rc, v[1]);
+		int rc = ssMc_DrawSample(&s, 5, i, n, SS_SAMPLING_MC, w, &diag);
+		CHECK(w[0] == v[0] && w[1] == v[1], "DrawSample must give the draws of ssMc_Draw");
+		CHECK(rc == (v[1] < 0.0 ? 1 : 0), "DrawSample status %d for stroke %g", rc, v[1]);
 		CHECK(rc == 0 || (diag.count == 1 && strstr(diag.items[0].message, "bounds")), "bounds message");
+		CHECK(ssMc_CheckBounds(&s, v, -1, NULL) == rc, "CheckBounds agrees with DrawSample");
 		outside += rc == 1;
 		ssDiag_Free(&diag);
 	}
 	CHECK(outside > 0 && outside < n, "some strokes should fall below 0 (%ld)", outside);
-	ssMc_RestoreNominals(&s);
-	CHECK(targets[0] == 2000 && targets[1] == 0.01, "nominals restored");
 	ssDiag diag;
 	ssDiag_Init(&diag);
-	CHECK(ssMc_ApplySample(&s, 5, 10, 10, SS_SAMPLING_MC, &diag) == -1 && diag.errors + diag.count > 0,
+	double v[2];
+	CHECK(ssMc_DrawSample(&s, 5, 10, 10, SS_SAMPLING_MC, v, &diag) == -1 && diag.errors + diag.count > 0,
 	      "index outside [0, runs) is refused");
 	ssDiag_Free(&diag);
 }
@@ -264,7 +261,7 @@ int main(void)
 	testDistributions();
 	testCorrelationAndSharing();
 	testStreamIndependence();
-	testApply();
+	testDrawSample();
 	if (failures) fprintf(stderr, "%d failure(s)\n", failures);
 	else printf("mc sampling: all checks passed\n");
 	return failures ? 1 : 0;

@@ -452,7 +452,10 @@ static void test_dispersions(void **state)
 	const ssPluginUse *u = &s->models[0];
 
 	const ssDispersion *d = findDisp(s, "bodies.lower.mass");
-	assert_ptr_equal(d->target, &s->bodies[0].mass);
+	assert_ptr_equal(ssScenario_ValueSlot(s, &d->target), &s->bodies[0].mass);
+	/* the address is an index path (body 0's mass), not a pointer into the parse */
+	assert_int_equal(d->target.place, SS_VALUE_BODY_MASS);
+	assert_int_equal(d->target.owner, 0);
 	assert_int_equal(d->kind, SS_DIST_NORMAL);
 	near(d->nominal, 2000, "mass nominal");
 	near(s->bodies[0].mass, 2000, "the value slot holds the nominal");
@@ -463,12 +466,12 @@ static void test_dispersions(void **state)
 
 	d = findDisp(s, "bodies.lower.inertia.Ixy");
 	near(d->sd, 10.0 / 3, "Ixy sd (default sigma 3)");
-	assert_ptr_equal(d->target, &s->bodies[0].inertia[3]);
+	assert_ptr_equal(ssScenario_ValueSlot(s, &d->target), &s->bodies[0].inertia[3]);
 
 	d = findDisp(s, "bodies.upper.initial.velocity.x");
 	assert_int_equal(d->kind, SS_DIST_UNIFORM);
 	near(d->halfWidth, 0.1, "uniform half width");
-	assert_ptr_equal(d->target, &s->bodies[1].velocity[0]);
+	assert_ptr_equal(ssScenario_ValueSlot(s, &d->target), &s->bodies[1].velocity[0]);
 
 	/* per-copy scalar dispersion: one record per copy, same stream, own copy index */
 	int ks = paramIndex(u, "stiffness");
@@ -476,7 +479,9 @@ static void test_dispersions(void **state)
 		char path[64];
 		snprintf(path, sizeof path, "mechanisms.springs.stiffness[%d]", c);
 		d = findDisp(s, path);
-		assert_ptr_equal(d->target, &u->real[ks][c]);
+		assert_ptr_equal(ssScenario_ValueSlot(s, &d->target), &u->real[ks][c]);
+		assert_true(d->target.place == SS_VALUE_MODEL_REAL && d->target.owner == 0 && d->target.param == ks &&
+		            d->target.element == c);
 		near(d->halfWidth, 0.05 * 2e5, "5 % of nominal");
 		assert_true(d->streamId == fnv("mechanisms.springs.stiffness"));
 		assert_int_equal(d->copy, c);
@@ -491,7 +496,7 @@ static void test_dispersions(void **state)
 	/* a list element: only that copy */
 	int kd = paramIndex(u, "delay");
 	d = findDisp(s, "mechanisms.springs.delay[2]");
-	assert_ptr_equal(d->target, &u->real[kd][2]);
+	assert_ptr_equal(ssScenario_ValueSlot(s, &d->target), &u->real[kd][2]);
 	assert_int_equal(d->copy, 2);
 	near(d->nominal, 1e-3, "delay nominal");
 	assert_true(d->streamId == fnv("mechanisms.springs.delay"));
@@ -504,7 +509,7 @@ static void test_dispersions(void **state)
 		d = findDisp(s, path);
 		assert_int_equal(d->copy, 0);
 		assert_true(d->streamId == fnv("mechanisms.springs.azimuth"));
-		assert_ptr_equal(d->target, &u->real[ka][c]);
+		assert_ptr_equal(ssScenario_ValueSlot(s, &d->target), &u->real[ka][c]);
 		near(d->nominal, c * PI / 2, "shared azimuth nominal");
 	}
 	/* vector element with a correlation group */

@@ -19,7 +19,7 @@ int ssAna_Jobs(void) { return defaultJobs; }
  * each) while keeping every worker busy. */
 enum { CHUNK = 1024 };
 
-long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
+long ssAna_RunPoints(const ssScenario *s, long count, const double *values, double *outcomes,
                      double *requirementValues, int *failed, char *message, size_t messageSize, int jobs)
 {
 	return ssAna_RunPointsRows(s, count, values, outcomes, requirementValues, failed, message, messageSize, jobs, 0,
@@ -40,7 +40,7 @@ static char *pointRow(const ssScenario *s, long index, const double *values, con
 	return ssMc_FormatRow(s, index, values, run, &ex, NULL);
 }
 
-long ssAna_RunPointsRows(ssScenario *s, long count, const double *values, double *outcomes,
+long ssAna_RunPointsRows(const ssScenario *s, long count, const double *values, double *outcomes,
                          double *requirementValues, int *failed, char *message, size_t messageSize, int jobs,
                          long firstIndex, ssAnaRowSink sink, void *context)
 {

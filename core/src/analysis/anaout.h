@@ -25,7 +25,7 @@
  * memory (no run made: every point marked failed, NaN outcomes, the reason in message), so
  * that an analysis stops with an error instead of going on with runs it never made.
  */
-long ssAna_RunPoints(ssScenario *s, long count, const double *values, double *outcomes,
+long ssAna_RunPoints(const ssScenario *s, long count, const double *values, double *outcomes,
                      double *requirementValues, int *failed, char *message, size_t messageSize, int jobs);
 
 /** Receives point i's runs.csv row (ssMc_FormatRow: the format of mc's runs.csv, its index
@@ -35,7 +35,7 @@ typedef int (*ssAnaRowSink)(void *context, long point, const char *row);
 /** ssAna_RunPoints that also hands each point's runs.csv row to sink (when not NULL).
  *  Returns as ssAna_RunPoints, and -1 too when a row could not be formatted (out of memory:
  *  message says so) or the sink refused one (message: "the row could not be written"). */
-long ssAna_RunPointsRows(ssScenario *s, long count, const double *values, double *outcomes,
+long ssAna_RunPointsRows(const ssScenario *s, long count, const double *values, double *outcomes,
                          double *requirementValues, int *failed, char *message, size_t messageSize, int jobs,
                          long firstIndex, ssAnaRowSink sink, void *context);
 

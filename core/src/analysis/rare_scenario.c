@@ -155,7 +155,7 @@ static int journalRead(Journal *j, const char *path, int dim, ssDiag *diag)
 /* ---- the limit state ------------------------------------------------------------------- */
 
 typedef struct Ctx {
-	ssScenario *s;
+	const ssScenario *s;
 	ssStdNormalMap map;
 	int requirement;
 	FILE *samples;
@@ -702,7 +702,7 @@ static int writeResumeKey(const ssScenario *s, const ssRareScenarioOptions *opt,
 	return fclose(f);
 }
 
-int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
+int ssRare_RunScenario(const ssScenario *s, const ssRareScenarioOptions *opt,
                        ssRareScenarioResult *res, ssDiag *diag)
 {
 	memset(res, 0, sizeof *res);

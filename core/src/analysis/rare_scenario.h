@@ -43,7 +43,7 @@ typedef struct ssRareScenarioResult {
  * tells whether the method met its criterion), 1 when interrupted (SIGINT/SIGTERM; the
  * journal holds every finished run, --resume continues), -1 on bad input or I/O (diag).
  */
-int ssRare_RunScenario(ssScenario *s, const ssRareScenarioOptions *opt,
+int ssRare_RunScenario(const ssScenario *s, const ssRareScenarioOptions *opt,
                        ssRareScenarioResult *res, ssDiag *diag);
 
 void ssRare_FreeScenarioResult(ssRareScenarioResult *res);

@@ -254,7 +254,7 @@ int ssSens_Outcomes(const ssScenario *s, const char *const *names, int nameCount
 
 /* One run at the nominal point with parameter p moved by t standard deviations (p < 0:
  * the nominal run); fills the selected outcomes (NaN: not defined). Returns 0 or 1 (failed). */
-static int runPoint(ssScenario *s, const ssSensResult *res, int p, double t, double *values,
+static int runPoint(const ssScenario *s, const ssSensResult *res, int p, double t, double *values,
                     double *columns, ssRunOutcome *out, double *selected, char *message, size_t messageSize)
 {
 	for (int k = 0; k < s->dispersionCount; ++k) values[k] = s->dispersions[k].nominal;
@@ -386,7 +386,7 @@ static void linearSpread(const ssScenario *s, ssSensResult *res, int o, char *do
 	res->linearSd[o] = sqrt(own);
 }
 
-int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount,
+int ssSens_Compute(const ssScenario *s, const char *const *outcomeNames, int nameCount,
                    double relStep, ssSensResult *res, ssDiag *diag)
 {
 	memset(res, 0, sizeof *res);

@@ -84,7 +84,7 @@ typedef struct ssSensResult {
  * (res->nominalMessage), -1 on bad input, -2 out of memory (diag; res is then safe to
  * ssSens_Free).
  */
-int ssSens_Compute(ssScenario *s, const char *const *outcomeNames, int nameCount,
+int ssSens_Compute(const ssScenario *s, const char *const *outcomeNames, int nameCount,
                    double relStep, ssSensResult *res, ssDiag *diag);
 
 /** The parameters of s as the budget groups them (shared draws as one, fixed values left

@@ -232,7 +232,7 @@ static int sequenceBase(const ssScenario *s, const ssStdNormalMap *map, long N, 
 	return rc;
 }
 
-int ssSobol_Run(ssScenario *s, const ssSobolOptions *opt, const char *const *names, int nameCount,
+int ssSobol_Run(const ssScenario *s, const ssSobolOptions *opt, const char *const *names, int nameCount,
                 ssSobolResult *res, ssDiag *diag)
 {
 	memset(res, 0, sizeof *res);

@@ -92,7 +92,7 @@ typedef struct ssSobolResult {
  *  the default set of ssSens_Outcomes). Returns 0, -1 on bad input, -2 out of memory, -3
  *  runs.csv could not be written (diag; res holds what was made, for ssSobol_Free; a
  *  runs.csv is written atomically: after a failure an earlier one is intact). */
-int ssSobol_Run(ssScenario *s, const ssSobolOptions *opt, const char *const *names, int nameCount,
+int ssSobol_Run(const ssScenario *s, const ssSobolOptions *opt, const char *const *names, int nameCount,
                 ssSobolResult *res, ssDiag *diag);
 
 /** DIR/sensitivity.json. 0 or -1 (errno). */

@@ -83,7 +83,7 @@ static double key(double margin) { return isnan(margin) ? HUGE_VAL : margin; }
 
 /* A batch of points t[count][P] for requirement r (r < 0: all): values and margins. */
 typedef struct Batch {
-	ssScenario *s;
+	const ssScenario *s;
 	ssWcResult *res;
 	double *values, *outcomes, *reqValues;
 	int *failed;
@@ -134,7 +134,7 @@ static void toT(const Batch *b, const double *x, double *t)
  * run made). */
 static int batchRun(Batch *b, const double *x, long count)
 {
-	ssScenario *s = b->s;
+	const ssScenario *s = b->s;
 	int nd = s->dispersionCount, no = ssMc_OutcomeCount(s), nr = s->requirementCount;
 	if (count > b->cap) {
 		free(b->values), free(b->outcomes), free(b->reqValues), free(b->failed);
@@ -411,7 +411,7 @@ static int bisectFailure(Batch *b, int r)
 	return 0;
 }
 
-int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag *diag)
+int ssWc_Compute(const ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag *diag)
 {
 	memset(res, 0, sizeof *res);
 	ssWcOptions def;

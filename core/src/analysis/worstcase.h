@@ -71,7 +71,7 @@ typedef struct ssWcResult {
 /** Computes the worst case of every requirement of s. Returns 0, 1 when the nominal run
  *  failed (res->message), -1 on bad input (no requirement, no dispersion: diag), -2 out of
  *  memory (diag; res holds what was made, for ssWc_Free). */
-int ssWc_Compute(ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag *diag);
+int ssWc_Compute(const ssScenario *s, const ssWcOptions *opt, ssWcResult *res, ssDiag *diag);
 
 const char *ssWc_VerdictName(ssWcVerdict v);
 

@@ -70,18 +70,16 @@ static int replay(ssScenario *s, const char *dir, const char *tag, const char *o
 	ssDiag_Print(&diag, stderr);
 	ssDiag_Free(&diag);
 	ssDiag_Init(&diag);
-	for (int k = 0; k < s->dispersionCount; ++k)
-		if (s->dispersions[k].target) *s->dispersions[k].target = values[k];
 	if (ssMkdirP(outDir) != 0) {
 		fprintf(stderr, "stagesep rare: cannot create %s: %s\n", outDir, strerror(errno));
 		goto done;
 	}
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = 1;
+	opt.values = values; /* the journal row's values, applied to the run's own copies */
 	ssRunOutcome out;
 	int rc = ssWriteRunFolder(s, outDir, &opt, -1, 0, &out, &diag);
 	ssDiag_Print(&diag, stderr);
-	ssMc_RestoreNominals(s);
 	if (rc != 0) {
 		status = rc == SS_RUNFOLDER_IO_ERROR ? SS_EXIT_INPUT : SS_EXIT_INTERNAL;
 		goto done;

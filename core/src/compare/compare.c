@@ -194,7 +194,6 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 		if (opt->log) fprintf(opt->log, "compare: %s: nominal run -> %s\n", e[i].name, e[i].dir);
 		ssRunOptions ro = ssDefaultRunOptions();
 		ro.quiet = 1;
-		ssMc_RestoreNominals(e[i].s);
 		int runLock = ssMkdirP(e[i].dir) == 0 ? ssLockResultFolder(e[i].dir, diag) : -1;
 		if (runLock < 0) {
 			res->folderRefused = 1;
@@ -253,8 +252,7 @@ int ssCompare_Run(const ssCompareOptions *opt, ssCompareResult *res, ssDiag *dia
 			} else {
 				res->campaignsFailed++;
 			}
-			ssMc_RestoreNominals(e[i].s);
-			free(mcDir);
+				free(mcDir);
 		}
 	}
 	{

@@ -170,7 +170,7 @@ void ssMc_DefaultOptions(ssMcOptions *opt, const ssScenario *s)
 	opt->report = NULL;
 }
 
-int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssDiag *diag)
+int ssMc_RunCampaign(const ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssDiag *diag)
 {
 	memset(res, 0, sizeof *res);
 	double tStart = ssMcCampaign_Now();

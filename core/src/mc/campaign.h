@@ -131,7 +131,7 @@ void ssMcRanks_End(ssMcRanks *r);
 /* ---- the campaign ------------------------------------------------------------------- */
 
 typedef struct Campaign {
-	ssScenario *s;
+	const ssScenario *s;
 	const ssMcOptions *opt;
 	ssDiag *diag;
 	long N;
@@ -160,7 +160,7 @@ typedef struct Campaign {
 extern volatile sig_atomic_t ssMcInterruptSignal;
 
 /* campaign_points.c: the task kind "run at these values" (context allocated: free it) */
-int ssMc_PointTaskKind(ssScenario *s, ssMcTaskKind *kind);
+int ssMc_PointTaskKind(const ssScenario *s, ssMcTaskKind *kind);
 void ssMc_PointTaskKindFree(ssMcTaskKind *kind);
 /* ... and "load this text as path and run it at its nominal values" (context allocated:
  * ssMc_PointTaskKindFree frees it) */

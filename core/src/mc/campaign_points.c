@@ -22,7 +22,7 @@
 
 typedef struct PointKind {
 	int isText; /* 0 (see TextKind) */
-	ssScenario *s;
+	const ssScenario *s;
 	int D, O;
 } PointKind;
 
@@ -87,7 +87,7 @@ static unsigned char *failedPoint(void *context, int64_t task, const unsigned ch
 	return msg;
 }
 
-int ssMc_PointTaskKind(ssScenario *s, ssMcTaskKind *kind)
+int ssMc_PointTaskKind(const ssScenario *s, ssMcTaskKind *kind)
 {
 	PointKind *pk = calloc(1, sizeof *pk);
 	if (!pk) return -1;
@@ -364,7 +364,7 @@ static const void *pointInput(void *context, long i, size_t *len, int *owned)
 	return pi->D ? (const void *)(pi->values + i * pi->D) : (const void *)"";
 }
 
-long ssMc_RunPoints(ssScenario *s, const double *values, long count, const ssMcPointsOptions *opt,
+long ssMc_RunPoints(const ssScenario *s, const double *values, long count, const ssMcPointsOptions *opt,
                     ssRunOutcome *runs, double *outcomes, ssDiag *diag)
 {
 	if (count <= 0) return 0;

@@ -61,17 +61,17 @@ int ssMc_Draw(const ssScenario *s, uint64_t seed, long index, long runs, ssSampl
               double *values, ssDiag *diag);
 
 /**
- * Writes run `index`'s draws into the dispersion targets of s (every target is written,
- * so the previous run's values are always replaced; FIXED ones get their nominal).
- * Returns 0; 1 when a drawn value lies outside the parameter's own bounds (the targets are
- * still written; the run counts as failed; diag has the reason as an error); -1 on bad
- * input (diag).
+ * The values of run `index` (values[k] for dispersion k, SI; FIXED ones their nominal), as
+ * ssMc_Draw, checked against each parameter's own bounds. Returns 0; 1 when a drawn value
+ * lies outside them (values still filled; the run counts as failed; diag has the reason as
+ * an error); -1 on bad input (diag). Without dispersions: 0, nothing drawn.
  */
-int ssMc_ApplySample(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
-                     ssDiag *diag);
+int ssMc_DrawSample(const ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+                    double *values, ssDiag *diag);
 
-/** Writes the nominal values back into every dispersion target. */
-void ssMc_RestoreNominals(ssScenario *s);
+/** 0, or 1 with an error in diag for each of values (one per dispersion) outside its
+ *  parameter's own bounds; index >= 0 names the run that drew it, < 0: given values. */
+int ssMc_CheckBounds(const ssScenario *s, const double *values, long index, ssDiag *diag);
 
 /* ------------------------------------------------------------------------------------ */
 /* The runs.csv row (mc/row.c)                                                          */
@@ -119,7 +119,7 @@ char *ssMc_RunsHeader(const ssScenario *s);
 
 /**
  * Formats the runs.csv row of one run (ends with '\n'; caller frees): index, status, the
- * sampled values (`sampled`, dispersionCount of them, or NULL: read from the targets), the
+ * sampled values (`sampled`, dispersionCount of them, or NULL: the nominals), the
  * outcome values (extras: see ssMc_Outcomes; ssMc_RunOne fills them, which is why a replay
  * should go through ssMc_RunOne), the requirement verdicts and the message. out == NULL or
  * out->status != SS_RUN_OK gives a failed row with `message` (or out->message). All numbers
@@ -129,20 +129,20 @@ char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
                      const ssRunOutcome *out, const ssMcExtras *extras, const char *message);
 
 /**
- * One Monte Carlo run as the campaign does it: applies sample `index`, simulates with
- * ssDefaultRunOptions() (rec may be NULL or record the history), and returns its runs.csv
+ * One Monte Carlo run as the campaign does it: draws sample `index`, simulates with
+ * ssDefaultRunOptions() and the drawn values (ssRunOptions.values) (rec may be NULL or record the history), and returns its runs.csv
  * row (caller frees) in *row. `run --sample I --seed S` can call this, so its row equals
  * the campaign's bit for bit. A draw outside a parameter's bounds, a setup refusal of the
  * run's values and a non-finite outcome all make a failed run (out->status, out->message).
  * Returns 0 when a row was produced, -1 on bad input (index outside [0, runs)) or when
  * memory ran out for the row (diag says which; *row is NULL then).
  */
-int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+int ssMc_RunOne(const ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
                 const ssRecorder *rec, ssRunOutcome *out, char **row, ssDiag *diag);
 /** ssMc_RunOne with rec's rows every sampleStep seconds instead of the output step
  *  (sampleStep <= 0: the output step). The row does not depend on sampleStep: the outcome is
  *  tracked on the integrator's steps (a campaign worker samples its envelope grid). */
-int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+int ssMc_RunOneSampled(const ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
                        const ssRecorder *rec, double sampleStep, ssRunOutcome *out, char **row,
                        ssDiag *diag);
 
@@ -150,14 +150,15 @@ int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSa
  * One run at given values (values[k] for dispersion k, SI) instead of drawn ones, through
  * the same simulation and outcome checks as ssMc_RunOne (bounds, setup refusal, non-finite
  * outcomes fail the run). Fills outcomes[ssMc_OutcomeCount(s)] in runs.csv column order
- * (all NaN for a failed run) and restores the nominals afterwards. Returns 0 for a run that
+ * (all NaN for a failed run); s is not written (the values go to the run through
+ * ssRunOptions.values). Returns 0 for a run that
  * succeeded, 1 for a failed one (out->status, out->message).
  */
-int ssMc_RunAtValues(ssScenario *s, const double *values, ssRunOutcome *out, double *outcomes);
+int ssMc_RunAtValues(const ssScenario *s, const double *values, ssRunOutcome *out, double *outcomes);
 /** ssMc_RunAtValues with rec recording the history (may be NULL) and, when row is not NULL,
  *  the run's runs.csv row (index 0; caller frees; NULL when out of memory): `run --case
  *  FILE` replays an analysis point (worstcase) through this, bit for bit. */
-int ssMc_RunAtValuesWith(ssScenario *s, const double *values, const ssRecorder *rec,
+int ssMc_RunAtValuesWith(const ssScenario *s, const double *values, const ssRecorder *rec,
                          ssRunOutcome *out, double *outcomes, char **row);
 
 /* ------------------------------------------------------------------------------------ */
@@ -267,7 +268,7 @@ typedef struct ssMcResult {
  * return 2 at once without touching anything, so `compare` stops too), -1 on bad input or
  * I/O failure (diag).
  */
-int ssMc_RunCampaign(ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssDiag *diag);
+int ssMc_RunCampaign(const ssScenario *s, const ssMcOptions *opt, ssMcResult *res, ssDiag *diag);
 
 /**
  * The interruption every campaign and analysis of the process shares: ssMc_OnInterrupt is
@@ -330,7 +331,7 @@ void ssMc_DefaultPointsOptions(ssMcPointsOptions *opt);
  * Under mpirun, every call is answered by the serving ranks; call it from rank 0 only (the
  * command), as every ssMc_ function.
  */
-long ssMc_RunPoints(ssScenario *s, const double *values, long count, const ssMcPointsOptions *opt,
+long ssMc_RunPoints(const ssScenario *s, const double *values, long count, const ssMcPointsOptions *opt,
                     ssRunOutcome *runs, double *outcomes, ssDiag *diag);
 
 /** What became of one scenario text of ssMc_RunTexts. */

@@ -259,8 +259,8 @@ char *ssMc_FormatRow(const ssScenario *s, long index, const double *sampled,
 	strPrintf(&r, "%ld,%s", index, ok ? "ok" : "failed");
 	for (int k = 0; k < s->dispersionCount; ++k) {
 		strPuts(&r, ",");
-		const ssDispersion *d = &s->dispersions[k];
-		strNumber(&r, sampled ? sampled[k] : (d->target ? *d->target : NAN));
+		const double *nominal = ssScenario_ValueSlot(s, &s->dispersions[k].target);
+		strNumber(&r, sampled ? sampled[k] : (nominal ? *nominal : NAN));
 	}
 	int no = ssMc_OutcomeCount(s);
 	double *v = malloc((size_t)(no > 0 ? no : 1) * sizeof *v);
@@ -351,17 +351,16 @@ static int outcomeFinite(const ssScenario *s, const ssRunOutcome *out, char *nam
 	return ok;
 }
 
-int ssMc_RunOne(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+int ssMc_RunOne(const ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
                 const ssRecorder *rec, ssRunOutcome *out, char **row, ssDiag *diag)
 {
 	return ssMc_RunOneSampled(s, seed, index, runs, sampling, rec, 0.0, out, row, diag);
 }
 
-/* The simulation of one run whose values are already in the dispersion targets (applied:
- * ssMc_ApplySample's status, 1 = a value outside its bounds, the reason in `local`). */
-static void simulateApplied(ssScenario *s, int applied, const ssDiag *local,
-                            const ssRecorder *rec, double sampleStep, ssRunOutcome *out,
-                            ssMcExtras *ex)
+/* The simulation of one run at values (one per dispersion; NULL: none to apply). applied:
+ * ssMc_CheckBounds' status, 1 = a value outside its bounds, the reason in `local`. */
+static void simulateAt(const ssScenario *s, const double *values, int applied, const ssDiag *local,
+                       const ssRecorder *rec, double sampleStep, ssRunOutcome *out, ssMcExtras *ex)
 {
 	if (applied == 1) {
 		out->status = SS_RUN_FAILED;
@@ -371,6 +370,7 @@ static void simulateApplied(ssScenario *s, int applied, const ssDiag *local,
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.recordChannels = !(rec && rec->skipChannels);
 	opt.outputStep = sampleStep;
+	opt.values = values;
 	ssDiag simDiag;
 	ssDiag_Init(&simDiag);
 	int rc = ssSimulate(s, &opt, rec, out, &simDiag);
@@ -402,7 +402,7 @@ static void simulateApplied(ssScenario *s, int applied, const ssDiag *local,
 	ssDiag_Free(&simDiag);
 }
 
-int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+int ssMc_RunOneSampled(const ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
                        const ssRecorder *rec, double sampleStep, ssRunOutcome *out, char **row,
                        ssDiag *diag)
 {
@@ -410,19 +410,26 @@ int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSa
 	memset(out, 0, sizeof *out);
 	ssMcExtras ex;
 	memset(&ex, 0, sizeof ex);
+	double *values = malloc((size_t)(s->dispersionCount > 0 ? s->dispersionCount : 1) * sizeof *values);
+	if (!values) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory for the values of run %ld", index);
+		return -1;
+	}
 	ssDiag local;
 	ssDiag_Init(&local);
-	int a = ssMc_ApplySample(s, seed, index, runs, sampling, &local);
+	int a = ssMc_DrawSample(s, seed, index, runs, sampling, values, &local);
 	if (a < 0) {
 		for (int i = 0; i < local.count; ++i)
 			ssDiag_Add(diag, local.items[i].level, local.items[i].file, local.items[i].line,
 			           local.items[i].column, local.items[i].path, "%s", local.items[i].message);
 		ssDiag_Free(&local);
+		free(values);
 		return -1;
 	}
-	simulateApplied(s, a, &local, rec, sampleStep, out, &ex);
+	simulateAt(s, s->dispersionCount > 0 ? values : NULL, a, &local, rec, sampleStep, out, &ex);
 	ssDiag_Free(&local);
-	*row = ssMc_FormatRow(s, index, NULL, out, &ex, NULL);
+	*row = ssMc_FormatRow(s, index, s->dispersionCount > 0 ? values : NULL, out, &ex, NULL);
+	free(values);
 	if (!*row) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory while formatting the row of run %ld",
 		           index);
@@ -431,12 +438,12 @@ int ssMc_RunOneSampled(ssScenario *s, uint64_t seed, long index, long runs, ssSa
 	return 0;
 }
 
-int ssMc_RunAtValues(ssScenario *s, const double *values, ssRunOutcome *out, double *outcomes)
+int ssMc_RunAtValues(const ssScenario *s, const double *values, ssRunOutcome *out, double *outcomes)
 {
 	return ssMc_RunAtValuesWith(s, values, NULL, out, outcomes, NULL);
 }
 
-int ssMc_RunAtValuesWith(ssScenario *s, const double *values, const ssRecorder *rec,
+int ssMc_RunAtValuesWith(const ssScenario *s, const double *values, const ssRecorder *rec,
                          ssRunOutcome *out, double *outcomes, char **row)
 {
 	if (row) *row = NULL;
@@ -445,19 +452,9 @@ int ssMc_RunAtValuesWith(ssScenario *s, const double *values, const ssRecorder *
 	memset(&ex, 0, sizeof ex);
 	ssDiag local;
 	ssDiag_Init(&local);
-	int a = 0;
-	for (int k = 0; k < s->dispersionCount; ++k) {
-		ssDispersion *d = &s->dispersions[k];
-		if (d->target) *d->target = values[k];
-		/* the same bounds check as a sampled run (ssMc_ApplySample) */
-		if (d->minValue < d->maxValue && (values[k] < d->minValue || values[k] > d->maxValue)) {
-			ssDiag_Add(&local, SS_DIAG_ERROR, s->path, d->loc.line, d->loc.column, d->path,
-			           "value %.17g outside the parameter's bounds [%g, %g]", values[k],
-			           d->minValue, d->maxValue);
-			a = 1;
-		}
-	}
-	simulateApplied(s, a, &local, rec, 0.0, out, &ex);
+	/* the same bounds check as a sampled run (ssMc_DrawSample) */
+	int a = ssMc_CheckBounds(s, values, -1, &local);
+	simulateAt(s, s->dispersionCount > 0 ? values : NULL, a, &local, rec, 0.0, out, &ex);
 	ssDiag_Free(&local);
 	int ok = out->status == SS_RUN_OK;
 	if (row) *row = ssMc_FormatRow(s, 0, values, out, &ex, NULL);
@@ -466,6 +463,5 @@ int ssMc_RunAtValuesWith(ssScenario *s, const double *values, const ssRecorder *
 		ssMc_Outcomes(s, out, &ex, outcomes);
 	else
 		for (int k = 0; k < no; ++k) outcomes[k] = NAN;
-	ssMc_RestoreNominals(s);
 	return ok ? 0 : 1;
 }

@@ -89,34 +89,35 @@ int ssMc_Draw(const ssScenario *s, uint64_t seed, long index, long runs, ssSampl
 	return 0;
 }
 
-int ssMc_ApplySample(ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
-                     ssDiag *diag)
+int ssMc_CheckBounds(const ssScenario *s, const double *values, long index, ssDiag *diag)
 {
-	ssMc_RestoreNominals(s);
 	int rc = 0;
 	for (int k = 0; k < s->dispersionCount; ++k) {
-		ssDispersion *d = &s->dispersions[k];
-		double v[1];
-		if (index < 0 || index >= runs) {
-			ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL,
-			           "Monte Carlo run index %ld outside [0, %ld)", index, runs);
-			return -1;
-		}
-		v[0] = drawOne(d, seed, index, runs, sampling);
-		if (d->target) *d->target = v[0];
+		const ssDispersion *d = &s->dispersions[k];
 		/* the parameter's own bounds (checked when they are a real interval) */
-		if (d->minValue < d->maxValue && (v[0] < d->minValue || v[0] > d->maxValue)) {
-			ssDiag_Add(diag, SS_DIAG_ERROR, s->path, d->loc.line, d->loc.column, d->path,
-			           "run %ld draws %.17g, outside the parameter's bounds [%g, %g]", index,
-			           v[0], d->minValue, d->maxValue);
+		if (d->minValue < d->maxValue && (values[k] < d->minValue || values[k] > d->maxValue)) {
+			if (index >= 0)
+				ssDiag_Add(diag, SS_DIAG_ERROR, s->path, d->loc.line, d->loc.column, d->path,
+				           "run %ld draws %.17g, outside the parameter's bounds [%g, %g]", index, values[k],
+				           d->minValue, d->maxValue);
+			else
+				ssDiag_Add(diag, SS_DIAG_ERROR, s->path, d->loc.line, d->loc.column, d->path,
+				           "value %.17g outside the parameter's bounds [%g, %g]", values[k], d->minValue,
+				           d->maxValue);
 			rc = 1;
 		}
 	}
 	return rc;
 }
 
-void ssMc_RestoreNominals(ssScenario *s)
+int ssMc_DrawSample(const ssScenario *s, uint64_t seed, long index, long runs, ssSampling sampling,
+                    double *values, ssDiag *diag)
 {
-	for (int k = 0; k < s->dispersionCount; ++k)
-		if (s->dispersions[k].target) *s->dispersions[k].target = s->dispersions[k].nominal;
+	if (s->dispersionCount == 0) return 0; /* nothing drawn: every run is the nominal one */
+	if (index < 0 || index >= runs) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "Monte Carlo run index %ld outside [0, %ld)", index, runs);
+		return -1;
+	}
+	for (int k = 0; k < s->dispersionCount; ++k) values[k] = drawOne(&s->dispersions[k], seed, index, runs, sampling);
+	return ssMc_CheckBounds(s, values, index, diag);
 }

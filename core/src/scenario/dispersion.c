@@ -244,10 +244,12 @@ void addDispersion(P *p, const Disp *d, double *target, double nominal, const ch
                           int copy, double minV, double maxV, const char *errPath, const char *unit)
 {
 	ssScenario *s = p->s;
-	if (SS_GROW(s->dispersions, p->dispCap, s->dispersionCount + 1L, 16) != 0) outOfMemory();
+	if (SS_GROW(s->dispersions, p->dispCap, s->dispersionCount + 1L, 16) != 0 ||
+	    SS_GROW(p->dispSlots, p->dispSlotCap, s->dispersionCount + 1L, 16) != 0)
+		outOfMemory();
+	p->dispSlots[s->dispersionCount] = target;
 	ssDispersion *r = &s->dispersions[s->dispersionCount++];
 	memset(r, 0, sizeof *r);
-	r->target = target;
 	r->nominal = nominal;
 	r->kind = d->kind;
 	r->sd = d->sd;
@@ -286,5 +288,73 @@ void addDispersion(P *p, const Disp *d, double *target, double nominal, const ch
 		char b[160];
 		formatBounds(b, sizeof b, minV, maxV, 0, unit);
 		pwarn(p, d->node, errPath, "the dispersion reaches outside the bounds (value %s); runs drawing there fail", b);
+	}
+}
+
+/* The address of slot among the bodies' numbers and the plugin uses' parameter arrays: 0,
+ * or -1 when it is none of them. */
+static int addressOf(const ssScenario *s, const double *slot, ssValueAddress *a)
+{
+	for (int b = 0; b < s->bodyCount; ++b) {
+		const ssBodyDef *bd = &s->bodies[b];
+		const struct {
+			ssValuePlace place;
+			const double *first;
+			int count;
+		} fields[] = {{SS_VALUE_BODY_MASS, &bd->mass, 1},         {SS_VALUE_BODY_INERTIA, bd->inertia, 6},
+		              {SS_VALUE_BODY_POSITION, bd->position, 3}, {SS_VALUE_BODY_VELOCITY, bd->velocity, 3},
+		              {SS_VALUE_BODY_EULER, bd->euler, 3},       {SS_VALUE_BODY_RATE, bd->rate, 3}};
+		for (size_t f = 0; f < sizeof fields / sizeof *fields; ++f)
+			for (int e = 0; e < fields[f].count; ++e)
+				if (slot == fields[f].first + e) {
+					*a = (ssValueAddress){fields[f].place, b, 0, e};
+					return 0;
+				}
+	}
+	for (int m = 0; m < s->modelCount; ++m) {
+		const ssPluginUse *u = &s->models[m];
+		for (int i = 0; u->plugin && u->real && i < u->plugin->desc->paramCount; ++i)
+			for (int e = 0; u->real[i] && e < u->realCount[i]; ++e)
+				if (slot == &u->real[i][e]) {
+					*a = (ssValueAddress){SS_VALUE_MODEL_REAL, m, i, e};
+					return 0;
+				}
+	}
+	return -1;
+}
+
+void resolveDispersionTargets(P *p)
+{
+	ssScenario *s = p->s;
+	for (int k = 0; k < s->dispersionCount; ++k) {
+		ssDispersion *d = &s->dispersions[k];
+		/* a slot found nowhere is a parser bug; after another error it may be a use whose
+		 * parse stopped half way, which that error already refuses */
+		if (addressOf(s, p->dispSlots[k], &d->target) != 0 && !ssDiag_HasErrors(p->diag))
+			ssDiag_Add(p->diag, SS_DIAG_ERROR, p->file, d->loc.line, d->loc.column, d->path,
+			           "internal error: the dispersed number is neither a body's nor a plugin parameter's");
+	}
+}
+
+const double *ssScenario_ValueSlot(const ssScenario *s, const ssValueAddress *a)
+{
+	if (a->place == SS_VALUE_MODEL_REAL) {
+		if (a->owner < 0 || a->owner >= s->modelCount) return NULL;
+		const ssPluginUse *u = &s->models[a->owner];
+		if (!u->plugin || a->param < 0 || a->param >= u->plugin->desc->paramCount || !u->real[a->param] ||
+		    a->element < 0 || a->element >= u->realCount[a->param])
+			return NULL;
+		return &u->real[a->param][a->element];
+	}
+	if (a->owner < 0 || a->owner >= s->bodyCount || a->element < 0) return NULL;
+	const ssBodyDef *b = &s->bodies[a->owner];
+	switch (a->place) {
+	case SS_VALUE_BODY_MASS: return a->element == 0 ? &b->mass : NULL;
+	case SS_VALUE_BODY_INERTIA: return a->element < 6 ? &b->inertia[a->element] : NULL;
+	case SS_VALUE_BODY_POSITION: return a->element < 3 ? &b->position[a->element] : NULL;
+	case SS_VALUE_BODY_VELOCITY: return a->element < 3 ? &b->velocity[a->element] : NULL;
+	case SS_VALUE_BODY_EULER: return a->element < 3 ? &b->euler[a->element] : NULL;
+	case SS_VALUE_BODY_RATE: return a->element < 3 ? &b->rate[a->element] : NULL;
+	default: return NULL;
 	}
 }

@@ -30,6 +30,10 @@ typedef struct P {
 	ssScenario *s;
 	ssRegistry *reg;
 	int dispCap;
+	/* where each dispersion's number was parsed into, until resolveDispersionTargets turns
+	 * them into ssValueAddress (index paths) after the parse */
+	const double **dispSlots;
+	int dispSlotCap;
 	int anyGeometry;
 	ssStrSet instanceNames; /* explicit + assigned, for uniqueness */
 	ssStrSet nextSuffix;    /* plugin name -> the next default-name suffix to try */
@@ -154,6 +158,9 @@ int getKeyNumber(P *p, Map *m, const char *key, const char *path, double *out);
 /* dispersion.c */
 int parseReal(P *p, ssYNode *v, const char *path, const char *unit, DispRule rule,
                      const char *noDispWhy, double *nominal, Disp *d);
+/** After the parse: each dispersion's parsed slot as an address (ssDispersion.target); a
+ *  slot found nowhere is an internal error, reported. */
+void resolveDispersionTargets(P *p);
 void addDispersion(P *p, const Disp *d, double *target, double nominal, const char *recPath,
                           int copy, double minV, double maxV, const char *errPath, const char *unit);
 

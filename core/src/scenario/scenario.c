@@ -195,6 +195,7 @@ static int parseGuarded(P *p, const char *text, size_t size, const char *path, c
 			perr(p, NULL, NULL, "the scenario file is empty");
 		else
 			parseTop(p, doc->root);
+		if (doc->root) resolveDispersionTargets(p);
 		if (doc->root && !ssDiag_HasErrors(p->diag)) checkHistorySize(p, doc->root, opt);
 	}
 	setOutOfMemoryTarget(NULL);
@@ -230,6 +231,7 @@ ssScenario *ssLoadScenarioText(const char *text, size_t size, const char *path, 
 	if (docOpen) ssYaml_Free(&doc);
 	ssStrSet_Free(&p.instanceNames);
 	ssStrSet_Free(&p.nextSuffix);
+	free(p.dispSlots);
 
 	int bad = ssDiag_HasErrors(&local);
 	mergeSorted(diag, &local);

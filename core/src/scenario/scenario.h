@@ -1,7 +1,8 @@
 /*
  * The parsed scenario: everything a run needs, in SI, with the source location of each
- * value kept for error messages. Parsed once; a Monte Carlo campaign rewrites only the
- * dispersed values (through ssDispersion.target) before each run.
+ * value kept for error messages. Parsed once and never written after: a Monte Carlo run
+ * hands its drawn values to the simulation (ssRunOptions.values), which applies them to the
+ * run's own copies of what they vary (ssDispersion.target says where that is).
  */
 #ifndef SS_SCENARIO_H
 #define SS_SCENARIO_H
@@ -85,9 +86,29 @@ typedef enum ssDistKind {
 
 typedef enum ssSampling { SS_SAMPLING_MC = 0, SS_SAMPLING_LHS = 1 } ssSampling;
 
+/** Where a dispersed number lives in the scenario. */
+typedef enum ssValuePlace {
+	SS_VALUE_BODY_MASS = 1, /**< bodies[owner].mass */
+	SS_VALUE_BODY_INERTIA,  /**< bodies[owner].inertia[element] */
+	SS_VALUE_BODY_POSITION, /**< bodies[owner].position[element] */
+	SS_VALUE_BODY_VELOCITY, /**< bodies[owner].velocity[element] */
+	SS_VALUE_BODY_EULER,    /**< bodies[owner].euler[element] */
+	SS_VALUE_BODY_RATE,     /**< bodies[owner].rate[element] */
+	SS_VALUE_MODEL_REAL,    /**< models[owner].real[param][element] */
+} ssValuePlace;
+
+/** The address of a dispersed number: an index path, not a pointer, so it names the number
+ *  in the parsed scenario and in a run's copies alike (sim/runvalues.c). */
+typedef struct ssValueAddress {
+	ssValuePlace place;
+	int owner;   /**< body or model index */
+	int param;   /**< SS_VALUE_MODEL_REAL: the parameter's index in the plugin's table */
+	int element; /**< index in the array (copy, or 3 * copy + component for a vector) */
+} ssValueAddress;
+
 /** One dispersed number. */
 typedef struct ssDispersion {
-	double *target;     /**< the scenario value it writes before each run */
+	ssValueAddress target; /**< the scenario number it varies (ssScenario_ValueSlot) */
 	double nominal;     /**< SI */
 	ssDistKind kind;
 	double sd;          /**< SI standard deviation (NORMAL, TRUNCNORMAL) */
@@ -266,6 +287,8 @@ void ssScenario_PairName(const ssScenario *s, int a, int b, char *buf, size_t si
 
 /** Finds a model use by instance name, or NULL. */
 const ssPluginUse *ssScenario_FindModel(const ssScenario *s, const char *name);
+/** The parsed (nominal) number at address a, NULL when a names none. */
+const double *ssScenario_ValueSlot(const ssScenario *s, const ssValueAddress *a);
 
 /** Finds a body by name: its index or -1. */
 int ssScenario_FindBody(const ssScenario *s, const char *name);

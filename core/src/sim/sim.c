@@ -25,6 +25,7 @@
 #include "sim/columns.h"
 #include "sim/constraints.h"
 #include "sim/outclock.h"
+#include "sim/runvalues.h"
 
 #define BODY_STATES 13
 #define MAX_CONTACTS 16
@@ -77,6 +78,7 @@ static double nowSeconds(void)
 typedef struct Sim {
 	const ssScenario *s;
 	const ssRunOptions *opt;
+	ssRunValues values; /* the bodies and parameter arrays with this run's values (opt->values) */
 	int bodyCount;
 	int size; /* state vector length */
 	int instanceCount;
@@ -197,10 +199,11 @@ static int hostLookupReal(void *context, const char *instanceName, const char *p
 	const ssPluginUse *u = ssScenario_FindModel(sim->s, instanceName);
 	if (!u) return -1;
 	const ssPluginDescriptor *d = u->plugin->desc;
+	const double *const *real = ssRunValues_Real(&sim->values, sim->s, (int)(u - sim->s->models));
 	for (int i = 0; i < d->paramCount; ++i) {
 		if (strcmp(d->params[i].name, paramName) != 0) continue;
-		if (!u->real || !u->real[i] || copy < 0 || copy >= u->realCount[i]) return -1;
-		*value = u->real[i][copy];
+		if (!real || !real[i] || copy < 0 || copy >= u->realCount[i]) return -1;
+		*value = real[i][copy];
 		return 0;
 	}
 	return -1;
@@ -260,8 +263,8 @@ static void computeMassProperties(Sim *sim, double t)
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		ssBodyState *bs = &sim->bodies[b];
 		double mp[6];
-		memcpy(mp, s->bodies[b].inertia, sizeof mp);
-		double mass = s->bodies[b].mass, irate[6] = {0};
+		memcpy(mp, sim->values.bodies[b].inertia, sizeof mp);
+		double mass = sim->values.bodies[b].mass, irate[6] = {0};
 		for (int k = 0; k < sim->massCount; ++k) {
 			Instance *in = &sim->inst[sim->massInst[k]];
 			ssMassChange mc;
@@ -1550,6 +1553,7 @@ static void destroySim(Sim *sim)
 	free(sim->partBounds);
 	free(sim->pairClear);
 	if (sim->geom) ssGeometry_Destroy(sim->geom);
+	ssRunValues_Free(&sim->values, sim->s); /* after the plugins: they may keep cfg.real */
 }
 
 /* logDiag: where plugin warnings go as located diagnostics (validate), NULL in a run; set
@@ -1567,11 +1571,16 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 		return -1;
 	}
 	sim->bodyCount = s->bodyCount;
+	if (ssRunValues_Init(&sim->values, s, opt->values) != 0) {
+		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, NULL, "out of memory while applying the run's values");
+		return -1;
+	}
+	const ssBodyDef *bodies = sim->values.bodies;
 	for (int b = 0; b < s->bodyCount; ++b) {
 		sim->coningNum[b] = 0.0; /* 0/1: no coning */
 		sim->coningDen[b] = 1.0;
-		sim->bodyMass[b] = s->bodies[b].mass;
-		memcpy(sim->bodyInertia[b], s->bodies[b].inertia, sizeof sim->bodyInertia[b]);
+		sim->bodyMass[b] = bodies[b].mass;
+		memcpy(sim->bodyInertia[b], bodies[b].inertia, sizeof sim->bodyInertia[b]);
 	}
 	sim->host.structSize = sizeof sim->host;
 	sim->host.context = sim;
@@ -1613,7 +1622,7 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 		in->cfg.instanceName = u->name;
 		in->cfg.copies = u->copies;
 		in->cfg.paramCount = u->plugin->desc->paramCount;
-		in->cfg.real = (const double *const *)u->real;
+		in->cfg.real = ssRunValues_Real(&sim->values, s, i);
 		in->cfg.text = (const char *const *)u->text;
 		in->cfg.tables = u->tables;
 		in->cfg.given = u->given;
@@ -1656,8 +1665,8 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 	}
 	sim->size = off;
 	for (int b = 0; b < s->bodyCount; ++b) { /* constant unless a plugin changes them */
-		sim->bodies[b].mass = s->bodies[b].mass;
-		ssInertia_Tensor(s->bodies[b].inertia, sim->bodies[b].inertia);
+		sim->bodies[b].mass = bodies[b].mass;
+		ssInertia_Tensor(bodies[b].inertia, sim->bodies[b].inertia);
 		memset(sim->inertiaRate[b], 0, sizeof sim->inertiaRate[b]);
 	}
 	if (sim->geom && s->contactMode != SS_CONTACT_NONE) sim->clearanceEvent = sim->eventCount++;
@@ -1682,7 +1691,7 @@ static void initialState(Sim *sim, double *y)
 {
 	const ssScenario *s = sim->s;
 	for (int b = 0; b < s->bodyCount; ++b) {
-		const ssBodyDef *bd = &s->bodies[b];
+		const ssBodyDef *bd = &sim->values.bodies[b];
 		double *yb = y + BODY_STATES * b;
 		memcpy(yb, bd->position, 3 * sizeof(double));
 		ssQuat_FromEuler(bd->euler, yb + 3);

@@ -154,6 +154,10 @@ typedef struct ssRunOptions {
 	long maxSteps;       /**< accepted steps before the run fails as hopeless; 0: the
 	                          scenario's time.max_steps, else SS_DEFAULT_MAX_STEPS; < 0: none */
 	ssRunProgress *progress; /**< NULL, or written after every step */
+	/** NULL: the scenario's numbers as parsed (the nominal run); else one value per
+	 *  dispersion of the scenario (SI, ssScenario.dispersions order): this run's, applied to
+	 *  the run's own copies of what they vary (sim/runvalues.h), the scenario is not written */
+	const double *values;
 } ssRunOptions;
 
 /** Defaults: channels recorded, the step limit (0, see maxSteps) and progress target set
