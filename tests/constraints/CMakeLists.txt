@@ -22,3 +22,10 @@ ss_add_test(constraints_hinge SOURCES test_hinge.c e2e_common.c TIMEOUT 120)
 target_include_directories(constraints_hinge PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_compile_definitions(constraints_hinge PRIVATE SS_CTEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(constraints_hinge ctest_load)
+
+# Two ball joints on one pair (issue 15): rank-5 rows, the dependent one dropped; the pair
+# moves as one body under a force (a = F / (m_a + m_b)), releases at T, then momentum holds.
+ss_add_test(constraints_two_ball SOURCES test_two_ball.c e2e_common.c TIMEOUT 120)
+target_include_directories(constraints_two_ball PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_compile_definitions(constraints_two_ball PRIVATE SS_CTEST_DIR="${CMAKE_CURRENT_BINARY_DIR}")
+add_dependencies(constraints_two_ball ctest_load)
