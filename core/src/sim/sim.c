@@ -259,7 +259,6 @@ static void computeKinematics(Sim *sim, const double *y)
 static void computeMassProperties(Sim *sim, double t)
 {
 	if (sim->massCount == 0 || (sim->massValid && sim->massT == t)) return;
-	const ssScenario *s = sim->s;
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		ssBodyState *bs = &sim->bodies[b];
 		double mp[6];
