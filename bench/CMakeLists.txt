@@ -1,7 +1,8 @@
 # Benchmarks print their figures; they are not tests. Each bench/<name>.c is one program.
-# parse and mc need only the public interface (stagesep/stagesep.h); the others measure
-# internals (the clearance queries, the run's recorder, the report) and get core/src.
-set(bench_public_only parse mc)
+# parse needs only the public interface (stagesep/stagesep.h); the others measure
+# internals (the clearance queries, the run's recorder, the worker's envelope recorder, the
+# report) and get core/src.
+set(bench_public_only parse)
 file(GLOB bench_sources ${CMAKE_CURRENT_SOURCE_DIR}/*.c)
 foreach(src ${bench_sources})
   get_filename_component(n ${src} NAME_WE)

@@ -1,22 +1,39 @@
 /*
- * Benchmark of Monte Carlo campaigns (issue 5):
- *  1. runs per second on a scenario (default examples/paper_cold.yaml) with 1 and 2 worker
- *     processes, and the scaling efficiency (rate_2 / (2 rate_1));
- *  2. peak resident memory of the campaign driver at N = 1000 and N = 100000 runs of a tiny
+ * Benchmark of Monte Carlo campaigns (issues 5 and 12):
+ *  1. per scenario (default examples/paper_cold.yaml and examples/paper_spring.yaml) the cost
+ *     of a run split the way a worker spends it, CPU per run in one process:
+ *     physics (the run with the geometry taken away), clearance (the run with geometry, no
+ *     envelope, minus the physics; its queries per run, and with the contact profile on the
+ *     part pairs and microseconds per pair by the path that answered them), envelope and
+ *     output (the worker's envelope recorder at the envelope step, minus the run without it;
+ *     the three interleaved, least of 5 each);
+ *  2. campaigns of the same runs with 1 and 2 worker processes: runs/s (wall) and the CPU of
+ *     the driver and of the workers per run (getrusage); IPC + driver is their sum less the
+ *     worker's own run cost of 1. (fork, pipes, messages, rows, the envelope's accumulation);
+ *  3. peak resident memory of the campaign driver at N = 1000 and N = 100000 runs of a tiny
  *     scenario (one output step: the run itself costs nothing, so this is also the driver's
  *     throughput ceiling: fork, pipe, row, envelope); it should not grow with N (runs.csv
  *     grows on disk, not in memory).
- * Each campaign runs in a child process so its peak RSS (VmHWM) is its own.
+ * Each campaign runs in a child process so its peak RSS (VmHWM) and CPU are its own. CPU
+ * figures are the ones to compare on a shared machine; wall times carry its load.
  *
- *   bench_mc [SCENARIO] [RUNS_FOR_RATE] [N_SMALL] [N_LARGE]
+ *   bench_mc [RUNS] [N_SMALL] [N_LARGE] [SCENARIO...]
  */
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 #include <time.h>
 #include <unistd.h>
 
+#include "contact/contact.h"
+#include "mc/campaign.h"
+#include "mc/mc.h"
+#include "plugin/registry.h"
+#include "scenario/scenario.h"
+#include "sim/sim.h"
 #include "sstmp.h"
 #include "stagesep/stagesep.h"
 
@@ -24,6 +41,7 @@ typedef struct Figures {
 	double seconds;
 	long runs, failed;
 	long peakKiB;
+	double driverCpu, workerCpu; /* s, the campaign's process and its reaped workers */
 } Figures;
 
 static long vmHwmKiB(void)
@@ -37,6 +55,8 @@ static long vmHwmKiB(void)
 	fclose(fp);
 	return v;
 }
+
+static double tvSeconds(struct timeval t) { return (double)t.tv_sec + 1e-6 * (double)t.tv_usec; }
 
 /* One campaign in a child process; its figures come back over a pipe. */
 static int campaign(const char *scenario, long runs, int jobs, const char *outDir, Figures *f)
@@ -65,6 +85,11 @@ static int campaign(const char *scenario, long runs, int jobs, const char *outDi
 		r.runs = res.runs;
 		r.failed = res.failed;
 		r.peakKiB = vmHwmKiB();
+		struct rusage self, kids;
+		getrusage(RUSAGE_SELF, &self);
+		getrusage(RUSAGE_CHILDREN, &kids);
+		r.driverCpu = tvSeconds(self.ru_utime) + tvSeconds(self.ru_stime);
+		r.workerCpu = tvSeconds(kids.ru_utime) + tvSeconds(kids.ru_stime);
 		if (write(p[1], &r, sizeof r) != (ssize_t)sizeof r) _exit(1);
 		_exit(0);
 	}
@@ -76,25 +101,175 @@ static int campaign(const char *scenario, long runs, int jobs, const char *outDi
 	return got == (ssize_t)sizeof *f && WIFEXITED(st) && WEXITSTATUS(st) == 0 ? 0 : -1;
 }
 
+static double cpuNow(void)
+{
+	struct timespec t;
+	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+/* One run as campaign_task.c's worker makes it: with env, through the envelope recorder at
+ * the envelope step (the same allocations per run); without, no recorder. */
+static int oneRun(ssScenario *s, long index, long runs, const Envelope *env, ssRunOutcome *out)
+{
+	char *row = NULL;
+	ssDiag d;
+	ssDiag_Init(&d);
+	int rc;
+	if (env) {
+		size_t n = (size_t)env->T * (size_t)env->K;
+		EnvRec er;
+		er.e = env;
+		er.map = malloc((size_t)env->K * sizeof *er.map);
+		er.data = malloc((n ? n : 1) * sizeof *er.data);
+		er.seen = calloc((size_t)env->T, 1);
+		if (!er.map || !er.data || !er.seen) {
+			fprintf(stderr, "out of memory\n");
+			exit(1);
+		}
+		er.timeCol = -1;
+		er.lastK = -1;
+		er.lastOff = HUGE_VAL;
+		for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
+		ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1};
+		rc = ssMc_RunOneSampled(s, s->mcSeed, index, runs, s->mcSampling, &rec, env->dt, out, &row, &d);
+		free(er.map);
+		free(er.data);
+		free(er.seen);
+	} else {
+		rc = ssMc_RunOneSampled(s, s->mcSeed, index, runs, s->mcSampling, NULL, 0.0, out, &row, &d);
+	}
+	free(row);
+	if (rc != 0 || out->status != SS_RUN_OK) {
+		fprintf(stderr, "run %ld failed: %s\n", index, rc ? "setup" : out->message);
+		ssDiag_Print(&d, stderr);
+		exit(1);
+	}
+	ssDiag_Free(&d);
+	return 0;
+}
+
+/* CPU s per run over `runs` dispersed runs (one repetition); its work */
+static double perRun(ssScenario *s, long runs, const Envelope *env, ssClearanceWork *work)
+{
+	double best = 1e30;
+	for (int rep = 0; rep < 1; ++rep) {
+		ssClearanceWork w;
+		memset(&w, 0, sizeof w);
+		double t0 = cpuNow();
+		for (long i = 0; i < runs; ++i) {
+			ssRunOutcome out;
+			oneRun(s, i, runs, env, &out);
+			w.queries += out.work.queries;
+			w.sampleQueries += out.work.sampleQueries;
+			w.steps += out.work.steps;
+			w.skippedSteps += out.work.skippedSteps;
+		}
+		double t = (cpuNow() - t0) / (double)runs;
+		if (t < best) {
+			best = t;
+			if (work) *work = w;
+		}
+	}
+	return best;
+}
+
+static void scenarioFigures(const char *path, long runs, const char *tmp, int index)
+{
+	ssDiag d;
+	ssDiag_Init(&d);
+	ssRegistry *reg = ssCreateRegistry(1);
+	ssScenario *s = ssLoadScenario(path, reg, &d);
+	Envelope env;
+	memset(&env, 0, sizeof env);
+	if (!s || ssMcEnvelope_Init(&env, s) != 0) {
+		ssDiag_Print(&d, stderr);
+		exit(1);
+	}
+	ssClearanceWork w, we;
+	memset(&w, 0, sizeof w);
+	memset(&we, 0, sizeof we);
+	/* the three variants interleaved, least of REPS each: on a shared machine the CPU time of
+	 * the same work drifts with the load (cache, clock), and the split is a difference */
+	enum { REPS = 5 };
+	int keep[SS_MAX_BODIES];
+	double tGeo = 1e30, tEnv = 1e30, tPhys = 1e30;
+	for (int rep = 0; rep < REPS; ++rep) {
+		tGeo = fmin(tGeo, perRun(s, runs, NULL, &w));
+		tEnv = fmin(tEnv, perRun(s, runs, &env, &we));
+		for (int b = 0; b < s->bodyCount; ++b) {
+			keep[b] = s->bodies[b].partCount;
+			s->bodies[b].partCount = 0;
+		}
+		tPhys = fmin(tPhys, perRun(s, runs, NULL, NULL));
+		for (int b = 0; b < s->bodyCount; ++b) s->bodies[b].partCount = keep[b];
+	}
+	/* the paths, profiled (a clock read per part pair: not in the timings above) */
+	ssContact_ResetProfile();
+	ssContact_SetProfiling(1);
+	for (long i = 0; i < runs; ++i) {
+		ssRunOutcome out;
+		oneRun(s, i, runs, NULL, &out);
+	}
+	ssContact_SetProfiling(0);
+	ssContactProfile prof;
+	ssContact_GetProfile(&prof);
+
+	const double R = (double)runs;
+	printf("%s, %ld dispersed runs; CPU per run in one process (least of %d, interleaved):\n", path, runs, REPS);
+	printf("  physics (geometry taken away)   %7.3f ms\n", 1e3 * tPhys);
+	printf("  clearance                       %7.3f ms  (ratio with/without geometry %.2f)\n", 1e3 * (tGeo - tPhys),
+	       tGeo / tPhys);
+	printf("    %.0f queries per run, %.2f us per query; %.0f %% of %.0f steps skipped\n", (double)w.queries / R,
+	       w.queries ? 1e6 * (tGeo - tPhys) * R / (double)w.queries : 0.0,
+	       w.steps ? 100.0 * (double)w.skippedSteps / (double)w.steps : 0.0, (double)w.steps / R);
+	printf("    profiled (wall, clock per pair): %.2f us per query;", prof.queries ? 1e6 * prof.querySeconds / (double)prof.queries : 0.0);
+	for (int k = 0; k < SS_PATH_COUNT; ++k)
+		if (prof.pairs[k])
+			printf(" %s %.1f pairs/run %.2f us", ssContact_PathName((ssContactPath)k), (double)prof.pairs[k] / R,
+			       1e6 * prof.pairSeconds[k] / (double)prof.pairs[k]);
+	printf("\n");
+	printf("  envelope + output               %7.3f ms  (%.0f %% of the physics; %d envelope times x %d columns,"
+	       " step %.3g s; %.0f more queries per run, %.0f for samples in skipped steps)\n",
+	       1e3 * (tEnv - tGeo), 100.0 * (tEnv - tGeo) / tPhys, env.T, env.K, env.dt,
+	       (double)(we.queries - w.queries) / R, (double)we.sampleQueries / R);
+	printf("  a worker's run                  %7.3f ms\n", 1e3 * tEnv);
+	for (int jobs = 1; jobs <= 2; ++jobs) {
+		char out[600];
+		snprintf(out, sizeof out, "%s/s%d_j%d", tmp, index, jobs);
+		Figures f;
+		if (campaign(path, runs, jobs, out, &f) != 0) {
+			fprintf(stderr, "campaign failed\n");
+			exit(1);
+		}
+		double cpu = (f.driverCpu + f.workerCpu) / (double)f.runs;
+		printf("  campaign -j %d: %7.1f runs/s wall (%ld failed); CPU per run: workers %.3f ms, driver %.3f ms;"
+		       " IPC + driver %.3f ms\n",
+		       jobs, (double)f.runs / f.seconds, f.failed, 1e3 * f.workerCpu / (double)f.runs,
+		       1e3 * f.driverCpu / (double)f.runs, 1e3 * (cpu - tEnv));
+	}
+	ssMcEnvelope_Free(&env);
+	ssScenario_Destroy(s);
+	ssRegistry_Destroy(reg);
+	ssDiag_Free(&d);
+}
+
 int main(int argc, char **argv)
 {
-	const char *scenario = argc > 1 ? argv[1] : SS_SOURCE_DIR "/examples/paper_cold.yaml";
-	long rateRuns = argc > 2 ? atol(argv[2]) : 8;
-	long nSmall = argc > 3 ? atol(argv[3]) : 1000, nLarge = argc > 4 ? atol(argv[4]) : 100000;
+	long runs = argc > 1 ? atol(argv[1]) : 200;
+	long nSmall = argc > 2 ? atol(argv[2]) : 1000, nLarge = argc > 3 ? atol(argv[3]) : 100000;
 	const char *tmp = sst_mkdtemp("mc_");
 	char out[512];
+	setvbuf(stdout, NULL, _IOLBF, 0);
+	ssContact_InitThread();
 
 	printf("Monte Carlo campaign benchmark\n");
-	printf("scenario %s, %ld runs per measurement\n", scenario, rateRuns);
-	Figures f1, f2;
-	snprintf(out, sizeof out, "%s/rate1", tmp);
-	if (campaign(scenario, rateRuns, 1, out, &f1) != 0) return 1;
-	snprintf(out, sizeof out, "%s/rate2", tmp);
-	if (campaign(scenario, rateRuns, 2, out, &f2) != 0) return 1;
-	double r1 = (double)f1.runs / f1.seconds, r2 = (double)f2.runs / f2.seconds;
-	printf("  -j 1: %.3f runs/s (%.2f s per run, %ld failed)\n", r1, 1.0 / r1, f1.failed);
-	printf("  -j 2: %.3f runs/s (%ld failed)\n", r2, f2.failed);
-	printf("  scaling efficiency with 2 workers: %.0f %%\n", 100.0 * r2 / (2.0 * r1));
+	if (argc > 4)
+		for (int i = 4; i < argc; ++i) scenarioFigures(argv[i], runs, tmp, i);
+	else {
+		scenarioFigures(SS_SOURCE_DIR "/examples/paper_cold.yaml", runs, tmp, 0);
+		scenarioFigures(SS_SOURCE_DIR "/examples/paper_spring.yaml", runs, tmp, 1);
+	}
 
 	/* a tiny scenario: two bodies, two dispersed masses, one output step */
 	char tiny[512];

@@ -17,8 +17,44 @@
 #include <pthread.h>
 #include <stdlib.h>
 #include <string.h>
+#include <time.h>
 
 #include "contact/contact_internal.h"
+
+/* ------------------------------------------------------------------------------------ */
+/* query profile (benchmarks)                                                           */
+/* ------------------------------------------------------------------------------------ */
+
+static int gProfiling = 0;
+static _Thread_local ssContactProfile gProfile;
+void ssContact_SetProfiling(int on) { gProfiling = on != 0; }
+void ssContact_GetProfile(ssContactProfile *out) { *out = gProfile; }
+void ssContact_ResetProfile(void) { memset(&gProfile, 0, sizeof gProfile); }
+const char *ssContact_PathName(ssContactPath path)
+{
+	static const char *const names[SS_PATH_COUNT] = {"sor", "bore", "general", "depth", "convex"};
+	return path >= 0 && path < SS_PATH_COUNT ? names[path] : "?";
+}
+static double profileNow(void)
+{
+	struct timespec ts;
+	clock_gettime(CLOCK_MONOTONIC, &ts);
+	return (double)ts.tv_sec + 1e-9 * (double)ts.tv_nsec;
+}
+/* the path that answered a part pair, from the statistics' change over its evaluation (the
+ * escape depth's apart tests count sor/bore/general calls too: the depth decides) */
+static ssContactPath profilePath(const ssGeometryStats *before, const ssGeometryStats *after)
+{
+	if (after->tubeDepth > before->tubeDepth)
+		return SS_PATH_DEPTH;
+	if (after->tubeGeneral > before->tubeGeneral)
+		return SS_PATH_GENERAL;
+	if (after->tubeSor > before->tubeSor)
+		return SS_PATH_SOR;
+	if (after->tubeBore > before->tubeBore)
+		return SS_PATH_BORE;
+	return SS_PATH_CONVEX;
+}
 
 /* ------------------------------------------------------------------------------------ */
 /* process and thread setup                                                             */
@@ -280,6 +316,8 @@ int ssGeometry_QueryPairs(ssGeometry *g, const double (*position)[3], const doub
                           ssClearance *out, ssClearance *pairOut, ssContact *contacts, int maxContacts)
 {
 	g->stats.queries++;
+	const int profiling = gProfiling;
+	const double queryStart = profiling ? profileNow() : 0;
 	Ctx ctx = {&g->stats};
 	clearanceInit(out);
 	int tracked = pairOut ? g->trackedCount : 0;
@@ -321,7 +359,16 @@ int ssGeometry_QueryPairs(ssGeometry *g, const double (*position)[3], const doub
 		ContactSink sink = {contacts, nc, maxContacts, it->ba, it->bb, it->pa, it->pb};
 		PairRes r;
 		int before = nc;
-		partPair(&ctx, A, B, &r, wantContacts ? &sink : NULL);
+		if (profiling) {
+			ssGeometryStats s0 = g->stats;
+			double t0 = profileNow();
+			partPair(&ctx, A, B, &r, wantContacts ? &sink : NULL);
+			ssContactPath path = profilePath(&s0, &g->stats);
+			gProfile.pairs[path]++;
+			gProfile.pairSeconds[path] += profileNow() - t0;
+		} else {
+			partPair(&ctx, A, B, &r, wantContacts ? &sink : NULL);
+		}
 		if (wantContacts) {
 			nc = sink.count;
 			/* native ODE pairs: ODE's contact manifold replaces the single libccd point */
@@ -350,6 +397,10 @@ int ssGeometry_QueryPairs(ssGeometry *g, const double (*position)[3], const doub
 			clearanceTake(out, it, &r);
 		if (slot >= 0 && r.dist < pairOut[slot].distance)
 			clearanceTake(&pairOut[slot], it, &r);
+	}
+	if (profiling) {
+		gProfile.queries++;
+		gProfile.querySeconds += profileNow() - queryStart;
 	}
 	return nc;
 }

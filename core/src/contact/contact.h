@@ -89,6 +89,32 @@ void ssGeometry_Stats(const ssGeometry *g, ssGeometryStats *out);
  *  test can compare them with the general meridian search. Process-wide. */
 void ssContact_SetTubeFastPaths(int on);
 
+/** Query profile for benchmarks (issue 12: "mean us per query by path"). While profiling is
+ *  on (process-wide switch, off by default: a clock read per part pair costs ~50 ns), every
+ *  query and every part pair evaluated in it is timed (wall clock) and counted by the path
+ *  that answered the pair; the totals are per thread (each worker thread or process keeps
+ *  its own) and cover every geometry object the thread queried since the last reset. */
+typedef enum ssContactPath {
+	SS_PATH_SOR,     /**< solid of revolution against a tube: exact INNER / BEYOND classes */
+	SS_PATH_BORE,    /**< other convex part against a tube: bore / beyond-end fast path */
+	SS_PATH_GENERAL, /**< convex against tube: the meridian search (also tube against tube) */
+	SS_PATH_DEPTH,   /**< convex against tube, overlapping: the escape depth */
+	SS_PATH_CONVEX,  /**< convex against convex (GJK, libccd depth), mesh triangles */
+	SS_PATH_COUNT
+} ssContactPath;
+typedef struct ssContactProfile {
+	long queries;                      /**< ssGeometry_Query / QueryPairs calls */
+	double querySeconds;               /**< their wall time, s */
+	long pairs[SS_PATH_COUNT];         /**< part pairs evaluated, by answering path */
+	double pairSeconds[SS_PATH_COUNT]; /**< their wall time, s */
+} ssContactProfile;
+void ssContact_SetProfiling(int on);
+/** This thread's totals since its last ssContact_ResetProfile. */
+void ssContact_GetProfile(ssContactProfile *out);
+void ssContact_ResetProfile(void);
+/** "sor", "bore", "general", "depth", "convex". */
+const char *ssContact_PathName(ssContactPath path);
+
 /** A test hook: every 1-D clearance search (rim circle terms, rim radii) stops after this
  *  many values (counted in searchCapped); 0: their own budgets. Process-wide. */
 void ssContact_SetSearchBudget(int values);
