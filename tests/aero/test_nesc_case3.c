@@ -26,28 +26,7 @@
  * closest other tool does. The shared README reports an independent integration with the
  * same modelling reaching 1.9e-7 rad/s and 3.5e-7 rad; the measured errors are printed.
  */
-#include <libfyaml.h>
-
-#include "sstest.h"
-
-static double num(struct fy_document *doc, const char *path)
-{
-	struct fy_node *n = fy_node_by_path(fy_document_root(doc), path, (size_t)-1, FYNWF_DONT_FOLLOW);
-	const char *txt = n ? fy_node_get_scalar0(n) : NULL;
-	if (!txt) {
-		fprintf(stderr, "no %s in the NESC data\n", path);
-		sst_failures++;
-		return NAN;
-	}
-	return strtod(txt, NULL);
-}
-
-static double wrap(double a)
-{
-	while (a > M_PI) a -= 2 * M_PI;
-	while (a < -M_PI) a += 2 * M_PI;
-	return a;
-}
+#include "sstnesc.h"
 
 /* quadratic (3-point Lagrange) interpolation of column c at time t on the 1 ms output grid */
 static double at(const sstRun *r, int ct, int c, double t, int angle)
@@ -58,8 +37,8 @@ static double at(const sstRun *r, int ct, int c, double t, int angle)
 	double t0 = sst_at(r, i - 1, ct), t1 = sst_at(r, i, ct), t2 = sst_at(r, i + 1, ct);
 	double y0 = sst_at(r, i - 1, c), y1 = sst_at(r, i, c), y2 = sst_at(r, i + 1, c);
 	if (angle) { /* unwrap around the middle value */
-		y0 = y1 + wrap(y0 - y1);
-		y2 = y1 + wrap(y2 - y1);
+		y0 = y1 + sst_wrapPi(y0 - y1);
+		y2 = y1 + sst_wrapPi(y2 - y1);
 	}
 	return y0 * (t - t1) * (t - t2) / ((t0 - t1) * (t0 - t2)) + y1 * (t - t0) * (t - t2) / ((t1 - t0) * (t1 - t2)) +
 	       y2 * (t - t0) * (t - t1) / ((t2 - t0) * (t2 - t1));
@@ -83,29 +62,21 @@ int main(void)
 		fprintf(stderr, "cannot parse the NESC json files\n");
 		return 1;
 	}
-	const char *mp = "/mass_properties/moments_and_products_of_inertia/";
-	const char *keys[] = {"Ixx", "Iyy", "Izz", "Ixy", "Izx", "Iyz"};
-	double I[6];
+	sstNescBrick brick;
+	sst_nescBrick(doc, jsonPath, &brick);
+	const double *I = brick.inertia, *w0 = brick.rate;
+	double mass = brick.mass, duration = brick.duration;
 	char p[256];
-	for (int i = 0; i < 6; ++i) {
-		snprintf(p, sizeof p, "%s%s/value", mp, keys[i]);
-		I[i] = num(doc, p);
-	}
-	double mass = num(doc, "/mass_properties/mass/value");
-	double w0[3] = {num(doc, "/initial_conditions/body_rates_wrt_inertial_body_axes/p/value"),
-	                num(doc, "/initial_conditions/body_rates_wrt_inertial_body_axes/q/value"),
-	                num(doc, "/initial_conditions/body_rates_wrt_inertial_body_axes/r/value")};
-	double h0 = num(doc, "/initial_conditions/position_geodetic/alt_m");
-	double S = num(doc, "/aerodynamics/geometry/Sref_m2"), b = num(doc, "/aerodynamics/geometry/span_b_m");
-	double c = num(doc, "/aerodynamics/geometry/chord_cbar_m");
-	double clp = num(doc, "/aerodynamics/Clp_per_rad"), cmq = num(doc, "/aerodynamics/Cmq_per_rad");
-	double cnr = num(doc, "/aerodynamics/Cnr_per_rad"), omegaE = num(doc, "/environment/omega_e_rad_s");
-	double duration = num(doc, "/duration_s");
+	double h0 = sst_nescNumber(doc, jsonPath, "/initial_conditions/position_geodetic/alt_m");
+	double S = sst_nescNumber(doc, jsonPath, "/aerodynamics/geometry/Sref_m2"), b = sst_nescNumber(doc, jsonPath, "/aerodynamics/geometry/span_b_m");
+	double c = sst_nescNumber(doc, jsonPath, "/aerodynamics/geometry/chord_cbar_m");
+	double clp = sst_nescNumber(doc, jsonPath, "/aerodynamics/Clp_per_rad"), cmq = sst_nescNumber(doc, jsonPath, "/aerodynamics/Cmq_per_rad");
+	double cnr = sst_nescNumber(doc, jsonPath, "/aerodynamics/Cnr_per_rad"), omegaE = sst_nescNumber(doc, jsonPath, "/environment/omega_e_rad_s");
 	const char *qn[6] = {"p_rad_s", "q_rad_s", "r_rad_s", "phi_rad", "theta_rad", "psi_rad"};
 	double tol[6];
 	for (int k = 0; k < 6; ++k) {
 		snprintf(p, sizeof p, "/case3/SIM05-SIM06/%s", qn[k]);
-		tol[k] = num(spread, p);
+		tol[k] = sst_nescNumber(spread, spreadPath, p);
 	}
 	fy_document_destroy(doc);
 	fy_document_destroy(spread);
@@ -169,20 +140,15 @@ int main(void)
 	FILE *fp = fopen(csvPath, "r");
 	char line[8192];
 	if (!fp || !fgets(line, sizeof line, fp)) return 1; /* header */
+	double ref[17];
 	double err[6] = {0}, errAlt = 0, errV = 0, errRho = 0;
 	int matched = 0;
-	while (fgets(line, sizeof line, fp)) {
-		double ref[17];
-		char *q = line;
-		for (int k = 0; k < 17; ++k) {
-			ref[k] = strtod(q, &q);
-			if (*q == ',') q++;
-		}
+	while (sst_nescRow(fp, ref, 17) == 0) {
 		double t = ref[0];
 		if (t > sst_at(&r, r.rows - 1, ct) + 1e-6) break;
 		for (int k = 0; k < 3; ++k) err[k] = fmax(err[k], fabs(at(&r, ct, cp + k, t, 0) - ref[1 + k]));
 		for (int k = 0; k < 3; ++k)
-			err[3 + k] = fmax(err[3 + k], fabs(wrap(at(&r, ct, cphi + k, t, 1) - ref[7 + k])));
+			err[3 + k] = fmax(err[3 + k], fabs(sst_wrapPi(at(&r, ct, cphi + k, t, 1) - ref[7 + k])));
 		errAlt = fmax(errAlt, fabs(at(&r, ct, calt, t, 0) - ref[11]));
 		errV = fmax(errV, fabs(at(&r, ct, cV, t, 0) - ref[12]));
 		errRho = fmax(errRho, fabs(at(&r, ct, crho, t, 0) / ref[13] - 1.0));

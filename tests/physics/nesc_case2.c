@@ -12,28 +12,7 @@
  * 1e-9 rad on the angles: ten times the verified agreement, three orders below the spread
  * between the NESC tools (SIM 04 - SIM 05: 1e-6).
  */
-#include <libfyaml.h>
-
-#include "sstest.h"
-
-static double jsonNumber(struct fy_document *doc, const char *path)
-{
-	struct fy_node *n = fy_node_by_path(fy_document_root(doc), path, (size_t)-1, FYNWF_DONT_FOLLOW);
-	const char *txt = n ? fy_node_get_scalar0(n) : NULL;
-	if (!txt) {
-		fprintf(stderr, "case2.json has no %s\n", path);
-		sst_failures++;
-		return NAN;
-	}
-	return strtod(txt, NULL);
-}
-
-static double wrap(double a)
-{
-	while (a > M_PI) a -= 2 * M_PI;
-	while (a < -M_PI) a += 2 * M_PI;
-	return a;
-}
+#include "sstnesc.h"
 
 int main(void)
 {
@@ -51,20 +30,11 @@ int main(void)
 		fprintf(stderr, "cannot parse %s\n", jsonPath);
 		return 1;
 	}
-	const char *mp = "/mass_properties/moments_and_products_of_inertia/";
-	char p[256];
-	double v[10];
-	const char *keys[] = {"Ixx", "Iyy", "Izz", "Ixy", "Izx", "Iyz"};
-	for (int i = 0; i < 6; ++i) {
-		snprintf(p, sizeof p, "%s%s/value", mp, keys[i]);
-		v[i] = jsonNumber(doc, p);
-	}
-	v[6] = jsonNumber(doc, "/mass_properties/mass/value");
-	v[7] = jsonNumber(doc, "/initial_conditions/body_rates_wrt_inertial_body_axes/p/value");
-	v[8] = jsonNumber(doc, "/initial_conditions/body_rates_wrt_inertial_body_axes/q/value");
-	v[9] = jsonNumber(doc, "/initial_conditions/body_rates_wrt_inertial_body_axes/r/value");
-	double duration = jsonNumber(doc, "/duration_s");
+	sstNescBrick brick;
+	sst_nescBrick(doc, jsonPath, &brick);
 	fy_document_destroy(doc);
+	if (sst_failures) return 1;
+	const double *I = brick.inertia, *w0 = brick.rate;
 
 	char text[2048];
 	snprintf(text, sizeof text,
@@ -76,7 +46,7 @@ int main(void)
 	         "    mass: %.17g\n"
 	         "    inertia: {Ix: %.17g, Iy: %.17g, Iz: %.17g, Ixy: %.17g, Ixz: %.17g, Iyz: %.17g}\n"
 	         "    initial: {rate: [%.17g, %.17g, %.17g]}\n",
-	         duration, v[6], v[0], v[1], v[2], v[3], v[4], v[5], v[7], v[8], v[9]);
+	         brick.duration, brick.mass, I[0], I[1], I[2], I[3], I[4], I[5], w0[0], w0[1], w0[2]);
 	char *path = sst_write_temp(text);
 	ssRegistry *reg = ssCreateRegistry(1);
 	ssScenario *s = sst_load(path, reg);
@@ -91,13 +61,8 @@ int main(void)
 	int ct = sst_col(&r, "time[s]"), cp = sst_col(&r, "brick.p[rad/s]"), cphi = sst_col(&r, "brick.phi[rad]");
 	double maxRate = 0, maxAngle = 0;
 	int matched = 0;
-	while (fgets(line, sizeof line, fp)) {
-		double ref[11];
-		char *c = line;
-		for (int k = 0; k < 11; ++k) {
-			ref[k] = strtod(c, &c);
-			if (*c == ',') c++;
-		}
+	double ref[11];
+	while (sst_nescRow(fp, ref, 11) == 0) {
 		/* output every 0.1 s: row i is at t = 0.1 i */
 		int row = (int)lround(ref[0] / 0.1);
 		if (row >= r.rows || fabs(sst_at(&r, row, ct) - ref[0]) > 1e-9) {
@@ -106,7 +71,7 @@ int main(void)
 			continue;
 		}
 		for (int k = 0; k < 3; ++k) maxRate = fmax(maxRate, fabs(sst_at(&r, row, cp + k) - ref[1 + k]));
-		for (int k = 0; k < 3; ++k) maxAngle = fmax(maxAngle, fabs(wrap(sst_at(&r, row, cphi + k) - ref[7 + k])));
+		for (int k = 0; k < 3; ++k) maxAngle = fmax(maxAngle, fabs(sst_wrapPi(sst_at(&r, row, cphi + k) - ref[7 + k])));
 		matched++;
 	}
 	fclose(fp);
