@@ -149,8 +149,9 @@ static void neverTouch(ssRegistry *reg)
  *        and samples: located on the dense output); gap (planes at the t = 0 midpoint) 1.5 t,
  *        least 0 at t = 0; axis angle 0.
  *   P-R: |d|^2 = (2 - 0.5 t)^2 + (t - 2)^2 + 1 = 1.25 t^2 - 6 t + 9, least sqrt(1.8) m at
- *        t = 2.4 s; gap = (2 - 0.5 t) + (-1) cos(0.1 t) - 1 (planes at the midpoint: -1 m on
- *        R's axis, 1 m on P's), falling, least at the end t = 4 s; axis angle 0.1 t, largest
+ *        t = 2.4 s; R starts side by side with P (lateral offset sqrt(5) m > axial 2 m), so
+ *        the gap is along n = [0, -2, 1] / sqrt(5) (docs/results.md): gap = d . n - sqrt(5)
+ *        = -2 t / sqrt(5), falling, least at the end t = 4 s; axis angle 0.1 t, largest
  *        0.4 rad at t = 4 s.
  * Checked: the outcome's per-pair minima and times, the first pair's gap unchanged in meaning
  * (minGap), and runs.csv's columns named by pair (rel.P-R.min_distance[m], ...). */
@@ -195,7 +196,7 @@ static void relativeMinima(ssRegistry *reg)
 	SST_NEAR(r.out.relTMinDistance[1], 2.4, 1e-6, "P-R least distance at t = 2.4 s");
 	/* the end values: the run's last point, t = 4 s exactly; the rotation integrated at rtol
 	 * 1e-12: 1e-9 */
-	SST_NEAR(r.out.relMinGap[1], -1.0 - cos(0.4), 1e-9, "P-R least gap, at the end (m)");
+	SST_NEAR(r.out.relMinGap[1], -8.0 / sqrt(5.0), 1e-9, "P-R least gap (side by side), at the end (m)");
 	SST_NEAR(r.out.relTMinGap[1], 4.0, 0.0, "P-R least gap at t = 4 s");
 	SST_NEAR(r.out.relMaxAxisAngle[1], 0.4, 1e-9, "P-R largest axis angle (rad)");
 	SST_NEAR(r.out.relTMaxAxisAngle[1], 4.0, 0.0, "P-R largest axis angle at t = 4 s");

@@ -89,6 +89,48 @@ static void gap(ssRegistry *reg)
 	}
 }
 
+/* Side by side (a strap-on booster beside its core): the CG offset at t = 0 is more lateral
+ * than axial, so the gap is measured along that lateral direction carried by the first
+ * body. The core spins at p about its axis (axisymmetric, so the spin is steady: the
+ * direction turns as [0, cos pt, sin pt]); the booster drifts at [0.2, 0.5, 0] m/s from
+ * [1, 3, 0] m: gap = (3 + 0.5 t) cos(pt) - 3. An axial gap would read 0.2 t. */
+static void gapSideBySide(ssRegistry *reg)
+{
+	const char *text = "name: side\n"
+	                   "time: {end: 3 s, output_step: 10 ms}\n"
+	                   "integrator: {plugin: dopri5, rtol: 1e-12, atol: 1e-14}\n"
+	                   "bodies:\n"
+	                   "  - name: core\n"
+	                   "    mass: 2000 kg\n"
+	                   "    inertia: {Ix: 2500 kg m^2, Iy: 25000 kg m^2, Iz: 25000 kg m^2}\n"
+	                   "    initial: {rate: [0.1 rad/s, 0 rad/s, 0 rad/s]}\n"
+	                   "  - name: booster\n"
+	                   "    mass: 500 kg\n"
+	                   "    inertia: {Ix: 50 kg m^2, Iy: 200 kg m^2, Iz: 200 kg m^2}\n"
+	                   "    initial: {position: [1 m, 3 m, 0 m], velocity: [0.2 m/s, 0.5 m/s, 0 m/s]}\n";
+	char *path = sst_write_temp(text);
+	ssScenario *s = sst_load(path, reg);
+	unlink(path);
+	free(path);
+	SST_CHECK(s != NULL, "side-by-side scenario loads");
+	if (!s) return;
+	sstRun r;
+	SST_CHECK(sst_run(s, &r) == 0, "run succeeds");
+	int ct = sst_col(&r, "time[s]"), cg = sst_col(&r, "rel.gap[m]");
+	double err = 0;
+	for (int i = 0; i < r.rows; ++i) {
+		double t = sst_at(&r, i, ct);
+		err = fmax(err, fabs(sst_at(&r, i, cg) - ((3.0 + 0.5 * t) * cos(0.1 * t) - 3.0)));
+	}
+	/* the core's attitude integrated at rtol 1e-12 over 0.3 rad, times a 4.5 m lever: ~1e-11 m;
+	 * 1e-9 m is far below the 1.2 m the axial formula would be off by at the end */
+	SST_NEAR(sst_at(&r, 0, cg), 0, 1e-15, "side by side: gap at t = 0 (m)");
+	SST_NEAR(err, 0, 1e-9, "side by side: gap - ((3 + 0.5 t) cos(0.1 t) - 3), every sample (m)");
+	SST_NEAR(r.out.finalGap, 4.5 * cos(0.3) - 3.0, 1e-9, "side by side: final gap (m)");
+	sst_free(&r);
+	ssScenario_Destroy(s);
+}
+
 /* paper_spring's nominal run: four equal springs push the spinning stages apart along the
  * common axis (coaxial, no tip-off): gap = distance - d0 throughout the spring stroke */
 static void gapPaperSpring(ssRegistry *reg)
@@ -264,6 +306,7 @@ int main(void)
 {
 	ssRegistry *reg = ssCreateRegistry(1);
 	gap(reg);
+	gapSideBySide(reg);
 	gapPaperSpring(reg);
 	relativeAttitude(reg);
 	lateral(reg);

@@ -137,6 +137,11 @@ typedef struct Sim {
 	double unwrapRaw[SS_MAX_BODIES][2];   /* their wrapped values at the last tracked point, rad */
 	/* separation planes of the relative pairs: stations along each body's x axis (m, B) */
 	double planeA[SS_MAX_REL_PAIRS], planeB[SS_MAX_REL_PAIRS];
+	/* a pair side by side at t = 0 (strap-on, fairing half): its interface gap is measured
+	 * along the initial lateral CG offset, fixed in A (unit, A's body axes), from that offset
+	 * (m); an axial gap would read a booster sliding aft as interpenetration */
+	int gapLateral[SS_MAX_REL_PAIRS];
+	double gapNormalA[SS_MAX_REL_PAIRS][3], gapOffset[SS_MAX_REL_PAIRS];
 	/* roll and yaw followed through the history's samples without the +-pi wrap (rad) */
 	double histPrev[SS_MAX_BODIES][2], histUnwrapped[SS_MAX_BODIES][2];
 	long samplesRecorded;
@@ -858,6 +863,19 @@ typedef struct Relative {
 	double rotationAngle; /* rad: of the rotation from A's axes to B's, [0, pi] */
 } Relative;
 
+/* The interface gap of a side-by-side pair p: the CG offset d (E) along the initial lateral
+ * direction carried by A, minus its initial length (so it starts at 0). */
+static double lateralGap(const Sim *sim, int p, const ssBodyState *A, const double d[3])
+{
+	double gap = -sim->gapOffset[p];
+	for (int k = 0; k < 3; ++k) {
+		double nE = A->dcm[k][0] * sim->gapNormalA[p][0] + A->dcm[k][1] * sim->gapNormalA[p][1] +
+		            A->dcm[k][2] * sim->gapNormalA[p][2];
+		gap += nE * d[k];
+	}
+	return gap;
+}
+
 /* The motion of relative pair p (ssScenario.relPairs[p]; 0 is relA, relB). */
 static void relativeMotionOf(const Sim *sim, int p, Relative *r)
 {
@@ -882,7 +900,7 @@ static void relativeMotionOf(const Sim *sim, int p, Relative *r)
 	double axisB[3] = {B->dcm[0][0], B->dcm[1][0], B->dcm[2][0]}, c[3], dot = 0;
 	cross3(axis, axisB, c);
 	for (int k = 0; k < 3; ++k) dot += axis[k] * axisB[k];
-	r->gap = r->axial + sim->planeB[p] * dot - sim->planeA[p];
+	r->gap = sim->gapLateral[p] ? lateralGap(sim, p, A, r->d) : r->axial + sim->planeB[p] * dot - sim->planeA[p];
 	r->axisAngle = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), dot);
 	/* q_rel = conj(q_A) q_B; its angle 2 atan2(|vector part|, |scalar part|) */
 	const double *a = A->quat, *b = B->quat;
@@ -911,6 +929,10 @@ static double relativeGapOf(const Sim *sim, int p, double *axisAngle)
 		double c[3];
 		cross3(axis, axisB, c);
 		*axisAngle = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), dot);
+	}
+	if (sim->gapLateral[p]) {
+		double d[3] = {B->position[0] - A->position[0], B->position[1] - A->position[1], B->position[2] - A->position[2]};
+		return lateralGap(sim, p, A, d);
 	}
 	return axial + sim->planeB[p] * dot - sim->planeA[p];
 }
@@ -961,12 +983,28 @@ static void separationPlanesOf(Sim *sim, int p, const double *y)
 		sim->planeB[p] = 0;
 		for (int k = 0; k < 3; ++k) sim->planeB[p] += (point[k] - yb[k]) * cb[k][0];
 	}
+	/* side by side: the CG offset more lateral than axial and no plane given */
+	double d[3], axial = 0, lateral[3], len2 = 0;
+	for (int k = 0; k < 3; ++k) d[k] = yb[k] - ya[k];
+	for (int k = 0; k < 3; ++k) axial += d[k] * ca[k][0];
+	for (int k = 0; k < 3; ++k) {
+		lateral[k] = d[k] - axial * ca[k][0];
+		len2 += lateral[k] * lateral[k];
+	}
+	sim->gapLateral[p] = !A->hasSeparationPlane && !B->hasSeparationPlane && len2 > axial * axial;
+	if (sim->gapLateral[p]) {
+		double len = sqrt(len2);
+		sim->gapOffset[p] = len;
+		for (int j = 0; j < 3; ++j) /* into A's axes: the transpose of body-to-E */
+			sim->gapNormalA[p][j] = (ca[0][j] * lateral[0] + ca[1][j] * lateral[1] + ca[2][j] * lateral[2]) / len;
+	}
 }
 
 static void separationPlanes(Sim *sim, const double *y)
 {
 	memset(sim->planeA, 0, sizeof sim->planeA);
 	memset(sim->planeB, 0, sizeof sim->planeB);
+	memset(sim->gapLateral, 0, sizeof sim->gapLateral);
 	if (sim->bodyCount < 2) return;
 	for (int p = 0; p < sim->s->relPairCount; ++p) separationPlanesOf(sim, p, y);
 }
