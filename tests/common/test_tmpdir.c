@@ -58,7 +58,10 @@ int main(int argc, char **argv)
 	sst_check(env && !strcmp(env, SS_TEST_TMPDIR_DEFAULT), "ctest sets SS_TEST_TMPDIR to this test's folder", env);
 	const char *dir = sst_tmpDir();
 	sst_check(!strncmp(dir, SS_BUILD_DIR "/", strlen(SS_BUILD_DIR) + 1), "the folder is inside the build tree", dir);
-	sst_check(strncmp(dir, "/tmp/", 5) != 0, "the folder is not in /tmp", dir);
+	/* not the shared /tmp: that follows from the line above unless the build tree itself is
+	 * under /tmp (a clone there), where the check would refuse the right folder */
+	int buildInTmp = !strncmp(SS_BUILD_DIR, "/tmp/", 5);
+	sst_check(buildInTmp || strncmp(dir, "/tmp/", 5) != 0, "the folder is not in /tmp", dir);
 	sst_check(isDir(dir) && access(dir, W_OK) == 0, "the folder is created on first use and writable", dir);
 
 	char *sub = sst_mkdtemp("sub_"), *file = sst_mkstemp("f_", ".yaml"), *yaml = sst_write_temp("name: x\n");
