@@ -125,13 +125,18 @@ int main(void)
 	runPair("box (0.6 x 0.5 x 0.5 m) against the tube skirt", skirt, part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "box"), box,
 	        (int)(sizeof box / sizeof box[0]));
 	const Case conv[] = {
-		{"apart 0.1 m", {1.0, 0.05, 0.0}, {0.1, 0.05, 0.0}},
-		{"overlap", {0.85, 0.0, 0.0}, {0.0, 0.0, 0.0}},
+		{"apart, tilted 0.1 rad", {1.0, 0.05, 0.0}, {0.1, 0.05, 0.0}},
+		{"overlap 0.1 m", {0.85, 0.0, 0.0}, {0.0, 0.0, 0.0}},
 	};
 	runPair("cylinder (0.4 m, 1 m) against a frustum (0.45/0.25 m, 0.9 m)", part(SS_SHAPE_CYLINDER, 0.4, 1.0, 0, "cyl"),
 	        part(SS_SHAPE_FRUSTUM, 0.45, 0.25, 0.9, "nozzle"), conv, 2);
+	/* the boxes' own cases: conv's positions put two 0.6 m boxes 0.25 m apart in its "overlap" */
+	const Case boxes[] = {
+		{"apart 0.25 m, tilted", {0.85, 0.05, 0.0}, {0.1, 0.05, 0.0}},
+		{"overlap 0.1 m", {0.5, 0.0, 0.0}, {0.0, 0.0, 0.0}},
+	};
 	runPair("box (0.6 x 0.5 x 0.5 m) against a box", part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "a"),
-	        part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "b"), conv, 2);
+	        part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "b"), boxes, 2);
 	const Case tt[] = {{"coaxial, apart 0.1 m", {1.1, 0.0, 0.0}, {0.0, 0.0, 0.0}}};
 	runPair("tube against tube (64 wedge pieces)", skirt, part(SS_SHAPE_TUBE, 0.5, 0.55, 1.0, "tube2"), tt, 1);
 
