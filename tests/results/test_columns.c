@@ -9,6 +9,8 @@
  *     is either a table column whose owner is one of the run's bodies or pairs, or a
  *     channel of one of its plugin instances; every table column appears (for every body
  *     and relative pair) in the 3-body runs;
+ *   - the count of core columns the scenario's history-size limit uses before the plugins
+ *     exist (ssHist_RunColumnCount) is the number the run wrote, its channels aside;
  *   - the readers: every quantity the Monte Carlo envelope follows (ssMcEnvelope_Init) is a
  *     column of the history (before, a misspelt name would have left an envelope column
  *     empty without a word).
@@ -155,6 +157,14 @@ static void example(ssRegistry *reg, const char *file, int bodies)
 		SST_CHECK(ok, "%s: column '%s' is a table column of this run's bodies or pairs, or a channel", file,
 		          h.names[i]);
 	}
+	/* the scenario's history-size limit counts the core's columns before any plugin exists
+	 * (ssHist_RunColumnCount): it must be what the run wrote, channels aside */
+	int channels = 0, geometry = 0;
+	for (int i = 0; i < h.n; ++i) channels += ssHist_Find(h.names[i], NULL, 0) == NULL;
+	for (int b = 0; b < s->bodyCount; ++b) geometry |= s->bodies[b].partCount > 0;
+	int counted = ssHist_RunColumnCount(s->bodyCount, s->relPairCount, geometry, s->clearancePairCount);
+	SST_CHECK(counted == h.n - channels, "%s: the history-size estimate counts %d core columns, the run wrote %d", file,
+	          counted, h.n - channels);
 	if (bodies >= 3) {
 		int missing = 0;
 		for (int id = 0; id < SS_HC_COUNT; ++id) {

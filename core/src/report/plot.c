@@ -16,6 +16,7 @@
 #include "report/jsonread.h"
 #include "report/runstats.h"
 #include "report/spawn.h"
+#include "sim/columns.h"
 #include "util/fsutil.h"
 #include "util/grow.h"
 #include "util/strfmt.h"
@@ -354,18 +355,40 @@ static const char *const kPalette[] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#9467bd
 static const char kReqColor[] = "#e41a1c";
 static const char kFailColor[] = "#d62728";
 
+/* ------------------------------------------------------- history column names ---- */
+/* The figures read the history's columns by the names of the one column table
+ * (sim/columns.h) that sim.c writes them with; no name or unit is spelt here. */
+
+/* The whole name of column id ("time[s]", "rel.distance[m]", "clearance[m]"). */
+static const char *histName(ssHistId id)
+{
+	return ssHist_Name(id);
+}
+
+/* The name of column id of owner (a body: "<body>.q[rad/s]"; a further relative pair or a
+ * body pair: "rel.<a>-<b>.gap[m]", "clearance.<a>-<b>[m]"), in buf ("" when it does not fit). */
+static const char *histNameOf(char *buf, size_t size, ssHistId id, const char *owner)
+{
+	if (!ssHist_Format(id, owner, buf, size) && size > 0) buf[0] = 0;
+	return buf;
+}
+
+/* Whether name is column id of a body or of a further pair (an owner in its name), with
+ * that owner in owner[size]. */
+static int isColumnOf(const char *name, ssHistId id, char *owner, size_t size)
+{
+	const ssHistColumn *c = ssHist_Find(name, owner, size);
+	return c && c->id == id && owner[0];
+}
+
 /* Bodies named by "<body>.tipoff[rad/s]" columns. */
 static int findBodies(const ssCsvTable *t, char bodies[][64], int max)
 {
 	int n = 0;
 	for (int i = 0; i < t->cols && n < max; ++i) {
-		const char *s = t->names[i];
-		const char *suffix = ".tipoff[rad/s]";
-		size_t ls = strlen(s), lf = strlen(suffix);
-		if (ls > lf && strcmp(s + ls - lf, suffix) == 0 && ls - lf < 64) {
-			ssStr_Format(bodies[n], 64, "%.*s", (int)(ls - lf), s);
-			++n;
-		}
+		char body[128];
+		if (isColumnOf(t->names[i], SS_HC_TIPOFF, body, sizeof body) && strlen(body) < 64)
+			ssStr_Format(bodies[n++], 64, "%s", body);
 	}
 	return n;
 }
@@ -377,6 +400,14 @@ static int isBodyColumn(const char *col, char bodies[][64], int nb)
 		if (strncmp(col, bodies[b], l) == 0 && col[l] == '.') return 1;
 	}
 	return 0;
+}
+
+/* A plugin channel ("<instance>.<channel>[unit]"): none of the table's run, relative-pair
+ * and clearance columns, and not a body's. */
+static int isChannel(const char *col, char bodies[][64], int nb)
+{
+	const ssHistColumn *c = ssHist_Find(col, NULL, 0);
+	return !(c && c->scope != SS_HIST_BODY) && !isBodyColumn(col, bodies, nb);
 }
 /* ---------------------------------------------------------------- figure model ---- */
 /*
@@ -561,7 +592,7 @@ static int figSrc(Fig *f, const ssCsvTable *t, const char *orig, int decimate)
 	memset(s, 0, sizeof *s);
 	s->t = t;
 	ssStr_Format(s->orig, sizeof s->orig, "%s", orig);
-	s->tcol = decimate ? ssCsv_Find(t, "time[s]") : -1;
+	s->tcol = decimate ? ssCsv_Find(t, histName(SS_HC_TIME)) : -1;
 	if (decimate && s->tcol < 0) return -1;
 	if (s->tcol >= 0) s->used[s->nused++] = s->tcol;
 	return f->nsrc++;
@@ -677,7 +708,7 @@ static int series(Fig *f, Panel *p, const ssCsvTable *t, const char *orig, const
 	if (qAdd(f, p, src, c, -1, 0, cv->scale, -HUGE_VAL, HUGE_VAL, y2) < 0) return 0;
 	char y[400], tt[300], dt[16] = "";
 	if (st.dt) ssStr_Format(dt, sizeof dt, " dt %d", st.dt);
-	clauseAdd(p, 1, "d%d using (column(\"time[s]\")):%s%s with %s lw %.3g lc rgb \"%s\"%s title %s", src,
+	clauseAdd(p, 1, "d%d using (column(\"%s\")):%s%s with %s lw %.3g lc rgb \"%s\"%s title %s", src, histName(SS_HC_TIME),
 	          colx(y, sizeof y, col, cv->factor), y2 ? " axes x1y2" : "", st.with ? st.with : "lines",
 	          st.lw > 0 ? st.lw : 2, st.color, dt, gq(tt, sizeof tt, title));
 	keyEntry(p, title);
@@ -726,12 +757,13 @@ static int band(Fig *f, Panel *p, const ssCsvTable *t, const char *orig, const c
 	char dts[16] = "";
 	if (dt) ssStr_Format(dts, sizeof dts, " dt %d", dt);
 	if (fill) {
-		clauseAdd(p, 1, "d%d using (column(\"time[s]\")):%s:%s with filledcurves fc rgb \"%s\" fs transparent solid 0.15 noborder notitle",
-		          src, e1, e2, color);
+		clauseAdd(p, 1, "d%d using (column(\"%s\")):%s:%s with filledcurves fc rgb \"%s\" fs transparent solid 0.15 noborder notitle",
+		          src, histName(SS_HC_TIME), e1, e2, color);
 	}
-	clauseAdd(p, 1, "d%d using (column(\"time[s]\")):%s with lines lw 1.5 lc rgb \"%s\"%s title %s", src, e1, color, dts,
-	          gq(tt, sizeof tt, title));
-	clauseAdd(p, 1, "d%d using (column(\"time[s]\")):%s with lines lw 1.5 lc rgb \"%s\"%s notitle", src, e2, color, dts);
+	clauseAdd(p, 1, "d%d using (column(\"%s\")):%s with lines lw 1.5 lc rgb \"%s\"%s title %s", src, histName(SS_HC_TIME), e1,
+	          color, dts, gq(tt, sizeof tt, title));
+	clauseAdd(p, 1, "d%d using (column(\"%s\")):%s with lines lw 1.5 lc rgb \"%s\"%s notitle", src, histName(SS_HC_TIME), e2,
+	          color, dts);
 	keyEntry(p, title);
 	return 1;
 }
@@ -1200,7 +1232,7 @@ static void zoomOnLimit(Panel *p, double minDisplay, double limitDisplay)
 static int zoomTimeWindow(const ssCsvTable *t, int col, double scale, double minDisplay, double limitDisplay,
                           double *t0, double *t1)
 {
-	int tc = ssCsv_Find(t, "time[s]");
+	int tc = ssCsv_Find(t, histName(SS_HC_TIME));
 	if (tc < 0 || col < 0 || t->rows < 2) return 0;
 	double lo = fmin(minDisplay, limitDisplay), hi = fmax(minDisplay, limitDisplay);
 	double top = hi + 2 * fmax(hi - lo, fmax(0.25 * fabs(limitDisplay), 0.5));
@@ -1321,19 +1353,19 @@ static int sameCurve(const ssCsvTable *t, int a, int b, double scale)
 	return 1;
 }
 
-/* One curve per body of the quantity leaf ("tipoff[rad/s]": columns <body>.<leaf>), in the body's colour. A
+/* One curve per body of the body column id (SS_HC_TIPOFF: <body>.tipoff[rad/s]), in the body's colour. A
  * curve that coincides with an earlier body's is drawn dashed over it and says so in the
  * key ("booster_2 (same curve as booster_1)"): a solid line on top would hide the other
  * body's. notSpinning: the quantity is the coning angle, empty where a body does not spin:
  * a body with no value at all gets a key entry saying it is not applicable, one with gaps
  * a note naming it. */
-static void bodySeries(Fig *f, Panel *p, const ssCsvTable *t, const char *file, const char *leaf, char bodies[][64],
+static void bodySeries(Fig *f, Panel *p, const ssCsvTable *t, const char *file, ssHistId id, char bodies[][64],
                        int nb, const Conv *cv, int notSpinning)
 {
 	char gaps[256] = "";
 	for (int b = 0; b < nb; ++b) {
 		char col[96];
-		ssStr_Format(col, sizeof col, "%s.%s", bodies[b], leaf);
+		histNameOf(col, sizeof col, id, bodies[b]);
 		int c = ssCsv_Find(t, col);
 		if (c < 0) continue;
 		if (!hasData(t, col)) {
@@ -1349,7 +1381,7 @@ static void bodySeries(Fig *f, Panel *p, const ssCsvTable *t, const char *file, 
 		int same = -1;
 		for (int a = 0; a < b && same < 0; ++a) {
 			char ca[96];
-			ssStr_Format(ca, sizeof ca, "%s.%s", bodies[a], leaf);
+			histNameOf(ca, sizeof ca, id, bodies[a]);
 			if (hasData(t, ca) && sameCurve(t, ssCsv_Find(t, ca), c, cv->scale)) same = a;
 		}
 		char title[160];
@@ -1378,7 +1410,7 @@ static void bodySeries(Fig *f, Panel *p, const ssCsvTable *t, const char *file, 
  * Returns 1 with the window [w0, w1] (s) that holds all of them. */
 static int pulseWindow(const ssCsvTable *t, const int *cols, int nc, double *w0, double *w1, int *isPulse)
 {
-	int tc = ssCsv_Find(t, "time[s]");
+	int tc = ssCsv_Find(t, histName(SS_HC_TIME));
 	if (tc < 0 || t->rows < 10) return 0;
 	double t0 = ssCsv_At(t, 0, tc), t1 = ssCsv_At(t, t->rows - 1, tc);
 	double lo = HUGE_VAL, hi = -HUGE_VAL;
@@ -1461,8 +1493,8 @@ static void plotSingle(Ctx *x)
 	 * no name (it is "the stages") */
 	char firstPair[160] = "";
 	for (int i = 0; i < t.cols && !firstPair[0]; ++i) {
-		const char *leaf = strstr(t.names[i], ".distance[");
-		if (strncmp(t.names[i], "rel.", 4) != 0 || !leaf || leaf == t.names[i] + 3) continue;
+		char pair[160];
+		if (!isColumnOf(t.names[i], SS_HC_REL_DISTANCE, pair, sizeof pair)) continue;
 		char *sp = ssPathJoin(x->dir, "summary.json");
 		struct fy_document *doc = sp ? ssJsonRead_File(sp) : NULL;
 		free(sp);
@@ -1474,7 +1506,7 @@ static void plotSingle(Ctx *x)
 	}
 	char lab0[240];
 	/* relative distance (Fig 6) and the interface gap when the history has it */
-	double dmax = fmax(absMax(&t, "rel.distance[m]"), absMax(&t, "rel.axial[m]"));
+	double dmax = fmax(absMax(&t, histName(SS_HC_REL_DISTANCE)), absMax(&t, histName(SS_HC_REL_AXIAL)));
 	Conv cd = convFor("m", dmax < 1.0);
 	char yl[96];
 	ssStr_Format(yl, sizeof yl, "relative distance (%s)", cd.label);
@@ -1482,27 +1514,28 @@ static void plotSingle(Ctx *x)
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", yl);
 		ssStr_Format(lab0, sizeof lab0, "CG distance%s", firstPair[0] ? firstPair : " |r2 - r1|");
-		series(f, p, &t, file, "rel.distance[m]", &cd, lab0, sty(0, 0), 0);
+		series(f, p, &t, file, histName(SS_HC_REL_DISTANCE), &cd, lab0, sty(0, 0), 0);
 		ssStr_Format(lab0, sizeof lab0, "axial%s (along %s x)", firstPair, firstPair[0] ? "its first body's" : "stage 1");
-		series(f, p, &t, file, "rel.axial[m]", &cd, lab0, sty(1, 2), 0);
+		series(f, p, &t, file, histName(SS_HC_REL_AXIAL), &cd, lab0, sty(1, 2), 0);
 		ssStr_Format(lab0, sizeof lab0, "interface gap%s (separation planes)", firstPair);
-		series(f, p, &t, file, "rel.gap[m]", &cd, lab0, sty(2, 0), 0);
+		series(f, p, &t, file, histName(SS_HC_REL_GAP), &cd, lab0, sty(2, 0), 0);
 		/* further relative pairs (relative: [[a, b], [c, d]]): their CG distance, dashed
 		 * over an earlier pair's when it is the same curve (symmetric boosters) */
-		int c0 = ssCsv_Find(&t, "rel.distance[m]");
+		int c0 = ssCsv_Find(&t, histName(SS_HC_REL_DISTANCE));
 		for (int i = 0, k = 0; i < t.cols; ++i) {
-			const char *s = t.names[i], *leaf = strstr(s, ".distance[");
-			if (strncmp(s, "rel.", 4) != 0 || !leaf || leaf == s + 3) continue;
+			const char *s = t.names[i];
+			char pair[160];
+			if (!isColumnOf(s, SS_HC_REL_DISTANCE, pair, sizeof pair)) continue;
 			char lab[240];
 			int same = sameCurve(&t, c0, i, cd.scale);
-			ssStr_Format(lab, sizeof lab, "CG distance %.*s%s%s%s", (int)(leaf - s - 4), s + 4,
-			             same ? " (same curve as" : "", same ? firstPair : "", same ? ")" : "");
+			ssStr_Format(lab, sizeof lab, "CG distance %s%s%s%s", pair, same ? " (same curve as" : "", same ? firstPair : "",
+			             same ? ")" : "");
 			series(f, p, &t, file, s, &cd, lab, sty(3 + k++, same ? 2 : 0), 0);
 		}
 		const ssReqLimit *r = NULL;
 		double v = ssReqLimits_For(&lim, "min_distance", NULL, &r);
 		if (isfinite(v)) {
-			int tc = ssCsv_Find(&t, "time[s]");
+			int tc = ssCsv_Find(&t, histName(SS_HC_TIME));
 			double at = r && isfinite(r->at) ? r->at : ssCsv_At(&t, t.rows - 1, tc);
 			char tt[200];
 			ssStr_Format(tt, sizeof tt, "requirement: CG distance >= %.4g %s at %.4g s", v * cd.scale, cd.label, at);
@@ -1512,26 +1545,26 @@ static void plotSingle(Ctx *x)
 	}
 	/* the interface gap alone (Fig 6: the distance between the separation planes, from 0) */
 	{
-		double gmax = absMax(&t, "rel.gap[m]");
+		double gmax = absMax(&t, histName(SS_HC_REL_GAP));
 		Conv cg = convFor("m", gmax < 1.0);
 		char gl[96];
 		ssStr_Format(gl, sizeof gl, "interface gap (%s)", cg.label);
 		char gt[240];
 		ssStr_Format(gt, sizeof gt, "Interface gap%s: distance between the separation planes", firstPair);
-		if (hasData(&t, "rel.gap[m]") && (f = figNew(x, "interface_gap", gt))) {
+		if (hasData(&t, histName(SS_HC_REL_GAP)) && (f = figNew(x, "interface_gap", gt))) {
 			panelLabels(&f->p[0], NULL, "time (s)", gl);
 			ssStr_Format(lab0, sizeof lab0, "interface gap%s", firstPair);
-			series(f, &f->p[0], &t, file, "rel.gap[m]", &cg, lab0, sty(0, 0), 0);
+			series(f, &f->p[0], &t, file, histName(SS_HC_REL_GAP), &cg, lab0, sty(0, 0), 0);
 			figFinish(f);
 		}
 	}
 	/* relative attitude of the stages */
 	ssStr_Format(lab0, sizeof lab0, "Relative attitude of %s", firstPair[0] ? firstPair + 1 : "the stages");
-	if (hasData(&t, "rel.axis_angle[rad]") && (f = figNew(x, "relative_attitude", lab0))) {
+	if (hasData(&t, histName(SS_HC_REL_AXIS_ANGLE)) && (f = figNew(x, "relative_attitude", lab0))) {
 		panelLabels(&f->p[0], NULL, "time (s)", "angle (deg)");
 		f->p[0].floorZero = 1;
-		series(f, &f->p[0], &t, file, "rel.axis_angle[rad]", &cc0, "angle between the stage axes", sty(0, 0), 0);
-		series(f, &f->p[0], &t, file, "rel.rotation_angle[rad]", &cc0, "relative rotation angle", sty(1, 2), 0);
+		series(f, &f->p[0], &t, file, histName(SS_HC_REL_AXIS_ANGLE), &cc0, "angle between the stage axes", sty(0, 0), 0);
+		series(f, &f->p[0], &t, file, histName(SS_HC_REL_ROTATION_ANGLE), &cc0, "relative rotation angle", sty(1, 2), 0);
 		figFinish(f);
 	}
 	/* relative velocity (Fig 7) */
@@ -1541,8 +1574,8 @@ static void plotSingle(Ctx *x)
 	if ((f = figNew(x, "relative_velocity", lab0))) {
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", "relative velocity (m/s)");
-		series(f, p, &t, file, "rel.speed[m/s]", &cv, "speed |v2 - v1|", sty(0, 0), 0);
-		series(f, p, &t, file, "rel.axial_velocity[m/s]", &cv, "axial velocity", sty(1, 2), 0);
+		series(f, p, &t, file, histName(SS_HC_REL_SPEED), &cv, "speed |v2 - v1|", sty(0, 0), 0);
+		series(f, p, &t, file, histName(SS_HC_REL_AXIAL_VELOCITY), &cv, "axial velocity", sty(1, 2), 0);
 		figFinish(f);
 	}
 	/* tip-off rates (Figs 9, 22) and coning (Fig 8) */
@@ -1551,7 +1584,7 @@ static void plotSingle(Ctx *x)
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", "tip-off rate (deg/s)");
 		p->floorZero = 1;
-		bodySeries(f, p, &t, file, "tipoff[rad/s]", bodies, nb, &ct, 0);
+		bodySeries(f, p, &t, file, SS_HC_TIPOFF, bodies, nb, &ct, 0);
 		bodyLimitLines(p, &lim, "max_tipoff_rate", bodies, nb, &ct, "tip-off");
 		figFinish(f);
 	}
@@ -1559,7 +1592,7 @@ static void plotSingle(Ctx *x)
 		Panel *p = &f->p[0];
 		panelLabels(p, NULL, "time (s)", "coning angle (deg)");
 		p->floorZero = 1;
-		bodySeries(f, p, &t, file, "coning[rad]", bodies, nb, &cc, 1);
+		bodySeries(f, p, &t, file, SS_HC_CONING, bodies, nb, &cc, 1);
 		bodyLimitLines(p, &lim, "max_coning", bodies, nb, &cc, "coning");
 		figFinish(f);
 	}
@@ -1573,11 +1606,11 @@ static void plotSingle(Ctx *x)
 			Panel *p = &f->p[0];
 			panelLabels(p, NULL, "time (s)", "q, r (deg/s)");
 			ssStr_Format(p->y2label, sizeof p->y2label, "p (deg/s)");
-			ssStr_Format(col, sizeof col, "%s.q[rad/s]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_Q, bodies[b]);
 			series(f, p, &t, file, col, &ct, "q", sty(0, 0), 0);
-			ssStr_Format(col, sizeof col, "%s.r[rad/s]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_R, bodies[b]);
 			series(f, p, &t, file, col, &ct, "r", sty(1, 0), 0);
-			ssStr_Format(col, sizeof col, "%s.p[rad/s]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_P, bodies[b]);
 			series(f, p, &t, file, col, &ct, "p (right axis)", sty(2, 2), 1);
 			figFinish(f);
 		}
@@ -1590,19 +1623,19 @@ static void plotSingle(Ctx *x)
 			Panel *p = &f->p[0];
 			char rl[120];
 			/* the unwrapped roll when the history has it: a continuous line, no sawtooth */
-			ssStr_Format(col, sizeof col, "%s.phi_unwrapped[rad]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_PHI_UNWRAPPED, bodies[b]);
 			int unwrapped = hasData(&t, col);
-			if (!unwrapped) ssStr_Format(col, sizeof col, "%s.phi[rad]", bodies[b]);
+			if (!unwrapped) histNameOf(col, sizeof col, SS_HC_PHI, bodies[b]);
 			ssStr_Format(rl, sizeof rl, "roll phi (deg%s)", unwrapped ? ", unwrapped" : rollConvention(&t, col));
 			panelLabels(p, "roll", "", rl);
 			series(f, p, &t, file, col, &cc, unwrapped ? "phi (roll, unwrapped)" : "phi (roll)", sty(0, 0), 0);
 			p = &f->p[1];
 			panelLabels(p, "pitch and yaw", "time (s)", "angle (deg)");
-			ssStr_Format(col, sizeof col, "%s.theta[rad]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_THETA, bodies[b]);
 			series(f, p, &t, file, col, &cc, "theta (pitch)", sty(1, 0), 0);
-			ssStr_Format(col, sizeof col, "%s.psi_unwrapped[rad]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_PSI_UNWRAPPED, bodies[b]);
 			unwrapped = hasData(&t, col);
-			if (!unwrapped) ssStr_Format(col, sizeof col, "%s.psi[rad]", bodies[b]);
+			if (!unwrapped) histNameOf(col, sizeof col, SS_HC_PSI, bodies[b]);
 			series(f, p, &t, file, col, &cc, unwrapped ? "psi (yaw, unwrapped)" : "psi (yaw)", sty(2, 2), 0);
 			figFinish(f);
 		}
@@ -1617,12 +1650,12 @@ static void plotSingle(Ctx *x)
 			panelLabels(p, "lateral acceleration of the CG, sqrt(ay^2 + az^2), body axes", "",
 			            "lateral acceleration (m/s^2)");
 			p->floorZero = 1;
-			ssStr_Format(col, sizeof col, "%s.lateral_acceleration[m/s^2]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_LATERAL_ACCELERATION, bodies[b]);
 			series(f, p, &t, file, col, &ca, "lateral acceleration", sty(0, 0), 0);
 			p = &f->p[1];
 			panelLabels(p, "angular acceleration |(p', q', r')|", "time (s)", "angular acceleration (deg/s^2)");
 			p->floorZero = 1;
-			ssStr_Format(col, sizeof col, "%s.angular_acceleration[rad/s^2]", bodies[b]);
+			histNameOf(col, sizeof col, SS_HC_ANGULAR_ACCELERATION, bodies[b]);
 			series(f, p, &t, file, col, &cw, "angular acceleration", sty(1, 0), 0);
 			if (f->p[0].ndata == 0 || f->p[1].ndata == 0) {
 				figFree(f); /* a history without them (older files) */
@@ -1637,8 +1670,7 @@ static void plotSingle(Ctx *x)
 	int nu = 0;
 	for (int i = 0; i < t.cols; ++i) {
 		const char *s = t.names[i];
-		if (strncmp(s, "time[", 5) == 0 || strncmp(s, "rel.", 4) == 0 || strncmp(s, "clearance[", 10) == 0 ||
-		    strncmp(s, "clearance.", 10) == 0 || isBodyColumn(s, bodies, nb))
+		if (!isChannel(s, bodies, nb))
 			continue;
 		char unit[32];
 		ssCsv_SplitName(s, NULL, 0, unit, sizeof unit);
@@ -1670,8 +1702,7 @@ static void plotSingle(Ctx *x)
 		int cols[64], nc = 0;
 		for (int i = 0; i < t.cols && nc < 64; ++i) {
 			const char *s = t.names[i];
-			if (strncmp(s, "time[", 5) == 0 || strncmp(s, "rel.", 4) == 0 || strncmp(s, "clearance[", 10) == 0 ||
-			    strncmp(s, "clearance.", 10) == 0 || isBodyColumn(s, bodies, nb))
+			if (!isChannel(s, bodies, nb))
 				continue;
 			char unit[32];
 			ssCsv_SplitName(s, NULL, 0, unit, sizeof unit);
@@ -1682,7 +1713,7 @@ static void plotSingle(Ctx *x)
 		double w0 = 0, w1 = 0;
 		int isPulse[64];
 		int pulses = pulseWindow(&t, cols, nc, &w0, &w1, isPulse);
-		int tcol = ssCsv_Find(&t, "time[s]");
+		int tcol = ssCsv_Find(&t, histName(SS_HC_TIME));
 		double step = t.rows > 1 ? (ssCsv_At(&t, t.rows - 1, tcol) - ssCsv_At(&t, 0, tcol)) / (t.rows - 1) : 0;
 		if (pulses) panelLayout(f, 2, 1, 0);
 		for (int pi = 0; pi < (pulses ? 2 : 1); ++pi) {
@@ -1712,8 +1743,10 @@ static void plotSingle(Ctx *x)
 	/* clearance */
 	Conv ccl = convFor("m", 1);
 	int pairCol[64], npairs = 0;
+	char pairName[64][160]; /* the body pair of pairCol[k] */
 	for (int i = 0; i < t.cols && npairs < 64; ++i)
-		if (strncmp(t.names[i], "clearance.", 10) == 0 && hasData(&t, t.names[i])) pairCol[npairs++] = i;
+		if (isColumnOf(t.names[i], SS_HC_CLEARANCE, pairName[npairs], sizeof pairName[0]) && hasData(&t, t.names[i]))
+			pairCol[npairs++] = i;
 	if ((f = figNew(x, "clearance", npairs ? "Minimum clearance between the bodies, each pair and overall"
 	                                       : "Minimum clearance between the stages"))) {
 		char *sp = ssPathJoin(x->dir, "summary.json");
@@ -1731,16 +1764,12 @@ static void plotSingle(Ctx *x)
 		double v = ssReqLimits_For(&lim, "min_clearance", NULL, &vr);
 		/* requirements of single pairs only (`pair:`): the strictest of them */
 		for (int k = 0; k < npairs && !isfinite(v); ++k) {
-			char nm[160];
-			ssCsv_SplitName(t.names[pairCol[k]], nm, sizeof nm, NULL, 0);
 			const ssReqLimit *r = NULL;
-			double w = ssReqLimits_For(&lim, "min_clearance", nm + 10, &r);
+			double w = ssReqLimits_For(&lim, "min_clearance", pairName[k], &r);
 			if (isfinite(w) && r && r->body[0]) {
 				for (int j = 0; j < npairs; ++j) {
-					char nj[160];
-					ssCsv_SplitName(t.names[pairCol[j]], nj, sizeof nj, NULL, 0);
 					const ssReqLimit *rj = NULL;
-					double wj = ssReqLimits_For(&lim, "min_clearance", nj + 10, &rj);
+					double wj = ssReqLimits_For(&lim, "min_clearance", pairName[j], &rj);
 					if (isfinite(wj) && wj > w) {
 						w = wj;
 						r = rj;
@@ -1751,14 +1780,14 @@ static void plotSingle(Ctx *x)
 			}
 		}
 		/* a second panel zoomed on the limit, where the margin is read */
-		int zoom = isfinite(v) && hasData(&t, "clearance[m]");
+		int zoom = isfinite(v) && hasData(&t, histName(SS_HC_CLEARANCE));
 		if (zoom) panelLayout(f, 2, 1, 0);
 		double zlo = 0, zhi = 0, zt0 = 0, zt1 = 0;
 		int ztime = 0;
 		char ztitle[160] = "zoomed on the requirement";
 		if (zoom) {
-			ssCsv_Range(&t, ssCsv_Find(&t, "clearance[m]"), &zlo, &zhi);
-			ztime = zoomTimeWindow(&t, ssCsv_Find(&t, "clearance[m]"), 100, zlo * 100, v * 100, &zt0, &zt1);
+			ssCsv_Range(&t, ssCsv_Find(&t, histName(SS_HC_CLEARANCE)), &zlo, &zhi);
+			ztime = zoomTimeWindow(&t, ssCsv_Find(&t, histName(SS_HC_CLEARANCE)), 100, zlo * 100, v * 100, &zt0, &zt1);
 			if (ztime) ssStr_Format(ztitle, sizeof ztitle, "zoomed on the requirement (t = %.3g to %.3g s)", zt0, zt1);
 		}
 		for (int pi = 0; pi <= zoom; ++pi) {
@@ -1769,24 +1798,17 @@ static void plotSingle(Ctx *x)
 				p->x0 = zt0;
 				p->x1 = zt1;
 			}
-			if (!series(f, p, &t, file, "clearance[m]", &ccl, npairs ? "clearance (least over the pairs)" : "clearance",
+			if (!series(f, p, &t, file, histName(SS_HC_CLEARANCE), &ccl, npairs ? "clearance (least over the pairs)" : "clearance",
 			            sty(0, 0), 0))
 				break;
 			/* three or more bodies: each pair's own clearance (clearance.<a>-<b>[m]), dashed */
 			for (int k = 0; k < npairs; ++k) {
-				char nm[160];
-				ssCsv_SplitName(t.names[pairCol[k]], nm, sizeof nm, NULL, 0);
 				int same = -1;
 				for (int j = 0; j < k && same < 0; ++j)
 					if (sameCurve(&t, pairCol[j], pairCol[k], ccl.scale)) same = j;
 				char lab[400];
-				if (same >= 0) {
-					char nj[160];
-					ssCsv_SplitName(t.names[pairCol[same]], nj, sizeof nj, NULL, 0);
-					ssStr_Format(lab, sizeof lab, "%s (same curve as %s)", nm + 10, nj + 10);
-				} else {
-					ssStr_Format(lab, sizeof lab, "%s", nm + 10);
-				}
+				if (same >= 0) ssStr_Format(lab, sizeof lab, "%s (same curve as %s)", pairName[k], pairName[same]);
+				else ssStr_Format(lab, sizeof lab, "%s", pairName[k]);
 				series(f, p, &t, file, t.names[pairCol[k]], &ccl, lab, sty(1 + k, same >= 0 ? 3 : 1), 0);
 			}
 			char tt[400];
@@ -1799,11 +1821,9 @@ static void plotSingle(Ctx *x)
 				LimitLine g[SS_MAX_REQ_LIMITS];
 				int ng = 0;
 				for (int k = 0; k < npairs; ++k) {
-					char nm[160];
-					ssCsv_SplitName(t.names[pairCol[k]], nm, sizeof nm, NULL, 0);
 					for (int i = 0; i < lim.count; ++i) {
 						const ssReqLimit *r = &lim.items[i];
-						if (strcmp(r->kind, "min_clearance") == 0 && strcmp(r->body, nm + 10) == 0)
+						if (strcmp(r->kind, "min_clearance") == 0 && strcmp(r->body, pairName[k]) == 0)
 							limitLineAdd(g, &ng, SS_MAX_REQ_LIMITS, r->limit * 100, r->body, 1 + k, r->name);
 					}
 				}
@@ -1823,7 +1843,7 @@ static void plotSingle(Ctx *x)
 			}
 			if (pi == 1) {
 				double lo = 0, hi = 0;
-				ssCsv_Range(&t, ssCsv_Find(&t, "clearance[m]"), &lo, &hi);
+				ssCsv_Range(&t, ssCsv_Find(&t, histName(SS_HC_CLEARANCE)), &lo, &hi);
 				zoomOnLimit(p, lo * 100, v * 100);
 			}
 		}
@@ -1891,76 +1911,86 @@ void ssReport_CampaignNote(const char *dir, char *out, size_t n)
 	else ssStr_Format(out, n, "%ld runs", done);
 }
 
-static void prettyQuantity(char *out, size_t n, const char *base)
+/* An envelope quantity ("rel.distance", "stage1.tipoff", "clearance.core-b1" with its unit:
+ * envelope.csv's "<base>.mean[unit]"): the history column it follows (sim/columns.h), NULL
+ * when none, and that column's body or further pair ("" for the first pair and the overall
+ * clearance). */
+typedef struct Quantity {
+	const ssHistColumn *col;
+	char owner[160];
+} Quantity;
+
+static Quantity quantityOf(const char *base, const char *unit)
 {
-	const char *dot = strrchr(base, '.');
-	const char *leaf = dot ? dot + 1 : base;
-	int pre = dot ? (int)(dot - base) : 0;
-	if (strcmp(base, "rel.distance") == 0) ssStr_Format(out, n, "Relative distance");
-	else if (strcmp(base, "rel.speed") == 0) ssStr_Format(out, n, "Relative speed");
-	else if (strcmp(base, "rel.axial_velocity") == 0) ssStr_Format(out, n, "Relative axial velocity");
-	else if (strcmp(base, "rel.axial") == 0) ssStr_Format(out, n, "Relative axial distance");
-	else if (strcmp(base, "rel.gap") == 0) ssStr_Format(out, n, "Interface gap");
-	else if (strcmp(base, "clearance") == 0) ssStr_Format(out, n, "Clearance");
-	else if (strncmp(base, "clearance.", 10) == 0) ssStr_Format(out, n, "Clearance %s", base + 10);
-	else if (strncmp(base, "rel.", 4) == 0 && dot > base + 4) {
-		/* a further relative pair: rel.<a>-<b>.<quantity> */
-		char q[96];
-		prettyQuantity(q, sizeof q, strcmp(leaf, "gap") == 0 ? "rel.gap" : strcmp(leaf, "distance") == 0 ? "rel.distance"
-		                                 : strcmp(leaf, "speed") == 0 ? "rel.speed"
-		                                 : strcmp(leaf, "axial_velocity") == 0 ? "rel.axial_velocity"
-		                                 : strcmp(leaf, "axis_angle") == 0 ? "rel.axis_angle" : leaf);
-		ssStr_Format(out, n, "%s %.*s", q, (int)(dot - base - 4), base + 4);
-	}
-	else if (strcmp(base, "rel.axis_angle") == 0) ssStr_Format(out, n, "Angle between the stage axes");
-	else if (strcmp(base, "rel.rotation_angle") == 0) ssStr_Format(out, n, "Relative rotation angle");
-	else if (strcmp(leaf, "angular_acceleration") == 0) ssStr_Format(out, n, "Angular acceleration of %.*s", pre, base);
-	else if (strcmp(leaf, "lateral_acceleration") == 0) ssStr_Format(out, n, "Lateral acceleration of %.*s", pre, base);
-	else if (strcmp(leaf, "tipoff") == 0) ssStr_Format(out, n, "Tip-off rate of %.*s", pre, base);
-	else if (strcmp(leaf, "coning") == 0) ssStr_Format(out, n, "Coning angle of %.*s", pre, base);
-	else ssStr_Format(out, n, "%s", base);
+	Quantity q;
+	char name[256];
+	ssStr_Format(name, sizeof name, "%s[%s]", base, unit);
+	q.col = ssHist_Find(name, q.owner, sizeof q.owner);
+	return q;
 }
 
-/* The physically possible range of a quantity, display units (after conv). */
-static void physicalRange(const char *base, const Conv *cv, double *lo, double *hi)
+static int isQuantity(const Quantity *q, ssHistId id)
 {
-	const char *dot = strrchr(base, '.');
-	const char *leaf = dot ? dot + 1 : base;
+	return q->col && q->col->id == id;
+}
+
+/* A quantity's name in titles and axis labels ("Relative distance core-booster_1", "Tip-off
+ * rate of stage1"); base itself for a quantity without one. */
+static void prettyQuantity(char *out, size_t n, const Quantity *q, const char *base)
+{
+	const char *label = NULL;
+	switch (q->col ? q->col->id : SS_HC_COUNT) {
+	case SS_HC_REL_DISTANCE: label = "Relative distance"; break;
+	case SS_HC_REL_SPEED: label = "Relative speed"; break;
+	case SS_HC_REL_AXIAL_VELOCITY: label = "Relative axial velocity"; break;
+	case SS_HC_REL_AXIAL: label = "Relative axial distance"; break;
+	case SS_HC_REL_GAP: label = "Interface gap"; break;
+	case SS_HC_REL_AXIS_ANGLE: label = "Angle between the stage axes"; break;
+	case SS_HC_REL_ROTATION_ANGLE: label = "Relative rotation angle"; break;
+	case SS_HC_CLEARANCE: label = "Clearance"; break;
+	case SS_HC_ANGULAR_ACCELERATION: label = "Angular acceleration of"; break;
+	case SS_HC_LATERAL_ACCELERATION: label = "Lateral acceleration of"; break;
+	case SS_HC_TIPOFF: label = "Tip-off rate of"; break;
+	case SS_HC_CONING: label = "Coning angle of"; break;
+	default: break;
+	}
+	if (!label) ssStr_Format(out, n, "%s", base);
+	else if (q->owner[0]) ssStr_Format(out, n, "%s %s", label, q->owner); /* a body, a further pair, a body pair */
+	else ssStr_Format(out, n, "%s", label);
+}
+
+/* The physically possible range of a quantity (the column table's), display units (after
+ * conv); unbounded for a quantity not in the table. */
+static void physicalRange(const Quantity *q, const Conv *cv, double *lo, double *hi)
+{
 	*lo = -HUGE_VAL;
 	*hi = HUGE_VAL;
-	if (!strcmp(leaf, "distance") || !strcmp(leaf, "speed") || !strcmp(leaf, "tipoff") || !strcmp(leaf, "coning") ||
-	    !strcmp(leaf, "angular_acceleration") || !strcmp(leaf, "lateral_acceleration") ||
-	    !strcmp(leaf, "axis_angle") || !strcmp(leaf, "rotation_angle") || strstr(leaf, "magnitude"))
-		*lo = 0;
-	if (!strcmp(leaf, "coning")) *hi = 90.0 * (cv->scale * kPi / 180.0);
-	if (!strcmp(leaf, "axis_angle") || !strcmp(leaf, "rotation_angle")) *hi = 180.0 * (cv->scale * kPi / 180.0);
+	if (!q->col) return;
+	switch (q->col->range) {
+	case SS_RANGE_SIGNED: break;
+	case SS_RANGE_MAGNITUDE: *lo = 0; break;
+	case SS_RANGE_ANGLE_PI: *lo = 0; *hi = 180.0 * (cv->scale * kPi / 180.0); break;
+	case SS_RANGE_HALF_PI: *lo = 0; *hi = 90.0 * (cv->scale * kPi / 180.0); break;
+	}
 }
 
-/* The requirement of an envelope or outcome quantity, by its base name. */
-static double limitOf(const ssReqLimits *lim, const char *base, const char **kind, const ssReqLimit **which)
+/* The requirement of an envelope quantity: the clearance's (overall, or one body pair's with
+ * the overall ones), a body's tip-off rate and coning angle, the first pair's CG distance. */
+static double limitOf(const ssReqLimits *lim, const Quantity *q, const char **kind, const ssReqLimit **which)
 {
-	const char *dot = strrchr(base, '.');
-	const char *leaf = dot ? dot + 1 : base;
-	char body[64] = "";
-	if (dot) ssStr_Format(body, sizeof body, "%.*s", (int)(dot - base), base);
+	const char *owner = q->owner[0] ? q->owner : NULL;
 	*kind = NULL;
-	if (!strcmp(base, "clearance") || !strcmp(base, "min_clearance")) *kind = "min_clearance";
-	else if (!strncmp(base, "clearance.", 10) || !strncmp(base, "min_clearance.", 14)) {
-		/* one pair's clearance: its own requirements and the overall ones */
-		*kind = "min_clearance";
-		return ssReqLimits_For(lim, *kind, strchr(base, '.') + 1, which);
-	}
-	else if (!strcmp(leaf, "tipoff") || !strcmp(leaf, "max_tipoff")) *kind = "max_tipoff_rate";
-	else if (!strcmp(leaf, "coning") || !strcmp(leaf, "max_coning")) *kind = "max_coning";
-	else if (!strcmp(base, "rel.distance")) *kind = "min_distance";
+	if (isQuantity(q, SS_HC_CLEARANCE)) *kind = "min_clearance";
+	else if (isQuantity(q, SS_HC_TIPOFF)) *kind = "max_tipoff_rate";
+	else if (isQuantity(q, SS_HC_CONING)) *kind = "max_coning";
+	else if (isQuantity(q, SS_HC_REL_DISTANCE) && !owner) *kind = "min_distance";
 	if (!*kind) return NAN;
-	int perBody = strcmp(*kind, "max_tipoff_rate") == 0 || strcmp(*kind, "max_coning") == 0;
-	return ssReqLimits_For(lim, *kind, perBody ? body : NULL, which);
+	return ssReqLimits_For(lim, *kind, owner, which);
 }
 
 static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ssReqLimits *lim)
 {
-	int tc = ssCsv_Find(t, "time[s]");
+	int tc = ssCsv_Find(t, histName(SS_HC_TIME));
 	for (int i = 0; i < t->cols; ++i) {
 		char nm[160], unit[32];
 		ssCsv_SplitName(t->names[i], nm, sizeof nm, unit, sizeof unit);
@@ -1976,20 +2006,25 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		ssStr_Format(cmin, sizeof cmin, "%s.min[%s]", base, unit);
 		ssStr_Format(cmax, sizeof cmax, "%s.max[%s]", base, unit);
 		if (!hasData(t, cm)) continue;
-		int isClear = strcmp(base, "clearance") == 0 || strncmp(base, "clearance.", 10) == 0;
+		Quantity q = quantityOf(base, unit);
+		int isClear = isQuantity(&q, SS_HC_CLEARANCE);
 		Conv cv = convFor(unit, isClear || (strcmp(unit, "m") == 0 && absMax(t, cmax) < 1.0));
 		char name[200], title[300], pretty[160], ylab[200], sb[160];
 		sanitize(sb, sizeof sb, base);
 		ssStr_Format(name, sizeof name, "envelope_%s", sb);
-		prettyQuantity(pretty, sizeof pretty, base);
+		prettyQuantity(pretty, sizeof pretty, &q, base);
 		/* several relative pairs: the first pair's quantities (rel.<q>) are said to be the
 		 * first pair's (envelope.csv does not name it; the others are rel.<a>-<b>.<q>) */
-		const char *lastDot = strrchr(base, '.');
 		int firstOfSeveral = 0;
-		if (strncmp(base, "rel.", 4) == 0 && lastDot == base + 3)
+		if (q.col && q.col->scope == SS_HIST_REL && !q.owner[0])
 			for (int k = 0; k < t->cols && !firstOfSeveral; ++k) {
-				const char *d = strstr(t->names[k], ".distance.mean[");
-				firstOfSeveral = strncmp(t->names[k], "rel.", 4) == 0 && d && d > t->names[k] + 3;
+				char nk[160], uk[32];
+				ssCsv_SplitName(t->names[k], nk, sizeof nk, uk, sizeof uk);
+				size_t lk = strlen(nk);
+				if (lk < 6 || strcmp(nk + lk - 5, ".mean") != 0) continue;
+				nk[lk - 5] = 0;
+				Quantity qk = quantityOf(nk, uk);
+				firstOfSeveral = isQuantity(&qk, SS_HC_REL_DISTANCE) && qk.owner[0];
 			}
 		if (firstOfSeveral) {
 			size_t pl = strlen(pretty);
@@ -2001,7 +2036,7 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 		if (!f) continue;
 		const char *kind;
 		const ssReqLimit *r = NULL;
-		double v = limitOf(lim, base, &kind, &r);
+		double v = limitOf(lim, &q, &kind, &r);
 		/* clearance: a second panel zoomed on the limit, where the margin is read */
 		int zoom = isClear && isfinite(v);
 		if (zoom) panelLayout(f, 2, 1, 0);
@@ -2023,7 +2058,7 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 				p->x1 = zt1;
 			}
 			double plo, phi;
-			physicalRange(base, &cv, &plo, &phi);
+			physicalRange(&q, &cv, &plo, &phi);
 			p->floorZero = plo == 0;
 			band(f, p, t, file, cmin, NULL, 0, cmax, NULL, 0, &cv, -HUGE_VAL, HUGE_VAL, NULL, "min / max of the runs",
 			     "#525252", 0, 1);
@@ -2045,7 +2080,8 @@ static void plotEnvelope(Ctx *x, const ssCsvTable *t, const char *file, const ss
 			/* the envelope holds the values at its own times (envelope_step, 20 ms for a 2 s
 			 * run): a 0.5 ms bolt pulse falls between them or is caught at one, so a peak
 			 * read off this figure is not the run's maximum; said, with where that is */
-			if (strstr(base, "acceleration") && pi == 0 && t->rows > 1 && tc >= 0) {
+			if ((isQuantity(&q, SS_HC_ANGULAR_ACCELERATION) || isQuantity(&q, SS_HC_LATERAL_ACCELERATION)) && pi == 0 &&
+			    t->rows > 1 && tc >= 0) {
 				double step = (ssCsv_At(t, t->rows - 1, tc) - ssCsv_At(t, 0, tc)) / (t->rows - 1);
 				char tt[240];
 				ssStr_Format(tt, sizeof tt, "values every %.3g ms (envelope_step): shorter pulses not resolved;", step * 1e3);
@@ -2334,9 +2370,8 @@ static int sampledColumns(const ssCsvTable *t, int *cols, int max)
 	int first = ssCsv_Find(t, "status") + 1, last = t->cols, n = 0;
 	if (first <= 0) return 0;
 	for (int c = first; c < t->cols; ++c) {
-		const char *s = t->names[c];
-		size_t l = strlen(s);
-		if (l > 5 && strcmp(s + l - 5, ".x[m]") == 0) {
+		char body[128];
+		if (isColumnOf(t->names[c], SS_HC_X, body, sizeof body)) {
 			last = c;
 			break;
 		}
@@ -2640,13 +2675,13 @@ static void compareClearance(Ctx *x, Cmp *c, int zoom, const char *pair)
 	Conv ccl = convFor("m", 1);
 	char col[200], name[200], title[240], yl[200];
 	if (pair) {
-		ssStr_Format(col, sizeof col, "clearance.%s[m]", pair);
+		histNameOf(col, sizeof col, SS_HC_CLEARANCE, pair);
 		ssStr_Format(name, sizeof name, "compare_clearance_%s%s", pair, zoom ? "_zoom" : "");
 		ssStr_Format(title, sizeof title, "Clearance %s, scenarios compared%s", pair,
 		             zoom ? ": zoomed on the requirement" : "");
 		ssStr_Format(yl, sizeof yl, "clearance %s (cm)", pair);
 	} else {
-		ssStr_Format(col, sizeof col, "clearance[m]");
+		ssStr_Format(col, sizeof col, "%s", histName(SS_HC_CLEARANCE));
 		ssStr_Format(name, sizeof name, "%s", zoom ? "compare_clearance_zoom" : "compare_clearance");
 		ssStr_Format(title, sizeof title, "%s",
 		             zoom ? "Clearance, scenarios compared: zoomed on the requirement" : "Clearance, scenarios compared");
@@ -2744,20 +2779,20 @@ static void plotCompare(Ctx *x)
 	int n = c->n;
 	Fig *f;
 	double dmax = 0;
-	for (int i = 0; i < n; ++i) dmax = fmax(dmax, absMax(&c->h[i], "rel.distance[m]"));
+	for (int i = 0; i < n; ++i) dmax = fmax(dmax, absMax(&c->h[i], histName(SS_HC_REL_DISTANCE)));
 	Conv cd = convFor("m", dmax < 1.0), cv = convFor("m/s", 0), ct = convFor("rad/s", 0), cc = convFor("rad", 0);
 	char yl[96];
 	ssStr_Format(yl, sizeof yl, "relative distance (%s)", cd.label);
 	if ((f = figNew(x, "compare_distance", "Relative distance, scenarios compared"))) {
 		panelLabels(&f->p[0], NULL, "time (s)", yl);
 		f->p[0].floorZero = 1;
-		for (int i = 0; i < n; ++i) series(f, &f->p[0], &c->h[i], c->file[i], "rel.distance[m]", &cd, c->label[i], sty(i, 0), 0);
+		for (int i = 0; i < n; ++i) series(f, &f->p[0], &c->h[i], c->file[i], histName(SS_HC_REL_DISTANCE), &cd, c->label[i], sty(i, 0), 0);
 		figFinish(f);
 	}
 	if ((f = figNew(x, "compare_velocity", "Relative axial velocity, scenarios compared"))) {
 		panelLabels(&f->p[0], NULL, "time (s)", "relative axial velocity (m/s)");
 		for (int i = 0; i < n; ++i)
-			series(f, &f->p[0], &c->h[i], c->file[i], "rel.axial_velocity[m/s]", &cv, c->label[i], sty(i, 0), 0);
+			series(f, &f->p[0], &c->h[i], c->file[i], histName(SS_HC_REL_AXIAL_VELOCITY), &cv, c->label[i], sty(i, 0), 0);
 		figFinish(f);
 	}
 	static const char *const what[2] = {"tipoff", "coning"};
@@ -2778,7 +2813,7 @@ static void plotCompare(Ctx *x)
 			int nb = findBodies(&c->h[i], bodies, MAX_BODIES_PLOT);
 			for (int b = 0; b < nb; ++b) {
 				char col[96], tt[200];
-				ssStr_Format(col, sizeof col, w ? "%s.coning[rad]" : "%s.tipoff[rad/s]", bodies[b]);
+				histNameOf(col, sizeof col, w ? SS_HC_CONING : SS_HC_TIPOFF, bodies[b]);
 				ssStr_Format(tt, sizeof tt, "%s: %s", c->label[i], bodies[b]);
 				series(f, pp, &c->h[i], c->file[i], col, w ? &cc : &ct, tt, sty(i, b ? 2 + b : 0), 0);
 				int seen = 0;
@@ -2801,10 +2836,8 @@ static void plotCompare(Ctx *x)
 		for (int i = 0; i < c->n; ++i)
 			for (int k = 0; k < c->h[i].cols; ++k) {
 				const char *nm = c->h[i].names[k];
-				const char *br = strstr(nm, "[m]");
-				if (strncmp(nm, "clearance.", 10) != 0 || !br || br[3] || !hasData(&c->h[i], nm)) continue;
 				char pn[128];
-				ssStr_Format(pn, sizeof pn, "%.*s", (int)(br - nm - 10), nm + 10);
+				if (!isColumnOf(nm, SS_HC_CLEARANCE, pn, sizeof pn) || !hasData(&c->h[i], nm)) continue;
 				int j = 0;
 				while (j < npairs && strcmp(pairs[j], pn)) ++j;
 				if (j == npairs && npairs < 32) ssStr_Format(pairs[npairs++], sizeof pairs[0], "%s", pn);
@@ -2825,9 +2858,10 @@ static void plotCompare(Ctx *x)
 			char base[160], sb[160], name[200], title[240], pretty[160], ylab[200];
 			ssStr_Format(base, sizeof base, "%.*s", (int)(l - 5), nm);
 			sanitize(sb, sizeof sb, base);
-			int isClear = strcmp(base, "clearance") == 0;
+			Quantity q = quantityOf(base, unit);
+			int isClear = isQuantity(&q, SS_HC_CLEARANCE) && !q.owner[0]; /* the overall clearance */
 			Conv cu = convFor(unit, isClear);
-			prettyQuantity(pretty, sizeof pretty, base);
+			prettyQuantity(pretty, sizeof pretty, &q, base);
 			ssStr_Format(ylab, sizeof ylab, "%s (%s)", pretty, cu.label);
 			for (int zoom = 0; zoom <= isClear; ++zoom) {
 				ssStr_Format(name, sizeof name, "compare_envelope_%s%s", sb, zoom ? "_zoom" : "");
@@ -2837,7 +2871,7 @@ static void plotCompare(Ctx *x)
 				Panel *pp = &f->p[0];
 				panelLabels(pp, NULL, "time (s)", ylab);
 				double plo, phi;
-				physicalRange(base, &cu, &plo, &phi);
+				physicalRange(&q, &cu, &plo, &phi);
 				pp->floorZero = plo == 0;
 				double mn = HUGE_VAL;
 				for (int i = 0; i < n; ++i) {
@@ -2857,14 +2891,11 @@ static void plotCompare(Ctx *x)
 					if (kc >= 0 && ssCsv_Range(&c->env[i], kc, &lo, &hi) > 0) mn = fmin(mn, lo * cu.scale);
 				}
 				const char *kind;
-				const char *dot = strrchr(base, '.');
-				char body[64] = "";
-				if (dot) ssStr_Format(body, sizeof body, "%.*s", (int)(dot - base), base);
-				double dummy = limitOf(&c->lim[0], base, &kind, NULL);
+				double dummy = limitOf(&c->lim[0], &q, &kind, NULL);
 				(void)dummy;
 				if (kind && strcmp(kind, "min_distance") != 0) {
-					int perBody = strcmp(kind, "max_tipoff_rate") == 0 || strcmp(kind, "max_coning") == 0;
-					compareLimitLines(pp, c, kind, perBody ? body : NULL, &cu, pretty);
+					int perBody = q.col->scope == SS_HIST_BODY;
+					compareLimitLines(pp, c, kind, perBody ? q.owner : NULL, &cu, pretty);
 				}
 				if (zoom) {
 					double L = HUGE_VAL;

@@ -27,6 +27,7 @@
 #include <string.h>
 #include <strings.h>
 
+#include "sim/columns.h"
 #include "util/fsutil.h"
 #include "util/sha256.h"
 
@@ -133,7 +134,7 @@ static ssYNode *rawKey(ssYNode *map, const char *key)
 /* time.end 1e12 s or an output step of 1e-15 s wrote history at 40 MB/s until the disk was
  * full: the rows (regular grid, output windows, output times) and the bytes are estimated
  * here, and a scenario above the limit is refused with the estimate. The columns are those
- * sim.c writes (25 per body, 13 per relative pair, the clearances) except the plugin channels, which are
+ * sim.c writes (the column table's count, sim/columns.h) except the plugin channels, which are
  * known only once the plugins are created (paper_spring: 31 of its 73 columns), so the
  * estimate says "plus the plugin channels". 16 bytes a value is on the high side of what
  * %.17g rows average (paper_spring: 13.7). */
@@ -145,10 +146,7 @@ static void checkHistorySize(P *p, ssYNode *root, const ssLoadOptions *opt)
 	double rows = ssScenario_HistoryRows(s);
 	int geometry = 0;
 	for (int b = 0; b < s->bodyCount; ++b) geometry |= s->bodies[b].partCount > 0;
-	/* time, 25 per body, 13 per relative pair (two bodies or more), clearance and one per body
-	 * pair with its own (sim.c buildColumns) */
-	double columns = 1 + 25.0 * s->bodyCount + (s->bodyCount >= 2 ? 13.0 * (s->relPairCount > 1 ? s->relPairCount : 1) : 0) +
-	                 geometry + s->clearancePairCount;
+	double columns = ssHist_RunColumnCount(s->bodyCount, s->relPairCount, geometry, s->clearancePairCount);
 	double bytes = rows * columns * SS_HISTORY_BYTES_PER_VALUE;
 	if (bytes <= limit) return;
 	ssYNode *t = rawKey(root, "time");

@@ -145,3 +145,17 @@ const ssHistColumn *ssHist_Find(const char *name, char *owner, size_t ownerSize)
 	if (c) setOwner(owner, ownerSize, name, (size_t)(dot - name));
 	return c;
 }
+
+int ssHist_ScopeCount(ssHistScope scope)
+{
+	int n = 0;
+	for (int i = 0; i < SS_HC_COUNT; ++i) n += kColumns[i].scope == scope;
+	return n;
+}
+
+int ssHist_RunColumnCount(int bodyCount, int relPairCount, int hasGeometry, int clearancePairCount)
+{
+	int pairs = bodyCount >= 2 ? (relPairCount > 1 ? relPairCount : 1) : 0;
+	return ssHist_ScopeCount(SS_HIST_RUN) + bodyCount * ssHist_ScopeCount(SS_HIST_BODY) +
+	       pairs * ssHist_ScopeCount(SS_HIST_REL) + (hasGeometry ? 1 : 0) + clearancePairCount;
+}

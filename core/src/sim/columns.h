@@ -77,4 +77,16 @@ const char *ssHist_Format(ssHistId id, const char *owner, char *buf, size_t size
  *  be the table's. */
 const ssHistColumn *ssHist_Find(const char *name, char *owner, size_t ownerSize);
 
+/** The number of table columns in a scope (SS_HIST_BODY: a body's, SS_HIST_REL: a relative
+ *  pair's). */
+int ssHist_ScopeCount(ssHistScope scope);
+
+/** The number of the table's columns a run writes, its plugin channels aside: time, every
+ *  body's, every relative pair's (the first pair when there are two bodies or more, which is
+ *  the scenario's relPairs[0] or the implicit first two bodies), the overall clearance when
+ *  geometry is tracked and one per tracked body pair. The scenario's history-size limit counts
+ *  with it before any plugin exists; sim.c's buildColumns writes that many (tests/results/
+ *  test_columns.c counts them in the examples' headers). */
+int ssHist_RunColumnCount(int bodyCount, int relPairCount, int hasGeometry, int clearancePairCount);
+
 #endif
