@@ -1,7 +1,8 @@
 /*
  * `stagesep plugins --check NAME`, the self-test for plugin authors, through the tool: every
- * in-tree mechanism, force and integrator plugin that can be created without other instances
- * passes (exit 0; plume needs an engine instance), and each deliberately faulty plugin of
+ * in-tree mechanism, force and integrator plugin passes (exit 0; plume, which reads an engine
+ * instance's parameters, with an engine the check builds for it and says so), and each
+ * deliberately faulty plugin of
  * tests/abi/check (mechanisms, a force model, integrators) fails the one check its fault
  * breaks (exit 1, the check named FAILED), so the check can fail.
  *
@@ -46,8 +47,10 @@ static void expect(const char *plugin, int status, const char *needle)
 int main(void)
 {
 	const char *good[] = {"spring", "pyro_bolt", "solid_rocket", "guide_pin", "latch", "contact", "residual_thrust",
-	                      "gravity", "engine", "aero", "ball_joint", "hinge", "checkgood"};
+	                      "gravity", "engine", "plume", "aero", "ball_joint", "hinge", "checkgood"};
 	for (size_t i = 0; i < sizeof good / sizeof *good; ++i) expect(good[i], 0, "result: ok");
+	/* plume: checked with an engine instance built for it (before, it could not be created) */
+	expect("plume", 0, "companion: parameter 'engine' names an instance of plugin engine");
 	expect("checkimpure", 1, "FAILED evaluate is not pure");
 	expect("checkmomentum", 1, "FAILED momentum");
 	expect("checkkink", 1, "FAILED kinks in time: the force kinks or jumps at t = 0.5");

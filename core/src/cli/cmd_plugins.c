@@ -9,7 +9,7 @@
 #include "cli/commands.h"
 #include "plugin/registry.h"
 
-int ssCmd_PluginsCheck(const ssLoadedPlugin *p, uint64_t seed); /* cmd_plugins_check.c */
+int ssCmd_PluginsCheck(const ssLoadedPlugin *p, const ssRegistry *reg, uint64_t seed); /* cmd_plugins_check.c */
 
 static const char *kindName(ssPluginKind k)
 {
@@ -114,7 +114,7 @@ int ssCmd_Plugins(int argc, char **argv)
 		for (int i = 0; !p && i < ssRegistry_Count(reg); ++i) /* plugin names are lower case: any case matches */
 			if (!strcasecmp(ssRegistry_At(reg, i)->desc->name, name)) p = ssRegistry_At(reg, i);
 		if (p && check) {
-			status = ssCmd_PluginsCheck(p, (uint64_t)seed);
+			status = ssCmd_PluginsCheck(p, reg, (uint64_t)seed);
 		} else if (p) {
 			describe(p);
 		} else {

@@ -15,6 +15,13 @@
  * (dispersed), the upper 1 m ahead, slightly rotated, moving and spinning; the instance's own
  * states from their initial values (one that starts at 0, an extension since lock, forwards
  * only). Integrators have checks of their own (cmd_plugins_check_integrator.c).
+ *
+ * A plugin that reads another instance's parameters through ssHost.lookupReal (plume reads
+ * its engine's nozzle data) names that instance in a text parameter without a default. When
+ * such a parameter is named after a loaded plugin (plume's `engine`), the check first builds
+ * an instance of that plugin from its own random draws, as a scenario would list it, names it
+ * in the parameter and answers lookupReal from its parameters; the companion is only read,
+ * never checked (its own --check does that).
  */
 #include <math.h>
 #include <stdint.h>
@@ -25,7 +32,7 @@
 #include "cli/commands.h"
 #include "plugin/registry.h"
 
-int ssCmd_PluginsCheck(const ssLoadedPlugin *p, uint64_t seed);
+int ssCmd_PluginsCheck(const ssLoadedPlugin *p, const ssRegistry *reg, uint64_t seed);
 int ssCmd_PluginsCheckIntegrator(const ssLoadedPlugin *p); /* cmd_plugins_check_integrator.c */
 
 enum { NB = 2, SAMPLES = 200, SCAN = 4001, ATTEMPTS = 200 };
@@ -47,7 +54,8 @@ static double normal(uint64_t *s)
 	return sqrt(-2.0 * log(u > 0 ? u : 1e-300)) * cos(2.0 * CHECK_PI * v);
 }
 
-typedef struct Harness {
+typedef struct Harness Harness;
+struct Harness {
 	const ssPluginDescriptor *d;
 	const ssModelVTable *vt;
 	int copies;
@@ -64,7 +72,9 @@ typedef struct Harness {
 	void *inst;
 	int warnings;
 	char firstWarning[512];
-} Harness;
+	Harness *companion;      /**< the instance a text parameter names (plume's engine), or NULL */
+	int companionParam;      /**< that parameter's index */
+};
 
 typedef struct Sample {
 	double t;
@@ -86,9 +96,19 @@ static void hostLog(void *context, ssLogLevel level, const char *instanceName, c
 	if (!h->warnings++) snprintf(h->firstWarning, sizeof h->firstWarning, "%s", message);
 }
 
+/* The parameters of the companion instance, as the host gives another instance's (sim.c
+ * hostLookupReal: by instance and parameter name, one copy's value); -1 for any other. */
 static int hostLookupReal(void *c, const char *i, const char *p, int copy, double *v)
 {
-	(void)c, (void)i, (void)p, (void)copy, (void)v;
+	const Harness *h = c;
+	const Harness *o = h->companion;
+	if (!o || !o->inst || !i || strcmp(i, o->cfg.instanceName) != 0) return -1;
+	for (int k = 0; k < o->d->paramCount; ++k) {
+		if (strcmp(o->d->params[k].name, p) != 0) continue;
+		if (copy < 0 || copy >= o->realCount[k] || o->d->params[k].type == SS_PARAM_STRING) return -1;
+		*v = o->real[k][copy];
+		return 0;
+	}
 	return -1;
 }
 
@@ -411,6 +431,10 @@ done:
 
 static void freeHarness(Harness *h)
 {
+	if (h->companion) {
+		freeHarness(h->companion);
+		free(h->companion);
+	}
 	if (h->inst) h->vt->destroy(h->inst);
 	for (int i = 0; h->real && i < h->d->paramCount; ++i) free(h->real[i]);
 	free(h->real);
@@ -426,76 +450,142 @@ static int report(int ok, const char *what)
 	return ok ? 0 : 1;
 }
 
-int ssCmd_PluginsCheck(const ssLoadedPlugin *p, uint64_t seed)
+/* The harness of plugin d (no instance yet): parameter arrays for up to four copies, the
+ * host's services. 0, or -1 when memory ran out. */
+static int initHarness(Harness *h, const ssPluginDescriptor *d)
+{
+	memset(h, 0, sizeof *h);
+	h->d = d;
+	h->vt = d->model;
+	h->bodyNames[0] = "lower";
+	h->bodyNames[1] = "upper";
+	int n = d->paramCount > 0 ? d->paramCount : 1;
+	int maxCopies = d->maxCopies > 1 ? (d->maxCopies < 4 ? d->maxCopies : 4) : 1;
+	h->real = calloc((size_t)n, sizeof *h->real);
+	h->realCount = calloc((size_t)n, sizeof *h->realCount);
+	h->text = calloc((size_t)n, sizeof *h->text);
+	h->tables = calloc((size_t)n, sizeof *h->tables);
+	h->given = calloc((size_t)n, sizeof *h->given);
+	if (!h->real || !h->realCount || !h->text || !h->tables || !h->given) return -1;
+	for (int i = 0; i < d->paramCount; ++i) {
+		h->realCount[i] = 3 * maxCopies;
+		h->real[i] = calloc((size_t)(3 * maxCopies), sizeof **h->real);
+		if (!h->real[i]) return -1;
+	}
+	h->host = (ssHost){.structSize = sizeof h->host,
+	                   .context = h,
+	                   .log = hostLog,
+	                   .lookupReal = hostLookupReal,
+	                   .resolvePath = hostResolvePath,
+	                   .instanceBreakpoints = hostBreakpoints};
+	return 0;
+}
+
+/* The copies and the two bodies' mass properties of one try. */
+static void drawCopiesAndBodies(Harness *h, uint64_t *rng)
+{
+	const ssPluginDescriptor *d = h->d;
+	int maxCopies = d->maxCopies > 1 ? (d->maxCopies < 4 ? d->maxCopies : 4) : 1;
+	h->copies = 1 + (int)(uniform(rng) * maxCopies);
+	if (h->copies > maxCopies) h->copies = maxCopies;
+	for (int i = 0; i < d->paramCount; ++i) {
+		int perCopy = (d->params[i].flags & (SS_PARAM_PER_COPY | SS_PARAM_AZIMUTH)) != 0;
+		h->realCount[i] = (d->params[i].type == SS_PARAM_VECTOR3 ? 3 : 1) * (perCopy ? h->copies : 1);
+	}
+	for (int i = 0; i < NB; ++i) {
+		h->bodyMass[i] = (i ? 500.0 : 2000.0) * exp(0.3 * normal(rng));
+		for (int k = 0; k < 3; ++k) h->bodyInertia[i][k] = h->bodyMass[i] * (k ? 2.0 : 0.5) * exp(0.2 * normal(rng));
+		for (int k = 3; k < 6; ++k) h->bodyInertia[i][k] = 0;
+	}
+}
+
+/* Parameters drawn (copies and bodies already drawn) and one create. 1 when created. */
+static int tryCreate(Harness *h, uint64_t *rng, const char *instanceName, char *err, size_t errSize)
+{
+	const ssPluginDescriptor *d = h->d;
+	drawConfig(h, rng);
+	if (h->companion) { /* the text parameter names the companion */
+		h->text[h->companionParam] = h->companion->cfg.instanceName;
+		h->given[h->companionParam] = 1;
+	}
+	h->cfg = (ssInstanceConfig){.structSize = sizeof h->cfg,
+	                            .instanceName = instanceName,
+	                            .copies = h->copies,
+	                            .paramCount = d->paramCount,
+	                            .real = (const double *const *)h->real,
+	                            .text = h->text,
+	                            .tables = h->tables,
+	                            .given = h->given,
+	                            .bodyCount = NB,
+	                            .bodyNames = h->bodyNames,
+	                            .bodyMass = h->bodyMass,
+	                            .bodyInertia = (const double(*)[6])h->bodyInertia};
+	memset(&h->info, 0, sizeof h->info);
+	h->info.structSize = sizeof h->info;
+	h->warnings = 0;
+	err[0] = 0;
+	h->inst = h->vt->create(&h->cfg, &h->host, &h->info, err, errSize);
+	return h->inst != NULL;
+}
+
+/* The text parameter without a default that is named after a loaded mechanism or force
+ * plugin other than d (plume's `engine`): its index, and that plugin in *other; -1 when none. */
+static int companionParamOf(const ssPluginDescriptor *d, const ssRegistry *reg, const ssPluginDescriptor **other)
+{
+	for (int i = 0; reg && i < d->paramCount; ++i) {
+		const ssParamDef *q = &d->params[i];
+		if (q->type != SS_PARAM_STRING || q->defaultText) continue;
+		for (int k = 0; k < ssRegistry_Count(reg); ++k) {
+			const ssPluginDescriptor *o = ssRegistry_At(reg, k)->desc;
+			if (o != d && o->kind != SS_PLUGIN_INTEGRATOR && o->model && !strcmp(o->name, q->name)) {
+				*other = o;
+				return i;
+			}
+		}
+	}
+	return -1;
+}
+
+int ssCmd_PluginsCheck(const ssLoadedPlugin *p, const ssRegistry *reg, uint64_t seed)
 {
 	const ssPluginDescriptor *d = p->desc;
 	if (d->kind == SS_PLUGIN_INTEGRATOR) return ssCmd_PluginsCheckIntegrator(p);
 	printf("stagesep plugins --check %s (%s, seed %llu)\n", d->name, p->file, (unsigned long long)seed);
 	Harness h;
-	memset(&h, 0, sizeof h);
-	h.d = d;
-	h.vt = d->model;
-	h.bodyNames[0] = "lower";
-	h.bodyNames[1] = "upper";
 	uint64_t rng = seed;
-	int n = d->paramCount > 0 ? d->paramCount : 1;
-	int maxCopies = d->maxCopies > 1 ? (d->maxCopies < 4 ? d->maxCopies : 4) : 1;
-	h.real = calloc((size_t)n, sizeof *h.real);
-	h.realCount = calloc((size_t)n, sizeof *h.realCount);
-	h.text = calloc((size_t)n, sizeof *h.text);
-	h.tables = calloc((size_t)n, sizeof *h.tables);
-	h.given = calloc((size_t)n, sizeof *h.given);
-	if (!h.real || !h.realCount || !h.text || !h.tables || !h.given) {
+	const ssPluginDescriptor *other = NULL;
+	int companionParam = companionParamOf(d, reg, &other);
+	if (initHarness(&h, d) != 0 ||
+	    (companionParam >= 0 && (!(h.companion = malloc(sizeof *h.companion)) || initHarness(h.companion, other) != 0))) {
 		freeHarness(&h);
 		fprintf(stderr, "stagesep plugins --check: out of memory\n");
 		return SS_EXIT_INTERNAL;
 	}
-	for (int i = 0; i < d->paramCount; ++i) {
-		h.realCount[i] = 3 * maxCopies;
-		h.real[i] = calloc((size_t)(3 * maxCopies), sizeof **h.real);
-		if (!h.real[i]) {
-			freeHarness(&h);
-			return SS_EXIT_INTERNAL;
-		}
-	}
-	h.host = (ssHost){.structSize = sizeof h.host,
-	                  .context = &h,
-	                  .log = hostLog,
-	                  .lookupReal = hostLookupReal,
-	                  .resolvePath = hostResolvePath,
-	                  .instanceBreakpoints = hostBreakpoints};
+	h.companionParam = companionParam;
 	char err[512] = "";
-	int attempt = 0;
+	int attempt = 0, companionTries = 0;
 	for (; attempt < ATTEMPTS && !h.inst; ++attempt) {
-		h.copies = 1 + (int)(uniform(&rng) * maxCopies);
-		if (h.copies > maxCopies) h.copies = maxCopies;
-		for (int i = 0; i < d->paramCount; ++i) {
-			int perCopy = (d->params[i].flags & (SS_PARAM_PER_COPY | SS_PARAM_AZIMUTH)) != 0;
-			h.realCount[i] = (d->params[i].type == SS_PARAM_VECTOR3 ? 3 : 1) * (perCopy ? h.copies : 1);
+		drawCopiesAndBodies(&h, &rng);
+		if (h.companion) {
+			/* a new companion for every try: the plugin may refuse its values (plume: an
+			 * engine with a buildup table, or k(k-1)Ma^2 <= 2); it sees the same two bodies */
+			Harness *o = h.companion;
+			if (o->inst) o->vt->destroy(o->inst);
+			o->inst = NULL;
+			for (int k = 0; k < ATTEMPTS && !o->inst; ++k, ++companionTries) {
+				drawCopiesAndBodies(o, &rng);
+				memcpy(o->bodyMass, h.bodyMass, sizeof o->bodyMass);
+				memcpy(o->bodyInertia, h.bodyInertia, sizeof o->bodyInertia);
+				tryCreate(o, &rng, other->name, err, sizeof err);
+			}
+			if (!o->inst) {
+				char why[sizeof err];
+				memcpy(why, err, sizeof why);
+				snprintf(err, sizeof err, "its %.64s instance could not be created: %.400s", other->name, why);
+				continue;
+			}
 		}
-		for (int i = 0; i < NB; ++i) {
-			h.bodyMass[i] = (i ? 500.0 : 2000.0) * exp(0.3 * normal(&rng));
-			for (int k = 0; k < 3; ++k) h.bodyInertia[i][k] = h.bodyMass[i] * (k ? 2.0 : 0.5) * exp(0.2 * normal(&rng));
-			for (int k = 3; k < 6; ++k) h.bodyInertia[i][k] = 0;
-		}
-		drawConfig(&h, &rng);
-		h.cfg = (ssInstanceConfig){.structSize = sizeof h.cfg,
-		                           .instanceName = d->name,
-		                           .copies = h.copies,
-		                           .paramCount = d->paramCount,
-		                           .real = (const double *const *)h.real,
-		                           .text = h.text,
-		                           .tables = h.tables,
-		                           .given = h.given,
-		                           .bodyCount = NB,
-		                           .bodyNames = h.bodyNames,
-		                           .bodyMass = h.bodyMass,
-		                           .bodyInertia = (const double(*)[6])h.bodyInertia};
-		memset(&h.info, 0, sizeof h.info);
-		h.info.structSize = sizeof h.info;
-		h.warnings = 0;
-		err[0] = 0;
-		h.inst = h.vt->create(&h.cfg, &h.host, &h.info, err, sizeof err);
+		tryCreate(&h, &rng, d->name, err, sizeof err);
 	}
 	if (!h.inst) {
 		printf("  FAILED could not create an instance from %d random parameter sets within the declared bounds;\n"
@@ -505,6 +595,10 @@ int ssCmd_PluginsCheck(const ssLoadedPlugin *p, uint64_t seed)
 		freeHarness(&h);
 		return SS_EXIT_REQUIREMENT;
 	}
+	if (h.companion)
+		printf("  companion: parameter '%s' names an instance of plugin %s, drawn at random within its bounds (%d tries);\n"
+		       "         the checks below are the %s instance's, which reads the companion through lookupReal\n",
+		       d->params[companionParam].name, other->name, companionTries, d->name);
 	int bodyParams = 0;
 	for (int i = 0; i < d->paramCount; ++i) bodyParams += d->params[i].type == SS_PARAM_BODY;
 	int twoBody = d->kind == SS_PLUGIN_MECHANISM && bodyParams >= 2;
