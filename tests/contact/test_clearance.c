@@ -265,6 +265,106 @@ static void test_tube_outside(void **st)
 	gt_free(t);
 }
 
+/* --- rim circle terms constant in azimuth (issue 12): a sphere or capsule coaxial with the
+ * tube beyond its end is equally far from every point of the rim circle. The 3-D lower bounds
+ * of circMin droop there and pruned nothing: 4000 point GJKs (1-4 ms) and the budget warning.
+ * Now a sphere is closed form and a capsule uses its meridian form (exact bounds when
+ * coaxial): no search reaches its budget, few values, and the value is the closed form. */
+
+/* distance from (u, r) to the capsule segment |u| <= h on the axis, less its radius */
+static double capsuleMeridian(double u, double r, double h, double rc)
+{
+	double du = u < -h ? u + h : (u > h ? u - h : 0);
+	return sqrt(du * du + r * r) - rc;
+}
+
+/* min over the inner rim circle (x = xe, radius ri, about the x axis) of the distance to a
+ * capsule with centre c, unit axis a: dense samples and a golden section on the best one */
+static double capsuleRimBrute(double xe, double ri, const double c[3], const double a[3], double h, double rc)
+{
+	const int N = 20000;
+	double best = HUGE_VAL, tb = 0;
+#define CAPF(th)                                                                                    \
+	({                                                                                             \
+		double p_[3] = {xe - c[0], ri * cos(th) - c[1], ri * sin(th) - c[2]};                     \
+		double u_ = p_[0] * a[0] + p_[1] * a[1] + p_[2] * a[2];                                    \
+		double w_[3] = {p_[0] - u_ * a[0], p_[1] - u_ * a[1], p_[2] - u_ * a[2]};                 \
+		capsuleMeridian(u_, sqrt(w_[0] * w_[0] + w_[1] * w_[1] + w_[2] * w_[2]), h, rc);         \
+	})
+	for (int i = 0; i < N; ++i) {
+		double th = 2 * GT_PI * i / N, f = CAPF(th);
+		if (f < best)
+			best = f, tb = th;
+	}
+	double lo = tb - 2 * GT_PI / N, hi = tb + 2 * GT_PI / N;
+	for (int it = 0; it < 100; ++it) {
+		double x1 = hi - 0.6180339887498949 * (hi - lo), x2 = lo + 0.6180339887498949 * (hi - lo);
+		double f1 = CAPF(x1), f2 = CAPF(x2);
+		if (f1 < f2)
+			hi = x2;
+		else
+			lo = x1;
+		best = fmin(best, fmin(f1, f2));
+	}
+#undef CAPF
+	return best;
+}
+
+static void constantRimCase(gtScene *t, const char *what, double want, long maxRimValues)
+{
+	ssGeometryStats s0, s1;
+	ssGeometry_Stats(t->g, &s0);
+	double got = gt_query(t, NULL);
+	ssGeometry_Stats(t->g, &s1);
+	long values = s1.rimEvals - s0.rimEvals, capped = s1.searchCapped - s0.searchCapped;
+	printf("     %-44s %ld rim values, %ld capped searches\n", what, values, capped);
+	near(got, want, TOL_EXACT, what);
+	assert_int_equal(capped, 0);
+	assert_true(values <= maxRimValues);
+}
+
+static void test_constant_rim_term(void **st)
+{
+	(void)st;
+	const double ri = 0.6, ro = 0.62, L = 2.0, H = 1.0, rs = 0.1;
+	ssGeomPart skirt = gt_part(SS_SHAPE_TUBE, ri, ro, L), s = gt_part(SS_SHAPE_SPHERE, rs, 0, 0);
+	gtScene *t = gt_scene(1, &skirt, 1, &s);
+	assert_non_null(t);
+	/* a sphere (its body rotated: the part's frame does not matter) on the axis and just off
+	 * it beyond the end: hypot(z - H, ri - rho) - rs; no search at all */
+	double e[3] = {0.3, -1.1, 2.0};
+	gt_euler(e, t->dcm[1]);
+	const double offs[3] = {0, 1e-9, 1e-4};
+	for (int i = 0; i < 3; ++i) {
+		gt_set(t, 1, H + 0.25, offs[i] * cos(0.7), offs[i] * sin(0.7));
+		char what[96];
+		snprintf(what, sizeof what, "sphere beyond the end, %g m off the axis", offs[i]);
+		constantRimCase(t, what, hypot(0.25, ri - offs[i]) - rs, 0);
+	}
+	gt_free(t);
+	/* a capsule (radius 0.1 m, segment 0.3 m) coaxial beyond the end, and nearly so: 24
+	 * samples settle the coaxial one (its bounds are exact); the tilted one against a dense
+	 * brute force of the rim circle term (the nearest tube feature: the capsule is wholly
+	 * beyond the end and inside the bore's radius) */
+	const double rc = 0.1, hc = 0.15;
+	ssGeomPart cap = gt_part(SS_SHAPE_CAPSULE, rc, 2 * hc, 0);
+	t = gt_scene(1, &skirt, 1, &cap);
+	assert_non_null(t);
+	gt_set(t, 1, H + 0.5, 0, 0);
+	constantRimCase(t, "capsule coaxial beyond the end", hypot(0.5 - hc, ri) - rc, 24);
+	const double tilts[2] = {1e-3, 0.05};
+	for (int i = 0; i < 2; ++i) {
+		double e2[3] = {0.2, tilts[i], -0.5 * tilts[i]};
+		gt_euler(e2, t->dcm[1]);
+		gt_set(t, 1, H + 0.5, 1e-3, -2e-3);
+		double a[3] = {t->dcm[1][0][0], t->dcm[1][1][0], t->dcm[1][2][0]}, c[3] = {t->pos[1][0], t->pos[1][1], t->pos[1][2]};
+		char what[96];
+		snprintf(what, sizeof what, "capsule beyond the end, tilt %g rad", tilts[i]);
+		constantRimCase(t, what, capsuleRimBrute(H, ri, c, a, hc, rc), 200);
+	}
+	gt_free(t);
+}
+
 /* --- continuity through zero: a sphere moving radially out through the bore wall ------ */
 static void test_continuity(void **st)
 {
@@ -378,6 +478,7 @@ int main(void)
 		cmocka_unit_test(test_cylinders),     cmocka_unit_test(test_frustum_in_tube),
 		cmocka_unit_test(test_tube_outside),  cmocka_unit_test(test_continuity),
 		cmocka_unit_test(test_contacts),      cmocka_unit_test(test_tube_tube),
+		cmocka_unit_test(test_constant_rim_term),
 	};
 	ssContact_InitProcess();
 	return cmocka_run_group_tests(tests, NULL, NULL);

@@ -1,7 +1,8 @@
 /*
  * The exact fast paths of convex-against-tube clearance (cvxTubeBore: bore wall, rim, tilted
  * rim) against the general meridian search, which test_clearance.c verifies against closed
- * forms. A frustum and a cylinder nozzle (the examples' parts) at random offsets, tilts and
+ * forms. A frustum and a cylinder nozzle (the examples' parts), a sphere (closed form) and a
+ * capsule (bore path; its rim circle terms in its meridian form) at random offsets, tilts and
  * axial positions: deep inside the skirt, sticking out of its end, wholly beyond it, and
  * beyond the other end. Both must give the same signed distance to 1e-9 m (the accuracy
  * the general search itself is verified to), and their nearest points must be as far apart
@@ -24,7 +25,8 @@ static double rnd(unsigned *s)
 int main(void)
 {
 	int failures = 0, compared = 0, cases = 0;
-	for (int shape = 0; shape < 2; ++shape) {
+	/* frustum, cylinder, sphere (radius 0.4 m), capsule (radius 0.3 m, segment 0.6 m) */
+	for (int shape = 0; shape < 4; ++shape) {
 		ssGeomPart parts[2];
 		memset(parts, 0, sizeof parts);
 		parts[0].name = (char *)"skirt";
@@ -33,9 +35,9 @@ int main(void)
 		parts[0].dims[1] = 0.62;
 		parts[0].dims[2] = 1.0;
 		parts[1].name = (char *)"nozzle";
-		parts[1].kind = shape == 0 ? SS_SHAPE_FRUSTUM : SS_SHAPE_CYLINDER;
-		parts[1].dims[0] = 0.45;
-		parts[1].dims[1] = shape == 0 ? 0.25 : 0.9;
+		parts[1].kind = shape == 0 ? SS_SHAPE_FRUSTUM : shape == 1 ? SS_SHAPE_CYLINDER : shape == 2 ? SS_SHAPE_SPHERE : SS_SHAPE_CAPSULE;
+		parts[1].dims[0] = shape < 2 ? 0.45 : shape == 2 ? 0.4 : 0.3;
+		parts[1].dims[1] = shape == 0 ? 0.25 : shape == 1 ? 0.9 : 0.6;
 		parts[1].dims[2] = 0.9;
 		ssBodyDef bodies[2];
 		memset(bodies, 0, sizeof bodies);

@@ -189,12 +189,21 @@ typedef struct Circ {
 	const Tube *T;
 	double sg, rr;
 	Ctx *c;
-	int sor;                      /* S is a solid of revolution */
+	int sor;                      /* S has a closed-form meridian distance (circMeridian) */
+	int capsule;                  /* that form is a capsule's (else S's trapezoid) */
 	double cw[3], Aw[3], Bw[3];   /* world: C(th) = cw + Aw cos th + Bw sin th */
 	double cl[3], Al[3], Bl[3];   /* the same in S's frame (sor) */
 	double Ru, M1, M2;            /* |u''| <= Ru; |(r^2)'| <= M1, |(r^2)''| <= M2 (sor) */
-	double h, rb, rf;             /* S's trapezoid (sor) */
+	double h, rb, rf;             /* S's trapezoid (sor), or a capsule's half length h and radius rb */
 } Circ;
+
+/* Parts whose distance from a point is a closed form of the point's (u, r) in their own
+ * meridian plane: the frustum's and cylinder's trapezoid, and the capsule (the distance to
+ * its axis segment less its radius; convex in (u, r) like any distance to a convex set). A
+ * capsule coaxial with the tube has a rim circle term constant in azimuth: in this form its
+ * lower bounds are exact there (Ru = M1 = M2 = 0), where the 3-D ones (point GJK) droop by
+ * G w^2 / 8 and pruned nothing until the budget (docs/contact.md, "Search budgets"). */
+static int circMeridian(const ssCvx *S) { return isRevolution(S) || S->kind == SS_CVX_CAPSULE; }
 
 static void circInit(Circ *q, const ssCvx *S, const Tube *T, double sg, double rr, Ctx *c)
 {
@@ -204,7 +213,8 @@ static void circInit(Circ *q, const ssCvx *S, const Tube *T, double sg, double r
 	q->sg = sg;
 	q->rr = rr;
 	q->c = c;
-	q->sor = isRevolution(S);
+	q->sor = circMeridian(S);
+	q->capsule = S->kind == SS_CVX_CAPSULE;
 	for (int k = 0; k < 3; ++k) {
 		q->cw[k] = T->p[k] + sg * T->h * T->R[k][0];
 		q->Aw[k] = rr * T->R[k][1];
@@ -225,8 +235,8 @@ static void circInit(Circ *q, const ssCvx *S, const Tube *T, double sg, double r
 	q->M2 = h1 + 4 * h2;
 	q->Ru = sqrt(q->Al[0] * q->Al[0] + q->Bl[0] * q->Bl[0]);
 	q->h = S->h;
-	q->rb = sorRadius(S, 0);
-	q->rf = sorRadius(S, 1);
+	q->rb = q->capsule ? S->a : sorRadius(S, 0);
+	q->rf = q->capsule ? S->a : sorRadius(S, 1);
 }
 
 static void circPoint(const Circ *q, double th, double x[3])
@@ -260,22 +270,31 @@ static void circEval(const Circ *q, double th, double ct, double st, CircPt *o)
 		double u = q->cl[0] + q->Al[0] * ct + q->Bl[0] * st, y1 = q->cl[1] + q->Al[1] * ct + q->Bl[1] * st,
 		       y2 = q->cl[2] + q->Al[2] * ct + q->Bl[2] * st;
 		double r2 = y1 * y1 + y2 * y2, r = sqrt(r2), h = q->h, rb = q->rb, rf = q->rf;
-		const double E[3][4] = {{-h, 0, -h, rb}, {-h, rb, h, rf}, {h, rf, h, 0}};
-		double best = HUGE_VAL, du = 0, dr = 0;
-		for (int e = 0; e < 3; ++e) {
-			double ex = E[e][2] - E[e][0], ey = E[e][3] - E[e][1], l2 = ex * ex + ey * ey;
-			double t = l2 > 0 ? ((u - E[e][0]) * ex + (r - E[e][1]) * ey) / l2 : 0;
-			t = t < 0 ? 0 : (t > 1 ? 1 : t);
-			double a = u - (E[e][0] + t * ex), b = r - (E[e][1] + t * ey), d2 = a * a + b * b;
-			if (d2 < best) {
-				best = d2;
-				du = a;
-				dr = b;
+		double du = 0, dr = 0, d;
+		if (q->capsule) { /* the distance to the axis segment |u| <= h, less the radius */
+			du = u - (u < -h ? -h : (u > h ? h : u));
+			dr = r;
+			double ds = sqrt(du * du + dr * dr);
+			o->f = ds - rb;
+			d = ds;
+		} else {
+			const double E[3][4] = {{-h, 0, -h, rb}, {-h, rb, h, rf}, {h, rf, h, 0}};
+			double best = HUGE_VAL;
+			for (int e = 0; e < 3; ++e) {
+				double ex = E[e][2] - E[e][0], ey = E[e][3] - E[e][1], l2 = ex * ex + ey * ey;
+				double t = l2 > 0 ? ((u - E[e][0]) * ex + (r - E[e][1]) * ey) / l2 : 0;
+				t = t < 0 ? 0 : (t > 1 ? 1 : t);
+				double a = u - (E[e][0] + t * ex), b = r - (E[e][1] + t * ey), d2 = a * a + b * b;
+				if (d2 < best) {
+					best = d2;
+					du = a;
+					dr = b;
+				}
 			}
+			d = sqrt(best);
+			int inside = fabs(u) <= h && r <= rb + (rf - rb) * (u + h) / (2 * h);
+			o->f = inside ? -d : d;
 		}
-		double d = sqrt(best);
-		int inside = fabs(u) <= h && r <= rb + (rf - rb) * (u + h) / (2 * h);
-		o->f = inside ? -d : d;
 		o->r2 = r2;
 		if (!(o->f > 0))
 			return; /* overlap or touch: the search stops */
@@ -1326,18 +1345,44 @@ static void escapeDepth(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 	ssPairRes_FromDepth(best, nST, pos, r);
 }
 
+/* A sphere against a tube, closed form for every pose: the distance from any set to a
+ * sphere is the distance from the set to its centre less the radius, and the distance from
+ * the centre to the tube is the 2-D distance from its (z, rho) to the meridian rectangle
+ * |z| <= h, ri <= rho <= ro. Returns 1 apart (r filled, exact), 2 when they overlap or touch
+ * (that distance <= the radius: the tube point nearest the centre is in the sphere). On the
+ * axis every azimuth is nearest: the tube frame's y axis is taken (frame-invariant). */
+static int sphereTube(const ssCvx *S, const Tube *T, PairRes *r)
+{
+	double l[3];
+	toLocal(T->R, T->p, S->p, l);
+	const double rho = hypot(l[1], l[2]), ey = rho > 0 ? l[1] / rho : 1, ez = rho > 0 ? l[2] / rho : 0;
+	const double zq = l[0] < -T->h ? -T->h : (l[0] > T->h ? T->h : l[0]);
+	const double rq = rho < T->ri ? T->ri : (rho > T->ro ? T->ro : rho);
+	const double dz = l[0] - zq, dr = rho - rq, dc = sqrt(dz * dz + dr * dr);
+	if (!(dc > S->a))
+		return 2;
+	double ql[3] = {zq, rq * ey, rq * ez}, qw[3], pa[3];
+	tubeToWorld(T, ql, qw);
+	for (int k = 0; k < 3; ++k)
+		pa[k] = S->p[k] + S->a * (qw[k] - S->p[k]) / dc;
+	ssPairRes_FromPoints(pa, qw, dc - S->a, r);
+	return 1;
+}
+
 /* Clearance of convex S against tube T: 1 apart (r: exact distance, points, normal S -> T);
  * 0 overlapping or touching (r: the depth when wantDepth, else only r->dist = 0). */
 static int tubeClear(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r, int wantDepth)
 {
 	int k = 0;
 	if (gTubeFastPaths) {
-		if (isRevolution(S))
+		if (S->kind == SS_CVX_SPHERE)
+			k = sphereTube(S, T, r);
+		else if (isRevolution(S))
 			k = sorTube(c, S, T, r);
 		else
 			k = cvxTubeBore(c, S, T, r);
 		if (k != 0)
-			++*(isRevolution(S) ? &c->st->tubeSor : &c->st->tubeBore);
+			++*(isRevolution(S) || S->kind == SS_CVX_SPHERE ? &c->st->tubeSor : &c->st->tubeBore);
 	}
 	if (k == 0) {
 		c->st->tubeGeneral++;
