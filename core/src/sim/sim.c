@@ -318,6 +318,21 @@ static void denseKinematics(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 	}
 }
 
+/* The bodies at the step's end state (t, y) (computeBodies): the kinematics of the dense
+ * output there (denseKinematics) when it is that very state, bit for bit, which it nearly
+ * always is (the interpolant is exact at the step's end up to round-off). */
+static void stepEndBodies(Sim *sim, double t, const double *y)
+{
+	const size_t kinematics = offsetof(ssBodyState, mass); /* position .. velocityE */
+	if (sim->endCached == sim->stepSerial && t == sim->endT &&
+	    memcmp(sim->endY, y, sizeof(double) * BODY_STATES * (size_t)sim->bodyCount) == 0) {
+		for (int b = 0; b < sim->bodyCount; ++b) memcpy(&sim->bodies[b], &sim->endBodies[b], kinematics);
+		computeMassProperties(sim, t);
+		return;
+	}
+	computeBodies(sim, t, y);
+}
+
 /* The dense output at tq into yTmp and the bodies there (computeBodies). */
 static void denseBodies(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp)
 {
@@ -1009,20 +1024,21 @@ static void separationPlanes(Sim *sim, const double *y)
 	for (int p = 0; p < sim->s->relPairCount; ++p) separationPlanesOf(sim, p, y);
 }
 
-/* Maximum tip-off rate and coning angle. The coning angle atan2(Iy wT, Ix |p|) is monotonic
+/* Maximum tip-off rate and coning angle of body b with the rates rate[] (B, rad/s) and the
+ * mass properties in sim->bodies[b]. The coning angle atan2(Iy wT, Ix |p|) is monotonic
  * in its ratio, so the maximum is kept as the (numerator, denominator) pair and compared by
  * cross-multiplication; atan2 runs only when a new maximum appears. */
-static void trackExtremesOf(Sim *sim, int b, double t, ssRunOutcome *out)
+static void trackExtremesRate(Sim *sim, int b, const double rate[3], double t, ssRunOutcome *out)
 {
 	const ssBodyState *bs = &sim->bodies[b];
-	double tip = ssTipoffRate(bs->rate);
+	double tip = ssTipoffRate(rate);
 	if (tip > out->maxTipoff[b]) {
 		out->maxTipoff[b] = tip;
 		out->tMaxTipoff[b] = t;
 	}
 	/* coning only while the body spins (eq 30 is meaningless otherwise: ~90 deg) */
-	if (!ssConingApplicable(bs->rate, sim->s->coningMinSpinRatio, sim->s->coningMinSpinRate)) return;
-	double num = bs->inertia[1][1] * tip, den = bs->inertia[0][0] * fabs(bs->rate[0]);
+	if (!ssConingApplicable(rate, sim->s->coningMinSpinRatio, sim->s->coningMinSpinRate)) return;
+	double num = bs->inertia[1][1] * tip, den = bs->inertia[0][0] * fabs(rate[0]);
 	if (out->coningSamples[b]++ == 0 || num * sim->coningDen[b] > sim->coningNum[b] * den) {
 		sim->coningNum[b] = num;
 		sim->coningDen[b] = den;
@@ -1031,12 +1047,19 @@ static void trackExtremesOf(Sim *sim, int b, double t, ssRunOutcome *out)
 	}
 }
 
+/* The same with body b's rates in sim->bodies (its mass properties are there in both). */
+static void trackExtremesOf(Sim *sim, int b, double t, ssRunOutcome *out)
+{
+	trackExtremesRate(sim, b, sim->bodies[b].rate, t, out);
+}
+
 static double maxBodyRate(const Sim *sim)
 {
 	double w = 0;
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const double *r = sim->bodies[b].rate;
-		w = fmax(w, sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]));
+		double wb = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+		if (wb > w) w = wb; /* fmax's result (finite rates), without its library call */
 	}
 	return w;
 }
@@ -1228,11 +1251,19 @@ static void stepPairMinima(Sim *sim, const ssIntegratorVTable *iv, void *integ, 
 	}
 }
 
-/* Quantity q of body b (extremeQuantity) at time tq of the last step's dense output. */
+/* Quantity q of body b (extremeQuantity) at time tq of the last step's dense output. It needs
+ * only the body's rates (the state itself: computeKinematics copies them) and mass
+ * properties, so the searches on it compute no kinematics; sim->bodies keeps its
+ * kinematics. */
 static double extremeAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp, int b, int q)
 {
-	denseBodies(sim, iv, integ, tq, yTmp);
-	return extremeQuantity(sim, b, q);
+	iv->interpolate(integ, tq, yTmp);
+	computeMassProperties(sim, tq);
+	const ssBodyState *bs = &sim->bodies[b];
+	const double *w = yTmp + BODY_STATES * b + 10;
+	return q == 0 ? ssTipoffRate(w)
+	              : ssConingAngleIfSpinning(w, bs->inertia[0][0], bs->inertia[1][1], sim->s->coningMinSpinRatio,
+	                                        sim->s->coningMinSpinRate);
 }
 
 /* Relative pair p's quantity q (PAIR_GAP, PAIR_DISTANCE) at the current bodies. */
@@ -1241,9 +1272,20 @@ static double pairQuantity(const Sim *sim, int p, int q)
 	return q == PAIR_GAP ? relativeGapOf(sim, p, NULL) : pairDistanceOf(sim, p);
 }
 
-/* Relative pair p's quantity q at time tq of the last step's dense output. */
+/* Relative pair p's quantity q at time tq of the last step's dense output. The CG distance
+ * needs only the positions (the state itself, as computeKinematics copies them). */
 static double pairQuantityAt(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tq, double *yTmp, int p, int q)
 {
+	if (q == PAIR_DISTANCE) {
+		iv->interpolate(integ, tq, yTmp);
+		const double *ra = yTmp + BODY_STATES * sim->s->relPairs[p][0], *rb = yTmp + BODY_STATES * sim->s->relPairs[p][1];
+		double d2 = 0;
+		for (int k = 0; k < 3; ++k) {
+			double d = rb[k] - ra[k];
+			d2 += d * d;
+		}
+		return sqrt(d2);
+	}
 	denseBodies(sim, iv, integ, tq, yTmp);
 	return pairQuantity(sim, p, q);
 }
@@ -1360,7 +1402,7 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 				lo = c;
 			else
 				hi = c;
-			if (on) trackExtremesOf(sim, b, c, out);
+			if (on) trackExtremesRate(sim, b, yTmp + BODY_STATES * b + 10, c, out); /* the rates at c */
 		}
 	}
 	const double gr = 0.5 * (sqrt(5.0) - 1.0);
@@ -1425,7 +1467,7 @@ static int accelerationsAt(Sim *sim, double t, const double *y, double *dydt, do
 }
 
 /* The per-run maxima of the lateral and angular accelerations (runs.csv), at a step point
- * (t, y): tracked on the steps, as the other extremes, so they do not depend on the output
+ * (t, y), with sim->bodies at (t, y) (computeBodies): tracked on the steps, as the other extremes, so they do not depend on the output
  * step. The steps end at every breakpoint, so every force pulse has step points inside it.
  * A failed evaluation is left to the integrator to report. */
 static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome *out)
@@ -1433,9 +1475,9 @@ static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome
 	double acc[SS_MAX_BODIES][3];
 	if (sim->lastEvalValid && sim->lastEvalT == t && sim->lastEvalSegmentEnd == sim->segmentEnd &&
 	    memcmp(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size) == 0) {
-		/* the integrator's last evaluation was at this very state: the same rates */
+		/* the integrator's last evaluation was at this very state: the same rates (and
+		 * sim->bodies already holds (t, y): every caller computed them just before) */
 		memcpy(sim->scratchRates, sim->lastEvalRates, sizeof(double) * (size_t)sim->size);
-		computeBodies(sim, t, y);
 		cgAccelerations(sim, sim->scratchRates, acc);
 	} else if (accelerationsAt(sim, t, y, sim->scratchRates, acc) != 0) {
 		return;
@@ -2030,8 +2072,10 @@ static int setupRun(Run *r, const ssScenario *s, const ssRunOptions *optIn, cons
 		freeRun(r);
 		return -1;
 	}
-	buildColumns(sim, &r->hist);
-	if (rec && rec->header) rec->header(rec->context, r->hist.columns, (const char *const *)r->hist.names);
+	if (rec && (rec->header || rec->row)) { /* a run without a recorder needs no column names */
+		buildColumns(sim, &r->hist);
+		if (rec->header) rec->header(rec->context, r->hist.columns, (const char *const *)r->hist.names);
+	}
 
 	r->y = calloc((size_t)sim->size, sizeof *r->y);
 	r->yTmp = calloc((size_t)sim->size, sizeof *r->yTmp);
@@ -2509,7 +2553,7 @@ static void acceptStep(Run *r, Step *st)
 		r->anchorClearance = st->endClearance;
 		r->slack = 0;
 	}
-	computeBodies(sim, t, r->y);
+	stepEndBodies(sim, t, r->y);
 	trackExtremes(sim, t, out);
 	trackAccelerations(sim, t, r->y, out);
 	if (r->ibp < r->nbp && t >= r->bps[r->ibp]) { /* Restart at the breakpoint */
