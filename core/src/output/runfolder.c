@@ -60,6 +60,19 @@ static const char *reqKindName(ssReqKind k)
 	return "?";
 }
 
+/* summary.json's first keys, a run's and a failed run's: the version and the scenario. */
+static ssJsonNode *summaryHead(ssJson *j, const ssScenario *s)
+{
+	ssJsonNode *root = ssJson_Object(j);
+	ssJson_SetString(j, root, "stagesep_version", SS_VERSION);
+	ssJsonNode *sc = ssJson_Object(j);
+	ssJson_SetString(j, sc, "path", s->path);
+	ssJson_SetString(j, sc, "name", s->name);
+	ssJson_SetString(j, sc, "hash", s->hash);
+	ssJson_Set(j, root, "scenario", sc);
+	return root;
+}
+
 ssJsonNode *ssPluginsToJson(ssJson *j, const ssScenario *s)
 {
 	ssJsonNode *arr = ssJson_Array(j);
@@ -74,6 +87,40 @@ ssJsonNode *ssPluginsToJson(ssJson *j, const ssScenario *s)
 		ssJson_Push(j, arr, o);
 	}
 	return arr;
+}
+
+/* One relative pair's outcome as summary.json has it: the first pair in "relative", each
+ * further one in "relative_pairs". The first pair's keys keep the order they had before there
+ * were further pairs (separation_time, then the gap minimum before the final gap), so a
+ * summary.json stays byte-identical; its least CG distance is written only when there are
+ * two bodies. */
+typedef struct PairOutcome {
+	const char *bodyA, *bodyB;
+	int first, hasMinDistance;
+	double finalDistance, finalSpeed, finalAxialVelocity, separationTime, finalGap, minGap, tMinGap, maxAxisAngle,
+	    tMaxAxisAngle, minDistance, tMinDistance;
+} PairOutcome;
+
+static ssJsonNode *pairToJson(ssJson *j, const PairOutcome *q)
+{
+	ssJsonNode *o = ssJson_Object(j);
+	ssJson_SetString(j, o, "body_a", q->bodyA);
+	ssJson_SetString(j, o, "body_b", q->bodyB);
+	ssJson_SetNumber(j, o, "final_distance", q->finalDistance);
+	ssJson_SetNumber(j, o, "final_speed", q->finalSpeed);
+	ssJson_SetNumber(j, o, "final_axial_velocity", q->finalAxialVelocity);
+	if (q->first) ssJson_SetNumber(j, o, "separation_time", q->separationTime);
+	else ssJson_SetNumber(j, o, "final_gap", q->finalGap);
+	ssJson_SetNumber(j, o, "min_gap", q->minGap);
+	ssJson_SetNumber(j, o, "t_min_gap", q->tMinGap);
+	if (q->first) ssJson_SetNumber(j, o, "final_gap", q->finalGap);
+	ssJson_SetNumber(j, o, "max_axis_angle", q->maxAxisAngle);
+	ssJson_SetNumber(j, o, "t_max_axis_angle", q->tMaxAxisAngle);
+	if (q->hasMinDistance) {
+		ssJson_SetNumber(j, o, "min_distance", q->minDistance);
+		ssJson_SetNumber(j, o, "t_min_distance", q->tMinDistance);
+	}
+	return o;
 }
 
 void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssRunOutcome *out)
@@ -109,40 +156,41 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *root, const ssScenario *s, const ssR
 	}
 	ssJson_Set(j, root, "final", fin);
 	ssJson_Set(j, root, "extremes", ext);
-	ssJsonNode *rel = ssJson_Object(j);
-	ssJson_SetString(j, rel, "body_a", s->bodies[s->relA].name);
-	ssJson_SetString(j, rel, "body_b", s->bodyCount > 1 ? s->bodies[s->relB].name : s->bodies[s->relA].name);
-	ssJson_SetNumber(j, rel, "final_distance", out->finalDistance);
-	ssJson_SetNumber(j, rel, "final_speed", out->finalRelSpeed);
-	ssJson_SetNumber(j, rel, "final_axial_velocity", out->finalAxialVelocity);
-	ssJson_SetNumber(j, rel, "separation_time", out->separationTime);
-	ssJson_SetNumber(j, rel, "min_gap", out->minGap);
-	ssJson_SetNumber(j, rel, "t_min_gap", out->tMinGap);
-	ssJson_SetNumber(j, rel, "final_gap", out->finalGap);
-	ssJson_SetNumber(j, rel, "max_axis_angle", out->maxAxisAngle);
-	ssJson_SetNumber(j, rel, "t_max_axis_angle", out->tMaxAxisAngle);
-	if (s->bodyCount > 1) { /* issue 15: the least CG distance, per pair as for the further ones */
-		ssJson_SetNumber(j, rel, "min_distance", out->relMinDistance[0]);
-		ssJson_SetNumber(j, rel, "t_min_distance", out->relTMinDistance[0]);
-	}
-	ssJson_Set(j, root, "relative", rel);
+	/* the first relative pair: the outcome's own fields (index 0 of the per-pair arrays is
+	 * not used for them, sim.h) */
+	PairOutcome first = {.bodyA = s->bodies[s->relA].name,
+	                     .bodyB = s->bodyCount > 1 ? s->bodies[s->relB].name : s->bodies[s->relA].name,
+	                     .first = 1,
+	                     .hasMinDistance = s->bodyCount > 1, /* issue 15: the least CG distance */
+	                     .finalDistance = out->finalDistance,
+	                     .finalSpeed = out->finalRelSpeed,
+	                     .finalAxialVelocity = out->finalAxialVelocity,
+	                     .separationTime = out->separationTime,
+	                     .finalGap = out->finalGap,
+	                     .minGap = out->minGap,
+	                     .tMinGap = out->tMinGap,
+	                     .maxAxisAngle = out->maxAxisAngle,
+	                     .tMaxAxisAngle = out->tMaxAxisAngle,
+	                     .minDistance = out->relMinDistance[0],
+	                     .tMinDistance = out->relTMinDistance[0]};
+	ssJson_Set(j, root, "relative", pairToJson(j, &first));
 	if (s->relPairCount > 1) { /* the further relative pairs (issue 15) */
 		ssJsonNode *arr = ssJson_Array(j);
 		for (int p = 1; p < s->relPairCount && p < out->relPairCount; ++p) {
-			ssJsonNode *o = ssJson_Object(j);
-			ssJson_SetString(j, o, "body_a", s->bodies[s->relPairs[p][0]].name);
-			ssJson_SetString(j, o, "body_b", s->bodies[s->relPairs[p][1]].name);
-			ssJson_SetNumber(j, o, "final_distance", out->relFinalDistance[p]);
-			ssJson_SetNumber(j, o, "final_speed", out->relFinalSpeed[p]);
-			ssJson_SetNumber(j, o, "final_axial_velocity", out->relFinalAxialVelocity[p]);
-			ssJson_SetNumber(j, o, "final_gap", out->relFinalGap[p]);
-			ssJson_SetNumber(j, o, "min_gap", out->relMinGap[p]);
-			ssJson_SetNumber(j, o, "t_min_gap", out->relTMinGap[p]);
-			ssJson_SetNumber(j, o, "max_axis_angle", out->relMaxAxisAngle[p]);
-			ssJson_SetNumber(j, o, "t_max_axis_angle", out->relTMaxAxisAngle[p]);
-			ssJson_SetNumber(j, o, "min_distance", out->relMinDistance[p]);
-			ssJson_SetNumber(j, o, "t_min_distance", out->relTMinDistance[p]);
-			ssJson_Push(j, arr, o);
+			PairOutcome q = {.bodyA = s->bodies[s->relPairs[p][0]].name,
+			                 .bodyB = s->bodies[s->relPairs[p][1]].name,
+			                 .hasMinDistance = 1,
+			                 .finalDistance = out->relFinalDistance[p],
+			                 .finalSpeed = out->relFinalSpeed[p],
+			                 .finalAxialVelocity = out->relFinalAxialVelocity[p],
+			                 .finalGap = out->relFinalGap[p],
+			                 .minGap = out->relMinGap[p],
+			                 .tMinGap = out->relTMinGap[p],
+			                 .maxAxisAngle = out->relMaxAxisAngle[p],
+			                 .tMaxAxisAngle = out->relTMaxAxisAngle[p],
+			                 .minDistance = out->relMinDistance[p],
+			                 .tMinDistance = out->relTMinDistance[p]};
+			ssJson_Push(j, arr, pairToJson(j, &q));
 		}
 		ssJson_Set(j, root, "relative_pairs", arr);
 	}
@@ -278,13 +326,7 @@ int ssWriteRunFolderWith(const ssScenario *s, const char *dir, ssRunFn fn, void 
 		return SS_RUNFOLDER_IO_ERROR;
 	}
 	ssJson *j = ssJson_Create();
-	ssJsonNode *root = ssJson_Object(j);
-	ssJson_SetString(j, root, "stagesep_version", SS_VERSION);
-	ssJsonNode *sc = ssJson_Object(j);
-	ssJson_SetString(j, sc, "path", s->path);
-	ssJson_SetString(j, sc, "name", s->name);
-	ssJson_SetString(j, sc, "hash", s->hash);
-	ssJson_Set(j, root, "scenario", sc);
+	ssJsonNode *root = summaryHead(j, s);
 	if (sampleIndex >= 0) {
 		ssJsonNode *smp = ssJson_Object(j);
 		ssJson_SetInt(j, smp, "index", sampleIndex);
@@ -353,13 +395,7 @@ int ssWriteFailedSummary(const ssScenario *s, const char *dir, const char *messa
 		ssJson_Destroy(j);
 		return -1;
 	}
-	ssJsonNode *root = ssJson_Object(j);
-	ssJson_SetString(j, root, "stagesep_version", SS_VERSION);
-	ssJsonNode *sc = ssJson_Object(j);
-	ssJson_SetString(j, sc, "path", s->path);
-	ssJson_SetString(j, sc, "name", s->name);
-	ssJson_SetString(j, sc, "hash", s->hash);
-	ssJson_Set(j, root, "scenario", sc);
+	ssJsonNode *root = summaryHead(j, s);
 	ssJson_Set(j, root, "plugins", ssPluginsToJson(j, s));
 	ssJson_SetString(j, root, "status", "failed");
 	ssJson_SetString(j, root, "message", message);
