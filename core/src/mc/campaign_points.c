@@ -64,6 +64,22 @@ static int runPoint(void *context, int64_t task, const unsigned char *in, size_t
 	return 0;
 }
 
+/* What stands for a result its worker never sent (both kinds of task): the result's header,
+ * filled in by the caller as failed, then `values` NaN. NULL when memory ran out. */
+static unsigned char *packFailed(const void *header, size_t headerSize, int values, size_t *outLen)
+{
+	size_t len = headerSize + (size_t)values * sizeof(double);
+	unsigned char *msg = calloc(1, len);
+	if (!msg) return NULL;
+	memcpy(msg, header, headerSize);
+	for (int k = 0; k < values; ++k) {
+		double nan = NAN;
+		memcpy(msg + headerSize + (size_t)k * sizeof nan, &nan, sizeof nan);
+	}
+	*outLen = len;
+	return msg;
+}
+
 static unsigned char *failedPoint(void *context, int64_t task, const unsigned char *in, size_t inLen,
                                   const char *why, size_t *outLen)
 {
@@ -71,20 +87,11 @@ static unsigned char *failedPoint(void *context, int64_t task, const unsigned ch
 	(void)in;
 	(void)inLen;
 	PointKind *pk = context;
-	size_t len = sizeof(ssRunOutcome) + (size_t)pk->O * sizeof(double);
-	unsigned char *msg = calloc(1, len);
-	if (!msg) return NULL;
 	ssRunOutcome run;
 	memset(&run, 0, sizeof run);
 	run.status = SS_RUN_FAILED;
 	snprintf(run.message, sizeof run.message, "%s", why);
-	memcpy(msg, &run, sizeof run);
-	for (int k = 0; k < pk->O; ++k) {
-		double nan = NAN;
-		memcpy(msg + sizeof run + (size_t)k * sizeof nan, &nan, sizeof nan);
-	}
-	*outLen = len;
-	return msg;
+	return packFailed(&run, sizeof run, pk->O, outLen);
 }
 
 int ssMc_PointTaskKind(const ssScenario *s, ssMcTaskKind *kind)
@@ -197,20 +204,11 @@ static unsigned char *failedTextTask(void *context, int64_t task, const unsigned
 	(void)in;
 	(void)inLen;
 	TextKind *tk = context;
-	size_t len = sizeof(ssMcTextOutcome) + (size_t)(tk->O + tk->R) * sizeof(double);
-	unsigned char *msg = calloc(1, len);
-	if (!msg) return NULL;
 	ssMcTextOutcome result;
 	memset(&result, 0, sizeof result);
 	result.state = 1;
 	snprintf(result.message, sizeof result.message, "%s", why);
-	memcpy(msg, &result, sizeof result);
-	for (int k = 0; k < tk->O + tk->R; ++k) {
-		double nan = NAN;
-		memcpy(msg + sizeof result + (size_t)k * sizeof nan, &nan, sizeof nan);
-	}
-	*outLen = len;
-	return msg;
+	return packFailed(&result, sizeof result, tk->O + tk->R, outLen);
 }
 
 int ssMc_TextTaskKind(ssRegistry *reg, const char *path, const ssLoadOptions *lopt, int outcomes,
