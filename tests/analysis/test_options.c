@@ -10,16 +10,7 @@
 #include <string.h>
 #include <sys/wait.h>
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                          \
-	do {                                                                          \
-		if (!(cond)) {                                                            \
-			++failures;                                                           \
-			fprintf(stderr, "%s:%d: FAILED %s: ", __FILE__, __LINE__, #cond);     \
-			fprintf(stderr, __VA_ARGS__);                                         \
-			fputc('\n', stderr);                                                  \
-		}                                                                         \
-	} while (0)
+#include "sstcheck.h"
 
 /* runs `stagesep ARGS`, its stderr into err.txt; the exit status */
 static int tool(const char *args)

@@ -33,16 +33,7 @@
 #include "mc/mc.h"
 #include "mc/stdnormal.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                      \
-	do {                                                                      \
-		if (!(cond)) {                                                        \
-			++failures;                                                       \
-			fprintf(stderr, "%s:%d: FAILED %s: ", __FILE__, __LINE__, #cond); \
-			fprintf(stderr, __VA_ARGS__);                                     \
-			fputc('\n', stderr);                                              \
-		}                                                                     \
-	} while (0)
+#include "sstcheck.h"
 
 static double upperTail(double z) { return 0.5 * erfc(z / sqrt(2.0)); }
 

@@ -49,16 +49,7 @@
 #include "plugin/registry.h"
 #include "scenario/scenario.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                      \
-	do {                                                                      \
-		if (!(cond)) {                                                        \
-			++failures;                                                       \
-			fprintf(stderr, "%s:%d: FAILED %s: ", __FILE__, __LINE__, #cond); \
-			fprintf(stderr, __VA_ARGS__);                                     \
-			fputc('\n', stderr);                                              \
-		}                                                                     \
-	} while (0)
+#include "sstcheck.h"
 
 #if defined(__SANITIZE_ADDRESS__)
 static const long PER_LEVEL = 100;

@@ -20,16 +20,7 @@
 
 #include "analysis/screen.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                          \
-	do {                                                                          \
-		if (!(cond)) {                                                            \
-			++failures;                                                           \
-			fprintf(stderr, "%s:%d: FAILED %s: ", __FILE__, __LINE__, #cond);     \
-			fprintf(stderr, __VA_ARGS__);                                         \
-			fputc('\n', stderr);                                                  \
-		}                                                                         \
-	} while (0)
+#include "sstcheck.h"
 
 static uint64_t state = 42;
 static double uniform(void)

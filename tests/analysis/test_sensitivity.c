@@ -19,16 +19,7 @@
 #include "plugin/registry.h"
 #include "scenario/scenario.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                          \
-	do {                                                                          \
-		if (!(cond)) {                                                            \
-			++failures;                                                           \
-			fprintf(stderr, "%s:%d: FAILED %s: ", __FILE__, __LINE__, #cond);     \
-			fprintf(stderr, __VA_ARGS__);                                         \
-			fputc('\n', stderr);                                                  \
-		}                                                                         \
-	} while (0)
+#include "sstcheck.h"
 
 static const double M1 = 2000.0, M2 = 500.0, K = 22500.0, S0 = 0.05;
 static const double TOL_K = 0.05 * 22500.0;  /* 5 % at 3 sigma */

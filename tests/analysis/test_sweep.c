@@ -14,16 +14,7 @@
 
 #include "report/csvtable.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                          \
-	do {                                                                          \
-		if (!(cond)) {                                                            \
-			++failures;                                                           \
-			fprintf(stderr, "%s:%d: FAILED %s: ", __FILE__, __LINE__, #cond);     \
-			fprintf(stderr, __VA_ARGS__);                                         \
-			fputc('\n', stderr);                                                  \
-		}                                                                         \
-	} while (0)
+#include "sstcheck.h"
 
 static const double M1 = 2000.0, M2 = 500.0, S0 = 0.05;
 

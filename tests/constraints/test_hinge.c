@@ -34,16 +34,7 @@
 
 #include "e2e_common.h"
 
-static int failures;
-
-#define check(ok, ...)                                  \
-	do {                                                \
-		int ok_ = (ok);                                 \
-		printf("%s ", ok_ ? "ok  " : "FAIL");           \
-		printf(__VA_ARGS__);                            \
-		printf("\n");                                   \
-		if (!ok_) failures++;                           \
-	} while (0)
+#include "sstcheck.h"
 
 static const char kRotation[] =
 	"name: hinge_rotation\n"
@@ -113,15 +104,15 @@ static void testRotation(void)
 		n++;
 	}
 	printf("hinge rotation: %d samples before the release at t* = %.12g s\n", n, tStar);
-	check(n > 1000, "samples compared %d (> %d)", n, 1000);
-	check(eTh <= 1e-8, "max |theta - Mz t^2 / 2J| %.3g rad (tol %.0e)", eTh, 1e-8);
-	check(ePsi <= 1e-8, "max |door yaw - theta| %.3g rad (tol %.0e)", ePsi, 1e-8);
+	CHECK_LOG(n > 1000, "samples compared %d (> %d)", n, 1000);
+	CHECK_LOG(eTh <= 1e-8, "max |theta - Mz t^2 / 2J| %.3g rad (tol %.0e)", eTh, 1e-8);
+	CHECK_LOG(ePsi <= 1e-8, "max |door yaw - theta| %.3g rad (tol %.0e)", ePsi, 1e-8);
 	/* the reaction reaches m L theta'^2 = 50 * 1.5 * (150 t_star / J)^2 ~ 180 N at the release: 1e-6 relative */
-	check(eF <= 2e-4, "max |reaction - m a_CG| %.3g N (tol %.0e, ~1e-6 of the load)", eF, 2e-4);
-	check(eM <= 4e-5, "max |reaction moment - |Mx|| %.3g N m (tol %.0e)", eM, 4e-5);
-	check(eGap <= 1e-9, "max hinge gap %.3g m (tol %.0e)", eGap, 1e-9);
+	CHECK_LOG(eF <= 2e-4, "max |reaction - m a_CG| %.3g N (tol %.0e, ~1e-6 of the load)", eF, 2e-4);
+	CHECK_LOG(eM <= 4e-5, "max |reaction moment - |Mx|| %.3g N m (tol %.0e)", eM, 4e-5);
+	CHECK_LOG(eGap <= 1e-9, "max hinge gap %.3g m (tol %.0e)", eGap, 1e-9);
 	double tLoc = ct_val(&r, r.rows - 1, crel);
-	check(fabs(tLoc - tStar) <= 1e-9, "|located release - sqrt(2 J theta_lim / Mz)| %.3g s (tol %.0e)",
+	CHECK_LOG(fabs(tLoc - tStar) <= 1e-9, "|located release - sqrt(2 J theta_lim / Mz)| %.3g s (tol %.0e)",
 	      fabs(tLoc - tStar), 1e-9);
 	/* after the release: no force on the door, its CG velocity in E stays */
 	int i1 = -1, i2 = r.rows - 1;
@@ -136,10 +127,10 @@ static void testRotation(void)
 		ct_body_at(&r, "door", i2, &B);
 		double dv = 0;
 		for (int k = 0; k < 3; ++k) dv = fmax(dv, fabs(B.vE[k] - A.vE[k]));
-		check(dv <= 1e-9, "door CG velocity change after the release %.3g m/s (tol %.0e)", dv, 1e-9);
+		CHECK_LOG(dv <= 1e-9, "door CG velocity change after the release %.3g m/s (tol %.0e)", dv, 1e-9);
 		/* at the release the door's CG speed was L theta'(t*) */
 		double sp = sqrt(A.vE[0] * A.vE[0] + A.vE[1] * A.vE[1] + A.vE[2] * A.vE[2]);
-		check(fabs(sp - L * Mz * tStar / J) <= 1e-8, "|CG speed after release - L theta'(t*)| %.3g m/s (tol %.0e)",
+		CHECK_LOG(fabs(sp - L * Mz * tStar / J) <= 1e-8, "|CG speed after release - L theta'(t*)| %.3g m/s (tol %.0e)",
 		      fabs(sp - L * Mz * tStar / J), 1e-8);
 	} else {
 		failures++;
@@ -188,16 +179,16 @@ static void conservation(const char *what, const ctRun *r, const char *relCol, d
 		}
 	}
 	printf("%s: |P0| scale %.4g kg m/s, |H0| scale %.4g kg m^2/s\n", what, scaleP, scaleH);
-	check(eP <= 1e-9 * scaleP, "max |P - P0| %.3g kg m/s (tol %.3g, 1e-9 relative)", eP, 1e-9 * scaleP);
-	check(eH <= 1e-9 * scaleH, "max |H - H0| %.3g kg m^2/s (tol %.3g, 1e-9 relative)", eH, 1e-9 * scaleH);
+	CHECK_LOG(eP <= 1e-9 * scaleP, "max |P - P0| %.3g kg m/s (tol %.3g, 1e-9 relative)", eP, 1e-9 * scaleP);
+	CHECK_LOG(eH <= 1e-9 * scaleH, "max |H - H0| %.3g kg m^2/s (tol %.3g, 1e-9 relative)", eH, 1e-9 * scaleH);
 	int crel = ct_col(r, relCol), ct = ct_col(r, "time");
 	double tLoc = ct_val(r, r->rows - 1, crel);
 	printf("%s: release located at %.12g s\n", what, tLoc);
 	if (tRelWant > 0)
-		check(fabs(tLoc - tRelWant) <= 1e-9, "|located release - t_release| %.3g s (tol %.0e)", fabs(tLoc - tRelWant),
+		CHECK_LOG(fabs(tLoc - tRelWant) <= 1e-9, "|located release - t_release| %.3g s (tol %.0e)", fabs(tLoc - tRelWant),
 		      1e-9);
 	else
-		check(tLoc > 0, "released at %.6g s (> 0)", tLoc);
+		CHECK_LOG(tLoc > 0, "released at %.6g s (> 0)", tLoc);
 	/* each body free after the release: its own momentum constant */
 	int i1 = -1;
 	for (int i = 0; i < r->rows; ++i)
@@ -215,7 +206,7 @@ static void conservation(const char *what, const ctRun *r, const char *relCol, d
 		ct_body_at(r, names[b], r->rows - 1, &s2);
 		double dv = 0;
 		for (int k = 0; k < 3; ++k) dv = fmax(dv, fabs(s2.vE[k] - s1.vE[k]));
-		check(dv <= 1e-9, "free body velocity change after the release %.3g m/s (tol %.0e)", dv, 1e-9);
+		CHECK_LOG(dv <= 1e-9, "free body velocity change after the release %.3g m/s (tol %.0e)", dv, 1e-9);
 	}
 }
 
@@ -284,7 +275,7 @@ static void testMomentum(void)
 				double t0 = ct_val(&r, i - 1, ct), th0 = ct_val(&r, i - 1, cth);
 				double rate = ct_val(&r, i - 1, ct_col(&r, "hinge.angle_rate"));
 				double th = th0 + rate * (tLoc - t0);
-				check(fabs(th - M_PI / 3) <= 1e-5, "|theta at the release - 60 deg| %.3g rad (tol %.0e, first order "
+				CHECK_LOG(fabs(th - M_PI / 3) <= 1e-5, "|theta at the release - 60 deg| %.3g rad (tol %.0e, first order "
 				      "from the sample before)", fabs(th - M_PI / 3), 1e-5);
 				break;
 			}
@@ -300,9 +291,9 @@ static void testMomentum(void)
 			gap = fmax(gap, ct_val(&r, i, cgap));
 			fmaxv = fmax(fmaxv, ct_val(&r, i, cf));
 		}
-		check(gap <= 1e-9, "ball joint: max gap before the release %.3g m (tol %.0e)", gap, 1e-9);
+		CHECK_LOG(gap <= 1e-9, "ball joint: max gap before the release %.3g m (tol %.0e)", gap, 1e-9);
 		/* the pin carries the spinning body's centripetal load: tens of newtons */
-		check(fmaxv > 10, "ball joint: reaction reported, max %.4g N (> 10)", fmaxv);
+		CHECK_LOG(fmaxv > 10, "ball joint: reaction reported, max %.4g N (> 10)", fmaxv);
 		ct_run_free(&r);
 	} else {
 		failures++;
@@ -349,8 +340,8 @@ static void testSymmetric(void)
 	double tp = ct_val(&r, r.rows - 1, ct_col(&r, "hinge_p.release_time"));
 	double tm = ct_val(&r, r.rows - 1, ct_col(&r, "hinge_m.release_time"));
 	printf("symmetric hinges: released at %.12g s and %.12g s\n", tp, tm);
-	check(tp > 0 && tm > 0, "both symmetric hinges released (%.6g s, %.6g s)", tp, tm);
-	check(fabs(tp - tm) <= 1e-9, "|release time difference| %.3g s (tol %.0e)", fabs(tp - tm), 1e-9);
+	CHECK_LOG(tp > 0 && tm > 0, "both symmetric hinges released (%.6g s, %.6g s)", tp, tm);
+	CHECK_LOG(fabs(tp - tm) <= 1e-9, "|release time difference| %.3g s (tol %.0e)", fabs(tp - tm), 1e-9);
 	ct_run_free(&r);
 }
 

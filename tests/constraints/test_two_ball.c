@@ -29,16 +29,7 @@
 
 #include "e2e_common.h"
 
-static int failures;
-
-#define check(ok, ...)                        \
-	do {                                      \
-		int ok_ = (ok);                       \
-		printf("%s ", ok_ ? "ok  " : "FAIL"); \
-		printf(__VA_ARGS__);                  \
-		printf("\n");                         \
-		if (!ok_) failures++;                 \
-	} while (0)
+#include "sstcheck.h"
 
 static const double kMa = 300.0, kMb = 100.0, kF = 400.0, kT = 0.2, kOff = 0.3, kXb0 = 3.0;
 
@@ -161,19 +152,19 @@ int main(void)
 	double tL = ct_val(&r, r.rows - 1, crelL), tR = ct_val(&r, r.rows - 1, crelR);
 	printf("two ball joints: %d samples joined, %d after the load ended; releases at %.12g s and %.12g s\n", before,
 	       after, tL, tR);
-	check(before > 100 && after > 100, "samples in both phases (%d joined, %d free)", before, after);
-	check(ePos <= 1e-9, "positions against the closed form: max error %.3g m (tol 1e-9)", ePos);
-	check(eVel <= 1e-9, "velocities against the closed form: max error %.3g m/s (tol 1e-9)", eVel);
-	check(eRel <= 1e-9, "joined: no relative motion, max %.3g m (tol 1e-9)", eRel);
-	check(eGap <= 1e-9, "joined: joint points together, max gap %.3g m (tol 1e-9)", eGap);
-	check(eRot <= 1e-9, "no rotation of either body: max rate %.3g rad/s (tol 1e-9)", eRot);
-	check(eReact <= 1e-6 * fabs(reactWant), "joined: the joints' force on b sums to %.6g N: max error %.3g N (tol %.3g)",
+	CHECK_LOG(before > 100 && after > 100, "samples in both phases (%d joined, %d free)", before, after);
+	CHECK_LOG(ePos <= 1e-9, "positions against the closed form: max error %.3g m (tol 1e-9)", ePos);
+	CHECK_LOG(eVel <= 1e-9, "velocities against the closed form: max error %.3g m/s (tol 1e-9)", eVel);
+	CHECK_LOG(eRel <= 1e-9, "joined: no relative motion, max %.3g m (tol 1e-9)", eRel);
+	CHECK_LOG(eGap <= 1e-9, "joined: joint points together, max gap %.3g m (tol 1e-9)", eGap);
+	CHECK_LOG(eRot <= 1e-9, "no rotation of either body: max rate %.3g rad/s (tol 1e-9)", eRot);
+	CHECK_LOG(eReact <= 1e-6 * fabs(reactWant), "joined: the joints' force on b sums to %.6g N: max error %.3g N (tol %.3g)",
 	      reactWant, eReact, 1e-6 * fabs(reactWant));
-	check(fabs(tL - kT) <= 1e-9 && fabs(tR - kT) <= 1e-9, "both releases located at T: errors %.3g s, %.3g s (tol 1e-9)",
+	CHECK_LOG(fabs(tL - kT) <= 1e-9 && fabs(tR - kT) <= 1e-9, "both releases located at T: errors %.3g s, %.3g s (tol 1e-9)",
 	      fabs(tL - kT), fabs(tR - kT));
-	check(eMomentum <= 1e-9 * kF * kOff, "free after t_off: total momentum F t_off = %.6g kg m/s to %.3g (tol %.3g)",
+	CHECK_LOG(eMomentum <= 1e-9 * kF * kOff, "free after t_off: total momentum F t_off = %.6g kg m/s to %.3g (tol %.3g)",
 	      kF * kOff, eMomentum, 1e-9 * kF * kOff);
-	check(eFree <= 1e-9, "free after t_off: each body's velocity constant, max error %.3g m/s (tol 1e-9)", eFree);
+	CHECK_LOG(eFree <= 1e-9, "free after t_off: each body's velocity constant, max error %.3g m/s (tol 1e-9)", eFree);
 	ct_run_free(&r);
 	return failures ? 1 : 0;
 }

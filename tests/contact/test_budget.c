@@ -19,16 +19,7 @@
 #include "mc/mc.h"
 #include "plugin/registry.h"
 
-static int failures;
-#define CHECK(cond, ...)                                          \
-	do {                                                          \
-		if (!(cond)) {                                            \
-			fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__); \
-			fprintf(stderr, __VA_ARGS__);                         \
-			fputc('\n', stderr);                                  \
-			failures++;                                           \
-		}                                                         \
-	} while (0)
+#include "sstcheck.h"
 
 /* one pose of the paper's nozzle against its skirt, exact and with the budget `budget` */
 static void posePair(gtScene *t, const char *what, double x, double tilt, int budget, int low)

@@ -27,16 +27,7 @@
 #include "probe_scenario.h"
 #include "sstmp.h"
 
-static int failures;
-#define CHECK(cond, ...)                                                                      \
-	do {                                                                                      \
-		if (!(cond)) {                                                                        \
-			fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__);                             \
-			fprintf(stderr, __VA_ARGS__);                                                     \
-			fputc('\n', stderr);                                                              \
-			failures++;                                                                       \
-		}                                                                                     \
-	} while (0)
+#include "sstcheck.h"
 
 enum { N = 12 };
 static const char *kSeed = "77";

@@ -44,16 +44,7 @@ int main(void)
 #include "probe_scenario.h"
 #include "sstmp.h"
 
-static int failures;
-#define CHECK(cond, ...)                                                                      \
-	do {                                                                                      \
-		if (!(cond)) {                                                                        \
-			fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__);                             \
-			fprintf(stderr, __VA_ARGS__);                                                     \
-			fputc('\n', stderr);                                                              \
-			failures++;                                                                       \
-		}                                                                                     \
-	} while (0)
+#include "sstcheck.h"
 
 /* Runs: 24 for the identity and crash checks (about 8 per rank, handed out dynamically: out of
  * index order); for the kill, enough that mpirun dies with a checkpointed 64-run chunk behind

@@ -7,16 +7,7 @@
 
 #include "mc/mc.h"
 
-static int failures;
-#define CHECK(cond, ...)                                                                      \
-	do {                                                                                      \
-		if (!(cond)) {                                                                        \
-			fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__);                             \
-			fprintf(stderr, __VA_ARGS__);                                                     \
-			fputc('\n', stderr);                                                              \
-			failures++;                                                                       \
-		}                                                                                     \
-	} while (0)
+#include "sstcheck.h"
 
 /* Known-answer vectors of Philox4x64-10 published with Random123 (kat_vectors). */
 static void testPhiloxKat(void)

@@ -21,16 +21,7 @@
 #include "plugin/registry.h"
 #include "sstmp.h"
 
-static int failures;
-#define CHECK(cond, ...)                                          \
-	do {                                                          \
-		if (!(cond)) {                                            \
-			fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__); \
-			fprintf(stderr, __VA_ARGS__);                         \
-			fputc('\n', stderr);                                  \
-			failures++;                                           \
-		}                                                         \
-	} while (0)
+#include "sstcheck.h"
 
 /* body a: asymmetric, torque-free, tumbling about its minor axis; body b: symmetric,
  * spinning at 20 rad/s about its axis. */

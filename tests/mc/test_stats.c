@@ -9,16 +9,7 @@
 #include "mc/mc.h"
 #include "sstmp.h"
 
-static int failures;
-#define CHECK(cond, ...)                                                                      \
-	do {                                                                                      \
-		if (!(cond)) {                                                                        \
-			fprintf(stderr, "%s:%d: FAIL: ", __FILE__, __LINE__);                             \
-			fprintf(stderr, __VA_ARGS__);                                                     \
-			fputc('\n', stderr);                                                              \
-			failures++;                                                                       \
-		}                                                                                     \
-	} while (0)
+#include "sstcheck.h"
 
 static double testValue(long i)
 {

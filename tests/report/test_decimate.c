@@ -21,16 +21,7 @@
 
 #include "report/decimate.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                                                             \
-	do {                                                                                                             \
-		if (!(cond)) {                                                                                               \
-			fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                          \
-			fprintf(stderr, __VA_ARGS__);                                                                            \
-			fputc('\n', stderr);                                                                                     \
-			++failures;                                                                                              \
-		}                                                                                                            \
-	} while (0)
+#include "sstcheck.h"
 
 enum { N = 8001, COLS = 900, ROWS = 600, NS = 3 };
 

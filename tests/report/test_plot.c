@@ -27,16 +27,7 @@
 #include "report/spawn.h"
 #include "util/fsutil.h"
 
-static int failures = 0;
-#define CHECK(cond, ...)                                                                                             \
-	do {                                                                                                             \
-		if (!(cond)) {                                                                                               \
-			fprintf(stderr, "FAIL %s:%d: %s: ", __FILE__, __LINE__, #cond);                                          \
-			fprintf(stderr, __VA_ARGS__);                                                                            \
-			fputc('\n', stderr);                                                                                     \
-			++failures;                                                                                              \
-		}                                                                                                            \
-	} while (0)
+#include "sstcheck.h"
 
 enum { MIN_DATA_PIXELS = 300, WIDTH = 1000, HEIGHT = 700 };
 
