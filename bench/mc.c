@@ -37,6 +37,8 @@
 #include "sstmp.h"
 #include "stagesep/stagesep.h"
 
+#include "benchutil.h"
+
 typedef struct Figures {
 	double seconds;
 	long runs, failed;
@@ -101,13 +103,6 @@ static int campaign(const char *scenario, long runs, int jobs, const char *outDi
 	return got == (ssize_t)sizeof *f && WIFEXITED(st) && WEXITSTATUS(st) == 0 ? 0 : -1;
 }
 
-static double cpuNow(void)
-{
-	struct timespec t;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
-}
-
 /* One run as campaign_task.c's worker makes it: with env, through the envelope recorder at
  * the envelope step (the same allocations per run); without, no recorder. */
 static int oneRun(ssScenario *s, long index, long runs, const Envelope *env, ssRunOutcome *out)
@@ -149,29 +144,22 @@ static int oneRun(ssScenario *s, long index, long runs, const Envelope *env, ssR
 	return 0;
 }
 
+typedef struct RunWith {
+	ssScenario *s;
+	const Envelope *env;
+} RunWith;
+
+static void runWith(void *context, long index, long runs, ssRunOutcome *out)
+{
+	const RunWith *r = context;
+	oneRun(r->s, index, runs, r->env, out);
+}
+
 /* CPU s per run over `runs` dispersed runs (one repetition); its work */
 static double perRun(ssScenario *s, long runs, const Envelope *env, ssClearanceWork *work)
 {
-	double best = 1e30;
-	for (int rep = 0; rep < 1; ++rep) {
-		ssClearanceWork w;
-		memset(&w, 0, sizeof w);
-		double t0 = cpuNow();
-		for (long i = 0; i < runs; ++i) {
-			ssRunOutcome out;
-			oneRun(s, i, runs, env, &out);
-			w.queries += out.work.queries;
-			w.sampleQueries += out.work.sampleQueries;
-			w.steps += out.work.steps;
-			w.skippedSteps += out.work.skippedSteps;
-		}
-		double t = (cpuNow() - t0) / (double)runs;
-		if (t < best) {
-			best = t;
-			if (work) *work = w;
-		}
-	}
-	return best;
+	RunWith r = {s, env};
+	return ssBench_PerRun(1, runs, runWith, &r, work);
 }
 
 static void scenarioFigures(const char *path, long runs, const char *tmp, int index)

@@ -19,42 +19,30 @@
 #include "scenario/scenario.h"
 #include "sim/sim.h"
 
-static double cpuNow(void)
+#include "benchutil.h"
+
+typedef struct RunOf {
+	ssScenario *s;
+	ssDiag *d;
+} RunOf;
+
+/* one dispersed run as a worker makes it, without a recorder */
+static void runOne(void *context, long i, long runs, ssRunOutcome *out)
 {
-	struct timespec t;
-	clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
-	return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+	const RunOf *r = context;
+	char *row = NULL;
+	if (ssMc_RunOne(r->s, r->s->mcSeed, i, runs, r->s->mcSampling, NULL, out, &row, r->d) != 0 || out->status != SS_RUN_OK) {
+		fprintf(stderr, "run %ld failed: %s\n", i, out->message);
+		exit(1);
+	}
+	free(row);
 }
 
 /* CPU s per run over runs (least of 3 repetitions); work summed over one repetition */
 static double perRun(ssScenario *s, long runs, ssClearanceWork *work, ssDiag *d)
 {
-	double best = 1e30;
-	for (int rep = 0; rep < 3; ++rep) {
-		ssClearanceWork w;
-		memset(&w, 0, sizeof w);
-		double t0 = cpuNow();
-		for (long i = 0; i < runs; ++i) {
-			ssRunOutcome out;
-			char *row = NULL;
-			if (ssMc_RunOne(s, s->mcSeed, i, runs, s->mcSampling, NULL, &out, &row, d) != 0 || out.status != SS_RUN_OK) {
-				fprintf(stderr, "run %ld failed: %s\n", i, out.message);
-				exit(1);
-			}
-			free(row);
-			w.queries += out.work.queries;
-			w.sampleQueries += out.work.sampleQueries;
-			w.steps += out.work.steps;
-			w.skippedSteps += out.work.skippedSteps;
-			w.querySeconds += out.work.querySeconds;
-		}
-		double t = (cpuNow() - t0) / (double)runs;
-		if (t < best) {
-			best = t;
-			if (work) *work = w;
-		}
-	}
-	return best;
+	RunOf r = {s, d};
+	return ssBench_PerRun(3, runs, runOne, &r, work);
 }
 
 static void split(const char *path, long runs)
