@@ -139,7 +139,7 @@ static void testPercentiles(void)
 	FILE *fp = fopen(path, "wb");
 	CHECK(fp != NULL, "cannot open %s", path);
 	if (!fp) return;
-	static double cols[Q][N];
+	static double cols[Q][N], records[N][Q];
 	long counts[Q] = {0};
 	for (long i = 0; i < N; ++i) {
 		double rec[Q];
@@ -149,11 +149,14 @@ static void testPercentiles(void)
 		rec[3] = 42.0;                                      /* constant */
 		for (int q = 0; q < Q; ++q)
 			if (!isnan(rec[q])) cols[q][counts[q]++] = rec[q];
+		memcpy(records[i], rec, sizeof rec);
 		CHECK(fwrite(rec, sizeof rec, 1, fp) == 1, "cannot write %s", path);
 	}
 	CHECK(fclose(fp) == 0, "cannot write %s", path);
-	double out[Q * SS_MC_PERCENTILE_COUNT];
+	double out[Q * SS_MC_PERCENTILE_COUNT], outMem[Q * SS_MC_PERCENTILE_COUNT];
 	CHECK(ssMc_FilePercentiles(path, Q, Q, counts, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, out) == 0, "percentiles");
+	CHECK(ssMc_ArrayPercentiles(&records[0][0], N, Q, Q, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, outMem) == 0,
+	      "percentiles in memory");
 	for (int q = 0; q < Q; ++q) {
 		qsort(cols[q], (size_t)counts[q], sizeof(double), cmpDouble);
 		for (int l = 0; l < SS_MC_PERCENTILE_COUNT; ++l) {
@@ -165,6 +168,56 @@ static void testPercentiles(void)
 			/* the same order statistics and formula: bit-identical */
 			CHECK(out[q * SS_MC_PERCENTILE_COUNT + l] == want, "column %d level %g: %.17g vs %.17g", q,
 			      ssMcPercentiles[l], out[q * SS_MC_PERCENTILE_COUNT + l], want);
+			CHECK(outMem[q * SS_MC_PERCENTILE_COUNT + l] == want, "in memory: column %d level %g: %.17g vs %.17g", q,
+			      ssMcPercentiles[l], outMem[q * SS_MC_PERCENTILE_COUNT + l], want);
+		}
+	}
+	unlink(path);
+	free(path);
+}
+
+/* -0 sorts before +0 (summary.json prints the sign), then by value */
+static int cmpSigned(const void *a, const void *b)
+{
+	double x = *(const double *)a, y = *(const double *)b;
+	if (x < y) return -1;
+	if (x > y) return 1;
+	return (int)(signbit(y) != 0) - (int)(signbit(x) != 0);
+}
+
+/* Both ways agree on the sign of a zero order statistic and on every bit elsewhere, for
+ * columns of mixed -0 and +0 with a few other values, at sizes where either tail and the
+ * median are zeros of one sign or the other: the oracle is a comparison sort with -0 < +0. */
+static void testSignedZeroPercentiles(void)
+{
+	enum { N = 257, Q = 3 };
+	static double records[N][Q], cols[Q][N];
+	for (int i = 0; i < N; ++i) {
+		records[i][0] = i % 3 == 0 ? -0.0 : 0.0;                  /* zeros only */
+		records[i][1] = i < 100 ? -0.0 : i < 200 ? 0.0 : (double)i; /* -0 tail, +0 median, positive top */
+		records[i][2] = i % 2 ? -(double)i : (i % 4 ? -0.0 : 0.0);  /* negatives below both zeros */
+		for (int q = 0; q < Q; ++q) cols[q][i] = records[i][q];
+	}
+	char *path = sst_mkstemp("pct0_", ".bin");
+	FILE *fp = fopen(path, "wb");
+	CHECK(fp != NULL && fwrite(records, sizeof records, 1, fp) == 1 && fclose(fp) == 0, "cannot write %s", path);
+	long counts[Q] = {N, N, N};
+	double out[Q * SS_MC_PERCENTILE_COUNT], outMem[Q * SS_MC_PERCENTILE_COUNT];
+	CHECK(ssMc_FilePercentiles(path, Q, Q, counts, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, out) == 0, "file");
+	CHECK(ssMc_ArrayPercentiles(&records[0][0], N, Q, Q, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, outMem) == 0,
+	      "memory");
+	for (int q = 0; q < Q; ++q) {
+		qsort(cols[q], N, sizeof(double), cmpSigned);
+		for (int l = 0; l < SS_MC_PERCENTILE_COUNT; ++l) {
+			double h = (double)(N - 1) * ssMcPercentiles[l] / 100.0;
+			long lo = (long)floor(h);
+			double xhi = lo + 1 < N ? cols[q][lo + 1] : cols[q][lo];
+			double want = cols[q][lo] + (h - (double)lo) * (xhi - cols[q][lo]);
+			double got[2] = {out[q * SS_MC_PERCENTILE_COUNT + l], outMem[q * SS_MC_PERCENTILE_COUNT + l]};
+			for (int w = 0; w < 2; ++w)
+				CHECK(memcmp(&got[w], &want, sizeof want) == 0, "%s: column %d level %g: %.17g (sign %d) vs %.17g (sign %d)",
+				      w ? "memory" : "file", q, ssMcPercentiles[l], got[w], signbit(got[w]) != 0, want,
+				      signbit(want) != 0);
 		}
 	}
 	unlink(path);
@@ -177,6 +230,7 @@ int main(void)
 	testBeta();
 	testClopperPearson();
 	testPercentiles();
+	testSignedZeroPercentiles();
 	if (failures) fprintf(stderr, "%d failure(s)\n", failures);
 	else printf("mc stats: all checks passed\n");
 	return sst_finish(failures);

@@ -210,6 +210,14 @@ extern const double ssMcPercentiles[SS_MC_PERCENTILE_COUNT];
  */
 int ssMc_FilePercentiles(const char *path, int stride, int quantities, const long *counts,
                          const double *levels, int levelCount, double *out);
+/**
+ * The same percentiles, bit for bit, of `rows` records of `stride` doubles held in memory
+ * (NaN = missing): each column's values sorted once (radix sort on the same bit-pattern
+ * order), far cheaper than 8 passes over a file when the values fit in memory. Memory:
+ * 16 bytes per row besides the records. out[q * levels + l]. Returns 0 or -1 (memory).
+ */
+int ssMc_ArrayPercentiles(const double *records, long rows, int stride, int quantities, const double *levels,
+                          int levelCount, double *out);
 
 /* ------------------------------------------------------------------------------------ */
 /* The campaign (mc/campaign.c)                                                         */

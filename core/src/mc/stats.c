@@ -263,3 +263,58 @@ int ssMc_FilePercentiles(const char *path, int stride, int quantities, const lon
 	free(buf);
 	return rc;
 }
+
+/* ------------------------------------------------------------------------------------ */
+/* The same percentiles of records in memory: each column's keys sorted (LSD radix sort
+ * on the same bit-pattern order as the file's selection, so -0 sorts before +0 and the
+ * order statistics are the same values bit for bit) */
+
+/* Sorts n keys ascending (LSD radix, 8 bits a pass; a pass where every key has the same
+ * digit is skipped: exponents and signs of a column are often all alike). tmp: n keys. */
+static void radixSortKeys(uint64_t *keys, uint64_t *tmp, long n)
+{
+	for (int shift = 0; shift < 64; shift += 8) {
+		long count[257];
+		memset(count, 0, sizeof count);
+		for (long i = 0; i < n; ++i) count[((keys[i] >> shift) & 255u) + 1]++;
+		if (count[((keys[0] >> shift) & 255u) + 1] == n) continue;
+		for (int d = 0; d < 256; ++d) count[d + 1] += count[d];
+		for (long i = 0; i < n; ++i) tmp[count[(keys[i] >> shift) & 255u]++] = keys[i];
+		memcpy(keys, tmp, (size_t)n * sizeof *keys);
+	}
+}
+
+int ssMc_ArrayPercentiles(const double *records, long rows, int stride, int quantities, const double *levels,
+                          int levelCount, double *out)
+{
+	uint64_t *keys = malloc((size_t)(rows > 0 ? rows : 1) * sizeof *keys);
+	uint64_t *tmp = malloc((size_t)(rows > 0 ? rows : 1) * sizeof *tmp);
+	if (!keys || !tmp) {
+		free(keys);
+		free(tmp);
+		return -1;
+	}
+	for (int q = 0; q < quantities; ++q) {
+		long n = 0;
+		for (long r = 0; r < rows; ++r) {
+			double x = records[(size_t)r * (size_t)stride + (size_t)q];
+			if (!isnan(x)) keys[n++] = orderedKey(x);
+		}
+		if (n > 0) radixSortKeys(keys, tmp, n);
+		for (int l = 0; l < levelCount; ++l) {
+			if (n <= 0) {
+				out[q * levelCount + l] = NAN;
+				continue;
+			}
+			/* as ssMc_FilePercentiles: x[floor h] + frac(h) (x[floor h + 1] - x[floor h]) */
+			double h = (double)(n - 1) * levels[l] / 100.0;
+			long lo = (long)floor(h);
+			double xlo = keyValue(keys[lo]);
+			double xhi = lo + 1 < n ? keyValue(keys[lo + 1]) : xlo;
+			out[q * levelCount + l] = xlo + (h - (double)lo) * (xhi - xlo);
+		}
+	}
+	free(keys);
+	free(tmp);
+	return 0;
+}

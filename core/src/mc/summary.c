@@ -2,8 +2,10 @@
  * summary.json of a campaign, computed from runs.csv alone (so an interrupted and resumed
  * campaign ends with the same file as an uninterrupted one): moments of every sampled value
  * and outcome, combined in fixed chunks of SS_MC_CHUNK run indices merged in chunk order;
- * exact percentiles by radix selection over a scratch binary file (memory independent of
- * N); requirement failure probabilities with Clopper-Pearson intervals; the paper's Table 3.
+ * exact percentiles: sorted in memory while the values take at most
+ * SUMMARY_MEMORY_LIMIT bytes, beyond that by radix selection over a scratch binary file
+ * (memory independent of N; the same values bit for bit); requirement failure
+ * probabilities with Clopper-Pearson intervals; the paper's Table 3.
  */
 #include "mc/mc.h"
 
@@ -15,9 +17,14 @@
 
 #include "output/format.h"
 #include "output/runfolder.h"
+#include "util/grow.h"
 #include "util/json.h"
 
 #define MAX_LISTED_FAILURES 1000
+/* the numeric columns stay in memory up to this size (about 64 000 runs of 130 columns),
+ * beyond it they go to the scratch file: 8 passes over the file cost about 80 ms of the
+ * driver per 1000 paper_cold runs where a sort in memory costs a few */
+#define SUMMARY_MEMORY_LIMIT ((size_t)64 << 20)
 
 /* Splits a CSV line in place (quoted fields with "" escapes); returns the field count. */
 static int splitCsv(char *line, char **fields, int max)
@@ -157,6 +164,10 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 	size_t cap = 0;
 	ssJson *j = NULL;
 	long rows = 0, ok = 0, failed = 0;
+	/* the numeric columns of the rows so far, while they fit (NULL once spilled to sc) */
+	double *values = NULL;
+	size_t valuesCap = 0;
+	int inMemory = 1;
 	if (!fp) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, runsPath, 0, 0, NULL, "cannot read: %s", strerror(errno));
 		goto out;
@@ -165,11 +176,6 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 	    !reqFail || !reqNa || !fails || !worstMargin || !worstValue || !worstRun || !failing)
 		goto oom;
 	snprintf(scratch, strlen(summaryPath) + 32, "%s.values.tmp", summaryPath);
-	sc = fopen(scratch, "wb");
-	if (!sc) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot write: %s", strerror(errno));
-		goto out;
-	}
 	for (int q = 0; q < Q; ++q) {
 		ssMoments_Init(&total[q]);
 		ssMoments_Init(&chunk[q]);
@@ -204,7 +210,23 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 			if (q >= D && !isOk) rec[q] = NAN; /* statistics never see a failed run's outcome */
 			ssMoments_Add(&chunk[q], rec[q], index);
 		}
-		if (fwrite(rec, sizeof *rec, (size_t)Q, sc) != (size_t)Q) {
+		size_t need = ((size_t)rows + 1) * (size_t)Q;
+		if (inMemory && need * sizeof *values > SUMMARY_MEMORY_LIMIT) {
+			/* too many for memory: the rows so far and every further one to the file */
+			sc = fopen(scratch, "wb");
+			if (!sc || (rows > 0 && fwrite(values, sizeof *values, (size_t)rows * (size_t)Q, sc) !=
+			                            (size_t)rows * (size_t)Q)) {
+				ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot write: %s", strerror(errno));
+				goto out;
+			}
+			free(values);
+			values = NULL;
+			inMemory = 0;
+		}
+		if (inMemory) {
+			if (SS_GROW_SIZE(values, valuesCap, need, (size_t)Q * 256) != 0) goto oom;
+			memcpy(values + (size_t)rows * (size_t)Q, rec, (size_t)Q * sizeof *rec);
+		} else if (fwrite(rec, sizeof *rec, (size_t)Q, sc) != (size_t)Q) {
 			ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot write: %s", strerror(errno));
 			goto out;
 		}
@@ -241,17 +263,24 @@ int ssMc_WriteSummary(const ssScenario *s, const ssMcOptions *opt, const char *r
 		}
 	}
 	for (int q = 0; q < Q; ++q) ssMoments_Merge(&total[q], &chunk[q]);
-	if (fclose(sc) != 0) {
-		sc = NULL;
-		goto out;
-	}
-	sc = NULL;
 	for (int q = 0; q < Q; ++q) counts[q] = total[q].n;
-	if (ssMc_FilePercentiles(scratch, Q, Q, counts, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, pct) != 0) {
-		ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot read back the values");
-		goto out;
+	if (inMemory) {
+		if (ssMc_ArrayPercentiles(values, rows, Q, Q, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, pct) != 0) goto oom;
+	} else {
+		int closed = fclose(sc);
+		sc = NULL;
+		if (closed != 0) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot write: %s", strerror(errno));
+			goto out;
+		}
+		if (ssMc_FilePercentiles(scratch, Q, Q, counts, ssMcPercentiles, SS_MC_PERCENTILE_COUNT, pct) != 0) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, scratch, 0, 0, NULL, "cannot read back the values");
+			goto out;
+		}
+		unlink(scratch);
 	}
-	unlink(scratch);
+	free(values);
+	values = NULL;
 
 	res->runs = rows;
 	res->ok = ok;
@@ -504,8 +533,9 @@ oom:
 out:
 	if (fp) fclose(fp);
 	if (sc) fclose(sc);
-	if (scratch) unlink(scratch);
+	if (scratch && !inMemory) unlink(scratch);
 	free(scratch);
+	free(values);
 	free(line);
 	free(fields);
 	free(total);
