@@ -122,6 +122,12 @@ static int campaignLoop(Campaign *c)
 			int r;
 			if (c->pool && ssMcPool_Idle(c->pool) > 0)
 				r = ssMcPool_Start(c->pool, c->dispatch, NULL, 0);
+			else if (c->pool && !c->ranks && ssMcPool_QueueRoom(c->pool) > 0 &&
+			         c->N - c->dispatch > ssMcPool_Workers(c->pool))
+				/* a second run waits in a busy worker's pipe, so that no worker waits for the
+				 * driver between runs (a row write, an fsync, the checkpoint); not for the last
+				 * runs, which go to whichever worker is idle first */
+				r = ssMcPool_StartQueued(c->pool, c->dispatch, NULL, 0);
 			else if (c->ranks && ssMcRanks_Idle(c->ranks) > 0)
 				r = ssMcRanks_Start(c->ranks, c->dispatch, NULL, 0);
 			else

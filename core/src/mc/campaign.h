@@ -85,6 +85,15 @@ int ssMcPool_Idle(const ssMcPool *p);
 int ssMcPool_Busy(const ssMcPool *p);
 /** Hands a task to an idle worker (forking one when needed). 0, or -1 (errno). */
 int ssMcPool_Start(ssMcPool *p, int64_t task, const void *in, size_t inLen);
+/** How many busy workers can take a second task now (ssMcPool_StartQueued). */
+int ssMcPool_QueueRoom(const ssMcPool *p);
+/** The pool's worker count (jobs). */
+int ssMcPool_Workers(const ssMcPool *p);
+/** As ssMcPool_Start, or, when no worker is idle, a second task for a busy worker: it waits
+ *  in the worker's command pipe and starts as soon as the first ends, without a round trip
+ *  through the driver (its run timeout counts from then). For small inputs only (the pipe
+ *  holds both commands). 0, or -1 (errno; EBUSY: no room). */
+int ssMcPool_StartQueued(ssMcPool *p, int64_t task, const void *in, size_t inLen);
 /** Waits up to maxWait s for results (done() is called for each, timeouts enforced).
  *  Returns 0, the first nonzero done() return, or -1 (poll failed). */
 int ssMcPool_Wait(ssMcPool *p, double maxWait);

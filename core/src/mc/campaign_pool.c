@@ -8,7 +8,14 @@
  * (a Monte Carlo run index, a point of an analysis, ...).
  *
  * Pipes: command {int64 task, int64 inLen, in bytes} (task < 0: exit); result
- * {uint64 POOL_MAGIC, int64 task, int64 outLen, out bytes}.
+ * {uint64 POOL_MAGIC, int64 task, int64 outLen, out bytes}, sent with one write.
+ *
+ * A worker may hold a second task (ssMcPool_StartQueued): its command waits in the pipe
+ * while the first runs, so the worker goes on without waiting for the driver (which may be
+ * busy writing rows or in an fsync). The second task's run timeout counts from the first
+ * one's result. When a worker dies, times out or sends garbage, its first task fails and the
+ * waiting one goes to the worker that replaces it: it had not started, so its result is the
+ * one it would have had.
  */
 #include "mc/campaign.h"
 #include "util/grow.h"
@@ -22,6 +29,7 @@
 #include <sys/prctl.h>
 #endif
 #include <sys/types.h>
+#include <sys/uio.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -33,15 +41,22 @@ typedef struct ResultHead {
 	int64_t len;
 } ResultHead;
 
+/* the tasks a worker holds: the first runs, the second waits in the command pipe */
+enum { POOL_DEPTH = 2 };
+
+typedef struct SlotTask {
+	int64_t task;
+	unsigned char *in; /* its input, kept for failed() and for a replacement worker */
+	size_t inLen;
+	double start; /* when it started running (the previous task's result), for the timeout */
+} SlotTask;
+
 typedef struct Slot {
 	pid_t pid;   /* the worker, 0 when none */
 	int cmdFd;   /* driver -> worker: tasks */
 	int resFd;   /* worker -> driver: results */
-	int busy;    /* a task is in progress */
-	int64_t task;
-	unsigned char *in; /* its input, kept for failed() */
-	size_t inLen;
-	double start;
+	int busy;    /* tasks held: 0 .. POOL_DEPTH, t[0] the running one */
+	SlotTask t[POOL_DEPTH];
 	unsigned char *buf;
 	size_t len, cap;
 } Slot;
@@ -57,6 +72,31 @@ struct ssMcPool {
 	int *who;
 	int doneRc; /* first nonzero return of done() */
 };
+
+/* Writes a then b with as few write() calls as the pipe allows (one when they fit): the
+ * driver wakes once per result, not for its head and then for its body. */
+static int writeAll2(int fd, const void *a, size_t na, const void *b, size_t nb)
+{
+	struct iovec v[2] = {{(void *)a, na}, {(void *)b, nb}};
+	int first = 0;
+	while (first < 2) {
+		ssize_t w = writev(fd, v + first, 2 - first);
+		if (w < 0) {
+			if (errno == EINTR) continue;
+			return -1;
+		}
+		size_t done = (size_t)w;
+		while (first < 2 && done >= v[first].iov_len) {
+			done -= v[first].iov_len;
+			++first;
+		}
+		if (first < 2) {
+			v[first].iov_base = (char *)v[first].iov_base + done;
+			v[first].iov_len -= done;
+		}
+	}
+	return 0;
+}
 
 int ssMcCampaign_ReadAll(int fd, void *data, size_t n)
 {
@@ -85,8 +125,7 @@ static void workerLoop(const ssMcTaskKind *kind, int cmdFd, int resFd)
 		size_t outLen = 0;
 		if (kind->run(kind->context, head[0], in, inLen, &out, &outLen) != 0 || !out) _exit(70);
 		ResultHead h = {POOL_MAGIC, head[0], (int64_t)outLen};
-		if (ssMcCampaign_WriteAll(resFd, &h, sizeof h) != 0 || ssMcCampaign_WriteAll(resFd, out, outLen) != 0)
-			_exit(71);
+		if (writeAll2(resFd, &h, sizeof h, out, outLen) != 0) _exit(71);
 		free(out);
 	}
 	_exit(0);
@@ -140,8 +179,7 @@ static int spawnWorker(ssMcPool *p, Slot *sl)
 	sl->pid = pid;
 	sl->cmdFd = cmd[1];
 	sl->resFd = res[0];
-	sl->busy = 0;
-	sl->len = 0;
+	sl->len = 0; /* the slot's tasks (sl->busy) stay: a replacement worker gets them */
 	return 0;
 }
 
@@ -186,29 +224,44 @@ int ssMcPool_Idle(const ssMcPool *p)
 
 int ssMcPool_Busy(const ssMcPool *p) { return p->J - ssMcPool_Idle(p); }
 
-int ssMcPool_Start(ssMcPool *p, int64_t task, const void *in, size_t inLen)
+int ssMcPool_QueueRoom(const ssMcPool *p)
 {
-	Slot *sl = NULL;
-	for (int j = 0; j < p->J && !sl; ++j)
-		if (!p->slots[j].busy) sl = &p->slots[j];
-	if (!sl) {
-		errno = EBUSY;
-		return -1;
-	}
+	int n = 0;
+	for (int j = 0; j < p->J; ++j) n += p->slots[j].pid > 0 && p->slots[j].busy > 0 && p->slots[j].busy < POOL_DEPTH;
+	return n;
+}
+
+int ssMcPool_Workers(const ssMcPool *p) { return p->J; }
+
+static int sendCommand(Slot *sl, int64_t task, const unsigned char *in, size_t inLen)
+{
+	int64_t head[2] = {task, (int64_t)inLen};
+	return ssMcCampaign_WriteAll(sl->cmdFd, head, sizeof head) == 0 &&
+	               (!inLen || ssMcCampaign_WriteAll(sl->cmdFd, in, inLen) == 0)
+	           ? 0
+	           : -1;
+}
+
+/* Hands a task to sl: an idle slot gets a worker if it has none (a new one when the old died
+ * while idle); a busy one queues it. A write to a busy worker that just died still queues
+ * the task: the death is seen on its result pipe, and the task goes to its replacement. */
+static int startOn(ssMcPool *p, Slot *sl, int64_t task, const void *in, size_t inLen)
+{
 	unsigned char *copy = malloc(inLen ? inLen : 1);
 	if (!copy) return -1;
 	if (inLen) memcpy(copy, in, inLen);
+	SlotTask *t = &sl->t[sl->busy];
+	if (sl->busy > 0) {
+		(void)sendCommand(sl, task, copy, inLen);
+		*t = (SlotTask){task, copy, inLen, 0.0};
+		sl->busy++;
+		return 0;
+	}
 	for (int attempt = 0; attempt < 2; ++attempt) {
 		if (sl->pid == 0 && spawnWorker(p, sl) != 0) break;
-		int64_t head[2] = {task, (int64_t)inLen};
-		if (ssMcCampaign_WriteAll(sl->cmdFd, head, sizeof head) == 0 &&
-		    (!inLen || ssMcCampaign_WriteAll(sl->cmdFd, in, inLen) == 0)) {
+		if (sendCommand(sl, task, copy, inLen) == 0) {
+			*t = (SlotTask){task, copy, inLen, ssMcCampaign_Now()};
 			sl->busy = 1;
-			sl->task = task;
-			free(sl->in);
-			sl->in = copy;
-			sl->inLen = inLen;
-			sl->start = ssMcCampaign_Now();
 			sl->len = 0;
 			return 0;
 		}
@@ -218,22 +271,67 @@ int ssMcPool_Start(ssMcPool *p, int64_t task, const void *in, size_t inLen)
 	return -1;
 }
 
-/* A task ended: its complete result arrived (why NULL), or its worker died or was killed. */
+int ssMcPool_Start(ssMcPool *p, int64_t task, const void *in, size_t inLen)
+{
+	for (int j = 0; j < p->J; ++j)
+		if (!p->slots[j].busy) return startOn(p, &p->slots[j], task, in, inLen);
+	errno = EBUSY;
+	return -1;
+}
+
+int ssMcPool_StartQueued(ssMcPool *p, int64_t task, const void *in, size_t inLen)
+{
+	for (int j = 0; j < p->J; ++j)
+		if (!p->slots[j].busy) return startOn(p, &p->slots[j], task, in, inLen);
+	for (int j = 0; j < p->J; ++j)
+		if (p->slots[j].pid > 0 && p->slots[j].busy < POOL_DEPTH) return startOn(p, &p->slots[j], task, in, inLen);
+	errno = EBUSY;
+	return -1;
+}
+
+/* The running task t[0] ended: its complete result is at the start of sl->buf (why NULL),
+ * or it failed (why says how). The waiting task, if any, becomes the running one. */
 static void finishTask(ssMcPool *p, Slot *sl, const char *why)
 {
-	sl->busy = 0;
+	SlotTask t = sl->t[0];
+	for (int i = 1; i < sl->busy; ++i) sl->t[i - 1] = sl->t[i];
+	sl->busy--;
+	if (sl->busy > 0) sl->t[0].start = ssMcCampaign_Now();
 	const ResultHead *h = (const ResultHead *)sl->buf;
 	int rc;
 	if (why) {
 		size_t len = 0;
-		unsigned char *out = p->kind->failed(p->kind->context, sl->task, sl->in, sl->inLen, why, &len);
-		rc = p->done(p->doneContext, sl->task, out, len);
+		unsigned char *out = p->kind->failed(p->kind->context, t.task, t.in, t.inLen, why, &len);
+		rc = p->done(p->doneContext, t.task, out, len);
 		free(out);
 	} else {
-		rc = p->done(p->doneContext, sl->task, sl->buf + sizeof *h, (size_t)h->len);
+		rc = p->done(p->doneContext, t.task, sl->buf + sizeof *h, (size_t)h->len);
 	}
+	free(t.in);
 	if (rc != 0 && p->doneRc == 0) p->doneRc = rc;
+}
+
+/* sl's worker is gone (reaped): its running task failed (why), and the tasks that waited
+ * for it go to a new worker, as if just started there; if none can be started they fail. */
+static void workerLost(ssMcPool *p, Slot *sl, const char *why)
+{
 	sl->len = 0;
+	if (sl->busy == 0) return;
+	finishTask(p, sl, why);
+	if (sl->busy == 0) return;
+	int resent = spawnWorker(p, sl) == 0;
+	for (int i = 0; i < sl->busy && resent; ++i) resent = sendCommand(sl, sl->t[i].task, sl->t[i].in, sl->t[i].inLen) == 0;
+	if (resent) {
+		sl->t[0].start = ssMcCampaign_Now();
+		return;
+	}
+	if (sl->pid > 0) {
+		kill(sl->pid, SIGKILL);
+		reapWorker(sl);
+	}
+	char lost[300];
+	snprintf(lost, sizeof lost, "no worker could take the run after %s", why);
+	while (sl->busy > 0) finishTask(p, sl, lost);
 }
 
 /* Why a worker that ended took its task with it (its wait status). */
@@ -254,27 +352,31 @@ static int readSlot(ssMcPool *p, Slot *sl)
 	if (SS_GROW_SIZE(sl->buf, sl->cap, sl->len + 65536, 262144) != 0) return -1;
 	ssize_t r = read(sl->resFd, sl->buf + sl->len, sl->cap - sl->len);
 	if (r < 0 && (errno == EINTR || errno == EAGAIN)) return 0;
-	if (r <= 0) { /* the worker died: its task (if any) failed */
+	if (r <= 0) { /* the worker died: its running task (if any) failed */
 		int status = reapWorker(sl);
-		if (sl->busy) {
-			char why[256];
-			deathReason(status, 0, why, sizeof why);
-			finishTask(p, sl, why);
-		}
+		char why[256];
+		deathReason(status, 0, why, sizeof why);
+		workerLost(p, sl, why);
 		return 0;
 	}
 	sl->len += (size_t)r;
-	const ResultHead *h = (const ResultHead *)sl->buf;
-	if (sl->busy && sl->len >= sizeof *h) {
-		size_t need = sizeof *h + (size_t)(h->len > 0 ? h->len : 0);
-		if (h->magic != POOL_MAGIC || h->task != sl->task || h->len < 0 || sl->len > need) {
-			/* garbage: stop this worker */
+	/* the complete results in the buffer, in order (a worker holding a second task may have
+	 * sent its result right after the first's) */
+	while (sl->len >= sizeof(ResultHead)) {
+		ResultHead h;
+		memcpy(&h, sl->buf, sizeof h);
+		if (!sl->busy || h.magic != POOL_MAGIC || h.task != sl->t[0].task || h.len < 0) {
+			/* garbage, or a result for no task: stop this worker */
 			kill(sl->pid, SIGKILL);
 			reapWorker(sl);
-			finishTask(p, sl, "worker sent a malformed result");
-		} else if (sl->len == need) {
-			finishTask(p, sl, NULL);
+			workerLost(p, sl, "worker sent a malformed result");
+			return 0;
 		}
+		size_t need = sizeof h + (size_t)h.len;
+		if (sl->len < need) break;
+		finishTask(p, sl, NULL);
+		memmove(sl->buf, sl->buf + need, sl->len - need);
+		sl->len -= need;
 	}
 	return 0; /* poll again before reading more: keeps every worker moving */
 }
@@ -287,7 +389,7 @@ int ssMcPool_Wait(ssMcPool *p, double maxWait)
 		Slot *sl = &p->slots[j];
 		if (!sl->busy) continue;
 		if (p->runTimeout > 0.0) {
-			double left = sl->start + p->runTimeout - now;
+			double left = sl->t[0].start + p->runTimeout - now;
 			if (left < wait) wait = left > 0.0 ? left : 0.0;
 		}
 		p->pfd[np].fd = sl->resFd;
@@ -304,12 +406,12 @@ int ssMcPool_Wait(ssMcPool *p, double maxWait)
 		now = ssMcCampaign_Now();
 		for (int j = 0; j < p->J; ++j) {
 			Slot *sl = &p->slots[j];
-			if (!sl->busy || now - sl->start <= p->runTimeout) continue;
+			if (!sl->busy || now - sl->t[0].start <= p->runTimeout) continue;
 			kill(sl->pid, SIGKILL);
 			reapWorker(sl);
 			char why[128];
 			snprintf(why, sizeof why, "timed out after %g s of wall time (worker killed)", p->runTimeout);
-			finishTask(p, sl, why);
+			workerLost(p, sl, why);
 		}
 	}
 	int rc = p->doneRc;
@@ -327,7 +429,7 @@ void ssMcPool_Destroy(ssMcPool *p)
 			reapWorker(sl);
 		}
 		free(sl->buf);
-		free(sl->in);
+		for (int i = 0; i < sl->busy; ++i) free(sl->t[i].in);
 	}
 	free(p->slots);
 	free(p->pfd);
