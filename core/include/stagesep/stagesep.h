@@ -78,7 +78,7 @@ typedef struct ssCampaignSettings {
 	long runs;          /**< N (> 0); 0: the scenario's monte_carlo.runs */
 	uint64_t seed;      /**< 0: the scenario's monte_carlo.seed */
 	int jobs;           /**< worker processes; <= 0: one per online core */
-	const char *outDir; /**< runs.csv, envelope.csv, summary.json go here (docs/monte_carlo.md) */
+	const char *outDir; /**< runs.csv, envelope.csv, summary.json go here (docs/montecarlo.md) */
 	int overwrite;      /**< replace a campaign already in outDir */
 } ssCampaignSettings;
 

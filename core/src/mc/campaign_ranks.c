@@ -375,7 +375,7 @@ typedef struct Loaded {
 
 static ssScenario *loadScenario(Loaded *ld, const char *path, const char *hash, char *error, size_t errorSize)
 {
-	if (ld->s && !strcmp(ld->path, path) && !memcmp(ld->s->hash, hash, 64)) return ld->s;
+	if (ld->s && ld->path && !strcmp(ld->path, path) && !memcmp(ld->s->hash, hash, 64)) return ld->s;
 	if (ld->s) ssScenario_Destroy(ld->s);
 	if (ld->reg) ssRegistry_Destroy(ld->reg);
 	free(ld->path);

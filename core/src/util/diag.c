@@ -40,6 +40,12 @@ void ssDiag_Add(ssDiag *d, ssDiagLevel level, const char *file, int line, int co
 	it->column = column;
 	it->path = dupOrNull(path);
 	it->message = strdup(buf);
+	if (!it->message || (file && !it->file) || (path && !it->path)) { /* out of memory: as above */
+		free(it->file);
+		free(it->path);
+		free(it->message);
+		d->count--;
+	}
 }
 
 void ssDiag_Print(const ssDiag *d, FILE *out)

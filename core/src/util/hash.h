@@ -1,6 +1,6 @@
 /*
  * The one hash of the core (64-bit FNV-1a) and the stream identities built on it: a
- * Monte Carlo draw's random stream is named by these identities (docs/monte_carlo.md), so
+ * Monte Carlo draw's random stream is named by these identities (docs/montecarlo.md), so
  * they must never change for a given scenario text, and they are computed only here.
  */
 #ifndef SS_HASH_H
