@@ -229,17 +229,10 @@ static void bufAdd(Buf *b, const char *fmt, ...)
 		b->failed = 1;
 		return;
 	}
-	if (b->len + (size_t)n + 1 > b->cap) {
-		size_t cap = b->cap ? b->cap : 1024;
-		while (cap < b->len + (size_t)n + 1) cap *= 2;
-		char *t = realloc(b->s, cap);
-		if (!t) {
-			va_end(ap);
-			b->failed = 1;
-			return;
-		}
-		b->s = t;
-		b->cap = cap;
+	if (SS_GROW_SIZE(b->s, b->cap, b->len + (size_t)n + 1, 1024) != 0) {
+		va_end(ap);
+		b->failed = 1;
+		return;
 	}
 	vsnprintf(b->s + b->len, (size_t)n + 1, fmt, ap);
 	b->len += (size_t)n;

@@ -15,6 +15,7 @@
 #include "report/plot.h"
 #include "report/report.h"
 #include "util/fsutil.h"
+#include "util/grow.h"
 
 /* text for a double-quoted gnuplot string: quotes and backslashes left out */
 static void gpText(char *out, size_t size, const char *in)
@@ -105,16 +106,10 @@ int ssPlot_RareScripts(const char *dir, const ssPlotOptions *opt, ssFigureList *
 			ssJsonRead_Free(doc);
 			return -1;
 		}
-		if (figs->count == figs->capacity) {
-			int cap = figs->capacity ? 2 * figs->capacity : 4;
-			ssFigure *n = realloc(figs->items, (size_t)cap * sizeof *n);
-			if (!n) {
-				ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
-				ssJsonRead_Free(doc);
-				return -1;
-			}
-			figs->items = n;
-			figs->capacity = cap;
+		if (SS_GROW(figs->items, figs->capacity, figs->count + 1L, 4) != 0) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
+			ssJsonRead_Free(doc);
+			return -1;
 		}
 		ssFigure *fig = &figs->items[figs->count++];
 		memset(fig, 0, sizeof *fig);

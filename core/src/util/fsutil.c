@@ -1,4 +1,5 @@
 #include "util/fsutil.h"
+#include "util/grow.h"
 
 #include <errno.h>
 #include <fcntl.h>
@@ -131,15 +132,10 @@ char *ssReadFile(const char *path, size_t *size)
 		size_t got = fread(buf + len, 1, cap - len - 1, fp);
 		len += got;
 		if (got == 0) break;
-		if (cap - len - 1 == 0) {
-			char *nb = realloc(buf, cap * 2);
-			if (!nb) {
-				free(buf);
-				buf = NULL;
-				break;
-			}
-			buf = nb;
-			cap *= 2;
+		if (cap - len - 1 == 0 && SS_GROW_SIZE(buf, cap, cap + 1, 4096) != 0) {
+			free(buf);
+			buf = NULL;
+			break;
 		}
 	}
 	int err = ferror(fp);
