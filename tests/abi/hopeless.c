@@ -13,26 +13,11 @@
 #include <string.h>
 #include <sys/wait.h>
 
+#include "sstmp.h"
+
 #define WORK SS_BUILD_DIR "/tests/abi/hopeless_work"
 
 static int failures;
-
-static char *slurp(const char *path)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f) return NULL;
-	fseek(f, 0, SEEK_END);
-	long n = ftell(f);
-	fseek(f, 0, SEEK_SET);
-	char *buf = malloc((size_t)n + 1);
-	if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
-		free(buf);
-		buf = NULL;
-	}
-	if (buf) buf[n] = 0;
-	fclose(f);
-	return buf;
-}
 
 /* examples/recontact.yaml with `from` replaced by `to`, validated; output into out */
 static int validateVariantOf(const char *example, const char *from, const char *to, char *out, size_t outSize)
@@ -40,7 +25,7 @@ static int validateVariantOf(const char *example, const char *from, const char *
 	static int counter;
 	char file[512];
 	snprintf(file, sizeof file, SS_SOURCE_DIR "/examples/%s", example);
-	char *yaml = slurp(file);
+	char *yaml = sst_readFile(file, NULL);
 	char *at = yaml ? strstr(yaml, from) : NULL;
 	if (!at) {
 		printf("FAIL examples/%s no longer contains '%s'\n", example, from);

@@ -21,6 +21,8 @@
 #include <sys/stat.h>
 #include <sys/wait.h>
 
+#include "sstmp.h"
+
 #define WORK SS_BUILD_DIR "/tests/abi/upgrade_work"
 
 static int failures;
@@ -29,24 +31,6 @@ static void check(int ok, const char *what)
 {
 	printf("%s %s\n", ok ? "ok  " : "FAIL", what);
 	if (!ok) failures++;
-}
-
-static char *slurp(const char *path, size_t *size)
-{
-	FILE *f = fopen(path, "rb");
-	if (!f) return NULL;
-	fseek(f, 0, SEEK_END);
-	long n = ftell(f);
-	fseek(f, 0, SEEK_SET);
-	char *buf = malloc((size_t)n + 1);
-	if (buf && fread(buf, 1, (size_t)n, f) != (size_t)n) {
-		free(buf);
-		buf = NULL;
-	}
-	if (buf) buf[n] = 0;
-	fclose(f);
-	if (size) *size = (size_t)n;
-	return buf;
 }
 
 static int sh(const char *cmd, char *out, size_t outSize)
@@ -87,7 +71,7 @@ int main(void)
 		printf("FAIL cannot make %s\n", WORK);
 		return 1;
 	}
-	char *yaml = slurp(SS_SOURCE_DIR "/examples/paper_spring.yaml", NULL);
+	char *yaml = sst_readFile(SS_SOURCE_DIR "/examples/paper_spring.yaml", NULL);
 	const char *needle = "  - plugin: spring\n";
 	char *at = yaml ? strstr(yaml, needle) : NULL;
 	check(at != NULL, "examples/paper_spring.yaml has its spring mechanism");
@@ -110,9 +94,9 @@ int main(void)
 	if (st) printf("%s\n", out);
 
 	size_t na = 0, nb = 0;
-	char *ha = slurp(WORK "/today/history.csv", &na), *hb = slurp(WORK "/abi10/history.csv", &nb);
+	char *ha = sst_readFile(WORK "/today/history.csv", &na), *hb = sst_readFile(WORK "/abi10/history.csv", &nb);
 	check(ha && hb && na > 1000 && na == nb && memcmp(ha, hb, na) == 0, "history.csv identical byte for byte");
-	char *sa = slurp(WORK "/today/summary.json", NULL), *sb = slurp(WORK "/abi10/summary.json", NULL);
+	char *sa = sst_readFile(WORK "/today/summary.json", NULL), *sb = sst_readFile(WORK "/abi10/summary.json", NULL);
 	char *ca = sa ? withoutPluginLines(sa) : NULL, *cb = sb ? withoutPluginLines(sb) : NULL;
 	/* the scenario's own hash and path differ (the copy is another file): drop the scenario block too */
 	char *pa = ca ? strstr(ca, "\"status\"") : NULL, *pb = cb ? strstr(cb, "\"status\"") : NULL;

@@ -27,20 +27,6 @@ static uint64_t next(void)
 	return rng;
 }
 
-static char *slurp(const char *path, size_t *n)
-{
-	FILE *fp = fopen(path, "rb");
-	if (!fp) return NULL;
-	fseek(fp, 0, SEEK_END);
-	long len = ftell(fp);
-	fseek(fp, 0, SEEK_SET);
-	char *b = malloc((size_t)len + 1);
-	*n = fread(b, 1, (size_t)len, fp);
-	b[*n] = 0;
-	fclose(fp);
-	return b;
-}
-
 int main(void)
 {
 	static const char *examples[] = {"paper_spring", "paper_cold", "paper_hot", "guided_spring", "recontact"};
@@ -54,7 +40,7 @@ int main(void)
 		char path[1024];
 		snprintf(path, sizeof path, "%s/examples/%s.yaml", SS_SOURCE_DIR, examples[next() % 5]);
 		size_t n;
-		char *src = slurp(path, &n);
+		char *src = sst_readFile(path, &n);
 		if (!src) return 1;
 		char *buf = malloc(n + 4096);
 		memcpy(buf, src, n + 1);

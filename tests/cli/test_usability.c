@@ -23,28 +23,10 @@
 
 #include "sstest.h"
 
-static char *slurp(const char *path, size_t *size)
-{
-	FILE *fp = fopen(path, "rb");
-	if (!fp) return NULL;
-	fseek(fp, 0, SEEK_END);
-	long n = ftell(fp);
-	fseek(fp, 0, SEEK_SET);
-	char *b = malloc((size_t)n + 1);
-	if (b && fread(b, 1, (size_t)n, fp) != (size_t)n) {
-		free(b);
-		b = NULL;
-	}
-	if (b) b[n] = 0;
-	if (size) *size = (size_t)n;
-	fclose(fp);
-	return b;
-}
-
 static int sameFile(const char *a, const char *b)
 {
 	size_t na = 0, nb = 0;
-	char *x = slurp(a, &na), *y = slurp(b, &nb);
+	char *x = sst_readFile(a, &na), *y = sst_readFile(b, &nb);
 	int same = x && y && na == nb && memcmp(x, y, na) == 0;
 	free(x);
 	free(y);
@@ -217,7 +199,7 @@ int main(void)
 	kill(-pid, SIGINT);
 	int wst = 0;
 	waitpid(pid, &wst, 0);
-	char *err = slurp(errPath, NULL);
+	char *err = sst_readFile(errPath, NULL);
 	int code = WIFEXITED(wst) ? WEXITSTATUS(wst) : -1;
 	sst_check(code == 130, "an interrupted campaign exits 130", err);
 	long done = lines(runsPath) - 1;

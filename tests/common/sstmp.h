@@ -141,6 +141,27 @@ static inline int sst_removeTree(const char *path)
 /** The end of a test: failures == 0 removes the test's folder (a leftover that cannot be
  *  removed is a failure: the next run would see it); otherwise keeps it and says where.
  *  Returns the exit status (0, or 1). */
+/* The whole file at path, NUL-terminated (malloc'd; *size, when size is not NULL, gets its
+ * length without the NUL); NULL when it cannot be opened or read in full, or memory runs out.
+ * The tests had a copy each. */
+static inline char *sst_readFile(const char *path, size_t *size)
+{
+	FILE *fp = fopen(path, "rb");
+	if (!fp) return NULL;
+	char *b = NULL;
+	long n = fseek(fp, 0, SEEK_END) == 0 ? ftell(fp) : -1;
+	if (n >= 0 && fseek(fp, 0, SEEK_SET) == 0 && (b = malloc((size_t)n + 1)) != NULL &&
+	    fread(b, 1, (size_t)n, fp) != (size_t)n) {
+		free(b);
+		b = NULL;
+	}
+	fclose(fp);
+	if (!b) return NULL;
+	b[n] = 0;
+	if (size) *size = (size_t)n;
+	return b;
+}
+
 static inline int sst_finish(int failures)
 {
 	const char *env = getenv("SS_TEST_TMPDIR");

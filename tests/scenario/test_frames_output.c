@@ -85,20 +85,6 @@ static int column(const Table *t, const char *name)
 
 static double at(const Table *t, int r, int c) { return t->v[(size_t)r * (size_t)t->cols + (size_t)c]; }
 
-static char *slurp(const char *path)
-{
-	FILE *fp = fopen(path, "rb");
-	if (!fp) return NULL;
-	fseek(fp, 0, SEEK_END);
-	long n = ftell(fp);
-	fseek(fp, 0, SEEK_SET);
-	char *b = malloc((size_t)n + 1);
-	if (b && fread(b, 1, (size_t)n, fp) != (size_t)n) n = 0;
-	if (b) b[n] = 0;
-	fclose(fp);
-	return b;
-}
-
 /* Writes NAME.yaml in dir and runs it into NAME.run; returns the exit status. */
 static int runScenario(const char *name, const char *text)
 {
@@ -124,7 +110,7 @@ static long steps(const char *name)
 {
 	char path[512];
 	snprintf(path, sizeof path, "%s/%s.run/summary.json", dir, name);
-	char *j = slurp(path);
+	char *j = sst_readFile(path, NULL);
 	const char *p = j ? strstr(j, "\"steps\":") : NULL;
 	long n = p ? strtol(p + 8, NULL, 10) : -1;
 	free(j);
@@ -136,7 +122,7 @@ static int sameFiles(const char *a, const char *b, const char *file)
 	char pa[512], pb[512];
 	snprintf(pa, sizeof pa, "%s/%s.run/%s", dir, a, file);
 	snprintf(pb, sizeof pb, "%s/%s.run/%s", dir, b, file);
-	char *x = slurp(pa), *y = slurp(pb);
+	char *x = sst_readFile(pa, NULL), *y = sst_readFile(pb, NULL);
 	int same = x && y && !strcmp(x, y);
 	free(x);
 	free(y);
@@ -272,7 +258,7 @@ static void testOutputWindows(void)
 	char a[700], b[700];
 	snprintf(a, sizeof a, "%s/mc0.mc/envelope.csv", dir);
 	snprintf(b, sizeof b, "%s/mc1.mc/envelope.csv", dir);
-	char *x = slurp(a), *y = slurp(b);
+	char *x = sst_readFile(a, NULL), *y = sst_readFile(b, NULL);
 	check(x && y && !strcmp(x, y), "the envelope on the output_step grid is the same with an output window");
 	free(x);
 	free(y);

@@ -28,20 +28,6 @@ static void check(int ok, const char *what)
 	if (!ok) failures++;
 }
 
-static char *slurp(const char *path)
-{
-	FILE *fp = fopen(path, "rb");
-	if (!fp) return NULL;
-	fseek(fp, 0, SEEK_END);
-	long n = ftell(fp);
-	fseek(fp, 0, SEEK_SET);
-	char *b = malloc((size_t)n + 1);
-	if (b && fread(b, 1, (size_t)n, fp) != (size_t)n) n = 0;
-	if (b) b[n] = 0;
-	fclose(fp);
-	return b;
-}
-
 static int sh(const char *cmd)
 {
 	int st = system(cmd);
@@ -72,11 +58,11 @@ int main(void)
 
 	char path[700];
 	snprintf(path, sizeof path, "%s/plain.json", dir);
-	char *plain = slurp(path);
+	char *plain = sst_readFile(path, NULL);
 	snprintf(path, sizeof path, "%s/oot.json", dir);
-	char *oot = slurp(path);
+	char *oot = sst_readFile(path, NULL);
 	snprintf(path, sizeof path, "%s/env.json", dir);
-	char *env = slurp(path);
+	char *env = sst_readFile(path, NULL);
 	if (!plain || !oot || !env) {
 		check(0, "schemas written");
 		return 1;
