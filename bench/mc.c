@@ -12,8 +12,9 @@
  *     worker's own run cost of 1. (fork, pipes, messages, rows, the envelope's accumulation);
  *  3. peak resident memory of the campaign driver at N = 1000 and N = 100000 runs of a tiny
  *     scenario (one output step: the run itself costs nothing, so this is also the driver's
- *     throughput ceiling: fork, pipe, row, envelope); it should not grow with N (runs.csv
- *     grows on disk, not in memory).
+ *     throughput ceiling: fork, pipe, row, envelope); it grows with N only by summary.json's
+ *     numeric columns, kept in memory for the percentiles up to 64 MiB (mc/summary.c; beyond
+ *     that a scratch file), not by runs.csv (which grows on disk).
  * Each campaign runs in a child process so its peak RSS (VmHWM) and CPU are its own. CPU
  * figures are the ones to compare on a shared machine; wall times carry its load.
  *
