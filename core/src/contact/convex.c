@@ -409,6 +409,7 @@ static void gjkImpl(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkR
 	memcpy(v, w.w, sizeof v);
 	double lower = 0;
 	r->overlap = 0;
+	memset(r->axis, 0, sizeof r->axis);
 	int it;
 	for (it = 0; it < 200; ++it) {
 		double vv = dot3(v, v);
@@ -419,8 +420,11 @@ static void gjkImpl(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkR
 		}
 		supportDiff(A, B, v, &w);
 		double lb = dot3(v, w.w) / vn;
-		if (lb > lower)
+		if (lb > lower) {
 			lower = lb;
+			for (int k = 0; k < 3; ++k)
+				r->axis[k] = -v[k] / vn;
+		}
 		if (vn - lower <= 1e-12 + 1e-12 * vn)
 			break;
 		int dup = 0;
@@ -503,8 +507,10 @@ static void gjkImpl(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkR
 		normalise(n);
 		double h = ssCvx_SepDepth(A, B, n, qa, qb);
 		h = refineDepth(A, B, n, h, 3e-2);
-		if (-h > lower)
+		if (-h > lower) {
 			lower = -h;
+			memcpy(r->axis, n, sizeof r->axis);
+		}
 		if (lower < r->distance)
 			r->distance = lower > 0 ? lower : r->distance;
 	}
@@ -526,8 +532,10 @@ static void gjkImpl(const ssCvx *A, const ssCvx *B, const double dir0[3], ssGjkR
 		 * here; the start step only sets the cost, a larger error is still found) */
 		double gap = r->distance - lower;
 		h = refineDepth(A, B, n, h, fmin(3e-2, fmax(1e-7, 10 * gap)));
-		if (-h > lower)
+		if (-h > lower) {
 			lower = -h;
+			memcpy(r->axis, n, sizeof r->axis);
+		}
 		if (lower < r->distance)
 			r->distance = lower > 0 ? lower : 0;
 	}

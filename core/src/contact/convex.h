@@ -39,6 +39,10 @@ typedef struct ssGjkResult {
 	int overlap;
 	double pa[3], pb[3]; /**< nearest points, world (undefined on overlap) */
 	int iterations;
+	/** unit direction (A to B) of the best separating axis seen: the gap along it,
+	 *  -(h_A(axis) + h_B(-axis)), is the certified lower bound GJK stopped on (equal to the
+	 *  reported distance after a polish); zero when no separating axis was seen */
+	double axis[3];
 } ssGjkResult;
 
 /** GJK distance (Johnson-type closest-point subalgorithm, Voronoi-region form). dir0 is an

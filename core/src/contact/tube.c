@@ -24,112 +24,6 @@ static void tubeCylinder(const Tube *T, ssCvx *cyl)
 	ssCvx_SetPose(cyl, T->R, T->p);
 }
 
-static void tubeRect(const Tube *T, double theta, ssCvx *rect)
-{
-	memset(rect, 0, sizeof *rect);
-	rect->kind = SS_CVX_RECT;
-	rect->a = T->ri;
-	rect->b = T->ro;
-	rect->c = theta;
-	rect->own[0] = cos(theta);
-	rect->own[1] = sin(theta);
-	rect->h = T->h;
-	ssCvx_SetPose(rect, T->R, T->p);
-}
-
-typedef struct MerCtx {
-	Ctx *c;
-	const ssCvx *S;
-	const Tube *T;
-	double dir[3];
-	ssGjkResult last;
-	ssCvx lastRect;
-	int fast; /* coarse samples: no dual polish */
-} MerCtx;
-
-static double merDist(MerCtx *m, double theta)
-{
-	ssCvx rect;
-	tubeRect(m->T, theta, &rect);
-	ssGjkResult g;
-	m->c->st->gjkCalls++;
-	if (m->fast)
-		ssGjk_DistanceFast(m->S, &rect, norm3(m->dir) > 0 ? m->dir : NULL, &g);
-	else
-		ssGjk_Distance(m->S, &rect, norm3(m->dir) > 0 ? m->dir : NULL, &g);
-	if (!g.overlap)
-		for (int k = 0; k < 3; ++k)
-			m->dir[k] = g.pa[k] - g.pb[k];
-	m->last = g;
-	m->lastRect = rect;
-	return g.overlap ? 0.0 : g.distance;
-}
-
-/* Brent's minimisation of merDist on [a, b] (golden section with parabolic steps). */
-static double brentMin(MerCtx *m, double a, double b, double tol, double *xmin)
-{
-	const double cg = 0.3819660112501051;
-	double x = a + cg * (b - a), w = x, v = x;
-	double fx = merDist(m, x), fw = fx, fv = fx;
-	double d = 0, e = 0;
-	for (int it = 0; it < 60; ++it) {
-		double xm = 0.5 * (a + b), tol1 = tol * fabs(x) + 1e-12, tol2 = 2 * tol1;
-		if (fabs(x - xm) <= tol2 - 0.5 * (b - a) || fx == 0.0)
-			break;
-		int golden = 1;
-		if (fabs(e) > tol1) {
-			double r = (x - w) * (fx - fv), q = (x - v) * (fx - fw), p = (x - v) * q - (x - w) * r;
-			q = 2 * (q - r);
-			if (q > 0)
-				p = -p;
-			q = fabs(q);
-			double et = e;
-			e = d;
-			if (fabs(p) < fabs(0.5 * q * et) && p > q * (a - x) && p < q * (b - x)) {
-				d = p / q;
-				double u = x + d;
-				if (u - a < tol2 || b - u < tol2)
-					d = xm >= x ? tol1 : -tol1;
-				golden = 0;
-			}
-		}
-		if (golden) {
-			e = (x >= xm ? a : b) - x;
-			d = cg * e;
-		}
-		double u = fabs(d) >= tol1 ? x + d : x + (d > 0 ? tol1 : -tol1);
-		double fu = merDist(m, u);
-		if (fu <= fx) {
-			if (u >= x)
-				a = x;
-			else
-				b = x;
-			v = w;
-			fv = fw;
-			w = x;
-			fw = fx;
-			x = u;
-			fx = fu;
-		} else {
-			if (u < x)
-				a = u;
-			else
-				b = u;
-			if (fu <= fw || w == x) {
-				v = w;
-				fv = fw;
-				w = u;
-				fw = fu;
-			} else if (fu <= fv || v == x || v == w) {
-				v = u;
-				fv = fu;
-			}
-		}
-	}
-	*xmin = x;
-	return fx;
-}
-
 /* ------------------------------------------------------------------------------------ */
 /* Solids of revolution (frustum, cone, cylinder) against a tube: exact forms (issue 12)  */
 /* ------------------------------------------------------------------------------------ */
@@ -1097,7 +991,151 @@ __attribute__((noinline)) static int cvxTubeBore(Ctx *c, const ssCvx *S, const T
 	return 1;
 }
 
-/* General search (any convex S): 1 apart with r filled, 0 when the parts overlap or touch. */
+/* One value of the meridian search at azimuth th: the distance f to the meridian rectangle
+ * R(th) (GJK: the distance between two real points, an upper bound of the true one) and a
+ * linear minorant that holds for every azimuth. For any unit n and every point y,
+ * dist(y, S) >= n . y - h_S(n) (h_S: S's support function), so for every theta
+ *   f(theta) >= min over y in R(theta) of n . y - h_S(n)
+ *            = K - h |n_z| + (c(theta) >= 0 ? ri : ro) c(theta),  c = n_y cos + n_w sin
+ * (n_z, n_y, n_w: n in the tube frame; K = n . p_T - h_S(n)). With n the direction between
+ * GJK's nearest points this is tight at th (the nearest point of R minimises n . y over R)
+ * and to first order around it; it holds whatever GJK's accuracy, since only S's support
+ * along n enters. lo: its value at th, a certified lower bound of f(th). */
+typedef struct MerPt {
+	double th, ct, st;
+	double f, lo, df;     /* value, certified lower bound there, derivative (for the splits) */
+	double K, ny, nw;     /* the minorant: K - h |n_z| folded into K */
+} MerPt;
+
+static double merMinorantMin(const Tube *T, const MerPt *e, const MerPt *a, const MerPt *b)
+{
+	/* min of c_e over [a, b] (shorter than pi): an end, or the interior minimum -|(ny, nw)|
+	 * when c_e' = -ny sin + nw cos goes from - to + */
+	double ca = e->ny * a->ct + e->nw * a->st, cb = e->ny * b->ct + e->nw * b->st;
+	double cmin = ca < cb ? ca : cb;
+	if (-e->ny * a->st + e->nw * a->ct < 0 && -e->ny * b->st + e->nw * b->ct > 0)
+		cmin = -sqrt(e->ny * e->ny + e->nw * e->nw);
+	return e->K + (cmin >= 0 ? T->ri : T->ro) * cmin;
+}
+
+/* the value at (th, ct, st); 0 when the parts overlap or touch there (the search ends) */
+static int merEval(Ctx *c, const ssCvx *S, const Tube *T, double th, double ct, double st, MerPt *o, ssGjkResult *g,
+                   ssCvx *rect)
+{
+	memset(rect, 0, sizeof *rect);
+	rect->kind = SS_CVX_RECT;
+	rect->a = T->ri;
+	rect->b = T->ro;
+	rect->c = th;
+	rect->own[0] = ct;
+	rect->own[1] = st;
+	rect->h = T->h;
+	ssCvx_SetPose(rect, T->R, T->p);
+	c->st->gjkCalls++;
+	ssGjk_Distance(S, rect, NULL, g);
+	o->th = th, o->ct = ct, o->st = st;
+	o->f = g->overlap ? 0.0 : g->distance;
+	/* GJK's separating axis (after a stall, the polished one: the nearest points are then
+	 * poor, the axis is not), else the nearest points' direction */
+	const int haveAxis = dot3(g->axis, g->axis) > 0;
+	double n[3], nl;
+	for (int k = 0; k < 3; ++k)
+		n[k] = haveAxis ? g->axis[k] : g->pb[k] - g->pa[k];
+	nl = norm3(n);
+	if (!(o->f > 0) || !(nl > 0))
+		return 0;
+	for (int k = 0; k < 3; ++k)
+		n[k] /= nl;
+	double sp[3], nt[3];
+	ssCvx_Support(S, n, sp);
+	for (int k = 0; k < 3; ++k) /* n in the tube frame: axial, y, w */
+		nt[k] = T->R[0][k] * n[0] + T->R[1][k] * n[1] + T->R[2][k] * n[2];
+	o->K = dot3(n, T->p) - dot3(n, sp) - T->h * fabs(nt[0]);
+	o->ny = nt[1];
+	o->nw = nt[2];
+	double cth = o->ny * ct + o->nw * st;
+	o->lo = o->K + (cth >= 0 ? T->ri : T->ro) * cth;
+	/* f' = n . (a x (y - p_T)): the nearest point of R moves with the rectangle */
+	double a[3] = {T->R[0][0], T->R[1][0], T->R[2][0]}, q[3], v[3];
+	for (int k = 0; k < 3; ++k)
+		q[k] = g->pb[k] - T->p[k];
+	v[0] = a[1] * q[2] - a[2] * q[1];
+	v[1] = a[2] * q[0] - a[0] * q[2];
+	v[2] = a[0] * q[1] - a[1] * q[0];
+	o->df = dot3(n, v);
+	return 1;
+}
+
+/* Lipschitz constant of f in theta: |f(theta + delta) - f(theta)| <= L |delta|. Turning R by
+ * delta about the tube axis moves its points by at most ro |delta|; equivalently S turns by
+ * -delta, which moves its points by at most (c_perp + R_S) |delta| (c_perp: the distance of
+ * S's centre c from the tube axis, R_S: S's radius about c). A part symmetric about its own
+ * axis a through c (frustum, cylinder, capsule; a sphere about every axis) is the same after
+ * a turn by delta about a, so S may turn about both: the motion R_T(-delta) R_a(delta), whose
+ * points move at most |a - e_T| R_S + c_perp per radian (a the sign of the axis nearer e_T).
+ * That is 0 for a part coaxial with the tube, where f is constant: the 36 samples settle it
+ * (the minorants alone droop there). */
+static double merLipschitz(const ssCvx *S, const Tube *T)
+{
+	double cl[3], ctr[3];
+	ssCvx_Center(S, ctr);
+	toLocal(T->R, T->p, ctr, cl);
+	const double cperp = hypot(cl[1], cl[2]);
+	double RS = 0, axisGap = 1e300;
+	switch (S->kind) {
+	case SS_CVX_SPHERE: RS = S->a, axisGap = 0; break;
+	case SS_CVX_CAPSULE: RS = S->h + S->a; break;
+	case SS_CVX_CYLINDER: RS = hypot(S->h, S->a); break;
+	case SS_CVX_FRUSTUM: RS = hypot(S->h, maxD(S->a, S->b)); break;
+	case SS_CVX_BOX: RS = sqrt(S->a * S->a + S->b * S->b + S->c * S->c); break;
+	default: /* points: their largest distance from the centre */
+		for (int i = 0; i < S->npts; ++i) {
+			double d[3], l[3] = {S->pts[3 * i], S->pts[3 * i + 1], S->pts[3 * i + 2]}, w[3];
+			matvec(S->R, l, w);
+			for (int k = 0; k < 3; ++k)
+				d[k] = w[k] + S->p[k] - ctr[k];
+			RS = maxD(RS, norm3(d));
+		}
+		break;
+	}
+	if (S->kind == SS_CVX_CAPSULE || S->kind == SS_CVX_CYLINDER || S->kind == SS_CVX_FRUSTUM) {
+		double ax = fabs(T->R[0][0] * S->R[0][0] + T->R[1][0] * S->R[1][0] + T->R[2][0] * S->R[2][0]);
+		axisGap = sqrt(maxD(0, 2 - 2 * ax)); /* |a - e_T| for the nearer sign of a */
+	}
+	return minD(T->ro, minD(cperp + RS, axisGap * RS + cperp)) * (1 + 1e-12);
+}
+
+/* Lower bound of f over [a, b]: the larger of the two ends' minorants (each minimised over
+ * the interval in closed form) and the Lipschitz bound f(theta) >= lo_e - L |theta - theta_e|. */
+static double merLowerBound(const Tube *T, double L, const MerPt *a, const MerPt *b)
+{
+	double lb = 0.5 * (a->lo + b->lo) - 0.5 * L * (b->th - a->th);
+	double ma = merMinorantMin(T, a, a, b), mb = merMinorantMin(T, b, a, b);
+	lb = lb > ma ? lb : ma;
+	return lb > mb ? lb : mb;
+}
+
+enum { MER_SAMPLES = SS_TUBE_SAMPLES, MER_MAX_EVALS = 2000 };
+static double gMerCos[MER_SAMPLES + 1], gMerSin[MER_SAMPLES + 1];
+static pthread_once_t gMerOnce = PTHREAD_ONCE_INIT;
+static void merTables(void)
+{
+	for (int k = 0; k <= MER_SAMPLES; ++k) {
+		gMerCos[k] = cos(k * (2 * SS_PI / MER_SAMPLES));
+		gMerSin[k] = sin(k * (2 * SS_PI / MER_SAMPLES));
+	}
+}
+
+/* General search (any convex S): 1 apart with r filled, 0 when the parts overlap or touch.
+ * dist(S, T) = min over theta of f(theta) = dist(S, R(theta)), found by branch and bound
+ * (certified, like circMin): 36 samples (cos and sin tabulated once), then every interval
+ * whose lower bound (merLowerBound) lies below the best value by more than 1e-12 m is split,
+ * at the secant root of f' when f' changes sign from - to + in it, else in the middle; new
+ * angles by angle addition from the interval's start. The result is within 1e-12 m of the
+ * global minimum (issue 12: the earlier 36 samples, Brent and a golden section per sampled
+ * local minimum were a local search: a minimum between two samples neither of which was a
+ * local minimum could be missed). A search stopped at its budget keeps the best value (an
+ * upper bound, not certified) and is counted (ssGeometryStats.searchCapped). */
 static int tubeGeneral(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 {
 	ssCvx cyl;
@@ -1112,83 +1150,86 @@ static int tubeGeneral(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 			return 1;
 		}
 	}
-	/* meridian search: dist(S, T) = min over theta of dist(S, R_theta) */
-	const int N = SS_TUBE_SAMPLES;
-	const double dth = 2 * SS_PI / N;
-	double f[SS_TUBE_SAMPLES];
-	MerCtx m;
-	memset(&m, 0, sizeof m);
-	m.c = c;
-	m.S = S;
-	m.T = T;
-	int kmin = 0;
-	m.fast = 1;
-	for (int k = 0; k < N; ++k) {
-		f[k] = merDist(&m, k * dth);
-		if (f[k] < f[kmin])
-			kmin = k;
-	}
-	m.fast = 0;
-	if (f[kmin] <= 0)
-		return 0;
-	/* refine every local minimum of the samples (issue 12: the three best were not enough) */
-	int cand[SS_TUBE_SAMPLES], nc = 0;
-	for (int k = 0; k < N; ++k)
-		if (f[k] <= f[(k + N - 1) % N] && f[k] <= f[(k + 1) % N])
-			cand[nc++] = k;
-	for (int i = 0; i < nc; ++i) /* sort by value */
-		for (int j = i + 1; j < nc; ++j)
-			if (f[cand[j]] < f[cand[i]]) {
-				int t = cand[i];
-				cand[i] = cand[j];
-				cand[j] = t;
-			}
-	double best = HUGE_VAL;
-	for (int i = 0; i < nc; ++i) {
-		double th;
-		memset(m.dir, 0, sizeof m.dir);
-		/* Brent on the fast distance (no dual polish: values up to ~1e-8 m high near long
-		 * edges; so its minimiser can be ~5e-4 rad off), then a golden section of the
-		 * precise distance on 2e-3 rad either side down to 1e-12 rad. The minimum need not be smooth: an edge against
-		 * an edge (a cylinder's rim circle over the tube's outer rim circle) makes f a V,
-		 * where the earlier parabola through three values 1e-3 rad apart stayed ~1e-6 rad
-		 * off, i.e. ~1.5e-9 m high, and reported a gap for parts overlapping by 1.5e-9 m
-		 * (found by the exact oracle of tests/contact/sor_exact.h). */
-		m.fast = 1;
-		brentMin(&m, (cand[i] - 1) * dth, (cand[i] + 1) * dth, 1e-6, &th);
-		m.fast = 0;
-		const double cg = 0.3819660112501051;
-		double lo = th - 2e-3, hi = th + 2e-3, x1 = lo + cg * (hi - lo), x2 = hi - cg * (hi - lo);
-		double f1 = merDist(&m, x1), f2 = merDist(&m, x2);
-		int overlapSeen = f1 <= 0 || f2 <= 0;
-		while (hi - lo > 1e-12 && !overlapSeen) {
-			if (f1 <= f2) {
-				hi = x2;
-				x2 = x1;
-				f2 = f1;
-				x1 = lo + cg * (hi - lo);
-				f1 = merDist(&m, x1);
-				overlapSeen = f1 <= 0;
-			} else {
-				lo = x1;
-				x1 = x2;
-				f1 = f2;
-				x2 = hi - cg * (hi - lo);
-				f2 = merDist(&m, x2);
-				overlapSeen = f2 <= 0;
-			}
-		}
-		if (overlapSeen)
+	pthread_once(&gMerOnce, merTables);
+	const double L = merLipschitz(S, T);
+	enum { STACK = 256 };
+	const double dth = 2 * SS_PI / MER_SAMPLES;
+	MerPt v[MER_SAMPLES + 1];
+	ssGjkResult gBest, gk;
+	ssCvx rectBest, rectK;
+	int kb = 0;
+	for (int k = 0; k < MER_SAMPLES; ++k) {
+		if (!merEval(c, S, T, k * dth, gMerCos[k], gMerSin[k], &v[k], &gk, &rectK))
 			return 0;
-		th = f1 <= f2 ? x1 : x2;
-		double fv = merDist(&m, th); /* m.last: the GJK result at th */
-		if (fv <= 0 || m.last.overlap)
-			return 0;
-		if (fv < best) {
-			best = fv;
-			ssPairRes_FromGjk(&m.last, S, &m.lastRect, r);
+		if (k == 0 || v[k].f < v[kb].f) {
+			kb = k;
+			gBest = gk;
+			rectBest = rectK;
 		}
 	}
+	v[MER_SAMPLES] = v[0];
+	v[MER_SAMPLES].th = 2 * SS_PI;
+	double best = v[kb].f;
+	/* intervals on a stack, the one with the lowest end value on top */
+	MerPt stk[STACK][2];
+	int ns = 0, ord[MER_SAMPLES];
+	for (int k = 0; k < MER_SAMPLES; ++k)
+		ord[k] = k;
+	for (int i = 1; i < MER_SAMPLES; ++i) /* by descending min end value */
+		for (int j = i; j > 0; --j) {
+			double fj = minD(v[ord[j]].f, v[ord[j] + 1].f), fp = minD(v[ord[j - 1]].f, v[ord[j - 1] + 1].f);
+			if (fj <= fp)
+				break;
+			int t = ord[j];
+			ord[j] = ord[j - 1];
+			ord[j - 1] = t;
+		}
+	for (int i = 0; i < MER_SAMPLES; ++i) {
+		stk[ns][0] = v[ord[i]];
+		stk[ns][1] = v[ord[i] + 1];
+		++ns;
+	}
+	int evals = MER_SAMPLES, capped = 0;
+	const int budget = gSearchBudget > 0 ? gSearchBudget : MER_MAX_EVALS;
+	while (ns > 0) {
+		--ns;
+		MerPt a = stk[ns][0], b = stk[ns][1];
+		const double w = b.th - a.th;
+		/* GJK stops when its bounds agree to 1e-12 m + 1e-12 d, so a value's own minorant
+		 * can lie that far below it: the certificate is to 2e-12 (1 + d) m */
+		if (merLowerBound(T, L, &a, &b) >= best - 2e-12 * (1 + best) || w < 1e-13)
+			continue;
+		if (evals >= budget || ns + 2 > STACK) {
+			capped = 1;
+			continue;
+		}
+		double t = 0.5;
+		if (a.df < 0 && b.df > 0) {
+			t = -a.df / (b.df - a.df);
+			t = t < 0.05 ? 0.05 : (t > 0.95 ? 0.95 : t);
+		}
+		double cd, sd;
+		smallCosSin(t * w, &cd, &sd);
+		MerPt m;
+		if (!merEval(c, S, T, a.th + t * w, a.ct * cd - a.st * sd, a.st * cd + a.ct * sd, &m, &gk, &rectK))
+			return 0;
+		++evals;
+		if (m.f < best) {
+			best = m.f;
+			gBest = gk;
+			rectBest = rectK;
+		}
+		if (a.f < b.f) {
+			stk[ns][0] = m, stk[ns][1] = b, ++ns;
+			stk[ns][0] = a, stk[ns][1] = m, ++ns;
+		} else {
+			stk[ns][0] = a, stk[ns][1] = m, ++ns;
+			stk[ns][0] = m, stk[ns][1] = b, ++ns;
+		}
+	}
+	if (capped)
+		c->st->searchCapped++;
+	ssPairRes_FromGjk(&gBest, S, &rectBest, r);
 	return 1;
 }
 
