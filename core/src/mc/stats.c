@@ -169,6 +169,7 @@ typedef struct Target {
 	long rank;      /* 0-based order statistic wanted */
 	long remaining; /* rank among the values that share the prefix */
 	uint64_t prefix;
+	int leader;     /* the column's first target with the same prefix: it holds the counts */
 	uint64_t counts[256];
 } Target;
 
@@ -178,10 +179,17 @@ int ssMc_FilePercentiles(const char *path, int stride, int quantities, const lon
 	int maxTargets = quantities * levelCount * 2;
 	Target *t = calloc((size_t)(maxTargets > 0 ? maxTargets : 1), sizeof *t);
 	int *first = malloc((size_t)(quantities + 1) * sizeof *first); /* targets of column q */
+	/* per pass, the targets that lead a prefix group, column by column: the targets of a
+	 * column share few prefixes (all of them in the first pass), so a value is counted
+	 * once per group it can belong to, not once per target */
+	int *lead = malloc((size_t)(maxTargets > 0 ? maxTargets : 1) * sizeof *lead);
+	int *leadFirst = malloc((size_t)(quantities + 1) * sizeof *leadFirst);
 	double *buf = malloc((size_t)stride * 1024 * sizeof *buf);
-	if (!t || !first || !buf) {
+	if (!t || !first || !lead || !leadFirst || !buf) {
 		free(t);
 		free(first);
+		free(lead);
+		free(leadFirst);
 		free(buf);
 		return -1;
 	}
@@ -207,7 +215,29 @@ int ssMc_FilePercentiles(const char *path, int stride, int quantities, const lon
 	int rc = 0;
 	for (int pass = 0; pass < 8 && nt > 0 && rc == 0; ++pass) {
 		int shift = 56 - 8 * pass;
-		for (int j = 0; j < nt; ++j) memset(t[j].counts, 0, sizeof t[j].counts);
+		int nl = 0;
+		for (int q = 0; q < quantities; ++q) {
+			leadFirst[q] = nl;
+			for (int j = first[q]; j < first[q + 1]; ++j) {
+				t[j].leader = j;
+				for (int g = leadFirst[q]; g < nl; ++g)
+					if (t[lead[g]].prefix == t[j].prefix) {
+						t[j].leader = lead[g];
+						break;
+					}
+				if (t[j].leader == j) {
+					/* the column's leaders in increasing prefix order, for a binary search */
+					int at = nl++;
+					while (at > leadFirst[q] && t[lead[at - 1]].prefix > t[j].prefix) {
+						lead[at] = lead[at - 1];
+						--at;
+					}
+					lead[at] = j;
+					memset(t[j].counts, 0, sizeof t[j].counts);
+				}
+			}
+		}
+		leadFirst[quantities] = nl;
 		FILE *fp = fopen(path, "rb");
 		if (!fp) {
 			rc = -1;
@@ -218,22 +248,32 @@ int ssMc_FilePercentiles(const char *path, int stride, int quantities, const lon
 			for (size_t r = 0; r < got; ++r) {
 				const double *rec = buf + r * (size_t)stride;
 				for (int q = 0; q < quantities; ++q) {
-					if (isnan(rec[q]) || first[q] == first[q + 1]) continue;
+					if (isnan(rec[q]) || leadFirst[q] == leadFirst[q + 1]) continue;
 					uint64_t k = orderedKey(rec[q]);
 					unsigned digit = (unsigned)((k >> shift) & 255u);
 					uint64_t high = pass == 0 ? 0 : k >> (shift + 8);
-					for (int j = first[q]; j < first[q + 1]; ++j)
-						if (high == t[j].prefix) t[j].counts[digit]++;
+					/* the group of this prefix, if any (prefixes are distinct and sorted) */
+					int lo = leadFirst[q], hi = leadFirst[q + 1];
+					while (lo < hi) {
+						int mid = (lo + hi) / 2;
+						if (t[lead[mid]].prefix < high)
+							lo = mid + 1;
+						else
+							hi = mid;
+					}
+					if (lo < leadFirst[q + 1] && t[lead[lo]].prefix == high) t[lead[lo]].counts[digit]++;
 				}
 			}
 		}
 		if (ferror(fp)) rc = -1;
 		fclose(fp);
+		/* a group's counts stay with its leader while the leader's prefix moves on */
 		for (int j = 0; j < nt && rc == 0; ++j) {
+			const uint64_t *cnt = t[t[j].leader].counts;
 			unsigned d = 0;
 			uint64_t below = 0;
-			while (d < 255 && below + t[j].counts[d] <= (uint64_t)t[j].remaining) {
-				below += t[j].counts[d];
+			while (d < 255 && below + cnt[d] <= (uint64_t)t[j].remaining) {
+				below += cnt[d];
 				++d;
 			}
 			t[j].remaining -= (long)below;
@@ -260,6 +300,8 @@ int ssMc_FilePercentiles(const char *path, int stride, int quantities, const lon
 	}
 	free(t);
 	free(first);
+	free(lead);
+	free(leadFirst);
 	free(buf);
 	return rc;
 }
