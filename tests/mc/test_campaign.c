@@ -3,6 +3,9 @@
  *  - summary.json, runs.csv and envelope.csv bit-identical for -j 1 and -j 2;
  *  - a plugin that crashes on one sample and hangs on another (mc_probe) costs exactly
  *    those two runs (failed rows naming the signal and the timeout), the campaign completes;
+ *    with -j 1 the run after each of them was waiting in the worker's command pipe
+ *    (mc/campaign_pool.c), so this also checks that a waiting run goes whole to the
+ *    replacement worker (with this seed: crash at run 2, hang at run 6, of 12);
  *  - each run's row replays exactly through ssMc_RunOne (what `run --sample` uses);
  *  - --resume after a stop at a fixed row and after kill -9 of the driver at a random moment
  *    (plus a torn last row) ends with files identical to the uninterrupted campaign.
