@@ -26,6 +26,7 @@
 #include "sim/constraints.h"
 #include "sim/outclock.h"
 #include "sim/runvalues.h"
+#include "util/grow.h"
 
 #define BODY_STATES 13
 #define MAX_CONTACTS 16
@@ -60,9 +61,11 @@ typedef struct PartBound {
 
 /* Process-wide switches (tests and benchmarks) */
 static int gClearanceSkipping = 1;
+static int gClearanceDeferral = 1;
 static int gProfiling = 0;
 
 void ssSim_SetClearanceSkipping(int on) { gClearanceSkipping = on != 0; }
+void ssSim_SetClearanceDeferral(int on) { gClearanceDeferral = on != 0; }
 void ssSim_SetProfiling(int on) { gProfiling = on != 0; }
 
 static double nowSeconds(void)
@@ -761,18 +764,29 @@ static double clearanceRateBound(const Sim *sim)
 	return best;
 }
 
+/* A body's pose in the state vector: CG position (3) and attitude quaternion (4). */
+#define POSE_SIZE 7
+/* The rate bound's points in a step, evenly spaced from its start to its end (stepRateBound):
+ * also the nodes of a deferred step's poses (DeferredStep) */
+#define RATE_NODES 5
+
 /* The clearance rate bound over the last step [tOld, t]: its largest value at five evenly
  * spaced points of the dense output, plus the largest change between neighbouring points
- * (what it may rise between them), plus 5 %. */
-static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double t, double *yTmp)
+ * (what it may rise between them), plus 5 %. poses (NULL: not wanted) gets the bodies' poses
+ * there from the dense output, RATE_NODES x bodyCount x POSE_SIZE. */
+static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double t, double *yTmp,
+                            double *poses)
 {
-	double v[5], best = 0, jump = 0;
-	for (int k = 0; k < 5; ++k) {
-		double tq = k == 4 ? t : tOld + 0.25 * (double)k * (t - tOld);
+	double v[RATE_NODES], best = 0, jump = 0;
+	for (int k = 0; k < RATE_NODES; ++k) {
+		double tq = k == RATE_NODES - 1 ? t : tOld + 0.25 * (double)k * (t - tOld);
 		denseKinematics(sim, iv, integ, tq, yTmp); /* the bound needs velocities and rates only */
 		v[k] = clearanceRateBound(sim);
 		best = fmax(best, v[k]);
 		if (k > 0) jump = fmax(jump, fabs(v[k] - v[k - 1]));
+		for (int b = 0; poses && b < sim->bodyCount; ++b)
+			memcpy(poses + ((size_t)k * (size_t)sim->bodyCount + (size_t)b) * POSE_SIZE, yTmp + BODY_STATES * b,
+			       POSE_SIZE * sizeof(double));
 	}
 	return 1.05 * best + jump;
 }
@@ -1926,6 +1940,18 @@ static int wrapStateAtol(const Sim *sim, const ssIntegratorVTable **iv, void **i
  * history, the trajectory's position in time and what the clearance tracking carries from
  * one step to the next. The loop in ssSimulate is a sequence of named steps over it, each a
  * function below, in the order they run. */
+/* A step whose clearance queries certified skipping deferred: its clearance is at least
+ * lowerBound > 0 throughout (no contact), but that may be below the minimum found before it
+ * (minBefore), so it may hold a new minimum. Its bodies' poses at the RATE_NODES evenly spaced
+ * points are kept: a polynomial of degree 4 through them is the integrator's dense output (to
+ * round-off, checked when the step is deferred), on which the step is evaluated at the run's
+ * end when the run's minimum is not below lowerBound (resolveDeferredSteps). */
+typedef struct DeferredStep {
+	double tOld, t;     /* the step, s */
+	double lowerBound;  /* m */
+	double minBefore;   /* the minimum clearance found before the step, m */
+} DeferredStep;
+
 typedef struct Run {
 	Sim sim;
 	ssRunOptions defaults; /* the options when the caller gave none (sim.opt may point here) */
@@ -1958,6 +1984,15 @@ typedef struct Run {
 	/* the pairs' clearances (issue 15) at the step's start, middle and end, and their anchors
 	 * of certified skipping (as prevClearance, Step.midClearance, Step.endC, anchorClearance) */
 	ssClearance *prevPairs, *midPairs, *endPairs, *anchorPairs;
+	/* deferred steps (certified skipping, docs/contact.md): on for this run (skipping on, no
+	 * pair clearances); the steps in time order and their poses (RATE_NODES x bodies x
+	 * POSE_SIZE each); the current step's poses at the rate bound's points */
+	int deferring;
+	DeferredStep *deferred;
+	int deferredCount, deferredCapacity;
+	double *deferredPoses;
+	int deferredPosesCapacity;
+	double nodePoses[RATE_NODES * SS_MAX_BODIES * POSE_SIZE];
 	double distanceAt[SS_MAX_REQUIREMENTS]; /* rel.distance at each min_distance requirement's time */
 } Run;
 
@@ -1968,6 +2003,7 @@ typedef struct Step {
 	double tMid;    /* its midpoint, where the clearance is probed */
 	double tSeg;    /* where it ends: the event's time when one fired, else Run.t */
 	int skip;       /* the step's clearance queries are left out (certified skipping) */
+	int deferred;   /* of them: deferred (Run.deferred[Run.deferredCount] until accepted) */
 	double lowerBound; /* the clearance's certified lower bound at the step's end, m */
 	int fired;      /* the earliest event in (tOld, t], -1 when none */
 	double tEvent, gAfter; /* its time and its value just past the crossing */
@@ -2029,6 +2065,8 @@ static void freeRun(Run *r)
 	free(r->yTmp);
 	free(r->yStart);
 	free(r->prevPairs);
+	free(r->deferred);
+	free(r->deferredPoses);
 	free(r->bps);
 	freeColumns(&r->hist);
 	destroySim(&r->sim);
@@ -2099,6 +2137,7 @@ static int setupRun(Run *r, const ssScenario *s, const ssRunOptions *optIn, cons
 	r->midPairs = r->prevPairs + sim->pairCount;
 	r->endPairs = r->midPairs + sim->pairCount;
 	r->anchorPairs = r->endPairs + sim->pairCount;
+	r->deferring = sim->skipping && gClearanceDeferral && sim->geom && sim->pairCount == 0;
 	r->lastMechanismEvent = -1;
 	r->maxSteps = r->opt->maxSteps != 0 ? r->opt->maxSteps : s->maxSteps > 0 ? s->maxSteps : SS_DEFAULT_MAX_STEPS;
 	for (int q = 0; q < SS_MAX_REQUIREMENTS; ++q) r->distanceAt[q] = NAN;
@@ -2207,6 +2246,72 @@ static int integrateStep(Run *r, Step *st)
 	return 0;
 }
 
+/* A deferred step is kept while the clearance's lower bound there is at least this fraction
+ * of the last exact value (decideSkipping). paper_spring, one dispersed run, queries per run
+ * by this fraction: 0.5: 412, 0.7: 362, 0.8: 358, 0.9: 404, 1 (no deferral): 645. */
+#define DEFER_FRACTION 0.8
+
+/* The Lagrange basis on the RATE_NODES points theta = 0, 1/4, .., 1 at theta: exactly 1 and 0
+ * at a node (products and quotients of small integers). */
+static void nodeWeights(double theta, double w[RATE_NODES])
+{
+	static const double denominator[RATE_NODES] = {24, -6, 4, -6, 24}; /* prod_{j != i} (i - j) */
+	const double u = 4.0 * theta;
+	for (int i = 0; i < RATE_NODES; ++i) {
+		double p = 1;
+		for (int j = 0; j < RATE_NODES; ++j)
+			if (j != i) p *= u - (double)j;
+		w[i] = p / denominator[i];
+	}
+}
+
+/* The bodies' poses at theta of a step from its RATE_NODES poses (stepRateBound's layout),
+ * bodyCount x POSE_SIZE into pose. */
+static void posesAt(const double *poses, int bodyCount, double theta, double *pose)
+{
+	double w[RATE_NODES];
+	nodeWeights(theta, w);
+	const int n = bodyCount * POSE_SIZE;
+	for (int i = 0; i < n; ++i) {
+		double v = 0;
+		for (int k = 0; k < RATE_NODES; ++k) v += w[k] * poses[k * n + i];
+		pose[i] = v;
+	}
+}
+
+/* Keeps the current step as deferred (Run.deferred[deferredCount], committed when the step is
+ * accepted): its bound and its poses, the ends exact (the step's start state, as the previous
+ * step's end query had it, and its end state, as the end query has it). The polynomial through
+ * them must be the dense output: checked at theta = 1/8 to 1e-12 (absolute + relative), which
+ * holds to round-off for a dense output of degree <= 4 (dopri5's, rk4's); anything else, or
+ * no memory, and the step is not deferred. 1 when deferred. */
+static int deferStep(Run *r, const Step *st)
+{
+	Sim *sim = &r->sim;
+	const int n = sim->bodyCount * POSE_SIZE;
+	const long stride = (long)RATE_NODES * n;
+	if (SS_GROW(r->deferred, r->deferredCapacity, (long)r->deferredCount + 1, 64) != 0 ||
+	    SS_GROW(r->deferredPoses, r->deferredPosesCapacity, ((long)r->deferredCount + 1) * stride, 64 * stride) != 0)
+		return 0;
+	double *poses = r->deferredPoses + (size_t)r->deferredCount * (size_t)stride;
+	memcpy(poses, r->nodePoses, sizeof(double) * (size_t)stride);
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		memcpy(poses + b * POSE_SIZE, r->yStart + BODY_STATES * b, POSE_SIZE * sizeof(double));
+		memcpy(poses + (RATE_NODES - 1) * n + b * POSE_SIZE, r->y + BODY_STATES * b, POSE_SIZE * sizeof(double));
+	}
+	double pose[SS_MAX_BODIES * POSE_SIZE];
+	posesAt(poses, sim->bodyCount, 0.125, pose);
+	r->iv->interpolate(r->integ, st->tOld + 0.125 * (r->t - st->tOld), r->yTmp);
+	for (int b = 0; b < sim->bodyCount; ++b)
+		for (int i = 0; i < POSE_SIZE; ++i) {
+			double dense = r->yTmp[BODY_STATES * b + i];
+			if (!(fabs(pose[b * POSE_SIZE + i] - dense) <= 1e-12 * (1 + fabs(dense)))) return 0;
+		}
+	r->deferred[r->deferredCount] =
+	    (DeferredStep){.tOld = st->tOld, .t = r->t, .lowerBound = st->lowerBound, .minBefore = r->out->minClearance};
+	return 1;
+}
+
 /* Certified skipping: when the clearance's lower bound at the step's end (where it is lowest)
  * is positive and not below the minimum so far, no query of this step can find contact or a
  * new minimum: the step's queries are left out. A step with more than one output sample
@@ -2218,9 +2323,16 @@ static void decideSkipping(Run *r, Step *st)
 	if (!sim->skipping) return;
 	const double t = r->t, tOld = st->tOld;
 	int samplesIn = r->sampling ? ssOutClock_CountUpTo(&r->clock, fmin(t * (1 + 1e-15), r->s->tEnd)) : 0;
-	double drop = stepRateBound(sim, r->iv, r->integ, tOld, t, r->yTmp) * (t - tOld);
+	double drop = stepRateBound(sim, r->iv, r->integ, tOld, t, r->yTmp, r->deferring ? r->nodePoses : NULL) * (t - tOld);
 	st->lowerBound = r->anchorClearance - r->slack - drop;
-	st->skip = st->lowerBound > 0 && st->lowerBound >= out->minClearance && samplesIn <= 1;
+	int apart = st->lowerBound > 0 && samplesIn <= 1; /* no contact, no crossing, no grazing */
+	st->skip = apart && st->lowerBound >= out->minClearance;
+	/* a step that could hold a new minimum is deferred while the bound has lost at most
+	 * 1 - DEFER_FRACTION of the last exact value: past that, an exact query (a new anchor)
+	 * costs less than the deferred steps' evaluations at the run's end it saves */
+	if (!st->skip && apart && r->deferring && st->lowerBound >= DEFER_FRACTION * r->anchorClearance &&
+	    deferStep(r, st))
+		st->skip = st->deferred = 1;
 	/* and no pair can reach a new minimum of its own: each pair's clearance falls no faster
 	 * than the bound on all pairs */
 	for (int k = 0; st->skip && k < sim->pairCount; ++k)
@@ -2228,6 +2340,7 @@ static void decideSkipping(Run *r, Step *st)
 	if (st->skip) {
 		r->slack += drop;
 		out->work.skippedSteps++;
+		out->work.deferredSteps += st->deferred;
 	} else if (!r->startKnown) { /* the exact start value, as the previous step would have had it */
 		computeBodies(sim, tOld, r->yStart);
 		queryContacts(sim);
@@ -2298,6 +2411,73 @@ static void locateStepEvents(Run *r, Step *st)
 	st->tSeg = st->fired >= 0 ? st->tEvent : t;
 }
 
+/* The clearance along a step: on the integrator's dense output of the last step, or (poses
+ * set) on a deferred step's stored poses. */
+typedef struct ClearanceCurve {
+	Sim *sim;
+	const ssIntegratorVTable *iv;
+	void *integ;
+	double *yTmp;
+	const double *poses; /* a deferred step's (DeferredStep), or NULL: the dense output */
+	double tOld, t;      /* the deferred step */
+} ClearanceCurve;
+
+/* The clearance at tq on the curve; leaves sim->clearance set. On stored poses the bodies'
+ * positions and attitudes are set as computeKinematics sets them from a state. */
+static double curveAt(const ClearanceCurve *cv, double tq)
+{
+	Sim *sim = cv->sim;
+	if (!cv->poses) return clearanceAt(sim, cv->iv, cv->integ, tq, cv->yTmp);
+	double pose[SS_MAX_BODIES * POSE_SIZE];
+	posesAt(cv->poses, sim->bodyCount, (tq - cv->tOld) / (cv->t - cv->tOld), pose);
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const double *pb = pose + b * POSE_SIZE;
+		ssBodyState *bs = &sim->bodies[b];
+		memcpy(bs->position, pb, 3 * sizeof(double));
+		double inv = 1.0 / sqrt(pb[3] * pb[3] + pb[4] * pb[4] + pb[5] * pb[5] + pb[6] * pb[6]);
+		for (int k = 0; k < 4; ++k) bs->quat[k] = pb[3 + k] * inv;
+		ssQuat_ToDcmUnit(bs->quat, bs->dcm);
+	}
+	queryContacts(sim);
+	return sim->clearance.distance;
+}
+
+/* Whether the parabola through a step's start, middle and end clearances dips below the
+ * minimum so far: only then is its minimum searched (a flat clearance, a nozzle sliding
+ * coaxially, must not trigger 80 queries). */
+static int parabolaDipsBelow(double f0, double fm, double f1, double minSoFar)
+{
+	double curv = f0 - 2 * fm + f1;
+	double vertex = curv > 0 ? fm - (f1 - f0) * (f1 - f0) / (16 * curv) : fm;
+	return vertex < minSoFar - 1e-12 * (1 + fabs(minSoFar));
+}
+
+/* Golden section for the least clearance on the curve in [a, b] to 1e-10 s; returns its time
+ * with sim->clearance the query there. */
+static double goldenMinimum(const ClearanceCurve *cv, double a, double b)
+{
+	double gr = 0.5 * (sqrt(5.0) - 1.0);
+	double c = b - gr * (b - a), d = a + gr * (b - a);
+	double fc = curveAt(cv, c), fd = curveAt(cv, d);
+	for (int it = 0; it < 80 && (b - a) > 1e-10; ++it) {
+		if (fc < fd) {
+			b = d;
+			d = c;
+			fd = fc;
+			c = b - gr * (b - a);
+			fc = curveAt(cv, c);
+		} else {
+			a = c;
+			c = d;
+			fc = fd;
+			d = a + gr * (b - a);
+			fd = curveAt(cv, d);
+		}
+	}
+	curveAt(cv, 0.5 * (a + b));
+	return 0.5 * (a + b);
+}
+
 /* Clearance search: the minimum clearance inside the step, overall and per pair. A golden
  * section on the dense output, only when the midpoint probe shows a local minimum inside
  * (each query costs microseconds). */
@@ -2310,34 +2490,13 @@ static void searchClearanceMinimum(Run *r, Step *st)
 	int searchMin = 0;
 	if (sim->geom && st->haveMid && st->fired < 0 && st->midClearance < fmin(r->prevClearance, st->endClearance)) {
 		ensureEndClearance(r, st);
-		/* only when the parabola through the three values dips below the minimum so far (a
-		 * flat clearance, a nozzle sliding coaxially, must not trigger 80 queries) */
-		double f0 = r->prevClearance, fm = st->midClearance, f1 = st->endClearance, curv = f0 - 2 * fm + f1;
-		double vertex = curv > 0 ? fm - (f1 - f0) * (f1 - f0) / (16 * curv) : fm;
-		searchMin = vertex < out->minClearance - 1e-12 * (1 + fabs(out->minClearance));
+		searchMin = parabolaDipsBelow(r->prevClearance, st->midClearance, st->endClearance, out->minClearance);
 	}
 	if (searchMin) {
-		double a = st->tOld, b = st->tSeg, gr = 0.5 * (sqrt(5.0) - 1.0);
-		double c = b - gr * (b - a), d = a + gr * (b - a);
-		double fc = clearanceAt(sim, iv, integ, c, r->yTmp), fd = clearanceAt(sim, iv, integ, d, r->yTmp);
-		for (int it = 0; it < 80 && (b - a) > 1e-10; ++it) {
-			if (fc < fd) {
-				b = d;
-				d = c;
-				fd = fc;
-				c = b - gr * (b - a);
-				fc = clearanceAt(sim, iv, integ, c, r->yTmp);
-			} else {
-				a = c;
-				c = d;
-				fc = fd;
-				d = a + gr * (b - a);
-				fd = clearanceAt(sim, iv, integ, d, r->yTmp);
-			}
-		}
-		clearanceAt(sim, iv, integ, 0.5 * (a + b), r->yTmp);
-		trackClearance(sim, 0.5 * (a + b), out);
-		trackPairs(sim, 0.5 * (a + b), out);
+		ClearanceCurve cv = {.sim = sim, .iv = iv, .integ = integ, .yTmp = r->yTmp};
+		double tm = goldenMinimum(&cv, st->tOld, st->tSeg);
+		trackClearance(sim, tm, out);
+		trackPairs(sim, tm, out);
 	}
 	if (sim->pairCount > 0 && st->haveMid && st->fired < 0) {
 		ensureEndClearance(r, st);
@@ -2541,6 +2700,7 @@ static void acceptStep(Run *r, Step *st)
 	if (sim->eventCount > 0) memcpy(sim->gPrev, sim->g, sizeof(double) * (size_t)sim->eventCount);
 	if (sim->geom && st->skip) {
 		r->startKnown = 0; /* the next step starts from the bound */
+		r->deferredCount += st->deferred; /* (a step ended by an event is not: its end is queried) */
 	} else if (sim->geom) {
 		ensureEndClearance(r, st);
 		trackClearanceOf(sim, &st->endC, t, out);
@@ -2566,14 +2726,59 @@ static void acceptStep(Run *r, Step *st)
 	}
 }
 
-/* The run's end: the final history row, the final state and relative motion, the
- * separation time, the requirements. */
+/* A minimum candidate of a deferred step, met after the later steps: the run without
+ * skipping meets the steps in time order and keeps the first of equal values. */
+static void takeEarlierMinimum(Sim *sim, const ssClearance *c, double t, ssRunOutcome *out)
+{
+	if (c->distance == out->minClearance && t < out->tMinClearance) out->minClearance = HUGE_VAL;
+	trackClearanceOf(sim, c, t, out);
+}
+
+/* The deferred steps whose lower bound is not above the run's minimum, evaluated in time
+ * order on their stored poses as searchClearanceMinimum and acceptStep evaluate a step: the
+ * middle and end values, the start value when the middle is below the end, the search when
+ * the parabola dips below the minimum before the step (the least of the minimum at the time
+ * it was deferred and of what the deferred steps before it found). The others cannot hold a
+ * value at or below the minimum. No pair clearances (Run.deferring). */
+static void resolveDeferredSteps(Run *r)
+{
+	Sim *sim = &r->sim;
+	ssRunOutcome *out = r->out;
+	const size_t stride = (size_t)RATE_NODES * (size_t)sim->bodyCount * POSE_SIZE;
+	double found = HUGE_VAL, lastEnd = HUGE_VAL;
+	int last = -2;
+	for (int j = 0; j < r->deferredCount; ++j) {
+		const DeferredStep *d = &r->deferred[j];
+		if (d->lowerBound > out->minClearance) continue;
+		out->work.resolvedSteps++;
+		ClearanceCurve cv = {.sim = sim, .poses = r->deferredPoses + (size_t)j * stride, .tOld = d->tOld, .t = d->t};
+		double fm = curveAt(&cv, 0.5 * (d->tOld + d->t));
+		double f1 = curveAt(&cv, d->t);
+		ssClearance endC = sim->clearance;
+		if (fm < f1) {
+			double f0 = last == j - 1 && r->deferred[last].t == d->tOld ? lastEnd : curveAt(&cv, d->tOld);
+			if (fm < f0 && parabolaDipsBelow(f0, fm, f1, fmin(d->minBefore, found))) {
+				double tm = goldenMinimum(&cv, d->tOld, d->t);
+				found = fmin(found, sim->clearance.distance);
+				takeEarlierMinimum(sim, &sim->clearance, tm, out);
+			}
+		}
+		found = fmin(found, f1);
+		takeEarlierMinimum(sim, &endC, d->t, out);
+		last = j;
+		lastEnd = f1;
+	}
+}
+
+/* The run's end: the deferred steps' minimum, the final history row, the final state and
+ * relative motion, the separation time, the requirements. */
 static void finishRun(Run *r)
 {
 	Sim *sim = &r->sim;
 	const ssScenario *s = r->s;
 	ssRunOutcome *out = r->out;
 	const double t = r->t;
+	if (r->deferredCount > 0) resolveDeferredSteps(r);
 	/* the final state is always in the history, even when the run stopped early */
 	if (!r->failed && t > r->lastRecorded) {
 		if (recordSample(sim, r->rec, &r->hist, t, r->y, NAN) != 0) r->failed = 1;

@@ -32,6 +32,8 @@ typedef struct ssClearanceWork {
 	long sampleQueries;  /**< of them: for output samples only (history, envelope) */
 	long steps;          /**< integrator steps of a run with geometry */
 	long skippedSteps;   /**< steps whose queries the clearance rate bound made unnecessary */
+	long deferredSteps;  /**< of them: deferred (could hold a new minimum, not a contact) */
+	long resolvedSteps;  /**< of those: evaluated at the run's end (the minimum could be in them) */
 	double querySeconds; /**< s of wall time in queries (only with ssSim_SetProfiling(1)) */
 	double sampleSeconds;/**< s in output sampling, recorder included (only when profiling) */
 	long cappedSearches; /**< clearance 1-D searches stopped at their budget (docs/contact.md):
@@ -175,6 +177,11 @@ void ssSetDefaultRunLimits(long maxSteps, ssRunProgress *progress);
 /** Certified skipping of clearance queries (docs/contact.md), on by default. Process-wide;
  *  for tests and benchmarks that compare with every query made. */
 void ssSim_SetClearanceSkipping(int on);
+/** Deferred steps of certified skipping (docs/contact.md): steps that could hold a new minimum
+ *  but not a contact are skipped and, when the run's minimum may lie in them, evaluated at
+ *  the run's end from their stored poses. On by default (only with skipping on); for tests
+ *  and benchmarks that compare with the skipping that decides at each step. Process-wide. */
+void ssSim_SetClearanceDeferral(int on);
 /** Wall-time accounting of queries and sampling into ssRunOutcome.work (off by default:
  *  two clock reads per query). Process-wide. */
 void ssSim_SetProfiling(int on);
