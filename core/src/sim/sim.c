@@ -54,9 +54,11 @@ typedef enum { PART_ANY, PART_REVOLUTION, PART_SPHERE } PartSymmetry;
 typedef struct PartBound {
 	PartSymmetry symmetry;
 	double axis[3];     /* unit, B (PART_REVOLUTION) */
-	double centre;      /* |c|, m */
-	double axisOffset;  /* |axis x c|, m */
+	double position[3]; /* c, B, m */
 	double radius;      /* bounding radius about c, m */
+	/* at the state of the last clearanceRateBound: c's velocity (E, m/s) and the fastest a
+	 * surface point moves about c, its symmetry's spin left out (m/s) */
+	double velocityE[3], spin;
 } PartBound;
 
 /* Process-wide switches (tests and benchmarks) */
@@ -709,58 +711,58 @@ static int setupPartBounds(Sim *sim)
 			ssQuat_FromEuler(gp->euler, q);
 			ssQuat_ToDcm(q, m);
 			for (int j = 0; j < 3; ++j) pb->axis[j] = m[j][0];
-			double axc[3];
-			cross3(pb->axis, gp->position, axc);
-			pb->centre = norm3(gp->position);
-			pb->axisOffset = norm3(axc);
+			memcpy(pb->position, gp->position, sizeof pb->position);
 		}
 	}
 	sim->partStart[s->bodyCount] = k;
 	return 0;
 }
 
-/* The fastest a surface point of body b's parts moves relative to its CG, m/s, the spin of a
- * solid of revolution about its own axis removed (it maps the part onto itself): a point
- * c + u of a part, |u| <= radius, moves at w x (c + u); less the symmetry's w_a a x u that
- * leaves w_a a x c + w_perp x (c + u), so |w_a| |a x c| + |w_perp| (|c| + radius). */
-static double surfaceSpeed(const Sim *sim, int b)
+/* Body b's parts' motion at the current state (PartBound.velocityE, spin): a point c + u of a
+ * part, |u| <= radius, moves at v + w x c + w x u (v the CG's velocity); a solid of revolution
+ * about its axis a through c is mapped onto itself by the spin (w.a) a, so its surface moves
+ * as under w_perp = w - (w.a) a: at most |w_perp| radius about c; a sphere not at all; any
+ * other part |w| radius. */
+static void partMotion(Sim *sim, int b)
 {
-	const double *w = sim->bodies[b].rate;
-	double wn = norm3(w), v = 0;
+	const ssBodyState *bs = &sim->bodies[b];
+	const double *w = bs->rate;
 	for (int k = sim->partStart[b]; k < sim->partStart[b + 1]; ++k) {
-		const PartBound *pb = &sim->partBounds[k];
-		double r;
+		PartBound *pb = &sim->partBounds[k];
+		double wxc[3], wxcE[3];
+		cross3(w, pb->position, wxc);
+		ssBody_ToInertial(bs, wxc, wxcE);
+		for (int j = 0; j < 3; ++j) pb->velocityE[j] = bs->velocityE[j] + wxcE[j];
 		if (pb->symmetry == PART_SPHERE) {
-			r = wn * pb->centre;
+			pb->spin = 0;
 		} else if (pb->symmetry == PART_REVOLUTION) {
-			double wa = w[0] * pb->axis[0] + w[1] * pb->axis[1] + w[2] * pb->axis[2], wxa[3];
+			double wxa[3];
 			cross3(w, pb->axis, wxa); /* |w x a| = |w_perp|, without the cancellation of |w|^2 - wa^2 */
-			r = fabs(wa) * pb->axisOffset + norm3(wxa) * (pb->centre + pb->radius);
+			pb->spin = norm3(wxa) * pb->radius;
 		} else {
-			r = wn * (pb->centre + pb->radius);
+			pb->spin = norm3(w) * pb->radius;
 		}
-		v = fmax(v, r);
 	}
-	return v;
 }
 
 /* Bound on the rate at which the clearance can fall at the current state (sim->bodies), m/s:
- * over the body pairs with geometry, |v_B - v_A| (CG velocities, E) plus both surface
- * speeds. The distance of two sets changes no faster than their points move towards each
- * other, which is at most this. */
-static double clearanceRateBound(const Sim *sim)
+ * the largest over the part pairs of two bodies of |v_cj - v_ci| (their centres' velocities,
+ * E) plus both parts' surface speeds about their centres (partMotion). The distance of two
+ * sets changes no faster than their points move towards each other, which is at most this
+ * for each part pair, and the clearance is the least of the part pairs' distances. */
+static double clearanceRateBound(Sim *sim)
 {
 	double best = 0;
-	for (int a = 0; a < sim->bodyCount; ++a) {
-		if (sim->partStart[a + 1] == sim->partStart[a]) continue;
-		double sa = surfaceSpeed(sim, a);
-		for (int b = a + 1; b < sim->bodyCount; ++b) {
-			if (sim->partStart[b + 1] == sim->partStart[b]) continue;
-			double dv[3];
-			for (int k = 0; k < 3; ++k) dv[k] = sim->bodies[b].velocityE[k] - sim->bodies[a].velocityE[k];
-			best = fmax(best, norm3(dv) + sa + surfaceSpeed(sim, b));
-		}
-	}
+	for (int b = 0; b < sim->bodyCount; ++b) partMotion(sim, b);
+	for (int a = 0; a < sim->bodyCount; ++a)
+		for (int b = a + 1; b < sim->bodyCount; ++b)
+			for (int i = sim->partStart[a]; i < sim->partStart[a + 1]; ++i)
+				for (int j = sim->partStart[b]; j < sim->partStart[b + 1]; ++j) {
+					const PartBound *pi = &sim->partBounds[i], *pj = &sim->partBounds[j];
+					double dv[3];
+					for (int k = 0; k < 3; ++k) dv[k] = pj->velocityE[k] - pi->velocityE[k];
+					best = fmax(best, norm3(dv) + pi->spin + pj->spin);
+				}
 	return best;
 }
 
@@ -1950,6 +1952,10 @@ typedef struct DeferredStep {
 	double tOld, t;     /* the step, s */
 	double lowerBound;  /* m */
 	double minBefore;   /* the minimum clearance found before the step, m */
+	/* what the rate bound lets the clearance lose from its anchor (Run.anchorClearance) to
+	 * the step's start, m; negative when the anchor lies inside the step (an output sample)
+	 * by what it may lose from the step's start to the anchor */
+	double slackStart;
 } DeferredStep;
 
 typedef struct Run {
@@ -1990,6 +1996,7 @@ typedef struct Run {
 	int deferring;
 	DeferredStep *deferred;
 	int deferredCount, deferredCapacity;
+	int sinceAnchor; /* the first deferred step after the anchor */
 	double *deferredPoses;
 	int deferredPosesCapacity;
 	double nodePoses[RATE_NODES * SS_MAX_BODIES * POSE_SIZE];
@@ -2005,6 +2012,7 @@ typedef struct Step {
 	int skip;       /* the step's clearance queries are left out (certified skipping) */
 	int deferred;   /* of them: deferred (Run.deferred[Run.deferredCount] until accepted) */
 	double lowerBound; /* the clearance's certified lower bound at the step's end, m */
+	double drop;       /* what the rate bound lets the clearance lose over the step, m */
 	int fired;      /* the earliest event in (tOld, t], -1 when none */
 	double tEvent, gAfter; /* its time and its value just past the crossing */
 	int haveMid;
@@ -2307,9 +2315,24 @@ static int deferStep(Run *r, const Step *st)
 			double dense = r->yTmp[BODY_STATES * b + i];
 			if (!(fabs(pose[b * POSE_SIZE + i] - dense) <= 1e-12 * (1 + fabs(dense)))) return 0;
 		}
-	r->deferred[r->deferredCount] =
-	    (DeferredStep){.tOld = st->tOld, .t = r->t, .lowerBound = st->lowerBound, .minBefore = r->out->minClearance};
+	r->deferred[r->deferredCount] = (DeferredStep){.tOld = st->tOld,
+	                                               .t = r->t,
+	                                               .lowerBound = st->lowerBound,
+	                                               .minBefore = r->out->minClearance,
+	                                               .slackStart = r->slack};
 	return 1;
+}
+
+/* An exact clearance value after the deferred steps since the anchor, slackAt what the rate
+ * bound lets the clearance lose from the anchor to it: going back from it the clearance
+ * rises no faster than the bound lets it fall, so each of those steps is at least exact -
+ * (slackAt - its slackStart). A tighter bound leaves fewer of them to evaluate at the end. */
+static void boundBackward(Run *r, double exact, double slackAt)
+{
+	for (int k = r->sinceAnchor; k < r->deferredCount; ++k) {
+		DeferredStep *d = &r->deferred[k];
+		d->lowerBound = fmax(d->lowerBound, exact - (slackAt - d->slackStart));
+	}
 }
 
 /* Certified skipping: when the clearance's lower bound at the step's end (where it is lowest)
@@ -2325,6 +2348,7 @@ static void decideSkipping(Run *r, Step *st)
 	int samplesIn = r->sampling ? ssOutClock_CountUpTo(&r->clock, fmin(t * (1 + 1e-15), r->s->tEnd)) : 0;
 	double drop = stepRateBound(sim, r->iv, r->integ, tOld, t, r->yTmp, r->deferring ? r->nodePoses : NULL) * (t - tOld);
 	st->lowerBound = r->anchorClearance - r->slack - drop;
+	st->drop = drop;
 	int apart = st->lowerBound > 0 && samplesIn <= 1; /* no contact, no crossing, no grazing */
 	st->skip = apart && st->lowerBound >= out->minClearance;
 	/* a step that could hold a new minimum is deferred while the bound has lost at most
@@ -2345,6 +2369,7 @@ static void decideSkipping(Run *r, Step *st)
 		computeBodies(sim, tOld, r->yStart);
 		queryContacts(sim);
 		r->prevClearance = sim->clearance.distance;
+		boundBackward(r, r->prevClearance, r->slack);
 		keepPairs(sim, r->prevPairs);
 		if (sim->clearanceEvent >= 0) sim->gPrev[sim->clearanceEvent] = r->prevClearance;
 		r->startKnown = 1;
@@ -2522,6 +2547,30 @@ static void requirementDistances(Run *r, const Step *st)
 	}
 }
 
+/* The exact clearance at output sample ts in a skipped step (the query recordSample would
+ * make, on the same state): the deferred steps since the last anchor are bounded from it
+ * backwards (boundBackward), a deferred step itself on both sides. (As a new anchor for the
+ * steps after it, it cost more than it saved on paper_spring: every step deferred, 10522
+ * evaluated at the end in 48 runs instead of 3375.) */
+static double sampleClearance(Run *r, Step *st, double ts)
+{
+	Sim *sim = &r->sim;
+	computeBodies(sim, ts, r->yTmp);
+	ssClearance keep = sim->clearance;
+	queryContacts(sim);
+	sim->work->sampleQueries++;
+	const double c = sim->clearance.distance;
+	sim->clearance = keep;
+	const double h = r->t - st->tOld;
+	const double before = h > 0 ? st->drop * (ts - st->tOld) / h : 0, after = h > 0 ? st->drop * (r->t - ts) / h : 0;
+	boundBackward(r, c, r->slack - after); /* r->slack holds the whole step's drop */
+	if (st->deferred) {
+		DeferredStep *d = &r->deferred[r->deferredCount]; /* committed when the step is accepted */
+		d->lowerBound = fmax(d->lowerBound, c - fmax(before, after));
+	}
+	return c;
+}
+
 /* Emit samples: the history rows up to the end of this (possibly truncated) step. Their
  * clearance is the quadratic through the step's start, middle and end values (a query costs
  * microseconds and there may be thousands of samples per run); the minimum and the first
@@ -2532,6 +2581,7 @@ static int emitSamples(Run *r, Step *st)
 	Sim *sim = &r->sim;
 	const double t = r->t, tOld = st->tOld;
 	int interpClearance = sim->geom && st->haveMid && st->fired < 0 && r->sampling;
+	int exactClearance = sim->geom && st->skip && sim->pairCount == 0; /* (with pairs recordSample queries) */
 	if (interpClearance) ensureEndClearance(r, st);
 	while (r->sampling) {
 		double ts = ssOutClock_Peek(&r->clock);
@@ -2543,6 +2593,8 @@ static int emitSamples(Run *r, Step *st)
 			double u = (ts - tOld) / (t - tOld); /* Lagrange basis on 0, 1/2, 1 */
 			cl = r->prevClearance * 2 * (u - 0.5) * (u - 1) - st->midClearance * 4 * u * (u - 1) +
 			     st->endClearance * 2 * u * (u - 0.5);
+		} else if (exactClearance) {
+			cl = sampleClearance(r, st, ts);
 		}
 		if (recordSample(sim, r->rec, &r->hist, ts, r->yTmp, cl) != 0) {
 			r->failed = 1;
@@ -2677,8 +2729,10 @@ static void handleEvent(Run *r, const Step *st)
 		trackPairs(sim, t, out);
 		keepPairs(sim, r->prevPairs);
 		keepPairs(sim, r->anchorPairs);
+		if (st->skip) boundBackward(r, r->prevClearance, r->slack); /* the slack of the whole step */
 		r->anchorClearance = r->prevClearance;
 		r->slack = 0;
+		r->sinceAnchor = r->deferredCount;
 		r->startKnown = 1;
 	}
 	sim->gPrev[fired] = st->gAfter; /* the side it crossed to, so it does not fire again at once */
@@ -2712,6 +2766,7 @@ static void acceptStep(Run *r, Step *st)
 		r->prevClearance = st->endClearance;
 		r->anchorClearance = st->endClearance;
 		r->slack = 0;
+		r->sinceAnchor = r->deferredCount;
 	}
 	stepEndBodies(sim, t, r->y);
 	trackExtremes(sim, t, out);
