@@ -137,6 +137,25 @@ int main(void)
 	};
 	runPair("box (0.6 x 0.5 x 0.5 m) against a box", part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "a"),
 	        part(SS_SHAPE_BOX, 0.6, 0.5, 0.5, "b"), boxes, 2);
+	/* the general meridian search (branch and bound): a lid over the skirt's open end */
+	const Case lid[] = {
+		{"over the open end, face-parallel", {0.7, 0.0, 0.0}, {0, 0, 0}},
+		{"offset, tilted (outer cylinder)", {0.72, 0.3, 0.1}, {0.3, 0.04, 0.02}},
+	};
+	runPair("large box (0.3 x 1.6 x 1.6 m) over the skirt's open end", skirt, part(SS_SHAPE_BOX, 0.3, 1.6, 1.6, "lid"), lid,
+	        2);
+	/* a sphere (closed form) and a capsule (rim terms in its meridian form) beyond the end:
+	 * their rim circle terms are constant in azimuth when coaxial */
+	const Case ball[] = {
+		{"on the axis beyond the end", {0.75, 0, 0}, {0, 0, 0}},
+		{"in the bore, offset", {0.0, 0.1, 0.05}, {0, 0, 0}},
+	};
+	runPair("sphere (0.1 m) against the skirt", skirt, part(SS_SHAPE_SPHERE, 0.1, 0, 0, "ball"), ball, 2);
+	const Case caps[] = {
+		{"coaxial beyond the end", {1.0, 0, 0}, {0, 0, 0}},
+		{"beyond the end, tilt 0.05", {1.0, 0.01, 0}, {0, 0.05, 0.02}},
+	};
+	runPair("capsule (0.1 m, 0.3 m) against the skirt", skirt, part(SS_SHAPE_CAPSULE, 0.1, 0.3, 0, "cap"), caps, 2);
 	const Case tt[] = {{"coaxial, apart 0.1 m", {1.1, 0.0, 0.0}, {0.0, 0.0, 0.0}}};
 	runPair("tube against tube (64 wedge pieces)", skirt, part(SS_SHAPE_TUBE, 0.5, 0.55, 1.0, "tube2"), tt, 1);
 

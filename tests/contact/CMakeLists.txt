@@ -11,3 +11,5 @@ ss_add_test(contact_oracle SOURCES test_oracle.c TIMEOUT 1500)
 # 1-D search budgets: a stopped search errs on the safe side and is counted and reported
 ss_add_test(contact_search_budget SOURCES test_budget.c ${CMAKE_SOURCE_DIR}/core/src/cli/cliutil.c TIMEOUT 120)
 ss_add_test(contact_pairs SOURCES test_pairs.c TIMEOUT 60)
+# box against a tube, every path, against a brute force of the box surface (~0.3 s CPU)
+ss_add_test(contact_box_tube SOURCES test_box_tube.c TIMEOUT 120)
