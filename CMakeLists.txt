@@ -86,6 +86,7 @@ endif()
 
 # --- package for out-of-tree plugins -------------------------------------------------
 include(CMakePackageConfigHelpers)
+set(STAGESEP_CORE_ARCHIVE ${CMAKE_STATIC_LIBRARY_PREFIX}stagesep_core${CMAKE_STATIC_LIBRARY_SUFFIX})
 configure_package_config_file(cmake/stagesepConfig.cmake.in
   ${CMAKE_BINARY_DIR}/stagesepConfig.cmake
   INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/stagesep)
@@ -100,7 +101,29 @@ file(RELATIVE_PATH STAGESEP_PC_PREFIX_REL "/p/${CMAKE_INSTALL_LIBDIR}/pkgconfig"
 string(REGEX REPLACE "/+$" "" STAGESEP_PC_PREFIX_REL "${STAGESEP_PC_PREFIX_REL}")
 configure_file(cmake/stagesep.pc.in ${CMAKE_BINARY_DIR}/stagesep.pc @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/stagesep.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
-# stagesep.h (embedding the core) is not installed while the core library itself is not:
-# an installed header without its library would promise what the install cannot keep.
-install(DIRECTORY core/include/stagesep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} PATTERN stagesep.h EXCLUDE)
+# The core library and stagesep.h, for programs that embed stagesep (docs/embedding.md):
+# find_package(stagesep COMPONENTS core) -> stagesep::core, or pkg-config stagesep-core.
+# Static: the tool links it statically already, an embedding program then carries no
+# run-time dependency on where the install lives (no RPATH to keep right when the prefix is
+# moved), and the core's internal symbols are not an ABI the project would have to keep
+# (stagesep.h's opaque types are the interface; STAGESEP_API_VERSION says when it changes).
+# Its position-independent objects (CMAKE_POSITION_INDEPENDENT_CODE) also link into a
+# shared library of the embedding program's own.
+install(TARGETS stagesep_core ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+# What the static core needs at link time, for stagesep-core.pc (stagesepConfig.cmake finds
+# the same again itself). GSL and MPI as the absolute files found here: their .pc names
+# differ between distributions and MPI implementations.
+set(STAGESEP_PC_CORE_REQUIRES "")
+set(STAGESEP_PC_CORE_LIBS "${UDUNITS2_LIBRARY}")
+if(STAGESEP_HAVE_GSL)
+  string(APPEND STAGESEP_PC_CORE_LIBS " ${GSL_LIBRARY} ${GSL_CBLAS_LIBRARY}")
+endif()
+if(STAGESEP_HAVE_MPI)
+  string(APPEND STAGESEP_PC_CORE_LIBS " ${MPI_C_LIBRARIES}")
+endif()
+string(APPEND STAGESEP_PC_CORE_LIBS " -ldl -lm")
+string(REPLACE ";" " " STAGESEP_PC_CORE_LIBS "${STAGESEP_PC_CORE_LIBS}")
+configure_file(cmake/stagesep-core.pc.in ${CMAKE_BINARY_DIR}/stagesep-core.pc @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/stagesep-core.pc DESTINATION ${CMAKE_INSTALL_LIBDIR}/pkgconfig)
+install(DIRECTORY core/include/stagesep DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 install(DIRECTORY schemas/ DESTINATION ${CMAKE_INSTALL_DATADIR}/stagesep/schemas)

@@ -22,6 +22,16 @@
  *    when the force is on for a part of a step too long or short.
  *    history.csv must carry the plugin's channel pusher.force[N], and summary.json must name
  *    the plugin with the file it was loaded from (the pusher build folder).
+ * 5. The gas_spring example plugin (see there).
+ * 6. Embedding: examples/embed (stagesep.h and stagesep::core alone) is configured and built
+ *    against the install with CMake, and embed.c once more with a plain compiler line from
+ *    `pkg-config --cflags --libs stagesep-core`. Both run examples/paper_cold.yaml; what
+ *    they print (status, requirements met, t_final) must equal the installed tool's
+ *    summary.json for the same scenario, read here with libfyaml, and the summary.json the
+ *    program wrote must carry the tool's clearance minimum and final gap. Exact equality:
+ *    the same core, the same build and the same input give bit-identical results (the
+ *    numbers are printed and written with 17 digits, which round-trip); any difference means
+ *    the embedded run is not the tool's run.
  */
 #include <libfyaml.h>
 #include <limits.h>
@@ -140,6 +150,161 @@ static int numberAt(struct fy_node *root, const char *path, double *v)
 	char *end;
 	*v = strtod(s, &end);
 	return end != s && *end == '\0';
+}
+
+/* The value of "key VALUE" in a file of such lines (the embed program's output); 0 if absent. */
+static int printedValue(const char *file, const char *key, char *value, size_t size)
+{
+	FILE *f = fopen(file, "r");
+	if (!f)
+		return 0;
+	char line[1024];
+	size_t n = strlen(key);
+	int found = 0;
+	while (!found && fgets(line, sizeof line, f)) {
+		if (strncmp(line, key, n) == 0 && line[n] == ' ') {
+			line[strcspn(line, "\r\n")] = '\0';
+			fmt(value, size, "%s", line + n + 1);
+			found = 1;
+		}
+	}
+	fclose(f);
+	return found;
+}
+
+static int printedNumber(const char *file, const char *key, double *v)
+{
+	char text[256];
+	if (!printedValue(file, key, text, sizeof text))
+		return 0;
+	char *end;
+	*v = strtod(text, &end);
+	return end != text && *end == '\0';
+}
+
+/* 1 when every entry of summary.json's requirements[] has pass: true */
+static int allRequirementsPass(struct fy_node *root)
+{
+	struct fy_node *reqs = fy_node_by_path(root, "/requirements", FY_NT, FYNWF_DONT_FOLLOW);
+	if (!reqs || !fy_node_is_sequence(reqs))
+		return 1; /* no requirements: trivially met, as ssRunToFolder reports it */
+	void *iter = NULL;
+	struct fy_node *item;
+	while ((item = fy_node_sequence_iterate(reqs, &iter)) != NULL) {
+		const char *pass = scalarAt(item, "/pass");
+		if (!pass || strcmp(pass, "true") != 0)
+			return 0;
+	}
+	return 1;
+}
+
+/* Compares one embed program's output (printed lines in printedFile, its folder outDir) with
+ * the tool's summary.json (toolRoot). */
+static void compareEmbedRun(const char *label, const char *printedFile, const char *outDir,
+                            struct fy_node *toolRoot)
+{
+	char status[64] = "";
+	double reqMet = NAN, tFinal = NAN, toolTFinal = NAN;
+	CHECK(printedValue(printedFile, "status", status, sizeof status), "%s printed no status", label);
+	CHECK(printedNumber(printedFile, "requirements_met", &reqMet), "%s printed no requirements_met", label);
+	CHECK(printedNumber(printedFile, "t_final", &tFinal), "%s printed no t_final", label);
+	const char *toolStatus = scalarAt(toolRoot, "/status");
+	CHECK(numberAt(toolRoot, "/t_final", &toolTFinal), "the tool's summary.json has no t_final");
+	const int toolReqMet = allRequirementsPass(toolRoot);
+	printf("%s: status %s, requirements_met %g, t_final %.17g; tool: status %s, requirements met %d, "
+	       "t_final %.17g\n",
+	       label, status, reqMet, tFinal, toolStatus ? toolStatus : "(none)", toolReqMet, toolTFinal);
+	CHECK(toolStatus && strcmp(status, toolStatus) == 0, "%s status '%s' != the tool's '%s'", label, status,
+	      toolStatus ? toolStatus : "(none)");
+	CHECK(reqMet == toolReqMet, "%s requirements_met %g != the tool's %d", label, reqMet, toolReqMet);
+	CHECK(tFinal == toolTFinal, "%s t_final %.17g != the tool's %.17g", label, tFinal, toolTFinal);
+
+	char path[PATH_MAX + 32];
+	fmt(path, sizeof path, "%s/summary.json", outDir);
+	struct fy_parse_cfg pcfg;
+	memset(&pcfg, 0, sizeof pcfg);
+	pcfg.flags = FYPCF_QUIET;
+	struct fy_document *doc = fy_document_build_from_file(&pcfg, path);
+	CHECK(doc != NULL, "%s wrote no readable %s", label, path);
+	if (!doc)
+		return;
+	const char *keys[] = {"/clearance/min", "/clearance/t_min", "/relative/final_gap"};
+	for (size_t i = 0; i < sizeof keys / sizeof keys[0]; ++i) {
+		double mine = NAN, tool = NAN;
+		CHECK(numberAt(fy_document_root(doc), keys[i], &mine), "%s summary.json has no %s", label, keys[i]);
+		CHECK(numberAt(toolRoot, keys[i], &tool), "the tool's summary.json has no %s", keys[i]);
+		printf("%s: %s %.17g, tool %.17g\n", label, keys[i], mine, tool);
+		CHECK(mine == tool, "%s %s %.17g != the tool's %.17g", label, keys[i], mine, tool);
+	}
+	fy_document_destroy(doc);
+}
+
+/* 6. a program embedding the installed core (see the top of the file) */
+static void checkEmbedding(void)
+{
+	char cmd[4 * PATH_MAX], path[2 * PATH_MAX], embedBuild[PATH_MAX], libs[2 * PATH_MAX];
+	const char *installed[] = {
+		SS_INSTALL_INCLUDEDIR "/stagesep/stagesep.h",
+		SS_INSTALL_LIBDIR "/libstagesep_core.a",
+		SS_INSTALL_LIBDIR "/pkgconfig/stagesep-core.pc",
+	};
+	for (size_t i = 0; i < sizeof installed / sizeof installed[0]; ++i) {
+		fmt(path, sizeof path, "%s/%s", prefix, installed[i]);
+		CHECK(exists(path), "not installed: %s", path);
+	}
+	fmt(embedBuild, sizeof embedBuild, "%s/embed-build", work);
+	fmt(cmd, sizeof cmd,
+	    "'%s' -S '%s/examples/embed' -B '%s' -DCMAKE_PREFIX_PATH='%s' "
+	    "-DCMAKE_C_COMPILER='%s' -DCMAKE_C_FLAGS=-Werror -DCMAKE_BUILD_TYPE=Release "
+	    "-DCMAKE_FIND_USE_PACKAGE_REGISTRY=OFF",
+	    SS_CMAKE, SS_SOURCE_DIR, embedBuild, prefix, SS_C_COMPILER);
+	CHECK(run(cmd) == 0, "configuring examples/embed failed");
+	fmt(cmd, sizeof cmd, "'%s' --build '%s' -j2", SS_CMAKE, embedBuild);
+	CHECK(run(cmd) == 0, "building examples/embed failed");
+
+	/* the same program from pkg-config alone (PKG_CONFIG_PATH is the install's, set above) */
+	fmt(cmd, sizeof cmd, "'%s' --cflags --libs stagesep-core", SS_PKG_CONFIG);
+	CHECK(capture(cmd, libs, sizeof libs) == 0, "pkg-config --cflags --libs stagesep-core failed");
+	printf("  -> '%s'\n", libs);
+	fmt(cmd, sizeof cmd,
+	    "'%s' -std=c11 -Wall -Wextra -Werror -DEMBED_PLUGIN_DIR='\"%s/%s\"' '%s/examples/embed/embed.c' "
+	    "-o '%s/embed-pc' %s",
+	    SS_C_COMPILER, prefix, SS_INSTALL_PLUGIN_SUBDIR, SS_SOURCE_DIR, work, libs);
+	CHECK(run(cmd) == 0, "compiling embed.c with pkg-config stagesep-core failed");
+	if (fails)
+		return;
+
+	/* the installed tool's run is the reference; the plugin path left by step 5 is cleared so
+	 * that all three find the installed plugins only */
+	unsetenv("STAGESEP_PLUGIN_PATH");
+	fmt(cmd, sizeof cmd, "cd '%s' && '%s/%s/stagesep' run examples/paper_cold.yaml -o '%s/tool-out'",
+	    SS_SOURCE_DIR, prefix, SS_INSTALL_BINDIR, work);
+	CHECK(run(cmd) == 0, "stagesep run examples/paper_cold.yaml failed");
+	fmt(cmd, sizeof cmd, "(cd '%s' && '%s/embed' examples/paper_cold.yaml '%s/embed-out' >'%s/embed.txt')",
+	    SS_SOURCE_DIR, embedBuild, work, work);
+	CHECK(run(cmd) == 0, "examples/embed's program failed");
+	fmt(cmd, sizeof cmd, "(cd '%s' && '%s/embed-pc' examples/paper_cold.yaml '%s/embed-pc-out' >'%s/embed-pc.txt')",
+	    SS_SOURCE_DIR, work, work, work);
+	CHECK(run(cmd) == 0, "the pkg-config build of embed.c failed");
+	if (fails)
+		return;
+
+	fmt(path, sizeof path, "%s/tool-out/summary.json", work);
+	struct fy_parse_cfg pcfg;
+	memset(&pcfg, 0, sizeof pcfg);
+	pcfg.flags = FYPCF_QUIET;
+	struct fy_document *doc = fy_document_build_from_file(&pcfg, path);
+	CHECK(doc != NULL, "cannot read %s", path);
+	if (!doc)
+		return;
+	char printed[PATH_MAX + 32], outDir[PATH_MAX + 32];
+	fmt(printed, sizeof printed, "%s/embed.txt", work);
+	fmt(outDir, sizeof outDir, "%s/embed-out", work);
+	compareEmbedRun("embed (CMake)", printed, outDir, fy_document_root(doc));
+	fmt(printed, sizeof printed, "%s/embed-pc.txt", work);
+	fmt(outDir, sizeof outDir, "%s/embed-pc-out", work);
+	compareEmbedRun("embed (pkg-config)", printed, outDir, fy_document_root(doc));
+	fy_document_destroy(doc);
 }
 
 int main(void)
@@ -347,6 +512,7 @@ int main(void)
 		      fabs(axial - v) / v);
 		fy_document_destroy(doc);
 	}
+	checkEmbedding();
 	if (fails) {
 		dumpLog();
 		fprintf(stderr, "%d check(s) failed\n", fails);
