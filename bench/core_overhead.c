@@ -2,9 +2,17 @@
  * Benchmark: the core's overhead against a hand-written, single-file program of the same
  * cold separation (two stages, 6 bolts, 2 retro + 2 rolling rockets, uniform gravity, 2 s,
  * Dormand-Prince 5(4) at rtol 1e-8 stepping onto every thrust corner). Both run in this one
- * process, so their ratio is meaningful on a noisy shared machine; the target is that
- * stagesep stays within 1.5 times the hand-written cost per run (plugin dispatch, parsing
- * and recording must not dominate).
+ * process, interleaved, so their ratios are meaningful on a noisy shared machine. The project
+ * rule: stagesep within 1.25 times the hand-written cost per run, on two figures:
+ *  - integration only: the hand-written program integrates; stagesep runs with its outcome
+ *    tracking switched off (ssSim_SetOutcomeTracking(0)): plugin dispatch, kinematics and
+ *    the loop's bookkeeping against inline physics;
+ *  - the full run: stagesep as it always runs, against the hand-written program with the
+ *    same outcome tracking written out (trackStep: the same quantities at the same points,
+ *    the same parabola tests and golden-section/bisection searches on Hairer's dense output).
+ * The hand-written step-size controller is the plain one (stagesep's dopri5 has the PI
+ * controller): both take 1212 evaluations, and their results agree to the integration
+ * tolerance (upper stage x(2 s) to 1e-6 m, its unwrapped roll to about 1e-8 rad).
  *
  * The stagesep side parses its scenario once (as a campaign does) and runs it with no
  * recorder; output_step equals the run length, as the hand-written program has no output.
@@ -145,8 +153,222 @@ static void rhs(double t, const double *y, double *dy)
 	}
 }
 
-/* Dormand-Prince 5(4), FSAL, standard controller; restarts at every breakpoint. */
-static void handwrittenRun(double *yOut)
+/* ------------- hand-written outcome tracking (the work stagesep's tracking does) -------------
+ * At every step end (exact state and FSAL derivative) and mid-step (dense output): the
+ * largest tip-off rate and coning angle per body (coning where |p| >= max(0.1 wT, 30 deg/s),
+ * atan2 only on a new maximum), the least interface gap and CG distance and the largest axis
+ * angle of the pair, the largest lateral and angular accelerations at the step ends, roll and
+ * yaw unwrapped; a peak (minimum) inside a step whose parabola through start, middle and end
+ * beats the best so far is located by golden section on the dense output to 1e-9 of the step,
+ * a spin-up edge of the coning by bisection, a fast-turning step gets unwrap points. */
+typedef struct Track {
+	double maxTip[2], maxCon[2], conNum[2], conDen[2];
+	int conSeen[2];
+	double minGap, maxAxis, minDist, maxLat[2], maxAng[2];
+	double unwrapped[2][2], raw[2][2];
+	double last[2][2], gapLast, distLast, spinLast; /* at the last step end */
+} Track;
+
+static const double kPlaneA = 1.5, kPlaneB = -1.5; /* the CG midpoint at t = 0, on each axis */
+static const double kMinSpinRatio = 0.1, kMinSpinRate = 30.0 * 3.14159265358979323846 / 180.0;
+
+typedef struct Dense {
+	double r1[NS], r2[NS], r3[NS], r4[NS], r5[NS], t0, h;
+} Dense;
+
+static void denseAt(const Dense *D, double t, double *y)
+{
+	const double th = (t - D->t0) / D->h, th1 = 1.0 - th;
+	for (int i = 0; i < NS; ++i) y[i] = D->r1[i] + th * (D->r2[i] + th1 * (D->r3[i] + th * (D->r4[i] + th1 * D->r5[i])));
+}
+
+static double tipOf(const double *y, int b) { return sqrt(y[13 * b + 11] * y[13 * b + 11] + y[13 * b + 12] * y[13 * b + 12]); }
+
+static int spinning(const double *y, int b, double tip)
+{
+	return fabs(y[13 * b + 10]) >= fmax(kMinSpinRatio * tip, kMinSpinRate);
+}
+
+static double coningOf(const double *y, int b)
+{
+	double tip = tipOf(y, b);
+	return spinning(y, b, tip) ? atan2(inertia[b][1] * tip, inertia[b][0] * fabs(y[13 * b + 10])) : NAN;
+}
+
+static void trackPoint(Track *k, const double *y)
+{
+	for (int b = 0; b < 2; ++b) {
+		double tip = tipOf(y, b);
+		if (tip > k->maxTip[b]) k->maxTip[b] = tip;
+		if (!spinning(y, b, tip)) continue;
+		double num = inertia[b][1] * tip, den = inertia[b][0] * fabs(y[13 * b + 10]);
+		if (!k->conSeen[b]++ || num * k->conDen[b] > k->conNum[b] * den) {
+			k->conNum[b] = num, k->conDen[b] = den;
+			k->maxCon[b] = atan2(num, den);
+		}
+	}
+}
+
+/* the pair's gap (and axis angle) and CG distance */
+static double gapOf(const double *y, double *axisAngle)
+{
+	double A[3][3], B[3][3];
+	dcmOf(y + 3, A);
+	dcmOf(y + 16, B);
+	double axial = 0, dot = 0, c[3];
+	for (int i = 0; i < 3; ++i) axial += A[i][0] * (y[13 + i] - y[i]), dot += A[i][0] * B[i][0];
+	if (axisAngle) {
+		c[0] = A[1][0] * B[2][0] - A[2][0] * B[1][0];
+		c[1] = A[2][0] * B[0][0] - A[0][0] * B[2][0];
+		c[2] = A[0][0] * B[1][0] - A[1][0] * B[0][0];
+		*axisAngle = atan2(sqrt(c[0] * c[0] + c[1] * c[1] + c[2] * c[2]), dot);
+	}
+	return axial + kPlaneB * dot - kPlaneA;
+}
+
+static double distOf(const double *y)
+{
+	double d0 = y[13] - y[0], d1 = y[14] - y[1], d2 = y[15] - y[2];
+	return sqrt(d0 * d0 + d1 * d1 + d2 * d2);
+}
+
+static void unwrapAt(Track *k, const double *y, int first)
+{
+	for (int b = 0; b < 2; ++b) {
+		double m[3][3], raw[2];
+		dcmOf(y + 13 * b + 3, m);
+		raw[0] = atan2(m[2][1], m[2][2]);
+		raw[1] = atan2(m[1][0], m[0][0]);
+		for (int a = 0; a < 2; ++a) {
+			double d = raw[a] - k->raw[b][a];
+			if (fabs(d) >= acos(-1.0)) d = remainder(d, 2 * acos(-1.0));
+			k->unwrapped[b][a] = first ? raw[a] : k->unwrapped[b][a] + d;
+			k->raw[b][a] = raw[a];
+		}
+	}
+}
+
+static double spinOf(const double *y)
+{
+	double w = 0;
+	for (int b = 0; b < 2; ++b) {
+		const double *r = y + 13 * b + 10;
+		double wb = sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+		if (wb > w) w = wb;
+	}
+	return w;
+}
+
+/* quantity q at t: 0 tip-off, 1 coning (body b), 2 gap, 3 distance */
+static double quantityAt(const Dense *D, double t, int b, int q)
+{
+	double y[NS];
+	denseAt(D, t, y);
+	return q == 0 ? tipOf(y, b) : q == 1 ? coningOf(y, b) : q == 2 ? gapOf(y, NULL) : distOf(y);
+}
+
+/* golden section for a maximum (sign 1) or minimum (sign -1) of quantity q in [a, b] */
+static double golden(const Dense *D, double lo, double hi, int b, int q, double sign, double *tBest)
+{
+	const double gr = 0.5 * (sqrt(5.0) - 1.0), h = hi - lo;
+	double c = hi - gr * (hi - lo), d = lo + gr * (hi - lo);
+	double fc = sign * quantityAt(D, c, b, q), fd = sign * quantityAt(D, d, b, q);
+	for (int it = 0; it < 60 && hi - lo > 1e-9 * h; ++it) {
+		if (fc > fd) {
+			hi = d, d = c, fd = fc, c = hi - gr * (hi - lo);
+			fc = sign * quantityAt(D, c, b, q);
+		} else {
+			lo = c, c = d, fc = fd, d = lo + gr * (hi - lo);
+			fd = sign * quantityAt(D, d, b, q);
+		}
+	}
+	*tBest = fc > fd ? c : d;
+	return sign * (fc > fd ? fc : fd);
+}
+
+/* does the parabola through f0, fm, f1 (sign: 1 maxima, -1 minima) peak inside beyond best? */
+static int peakInside(double f0, double fm, double f1, double sign, double best)
+{
+	f0 *= sign, fm *= sign, f1 *= sign, best *= sign;
+	double a2 = 2 * (f0 - 2 * fm + f1), b1 = f1 - f0 - a2;
+	if (!(a2 < 0)) return 0;
+	double u = -b1 / (2 * a2), peak = f0 - b1 * b1 / (4 * a2);
+	return u > 0 && u < 1 && (peak > best || isnan(best));
+}
+
+static void trackStep(Track *k, const Dense *D, const double *yEnd, const double *fEnd)
+{
+	const double t0 = D->t0, h = D->h, tm = t0 + 0.5 * h, t1 = t0 + h;
+	double ym[NS], yq[NS], tb;
+	denseAt(D, tm, ym);
+	trackPoint(k, ym);
+	double fm[2][2], f1[2][2], gapM = gapOf(ym, NULL), distM = distOf(ym), gap1, axis1, dist1 = distOf(yEnd);
+	for (int b = 0; b < 2; ++b) fm[b][0] = tipOf(ym, b), fm[b][1] = coningOf(ym, b);
+	for (int b = 0; b < 2; ++b) f1[b][0] = tipOf(yEnd, b), f1[b][1] = coningOf(yEnd, b);
+	gap1 = gapOf(yEnd, &axis1);
+	double spin = fmax(k->spinLast, fmax(spinOf(ym), spinOf(yEnd)));
+	if (peakInside(k->gapLast, gapM, gap1, -1, k->minGap)) k->minGap = fmin(k->minGap, golden(D, t0, t1, 0, 2, -1, &tb));
+	if (peakInside(k->distLast, distM, dist1, -1, k->minDist)) k->minDist = fmin(k->minDist, golden(D, t0, t1, 0, 3, -1, &tb));
+	int sub = (int)fmin(ceil(1.25 * spin * h), 10000.0);
+	for (int j = 1; j < sub; ++j) {
+		denseAt(D, t0 + h * j / sub, yq);
+		unwrapAt(k, yq, 0);
+		trackPoint(k, yq);
+	}
+	for (int b = 0; b < 2; ++b) { /* the coning's spin-up (or -down) edge */
+		double lo, hi;
+		int loOn;
+		if (isnan(k->last[b][1]) != isnan(fm[b][1])) lo = t0, hi = tm, loOn = !isnan(k->last[b][1]);
+		else if (isnan(fm[b][1]) != isnan(f1[b][1])) lo = tm, hi = t1, loOn = !isnan(fm[b][1]);
+		else continue;
+		for (int it = 0; it < 60 && hi - lo > 1e-9 * h; ++it) {
+			double c = 0.5 * (lo + hi);
+			denseAt(D, c, yq);
+			int on = spinning(yq, b, tipOf(yq, b));
+			if (on == loOn) lo = c; else hi = c;
+			if (on) trackPoint(k, yq);
+		}
+	}
+	for (int b = 0; b < 2; ++b)
+		for (int q = 0; q < 2; ++q) {
+			double best = q == 0 ? k->maxTip[b] : k->maxCon[b];
+			if (!peakInside(k->last[b][q], fm[b][q], f1[b][q], 1, best)) continue;
+			golden(D, t0, t1, b, q, 1, &tb);
+			denseAt(D, tb, yq);
+			trackPoint(k, yq);
+		}
+	/* the step's end */
+	trackPoint(k, yEnd);
+	if (!(gap1 >= k->minGap)) k->minGap = gap1;
+	if (!(axis1 <= k->maxAxis)) k->maxAxis = axis1;
+	if (!(dist1 >= k->minDist)) k->minDist = dist1;
+	for (int b = 0; b < 2; ++b) {
+		const double *v = yEnd + 13 * b + 7, *w = yEnd + 13 * b + 10, *d = fEnd + 13 * b;
+		double ay = d[8] + (w[2] * v[0] - w[0] * v[2]), az = d[9] + (w[0] * v[1] - w[1] * v[0]);
+		double lat = hypot(ay, az), ang = sqrt(d[10] * d[10] + d[11] * d[11] + d[12] * d[12]);
+		if (!(lat <= k->maxLat[b])) k->maxLat[b] = lat;
+		if (!(ang <= k->maxAng[b])) k->maxAng[b] = ang;
+		k->last[b][0] = f1[b][0], k->last[b][1] = f1[b][1];
+	}
+	k->gapLast = gap1, k->distLast = dist1, k->spinLast = spinOf(yEnd);
+	unwrapAt(k, yEnd, 0);
+}
+
+static void trackStart(Track *k, const double *y)
+{
+	memset(k, 0, sizeof *k);
+	k->maxCon[0] = k->maxCon[1] = NAN;
+	trackPoint(k, y);
+	k->gapLast = k->minGap = gapOf(y, &k->maxAxis);
+	k->distLast = k->minDist = distOf(y);
+	for (int b = 0; b < 2; ++b) k->last[b][0] = tipOf(y, b), k->last[b][1] = coningOf(y, b);
+	k->spinLast = spinOf(y);
+	unwrapAt(k, y, 1);
+}
+
+/* Dormand-Prince 5(4), FSAL, standard controller; restarts at every breakpoint; with track,
+ * the outcome tracking above on every accepted step. */
+static void handwrittenRun(double *yOut, Track *track)
 {
 	static const double c2 = 1. / 5, c3 = 3. / 10, c4 = 4. / 5, c5 = 8. / 9;
 	static const double a21 = 1. / 5, a31 = 3. / 40, a32 = 9. / 40, a41 = 44. / 45, a42 = -56. / 15, a43 = 32. / 9,
@@ -171,7 +393,12 @@ static void handwrittenRun(double *yOut)
 	y[3] = 1, y[13] = 3, y[16] = 1;
 	double t = 0, h = 1e-4, rtol = 1e-8, atol = 1e-10;
 	int ib = 0;
+	static const double d1 = -12715105075.0 / 11282082432.0, d3 = 87487479700.0 / 32700410799.0,
+	                    d4 = -10690763975.0 / 1880347072.0, d5 = 701980252875.0 / 199316789632.0,
+	                    d6 = -1453857185.0 / 822651844.0, d7 = 69997945.0 / 29380423.0;
+	Dense D;
 	rhs(t, y, k1);
+	if (track) trackStart(track, y);
 	while (t < 2.0) {
 		while (ib < nb && bps[ib] <= t) ib++;
 		double tl = bps[ib];
@@ -202,6 +429,15 @@ static void handwrittenRun(double *yOut)
 		err = sqrt(err / NS);
 		double fac = err > 0 ? fmin(10.0, fmax(0.2, 0.9 * pow(err, -0.2))) : 10.0;
 		if (err <= 1.0) {
+			if (track) { /* Hairer's dense output of the step (CONTD5), then the tracking */
+				D.t0 = t, D.h = h;
+				for (int i = 0; i < NS; ++i) {
+					double ydiff = yn[i] - y[i], bspl = h * k1[i] - ydiff;
+					D.r1[i] = y[i], D.r2[i] = ydiff, D.r3[i] = bspl, D.r4[i] = ydiff - h * k7[i] - bspl;
+					D.r5[i] = h * (d1 * k1[i] + d3 * k3[i] + d4 * k4[i] + d5 * k5[i] + d6 * k6[i] + d7 * k7[i]);
+				}
+				trackStep(track, &D, yn, k7);
+			}
 			t = last ? tl : t + h;
 			memcpy(y, yn, sizeof y);
 			if (last) rhs(t, y, k1); /* restart after the corner */
@@ -232,20 +468,19 @@ static const char *scenarioText =
 	"forces:\n"
 	"  - {plugin: gravity, g: [-9.5, 0, 0]}\n";
 
+static int coreRun(const ssScenario *s, const ssRunOptions *opt, ssRunOutcome *out, ssDiag *d)
+{
+	if (ssSimulate(s, opt, NULL, out, d) != 0 || out->status != SS_RUN_OK) {
+		fprintf(stderr, "run failed: %s\n", out->message);
+		return -1;
+	}
+	return 0;
+}
+
 int main(int argc, char **argv)
 {
 	int runs = argc > 1 ? atoi(argv[1]) : 2000;
 	setupRockets();
-	double yh[NS] = {0};
-	double best = 1e30;
-	for (int i = 0; i < runs; ++i) {
-		evals = 0;
-		double a = now();
-		handwrittenRun(yh);
-		best = fmin(best, now() - a);
-	}
-	long handEvals = evals;
-
 	char *path = sst_mkstemp("overhead_", ".yaml");
 	FILE *fp = fopen(path, "w");
 	if (!fp || fputs(scenarioText, fp) < 0 || fclose(fp) != 0) {
@@ -268,23 +503,50 @@ int main(int argc, char **argv)
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = 1;
 	opt.recordChannels = 0;
-	ssRunOutcome out;
-	double bestCore = 1e30;
+	ssRunOutcome out, outBare;
+	Track trk;
+	double yh[NS] = {0}, yt[NS] = {0};
+	/* the four variants interleaved, best of `runs` each: the machine's load drifts */
+	double hand = 1e30, handTrack = 1e30, core = 1e30, coreBare = 1e30;
+	long handEvals = 0;
 	for (int i = 0; i < runs; ++i) {
+		evals = 0;
 		double a = now();
-		if (ssSimulate(s, &opt, NULL, &out, &d) != 0 || out.status != SS_RUN_OK) {
-			fprintf(stderr, "run failed: %s\n", out.message);
-			return 1;
-		}
-		bestCore = fmin(bestCore, now() - a);
+		handwrittenRun(yh, NULL);
+		hand = fmin(hand, now() - a);
+		handEvals = evals;
+		a = now();
+		handwrittenRun(yt, &trk);
+		handTrack = fmin(handTrack, now() - a);
+		ssSim_SetOutcomeTracking(0);
+		a = now();
+		if (coreRun(s, &opt, &outBare, &d) != 0) return 1;
+		coreBare = fmin(coreBare, now() - a);
+		ssSim_SetOutcomeTracking(1);
+		a = now();
+		if (coreRun(s, &opt, &out, &d) != 0) return 1;
+		core = fmin(core, now() - a);
 	}
-	printf("cold separation, 2 s, dopri5 rtol 1e-8, best of %d runs each (one process)\n", runs);
-	printf("  hand-written  %8.3f ms/run  %5ld evaluations  %.3f us/evaluation  upper x(2 s) %.6f m\n", best * 1e3,
-	       handEvals, best / (double)handEvals * 1e6, yh[13]);
-	printf("  stagesep      %8.3f ms/run  %5ld evaluations  %.3f us/evaluation  upper x(2 s) %.6f m\n", bestCore * 1e3,
-	       out.stats.evaluations, bestCore / (double)out.stats.evaluations * 1e6, out.final[1].position[0]);
-	printf("  ratio per run %.2f (target <= 1.5), per evaluation %.2f; scenario parsed once in %.3f ms\n",
-	       bestCore / best, (bestCore / (double)out.stats.evaluations) / (best / (double)handEvals), parse * 1e3);
+	long ev = out.stats.evaluations;
+	printf("cold separation, 2 s, dopri5 rtol 1e-8, best of %d interleaved runs each (one process); scenario parsed "
+	       "once in %.3f ms\n", runs, parse * 1e3);
+	printf("  integration only (stagesep's outcome tracking switched off):\n");
+	printf("    hand-written  %8.3f ms/run  %5ld evaluations  %.3f us/evaluation  upper x(2 s) %.6f m\n", hand * 1e3,
+	       handEvals, hand / (double)handEvals * 1e6, yh[13]);
+	printf("    stagesep      %8.3f ms/run  %5ld evaluations  %.3f us/evaluation  upper x(2 s) %.6f m\n", coreBare * 1e3,
+	       outBare.stats.evaluations, coreBare / (double)outBare.stats.evaluations * 1e6, outBare.final[1].position[0]);
+	printf("    ratio %.2f (target <= 1.25)\n", coreBare / hand);
+	printf("  full run with the outcome tracking (both: extremes on step ends, mid-steps and located peaks,\n"
+	       "  gap/distance minima, accelerations, unwrapping):\n");
+	printf("    hand-written  %8.3f ms/run (tracking %.3f ms)\n", handTrack * 1e3, (handTrack - hand) * 1e3);
+	printf("    stagesep      %8.3f ms/run (tracking %.3f ms)  %5ld evaluations\n", core * 1e3, (core - coreBare) * 1e3, ev);
+	printf("    ratio %.2f (target <= 1.25); tracking alone %.2f\n", core / handTrack,
+	       (core - coreBare) / (handTrack - hand));
+	/* the nominal is symmetric: tip-off, coning, axis angle and lateral accelerations are
+	 * round-off (1e-16) there, so the check is on what is not: the upper stage's roll */
+	printf("  same tracking results: upper stage unwrapped roll at 2 s %.9f / %.9f rad, largest angular\n"
+	       "  acceleration %.9f / %.9f rad/s^2 (hand-written / stagesep)\n",
+	       trk.unwrapped[1][0], out.phiUnwrapped[1], trk.maxAng[1], out.maxAngularAcc[1]);
 	ssScenario_Destroy(s);
 	ssRegistry_Destroy(reg);
 	ssDiag_Free(&d);

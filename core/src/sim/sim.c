@@ -65,10 +65,12 @@ typedef struct PartBound {
 static int gClearanceSkipping = 1;
 static int gClearanceDeferral = 1;
 static int gProfiling = 0;
+static int gOutcomeTracking = 1;
 
 void ssSim_SetClearanceSkipping(int on) { gClearanceSkipping = on != 0; }
 void ssSim_SetClearanceDeferral(int on) { gClearanceDeferral = on != 0; }
 void ssSim_SetProfiling(int on) { gProfiling = on != 0; }
+void ssSim_SetOutcomeTracking(int on) { gOutcomeTracking = on != 0; }
 
 static double nowSeconds(void)
 {
@@ -406,10 +408,13 @@ static int evaluatePlugins(Sim *sim, double t, const double *y, double *dydt, do
 		queryContactsWith(sim, 0);
 		sim->work->forceQueries++;
 	}
+	ssEvalContext ctx; /* the plugins get it const: filled once, each instance's slices set below */
+	if (sim->instanceCount > 0) fillContext(sim, &sim->inst[0], &ctx, t, y, dydt, channels);
 	for (int i = 0; i < sim->instanceCount; ++i) {
 		Instance *in = &sim->inst[i];
-		ssEvalContext ctx;
-		fillContext(sim, in, &ctx, t, y, dydt, channels);
+		ctx.states = y + in->stateOffset;
+		ctx.stateRates = dydt ? dydt + in->stateOffset : NULL;
+		ctx.channels = channels ? channels + in->channelOffset : NULL;
 		if (in->vt->evaluate(in->handle, &ctx) != 0) {
 			snprintf(sim->failure, sizeof sim->failure, "plugin instance '%s' failed to evaluate at t = %.9g s",
 			         in->use->name, t);
@@ -1130,6 +1135,7 @@ static void trackUnwrap(Sim *sim, int first)
  * steps, not on the output samples, so the outcome does not depend on the output step. */
 static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 {
+	if (!gOutcomeTracking) return;
 	if (sim->bodyCount >= 2) {
 		double axisAngle, gap = relativeGapOf(sim, 0, &axisAngle);
 		if (!(gap >= out->minGap)) { /* also the first time (NaN) */
@@ -1359,7 +1365,7 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
                          ssRunOutcome *out)
 {
 	double h = tEnd - tOld;
-	if (!(h > 0)) return;
+	if (!(h > 0) || !gOutcomeTracking) return;
 	double f0[SS_MAX_BODIES][2], fm[SS_MAX_BODIES][2], f1[SS_MAX_BODIES][2];
 	memcpy(f0, sim->extremeLast, sizeof f0);
 	double spin = sim->spinLast;
@@ -1489,6 +1495,7 @@ static int accelerationsAt(Sim *sim, double t, const double *y, double *dydt, do
 static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome *out)
 {
 	double acc[SS_MAX_BODIES][3];
+	if (!gOutcomeTracking) return;
 	if (sim->lastEvalValid && sim->lastEvalT == t && sim->lastEvalSegmentEnd == sim->segmentEnd &&
 	    memcmp(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size) == 0) {
 		/* the integrator's last evaluation was at this very state: the same rates (and
@@ -2768,9 +2775,11 @@ static void acceptStep(Run *r, Step *st)
 		r->slack = 0;
 		r->sinceAnchor = r->deferredCount;
 	}
-	stepEndBodies(sim, t, r->y);
-	trackExtremes(sim, t, out);
-	trackAccelerations(sim, t, r->y, out);
+	if (gOutcomeTracking) { /* the bodies at the step's end are for the tracking only */
+		stepEndBodies(sim, t, r->y);
+		trackExtremes(sim, t, out);
+		trackAccelerations(sim, t, r->y, out);
+	}
 	if (r->ibp < r->nbp && t >= r->bps[r->ibp]) { /* Restart at the breakpoint */
 		while (r->ibp < r->nbp && r->bps[r->ibp] <= t) r->ibp++;
 		sim->segmentEnd = HUGE_VAL;

@@ -185,6 +185,10 @@ void ssSim_SetClearanceDeferral(int on);
 /** Wall-time accounting of queries and sampling into ssRunOutcome.work (off by default:
  *  two clock reads per query). Process-wide. */
 void ssSim_SetProfiling(int on);
+/** The per-step outcome tracking (maxima of tip-off, coning, accelerations, axis angle;
+ *  minima of gap and CG distance; unwrapped angles), on by default. Process-wide; off only
+ *  for bench_core_overhead's integration-only figure: those outcome fields are then not set. */
+void ssSim_SetOutcomeTracking(int on);
 
 /** The margin of a requirement for a measured value (SI; see ssRunOutcome.requirementMargin;
  *  for no_contact `value` is the minimum clearance). */

@@ -104,6 +104,7 @@ typedef struct Bolt {
 
 typedef struct PyroBolt {
 	int n, a, b;
+	int sameTiming; /* every bolt has bolt 0's firing time and duration */
 	Bolt *c;
 	const char **channelNames, **channelUnits; /* one allocation each */
 } PyroBolt;
@@ -172,6 +173,8 @@ static void *pyro_bolt_create(const ssInstanceConfig *cfg, const ssHost *host, s
 		c->rA[1] = c->rB[1] = d * cos(az) + e * cos(az + be);
 		c->rA[2] = c->rB[2] = d * sin(az) + e * sin(az + be);
 	}
+	p->sameTiming = 1;
+	for (int i = 1; i < n; ++i) p->sameTiming &= p->c[i].tf == p->c[0].tf && p->c[i].dur == p->c[0].dur;
 	info->channelCount = n;
 	info->channelNames = p->channelNames;
 	info->channelUnits = p->channelUnits;
@@ -181,6 +184,10 @@ static void *pyro_bolt_create(const ssInstanceConfig *cfg, const ssHost *host, s
 static int pyro_bolt_evaluate(void *instance, const ssEvalContext *ctx)
 {
 	PyroBolt *p = instance;
+	if (p->sameTiming && !ctx->channels) { /* outside the common pulse (bolt_force's own test) all are 0 */
+		double tau = ctx->t - p->c[0].tf;
+		if (!(tau > 0.0) || !(tau < p->c[0].dur)) return 0;
+	}
 	const ssBodyState *ba = ssEval_Body(ctx, p->a), *bb = ssEval_Body(ctx, p->b);
 	double e[3] = {ba->dcm[0][0], ba->dcm[1][0], ba->dcm[2][0]}; /* body a's x axis in E */
 	for (int i = 0; i < p->n; ++i) {
