@@ -55,20 +55,3 @@ int ssMat3_InverseSym(const double A[3][3], double inv[3][3])
 	inv[2][2] = (A[0][0] * A[1][1] - A[0][1] * A[1][0]) * r;
 	return 0;
 }
-
-double ssTipoffRate(const double w[3]) { return sqrt(w[1] * w[1] + w[2] * w[2]); }
-
-double ssConingAngle(const double w[3], double Ix, double Iy)
-{
-	return atan2(Iy * ssTipoffRate(w), Ix * fabs(w[0]));
-}
-
-int ssConingApplicable(const double w[3], double minSpinRatio, double minSpinRate)
-{
-	return fabs(w[0]) >= fmax(minSpinRatio * ssTipoffRate(w), minSpinRate);
-}
-
-double ssConingAngleIfSpinning(const double w[3], double Ix, double Iy, double minSpinRatio, double minSpinRate)
-{
-	return ssConingApplicable(w, minSpinRatio, minSpinRate) ? ssConingAngle(w, Ix, Iy) : NAN;
-}

@@ -5,6 +5,8 @@
 #ifndef SS_RIGIDBODY_H
 #define SS_RIGIDBODY_H
 
+#include <math.h>
+
 /** B to E rotation matrix of a (not necessarily unit) quaternion; normalises first. */
 void ssQuat_ToDcm(const double q[4], double dcm[3][3]);
 /** B to E rotation matrix of a unit quaternion (no normalisation: the hot path). */
@@ -45,17 +47,30 @@ static inline void ssInertia_Tensor(const double c[6], double I[3][3])
 }
 /** Inverse of a symmetric 3x3 matrix; returns 0, or -1 when singular. */
 int ssMat3_InverseSym(const double A[3][3], double inv[3][3]);
+/* The tip-off and coning functions are inline: the outcome tracking calls them at every step
+ * end, mid-step and search point (a call each cost more than the arithmetic). */
 /** Tip-off rate sqrt(q^2 + r^2) (rad/s), eq 29. */
-double ssTipoffRate(const double rate[3]);
+static inline double ssTipoffRate(const double w[3]) { return sqrt(w[1] * w[1] + w[2] * w[2]); }
 /** Coning angle atan((Iy/Ix) sqrt(q^2 + r^2) / |p|) (rad), eq 30; pi/2 when p = 0 and the
  *  body tumbles. Iy is the transverse and Ix the axial moment of inertia. Meaningful only
  *  for a spinning body: see ssConingApplicable. */
-double ssConingAngle(const double rate[3], double Ix, double Iy);
+static inline double ssConingAngle(const double w[3], double Ix, double Iy)
+{
+	return atan2(Iy * ssTipoffRate(w), Ix * fabs(w[0]));
+}
 /** 1 when eq 30 applies: the body spins, |p| >= max(minSpinRatio * sqrt(q^2 + r^2),
  *  minSpinRate) (rate in B, rad/s; minSpinRatio 1; minSpinRate rad/s). A body that does not
  *  spin has no coning: eq 30 would give about 90 deg for any tumble. */
-int ssConingApplicable(const double rate[3], double minSpinRatio, double minSpinRate);
+static inline int ssConingApplicable(const double w[3], double minSpinRatio, double minSpinRate)
+{
+	double a = minSpinRatio * ssTipoffRate(w);
+	return fabs(w[0]) >= (a >= minSpinRate ? a : minSpinRate); /* fmax's value (minSpinRate is never NaN) */
+}
 /** The coning angle (rad) when applicable, else NaN. */
-double ssConingAngleIfSpinning(const double rate[3], double Ix, double Iy, double minSpinRatio, double minSpinRate);
+static inline double ssConingAngleIfSpinning(const double w[3], double Ix, double Iy, double minSpinRatio,
+                                             double minSpinRate)
+{
+	return ssConingApplicable(w, minSpinRatio, minSpinRate) ? ssConingAngle(w, Ix, Iy) : NAN;
+}
 
 #endif
