@@ -7,6 +7,8 @@ if(ZLIB_FOUND)
   target_compile_definitions(report_plot PRIVATE SS_HAVE_ZLIB=1)
 endif()
 ss_add_test(report_compare SOURCES test_compare.c TIMEOUT 600)
+# a body pair's compare figures draw that pair's requirement (scripts only, < 1 s)
+ss_add_test(report_compare_pairreq SOURCES test_compare_pairreq.c TIMEOUT 60)
 ss_add_test(report_decimate SOURCES test_decimate.c)
 ss_add_test(report_csvfields SOURCES test_csvfields.c TIMEOUT 30)
 # The core's malloc/calloc/realloc go through the test's wrappers (failed one at a time).

@@ -1969,14 +1969,25 @@ static void physicalRange(const Quantity *q, const Conv *cv, double *lo, double 
 
 /* The requirement of an envelope quantity: the clearance's (overall, or one body pair's with
  * the overall ones), a body's tip-off rate and coning angle, the first pair's CG distance. */
+/* Which requirements apply to an envelope quantity: their kind (NULL: none) and the owner
+ * they are looked up with (a body, a body pair; NULL: the quantity has none). The one rule of
+ * the single-campaign and the compare figures, so that a pair's figure shows that pair's limit
+ * (with the overall ones, which bound every pair) in both. */
+static const char *limitKindOf(const Quantity *q, const char **owner)
+{
+	*owner = q->owner[0] ? q->owner : NULL;
+	if (isQuantity(q, SS_HC_CLEARANCE)) return "min_clearance";
+	if (isQuantity(q, SS_HC_TIPOFF)) return "max_tipoff_rate";
+	if (isQuantity(q, SS_HC_CONING)) return "max_coning";
+	if (isQuantity(q, SS_HC_REL_DISTANCE) && !*owner) return "min_distance";
+	return NULL;
+}
+
 static double limitOf(const ssReqLimits *lim, const Quantity *q, const char **kind, const ssReqLimit **which)
 {
-	const char *owner = q->owner[0] ? q->owner : NULL;
-	*kind = NULL;
-	if (isQuantity(q, SS_HC_CLEARANCE)) *kind = "min_clearance";
-	else if (isQuantity(q, SS_HC_TIPOFF)) *kind = "max_tipoff_rate";
-	else if (isQuantity(q, SS_HC_CONING)) *kind = "max_coning";
-	else if (isQuantity(q, SS_HC_REL_DISTANCE) && !owner) *kind = "min_distance";
+	const char *owner;
+	*kind = limitKindOf(q, &owner);
+	if (which) *which = NULL;
 	if (!*kind) return NAN;
 	return ssReqLimits_For(lim, *kind, owner, which);
 }
@@ -2605,24 +2616,35 @@ static void compareLimitLinesShown(Panel *p, const Cmp *c, const char *kind, con
                                    const Conv *cv, const char *what)
 {
 	double v[MAX_CMP];
-	int same = 1, any = 0;
+	int ownOf[MAX_CMP]; /* the limit drawn is the owner's own requirement, not an overall one */
+	int same = 1, any = 0, allOwn = 1;
 	for (int i = 0; i < c->n; ++i) {
-		v[i] = ssReqLimits_For(&c->lim[i], kind, body, NULL);
+		const ssReqLimit *r = NULL;
+		v[i] = ssReqLimits_For(&c->lim[i], kind, body, &r);
+		/* a stage's figure names its stages for a requirement on every stage too (it is
+		 * theirs); a pair's names the pair only for its own (`pair:`) requirement */
+		ownOf[i] = (r && r->body[0]) || strcmp(kind, "min_clearance") != 0;
 		if (isfinite(v[i])) any = 1;
+		if (isfinite(v[i]) && !ownOf[i]) allOwn = 0;
 		if (i > 0 && !(v[i] == v[0] || (isnan(v[i]) && isnan(v[0])))) same = 0;
 	}
 	if (!any) return;
 	const char *rel = kind[1] == 'i' ? ">=" : "<=";
 	char tt[300];
+	/* a pair's clearance: named "on <pair>" only when it is the pair's own requirement; a
+	 * stricter overall one (it bounds every pair) is drawn as the overall requirement it is,
+	 * as the single-campaign figure does */
 	if (same) {
-		ssStr_Format(tt, sizeof tt, "requirement%s%s: %s %s %.4g %s", shown ? " on " : "", shown ? shown : "", what, rel,
+		const char *on = allOwn ? shown : NULL;
+		ssStr_Format(tt, sizeof tt, "requirement%s%s: %s %s %.4g %s", on ? " on " : "", on ? on : "", what, rel,
 		     v[0] * cv->scale, cv->label);
 		hline(p, v[0] * cv->scale, kReqColor, 2, tt);
 		return;
 	}
 	for (int i = 0; i < c->n; ++i) {
 		if (!isfinite(v[i])) continue;
-		ssStr_Format(tt, sizeof tt, "%s requirement%s%s: %s %.4g %s", c->label[i], shown ? " on " : "", shown ? shown : "", rel,
+		const char *on = ownOf[i] ? shown : NULL;
+		ssStr_Format(tt, sizeof tt, "%s requirement%s%s: %s %.4g %s", c->label[i], on ? " on " : "", on ? on : "", rel,
 		     v[i] * cv->scale, cv->label);
 		hline(p, v[i] * cv->scale, kPalette[i % PALETTE_N], 4, tt);
 	}
@@ -2852,7 +2874,7 @@ static void plotCompare(Ctx *x)
 			ssStr_Format(base, sizeof base, "%.*s", (int)(l - 5), nm);
 			sanitize(sb, sizeof sb, base);
 			Quantity q = quantityOf(base, unit);
-			int isClear = isQuantity(&q, SS_HC_CLEARANCE) && !q.owner[0]; /* the overall clearance */
+			int isClear = isQuantity(&q, SS_HC_CLEARANCE); /* overall or one body pair's: cm, and zoomed */
 			Conv cu = convFor(unit, isClear);
 			prettyQuantity(pretty, sizeof pretty, &q, base);
 			ssStr_Format(ylab, sizeof ylab, "%s (%s)", pretty, cu.label);
@@ -2883,17 +2905,15 @@ static void plotCompare(Ctx *x)
 					double lo = 0, hi = 0;
 					if (kc >= 0 && ssCsv_Range(&c->env[i], kc, &lo, &hi) > 0) mn = fmin(mn, lo * cu.scale);
 				}
-				const char *kind;
-				double dummy = limitOf(&c->lim[0], &q, &kind, NULL);
-				(void)dummy;
-				if (kind && strcmp(kind, "min_distance") != 0) {
-					int perBody = q.col->scope == SS_HIST_BODY;
-					compareLimitLines(pp, c, kind, perBody ? q.owner : NULL, &cu, pretty);
-				}
+				/* the requirements of this quantity's owner (a body, a body pair), as in the
+				 * single-campaign envelope figure: a pair's clearance gets that pair's limit */
+				const char *owner;
+				const char *kind = limitKindOf(&q, &owner);
+				if (kind && strcmp(kind, "min_distance") != 0) compareLimitLines(pp, c, kind, owner, &cu, pretty);
 				if (zoom) {
 					double L = HUGE_VAL;
 					for (int i = 0; i < n; ++i) {
-						double v = ssReqLimits_For(&c->lim[i], "min_clearance", NULL, NULL);
+						double v = ssReqLimits_For(&c->lim[i], "min_clearance", owner, NULL);
 						if (isfinite(v)) L = fmin(L, v * cu.scale);
 					}
 					if (!isfinite(L) || !isfinite(mn)) {
