@@ -13,3 +13,5 @@ ss_add_test(contact_search_budget SOURCES test_budget.c ${CMAKE_SOURCE_DIR}/core
 ss_add_test(contact_pairs SOURCES test_pairs.c TIMEOUT 60)
 # box against a tube, every path, against a brute force of the box surface (~0.3 s CPU)
 ss_add_test(contact_box_tube SOURCES test_box_tube.c TIMEOUT 120)
+# one built ssShapes shared by several geometries: each answers as one with shapes of its own
+ss_add_test(contact_shared_shapes SOURCES test_shared_shapes.c TIMEOUT 120)

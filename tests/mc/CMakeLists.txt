@@ -32,3 +32,6 @@ target_link_options(mc_row_oom PRIVATE "LINKER:--wrap=malloc,--wrap=realloc")
 add_dependencies(mc_row_oom stagesep_all_plugins)
 ss_add_test(mc_messages SOURCES test_messages.c TIMEOUT 120)
 ss_add_test(mc_const_scenario SOURCES test_const_scenario.c TIMEOUT 120)
+# geometry built once per scenario: runs and a campaign after the STL file is renamed away
+ss_add_test(mc_geometry_once SOURCES test_geometry_once.c TIMEOUT 300)
+add_dependencies(mc_geometry_once stagesep_all_plugins)

@@ -1,6 +1,14 @@
 /*
- * Stage geometry, contacts and clearance (issue 4). Built once per run from the scenario's
- * body geometry; queried at any body poses.
+ * Stage geometry, contacts and clearance (issue 4), in two objects:
+ *   ssShapes    the bodies' parts built from the scenario: shapes checked, STL meshes read
+ *               and classified (hull or shell), hull points, bounding balls. Immutable once
+ *               built; built once per scenario (ssShapes_OfScenario keeps it in the scenario)
+ *               and shared read-only by every run, in any thread or forked process.
+ *   ssGeometry  one run's (one thread's) query state over shapes: the parts' poses, ODE
+ *               geoms of the primitives, the pair list, the pair settings and statistics.
+ *               Cheap to create (no file read, nothing rebuilt); mutable: one per thread.
+ * No dispersion can vary a geometry value (ssValuePlace has no geometry place), so every
+ * run of a campaign has the same shapes; one that could would need its own ssShapes_Build.
  */
 #ifndef SS_CONTACT_H
 #define SS_CONTACT_H
@@ -18,9 +26,32 @@ typedef struct ssClearance {
 	double normal[3];      /**< unit, E, from A to B */
 } ssClearance;
 
-/** Builds the geometry of every body; NULL with a diag message on failure (STL unreadable).
- *  Returns NULL without a message when no body has geometry. Call ssContact_InitThread first. */
+typedef struct ssShapes ssShapes;
+
+/** Builds the shapes of every body's parts (reads the STL files). NULL with a diag message
+ *  on failure (a bad dimension, an STL unreadable, out of memory); NULL without a message
+ *  when no body has geometry. The result reads s's part names: s must outlive it. */
+ssShapes *ssShapes_Build(const ssScenario *s, ssDiag *diag);
+void ssShapes_Destroy(ssShapes *sh);
+
+/** The shapes of s, built on the first call and kept in s (ssScenario.builtGeometry) until
+ *  ssScenario_Destroy: later calls, in this process or in processes forked after the first,
+ *  return them without building (no STL read). Safe from several threads at once (one
+ *  build is kept). NULL as ssShapes_Build (a failed build is not kept: the next call tries
+ *  again and reports again). The caller must not destroy the result. */
+const ssShapes *ssShapes_OfScenario(const ssScenario *s, ssDiag *diag);
+
+/** A geometry over shapes (borrowed: sh must outlive it; nothing in sh is written, so any
+ *  number of geometries in any threads may share one ssShapes). Nothing is read from files
+ *  or rebuilt: the parts are copied with their mesh and hull arrays shared, the ODE geoms
+ *  of the primitives created. NULL when out of memory. Call ssContact_InitThread first. */
+ssGeometry *ssGeometry_Create(const ssShapes *sh);
+
+/** ssShapes_Build and ssGeometry_Create in one, the geometry owning its shapes (a test or a
+ *  single query). NULL with a diag message on failure, NULL without one when no body has
+ *  geometry. Call ssContact_InitThread first. */
 ssGeometry *ssCreateGeometry(const ssScenario *s, ssDiag *diag);
+/** Frees g (and its shapes when ssCreateGeometry built them). */
 void ssGeometry_Destroy(ssGeometry *g);
 
 /** Once per process (dInitODE2) and once per thread that collides (dAllocateODEDataForThread). */

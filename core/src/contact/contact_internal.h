@@ -32,13 +32,14 @@ typedef struct GPart {
 	double Rp[3][3], pp[3]; /* part -> body */
 	ssCvx cvx;              /* CONVEX (pose set per query) */
 	Tube tube;              /* TUBE */
-	double *pts;            /* owned: hull points, mesh vertices (part frame) */
+	double *pts;            /* ssShapes' (shared by the geometries): hull points, mesh
+	                           vertices (part frame) */
 	int npts;
 	int ntri;               /* SHELL */
 	double *tri;            /* 9 per triangle, part frame */
 	double *triBall;        /* 4 per triangle: centre (part frame), radius */
 	double bc[3], br;       /* bounding sphere, part frame */
-	dGeomID geom;           /* ODE native primitive or NULL */
+	dGeomID geom;           /* ODE native primitive or NULL (the geometry's own) */
 	int odeAxisZ;           /* capsule/cylinder: ODE's axis z is our part x */
 	/* per query */
 	double Rw[3][3], pw[3], bcw[3];
@@ -55,9 +56,19 @@ typedef struct PairItem {
 	double lb;
 } PairItem;
 
-struct ssGeometry {
+/* The built parts (geometry.c): per body its parts with their shapes; the parts' mesh,
+ * hull and triangle-ball arrays are owned here. Never written after ssShapes_Build. */
+struct ssShapes {
+	ssScenarioBuilt built; /* first: ssScenario.builtGeometry points here */
 	int bodyCount;
-	GBody *bodies;
+	GBody *bodies;         /* space NULL, parts' geom NULL and per-query fields 0 */
+};
+
+struct ssGeometry {
+	const ssShapes *shapes; /* borrowed */
+	ssShapes *ownShapes;    /* ssCreateGeometry's: freed with the geometry */
+	int bodyCount;
+	GBody *bodies;          /* copies of shapes' parts (arrays shared), own ODE space/geoms */
 	int pairCap;
 	PairItem *pairs;
 	ssGeometryStats stats;

@@ -1,10 +1,12 @@
 /*
  * Building the stage geometry from the scenario (issue 4): every part's shape checked and
  * turned into a convex support function, a tube or a triangle shell (STL meshes), with its
- * bounding ball; ODE geoms for the shapes ODE collides natively.
+ * bounding ball, once per scenario (ssShapes); a run's ssGeometry copies the parts (their
+ * arrays shared) and makes its own ODE geoms for the shapes ODE collides natively.
  */
 #include <math.h>
 #include <ode/ode.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -55,8 +57,7 @@ static int meshIsConvex(const double *tri, int ntri, const double c[3], double s
 	return 1;
 }
 
-static int buildPart(ssGeometry *g, GPart *P, const ssGeomPart *gp, int bi, int pi, const ssScenario *s,
-                     dSpaceID space, ssDiag *diag)
+static int buildPart(GPart *P, const ssGeomPart *gp, int bi, int pi, const ssScenario *s, ssDiag *diag)
 {
 	char path[96];
 	snprintf(path, sizeof path, "bodies[%d].geometry[%d]", bi, pi);
@@ -65,7 +66,6 @@ static int buildPart(ssGeometry *g, GPart *P, const ssGeomPart *gp, int bi, int 
 		ssDiag_Add(diag, SS_DIAG_ERROR, s->path, gp->loc.line, gp->loc.column, path, __VA_ARGS__); \
 		return -1;                                                                               \
 	} while (0)
-	(void)g;
 	memset(P, 0, sizeof *P);
 	P->index = pi;
 	P->name = gp->name;
@@ -85,7 +85,6 @@ static int buildPart(ssGeometry *g, GPart *P, const ssGeomPart *gp, int bi, int 
 		cv->a = d[0];
 		cv->curved = 1;
 		P->br = d[0];
-		P->geom = dCreateSphere(space, d[0]);
 		break;
 	case SS_SHAPE_BOX:
 		if (!(d[0] > 0 && d[1] > 0 && d[2] > 0))
@@ -95,7 +94,6 @@ static int buildPart(ssGeometry *g, GPart *P, const ssGeomPart *gp, int bi, int 
 		cv->b = d[1] / 2;
 		cv->c = d[2] / 2;
 		P->br = 0.5 * sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-		P->geom = dCreateBox(space, d[0], d[1], d[2]);
 		break;
 	case SS_SHAPE_CAPSULE:
 		if (!(d[0] > 0 && d[1] >= 0))
@@ -105,7 +103,6 @@ static int buildPart(ssGeometry *g, GPart *P, const ssGeomPart *gp, int bi, int 
 		cv->h = d[1] / 2;
 		cv->curved = 1;
 		P->br = d[0] + d[1] / 2;
-		P->geom = dCreateCapsule(space, d[0], d[1]);
 		P->odeAxisZ = 1;
 		break;
 	case SS_SHAPE_CYLINDER:
@@ -116,7 +113,6 @@ static int buildPart(ssGeometry *g, GPart *P, const ssGeomPart *gp, int bi, int 
 		cv->h = d[1] / 2;
 		cv->curved = 1;
 		P->br = hypot(d[0], d[1] / 2);
-		P->geom = dCreateCylinder(space, d[0], d[1]);
 		P->odeAxisZ = 1;
 		break;
 	case SS_SHAPE_FRUSTUM:
@@ -190,12 +186,12 @@ static int buildPart(ssGeometry *g, GPart *P, const ssGeomPart *gp, int bi, int 
 	return 0;
 }
 
-void ssGeometry_Destroy(ssGeometry *g)
+void ssShapes_Destroy(ssShapes *sh)
 {
-	if (!g)
+	if (!sh)
 		return;
-	for (int b = 0; b < g->bodyCount; ++b) {
-		GBody *B = &g->bodies[b];
+	for (int b = 0; b < sh->bodyCount; ++b) {
+		GBody *B = &sh->bodies[b];
 		for (int i = 0; i < B->partCount; ++i) {
 			GPart *P = &B->parts[i];
 			if (P->tri)
@@ -205,48 +201,149 @@ void ssGeometry_Destroy(ssGeometry *g)
 			free(P->triBall);
 		}
 		free(B->parts);
-		if (B->space)
-			dSpaceDestroy(B->space); /* destroys its geoms (cleanup mode on) */
 	}
-	free(g->bodies);
-	free(g->pairs);
-	free(g->pairSlot);
-	free(g);
+	free(sh->bodies);
+	free(sh);
 }
 
-ssGeometry *ssCreateGeometry(const ssScenario *s, ssDiag *diag)
+static void destroyBuilt(ssScenarioBuilt *self) { ssShapes_Destroy((ssShapes *)self); }
+
+#define BUILD_OOM(what) ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "geometry", "out of memory building %s", what)
+
+ssShapes *ssShapes_Build(const ssScenario *s, ssDiag *diag)
 {
 	int any = 0;
 	for (int b = 0; b < s->bodyCount; ++b)
 		any += s->bodies[b].partCount > 0;
 	if (!any)
 		return NULL;
-	ssContact_InitProcess();
-	ssGeometry *g = calloc(1, sizeof *g);
-	if (!g)
+	ssShapes *sh = calloc(1, sizeof *sh);
+	if (!sh) {
+		BUILD_OOM("the geometry");
 		return NULL;
-	g->bodyCount = s->bodyCount;
-	g->bodies = calloc((size_t)s->bodyCount, sizeof *g->bodies);
-	if (!g->bodies) {
-		free(g);
+	}
+	sh->built.destroy = destroyBuilt;
+	sh->bodyCount = s->bodyCount;
+	sh->bodies = calloc((size_t)s->bodyCount, sizeof *sh->bodies);
+	if (!sh->bodies) {
+		BUILD_OOM("the geometry");
+		free(sh);
 		return NULL;
 	}
 	int fail = 0;
-	for (int b = 0; b < s->bodyCount; ++b) {
+	for (int b = 0; b < s->bodyCount; ++b) { /* every body's problems are reported */
 		const ssBodyDef *bd = &s->bodies[b];
-		GBody *B = &g->bodies[b];
+		GBody *B = &sh->bodies[b];
 		if (bd->partCount <= 0)
 			continue;
-		B->space = dSimpleSpaceCreate(0);
 		B->parts = calloc((size_t)bd->partCount, sizeof *B->parts);
 		if (!B->parts) {
+			BUILD_OOM("the parts");
 			fail = 1;
 			break;
 		}
 		B->partCount = bd->partCount;
 		for (int i = 0; i < bd->partCount; ++i)
-			if (buildPart(g, &B->parts[i], &bd->parts[i], b, i, s, B->space, diag) != 0)
+			if (buildPart(&B->parts[i], &bd->parts[i], b, i, s, diag) != 0)
 				fail = 1;
+	}
+	if (fail) {
+		ssShapes_Destroy(sh);
+		return NULL;
+	}
+	return sh;
+}
+
+const ssShapes *ssShapes_OfScenario(const ssScenario *s, ssDiag *diag)
+{
+	/* the scenario is const to its users; builtGeometry is the one field written after the
+	 * parse, once, atomically (scenario.h) */
+	ssScenario *cache = (ssScenario *)s;
+	ssScenarioBuilt *have = atomic_load_explicit(&cache->builtGeometry, memory_order_acquire);
+	if (have)
+		return (const ssShapes *)have;
+	ssShapes *sh = ssShapes_Build(s, diag);
+	if (!sh)
+		return NULL;
+	ssScenarioBuilt *expected = NULL;
+	if (!atomic_compare_exchange_strong_explicit(&cache->builtGeometry, &expected, &sh->built, memory_order_acq_rel,
+	                                             memory_order_acquire)) {
+		ssShapes_Destroy(sh); /* another thread's build came first */
+		return (const ssShapes *)expected;
+	}
+	return sh;
+}
+
+void ssGeometry_Destroy(ssGeometry *g)
+{
+	if (!g)
+		return;
+	for (int b = 0; b < g->bodyCount; ++b) {
+		GBody *B = &g->bodies[b];
+		free(B->parts); /* the copies: their arrays are the shapes' */
+		if (B->space)
+			dSpaceDestroy(B->space); /* destroys its geoms (cleanup mode on) */
+	}
+	free(g->bodies);
+	free(g->pairs);
+	free(g->pairSlot);
+	ssShapes_Destroy(g->ownShapes);
+	free(g);
+}
+
+/* ODE's own geom for the primitives ODE collides natively (sphere, box, capsule, cylinder);
+ * the sizes come back exactly from the support parameters (halving and doubling are exact) */
+static dGeomID createOdeGeom(const GPart *P, dSpaceID space)
+{
+	const ssCvx *cv = &P->cvx;
+	switch (P->kind) {
+	case SS_SHAPE_SPHERE:
+		return dCreateSphere(space, cv->a);
+	case SS_SHAPE_BOX:
+		return dCreateBox(space, 2 * cv->a, 2 * cv->b, 2 * cv->c);
+	case SS_SHAPE_CAPSULE:
+		return dCreateCapsule(space, cv->a, 2 * cv->h);
+	case SS_SHAPE_CYLINDER:
+		return dCreateCylinder(space, cv->a, 2 * cv->h);
+	default:
+		return NULL;
+	}
+}
+
+ssGeometry *ssGeometry_Create(const ssShapes *sh)
+{
+	ssContact_InitProcess();
+	ssGeometry *g = calloc(1, sizeof *g);
+	if (!g)
+		return NULL;
+	g->shapes = sh;
+	g->bodyCount = sh->bodyCount;
+	g->bodies = calloc((size_t)sh->bodyCount, sizeof *g->bodies);
+	if (!g->bodies) {
+		free(g);
+		return NULL;
+	}
+	int fail = 0;
+	for (int b = 0; b < sh->bodyCount && !fail; ++b) {
+		const GBody *S = &sh->bodies[b];
+		GBody *B = &g->bodies[b];
+		if (S->partCount <= 0)
+			continue;
+		B->space = dSimpleSpaceCreate(0);
+		B->parts = malloc(sizeof *B->parts * (size_t)S->partCount);
+		if (!B->space || !B->parts) {
+			fail = 1;
+			break;
+		}
+		memcpy(B->parts, S->parts, sizeof *B->parts * (size_t)S->partCount);
+		B->partCount = S->partCount;
+		for (int i = 0; i < B->partCount; ++i) {
+			GPart *P = &B->parts[i];
+			P->geom = createOdeGeom(P, B->space);
+			if (!P->geom && (P->kind == SS_SHAPE_SPHERE || P->kind == SS_SHAPE_BOX || P->kind == SS_SHAPE_CAPSULE ||
+			                 P->kind == SS_SHAPE_CYLINDER))
+				fail = 1;
+		}
 	}
 	long cap = 0;
 	for (int a = 0; a < g->bodyCount; ++a)
@@ -262,6 +359,21 @@ ssGeometry *ssCreateGeometry(const ssScenario *s, ssDiag *diag)
 		ssGeometry_Destroy(g);
 		return NULL;
 	}
+	return g;
+}
+
+ssGeometry *ssCreateGeometry(const ssScenario *s, ssDiag *diag)
+{
+	ssShapes *sh = ssShapes_Build(s, diag);
+	if (!sh)
+		return NULL;
+	ssGeometry *g = ssGeometry_Create(sh);
+	if (!g) {
+		ssShapes_Destroy(sh);
+		BUILD_OOM("the geometry");
+		return NULL;
+	}
+	g->ownShapes = sh;
 	return g;
 }
 

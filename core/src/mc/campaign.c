@@ -262,7 +262,12 @@ int ssMc_RunCampaign(const ssScenario *s, const ssMcOptions *opt, ssMcResult *re
 	/* the window of runs started ahead of the next row to write: room for every worker */
 	c.W = 4 * localJobs + 2 * (c.ranks ? ssMcRanks_Idle(c.ranks) : 0) + 16;
 	c.pend = calloc((size_t)c.W, sizeof *c.pend);
-	if (localJobs > 0) c.pool = ssMcPool_Create(localJobs, opt->runTimeout, &c.kind, ssMcCampaign_Accept, &c);
+	if (localJobs > 0) {
+		/* the geometry's shapes built before the workers are forked: they inherit them (STL
+		 * meshes read once per campaign); a failure is left to the runs, which report it */
+		(void)ssSimulate_Prepare(s, NULL);
+		c.pool = ssMcPool_Create(localJobs, opt->runTimeout, &c.kind, ssMcCampaign_Accept, &c);
+	}
 	if (!c.pend || (localJobs > 0 && !c.pool)) {
 		ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");
 		goto out;

@@ -300,6 +300,9 @@ static int distribute(const ssScenario *s, const ssMcTaskKind *kind, const ssMcR
 	if (ranks) local = opt->rootJobs > 0 ? opt->rootJobs : opt->rootJobs < 0 ? 0 : J;
 	if (local > count) local = (int)count;
 	if (local > 0) {
+		/* the geometry's shapes built before the workers are forked: they inherit them (STL
+		 * meshes read once per campaign); a failure is left to the runs, which report it */
+		if (s) (void)ssSimulate_Prepare(s, NULL);
 		pool = ssMcPool_Create(local, opt->runTimeout, kind, done, doneContext);
 		if (!pool) {
 			ssDiag_Add(diag, SS_DIAG_ERROR, NULL, 0, 0, NULL, "out of memory");

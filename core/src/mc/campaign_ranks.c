@@ -475,6 +475,8 @@ static int serveCampaign(Serve *sv, Loaded *ld, const ssMcRanksBegin *b, const c
 	long cores = sysconf(_SC_NPROCESSORS_ONLN);
 	int jobs = b->jobs > 0 ? b->jobs : (cores > 0 ? (int)cores : 1);
 	if (jobs > 256) jobs = 256;
+	/* this rank's workers inherit the geometry's shapes (STL read once per rank) */
+	if (envOk && s) (void)ssSimulate_Prepare(s, NULL);
 	ssMcPool *pool = envOk ? ssMcPool_Create(jobs, b->runTimeout, &kind, sendResult, sv) : NULL;
 	if (envOk && !pool) snprintf(ready.error, sizeof ready.error, "out of memory");
 	ready.workers = pool ? jobs : 0;

@@ -288,6 +288,8 @@ static void freeUse(ssPluginUse *u)
 void ssScenario_Destroy(ssScenario *s)
 {
 	if (!s) return;
+	ssScenarioBuilt *built = atomic_load(&s->builtGeometry);
+	if (built) built->destroy(built); /* before the parts it was built from */
 	/* a parse cut short by an allocation failure may have set a count before its array */
 	for (int b = 0; s->bodies && b < s->bodyCount; ++b) {
 		ssBodyDef *bd = &s->bodies[b];

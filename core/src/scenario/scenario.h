@@ -7,6 +7,7 @@
 #ifndef SS_SCENARIO_H
 #define SS_SCENARIO_H
 
+#include <stdatomic.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -186,6 +187,14 @@ typedef enum ssStateKind {
 	SS_STATE_KINDS
 } ssStateKind;
 
+/** Something a layer above the parser builds from a scenario once and the scenario keeps
+ *  until ssScenario_Destroy: contact/'s shapes of the bodies' geometry (STL meshes read and
+ *  classified once, not per run). The builder's object starts with this header; destroy
+ *  frees the whole object. */
+typedef struct ssScenarioBuilt {
+	void (*destroy)(struct ssScenarioBuilt *self);
+} ssScenarioBuilt;
+
 typedef struct ssScenario {
 	char *path;             /**< as given */
 	char *dir;              /**< its folder, for relative paths */
@@ -244,6 +253,12 @@ typedef struct ssScenario {
 	 * absolute tolerance is its kind's (sim/atolscale.h) */
 	int hasStateAtol;
 	double stateAtol[SS_STATE_KINDS]; /**< position m, attitude 1, velocity m/s, rate rad/s, other */
+	/** Not a parsed value: the bodies' geometry built from `bodies` (contact.h,
+	 *  ssShapes_OfScenario), NULL until the first run or validate needs it. Set once, by an
+	 *  atomic compare-and-swap (of two threads building it at once, one result is kept), and
+	 *  never changed after, so the scenario stays const to its runs; a process forked after
+	 *  it was set (a campaign's workers) inherits it. Owned and freed by the scenario. */
+	_Atomic(ssScenarioBuilt *) builtGeometry;
 } ssScenario;
 
 /**

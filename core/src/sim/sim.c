@@ -1696,8 +1696,15 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 	if (hasGeometry) {
 		ssContact_InitProcess();
 		ssContact_InitThread();
-		sim->geom = ssCreateGeometry(s, diag);
-		if (!sim->geom && ssDiag_HasErrors(diag)) return -1;
+		/* the shapes are the scenario's, built by its first run (or before a campaign forks
+		 * its workers: ssSimulate_Prepare); the run's geometry is only its query state */
+		const ssShapes *shapes = ssShapes_OfScenario(s, diag);
+		if (!shapes && ssDiag_HasErrors(diag)) return -1;
+		sim->geom = shapes ? ssGeometry_Create(shapes) : NULL;
+		if (shapes && !sim->geom) {
+			ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "geometry", "out of memory setting up the run's geometry");
+			return -1;
+		}
 		sim->skipping = sim->geom && gClearanceSkipping && setupPartBounds(sim) == 0;
 		if (sim->geom) {
 			sim->pairCount = s->clearancePairCount;
@@ -2929,6 +2936,14 @@ int ssSimulate(const ssScenario *s, const ssRunOptions *opt, const ssRecorder *r
 	freeRun(r);
 	free(r);
 	return 0;
+}
+
+int ssSimulate_Prepare(const ssScenario *s, ssDiag *diag)
+{
+	int hasGeometry = 0;
+	for (int b = 0; b < s->bodyCount; ++b) hasGeometry |= s->bodies[b].partCount > 0;
+	if (!hasGeometry) return 0;
+	return ssShapes_OfScenario(s, diag) ? 0 : -1;
 }
 
 /* ---------------- validate: everything up to the first step ---------------- */

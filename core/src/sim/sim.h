@@ -195,9 +195,19 @@ void ssSim_SetOutcomeTracking(int on);
 double ssRequirement_Margin(const ssRequirement *q, double value);
 
 /** Runs the scenario with its current (possibly dispersed) values. Returns 0 when the run
- *  finished (out->status says whether it succeeded); -1 on a setup error (written to diag). */
+ *  finished (out->status says whether it succeeded); -1 on a setup error (written to diag).
+ *  What every run of s shares is built by the first run and kept in s (the geometry's
+ *  shapes: STL files are read once per scenario, contact.h), so later runs only set up
+ *  their own state. */
 int ssSimulate(const ssScenario *s, const ssRunOptions *opt, const ssRecorder *rec,
                ssRunOutcome *out, ssDiag *diag);
+
+/** Builds now what every run of s shares (the geometry's shapes, kept in s), so that
+ *  processes forked afterwards (a campaign's workers) inherit it instead of each building
+ *  its own. Optional: a run builds it when it is missing. Returns 0, or -1 with the reason
+ *  in diag (what the runs would report: an STL that cannot be read); diag may be NULL (the
+ *  reason dropped: the runs report it). */
+int ssSimulate_Prepare(const ssScenario *s, ssDiag *diag);
 
 #include "contact/contact.h"
 
