@@ -31,6 +31,9 @@ int main(int argc, char **argv)
 			printf("status %s\n", summary.completed ? "ok" : "failed");
 			printf("requirements_met %d\n", summary.requirementsMet);
 			printf("t_final %.17g\n", summary.tFinal);
+			if (summary.hasGeometry) /* m and s; the least clearance is the answer most runs are for */
+				printf("min_clearance %.17g\nt_min_clearance %.17g\n", summary.minClearance,
+				       summary.tMinClearance);
 			if (!summary.completed) printf("message %s\n", summary.message);
 			rc = summary.completed ? 0 : 1;
 		}

@@ -63,6 +63,10 @@ int main(void)
 	int rc = ssRunToFolder(s, "embed_run", &run, diag);
 	check(rc == 0 && run.completed && run.tFinal > 0, "the nominal run completes");
 	check(run.requirementsMet, "its requirements are met (as `stagesep run` reports)");
+	/* paper_spring has geometry and the parts never touch: a least clearance of 0.15 m
+	 * (its exact value is checked against the tool's summary.json in tests/install) */
+	check(run.hasGeometry && run.minClearance > 0 && run.minClearance < 1 && run.tMinClearance >= 0,
+	      "the summary carries the least clearance (API 2)");
 	check(exists("embed_run", "history.csv") && exists("embed_run", "summary.json"),
 	      "the run folder has history.csv and summary.json");
 

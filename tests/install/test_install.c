@@ -26,7 +26,8 @@
  * 6. Embedding: examples/embed (stagesep.h and stagesep::core alone) is configured and built
  *    against the install with CMake, and embed.c once more with a plain compiler line from
  *    `pkg-config --cflags --libs stagesep-core`. Both run examples/paper_cold.yaml; what
- *    they print (status, requirements met, t_final) must equal the installed tool's
+ *    they print (status, requirements met, t_final, and ssRunSummary's least clearance and
+ *    its time) must equal the installed tool's
  *    summary.json for the same scenario, read here with libfyaml, and the summary.json the
  *    program wrote must carry the tool's clearance minimum and final gap. Exact equality:
  *    the same core, the same build and the same input give bit-identical results (the
@@ -218,6 +219,15 @@ static void compareEmbedRun(const char *label, const char *printedFile, const ch
 	      toolStatus ? toolStatus : "(none)");
 	CHECK(reqMet == toolReqMet, "%s requirements_met %g != the tool's %d", label, reqMet, toolReqMet);
 	CHECK(tFinal == toolTFinal, "%s t_final %.17g != the tool's %.17g", label, tFinal, toolTFinal);
+	/* ssRunSummary's clearance (API 2) against the tool's summary.json */
+	const char *printedKeys[] = {"min_clearance", "t_min_clearance"}, *toolKeys[] = {"/clearance/min", "/clearance/t_min"};
+	for (int i = 0; i < 2; ++i) {
+		double mine = NAN, tool = NAN;
+		CHECK(printedNumber(printedFile, printedKeys[i], &mine), "%s printed no %s", label, printedKeys[i]);
+		CHECK(numberAt(toolRoot, toolKeys[i], &tool), "the tool's summary.json has no %s", toolKeys[i]);
+		CHECK(mine == tool, "%s printed %s %.17g != the tool's %s %.17g", label, printedKeys[i], mine, toolKeys[i],
+		      tool);
+	}
 
 	char path[PATH_MAX + 32];
 	fmt(path, sizeof path, "%s/summary.json", outDir);

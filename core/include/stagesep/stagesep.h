@@ -18,8 +18,11 @@
 extern "C" {
 #endif
 
-/** Bumped when a declaration below changes incompatibly (appending is compatible). */
-#define STAGESEP_API_VERSION 1
+/** Bumped when a declaration below changes meaning. The core is installed as a static
+ *  library (docs/embedding.md), so a program always builds with the header and library of one
+ *  version: the caller-allocated structs below may grow at their end between versions
+ *  (2: ssRunSummary's clearance fields; ssRunCampaign's scenario is const). */
+#define STAGESEP_API_VERSION 2
 
 typedef struct ssRegistry ssRegistry; /**< the plugins a scenario may name, by search path */
 typedef struct ssScenario ssScenario; /**< a parsed scenario (SI units), read-only to a run */
@@ -65,6 +68,11 @@ typedef struct ssRunSummary {
 	int requirementsMet;  /**< 1: every requirement of the scenario held */
 	double tFinal;        /**< s, simulated time reached */
 	char message[512];    /**< why the run failed, "" otherwise */
+	/* added in API 2: the answer most embedders want without reading summary.json */
+	int hasGeometry;      /**< 1: the scenario gives the stages geometry, so the two below hold */
+	double minClearance;  /**< m, least signed clearance between the parts over the run (< 0:
+	                       *   overlap depth); NaN without geometry. summary.json's clearance.min */
+	double tMinClearance; /**< s, when it was least; NaN without geometry */
 } ssRunSummary;
 
 /** Runs the scenario's nominal case and writes DIR/history.csv and DIR/summary.json
@@ -88,11 +96,12 @@ typedef struct ssCampaignSummary {
 	double seconds;      /**< wall time */
 } ssCampaignSummary;
 
-/** Runs a campaign over the scenario's dispersions into settings->outDir (each run's draws are
- *  written into the scenario's dispersed values, and the nominals back at the end: hence the
- *  scenario is not const here). Returns 0 when it
- *  completed, 2 when it was interrupted (SIGINT/SIGTERM), -1 on bad input or I/O failure. */
-int ssRunCampaign(ssScenario *s, const ssCampaignSettings *settings, ssCampaignSummary *summary,
+/** Runs a campaign over the scenario's dispersions into settings->outDir. The scenario is
+ *  not changed: each run gets its drawn values on the side. Workers are forked processes
+ *  (docs/embedding.md: call it from a single-threaded program or before starting threads).
+ *  Returns 0 when it completed, 2 when it was interrupted (SIGINT/SIGTERM), -1 on bad input
+ *  or I/O failure. */
+int ssRunCampaign(const ssScenario *s, const ssCampaignSettings *settings, ssCampaignSummary *summary,
                   ssDiag *diag);
 
 #ifdef __cplusplus

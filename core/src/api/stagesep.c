@@ -4,6 +4,7 @@
  */
 #include "stagesep/stagesep.h"
 
+#include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -51,13 +52,16 @@ int ssRunToFolder(const ssScenario *s, const char *dir, ssRunSummary *summary, s
 		for (int i = 0; i < s->requirementCount && i < SS_MAX_REQUIREMENTS; ++i)
 			summary->requirementsMet &= out->requirementPass[i] == 1;
 		summary->tFinal = out->tFinal;
+		summary->hasGeometry = out->hasGeometry;
+		summary->minClearance = out->hasGeometry ? out->minClearance : NAN;
+		summary->tMinClearance = out->hasGeometry ? out->tMinClearance : NAN;
 		snprintf(summary->message, sizeof summary->message, "%s", summary->completed ? "" : out->message);
 	}
 	free(out);
 	return rc == 0 ? 0 : -1;
 }
 
-int ssRunCampaign(ssScenario *s, const ssCampaignSettings *settings, ssCampaignSummary *summary,
+int ssRunCampaign(const ssScenario *s, const ssCampaignSettings *settings, ssCampaignSummary *summary,
                   ssDiag *diag)
 {
 	memset(summary, 0, sizeof *summary);
