@@ -244,7 +244,7 @@ int ssMcEnvelope_Header(void *ctx, int n, const char *const *cols)
 	EnvRec *r = ctx;
 	r->timeCol = -1;
 	for (int i = 0; i < n; ++i)
-		if (sameQuantity("time[s]", cols[i])) {
+		if (sameQuantity(ssHist_Name(SS_HC_TIME), cols[i])) {
 			r->timeCol = i;
 			break;
 		}
@@ -293,7 +293,7 @@ int ssMcEnvelope_WriteCsv(const Envelope *e, const ssScenario *s, const char *pa
 		free(sorted);
 		return -1;
 	}
-	fprintf(fp, "time[s],runs");
+	fprintf(fp, "%s,runs", ssHist_Name(SS_HC_TIME));
 	for (int k = 0; k < e->K; ++k) {
 		const char *nm = e->names[k];
 		int base = (int)strcspn(nm, "[");

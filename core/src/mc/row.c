@@ -1,6 +1,7 @@
 /* The runs.csv layout: outcome columns, requirement verdicts, the row of one run, and one
  * Monte Carlo run done exactly as the campaign does it (shared with `run --sample`). */
 #include "mc/mc.h"
+#include "sim/columns.h"
 #include "util/grow.h"
 
 #include <math.h>
@@ -75,13 +76,23 @@ static void strNumber(Str *s, double v)
 /* ---- layout ------------------------------------------------------------------------ */
 
 enum { PER_BODY = SS_MC_BODY_COLUMNS };
-static const char *const bodyCols[PER_BODY] = {
-	"x[m]",     "y[m]",     "z[m]",     "phi[rad]",        "theta[rad]", "psi[rad]",
-	"u[m/s]",   "v[m/s]",   "w[m/s]",   "p[rad/s]",        "q[rad/s]",   "r[rad/s]",
-	"max_tipoff[rad/s]", "t_max_tipoff[s]", "max_coning[rad]", "t_max_coning[s]",
-	"phi_unwrapped[rad]", "psi_unwrapped[rad]",
-	"max_lateral_acceleration[m/s^2]", "t_max_lateral_acceleration[s]",
-	"max_angular_acceleration[rad/s^2]", "t_max_angular_acceleration[s]"};
+/* A body's runs.csv columns: its final state and unwrapped angles are history columns, named
+ * by the one column table (sim/columns.h); the per-run extremes are runs.csv's own. */
+static const struct {
+	int historyId;       /* an ssHistId, or -1: an outcome of runs.csv only */
+	const char *outcome; /* the name when historyId is -1 */
+} bodyCols[PER_BODY] = {
+    {SS_HC_X, NULL}, {SS_HC_Y, NULL}, {SS_HC_Z, NULL}, {SS_HC_PHI, NULL}, {SS_HC_THETA, NULL}, {SS_HC_PSI, NULL},
+    {SS_HC_U, NULL}, {SS_HC_V, NULL}, {SS_HC_W, NULL}, {SS_HC_P, NULL}, {SS_HC_Q, NULL}, {SS_HC_R, NULL},
+    {-1, "max_tipoff[rad/s]"}, {-1, "t_max_tipoff[s]"}, {-1, "max_coning[rad]"}, {-1, "t_max_coning[s]"},
+    {SS_HC_PHI_UNWRAPPED, NULL}, {SS_HC_PSI_UNWRAPPED, NULL},
+    {-1, "max_lateral_acceleration[m/s^2]"}, {-1, "t_max_lateral_acceleration[s]"},
+    {-1, "max_angular_acceleration[rad/s^2]"}, {-1, "t_max_angular_acceleration[s]"}};
+
+static const char *bodyColName(int j)
+{
+	return bodyCols[j].historyId >= 0 ? ssHist_Name((ssHistId)bodyCols[j].historyId) : bodyCols[j].outcome;
+}
 enum { REL_COLS = 10 };
 static const char *const relCols[REL_COLS] = {"t_final[s]", "rel.final_distance[m]",
                                               "rel.final_speed[m/s]",
@@ -122,7 +133,7 @@ const char *ssMc_OutcomeName(const ssScenario *s, int k, char *buf, size_t bufSi
 {
 	int nb = s->bodyCount * PER_BODY;
 	if (k < nb)
-		snprintf(buf, bufSize, "%s.%s", s->bodies[k / PER_BODY].name, bodyCols[k % PER_BODY]);
+		snprintf(buf, bufSize, "%s.%s", s->bodies[k / PER_BODY].name, bodyColName(k % PER_BODY));
 	else if (k < nb + REL_COLS)
 		snprintf(buf, bufSize, "%s", relCols[k - nb]);
 	else if (k < nb + REL_COLS + (hasGeometry(s) ? GEOM_COLS : 0))
