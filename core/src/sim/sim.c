@@ -248,17 +248,24 @@ static const char *hostResolvePath(void *context, const char *path, char *buf, s
 
 /* The bodies' kinematics from the state y: position, unit quaternion, DCM, velocities in B
  * and E, rates. The mass properties are left as they are (computeMassProperties). */
+/* A body's position, unit quaternion and DCM from pose[0..6] (CG position, quaternion not
+ * necessarily of unit length): a state's first 7 values, or a stored pose. */
+static void setBodyPose(ssBodyState *bs, const double *pose)
+{
+	memcpy(bs->position, pose, 3 * sizeof(double));
+	double inv = 1.0 / sqrt(pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5] + pose[6] * pose[6]);
+	for (int k = 0; k < 4; ++k) bs->quat[k] = pose[3 + k] * inv;
+	ssQuat_ToDcmUnit(bs->quat, bs->dcm);
+}
+
 static void computeKinematics(Sim *sim, const double *y)
 {
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const double *yb = y + BODY_STATES * b;
 		ssBodyState *bs = &sim->bodies[b];
-		memcpy(bs->position, yb, 3 * sizeof(double));
-		double inv = 1.0 / sqrt(yb[3] * yb[3] + yb[4] * yb[4] + yb[5] * yb[5] + yb[6] * yb[6]);
-		for (int k = 0; k < 4; ++k) bs->quat[k] = yb[3 + k] * inv;
+		setBodyPose(bs, yb);
 		memcpy(bs->velocity, yb + 7, 3 * sizeof(double));
 		memcpy(bs->rate, yb + 10, 3 * sizeof(double));
-		ssQuat_ToDcmUnit(bs->quat, bs->dcm);
 		ssBody_ToInertial(bs, bs->velocity, bs->velocityE);
 	}
 }
@@ -2469,14 +2476,7 @@ static double curveAt(const ClearanceCurve *cv, double tq)
 	if (!cv->poses) return clearanceAt(sim, cv->iv, cv->integ, tq, cv->yTmp);
 	double pose[SS_MAX_BODIES * POSE_SIZE];
 	posesAt(cv->poses, sim->bodyCount, (tq - cv->tOld) / (cv->t - cv->tOld), pose);
-	for (int b = 0; b < sim->bodyCount; ++b) {
-		const double *pb = pose + b * POSE_SIZE;
-		ssBodyState *bs = &sim->bodies[b];
-		memcpy(bs->position, pb, 3 * sizeof(double));
-		double inv = 1.0 / sqrt(pb[3] * pb[3] + pb[4] * pb[4] + pb[5] * pb[5] + pb[6] * pb[6]);
-		for (int k = 0; k < 4; ++k) bs->quat[k] = pb[3 + k] * inv;
-		ssQuat_ToDcmUnit(bs->quat, bs->dcm);
-	}
+	for (int b = 0; b < sim->bodyCount; ++b) setBodyPose(&sim->bodies[b], pose + b * POSE_SIZE);
 	queryContacts(sim);
 	return sim->clearance.distance;
 }
