@@ -3,9 +3,9 @@
  * one at a time, to whichever has room: this process's `jobs` worker processes
  * (mc/campaign_pool.c) and, under mpirun, the other ranks' workers (mc/campaign_ranks.c).
  * Each result is the runs.csv row and the envelope samples. The driver writes the rows in
- * index order (one write() per whole row, fsync per chunk of SS_MC_CHUNK rows), accumulates
- * the envelope in index order, and checkpoints the envelope atomically at every chunk
- * boundary, so a campaign killed at any moment resumes to the same files, and nothing
+ * index order (one write() per whole row, an fsync at most once a second), accumulates
+ * the envelope in index order, and checkpoints the envelope atomically after such an fsync,
+ * so a campaign killed at any moment resumes to the same files, and nothing
  * depends on which worker or rank ran a run. A worker that crashes, exits early or exceeds
  * the run timeout costs its run only (a failed row); a new worker takes its place.
  * summary.json is computed from runs.csv alone at the end (mc/summary.c).
@@ -97,13 +97,23 @@ int ssMcCampaign_FlushReady(Campaign *c)
 		free(p->env);
 		memset(p, 0, sizeof *p);
 		c->next++;
-		if (c->next % SS_MC_CHUNK == 0 || c->next == c->N) {
-			int ckpt = c->next % c->ckptEvery == 0 || c->next == c->N;
-			if (fsync(c->runsFd) != 0 || (ckpt && ssMcCheckpoint_Write(c, c->next) != 0)) {
+		/* Durability by time: runs.csv is fsynced (and the checkpoint replaced, when it
+		 * covers at least ckptEvery more runs) once SS_MC_SYNC_SECONDS have passed since the
+		 * last time, and at the end. A killed process loses nothing (every row is written at
+		 * once); a machine that loses power loses at most that last second of rows, and a
+		 * resume replays at most the runs since the checkpoint. Each fsync stalls the driver
+		 * for milliseconds to tens of them, longer than a run: done every 64 rows, they cost
+		 * a 1000-run paper_cold campaign 37 fsyncs and 0.16 s of its 1.7 s. */
+		double now = ssMcCampaign_Now();
+		if (c->next == c->N || now - c->syncedAt >= SS_MC_SYNC_SECONDS) {
+			int ckpt = c->next == c->N || c->next - c->ckptNext >= c->ckptEvery;
+			if (fsync(c->runsFd) != 0 || (ckpt && ssMcCheckpoint_Write(c, c->next, 1) != 0)) {
 				ssDiag_Add(c->diag, SS_DIAG_ERROR, c->ckptPath, 0, 0, NULL,
 				           "cannot write the checkpoint: %s", strerror(errno));
 				return -1;
 			}
+			if (ckpt) c->ckptNext = c->next;
+			c->syncedAt = ssMcCampaign_Now();
 		}
 		if (c->opt->stopAfter > 0 && c->rowsThisRun >= c->opt->stopAfter) return 1;
 	}
@@ -285,9 +295,11 @@ int ssMc_RunCampaign(const ssScenario *s, const ssMcOptions *opt, ssMcResult *re
 		unlink(c.ckptPath);
 		unlink(c.envPath);
 		unlink(c.summaryPath);
+		/* the header and the first checkpoint (the settings, no runs) unsynced: the first
+		 * timed sync covers them, and a resume without them starts from run 0 anyway */
 		c.runsFd = open(c.runsPath, O_WRONLY | O_APPEND | O_CREAT | O_TRUNC, 0666);
 		if (c.runsFd >= 0 && (ssMcCampaign_WriteAll(c.runsFd, header, strlen(header)) != 0 ||
-		                      fsync(c.runsFd) != 0 || ssMcCheckpoint_Write(&c, 0) != 0)) {
+		                      ssMcCheckpoint_Write(&c, 0, 0) != 0)) {
 			ssDiag_Add(diag, SS_DIAG_ERROR, c.runsPath, 0, 0, NULL, "cannot write: %s",
 			           strerror(errno));
 			goto out;
@@ -297,7 +309,8 @@ int ssMc_RunCampaign(const ssScenario *s, const ssMcOptions *opt, ssMcResult *re
 		ssDiag_Add(diag, SS_DIAG_ERROR, c.runsPath, 0, 0, NULL, "cannot open: %s", strerror(errno));
 		goto out;
 	}
-	c.t0 = ssMcCampaign_Now();
+	c.t0 = c.syncedAt = ssMcCampaign_Now();
+	c.ckptNext = c.next;
 	/* a write to a worker that just died must fail with EPIPE, not kill the driver */
 	void (*oldPipe)(int) = signal(SIGPIPE, SIG_IGN);
 	/* no SA_RESTART: the signal wakes the driver's poll() */
@@ -328,7 +341,7 @@ int ssMc_RunCampaign(const ssScenario *s, const ssMcOptions *opt, ssMcResult *re
 		} else if (lr == 2) { /* interrupted: keep every whole row written so far */
 			res->runs = c.next;
 			res->interruptSignal = (int)ssMcInterruptSignal;
-			rc = ssMcCheckpoint_Write(&c, c.next) == 0 ? 2 : -1;
+			rc = ssMcCheckpoint_Write(&c, c.next, 1) == 0 ? 2 : -1;
 			if (rc < 0)
 				ssDiag_Add(diag, SS_DIAG_ERROR, c.ckptPath, 0, 0, NULL, "cannot write the checkpoint: %s",
 				           strerror(errno));

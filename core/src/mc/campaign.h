@@ -139,6 +139,10 @@ void ssMcRanks_End(ssMcRanks *r);
 
 /* ---- the campaign ------------------------------------------------------------------- */
 
+/* The driver fsyncs runs.csv and replaces the checkpoint at most this often (s), and at the
+ * end: what a machine crash may lose, and what a resume may have to replay (campaign.c). */
+#define SS_MC_SYNC_SECONDS 1.0
+
 typedef struct Campaign {
 	const ssScenario *s;
 	const ssMcOptions *opt;
@@ -146,8 +150,10 @@ typedef struct Campaign {
 	long N;
 	int J, W;
 	Envelope env;
-	long ckptEvery; /* runs between checkpoints: a multiple of SS_MC_CHUNK (more when the
-	                 * envelope's tails make a checkpoint large) */
+	long ckptEvery; /* least runs between checkpoints: SS_MC_CHUNK, or a multiple of it when
+	                 * the envelope's tails make a checkpoint large */
+	long ckptNext;  /* the runs the last checkpoint covers */
+	double syncedAt; /* when runs.csv was last fsynced (ssMcCampaign_Now, s) */
 	int runsFd;
 	char *runsPath, *ckptPath, *envPath, *summaryPath, *scratchPath;
 	long next;       /* next index to flush */
@@ -232,7 +238,9 @@ typedef struct CkptHead {
 	char pad2[7];
 	int64_t next; /* the envelope includes runs [0, next) */
 } CkptHead;
-int ssMcCheckpoint_Write(Campaign *c, long next);
+/* durable: fsynced before the rename (the first checkpoint, with no runs, is not: a reader
+ * that finds it unreadable starts the envelope from run 0, as it would without it) */
+int ssMcCheckpoint_Write(Campaign *c, long next, int durable);
 int ssMcCheckpoint_ReadHead(const char *path, CkptHead *h, FILE **keep);
 /** --resume: checks the checkpoint against the campaign, reads the envelope back, cuts a
  *  partial row (and with retryFailed the rows from the first failed one), sets next,

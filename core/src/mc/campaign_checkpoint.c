@@ -1,7 +1,7 @@
 /*
  * The campaign's checkpoint (.envelope.ckpt: the settings, the scenario hash and the envelope
  * accumulators over runs [0, next): the moments, then the tails when the campaign keeps them;
- * replaced atomically every c->ckptEvery runs) and
+ * replaced atomically at most once a second and every c->ckptEvery runs at most: campaign.c) and
  * --resume: runs.csv read back and checked, a partial last row cut, the rows after the
  * checkpoint replayed for the envelope and compared.
  */
@@ -16,7 +16,7 @@
 
 #include "util/fsutil.h"
 
-int ssMcCheckpoint_Write(Campaign *c, long next)
+int ssMcCheckpoint_Write(Campaign *c, long next, int durable)
 {
 	ssAtomicFile af;
 	FILE *fp = ssAtomic_Open(&af, c->ckptPath);
@@ -40,7 +40,7 @@ int ssMcCheckpoint_Write(Campaign *c, long next)
 		ssAtomic_Abort(&af);
 		return -1;
 	}
-	return ssAtomic_Commit(&af);
+	return durable ? ssAtomic_Commit(&af) : ssAtomic_CommitUnsynced(&af);
 }
 
 int ssMcCheckpoint_ReadHead(const char *path, CkptHead *h, FILE **keep)

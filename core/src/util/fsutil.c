@@ -33,11 +33,11 @@ FILE *ssAtomic_Open(ssAtomicFile *af, const char *path)
 	return af->fp;
 }
 
-int ssAtomic_Commit(ssAtomicFile *af)
+static int commitFile(ssAtomicFile *af, int durable)
 {
 	int rc = 0;
 	if (!af->fp) return -1;
-	if (fflush(af->fp) != 0 || fsync(fileno(af->fp)) != 0) rc = -1;
+	if (fflush(af->fp) != 0 || (durable && fsync(fileno(af->fp)) != 0)) rc = -1;
 	if (fclose(af->fp) != 0) rc = -1;
 	af->fp = NULL;
 	if (rc == 0 && rename(af->tmpPath, af->path) != 0) rc = -1;
@@ -47,6 +47,9 @@ int ssAtomic_Commit(ssAtomicFile *af)
 	af->path = af->tmpPath = NULL;
 	return rc;
 }
+
+int ssAtomic_Commit(ssAtomicFile *af) { return commitFile(af, 1); }
+int ssAtomic_CommitUnsynced(ssAtomicFile *af) { return commitFile(af, 0); }
 
 void ssAtomic_Abort(ssAtomicFile *af)
 {

@@ -15,6 +15,10 @@ typedef struct ssAtomicFile {
 FILE *ssAtomic_Open(ssAtomicFile *af, const char *path);
 /** Flushes, syncs, closes and renames. Returns 0 or -1. */
 int ssAtomic_Commit(ssAtomicFile *af);
+/** As ssAtomic_Commit without the fsync: the file is whole or absent after a crash of the
+ *  process, but a crash of the machine may leave it empty. For files a reader rebuilds
+ *  when they are unreadable (a campaign's first checkpoint). */
+int ssAtomic_CommitUnsynced(ssAtomicFile *af);
 /** Closes and removes the temporary file. */
 void ssAtomic_Abort(ssAtomicFile *af);
 
