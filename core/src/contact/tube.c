@@ -65,7 +65,8 @@ static double sorPointDist(const ssCvx *S, const double x[3], double esc[3])
 /* cos and sin of a small angle |d| <= 0.5 rad by their Taylor series to d^14 and d^13: the
  * first omitted terms are below 3e-17 there (d^16/16!, d^15/15!), as exact as libm's but
  * without its call. The hot searches (rimMaxRho, circMin) reach every new angle by rotating
- * a known point by such a step (angle addition), never by a sin/cos of the angle itself. */
+ * a known point by such a step (angle addition), never by a sin/cos of the angle itself
+ * (circMin's first splits of its 60-degree seed intervals, longer steps, call libm). */
 static inline void smallCosSin(double d, double *c, double *s)
 {
 	const double x = d * d;
@@ -273,7 +274,9 @@ static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
 	return maxD(lb, lbL);
 }
 
-enum { CIRC_SAMPLES = 24, CIRC_MAX_EVALS = 4000 };
+/* CIRC_SAMPLES: the table's angles (sorWallWitness's candidates); circMin seeds its search
+ * with every STRIDE-th of them */
+enum { CIRC_SAMPLES = 24, CIRC_SEEDS = 6, CIRC_MAX_EVALS = 4000 };
 /* A test hook: every 1-D search stops after this many values (0: their own budgets) */
 static int gSearchBudget = 0;
 void ssContact_SetSearchBudget(int values) { gSearchBudget = values; }
@@ -287,23 +290,27 @@ static void circTables(void)
 	}
 }
 
-/* Global minimum over theta of the rim circle term (branch and bound): 24 samples (their
- * sines and cosines tabulated once), then every interval whose lower bound (above) lies
- * below the best value found (or the caller's bound: it has a smaller value already) by more
- * than 1e-12 m is split, at the secant root of f' when f' changes sign in it (superlinear
- * near a smooth minimum), else in the middle. So the returned value is within 1e-12 m of the
- * global minimum (or above bound), every local minimum is examined, and no interval is left
- * out because it holds two of them. A value <= 0 (overlap or touch) ends the search at once:
- * the callers need only its sign then. */
+/* Global minimum over theta of the rim circle term (branch and bound): CIRC_SEEDS samples
+ * (their sines and cosines from the table), then every interval whose lower bound (above)
+ * lies below the best value found (or the caller's bound: it has a smaller value already) by
+ * more than 1e-12 m is split, at the secant root of f' when f' changes sign in it
+ * (superlinear near a smooth minimum), else in the middle. So the returned value is within
+ * 1e-12 m of the global minimum (or above bound), every local minimum is examined, and no
+ * interval is left out because it holds two of them. The lower bounds hold on an interval of
+ * any width, so the seed count decides only where the search starts, never what it may
+ * prune: 24 seeds cost 24 values where the splitting needs about 25 more anyway to certify
+ * the minimum (paper_cold: 51 values per rim term with 24 seeds, 38 with 6). A value <= 0
+ * (overlap or touch) ends the search at once: the callers need only its sign then. */
 static double circMin(Circ *q, double bound, double *thOut)
 {
 	pthread_once(&gCircOnce, circTables);
 	enum { STACK = 256 };
-	const double dt = 2 * SS_PI / CIRC_SAMPLES, tolAbs = 1e-12;
-	CircPt v[CIRC_SAMPLES + 1];
+	enum { STRIDE = CIRC_SAMPLES / CIRC_SEEDS };
+	const double dt = 2 * SS_PI / CIRC_SEEDS, tolAbs = 1e-12;
+	CircPt v[CIRC_SEEDS + 1];
 	int kb = 0;
-	for (int k = 0; k < CIRC_SAMPLES; ++k) {
-		circEval(q, k * dt, gCircCos[k], gCircSin[k], &v[k]);
+	for (int k = 0; k < CIRC_SEEDS; ++k) {
+		circEval(q, k * dt, gCircCos[k * STRIDE], gCircSin[k * STRIDE], &v[k]);
 		if (!(v[k].f > 0)) {
 			*thOut = v[k].th;
 			return v[k].f;
@@ -311,15 +318,15 @@ static double circMin(Circ *q, double bound, double *thOut)
 		if (v[k].f < v[kb].f)
 			kb = k;
 	}
-	v[CIRC_SAMPLES] = v[0];
-	v[CIRC_SAMPLES].th = 2 * SS_PI;
+	v[CIRC_SEEDS] = v[0];
+	v[CIRC_SEEDS].th = 2 * SS_PI;
 	double best = v[kb].f, thb = v[kb].th;
 	/* intervals on a stack, the most promising (lowest end value) on top */
 	CircPt stk[STACK][2];
-	int ns = 0, ord[CIRC_SAMPLES];
-	for (int k = 0; k < CIRC_SAMPLES; ++k)
+	int ns = 0, ord[CIRC_SEEDS];
+	for (int k = 0; k < CIRC_SEEDS; ++k)
 		ord[k] = k;
-	for (int i = 1; i < CIRC_SAMPLES; ++i) /* by descending min end value */
+	for (int i = 1; i < CIRC_SEEDS; ++i) /* by descending min end value */
 		for (int j = i; j > 0; --j) {
 			double fj = minD(v[ord[j]].f, v[ord[j] + 1].f), fp = minD(v[ord[j - 1]].f, v[ord[j - 1] + 1].f);
 			if (fj <= fp)
@@ -328,12 +335,12 @@ static double circMin(Circ *q, double bound, double *thOut)
 			ord[j] = ord[j - 1];
 			ord[j - 1] = t;
 		}
-	for (int i = 0; i < CIRC_SAMPLES; ++i) {
+	for (int i = 0; i < CIRC_SEEDS; ++i) {
 		stk[ns][0] = v[ord[i]];
 		stk[ns][1] = v[ord[i] + 1];
 		++ns;
 	}
-	int evals = CIRC_SAMPLES;
+	int evals = CIRC_SEEDS;
 	const int budget = gSearchBudget > 0 ? gSearchBudget : CIRC_MAX_EVALS;
 	int capped = 0;
 	while (ns > 0) {
@@ -357,9 +364,13 @@ static double circMin(Circ *q, double bound, double *thOut)
 			t = -a.df / (b.df - a.df);
 			t = t < 0.05 ? 0.05 : (t > 0.95 ? 0.95 : t);
 		}
-		/* the new angle's cos and sin by angle addition from a (t w <= 2 pi / 24) */
+		/* the new angle's cos and sin by angle addition from a: the series where it is exact
+		 * (t w <= 0.5 rad), libm in the seeds' first splits */
 		double th = a.th + t * w, cd, sd;
-		smallCosSin(t * w, &cd, &sd);
+		if (t * w <= 0.5)
+			smallCosSin(t * w, &cd, &sd);
+		else
+			cd = cos(t * w), sd = sin(t * w);
 		CircPt m;
 		circEval(q, th, a.ct * cd - a.st * sd, a.st * cd + a.ct * sd, &m);
 		++evals;
