@@ -133,6 +133,10 @@ typedef struct Sim {
 	int massValid; /* 0 until computed and after an event (computeMassProperties) */
 	double inertiaInv[SS_MAX_BODIES][3][3]; /* of bodies[b].inertia, valid when inertiaInvValid[b] */
 	int inertiaInvValid[SS_MAX_BODIES];
+	/* bodies[b].inertia has no products of inertia (the common case: principal axes), set with
+	 * inertiaInv: bodyDynamics then multiplies by the diagonals alone. The products it leaves
+	 * out are zeros, so the rates are the general path's up to the sign of a zero. */
+	int inertiaDiagonal[SS_MAX_BODIES];
 	double bodyMass[SS_MAX_BODIES];       /* t = 0 mass properties handed to plugins */
 	double bodyInertia[SS_MAX_BODIES][6];
 	double extremeLast[SS_MAX_BODIES][2]; /* tip-off (rad/s) and coning (rad) at the last tracked point */
@@ -254,8 +258,11 @@ static void setBodyPose(ssBodyState *bs, const double *pose)
 {
 	memcpy(bs->position, pose, 3 * sizeof(double));
 	double inv = 1.0 / sqrt(pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5] + pose[6] * pose[6]);
-	for (int k = 0; k < 4; ++k) bs->quat[k] = pose[3 + k] * inv;
-	ssQuat_ToDcmUnit(bs->quat, bs->dcm);
+	/* the DCM from the unit quaternion held in locals: reading it back from bs->quat waited on
+	 * the stores just made (the same numbers either way) */
+	const double q[4] = {pose[3] * inv, pose[4] * inv, pose[5] * inv, pose[6] * inv};
+	memcpy(bs->quat, q, sizeof q);
+	ssQuat_ToDcmUnit(q, bs->dcm);
 }
 
 static void computeKinematics(Sim *sim, const double *y)
@@ -526,17 +533,33 @@ static int bodyDynamics(Sim *sim, double t, const double *y, double *dydt, doubl
 		const double *yb = y + BODY_STATES * b;
 		double *d = dydt + BODY_STATES * b;
 		const double *v = bs->velocity, *w = bs->rate;
-		/* position: r' = C v */
-		mat3Vec(bs->dcm, v, d);
+		/* position: r' = C v, which computeKinematics computed as velocityE (the same sums) */
+		memcpy(d, bs->velocityE, 3 * sizeof(double));
 		ssQuat_Rate(yb + 3, w, d + 3);
 		/* translation (eq 2): m (v' + w x v) = F */
 		double wxv[3];
 		cross3(w, v, wxv);
 		const double invMass = 1.0 / bs->mass;
 		for (int k = 0; k < 3; ++k) d[7 + k] = sim->wrench[b].force[k] * invMass - wxv[k];
+		if (!sim->inertiaInvValid[b]) {
+			if (ssMat3_InverseSym(bs->inertia, sim->inertiaInv[b]) != 0) {
+				snprintf(sim->failure, sizeof sim->failure, "inertia tensor of body '%s' is singular at t = %.9g s",
+				         sim->s->bodies[b].name, t);
+				return -1;
+			}
+			const double(*I)[3] = bs->inertia;
+			sim->inertiaDiagonal[b] = I[0][1] == 0 && I[0][2] == 0 && I[1][0] == 0 && I[1][2] == 0 &&
+			                          I[2][0] == 0 && I[2][1] == 0;
+			sim->inertiaInvValid[b] = 1; /* until computeMassProperties changes the inertia */
+		}
+		const int diagonal = sim->inertiaDiagonal[b];
+		const double(*Iinv)[3] = sim->inertiaInv[b];
 		/* rotation (eqs 3-5): I w' = M - I' w - w x (I w) */
 		double Iw[3], wxIw[3], h[3];
-		mat3Vec(bs->inertia, w, Iw);
+		if (diagonal)
+			for (int k = 0; k < 3; ++k) Iw[k] = bs->inertia[k][k] * w[k];
+		else
+			mat3Vec(bs->inertia, w, Iw);
 		cross3(w, Iw, wxIw);
 		for (int k = 0; k < 3; ++k) h[k] = sim->wrench[b].moment[k] - wxIw[k];
 		if (sim->massCount > 0) { /* I' w: only when a plugin changes the mass properties */
@@ -544,15 +567,11 @@ static int bodyDynamics(Sim *sim, double t, const double *y, double *dydt, doubl
 			mat3Vec(sim->inertiaRate[b], w, Idw);
 			for (int k = 0; k < 3; ++k) h[k] -= Idw[k];
 		}
-		if (!sim->inertiaInvValid[b]) {
-			if (ssMat3_InverseSym(bs->inertia, sim->inertiaInv[b]) != 0) {
-				snprintf(sim->failure, sizeof sim->failure, "inertia tensor of body '%s' is singular at t = %.9g s",
-				         sim->s->bodies[b].name, t);
-				return -1;
-			}
-			sim->inertiaInvValid[b] = 1; /* until computeMassProperties changes the inertia */
-		}
-		mat3Vec(sim->inertiaInv[b], h, d + 10);
+		/* the inverse's diagonal, not 1 / I[k][k]: the general path's numbers */
+		if (diagonal)
+			for (int k = 0; k < 3; ++k) d[10 + k] = Iinv[k][k] * h[k];
+		else
+			mat3Vec(Iinv, h, d + 10);
 		if (sim->maxRows > 0) {
 			double aB[3];
 			for (int k = 0; k < 3; ++k) aB[k] = d[7 + k] + wxv[k];
@@ -640,7 +659,7 @@ static int derivative(void *context, double t, const double *y, double *dydt)
 	Sim *sim = context;
 	sim->lastEvalValid = 0;
 	int rc = evaluateDerivative(sim, t, y, dydt);
-	if (rc == 0 && sim->lastEvalY && sim->lastEvalRates) {
+	if (rc == 0 && gOutcomeTracking && sim->lastEvalY && sim->lastEvalRates) { /* for trackAccelerations only */
 		memcpy(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size);
 		memcpy(sim->lastEvalRates, dydt, sizeof(double) * (size_t)sim->size);
 		sim->lastEvalT = t;

@@ -87,6 +87,7 @@ typedef struct Dopri5 {
 	double *y1, *k1; /* current end state and its derivative (FSAL) */
 	double *k2, *k3, *k4, *k5, *k6, *k7, *ytmp, *ynew;
 	double *r1, *r2, *r3, *r4, *r5; /* dense output coefficients of the last step */
+	double *errRatio; /* errorNorm's per-component ratios */
 	int denseValid;  /* r1..r5 are those of the last step (computed on the first interpolate) */
 	double *block;   /* the one allocation behind all the vectors (they are swapped) */
 	ssIntegratorStats stats;
@@ -145,14 +146,14 @@ static void *dopri5_create(const ssInstanceConfig *cfg, const ssHost *host, int 
 	s->hFixed = v[P_FIXED];
 	s->grid.step = v[P_FIXED];
 	size_t n = (size_t)size;
-	double *block = calloc(n * 15u, sizeof(double));
+	double *block = calloc(n * 16u, sizeof(double));
 	if (!block) {
 		free(s);
 		snprintf(err, errSize, "dopri5: out of memory for %d states", size);
 		return NULL;
 	}
 	double **vec[] = {&s->y1, &s->k1, &s->k2, &s->k3, &s->k4, &s->k5, &s->k6, &s->k7,
-	                  &s->ytmp, &s->ynew, &s->r1, &s->r2, &s->r3, &s->r4, &s->r5};
+	                  &s->ytmp, &s->ynew, &s->r1, &s->r2, &s->r3, &s->r4, &s->r5, &s->errRatio};
 	for (size_t i = 0; i < sizeof vec / sizeof vec[0]; ++i)
 		*vec[i] = block + i * n;
 	s->block = block;
@@ -169,7 +170,11 @@ static int eval(Dopri5 *s, const ssOdeSystem *sys, double t, const double *y, do
 
 static double scaleOf(const Dopri5 *s, double a, double b)
 {
-	double sk = s->atol + s->rtol * fmax(fabs(a), fabs(b));
+	/* fmax(|a|, |b|) written out (a NaN loses, as in fmax): a call to fmax, without
+	 * -ffast-math, was a third of the error norm's time and kept its loop scalar */
+	const double fa = fabs(a), fb = fabs(b);
+	const double larger = (fa >= fb || fb != fb) ? fa : fb;
+	double sk = s->atol + s->rtol * larger;
 	return sk > 0.0 ? sk : DBL_MIN; /* atol = 0 and y = 0: any error is too large */
 }
 
@@ -276,16 +281,21 @@ static int trialStep(Dopri5 *s, const ssOdeSystem *sys, double h, double tNew)
 	return 0;
 }
 
-static double errorNorm(const Dopri5 *s, double h)
+/* The ratios in a loop of their own (it vectorises), then their squares summed in index
+ * order: the same sum, bit for bit, as the single loop (no reassociation). */
+static double errorNorm(Dopri5 *s, double h)
 {
-	double sum = 0.0;
-	for (int i = 0; i < s->n; ++i) {
-		double e = h * (e1 * s->k1[i] + e3 * s->k3[i] + e4 * s->k4[i] + e5 * s->k5[i] +
-		                e6 * s->k6[i] + e7 * s->k7[i]);
-		double r = e / scaleOf(s, s->y1[i], s->ynew[i]);
-		sum += r * r;
+	const int n = s->n;
+	const double *k1 = s->k1, *k3 = s->k3, *k4 = s->k4, *k5 = s->k5, *k6 = s->k6, *k7 = s->k7;
+	const double *y0 = s->y1, *y1 = s->ynew;
+	double *ratio = s->errRatio;
+	for (int i = 0; i < n; ++i) {
+		double e = h * (e1 * k1[i] + e3 * k3[i] + e4 * k4[i] + e5 * k5[i] + e6 * k6[i] + e7 * k7[i]);
+		ratio[i] = e / scaleOf(s, y0[i], y1[i]);
 	}
-	return sqrt(sum / s->n);
+	double sum = 0.0;
+	for (int i = 0; i < n; ++i) sum += ratio[i] * ratio[i];
+	return sqrt(sum / n);
 }
 
 /* Accepts the trial step (t1 -> tNew): FSAL and state by swapping buffers. The dense
