@@ -35,3 +35,9 @@ ss_add_test(mc_const_scenario SOURCES test_const_scenario.c TIMEOUT 120)
 # geometry built once per scenario: runs and a campaign after the STL file is renamed away
 ss_add_test(mc_geometry_once SOURCES test_geometry_once.c TIMEOUT 300)
 add_dependencies(mc_geometry_once stagesep_all_plugins)
+# certified skipping's step rate bound (docs/contact.md): the Bernstein polynomial bound
+# against brute-force sampling (~0.1 s), and the step bound against the dense output of real
+# runs sampled densely (a few seconds)
+ss_add_test(mc_skip_polybound SOURCES test_skip_polybound.c TIMEOUT 60)
+ss_add_test(mc_skip_ratebound SOURCES test_skip_ratebound.c TIMEOUT 300)
+add_dependencies(mc_skip_ratebound stagesep_all_plugins)

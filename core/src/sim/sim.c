@@ -25,6 +25,7 @@
 #include "sim/columns.h"
 #include "sim/constraints.h"
 #include "sim/outclock.h"
+#include "sim/polybound.h"
 #include "sim/runvalues.h"
 #include "util/grow.h"
 
@@ -56,9 +57,9 @@ typedef struct PartBound {
 	double axis[3];     /* unit, B (PART_REVOLUTION) */
 	double position[3]; /* c, B, m */
 	double radius;      /* bounding radius about c, m */
-	/* at the state of the last clearanceRateBound: c's velocity (E, m/s) and the fastest a
-	 * surface point moves about c, its symmetry's spin left out (m/s) */
-	double velocityE[3], spin;
+	/* over the last step (stepRateBound), bounds on the speed of c about the CG, |w x c|, and
+	 * on the fastest a surface point moves about c, its symmetry's spin left out (m/s) */
+	double centreSpeed, spin;
 } PartBound;
 
 /* Process-wide switches (tests and benchmarks) */
@@ -749,79 +750,172 @@ static int setupPartBounds(Sim *sim)
 	return 0;
 }
 
-/* Body b's parts' motion at the current state (PartBound.velocityE, spin): a point c + u of a
- * part, |u| <= radius, moves at v + w x c + w x u (v the CG's velocity); a solid of revolution
- * about its axis a through c is mapped onto itself by the spin (w.a) a, so its surface moves
- * as under w_perp = w - (w.a) a: at most |w_perp| radius about c; a sphere not at all; any
- * other part |w| radius. */
-static void partMotion(Sim *sim, int b)
-{
-	const ssBodyState *bs = &sim->bodies[b];
-	const double *w = bs->rate;
-	for (int k = sim->partStart[b]; k < sim->partStart[b + 1]; ++k) {
-		PartBound *pb = &sim->partBounds[k];
-		double wxc[3], wxcE[3];
-		cross3(w, pb->position, wxc);
-		ssBody_ToInertial(bs, wxc, wxcE);
-		for (int j = 0; j < 3; ++j) pb->velocityE[j] = bs->velocityE[j] + wxcE[j];
-		if (pb->symmetry == PART_SPHERE) {
-			pb->spin = 0;
-		} else if (pb->symmetry == PART_REVOLUTION) {
-			double wxa[3];
-			cross3(w, pb->axis, wxa); /* |w x a| = |w_perp|, without the cancellation of |w|^2 - wa^2 */
-			pb->spin = norm3(wxa) * pb->radius;
-		} else {
-			pb->spin = norm3(w) * pb->radius;
-		}
-	}
-}
-
-/* Bound on the rate at which the clearance can fall at the current state (sim->bodies), m/s:
- * the largest over the part pairs of two bodies of |v_cj - v_ci| (their centres' velocities,
- * E) plus both parts' surface speeds about their centres (partMotion). The distance of two
- * sets changes no faster than their points move towards each other, which is at most this
- * for each part pair, and the clearance is the least of the part pairs' distances. */
-static double clearanceRateBound(Sim *sim)
-{
-	double best = 0;
-	for (int b = 0; b < sim->bodyCount; ++b) partMotion(sim, b);
-	for (int a = 0; a < sim->bodyCount; ++a)
-		for (int b = a + 1; b < sim->bodyCount; ++b)
-			for (int i = sim->partStart[a]; i < sim->partStart[a + 1]; ++i)
-				for (int j = sim->partStart[b]; j < sim->partStart[b + 1]; ++j) {
-					const PartBound *pi = &sim->partBounds[i], *pj = &sim->partBounds[j];
-					double dv[3];
-					for (int k = 0; k < 3; ++k) dv[k] = pj->velocityE[k] - pi->velocityE[k];
-					best = fmax(best, norm3(dv) + pi->spin + pj->spin);
-				}
-	return best;
-}
-
 /* A body's pose in the state vector: CG position (3) and attitude quaternion (4). */
 #define POSE_SIZE 7
 /* The rate bound's points in a step, evenly spaced from its start to its end (stepRateBound):
  * also the nodes of a deferred step's poses (DeferredStep) */
 #define RATE_NODES 5
+/* Round-off allowed for in the step's rate bound (stepRateBound): a relative part, and an
+ * absolute one of this many DBL_EPSILON times the lengths involved (the bodies' largest
+ * position coordinate plus the largest |c| + radius) over the step length. The node values
+ * enter the Bernstein coefficients through weights whose magnitudes sum to at most 16, and
+ * the derivative takes differences of those times 4: about 130 epsilon |x| / h, so 1000 is
+ * a margin of 7. */
+#define RATE_ROUNDOFF_RELATIVE 1e-9
+#define RATE_ROUNDOFF_EPSILONS 1e3
+/* The dense output must be the polynomial of degree <= 4 through the nodes: checked at theta =
+ * 1/8, as deferStep checks its stored poses (absolute + relative) */
+#define RATE_DEGREE_CHECK_TOL 1e-12
 
-/* The clearance rate bound over the last step [tOld, t]: its largest value at five evenly
- * spaced points of the dense output, plus the largest change between neighbouring points
- * (what it may rise between them), plus 5 %. poses (NULL: not wanted) gets the bodies' poses
- * there from the dense output, RATE_NODES x bodyCount x POSE_SIZE. */
+static ssRateBoundObserver gRateObserver = NULL;
+static void *gRateObserverContext = NULL;
+void ssSim_SetRateBoundObserver(ssRateBoundObserver observer, void *context)
+{
+	gRateObserver = observer;
+	gRateObserverContext = context;
+}
+
+/* max_k |w_k x a| over the control vectors w[0..count) (a NULL: max_k |w_k|) */
+static double controlCrossMax(const double (*w)[3], int count, const double *a)
+{
+	double best = 0;
+	for (int k = 0; k < count; ++k) {
+		double c[3];
+		if (a) cross3(w[k], a, c);
+		else memcpy(c, w[k], sizeof c);
+		best = fmax(best, c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+	}
+	return sqrt(best);
+}
+
+/* The Bernstein control vectors (degree 7) of vec(q* (x) q') = w v' - w' v - v x v', q = (w,
+ * v), from q's degree-4 coefficients and q''s degree-3 ones: the Bernstein product c_k =
+ * sum_{i+j=k} C(4,i) C(3,j) a_i b_j / C(7,k), written out (it runs at every step). The
+ * quaternion rate is q' = q (x) (0, w) / 2 (body rate w in B, rigidbody.h), so for a unit q
+ * this is w / 2 in B; tests/mc/test_skip_ratebound.c fails with the E-frame rate instead. */
+static void rotationControls(const double q[4][5], const double dq[4][4], double rot[8][3])
+{
+	static const double c4[5] = {1, 4, 6, 4, 1}, c3[4] = {1, 3, 3, 1};
+	static const double inv7[8] = {1, 1.0 / 7, 1.0 / 21, 1.0 / 35, 1.0 / 35, 1.0 / 21, 1.0 / 7, 1};
+	double a[4][5], d[4][4];
+	for (int i = 0; i < 4; ++i) {
+		for (int k = 0; k < 5; ++k) a[i][k] = c4[k] * q[i][k];
+		for (int k = 0; k < 4; ++k) d[i][k] = c3[k] * dq[i][k];
+	}
+	for (int c = 0; c < 3; ++c) {
+		const int x = 1 + c, y = 1 + (c + 1) % 3, z = 1 + (c + 2) % 3;
+		double sum[8] = {0};
+		for (int i = 0; i < 5; ++i)
+			for (int j = 0; j < 4; ++j)
+				sum[i + j] += a[0][i] * d[x][j] - a[x][i] * d[0][j] - a[y][i] * d[z][j] + a[z][i] * d[y][j];
+		for (int k = 0; k < 8; ++k) rot[k][c] = sum[k] * inv7[k];
+	}
+}
+
+/* The clearance rate bound over the last step [tOld, t], m/s: at least the rate at which the
+ * clearance can fall at every time of the step, along the trajectory the queries see (the
+ * dense output's poses). Each body's pose (CG position p, quaternion q) is, per component, a
+ * polynomial of degree <= 4 in theta = (tq - tOld) / h, fixed by its values at the RATE_NODES
+ * nodes (checked at theta = 1/8: the step gets HUGE_VAL, no skipping, when it is not). Along
+ * it a part point c + u (B, |u| <= radius) moves at p' + C(q)(w x (c + u)), w = 2 vec(q* (x)
+ * q') / |q|^2 / h the body rate of the normalised quaternion the queries use. In Bernstein
+ * form (polybound.h) these are bounded over the whole step: |p_j' - p_i'| by its control
+ * vectors (degree 3), |w x c| and |w x a| by those of vec(q* (x) q') (degree 7) over a lower
+ * bound of |q|^2. A pair of parts' distance falls no faster than |p_j' - p_i'| + |w_i x c_i|
+ * + |w_j x c_j| plus both surface speeds about their centres (a solid of revolution about its
+ * axis a moves as under w - (w.a) a: |w x a| radius; a sphere not at all; any other part |w|
+ * radius), and the clearance is the least of the part pairs' distances. poses (NULL: not
+ * wanted) gets the bodies' nodes poses, RATE_NODES x bodyCount x POSE_SIZE. Leaves yTmp and
+ * the bodies' kinematics at the step's end. */
 static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double t, double *yTmp,
                             double *poses)
 {
-	double v[RATE_NODES], best = 0, jump = 0;
+	const int n = sim->bodyCount * POSE_SIZE;
+	const double h = t - tOld;
+	double node[RATE_NODES][SS_MAX_BODIES * POSE_SIZE], check[SS_MAX_BODIES * POSE_SIZE];
 	for (int k = 0; k < RATE_NODES; ++k) {
-		double tq = k == RATE_NODES - 1 ? t : tOld + 0.25 * (double)k * (t - tOld);
-		denseKinematics(sim, iv, integ, tq, yTmp); /* the bound needs velocities and rates only */
-		v[k] = clearanceRateBound(sim);
-		best = fmax(best, v[k]);
-		if (k > 0) jump = fmax(jump, fabs(v[k] - v[k - 1]));
-		for (int b = 0; poses && b < sim->bodyCount; ++b)
-			memcpy(poses + ((size_t)k * (size_t)sim->bodyCount + (size_t)b) * POSE_SIZE, yTmp + BODY_STATES * b,
-			       POSE_SIZE * sizeof(double));
+		if (k == RATE_NODES - 1) {
+			iv->interpolate(integ, tOld + 0.125 * h, yTmp);
+			for (int b = 0; b < sim->bodyCount; ++b)
+				memcpy(check + b * POSE_SIZE, yTmp + BODY_STATES * b, POSE_SIZE * sizeof(double));
+			denseKinematics(sim, iv, integ, t, yTmp); /* the step's end, cached for its other uses */
+		} else {
+			iv->interpolate(integ, tOld + 0.25 * (double)k * h, yTmp);
+		}
+		for (int b = 0; b < sim->bodyCount; ++b)
+			memcpy(node[k] + b * POSE_SIZE, yTmp + BODY_STATES * b, POSE_SIZE * sizeof(double));
+		if (poses) memcpy(poses + (size_t)k * (size_t)n, node[k], sizeof(double) * (size_t)n);
 	}
-	return 1.05 * best + jump;
+	if (!(h > 0)) return 0; /* no time passes */
+	double position[SS_MAX_BODIES][3][RATE_NODES]; /* Bernstein, degree 4 */
+	double own[SS_MAX_BODIES];                     /* max over the body's parts of centreSpeed + spin */
+	double reach = 0, extent = 0;
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		own[b] = 0;
+		if (sim->partStart[b] == sim->partStart[b + 1]) continue;
+		double pose[POSE_SIZE][RATE_NODES];
+		for (int i = 0; i < POSE_SIZE; ++i) {
+			double v[RATE_NODES];
+			for (int k = 0; k < RATE_NODES; ++k) v[k] = node[k][b * POSE_SIZE + i];
+			ssPoly_BernsteinFromNodes(v, pose[i]);
+			const double dense = check[b * POSE_SIZE + i];
+			/* the polynomial at theta = 1/8: its Lagrange weights there, exact in binary */
+			const double at8 = (70 * v[0] + 280 * v[1] - 140 * v[2] + 56 * v[3] - 10 * v[4]) / 256;
+			if (!(fabs(at8 - dense) <= RATE_DEGREE_CHECK_TOL * (1 + fabs(dense))))
+				return HUGE_VAL; /* not of degree <= 4: no bound from the nodes */
+			if (i < 3) {
+				memcpy(position[b][i], pose[i], sizeof position[b][i]);
+				for (int k = 0; k < RATE_NODES; ++k) reach = fmax(reach, fabs(v[k]));
+			}
+		}
+		double q[4][RATE_NODES], dq[4][RATE_NODES - 1], rot[8][3];
+		for (int i = 0; i < 4; ++i) {
+			memcpy(q[i], pose[3 + i], sizeof q[i]);
+			ssPoly_BernsteinDerivative(q[i], 4, dq[i]);
+		}
+		/* |q(theta)| >= q(theta).u for a unit u, here along q's middle control point: a
+		 * degree-4 polynomial, at least its least coefficient (q turns by about w h / 2 in the
+		 * step, so this loses a fraction of order (w h)^2 of |q|) */
+		double u[4], un = 0, along[RATE_NODES], leastNorm, largestNorm;
+		for (int i = 0; i < 4; ++i) un += q[i][2] * q[i][2];
+		un = 1.0 / sqrt(un);
+		for (int i = 0; i < 4; ++i) u[i] = q[i][2] * un;
+		for (int k = 0; k < RATE_NODES; ++k) along[k] = q[0][k] * u[0] + q[1][k] * u[1] + q[2][k] * u[2] + q[3][k] * u[3];
+		ssPoly_BernsteinRange(along, 4, &leastNorm, &largestNorm);
+		if (!(leastNorm > 0)) return HUGE_VAL;
+		const double leastNorm2 = leastNorm * leastNorm;
+		rotationControls((const double(*)[5])q, (const double(*)[4])dq, rot);
+		const double scale = 2.0 / (h * leastNorm2); /* |w| <= scale |vec(q* (x) q')| */
+		for (int k = sim->partStart[b]; k < sim->partStart[b + 1]; ++k) {
+			PartBound *pb = &sim->partBounds[k];
+			pb->centreSpeed = scale * controlCrossMax((const double(*)[3])rot, 8, pb->position);
+			if (pb->symmetry == PART_SPHERE) pb->spin = 0;
+			else if (pb->symmetry == PART_REVOLUTION)
+				pb->spin = scale * controlCrossMax((const double(*)[3])rot, 8, pb->axis) * pb->radius;
+			else pb->spin = scale * controlCrossMax((const double(*)[3])rot, 8, NULL) * pb->radius;
+			own[b] = fmax(own[b], pb->centreSpeed + pb->spin);
+			extent = fmax(extent, norm3(pb->position) + pb->radius);
+		}
+	}
+	double best = 0;
+	for (int a = 0; a < sim->bodyCount; ++a) {
+		if (sim->partStart[a] == sim->partStart[a + 1]) continue;
+		for (int b = a + 1; b < sim->bodyCount; ++b) {
+			if (sim->partStart[b] == sim->partStart[b + 1]) continue;
+			double relative[3][RATE_NODES], velocity[RATE_NODES - 1][3];
+			for (int i = 0; i < 3; ++i) {
+				double d[RATE_NODES - 1];
+				for (int k = 0; k < RATE_NODES; ++k) relative[i][k] = position[b][i][k] - position[a][i][k];
+				ssPoly_BernsteinDerivative(relative[i], 4, d);
+				for (int k = 0; k < RATE_NODES - 1; ++k) velocity[k][i] = d[k];
+			}
+			double speed = controlCrossMax((const double(*)[3])velocity, RATE_NODES - 1, NULL) / h;
+			best = fmax(best, speed + own[a] + own[b]);
+		}
+	}
+	double bound = best * (1 + RATE_ROUNDOFF_RELATIVE) + RATE_ROUNDOFF_EPSILONS * DBL_EPSILON * (reach + extent) / h;
+	if (gRateObserver) gRateObserver(gRateObserverContext, tOld, t, bound, iv, integ);
+	return bound;
 }
 
 /* Clearance at time tq inside the last step (dense output); leaves sim->clearance set. */

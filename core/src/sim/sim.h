@@ -182,6 +182,13 @@ void ssSim_SetClearanceSkipping(int on);
  *  the run's end from their stored poses. On by default (only with skipping on); for tests
  *  and benchmarks that compare with the skipping that decides at each step. Process-wide. */
 void ssSim_SetClearanceDeferral(int on);
+/** Called with each step's clearance rate bound of certified skipping (m/s, over [tOld, t];
+ *  HUGE_VAL when the step has none) while the step's dense output (iv, integ) is current:
+ *  for tests that check the bound against the trajectory. NULL (the default) for none.
+ *  Process-wide. */
+typedef void (*ssRateBoundObserver)(void *context, double tOld, double t, double bound,
+                                    const ssIntegratorVTable *iv, void *integ);
+void ssSim_SetRateBoundObserver(ssRateBoundObserver observer, void *context);
 /** Wall-time accounting of queries and sampling into ssRunOutcome.work (off by default:
  *  two clock reads per query). Process-wide. */
 void ssSim_SetProfiling(int on);
