@@ -3,11 +3,12 @@
  * clearance, its time, the contact flag and the first-contact time of a run are the same
  * with skipping as with every query made, on dispersed paper_cold and paper_spring runs (a
  * tilting nozzle leaving a skirt, record mode; paper_spring's clearance falls for 0.7 s, so
- * most of its minimum-candidate steps are deferred) and on examples/recontact.yaml (penalty
- * contact force). Each run three times: every query made, skipping that decides at each step
- * (ssSim_SetClearanceDeferral(0)), and skipping with deferred steps (the default); without a
- * recorder and with an envelope-like one (rows every 20 ms: a step with one sample is still
- * skipped, the sample queried). The test also requires that skipping did skip, that steps
+ * most of its minimum-candidate steps are deferred), on examples/recontact.yaml (penalty
+ * contact force) and on paper_cold with a mesh nozzle (convex, and an open shell; 2 runs
+ * each, 1 under the sanitizers: its queries cost ~50x a frustum's). Each run three times:
+ * every query made, skipping that decides at each step (ssSim_SetClearanceDeferral(0)), and
+ * skipping with deferred steps (the default); without a recorder and with an envelope-like
+ * one (rows every 20 ms: a step with one sample is still skipped, the sample queried). The test also requires that skipping did skip, that steps
  * were deferred and that some were evaluated at the run's end (else it would test nothing).
  *
  * Tolerance: skipping leaves out only queries whose result cannot be below the minimum so
@@ -34,7 +35,9 @@
 #include "mc/mc.h"
 #include "plugin/registry.h"
 
+#include "sstmp.h" /* before sstcheck.h: its sst_finish(failures) would shadow the global */
 #include "sstcheck.h"
+#include "sststl.h"
 
 static const double kTolClearance = 1e-9, kTolMinTime = 1e-6, kTolContactTime = 1e-9;
 
@@ -139,6 +142,20 @@ int main(int argc, char **argv)
 	compareRuns(SS_SOURCE_DIR "/examples/paper_cold.yaml", runs, 1);
 	compareRuns(SS_SOURCE_DIR "/examples/paper_spring.yaml", runs, 1);
 	compareRuns(SS_SOURCE_DIR "/examples/recontact.yaml", 1, 0);
+	/* paper_cold with its nozzle a 64-triangle mesh, convex (a hull) and an open shell: a
+	 * mesh part is bounded by the ball about its vertices (no spin reduction) */
+	const char *dir = sst_mkdtemp("skipmesh_");
+	const long meshRuns = runs > 4 ? 2 : 1;
+	for (int shell = 0; shell < 2; ++shell) {
+		char stl[4096];
+		snprintf(stl, sizeof stl, "%s/nozzle%d.stl", dir, shell);
+		CHECK(sst_writeNozzleStl(stl, 16, shell) == 64, "cannot write %s", stl);
+		char *mesh = sst_writeMeshScenario(SS_SOURCE_DIR "/examples/paper_cold.yaml", dir, shell ? "shell.yaml" : "hull.yaml",
+		                                   shell ? "nozzle1.stl" : "nozzle0.stl", NULL);
+		CHECK(mesh != NULL, "cannot write the mesh scenario");
+		if (mesh) compareRuns(mesh, meshRuns, 0);
+		free(mesh);
+	}
 	printf("%s\n", failures ? "FAILED" : "ok");
-	return failures ? 1 : 0;
+	return sst_finish(failures);
 }

@@ -41,6 +41,12 @@ void ssShapes_Destroy(ssShapes *sh);
  *  again and reports again). The caller must not destroy the result. */
 const ssShapes *ssShapes_OfScenario(const ssScenario *s, ssDiag *diag);
 
+/** The ball that holds every point of body b's part i (for a mesh its vertices' centroid and
+ *  the largest distance of a vertex from it): centre in the body frame (m, B) and radius (m).
+ *  For bounds on how fast a part moves (certified clearance skipping). 0, or -1 for an index
+ *  out of range. */
+int ssShapes_PartBall(const ssShapes *sh, int body, int part, double centreB[3], double *radius);
+
 /** A geometry over shapes (borrowed: sh must outlive it; nothing in sh is written, so any
  *  number of geometries in any threads may share one ssShapes). Nothing is read from files
  *  or rebuilt: the parts are copied with their mesh and hull arrays shared, the ODE geoms

@@ -254,6 +254,17 @@ ssShapes *ssShapes_Build(const ssScenario *s, ssDiag *diag)
 	return sh;
 }
 
+int ssShapes_PartBall(const ssShapes *sh, int body, int part, double centreB[3], double *radius)
+{
+	if (!sh || body < 0 || body >= sh->bodyCount || part < 0 || part >= sh->bodies[body].partCount)
+		return -1;
+	const GPart *P = &sh->bodies[body].parts[part];
+	for (int k = 0; k < 3; ++k)
+		centreB[k] = P->pp[k] + P->Rp[k][0] * P->bc[0] + P->Rp[k][1] * P->bc[1] + P->Rp[k][2] * P->bc[2];
+	*radius = P->br;
+	return 0;
+}
+
 const ssShapes *ssShapes_OfScenario(const ssScenario *s, ssDiag *diag)
 {
 	/* the scenario is const to its users; builtGeometry is the one field written after the

@@ -692,9 +692,10 @@ static void computeEvents(Sim *sim, double t, const double *y, double *g)
 
 static double norm3(const double v[3]) { return sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]); }
 
-/* The parts' speed bounds from the scenario (body frame); 0, or -1 when a part has no bound
- * (a mesh: its vertices are not in the scenario) and skipping is off for the run. */
-static int setupPartBounds(Sim *sim)
+/* The parts' speed bounds from the scenario and its built shapes (body frame); 0, or -1 when
+ * a part has no bound (a kind this code does not know, no memory) and skipping is off for the
+ * run. */
+static int setupPartBounds(Sim *sim, const ssShapes *shapes)
 {
 	const ssScenario *s = sim->s;
 	int total = 0;
@@ -735,7 +736,10 @@ static int setupPartBounds(Sim *sim)
 				pb->radius = 0;
 				for (int j = 0; j < gp->pointCount; ++j) pb->radius = fmax(pb->radius, norm3(gp->points + 3 * j));
 				break;
-			default: /* a mesh, or a kind this code does not know */
+			case SS_SHAPE_MESH: /* the ball about its vertices' centroid (set below) */
+				pb->symmetry = PART_ANY;
+				break;
+			default: /* a kind this code does not know */
 				return -1;
 			}
 			/* the part's axis (its x) in B */
@@ -744,6 +748,12 @@ static int setupPartBounds(Sim *sim)
 			ssQuat_ToDcm(q, m);
 			for (int j = 0; j < 3; ++j) pb->axis[j] = m[j][0];
 			memcpy(pb->position, gp->position, sizeof pb->position);
+			if (gp->kind == SS_SHAPE_MESH) {
+				/* every vertex within the radius of the centre, so the triangles too; the
+				 * margin covers the square root's rounding */
+				if (ssShapes_PartBall(shapes, b, i, pb->position, &pb->radius) != 0) return -1;
+				pb->radius *= 1 + 1e-12;
+			}
 		}
 	}
 	sim->partStart[s->bodyCount] = k;
@@ -1825,7 +1835,7 @@ static int setupSimLogged(Sim *sim, const ssScenario *s, const ssRunOptions *opt
 			ssDiag_Add(diag, SS_DIAG_ERROR, s->path, 0, 0, "geometry", "out of memory setting up the run's geometry");
 			return -1;
 		}
-		sim->skipping = sim->geom && gClearanceSkipping && setupPartBounds(sim) == 0;
+		sim->skipping = sim->geom && gClearanceSkipping && setupPartBounds(sim, shapes) == 0;
 		if (sim->geom) {
 			sim->pairCount = s->clearancePairCount;
 			sim->pairClear = calloc((size_t)(sim->pairCount > 0 ? sim->pairCount : 1), sizeof *sim->pairClear);
