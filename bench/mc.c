@@ -127,7 +127,7 @@ static int oneRun(ssScenario *s, long index, long runs, const Envelope *env, ssR
 		er.lastK = -1;
 		er.lastOff = HUGE_VAL;
 		for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
-		ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1};
+		ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1, SS_SAMPLE_CLEARANCE_TOLERANCE};
 		rc = ssMc_RunOneSampled(s, s->mcSeed, index, runs, s->mcSampling, &rec, env->dt, out, &row, &d);
 		free(er.map);
 		free(er.data);
@@ -219,9 +219,9 @@ static void scenarioFigures(const char *path, long runs, const char *tmp, int in
 			       1e6 * prof.pairSeconds[k] / (double)prof.pairs[k]);
 	printf("\n");
 	printf("  envelope + output               %7.3f ms  (%.0f %% of the physics; %d envelope times x %d columns,"
-	       " step %.3g s; %.0f more queries per run, %.0f for samples in skipped steps)\n",
+	       " step %.3g s; %.0f more queries per run, %.0f at samples, each certified to %.0e m)\n",
 	       1e3 * (tEnv - tGeo), 100.0 * (tEnv - tGeo) / tPhys, env.T, env.K, env.dt,
-	       (double)(we.queries - w.queries) / R, (double)we.sampleQueries / R);
+	       (double)(we.queries - w.queries) / R, (double)we.sampleQueries / R, SS_SAMPLE_CLEARANCE_TOLERANCE);
 	printf("  a worker's run                  %7.3f ms\n", 1e3 * tEnv);
 	for (int jobs = 1; jobs <= 2; ++jobs) {
 		char out[600];

@@ -76,7 +76,10 @@ static void compareRuns(const char *file, long runs, int wantDeferred)
 	}
 	for (int sampled = 0; sampled < 2; ++sampled) {
 		long rows = 0;
-		ssRecorder counter = {.context = &rows, .row = countRow, .skipChannels = 1};
+		/* as the envelope's recorder: its samples in skipped steps are tolerant queries, and
+		 * the deferred steps' bounds from them must allow for that */
+		ssRecorder counter = {.context = &rows, .row = countRow, .skipChannels = 1,
+		                      .clearanceTolerance = SS_SAMPLE_CLEARANCE_TOLERANCE};
 		const ssRecorder *rec = sampled ? &counter : NULL;
 		long steps = 0, skipped = 0, deferred = 0, resolved = 0, queries[3] = {0, 0, 0};
 		double worstC[3] = {0, 0, 0}, worstT[3] = {0, 0, 0}, worstTc = 0;

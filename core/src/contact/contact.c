@@ -318,7 +318,7 @@ int ssGeometry_QueryPairs(ssGeometry *g, const double (*position)[3], const doub
 	g->stats.queries++;
 	const int profiling = gProfiling;
 	const double queryStart = profiling ? profileNow() : 0;
-	Ctx ctx = {&g->stats};
+	Ctx ctx = {.st = &g->stats, .searchTolerance = g->searchTolerance};
 	clearanceInit(out);
 	int tracked = pairOut ? g->trackedCount : 0;
 	for (int k = 0; k < tracked; ++k)
@@ -409,4 +409,9 @@ int ssGeometry_Query(ssGeometry *g, const double (*position)[3], const double (*
                      ssClearance *out, ssContact *contacts, int maxContacts)
 {
 	return ssGeometry_QueryPairs(g, position, dcm, out, NULL, contacts, maxContacts);
+}
+
+void ssGeometry_SetSearchTolerance(ssGeometry *g, double metres)
+{
+	g->searchTolerance = metres > 0 && isfinite(metres) ? metres : 0;
 }

@@ -95,6 +95,15 @@ int ssGeometry_SetTrackedPairs(ssGeometry *g, int count, const int (*pairs)[2]);
 int ssGeometry_QueryPairs(ssGeometry *g, const double (*position)[3], const double (*dcm)[3][3],
                           ssClearance *out, ssClearance *pairOut, ssContact *contacts, int maxContacts);
 
+/** How far above the true minimum the rim circle terms' certified search (a solid of
+ *  revolution against a tube, docs/contact.md) may stop, for values that need less than the
+ *  searches' own 1e-12 m: every later query of g returns, for such a term, a distance that is
+ *  attained (never below the true one) and at most `metres` above it. Other paths keep their
+ *  own bounds. 0 (the default), a negative or a non-finite value: the searches' own. A Monte
+ *  Carlo worker's envelope samples in skipped steps (sim.c, sampleClearance) set it around
+ *  their query and reset it to 0. */
+void ssGeometry_SetSearchTolerance(ssGeometry *g, double metres);
+
 /* ---- appended by issue 4 (contact owner) ---------------------------------------------- */
 
 /** Loads an STL file, ASCII or binary (told apart by the binary size rule 84 + 50 n).

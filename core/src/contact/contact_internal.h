@@ -76,6 +76,9 @@ struct ssGeometry {
 	 * tracked, else its index in the tracked list (issue 15) */
 	int *pairSlot;
 	int trackedCount;
+	/* ssGeometry_SetSearchTolerance: how far above the minimum a rim circle term's search
+	 * may stop, m (0: the searches' own 1e-12 m) */
+	double searchTolerance;
 };
 
 /* Result of one part pair: signed distance (negative: depth), points, normal A->B. */
@@ -93,6 +96,7 @@ typedef struct PairRes {
 /* what a pair routine needs besides the parts: the statistics a query updates */
 typedef struct Ctx {
 	ssGeometryStats *st;
+	double searchTolerance; /* ssGeometry.searchTolerance of the query */
 } Ctx;
 
 static inline void ssCtx_Gjk(Ctx *c, const ssCvx *A, const ssCvx *B, const double *dir0, ssGjkResult *r)

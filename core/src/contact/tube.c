@@ -306,7 +306,9 @@ static double circMin(Circ *q, double bound, double *thOut)
 	pthread_once(&gCircOnce, circTables);
 	enum { STACK = 256 };
 	enum { STRIDE = CIRC_SAMPLES / CIRC_SEEDS };
-	const double dt = 2 * SS_PI / CIRC_SEEDS, tolAbs = 1e-12;
+	/* a caller that needs less (ssGeometry_SetSearchTolerance) lets intervals go sooner: the
+	 * value is then within that tolerance above the minimum, not 1e-12 m */
+	const double dt = 2 * SS_PI / CIRC_SEEDS, tolAbs = maxD(1e-12, q->c->searchTolerance);
 	CircPt v[CIRC_SEEDS + 1];
 	int kb = 0;
 	for (int k = 0; k < CIRC_SEEDS; ++k) {

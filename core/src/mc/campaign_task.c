@@ -66,7 +66,8 @@ static int runTask(void *context, int64_t index, const unsigned char *in, size_t
 	er.lastK = -1;
 	er.lastOff = HUGE_VAL;
 	for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
-	ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1}; /* the envelope needs no plugin channels */
+	/* the envelope needs no plugin channels, and its clearance to SS_SAMPLE_CLEARANCE_TOLERANCE */
+	ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1, SS_SAMPLE_CLEARANCE_TOLERANCE};
 	ssRunOutcome out1;
 	char *row = NULL;
 	ssDiag d;

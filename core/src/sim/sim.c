@@ -72,6 +72,8 @@ void ssSim_SetClearanceSkipping(int on) { gClearanceSkipping = on != 0; }
 void ssSim_SetClearanceDeferral(int on) { gClearanceDeferral = on != 0; }
 void ssSim_SetProfiling(int on) { gProfiling = on != 0; }
 void ssSim_SetOutcomeTracking(int on) { gOutcomeTracking = on != 0; }
+static ssSampleClearance gSampleClearance = SS_SAMPLE_CLEARANCE_FAST;
+void ssSim_SetSampleClearance(ssSampleClearance mode) { gSampleClearance = mode; }
 
 static double nowSeconds(void)
 {
@@ -2684,41 +2686,54 @@ static void requirementDistances(Run *r, const Step *st)
 	}
 }
 
-/* The exact clearance at output sample ts in a skipped step (the query recordSample would
- * make, on the same state): the deferred steps since the last anchor are bounded from it
- * backwards (boundBackward), a deferred step itself on both sides. (As a new anchor for the
- * steps after it, it cost more than it saved on paper_spring: every step deferred, 10522
- * evaluated at the end in 48 runs instead of 3375.) */
-static double sampleClearance(Run *r, Step *st, double ts)
+/* The clearance at output sample ts (in a skipped step: the query recordSample would make, on
+ * the same state), searched to tol (ssGeometry_SetSearchTolerance; 0: exact): the value is
+ * attained and at most tol above the exact one. In a skipped step it also bounds the
+ * deferred steps since the last anchor from it backwards (boundBackward), a deferred step
+ * itself on both sides, from value - tol. (As a new anchor for the steps after it, it cost
+ * more than it saved on paper_spring: every step deferred, 10522 evaluated at the end in 48
+ * runs instead of 3375.) */
+static double sampleClearance(Run *r, Step *st, double ts, double tol)
 {
 	Sim *sim = &r->sim;
 	computeBodies(sim, ts, r->yTmp);
 	ssClearance keep = sim->clearance;
+	ssGeometry_SetSearchTolerance(sim->geom, tol);
 	queryContacts(sim);
+	ssGeometry_SetSearchTolerance(sim->geom, 0);
 	sim->work->sampleQueries++;
 	const double c = sim->clearance.distance;
 	sim->clearance = keep;
+	if (!st->skip) return c;
+	const double low = c - tol;
 	const double h = r->t - st->tOld;
 	const double before = h > 0 ? st->drop * (ts - st->tOld) / h : 0, after = h > 0 ? st->drop * (r->t - ts) / h : 0;
-	boundBackward(r, c, r->slack - after); /* r->slack holds the whole step's drop */
+	boundBackward(r, low, r->slack - after); /* r->slack holds the whole step's drop */
 	if (st->deferred) {
 		DeferredStep *d = &r->deferred[r->deferredCount]; /* committed when the step is accepted */
-		d->lowerBound = fmax(d->lowerBound, c - fmax(before, after));
+		d->lowerBound = fmax(d->lowerBound, low - fmax(before, after));
 	}
 	return c;
 }
 
 /* Emit samples: the history rows up to the end of this (possibly truncated) step. Their
- * clearance is the quadratic through the step's start, middle and end values (a query costs
- * microseconds and there may be thousands of samples per run); the minimum and the first
- * contact are located on the dense output, not from these samples. 0, or -1 when the
- * recorder or an evaluation failed. */
+ * clearance: for a recorder with a clearance tolerance (the Monte Carlo envelope, 101
+ * samples a run) a query certified to it; else (the history, thousands of samples a run) the
+ * quadratic through the step's start, middle and end values, a query in a skipped step. The
+ * minimum and the first contact are located on the dense output, not from these samples.
+ * 0, or -1 when the recorder or an evaluation failed. */
 static int emitSamples(Run *r, Step *st)
 {
 	Sim *sim = &r->sim;
 	const double t = r->t, tOld = st->tOld;
-	int interpClearance = sim->geom && st->haveMid && st->fired < 0 && r->sampling;
-	int exactClearance = sim->geom && st->skip && sim->pairCount == 0; /* (with pairs recordSample queries) */
+	/* a recorder that states its clearance tolerance gets a query certified to it at every
+	 * sample (the quadratic is off by up to 8.3e-5 m where the nearest feature changes inside
+	 * a step: test_envelope_clearance.c); the history's (0) the quadratic in queried steps, an
+	 * exact query in skipped ones; with pairs recordSample queries every sample exactly */
+	const double tol = gSampleClearance == SS_SAMPLE_CLEARANCE_EXACT || !r->rec ? 0 : fmax(0, r->rec->clearanceTolerance);
+	const int tolerant = tol > 0 || gSampleClearance == SS_SAMPLE_CLEARANCE_EXACT;
+	int interpClearance = !tolerant && sim->geom && st->haveMid && st->fired < 0 && r->sampling;
+	int searchClearance = sim->geom && sim->pairCount == 0 && (st->skip || tolerant);
 	if (interpClearance) ensureEndClearance(r, st);
 	while (r->sampling) {
 		double ts = ssOutClock_Peek(&r->clock);
@@ -2730,8 +2745,8 @@ static int emitSamples(Run *r, Step *st)
 			double u = (ts - tOld) / (t - tOld); /* Lagrange basis on 0, 1/2, 1 */
 			cl = r->prevClearance * 2 * (u - 0.5) * (u - 1) - st->midClearance * 4 * u * (u - 1) +
 			     st->endClearance * 2 * u * (u - 0.5);
-		} else if (exactClearance) {
-			cl = sampleClearance(r, st, ts);
+		} else if (searchClearance) {
+			cl = sampleClearance(r, st, ts, tol);
 		}
 		if (recordSample(sim, r->rec, &r->hist, ts, r->yTmp, cl) != 0) {
 			r->failed = 1;

@@ -130,6 +130,12 @@ typedef struct ssRecorder {
 	/** 1 when the recorder ignores plugin channels: the run then skips evaluating the plugins
 	 *  at output times (channel columns hold 0). The outcome does not depend on it. */
 	int skipChannels;
+	/** m, >= 0: > 0, every sample's clearance column is a query certified to be at most this
+	 *  far above the exact clearance and never below it (ssGeometry_SetSearchTolerance); the
+	 *  Monte Carlo envelope's recorder asks SS_SAMPLE_CLEARANCE_TOLERANCE. 0 (history.csv):
+	 *  in a step whose clearance was queried the quadratic through its start, middle and end
+	 *  values, in a skipped step an exact query. */
+	double clearanceTolerance;
 } ssRecorder;
 
 /** Progress of a run, written after every accepted step, for a supervising process that
@@ -196,6 +202,17 @@ void ssSim_SetProfiling(int on);
  *  minima of gap and CG distance; unwrapped angles), on by default. Process-wide; off only
  *  for bench_core_overhead's integration-only figure: those outcome fields are then not set. */
 void ssSim_SetOutcomeTracking(int on);
+
+/** The clearance column of output samples (docs/montecarlo.md): FAST, the default, as the
+ *  recorder's clearanceTolerance asks; EXACT, an exact query at every sample whatever the
+ *  recorder asks (the reference tests compare with). The outcome (minimum clearance, first
+ *  contact) never comes from samples. Process-wide. */
+typedef enum ssSampleClearance { SS_SAMPLE_CLEARANCE_FAST, SS_SAMPLE_CLEARANCE_EXACT } ssSampleClearance;
+/** m: the Monte Carlo envelope recorder's clearanceTolerance, far below any clearance an
+ *  engineer reads off an envelope (and below the history's quadratic, off by up to 8.3e-5 m
+ *  where the nearest feature changes inside a step). */
+#define SS_SAMPLE_CLEARANCE_TOLERANCE 1e-6
+void ssSim_SetSampleClearance(ssSampleClearance mode);
 
 /** The margin of a requirement for a measured value (SI; see ssRunOutcome.requirementMargin;
  *  for no_contact `value` is the minimum clearance). */
