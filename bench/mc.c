@@ -127,7 +127,7 @@ static int oneRun(ssScenario *s, long index, long runs, const Envelope *env, ssR
 		er.lastK = -1;
 		er.lastOff = HUGE_VAL;
 		for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
-		ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1, SS_SAMPLE_CLEARANCE_TOLERANCE};
+		ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1, SS_SAMPLE_CLEARANCE_TOLERANCE, 1};
 		rc = ssMc_RunOneSampled(s, s->mcSeed, index, runs, s->mcSampling, &rec, env->dt, out, &row, &d);
 		free(er.map);
 		free(er.data);

@@ -170,7 +170,7 @@ static int run_case(int paperModel)
 	History h = {0};
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = 1;
-	ssRecorder rec = {&h, sst_header, sst_row, 0, 0};
+	ssRecorder rec = {&h, sst_header, sst_row, 0, 0, 0};
 	ssRunOutcome out;
 	int rc = ssSimulate(s, &opt, &rec, &out, &diag);
 	if (rc != 0 || out.status != SS_RUN_OK) {

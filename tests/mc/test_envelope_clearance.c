@@ -67,7 +67,7 @@ static int keepRow(void *context, const double *values)
 static int runIn(int mode, const ssScenario *s, long i, long runs, Rows *rows, ssRunOutcome *out, ssDiag *diag)
 {
 	memset(rows, 0, sizeof *rows);
-	ssRecorder rec = {rows, keepHeader, keepRow, 1, mode == 2 ? 0.0 : SS_SAMPLE_CLEARANCE_TOLERANCE};
+	ssRecorder rec = {rows, keepHeader, keepRow, 1, mode == 2 ? 0.0 : SS_SAMPLE_CLEARANCE_TOLERANCE, 0};
 	char *row = NULL;
 	ssSim_SetSampleClearance(mode == 0 ? SS_SAMPLE_CLEARANCE_EXACT : SS_SAMPLE_CLEARANCE_FAST);
 	int rc = ssMc_RunOneSampled(s, s->mcSeed, i, runs, s->mcSampling, &rec, 0.02, out, &row, diag);

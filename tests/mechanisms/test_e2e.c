@@ -108,7 +108,7 @@ static int run_case(Run *r, const char *name, double tEnd, double dtOut, double 
 	}
 	ssRunOptions opt = ssDefaultRunOptions();
 	opt.quiet = 1;
-	ssRecorder rec = {&r->h, sst_header, sst_row, 0, 0};
+	ssRecorder rec = {&r->h, sst_header, sst_row, 0, 0, 0};
 	int rc = ssSimulate(r->s, &opt, &rec, &r->out, &diag);
 	if (rc != 0 || r->out.status != SS_RUN_OK) {
 		ssDiag_Print(&diag, stderr);

@@ -66,8 +66,9 @@ static int runTask(void *context, int64_t index, const unsigned char *in, size_t
 	er.lastK = -1;
 	er.lastOff = HUGE_VAL;
 	for (size_t i = 0; i < n; ++i) er.data[i] = NAN;
-	/* the envelope needs no plugin channels, and its clearance to SS_SAMPLE_CLEARANCE_TOLERANCE */
-	ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1, SS_SAMPLE_CLEARANCE_TOLERANCE};
+	/* the envelope needs no plugin channels nor attitude angles, and its clearance to
+	 * SS_SAMPLE_CLEARANCE_TOLERANCE */
+	ssRecorder rec = {&er, ssMcEnvelope_Header, ssMcEnvelope_Row, 1, SS_SAMPLE_CLEARANCE_TOLERANCE, 1};
 	ssRunOutcome out1;
 	char *row = NULL;
 	ssDiag d;

@@ -1604,17 +1604,24 @@ static void cgAccelerations(const Sim *sim, const double *dydt, double acc[][3])
 
 /* The state derivative at (t, y) into dydt and each body's CG acceleration (in B, m/s^2:
  * vdot + w x v). A contact-force evaluation re-queries the contacts: the loop's own query is
- * kept. */
+ * kept. The integrator's last evaluation stays remembered (derivative's lastEval): an output
+ * sample's evaluation would otherwise make the step end's trackAccelerations evaluate again,
+ * one more evaluation per sample. */
 static int accelerationsAt(Sim *sim, double t, const double *y, double *dydt, double acc[][3])
 {
-	ssClearance keepC = sim->clearance;
-	ssContactSet keepSet = sim->contactSet;
-	ssContact keepContacts[MAX_CONTACTS];
-	memcpy(keepContacts, sim->contacts, sizeof keepContacts);
-	int rc = derivative(sim, t, y, dydt);
-	sim->clearance = keepC;
-	sim->contactSet = keepSet;
-	memcpy(sim->contacts, keepContacts, sizeof keepContacts);
+	int rc;
+	if (sim->geom && sim->s->contactMode == SS_CONTACT_FORCE) {
+		ssClearance keepC = sim->clearance;
+		ssContactSet keepSet = sim->contactSet;
+		ssContact keepContacts[MAX_CONTACTS];
+		memcpy(keepContacts, sim->contacts, sizeof keepContacts);
+		rc = evaluateDerivative(sim, t, y, dydt);
+		sim->clearance = keepC;
+		sim->contactSet = keepSet;
+		memcpy(sim->contacts, keepContacts, sizeof keepContacts);
+	} else { /* no query in the evaluation (evaluatePlugins) */
+		rc = evaluateDerivative(sim, t, y, dydt);
+	}
 	if (rc != 0) return -1;
 	cgAccelerations(sim, dydt, acc);
 	return 0;
@@ -1687,6 +1694,10 @@ static int recordSample(Sim *sim, const ssRecorder *rec, History *h, double t, c
 	double euler[SS_MAX_BODIES][3]; /* of the sample's state, for the unwrapping and the row */
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		double *e = euler[b];
+		if (rec->skipAttitude) { /* (three atan2/asin a body and sample the recorder ignores) */
+			e[0] = e[1] = e[2] = sim->histUnwrapped[b][0] = sim->histUnwrapped[b][1] = NAN;
+			continue;
+		}
 		ssDcm_ToEuler(sim->bodies[b].dcm, e);
 		for (int a = 0; a < 2; ++a) {
 			double v = e[2 * a];

@@ -136,6 +136,9 @@ typedef struct ssRecorder {
 	 *  in a step whose clearance was queried the quadratic through its start, middle and end
 	 *  values, in a skipped step an exact query. */
 	double clearanceTolerance;
+	/** 1 when the recorder ignores the Euler angles and the unwrapped roll and yaw: the run then
+	 *  skips them (those columns hold NaN). The outcome's unwrapped angles do not depend on it. */
+	int skipAttitude;
 } ssRecorder;
 
 /** Progress of a run, written after every accepted step, for a supervising process that
