@@ -257,10 +257,9 @@ static const char *hostResolvePath(void *context, const char *path, char *buf, s
  * and E, rates. The mass properties are left as they are (computeMassProperties). */
 /* A body's position, unit quaternion and DCM from pose[0..6] (CG position, quaternion not
  * necessarily of unit length): a state's first 7 values, or a stored pose. */
-static void setBodyPose(ssBodyState *bs, const double *pose)
+static void setBodyPoseInv(ssBodyState *bs, const double *pose, double inv)
 {
 	memcpy(bs->position, pose, 3 * sizeof(double));
-	double inv = 1.0 / sqrt(pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5] + pose[6] * pose[6]);
 	/* the DCM from the unit quaternion held in locals: reading it back from bs->quat waited on
 	 * the stores just made (the same numbers either way) */
 	const double q[4] = {pose[3] * inv, pose[4] * inv, pose[5] * inv, pose[6] * inv};
@@ -268,12 +267,22 @@ static void setBodyPose(ssBodyState *bs, const double *pose)
 	ssQuat_ToDcmUnit(q, bs->dcm);
 }
 
+static void setBodyPose(ssBodyState *bs, const double *pose)
+{
+	setBodyPoseInv(bs, pose, 1.0 / sqrt(pose[3] * pose[3] + pose[4] * pose[4] + pose[5] * pose[5] + pose[6] * pose[6]));
+}
+
 static void computeKinematics(Sim *sim, const double *y)
 {
+	double inv[SS_MAX_BODIES];
+	for (int b = 0; b < sim->bodyCount; ++b) {
+		const double *q = y + BODY_STATES * b + 3;
+		inv[b] = 1.0 / sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
+	}
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const double *yb = y + BODY_STATES * b;
 		ssBodyState *bs = &sim->bodies[b];
-		setBodyPose(bs, yb);
+		setBodyPoseInv(bs, yb, inv[b]);
 		memcpy(bs->velocity, yb + 7, 3 * sizeof(double));
 		memcpy(bs->rate, yb + 10, 3 * sizeof(double));
 		ssBody_ToInertial(bs, bs->velocity, bs->velocityE);
@@ -2176,6 +2185,8 @@ typedef struct Step {
 	double midClearance, endClearance; /* HUGE_VAL until queried */
 	ssClearance endC; /* the query at the step's end, valid when endClearance is set */
 } Step;
+/* integrateStep zeroes the fields before endC only: keep endC last */
+_Static_assert(offsetof(Step, endC) + sizeof(ssClearance) == sizeof(Step), "Step.endC must be the last field");
 
 /* The outcome's fields before the first point of the trajectory. */
 static void initOutcome(ssRunOutcome *out)
@@ -2400,7 +2411,9 @@ static int integrateStep(Run *r, Step *st)
 		return -1;
 	}
 	if (sim->geom) r->out->work.steps++;
-	memset(st, 0, sizeof *st);
+	/* every field before endC zero; endC is set with endClearance (a memset of the whole
+	 * struct, its 96-byte query included, was a slow rep stos every step) */
+	memset(st, 0, offsetof(Step, endC));
 	st->tOld = tOld;
 	st->tMid = 0.5 * (tOld + t);
 	st->tSeg = t;

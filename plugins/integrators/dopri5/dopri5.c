@@ -242,41 +242,42 @@ static int dopri5_start(void *instance, const ssOdeSystem *sys, double t, const 
 	return 0;
 }
 
-/* One trial step of size h from (s->t1, s->y1, s->k1): fills k2..k7, ynew; returns 0 or -1. */
+/* One trial step of size h from (s->t1, s->y1, s->k1): fills k2..k7, ynew; returns 0 or -1.
+ * The vectors are distinct slices of one block: restrict lets the compiler vectorise the
+ * stage sums without runtime overlap checks (the same operations per component). */
 static int trialStep(Dopri5 *s, const ssOdeSystem *sys, double h, double tNew)
 {
 	const int n = s->n;
 	const double t = s->t1;
-	const double *y = s->y1, *k1 = s->k1;
-	double *yt = s->ytmp;
+	const double *restrict y = s->y1, *restrict k1 = s->k1;
+	double *restrict k2 = s->k2, *restrict k3 = s->k3, *restrict k4 = s->k4, *restrict k5 = s->k5,
+	                 *restrict k6 = s->k6, *restrict yt = s->ytmp, *restrict yn = s->ynew;
 	for (int i = 0; i < n; ++i)
 		yt[i] = y[i] + h * a21 * k1[i];
-	if (eval(s, sys, t + c2 * h, yt, s->k2) != 0)
+	if (eval(s, sys, t + c2 * h, yt, k2) != 0)
 		return -1;
 	for (int i = 0; i < n; ++i)
-		yt[i] = y[i] + h * (a31 * k1[i] + a32 * s->k2[i]);
-	if (eval(s, sys, t + c3 * h, yt, s->k3) != 0)
+		yt[i] = y[i] + h * (a31 * k1[i] + a32 * k2[i]);
+	if (eval(s, sys, t + c3 * h, yt, k3) != 0)
 		return -1;
 	for (int i = 0; i < n; ++i)
-		yt[i] = y[i] + h * (a41 * k1[i] + a42 * s->k2[i] + a43 * s->k3[i]);
-	if (eval(s, sys, t + c4 * h, yt, s->k4) != 0)
+		yt[i] = y[i] + h * (a41 * k1[i] + a42 * k2[i] + a43 * k3[i]);
+	if (eval(s, sys, t + c4 * h, yt, k4) != 0)
 		return -1;
 	for (int i = 0; i < n; ++i)
-		yt[i] = y[i] + h * (a51 * k1[i] + a52 * s->k2[i] + a53 * s->k3[i] + a54 * s->k4[i]);
-	if (eval(s, sys, t + c5 * h, yt, s->k5) != 0)
+		yt[i] = y[i] + h * (a51 * k1[i] + a52 * k2[i] + a53 * k3[i] + a54 * k4[i]);
+	if (eval(s, sys, t + c5 * h, yt, k5) != 0)
 		return -1;
 	for (int i = 0; i < n; ++i)
-		yt[i] = y[i] + h * (a61 * k1[i] + a62 * s->k2[i] + a63 * s->k3[i] + a64 * s->k4[i] +
-		                    a65 * s->k5[i]);
+		yt[i] = y[i] + h * (a61 * k1[i] + a62 * k2[i] + a63 * k3[i] + a64 * k4[i] + a65 * k5[i]);
 	/* c6 = c7 = 1: evaluate exactly at the step end tNew (= tLimit when landing) */
-	if (eval(s, sys, tNew, yt, s->k6) != 0)
+	if (eval(s, sys, tNew, yt, k6) != 0)
 		return -1;
 	for (int i = 0; i < n; ++i)
-		s->ynew[i] = y[i] + h * (a71 * k1[i] + a73 * s->k3[i] + a74 * s->k4[i] +
-		                         a75 * s->k5[i] + a76 * s->k6[i]);
-	if (!ssAux_AllFinite(s->ynew, n))
+		yn[i] = y[i] + h * (a71 * k1[i] + a73 * k3[i] + a74 * k4[i] + a75 * k5[i] + a76 * k6[i]);
+	if (!ssAux_AllFinite(yn, n))
 		return -1;
-	if (eval(s, sys, tNew, s->ynew, s->k7) != 0)
+	if (eval(s, sys, tNew, yn, s->k7) != 0)
 		return -1;
 	return 0;
 }
@@ -314,20 +315,23 @@ static void accept(Dopri5 *s, double h, double tNew)
 	s->stats.steps++;
 }
 
-/* Hairer's dense output coefficients of the last accepted step. */
+/* Hairer's dense output coefficients of the last accepted step (restrict: as in trialStep). */
 static void denseCoefficients(Dopri5 *s)
 {
 	const int n = s->n;
 	const double h = s->t1 - s->t0;
-	const double *yOld = s->ynew, *yNew = s->y1, *k1 = s->k7, *k7 = s->k1;
+	const double *restrict yOld = s->ynew, *restrict yNew = s->y1, *restrict k1 = s->k7, *restrict k7 = s->k1;
+	const double *restrict k3 = s->k3, *restrict k4 = s->k4, *restrict k5 = s->k5, *restrict k6 = s->k6;
+	double *restrict r1 = s->r1, *restrict r2 = s->r2, *restrict r3 = s->r3, *restrict r4 = s->r4,
+	                 *restrict r5 = s->r5;
 	for (int i = 0; i < n; ++i) {
 		double ydiff = yNew[i] - yOld[i];
 		double bspl = h * k1[i] - ydiff;
-		s->r1[i] = yOld[i];
-		s->r2[i] = ydiff;
-		s->r3[i] = bspl;
-		s->r4[i] = ydiff - h * k7[i] - bspl;
-		s->r5[i] = h * (d1 * k1[i] + d3 * s->k3[i] + d4 * s->k4[i] + d5 * s->k5[i] + d6 * s->k6[i] + d7 * k7[i]);
+		r1[i] = yOld[i];
+		r2[i] = ydiff;
+		r3[i] = bspl;
+		r4[i] = ydiff - h * k7[i] - bspl;
+		r5[i] = h * (d1 * k1[i] + d3 * k3[i] + d4 * k4[i] + d5 * k5[i] + d6 * k6[i] + d7 * k7[i]);
 	}
 	s->denseValid = 1;
 }
@@ -432,8 +436,11 @@ static void dopri5_interpolate(void *instance, double tq, double *yq)
 		return;
 	}
 	const double th = (tq - s->t0) / h, th1 = 1.0 - th;
+	const double *restrict r1 = s->r1, *restrict r2 = s->r2, *restrict r3 = s->r3, *restrict r4 = s->r4,
+	                       *restrict r5 = s->r5;
+	double *restrict out = yq;
 	for (int i = 0; i < s->n; ++i)
-		yq[i] = s->r1[i] + th * (s->r2[i] + th1 * (s->r3[i] + th * (s->r4[i] + th1 * s->r5[i])));
+		out[i] = r1[i] + th * (r2[i] + th1 * (r3[i] + th * (r4[i] + th1 * r5[i])));
 }
 
 static void dopri5_stats(void *instance, ssIntegratorStats *out)
