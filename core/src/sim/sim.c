@@ -121,6 +121,12 @@ typedef struct Sim {
 	 * state changes (events, restarts) */
 	double *lastEvalY, *lastEvalRates, lastEvalT, lastEvalSegmentEnd;
 	int lastEvalValid;
+	/* Which evaluations are kept: an FSAL integrator's step ends with two evaluations at its
+	 * end time (dopri5's stages 6 and 7), so only an evaluation at the time of the one before
+	 * it is copied; when trackAccelerations finds the last evaluation at its time left
+	 * uncopied (another integrator), every evaluation is copied for the rest of the run. */
+	double prevEvalT;
+	int lastEvalUncopied, copyEveryEval;
 	char failure[400];
 	/* While stepping towards a breakpoint tb, plugins see times strictly below tb: the last
 	 * stage of a step that lands on tb is evaluated at tb itself, where a switched forcing
@@ -144,6 +150,11 @@ typedef struct Sim {
 	double bodyInertia[SS_MAX_BODIES][6];
 	double extremeLast[SS_MAX_BODIES][2]; /* tip-off (rad/s) and coning (rad) at the last tracked point */
 	double spinLast;                      /* largest body rate magnitude there, rad/s */
+	/* the same at the dense output's step end, as stepExtremes computed them (valid while
+	 * endExtremesSerial equals stepSerial): trackExtremes at the step's end takes them when
+	 * the bodies there are that dense output's (stepEndBodies) instead of computing them again */
+	double endExtremes[SS_MAX_BODIES][2], endSpin;
+	long endExtremesSerial;
 	/* each relative pair's interface gap and CG distance (PAIR_GAP, PAIR_DISTANCE) there, m;
 	 * NaN with one body */
 	double pairLast[SS_MAX_REL_PAIRS][2];
@@ -354,16 +365,17 @@ static void denseKinematics(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 /* The bodies at the step's end state (t, y) (computeBodies): the kinematics of the dense
  * output there (denseKinematics) when it is that very state, bit for bit, which it nearly
  * always is (the interpolant is exact at the step's end up to round-off). */
-static void stepEndBodies(Sim *sim, double t, const double *y)
+static int stepEndBodies(Sim *sim, double t, const double *y)
 {
 	const size_t kinematics = offsetof(ssBodyState, mass); /* position .. velocityE */
 	if (sim->endCached == sim->stepSerial && t == sim->endT &&
 	    memcmp(sim->endY, y, sizeof(double) * BODY_STATES * (size_t)sim->bodyCount) == 0) {
 		for (int b = 0; b < sim->bodyCount; ++b) memcpy(&sim->bodies[b], &sim->endBodies[b], kinematics);
 		computeMassProperties(sim, t);
-		return;
+		return 1;
 	}
 	computeBodies(sim, t, y);
+	return 0;
 }
 
 /* The dense output at tq into yTmp and the bodies there (computeBodies). */
@@ -670,14 +682,20 @@ static int derivative(void *context, double t, const double *y, double *dydt)
 {
 	Sim *sim = context;
 	sim->lastEvalValid = 0;
+	sim->lastEvalUncopied = 0;
 	int rc = evaluateDerivative(sim, t, y, dydt);
 	if (rc == 0 && gOutcomeTracking && sim->lastEvalY && sim->lastEvalRates) { /* for trackAccelerations only */
-		memcpy(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size);
-		memcpy(sim->lastEvalRates, dydt, sizeof(double) * (size_t)sim->size);
-		sim->lastEvalT = t;
-		sim->lastEvalSegmentEnd = sim->segmentEnd;
-		sim->lastEvalValid = 1;
+		if (sim->copyEveryEval || t == sim->prevEvalT) {
+			memcpy(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size);
+			memcpy(sim->lastEvalRates, dydt, sizeof(double) * (size_t)sim->size);
+			sim->lastEvalT = t;
+			sim->lastEvalSegmentEnd = sim->segmentEnd;
+			sim->lastEvalValid = 1;
+		} else {
+			sim->lastEvalUncopied = 1;
+		}
 	}
+	sim->prevEvalT = t;
 	return rc;
 }
 
@@ -1273,8 +1291,10 @@ static void trackUnwrap(Sim *sim, int first)
 
 /* The outcome quantities at a point of the trajectory (step ends, events, start and end):
  * extremes and unwrapped angles. sim->bodies holds the state at t. They are tracked on the
- * steps, not on the output samples, so the outcome does not depend on the output step. */
-static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
+ * steps, not on the output samples, so the outcome does not depend on the output step.
+ * atDenseEnd: sim->bodies are the last step's dense output at its end (stepEndBodies), whose
+ * tip-off, coning and largest rate stepExtremes computed already (endExtremes). */
+static void trackExtremesAt(Sim *sim, double t, ssRunOutcome *out, int atDenseEnd)
 {
 	if (!gOutcomeTracking) return;
 	if (sim->bodyCount >= 2) {
@@ -1311,13 +1331,16 @@ static void trackExtremes(Sim *sim, double t, ssRunOutcome *out)
 	} else {
 		sim->pairLast[0][PAIR_GAP] = NAN;
 	}
+	const int known = atDenseEnd && sim->endExtremesSerial == sim->stepSerial;
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		trackExtremesOf(sim, b, t, out);
-		for (int q = 0; q < 2; ++q) sim->extremeLast[b][q] = extremeQuantity(sim, b, q);
+		for (int q = 0; q < 2; ++q) sim->extremeLast[b][q] = known ? sim->endExtremes[b][q] : extremeQuantity(sim, b, q);
 	}
-	sim->spinLast = maxBodyRate(sim);
+	sim->spinLast = known ? sim->endSpin : maxBodyRate(sim);
 	trackUnwrap(sim, 0);
 }
+
+static void trackExtremes(Sim *sim, double t, ssRunOutcome *out) { trackExtremesAt(sim, t, out, 0); }
 
 /* Pair k's new minimum c at time t. */
 static void takePairMinimum(Sim *sim, int k, const ssClearance *c, double t, ssRunOutcome *out)
@@ -1522,12 +1545,18 @@ static void stepExtremes(Sim *sim, const ssIntegratorVTable *iv, void *integ, do
 	for (int p = 0; p < pairs; ++p)
 		for (int q = 0; q < 2; ++q) pairMid[p][q] = pairQuantity(sim, p, q);
 	denseBodies(sim, iv, integ, tEnd, yTmp);
-	spin = fmax(spin, maxBodyRate(sim));
+	const double spinEnd = maxBodyRate(sim);
+	spin = fmax(spin, spinEnd);
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		for (int q = 0; q < 2; ++q) f1[b][q] = extremeQuantity(sim, b, q);
 	}
 	for (int p = 0; p < pairs; ++p)
 		for (int q = 0; q < 2; ++q) pairEnd[p][q] = pairQuantity(sim, p, q);
+	if (tEnd == sim->stepEnd) { /* for trackExtremes at the step's end (endExtremes) */
+		memcpy(sim->endExtremes, f1, sizeof f1[0] * (size_t)sim->bodyCount);
+		sim->endSpin = spinEnd;
+		sim->endExtremesSerial = sim->stepSerial;
+	}
 	for (int p = 0; p < pairs; ++p) {
 		/* the first pair's gap minimum is the outcome's minGap */
 		stepPairMinimum(sim, iv, integ, tOld, tEnd, p, PAIR_GAP, sim->pairLast[p][PAIR_GAP], pairMid[p][PAIR_GAP],
@@ -1650,8 +1679,11 @@ static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome
 		 * sim->bodies already holds (t, y): every caller computed them just before) */
 		memcpy(sim->scratchRates, sim->lastEvalRates, sizeof(double) * (size_t)sim->size);
 		cgAccelerations(sim, sim->scratchRates, acc);
-	} else if (accelerationsAt(sim, t, y, sim->scratchRates, acc) != 0) {
-		return;
+	} else {
+		/* the last evaluation was at t but not kept: keep every one from now on (the
+		 * evaluation below gives the same rates, so this changes the cost, never a value) */
+		if (sim->lastEvalUncopied && sim->prevEvalT == t) sim->copyEveryEval = 1;
+		if (accelerationsAt(sim, t, y, sim->scratchRates, acc) != 0) return;
 	}
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		const double *d = sim->scratchRates + BODY_STATES * b;
@@ -2850,6 +2882,7 @@ static void firePluginEvent(Run *r, int e)
 			fillContext(sim, in, &ctx, r->t, r->y, NULL, NULL);
 			if (in->vt->onEvent(in->handle, e - in->eventOffset, &ctx) == SS_EVENT_STOP) r->stopped = 1;
 			sim->lastEvalValid = 0; /* the plugin's state may have changed, */
+			sim->lastEvalUncopied = 0; /* (so an uncopied evaluation would not have served) */
 			sim->massValid = 0;     /* and with it its mass changes */
 		}
 	}
@@ -2945,8 +2978,8 @@ static void acceptStep(Run *r, Step *st)
 		r->sinceAnchor = r->deferredCount;
 	}
 	if (gOutcomeTracking) { /* the bodies at the step's end are for the tracking only */
-		stepEndBodies(sim, t, r->y);
-		trackExtremes(sim, t, out);
+		int atDenseEnd = stepEndBodies(sim, t, r->y);
+		trackExtremesAt(sim, t, out, atDenseEnd);
 		trackAccelerations(sim, t, r->y, out);
 	}
 	if (r->ibp < r->nbp && t >= r->bps[r->ibp]) { /* Restart at the breakpoint */
