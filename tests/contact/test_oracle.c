@@ -23,6 +23,13 @@
  *   directions (radially in, axially out either way). That bracket is what makes the depth
  *   continuous from 0 at first touch (ub -> 0). Translating the nozzle by d + EXACT along
  *   the code's own normal must separate the parts (the depth is not an underestimate).
+ *   Every pose is also queried with the search tolerance of the Monte Carlo envelope's
+ *   samples (ssGeometry_SetSearchTolerance, SS_SAMPLE_CLEARANCE_TOLERANCE = 1e-6 m): apart,
+ *   the value must lie in [oracle - EXACT, oracle + 1e-6 m + EXACT] (a value the parts reach,
+ *   at most the tolerance above); overlapping, it must not exceed 1e-6 m + EXACT, nor 0 when
+ *   the oracle's depth is deeper than that, and its depth may be shallower than the exact
+ *   query's by at most 1e-6 m + EXACT (the escape depth steps on apart values, each at most
+ *   the tolerance high, and the clearance is 1-Lipschitz in the translation).
  */
 #include <math.h>
 #include <stdarg.h>
@@ -32,6 +39,7 @@
 #include <time.h>
 
 #include "geomtest.h"
+#include "sim/sim.h"
 #include "sor_exact.h"
 #include "sor_oracle.h"
 
@@ -182,6 +190,9 @@ static void pairPose(const Pair *p, const double pL[3], const double RL[3][3], c
 
 typedef struct Stats {
 	int apart, overlap, bracketed, worst_i;
+	int loosened;       /* poses whose tolerant query came out above the exact one */
+	double worstLoose;  /* max (tolerant - oracle) when apart */
+	double worstLooseDepth; /* max (tolerant - exact) when overlapping (a shallower depth) */
 	double worst;       /* max |code - oracle| when apart */
 	double worstFrame;  /* max change under a rigid motion of the whole scene */
 } Stats;
@@ -196,6 +207,13 @@ static void comparePose(Pair *p, const double pos[2][3], const double dcm[2][3][
 	double ref = orx_clearance(&S, &T, NULL);
 	ssClearance c;
 	double got = pairQuery(p, pos, dcm, &c);
+	/* the same pose searched only to the envelope samples' tolerance */
+	const double tol = SS_SAMPLE_CLEARANCE_TOLERANCE;
+	ssGeometry_SetSearchTolerance(p->t->g, tol);
+	ssClearance cl;
+	double loose = gt_query(p->t, &cl);
+	ssGeometry_SetSearchTolerance(p->t->g, 0);
+	st->loosened += loose > got + 1e-12;
 	if (ref > ORACLE_TOL) {
 		st->apart++;
 		double e = fabs(got - ref);
@@ -203,7 +221,15 @@ static void comparePose(Pair *p, const double pos[2][3], const double dcm[2][3][
 			st->worst = e;
 		check(got > 0 && e <= EXACT, "%s %s #%d apart: code %.12g oracle %.12g err %.2e", p->name, cls, idx, got,
 		      ref, e);
+		st->worstLoose = fmax(st->worstLoose, loose - ref);
+		check(loose >= ref - EXACT && loose <= ref + tol + EXACT,
+		      "%s %s #%d apart: searched to %.0e m %.12g, oracle %.12g (%.3g above)", p->name, cls, idx, tol, loose, ref,
+		      loose - ref);
 	} else {
+		st->worstLooseDepth = fmax(st->worstLooseDepth, loose - got);
+		check(loose <= tol + EXACT && (-ref <= tol + EXACT || loose <= 0) && loose - got <= tol + EXACT,
+		      "%s %s #%d overlap (oracle depth at least %.3g, code %.12g): searched to %.0e m %.12g", p->name, cls, idx,
+		      -ref, got, tol, loose);
 		double lb = -ref;
 		if (ref < -ORACLE_TOL) {
 			st->overlap++;
@@ -743,12 +769,14 @@ static void randomClass(Pair *p, int n, unsigned long long *seed, Stats *st)
 			            cls == C_NEAR || cls == C_RIM, seed, &cs);
 		}
 		printf("%-22s %-14s %5d poses: %5d apart (worst |err| %.2e m), %4d overlapping (%d bracketed), frame "
-		       "invariance %.2e m\n",
-		       p->name, kClass[cls], made, cs.apart, cs.worst, cs.overlap, cs.bracketed, cs.worstFrame);
+		       "invariance %.2e m; searched to 1e-6 m: %d above exact, worst %.2e m above the oracle, %.2e m above the depth\n",
+		       p->name, kClass[cls], made, cs.apart, cs.worst, cs.overlap, cs.bracketed, cs.worstFrame, cs.loosened,
+		       cs.worstLoose, cs.worstLooseDepth);
 		st->apart += cs.apart;
 		st->overlap += cs.overlap;
 		st->worst = fmax(st->worst, cs.worst);
 		st->worstFrame = fmax(st->worstFrame, cs.worstFrame);
+		st->loosened += cs.loosened;
 	}
 }
 
@@ -788,6 +816,8 @@ int main(int argc, char **argv)
 	printf("%d checks, %d failures; apart %d (worst %.2e m), overlapping %d; frame invariance worst %.2e m\n", gChecks,
 	       gFail, st.apart, st.worst, st.overlap, st.worstFrame);
 	check(orx_budgetHits == 0, "the oracle stopped at its budget %ld times", orx_budgetHits);
+	printf("searched to 1e-6 m (the envelope samples' tolerance): %d poses above the exact value\n", st.loosened);
+	check(st.loosened > 0, "no tolerant query stopped above the exact value: the search tolerance is not tested");
 	printf("%ld code queries, %.1f us each on average (overlaps: the escape depth); oracle %ld segment solves; "
 	       "%.1f s in all\n",
 	       gQueries, 1e6 * gQueryTime / (gQueries ? gQueries : 1), orx_solves, nowSec() - tStart);
