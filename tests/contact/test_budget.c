@@ -64,15 +64,15 @@ static void runLevel(void)
 	int a = ssMc_RunOne(s, s->mcSeed, 3, 10, s->mcSampling, NULL, &exact, &row, &d);
 	free(row);
 	row = NULL;
-	ssContact_SetSearchBudget(25);
+	ssContact_SetSearchBudget(7);
 	int b = ssMc_RunOne(s, s->mcSeed, 3, 10, s->mcSampling, NULL, &capped, &row, &d);
 	ssContact_SetSearchBudget(0);
 	free(row);
 	CHECK(a == 0 && b == 0 && exact.status == SS_RUN_OK && capped.status == SS_RUN_OK, "paper_spring run failed");
-	printf("paper_spring run 3: min clearance %.15f m exact, %.15f m at budget 25 (%ld capped searches)\n",
+	printf("paper_spring run 3: min clearance %.15f m exact, %.15f m at budget 7 (%ld capped searches)\n",
 	       exact.minClearance, capped.minClearance, capped.work.cappedSearches);
 	CHECK(exact.work.cappedSearches == 0, "default budget: %ld capped searches counted", exact.work.cappedSearches);
-	CHECK(capped.work.cappedSearches > 0, "budget 25: no capped search counted in the run outcome");
+	CHECK(capped.work.cappedSearches > 0, "budget 7: no capped search counted in the run outcome");
 	/* the run summary says so (and says nothing when no search was capped) */
 	for (int k = 0; k < 2; ++k) {
 		FILE *f = tmpfile();
@@ -95,9 +95,9 @@ int main(void)
 	ssContact_InitProcess();
 	ssGeomPart skirt = gt_part(SS_SHAPE_TUBE, 0.6, 0.62, 1.0), nozzle = gt_part(SS_SHAPE_FRUSTUM, 0.45, 0.25, 0.9);
 	gtScene *t = gt_scene(1, &skirt, 1, &nozzle);
-	/* BEYOND (nozzle wholly past the skirt's end, tilted): rim circle terms (circMin's 24
-	 * samples plus splits; 25 values leave one split) */
-	posePair(t, "beyond the end, tilt 0.2", 0.98, 0.2, 25, 0);
+	/* BEYOND (nozzle wholly past the skirt's end, tilted): rim circle terms (circMin's 6
+	 * seeds plus splits, about 10 values since its second-order bound; 7 leave one split) */
+	posePair(t, "beyond the end, tilt 0.2", 0.98, 0.2, 7, 0);
 	/* INNER with the exit inside and the throat end out: rim radii (rimMaxRho: 17 samples per
 	 * rim, a budget of 5 stops the first split) */
 	posePair(t, "in the bore, tilt 0.08", 0.3, 0.08, 5, 1);

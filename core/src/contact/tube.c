@@ -8,6 +8,7 @@
  *   escapeDepth  penetration depth as the shortest escape translation
  *   ssTube_TubeClear  tube against tube through wedge pieces
  */
+#include <float.h>
 #include <math.h>
 #include <pthread.h>
 #include <string.h>
@@ -88,7 +89,7 @@ typedef struct Circ {
 	int capsule;                  /* that form is a capsule's (else S's trapezoid) */
 	double cw[3], Aw[3], Bw[3];   /* world: C(th) = cw + Aw cos th + Bw sin th */
 	double cl[3], Al[3], Bl[3];   /* the same in S's frame (sor) */
-	double Ru, M1, M2;            /* |u''| <= Ru; |(r^2)'| <= M1, |(r^2)''| <= M2 (sor) */
+	double Ru, M1, M2, M3;        /* |u''|, |u'''| <= Ru; |(r^2)'|, |(r^2)''|, |(r^2)'''| <= M1, M2, M3 (sor) */
 	double h, rb, rf;             /* S's trapezoid (sor), or a capsule's half length h and radius rb */
 } Circ;
 
@@ -128,6 +129,7 @@ static void circInit(Circ *q, const ssCvx *S, const Tube *T, double sg, double r
 	double h1 = sqrt(a1 * a1 + b1 * b1), h2 = sqrt(a2 * a2 + b2 * b2);
 	q->M1 = h1 + 2 * h2;
 	q->M2 = h1 + 4 * h2;
+	q->M3 = h1 + 8 * h2;
 	q->Ru = sqrt(q->Al[0] * q->Al[0] + q->Bl[0] * q->Bl[0]);
 	q->h = S->h;
 	q->rb = q->capsule ? S->a : sorRadius(S, 0);
@@ -148,6 +150,8 @@ typedef struct CircPt {
 	double th, ct, st, f, df; /* angle, its cos and sin, value, derivative */
 	double r2;     /* sor: the point's squared radius about S's axis */
 	double nu, nr; /* sor: meridian gradient */
+	double c2;     /* sor: second derivative of nu u(theta) + nr r(theta) at the point */
+	double en;     /* sor: bound on the error of (nu, nr) as a unit vector (rounding) */
 	double G3;     /* |second derivative of n . C(th)| bound (any S) */
 } CircPt;
 
@@ -159,6 +163,8 @@ static void circEval(const Circ *q, double th, double ct, double st, CircPt *o)
 	o->st = st;
 	o->df = 0;
 	o->G3 = HUGE_VAL;
+	o->c2 = -HUGE_VAL;
+	o->en = 0;
 	if (q->sor) {
 		/* the point in S's meridian plane and its 2-D signed distance to S's trapezoid
 		 * (the same closed form as sorPointDist) */
@@ -166,6 +172,15 @@ static void circEval(const Circ *q, double th, double ct, double st, CircPt *o)
 		       y2 = q->cl[2] + q->Al[2] * ct + q->Bl[2] * st;
 		double r2 = y1 * y1 + y2 * y2, r = sqrt(r2), h = q->h, rb = q->rb, rf = q->rf;
 		double du = 0, dr = 0, d;
+		/* how well (du, dr) / d gives the distance's gradient at the evaluated point (the
+		 * minorants' slopes rest on it, circLowerBound): from a difference with a vertex of
+		 * S's section or the capsule's axis segment it is the gradient to a few ulp (the
+		 * difference is exact to its own ulp); from an edge's foot it is not (the foot is
+		 * rounded to ~ulp(1), far more than d near touch): there the edge's own normal is
+		 * taken, which is the gradient when the foot is inside the edge by more than its
+		 * rounding; within that rounding of a vertex, the error is bounded by 2 dlt / d */
+		double en = 8 * DBL_EPSILON, enu = 0, enr = 0;
+		int edgeNormal = 0;
 		if (q->capsule) { /* the distance to the axis segment |u| <= h, less the radius */
 			du = u - (u < -h ? -h : (u > h ? h : u));
 			dr = r;
@@ -174,30 +189,58 @@ static void circEval(const Circ *q, double th, double ct, double st, CircPt *o)
 			d = ds;
 		} else {
 			const double E[3][4] = {{-h, 0, -h, rb}, {-h, rb, h, rf}, {h, rf, h, 0}};
-			double best = HUGE_VAL;
+			double best = HUGE_VAL, bt = 0;
+			int be = 0;
 			for (int e = 0; e < 3; ++e) {
 				double ex = E[e][2] - E[e][0], ey = E[e][3] - E[e][1], l2 = ex * ex + ey * ey;
 				double t = l2 > 0 ? ((u - E[e][0]) * ex + (r - E[e][1]) * ey) / l2 : 0;
 				t = t < 0 ? 0 : (t > 1 ? 1 : t);
-				double a = u - (E[e][0] + t * ex), b = r - (E[e][1] + t * ey), d2 = a * a + b * b;
+				/* at an end, the difference with the vertex itself (exact to its ulp) */
+				double a = t == 1 ? u - E[e][2] : u - (E[e][0] + t * ex), b = t == 1 ? r - E[e][3] : r - (E[e][1] + t * ey),
+				       d2 = a * a + b * b;
 				if (d2 < best) {
 					best = d2;
 					du = a;
 					dr = b;
+					bt = t;
+					be = e;
 				}
 			}
 			d = sqrt(best);
+			if (bt > 0 && bt < 1) {
+				const double dlt = 16 * DBL_EPSILON * (fabs(u) + r + h + rb + rf);
+				double ex = E[be][2] - E[be][0], ey = E[be][3] - E[be][1], l = sqrt(ex * ex + ey * ey);
+				if (d > dlt && bt * l > dlt && (1 - bt) * l > dlt) {
+					/* the foot is inside the edge: the gradient is its outward normal */
+					enu = -ey / l, enr = ex / l;
+					if (enu * du + enr * dr < 0)
+						enu = -enu, enr = -enr;
+					edgeNormal = 1;
+				} else {
+					en = d > dlt ? 2 * dlt / d : 2.0;
+					en = en < 2 ? en : 2.0;
+				}
+			}
 			int inside = fabs(u) <= h && r <= rb + (rf - rb) * (u + h) / (2 * h);
 			o->f = inside ? -d : d;
 		}
 		o->r2 = r2;
 		if (!(o->f > 0))
 			return; /* overlap or touch: the search stops */
-		o->nu = du / d;
-		o->nr = dr / d;
+		o->nu = edgeNormal ? enu : du / d;
+		o->nr = edgeNormal ? enr : dr / d;
+		o->en = en;
 		double up = -q->Al[0] * st + q->Bl[0] * ct, y1p = -q->Al[1] * st + q->Bl[1] * ct,
 		       y2p = -q->Al[2] * st + q->Bl[2] * ct, rp = r > 0 ? (y1 * y1p + y2 * y2p) / r : 0;
 		o->df = o->nu * up + o->nr * rp;
+		/* u'' = -(u - cl0); r'' = (|y'|^2 + y . y'' - r'^2) / r with y'' = -(y - cl) */
+		if (r > 0) {
+			double y1pp = -(y1 - q->cl[1]), y2pp = -(y2 - q->cl[2]);
+			double rpp = (y1p * y1p + y2p * y2p + y1 * y1pp + y2 * y2pp - rp * rp) / r;
+			o->c2 = -o->nu * (u - q->cl[0]) + o->nr * rpp;
+		} else {
+			o->c2 = -HUGE_VAL; /* on S's axis: r is not smooth there, no second-order bound */
+		}
 		/* the same gradient in 3-D (S's frame): n = (nu, nr y / r) */
 		double n3[3] = {o->nu, r > 0 ? o->nr * y1 / r : o->nr, r > 0 ? o->nr * y2 / r : 0};
 		double na = dot3(n3, q->Al), nb = dot3(n3, q->Bl);
@@ -242,24 +285,38 @@ static inline double maxD(double x, double y) { return x > y ? x : y; }
  * |u''| <= Ru and |r''| <= (M2 / 2 + (M1 / (2 rmin))^2) / rmin (r^2 is a trigonometric
  * polynomial of degree 2; rmin from its end values and M2). Both are valid: the smaller is
  * used. The bound is min over the interval of max(q_a, q_b) (two concave parabolas: at an
- * end or where they cross), and never below the Lipschitz bound (f_a + f_b)/2 - rr w / 2. */
+ * end or where they cross), and never below the Lipschitz bound (f_a + f_b)/2 - rr w / 2.
+ * In the meridian plane also the second-order bound (circCubicBound), which is what prunes
+ * next to a smooth minimum. */
+static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, double rmin, double sa, double sb);
 static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
 {
 	const double w = b->th - a->th;
-	double lbL = 0.5 * (a->f + b->f) - 0.5 * q->rr * w;
+	double lbL = 0.5 * (a->f + b->f) - 0.5 * q->rr * w, lbC = -HUGE_VAL;
 	double Ga = a->G3, Gb = b->G3;
+	/* sor: the minorants' slopes may be off by en |y'| (the gradient's rounding, CircPt.en;
+	 * |y'| <= rr: the meridian point moves no faster than the rim point), taken against
+	 * them: for t >= 0 from a, t <= 0 from b. Without it (the gradient from the rounded foot
+	 * of an edge), a dense check over test_oracle's poses found bounds up to 1.2e-11 m above
+	 * the least value on 10 in 1e5 intervals near touch. */
+	double V = q->rr, sa = 0, sb = 0;
 	if (q->sor) {
 		double r2min = minD(a->r2, b->r2) - q->M2 * w * w / 8;
 		if (r2min > 0) {
 			double rmin = sqrt(r2min), rp = q->M1 / (2 * rmin), R2 = (0.5 * q->M2 + rp * rp) / rmin;
 			Ga = minD(Ga, fabs(a->nu) * q->Ru + fabs(a->nr) * R2);
 			Gb = minD(Gb, fabs(b->nu) * q->Ru + fabs(b->nr) * R2);
+			V = minD(V, sqrt(q->Ru * q->Ru + rp * rp));
+			sa = a->en * V, sb = b->en * V;
+			lbC = circCubicBound(q, a, b, rmin, sa, sb);
+		} else {
+			sa = a->en * V, sb = b->en * V;
 		}
 	}
 	const double G = maxD(Ga, Gb);
 	if (!(G < HUGE_VAL))
-		return lbL;
-	const double fa = a->f, da = a->df, fb = b->f, db = b->df;
+		return maxD(lbL, lbC);
+	const double fa = a->f, da = a->df - sa, fb = b->f, db = b->df + sb;
 #define QA(t) (fa + da * (t) - 0.5 * G * (t) * (t))
 #define QB(t) (fb + db * ((t) - w) - 0.5 * G * ((t) - w) * ((t) - w))
 	double lb = minD(maxD(QA(0.0), QB(0.0)), maxD(QA(w), QB(w)));
@@ -271,7 +328,82 @@ static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
 	}
 #undef QA
 #undef QB
-	return maxD(lb, lbL);
+	return maxD(maxD(lb, lbL), lbC);
+}
+
+/* min over t in [lo, hi] of p(t) = f + d t + c t^2 / 2 + k t^3 / 6: at an end or where
+ * p' = d + c t + k t^2 / 2 vanishes */
+static double cubicMinOn(double f, double d, double c, double k, double lo, double hi)
+{
+#define P(t) (f + (t) * (d + (t) * (0.5 * c + (t) * k / 6)))
+	double m = minD(P(lo), P(hi));
+	double r[2];
+	int nr = 0;
+	if (k == 0) {
+		if (c != 0)
+			r[nr++] = -d / c;
+	} else {
+		double disc = c * c - 2 * k * d;
+		if (disc >= 0) { /* the roots of k t^2 / 2 + c t + d, without cancellation */
+			double qq = -(c + (c >= 0 ? sqrt(disc) : -sqrt(disc)));
+			if (qq != 0)
+				r[nr++] = 2 * d / qq;
+			r[nr++] = qq / k;
+		}
+	}
+	for (int i = 0; i < nr; ++i)
+		if (r[i] > lo && r[i] < hi)
+			m = minD(m, P(r[i]));
+#undef P
+	return m;
+}
+
+/* The second-order lower bound of the rim circle term over [a.th, b.th] in S's meridian
+ * plane (sor). The minorant from end e (above) is f_e + g_e(theta) - g_e(theta_e) with
+ * g_e = nu u(theta) + nr r(theta) exactly, so by Taylor's theorem
+ *   f(theta_e + t) >= f_e + f'_e t + c_e t^2 / 2 - L_e |t|^3 / 6,
+ * c_e = g_e''(theta_e) (CircPt.c2) and L_e >= |g_e'''| on the interval: |u'''| = |u'| <= Ru
+ * and, from r^2 = P (so P''' = 6 r' r'' + 2 r r'''), |r'''| <= (M3 / 2 + 3 R1 R2) / rmin with
+ * R1 = M1 / (2 rmin) >= |r'| and R2 = (M2 / 2 + R1^2) / rmin >= |r''|. Near a smooth minimum
+ * c_e is f'' there (exactly so when S's nearest feature is an edge of its trapezoid, where
+ * the distance is affine), so the bound rises with f instead of drooping by G t^2 / 2: an
+ * interval beside the minimiser prunes once L w / 3 < c_e, where the parabolas needed it
+ * about sqrt(8 tol / G) wide. f is above both ends' cubics on the whole interval, so for any
+ * split tau the bound is min(min over [0, tau] of a's cubic, min over [tau, w] of b's); the
+ * best of tau = 0, w, w/2 and where the cubics' quadratic parts cross is taken. sa, sb: the
+ * slopes' rounding slack (circLowerBound), taken against the bound. */
+static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, double rmin, double sa, double sb)
+{
+	if (!(a->c2 > -HUGE_VAL && b->c2 > -HUGE_VAL))
+		return -HUGE_VAL;
+	const double w = b->th - a->th;
+	const double R1 = q->M1 / (2 * rmin), R2 = (0.5 * q->M2 + R1 * R1) / rmin, R3 = (0.5 * q->M3 + 3 * R1 * R2) / rmin;
+	const double La = fabs(a->nu) * q->Ru + fabs(a->nr) * R3, Lb = fabs(b->nu) * q->Ru + fabs(b->nr) * R3;
+	/* a's cubic in t = theta - a.th on [0, tau]; b's in s = theta - b.th on [tau - w, 0],
+	 * where -L |s|^3 / 6 = +L s^3 / 6 */
+	double taus[4] = {0, w, 0.5 * w, -1};
+	/* where the quadratic parts are equal: fa + da t + ca t^2 / 2 = fb + db (t - w) + cb (t - w)^2 / 2 */
+	const double da = a->df - sa, db = b->df + sb; /* the slopes with their rounding slack */
+	double A2 = 0.5 * (a->c2 - b->c2), A1 = da - db + b->c2 * w, A0 = a->f - b->f + db * w - 0.5 * b->c2 * w * w;
+	if (A2 != 0) {
+		double disc = A1 * A1 - 4 * A2 * A0;
+		if (disc >= 0) {
+			double sq = sqrt(disc), t1 = (-A1 + sq) / (2 * A2), t2 = (-A1 - sq) / (2 * A2);
+			taus[3] = t1 > 0 && t1 < w ? t1 : t2;
+		}
+	} else if (A1 != 0) {
+		taus[3] = -A0 / A1;
+	}
+	double best = -HUGE_VAL;
+	for (int i = 0; i < 4; ++i) {
+		double tau = taus[i];
+		if (!(tau >= 0 && tau <= w))
+			continue;
+		double ma = tau > 0 ? cubicMinOn(a->f, da, a->c2, -La, 0, tau) : HUGE_VAL;
+		double mb = tau < w ? cubicMinOn(b->f, db, b->c2, Lb, tau - w, 0) : HUGE_VAL;
+		best = maxD(best, minD(ma, mb));
+	}
+	return best;
 }
 
 /* CIRC_SAMPLES: the table's angles (sorWallWitness's candidates); circMin seeds its search
@@ -293,22 +425,22 @@ static void circTables(void)
 /* Global minimum over theta of the rim circle term (branch and bound): CIRC_SEEDS samples
  * (their sines and cosines from the table), then every interval whose lower bound (above)
  * lies below the best value found (or the caller's bound: it has a smaller value already) by
- * more than 1e-12 m is split, at the secant root of f' when f' changes sign in it
+ * more than 1e-13 m is split, at the secant root of f' when f' changes sign in it
  * (superlinear near a smooth minimum), else in the middle. So the returned value is within
- * 1e-12 m of the global minimum (or above bound), every local minimum is examined, and no
+ * 1e-13 m of the global minimum (or above bound), every local minimum is examined, and no
  * interval is left out because it holds two of them. The lower bounds hold on an interval of
  * any width, so the seed count decides only where the search starts, never what it may
- * prune: 24 seeds cost 24 values where the splitting needs about 25 more anyway to certify
- * the minimum (paper_cold: 51 values per rim term with 24 seeds, 38 with 6). A value <= 0
- * (overlap or touch) ends the search at once: the callers need only its sign then. */
+ * prune. paper_cold's rim terms: 51 values each with 24 seeds and the first-order bounds at
+ * 1e-12 m, 38 with 6 seeds, 10 with the second-order bound (at 1e-13 m; 9.6 at 1e-12). A
+ * value <= 0 (overlap or touch) ends the search at once: the callers need only its sign. */
 static double circMin(Circ *q, double bound, double *thOut)
 {
 	pthread_once(&gCircOnce, circTables);
 	enum { STACK = 256 };
 	enum { STRIDE = CIRC_SAMPLES / CIRC_SEEDS };
 	/* a caller that needs less (ssGeometry_SetSearchTolerance) lets intervals go sooner: the
-	 * value is then within that tolerance above the minimum, not 1e-12 m */
-	const double dt = 2 * SS_PI / CIRC_SEEDS, tolAbs = maxD(1e-12, q->c->searchTolerance);
+	 * value is then within that tolerance above the minimum, not 1e-13 m */
+	const double dt = 2 * SS_PI / CIRC_SEEDS, tolAbs = maxD(1e-13, q->c->searchTolerance);
 	CircPt v[CIRC_SEEDS + 1];
 	int kb = 0;
 	for (int k = 0; k < CIRC_SEEDS; ++k) {
