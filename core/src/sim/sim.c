@@ -58,8 +58,11 @@ typedef struct PartBound {
 	double position[3]; /* c, B, m */
 	double radius;      /* bounding radius about c, m */
 	/* over the last step (stepRateBound), bounds on the speed of c about the CG, |w x c|, and
-	 * on the fastest a surface point moves about c, its symmetry's spin left out (m/s) */
+	 * on the fastest a surface point moves about c, its symmetry's spin left out (m/s); and
+	 * C(q_mid) (w x c) over the step as Bernstein control vectors (degree 7, E, m/s), which
+	 * differs from C(q) (w x c) by at most centreTurn (m/s) */
 	double centreSpeed, spin;
+	double centreControls[8][3], centreTurn;
 } PartBound;
 
 /* Process-wide switches (tests and benchmarks) */
@@ -822,7 +825,8 @@ static double controlCrossMax(const double (*w)[3], int count, const double *a)
 		double c[3];
 		if (a) cross3(w[k], a, c);
 		else memcpy(c, w[k], sizeof c);
-		best = fmax(best, c[0] * c[0] + c[1] * c[1] + c[2] * c[2]);
+		const double c2 = c[0] * c[0] + c[1] * c[1] + c[2] * c[2];
+		best = c2 > best ? c2 : best; /* (fmax is a call here; the values are finite) */
 	}
 	return sqrt(best);
 }
@@ -855,42 +859,47 @@ static void rotationControls(const double q[4][5], const double dq[4][4], double
  * clearance can fall at every time of the step, along the trajectory the queries see (the
  * dense output's poses). Each body's pose (CG position p, quaternion q) is, per component, a
  * polynomial of degree <= 4 in theta = (tq - tOld) / h, fixed by its values at the RATE_NODES
- * nodes (checked at theta = 1/8: the step gets HUGE_VAL, no skipping, when it is not). Along
- * it a part point c + u (B, |u| <= radius) moves at p' + C(q)(w x (c + u)), w = 2 vec(q* (x)
- * q') / |q|^2 / h the body rate of the normalised quaternion the queries use. In Bernstein
- * form (polybound.h) these are bounded over the whole step: |p_j' - p_i'| by its control
- * vectors (degree 3), |w x c| and |w x a| by those of vec(q* (x) q') (degree 7) over a lower
- * bound of |q|^2. A pair of parts' distance falls no faster than |p_j' - p_i'| + |w_i x c_i|
- * + |w_j x c_j| plus both surface speeds about their centres (a solid of revolution about its
- * axis a moves as under w - (w.a) a: |w x a| radius; a sphere not at all; any other part |w|
- * radius), and the clearance is the least of the part pairs' distances. poses (NULL: not
- * wanted) gets the bodies' nodes poses, RATE_NODES x bodyCount x POSE_SIZE. Leaves yTmp and
- * the bodies' kinematics at the step's end. */
-static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double t, double *yTmp,
-                            double *poses)
+ * nodes (the first is the step's start state yStart, which the dense output gives there;
+ * checked at theta = 1/8: the step gets HUGE_VAL, no skipping, when it is not). Along it a
+ * part point c + u (B, |u| <= radius) moves at p' + C(q)(w x (c + u)), w = 2 vec(q* (x) q') /
+ * |q|^2 / h the body rate of the normalised quaternion the queries use. In Bernstein form
+ * (polybound.h) these are bounded over the whole step: |p_j' - p_i'| by its control vectors
+ * (degree 3), |w x c| and |w x a| by those of vec(q* (x) q') (degree 7) over a lower bound of
+ * |q|^2. A pair of parts' distance falls no faster than the relative speed of their centres
+ * plus both surface speeds about their centres (a solid of revolution about its axis a moves
+ * as under w - (w.a) a: |w x a| radius; a sphere not at all; any other part |w| radius), and
+ * the clearance is the least of the part pairs' distances. The centres' relative speed is
+ * bounded two ways and the less kept: |p_j' - p_i'| + |w_i x c_i| + |w_j x c_j|, or as one
+ * degree-7 vector polynomial with both bodies' attitudes frozen at mid-step plus what turning
+ * from there can add (PartBound.centreTurn). poses (NULL: not wanted) gets the bodies' node
+ * poses, RATE_NODES x bodyCount x POSE_SIZE. Leaves yTmp and the bodies' kinematics at the
+ * step's end. */
+static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double t,
+                            const double *yStart, double *yTmp, double *poses)
 {
 	const int n = sim->bodyCount * POSE_SIZE;
 	const double h = t - tOld;
 	double node[RATE_NODES][SS_MAX_BODIES * POSE_SIZE], check[SS_MAX_BODIES * POSE_SIZE];
 	for (int k = 0; k < RATE_NODES; ++k) {
-		if (k == RATE_NODES - 1) {
+		const double *y = yTmp;
+		if (k == 0) {
+			y = yStart; /* what the dense output gives there (dopri5's and rk4's bit for bit) */
+		} else if (k == RATE_NODES - 1) {
 			iv->interpolate(integ, tOld + 0.125 * h, yTmp);
 			for (int b = 0; b < sim->bodyCount; ++b)
-				memcpy(check + b * POSE_SIZE, yTmp + BODY_STATES * b, POSE_SIZE * sizeof(double));
+				for (int i = 0; i < POSE_SIZE; ++i) check[b * POSE_SIZE + i] = yTmp[BODY_STATES * b + i];
 			denseKinematics(sim, iv, integ, t, yTmp); /* the step's end, cached for its other uses */
 		} else {
 			iv->interpolate(integ, tOld + 0.25 * (double)k * h, yTmp);
 		}
 		for (int b = 0; b < sim->bodyCount; ++b)
-			memcpy(node[k] + b * POSE_SIZE, yTmp + BODY_STATES * b, POSE_SIZE * sizeof(double));
+			for (int i = 0; i < POSE_SIZE; ++i) node[k][b * POSE_SIZE + i] = y[BODY_STATES * b + i];
 		if (poses) memcpy(poses + (size_t)k * (size_t)n, node[k], sizeof(double) * (size_t)n);
 	}
 	if (!(h > 0)) return 0; /* no time passes */
 	double position[SS_MAX_BODIES][3][RATE_NODES]; /* Bernstein, degree 4 */
-	double own[SS_MAX_BODIES];                     /* max over the body's parts of centreSpeed + spin */
 	double reach = 0, extent = 0;
 	for (int b = 0; b < sim->bodyCount; ++b) {
-		own[b] = 0;
 		if (sim->partStart[b] == sim->partStart[b + 1]) continue;
 		double pose[POSE_SIZE][RATE_NODES];
 		for (int i = 0; i < POSE_SIZE; ++i) {
@@ -904,7 +913,7 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 				return HUGE_VAL; /* not of degree <= 4: no bound from the nodes */
 			if (i < 3) {
 				memcpy(position[b][i], pose[i], sizeof position[b][i]);
-				for (int k = 0; k < RATE_NODES; ++k) reach = fmax(reach, fabs(v[k]));
+				for (int k = 0; k < RATE_NODES; ++k) reach = fabs(v[k]) > reach ? fabs(v[k]) : reach;
 			}
 		}
 		double q[4][RATE_NODES], dq[4][RATE_NODES - 1], rot[8][3];
@@ -925,15 +934,47 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 		const double leastNorm2 = leastNorm * leastNorm;
 		rotationControls((const double(*)[5])q, (const double(*)[4])dq, rot);
 		const double scale = 2.0 / (h * leastNorm2); /* |w| <= scale |vec(q* (x) q')| */
+		/* For the centres' motion in E, C(q)(w x c) = C_mid (w x c) + (C(q) - C_mid)(w x c),
+		 * C_mid the attitude at theta = 1/2: |C(q) - C_mid| <= the angle turned from there,
+		 * <= max |w| h / 2; and w x c = 2 (vec(q* (x) q') x c) / (|q|^2 h) is its numerator's
+		 * polynomial times scale up to the factor leastNorm2 / |q|^2 in [leastNorm2 / most, 1],
+		 * most >= |q|^2 the largest squared norm of q's control points. */
+		double most = 0, middle[3][3], midQuat[4];
+		for (int k = 0; k < RATE_NODES; ++k) {
+			const double q2 = q[0][k] * q[0][k] + q[1][k] * q[1][k] + q[2][k] * q[2][k] + q[3][k] * q[3][k];
+			most = q2 > most ? q2 : most;
+		}
+		const double *qm = node[RATE_NODES / 2] + b * POSE_SIZE + 3;
+		const double qmInv = 1.0 / sqrt(qm[0] * qm[0] + qm[1] * qm[1] + qm[2] * qm[2] + qm[3] * qm[3]);
+		for (int i = 0; i < 4; ++i) midQuat[i] = qm[i] * qmInv;
+		ssQuat_ToDcmUnit(midQuat, middle);
+		const double rateMax = scale * controlCrossMax((const double(*)[3])rot, 8, NULL); /* >= |w| */
+		const double turn = 0.5 * h * rateMax + (1 - leastNorm2 / most);
 		for (int k = sim->partStart[b]; k < sim->partStart[b + 1]; ++k) {
 			PartBound *pb = &sim->partBounds[k];
-			pb->centreSpeed = scale * controlCrossMax((const double(*)[3])rot, 8, pb->position);
+			double largest = 0, largestAxis = 0;
+			const int revolution = pb->symmetry == PART_REVOLUTION;
+			for (int m = 0; m < 8; ++m) {
+				double wxc[3];
+				cross3(rot[m], pb->position, wxc);
+				for (int i = 0; i < 3; ++i) wxc[i] *= scale;
+				const double w2 = wxc[0] * wxc[0] + wxc[1] * wxc[1] + wxc[2] * wxc[2];
+				largest = w2 > largest ? w2 : largest;
+				mat3Vec(middle, wxc, pb->centreControls[m]);
+				if (revolution) {
+					double wxa[3];
+					cross3(rot[m], pb->axis, wxa);
+					const double a2 = wxa[0] * wxa[0] + wxa[1] * wxa[1] + wxa[2] * wxa[2];
+					largestAxis = a2 > largestAxis ? a2 : largestAxis;
+				}
+			}
+			pb->centreSpeed = sqrt(largest);
+			pb->centreTurn = turn * pb->centreSpeed;
 			if (pb->symmetry == PART_SPHERE) pb->spin = 0;
-			else if (pb->symmetry == PART_REVOLUTION)
-				pb->spin = scale * controlCrossMax((const double(*)[3])rot, 8, pb->axis) * pb->radius;
-			else pb->spin = scale * controlCrossMax((const double(*)[3])rot, 8, NULL) * pb->radius;
-			own[b] = fmax(own[b], pb->centreSpeed + pb->spin);
-			extent = fmax(extent, norm3(pb->position) + pb->radius);
+			else if (revolution) pb->spin = scale * sqrt(largestAxis) * pb->radius;
+			else pb->spin = rateMax * pb->radius;
+			const double size = norm3(pb->position) + pb->radius;
+			extent = size > extent ? size : extent;
 		}
 	}
 	double best = 0;
@@ -948,8 +989,38 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 				ssPoly_BernsteinDerivative(relative[i], 4, d);
 				for (int k = 0; k < RATE_NODES - 1; ++k) velocity[k][i] = d[k];
 			}
-			double speed = controlCrossMax((const double(*)[3])velocity, RATE_NODES - 1, NULL) / h;
-			best = fmax(best, speed + own[a] + own[b]);
+			const double speed = controlCrossMax((const double(*)[3])velocity, RATE_NODES - 1, NULL) / h;
+			/* each part pair's centres: their speeds added (own), or their velocities added as
+			 * vectors (the CG velocity raised to degree 7, plus the centre controls, plus both
+			 * centreTurn); both are bounds, the least is kept */
+			static const double kRaise[8][4] = {{1, 0, 0, 0},
+			                                    {4.0 / 7, 3.0 / 7, 0, 0},
+			                                    {2.0 / 7, 4.0 / 7, 1.0 / 7, 0},
+			                                    {4.0 / 35, 18.0 / 35, 12.0 / 35, 1.0 / 35},
+			                                    {1.0 / 35, 12.0 / 35, 18.0 / 35, 4.0 / 35},
+			                                    {0, 1.0 / 7, 4.0 / 7, 2.0 / 7},
+			                                    {0, 0, 3.0 / 7, 4.0 / 7},
+			                                    {0, 0, 0, 1}};
+			double raised[8][3];
+			for (int m = 0; m < 8; ++m)
+				for (int i = 0; i < 3; ++i) {
+					double v = 0;
+					for (int k = 0; k < RATE_NODES - 1; ++k) v += kRaise[m][k] * velocity[k][i];
+					raised[m][i] = v / h;
+				}
+			for (int i = sim->partStart[a]; i < sim->partStart[a + 1]; ++i)
+				for (int j = sim->partStart[b]; j < sim->partStart[b + 1]; ++j) {
+					const PartBound *pi = &sim->partBounds[i], *pj = &sim->partBounds[j];
+					double relativeCentres[8][3];
+					for (int m = 0; m < 8; ++m)
+						for (int k = 0; k < 3; ++k)
+							relativeCentres[m][k] = raised[m][k] + pj->centreControls[m][k] - pi->centreControls[m][k];
+					const double together = controlCrossMax((const double(*)[3])relativeCentres, 8, NULL) +
+					                        pi->centreTurn + pj->centreTurn;
+					const double apart = speed + pi->centreSpeed + pj->centreSpeed;
+					const double pair = (together < apart ? together : apart) + pi->spin + pj->spin;
+					best = pair > best ? pair : best;
+				}
 		}
 	}
 	double bound = best * (1 + RATE_ROUNDOFF_RELATIVE) + RATE_ROUNDOFF_EPSILONS * DBL_EPSILON * (reach + extent) / h;
@@ -2548,7 +2619,14 @@ static void decideSkipping(Run *r, Step *st)
 	if (!sim->skipping) return;
 	const double t = r->t, tOld = st->tOld;
 	int samplesIn = r->sampling ? ssOutClock_CountUpTo(&r->clock, fmin(t * (1 + 1e-15), r->s->tEnd)) : 0;
-	double drop = stepRateBound(sim, r->iv, r->integ, tOld, t, r->yTmp, r->deferring ? r->nodePoses : NULL) * (t - tOld);
+	/* the bound only where it can matter: the lower bound is at most the anchor less the
+	 * slack, so without a chance of skipping or deferring the step needs none */
+	const double ceiling = r->anchorClearance - r->slack;
+	const int mayLeaveOut = ceiling > 0 && samplesIn <= 1 &&
+	                        (ceiling >= out->minClearance || (r->deferring && ceiling >= DEFER_FRACTION * r->anchorClearance));
+	double drop = mayLeaveOut ? stepRateBound(sim, r->iv, r->integ, tOld, t, r->yStart, r->yTmp,
+	                                          r->deferring ? r->nodePoses : NULL) * (t - tOld)
+	                          : HUGE_VAL;
 	st->lowerBound = r->anchorClearance - r->slack - drop;
 	st->drop = drop;
 	int apart = st->lowerBound > 0 && samplesIn <= 1; /* no contact, no crossing, no grazing */
