@@ -444,7 +444,11 @@ static void mat3Vec(const double m[3][3], const double v[3], double o[3])
 /* Evaluates all plugins at (t, y) into the wrenches; dydt receives plugin state rates. */
 static int evaluatePlugins(Sim *sim, double t, const double *y, double *dydt, double *channels)
 {
-	memset(sim->wrench, 0, sizeof(ssWrench) * (size_t)sim->bodyCount);
+	for (int b = 0; b < sim->bodyCount; ++b) { /* stores in place: a memset call cost more here */
+		ssWrench *w = &sim->wrench[b];
+		w->force[0] = w->force[1] = w->force[2] = 0.0;
+		w->moment[0] = w->moment[1] = w->moment[2] = 0.0;
+	}
 	if (sim->geom && sim->s->contactMode == SS_CONTACT_FORCE) {
 		queryContactsWith(sim, 0);
 		sim->work->forceQueries++;
