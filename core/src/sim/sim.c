@@ -1748,12 +1748,14 @@ static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome
 {
 	double acc[SS_MAX_BODIES][3];
 	if (!gOutcomeTracking) return;
+	const double *rates = sim->scratchRates;
 	if (sim->lastEvalValid && sim->lastEvalT == t && sim->lastEvalSegmentEnd == sim->segmentEnd &&
 	    memcmp(sim->lastEvalY, y, sizeof(double) * (size_t)sim->size) == 0) {
-		/* the integrator's last evaluation was at this very state: the same rates (and
-		 * sim->bodies already holds (t, y): every caller computed them just before) */
-		memcpy(sim->scratchRates, sim->lastEvalRates, sizeof(double) * (size_t)sim->size);
-		cgAccelerations(sim, sim->scratchRates, acc);
+		/* the integrator's last evaluation was at this very state: the same rates, read where
+		 * they were kept (and sim->bodies already holds (t, y): every caller computed them
+		 * just before) */
+		rates = sim->lastEvalRates;
+		cgAccelerations(sim, rates, acc);
 	} else {
 		/* the last evaluation was at t but not kept: keep every one from now on (the
 		 * evaluation below gives the same rates, so this changes the cost, never a value) */
@@ -1761,7 +1763,7 @@ static void trackAccelerations(Sim *sim, double t, const double *y, ssRunOutcome
 		if (accelerationsAt(sim, t, y, sim->scratchRates, acc) != 0) return;
 	}
 	for (int b = 0; b < sim->bodyCount; ++b) {
-		const double *d = sim->scratchRates + BODY_STATES * b;
+		const double *d = rates + BODY_STATES * b;
 		double lat = hypot(acc[b][1], acc[b][2]), ang = sqrt(d[10] * d[10] + d[11] * d[11] + d[12] * d[12]);
 		if (!(lat <= out->maxLateralAcc[b])) {
 			out->maxLateralAcc[b] = lat;
