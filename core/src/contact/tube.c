@@ -288,11 +288,16 @@ static inline double maxD(double x, double y) { return x > y ? x : y; }
  * end or where they cross), and never below the Lipschitz bound (f_a + f_b)/2 - rr w / 2.
  * In the meridian plane also the second-order bound (circCubicBound), which is what prunes
  * next to a smooth minimum. */
-static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, double rmin, double sa, double sb);
-static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
+static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, double rmin, double sa, double sb,
+                             double enough);
+/* enough: the caller prunes at a bound >= enough, so the bounds are tried cheapest first and
+ * the first that reaches it is returned (the pruning is the same as with all of them) */
+static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b, double enough)
 {
 	const double w = b->th - a->th;
-	double lbL = 0.5 * (a->f + b->f) - 0.5 * q->rr * w, lbC = -HUGE_VAL;
+	double lbL = 0.5 * (a->f + b->f) - 0.5 * q->rr * w, lbC = -HUGE_VAL, rmin = 0;
+	if (lbL >= enough)
+		return lbL;
 	double Ga = a->G3, Gb = b->G3;
 	/* sor: the minorants' slopes may be off by en |y'| (the gradient's rounding, CircPt.en;
 	 * |y'| <= rr: the meridian point moves no faster than the rim point), taken against
@@ -303,19 +308,19 @@ static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
 	if (q->sor) {
 		double r2min = minD(a->r2, b->r2) - q->M2 * w * w / 8;
 		if (r2min > 0) {
-			double rmin = sqrt(r2min), rp = q->M1 / (2 * rmin), R2 = (0.5 * q->M2 + rp * rp) / rmin;
+			rmin = sqrt(r2min);
+			double rp = q->M1 / (2 * rmin), R2 = (0.5 * q->M2 + rp * rp) / rmin;
 			Ga = minD(Ga, fabs(a->nu) * q->Ru + fabs(a->nr) * R2);
 			Gb = minD(Gb, fabs(b->nu) * q->Ru + fabs(b->nr) * R2);
 			V = minD(V, sqrt(q->Ru * q->Ru + rp * rp));
 			sa = a->en * V, sb = b->en * V;
-			lbC = circCubicBound(q, a, b, rmin, sa, sb);
 		} else {
 			sa = a->en * V, sb = b->en * V;
 		}
 	}
 	const double G = maxD(Ga, Gb);
 	if (!(G < HUGE_VAL))
-		return maxD(lbL, lbC);
+		return lbL; /* no curvature bound: no meridian form either (rmin 0) */
 	const double fa = a->f, da = a->df - sa, fb = b->f, db = b->df + sb;
 #define QA(t) (fa + da * (t) - 0.5 * G * (t) * (t))
 #define QB(t) (fb + db * ((t) - w) - 0.5 * G * ((t) - w) * ((t) - w))
@@ -328,7 +333,11 @@ static double circLowerBound(const Circ *q, const CircPt *a, const CircPt *b)
 	}
 #undef QA
 #undef QB
-	return maxD(maxD(lb, lbL), lbC);
+	lb = maxD(lb, lbL);
+	if (lb >= enough || !(rmin > 0))
+		return lb;
+	lbC = circCubicBound(q, a, b, rmin, sa, sb, enough);
+	return maxD(lb, lbC);
 }
 
 /* min over t in [lo, hi] of p(t) = f + d t + c t^2 / 2 + k t^3 / 6: at an end or where
@@ -372,7 +381,8 @@ static double cubicMinOn(double f, double d, double c, double k, double lo, doub
  * split tau the bound is min(min over [0, tau] of a's cubic, min over [tau, w] of b's); the
  * best of tau = 0, w, w/2 and where the cubics' quadratic parts cross is taken. sa, sb: the
  * slopes' rounding slack (circLowerBound), taken against the bound. */
-static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, double rmin, double sa, double sb)
+static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, double rmin, double sa, double sb,
+                             double enough)
 {
 	if (!(a->c2 > -HUGE_VAL && b->c2 > -HUGE_VAL))
 		return -HUGE_VAL;
@@ -381,7 +391,7 @@ static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, do
 	const double La = fabs(a->nu) * q->Ru + fabs(a->nr) * R3, Lb = fabs(b->nu) * q->Ru + fabs(b->nr) * R3;
 	/* a's cubic in t = theta - a.th on [0, tau]; b's in s = theta - b.th on [tau - w, 0],
 	 * where -L |s|^3 / 6 = +L s^3 / 6 */
-	double taus[4] = {0, w, 0.5 * w, -1};
+	double taus[4] = {-1, w, 0, 0.5 * w}; /* the crossing (below) first: usually the best */
 	/* where the quadratic parts are equal: fa + da t + ca t^2 / 2 = fb + db (t - w) + cb (t - w)^2 / 2 */
 	const double da = a->df - sa, db = b->df + sb; /* the slopes with their rounding slack */
 	double A2 = 0.5 * (a->c2 - b->c2), A1 = da - db + b->c2 * w, A0 = a->f - b->f + db * w - 0.5 * b->c2 * w * w;
@@ -389,10 +399,10 @@ static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, do
 		double disc = A1 * A1 - 4 * A2 * A0;
 		if (disc >= 0) {
 			double sq = sqrt(disc), t1 = (-A1 + sq) / (2 * A2), t2 = (-A1 - sq) / (2 * A2);
-			taus[3] = t1 > 0 && t1 < w ? t1 : t2;
+			taus[0] = t1 > 0 && t1 < w ? t1 : t2;
 		}
 	} else if (A1 != 0) {
-		taus[3] = -A0 / A1;
+		taus[0] = -A0 / A1;
 	}
 	double best = -HUGE_VAL;
 	for (int i = 0; i < 4; ++i) {
@@ -402,6 +412,8 @@ static double circCubicBound(const Circ *q, const CircPt *a, const CircPt *b, do
 		double ma = tau > 0 ? cubicMinOn(a->f, da, a->c2, -La, 0, tau) : HUGE_VAL;
 		double mb = tau < w ? cubicMinOn(b->f, db, b->c2, Lb, tau - w, 0) : HUGE_VAL;
 		best = maxD(best, minD(ma, mb));
+		if (best >= enough)
+			break;
 	}
 	return best;
 }
@@ -481,7 +493,7 @@ static double circMin(Circ *q, double bound, double *thOut)
 		--ns;
 		CircPt a = stk[ns][0], b = stk[ns][1];
 		const double w = b.th - a.th, prune = minD(best, bound);
-		if (circLowerBound(q, &a, &b) >= prune - tolAbs || w < 1e-10)
+		if (w < 1e-10 || circLowerBound(q, &a, &b, prune - tolAbs) >= prune - tolAbs)
 			continue;
 		if (evals >= budget || ns + 2 > STACK) {
 			/* out of budget: the best value stays (an upper bound of the term, not certified),
