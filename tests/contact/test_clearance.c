@@ -342,8 +342,8 @@ static void test_constant_rim_term(void **st)
 		constantRimCase(t, what, hypot(0.25, ri - offs[i]) - rs, 0);
 	}
 	gt_free(t);
-	/* a capsule (radius 0.1 m, segment 0.3 m) coaxial beyond the end, and nearly so: 24
-	 * samples settle the coaxial one (its bounds are exact); the tilted one against a dense
+	/* a capsule (radius 0.1 m, segment 0.3 m) coaxial beyond the end, and nearly so: the
+	 * seed samples settle the coaxial one (its bounds are exact); the tilted one against a dense
 	 * brute force of the rim circle term (the nearest tube feature: the capsule is wholly
 	 * beyond the end and inside the bore's radius) */
 	const double rc = 0.1, hc = 0.15;
