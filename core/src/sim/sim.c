@@ -2363,7 +2363,10 @@ static void freeRun(Run *r)
 static int setupRun(Run *r, const ssScenario *s, const ssRunOptions *optIn, const ssRecorder *rec, ssRunOutcome *out,
                     ssDiag *diag)
 {
-	memset(r, 0, sizeof *r);
+	/* r->sim (33 KB, the first member) is cleared by setupSimLogged's first statement:
+	 * clear only the rest here instead of clearing the simulation twice per run */
+	_Static_assert(offsetof(Run, sim) == 0, "Run's clearing below assumes sim comes first");
+	memset((char *)r + sizeof r->sim, 0, sizeof *r - sizeof r->sim);
 	r->defaults = ssDefaultRunOptions();
 	r->opt = optIn ? optIn : &r->defaults;
 	r->s = s;
