@@ -835,27 +835,49 @@ static double controlCrossMax(const double (*w)[3], int count, const double *a)
 	return sqrt(best);
 }
 
+/* Two doubles as one SSE2 register (a GCC/Clang vector extension): rotationControls works on
+ * the x, y components as one and z with a lane of zeros beside it. Lane-wise + - * are the
+ * scalar IEEE operations, so each lane's values are those of the scalar code bit for bit. */
+typedef double DoublePair __attribute__((vector_size(16)));
+
 /* The Bernstein control vectors (degree 7) of vec(q* (x) q') = w v' - w' v - v x v', q = (w,
  * v), from q's degree-4 coefficients and q''s degree-3 ones: the Bernstein product c_k =
  * sum_{i+j=k} C(4,i) C(3,j) a_i b_j / C(7,k), written out (it runs at every step). The
  * quaternion rate is q' = q (x) (0, w) / 2 (body rate w in B, rigidbody.h), so for a unit q
- * this is w / 2 in B; tests/mc/test_skip_ratebound.c fails with the E-frame rate instead. */
+ * this is w / 2 in B; tests/mc/test_skip_ratebound.c fails with the E-frame rate instead.
+ * Component c's term is a_w d_x - a_x d_w - a_y d_z + a_z d_y with (x, y, z) = (c, c + 1,
+ * c + 2) mod 3 of v, summed over i + j = k in increasing i: the three components as vector
+ * lanes (the y and z operands as rotated copies), each lane the same operations in the same
+ * order as one component alone, so the same values bit for bit. */
 static void rotationControls(const double q[4][5], const double dq[4][4], double rot[8][3])
 {
 	static const double c4[5] = {1, 4, 6, 4, 1}, c3[4] = {1, 3, 3, 1};
 	static const double inv7[8] = {1, 1.0 / 7, 1.0 / 21, 1.0 / 35, 1.0 / 35, 1.0 / 21, 1.0 / 7, 1};
-	double a[4][5], d[4][4];
-	for (int i = 0; i < 4; ++i) {
-		for (int k = 0; k < 5; ++k) a[i][k] = c4[k] * q[i][k];
-		for (int k = 0; k < 4; ++k) d[i][k] = c3[k] * dq[i][k];
+	/* [i][0]: lanes (x, y) of the component pair (0, 1); [i][1]: component 2 and a zero */
+	DoublePair aw[5], ax[5][2], ay[5][2], az[5][2], dw[4], dx[4][2], dy[4][2], dz[4][2];
+	for (int i = 0; i < 5; ++i) {
+		const double w = c4[i] * q[0][i], v1 = c4[i] * q[1][i], v2 = c4[i] * q[2][i], v3 = c4[i] * q[3][i];
+		aw[i] = (DoublePair){w, w};
+		ax[i][0] = (DoublePair){v1, v2}, ax[i][1] = (DoublePair){v3, 0};
+		ay[i][0] = (DoublePair){v2, v3}, ay[i][1] = (DoublePair){v1, 0};
+		az[i][0] = (DoublePair){v3, v1}, az[i][1] = (DoublePair){v2, 0};
 	}
-	for (int c = 0; c < 3; ++c) {
-		const int x = 1 + c, y = 1 + (c + 1) % 3, z = 1 + (c + 2) % 3;
-		double sum[8] = {0};
-		for (int i = 0; i < 5; ++i)
-			for (int j = 0; j < 4; ++j)
-				sum[i + j] += a[0][i] * d[x][j] - a[x][i] * d[0][j] - a[y][i] * d[z][j] + a[z][i] * d[y][j];
-		for (int k = 0; k < 8; ++k) rot[k][c] = sum[k] * inv7[k];
+	for (int j = 0; j < 4; ++j) {
+		const double w = c3[j] * dq[0][j], v1 = c3[j] * dq[1][j], v2 = c3[j] * dq[2][j], v3 = c3[j] * dq[3][j];
+		dw[j] = (DoublePair){w, w};
+		dx[j][0] = (DoublePair){v1, v2}, dx[j][1] = (DoublePair){v3, 0};
+		dy[j][0] = (DoublePair){v2, v3}, dy[j][1] = (DoublePair){v1, 0};
+		dz[j][0] = (DoublePair){v3, v1}, dz[j][1] = (DoublePair){v2, 0};
+	}
+	DoublePair sum[8][2] = {{{0, 0}, {0, 0}}};
+	for (int i = 0; i < 5; ++i)
+		for (int j = 0; j < 4; ++j)
+			for (int l = 0; l < 2; ++l)
+				sum[i + j][l] += aw[i] * dx[j][l] - ax[i][l] * dw[j] - ay[i][l] * dz[j][l] + az[i][l] * dy[j][l];
+	for (int k = 0; k < 8; ++k) {
+		rot[k][0] = sum[k][0][0] * inv7[k];
+		rot[k][1] = sum[k][0][1] * inv7[k];
+		rot[k][2] = sum[k][1][0] * inv7[k];
 	}
 }
 
