@@ -898,10 +898,11 @@ static void rotationControls(const double q[4][5], const double dq[4][4], double
  * bounded two ways and the less kept: |p_j' - p_i'| + |w_i x c_i| + |w_j x c_j|, or as one
  * degree-7 vector polynomial with both bodies' attitudes frozen at mid-step plus what turning
  * from there can add (PartBound.centreTurn). poses (NULL: not wanted) gets the bodies' node
- * poses, RATE_NODES x bodyCount x POSE_SIZE. Leaves yTmp and the bodies' kinematics at the
- * step's end. */
+ * poses, RATE_NODES x bodyCount x POSE_SIZE, and checkPoses the dense output's poses at theta
+ * = 1/8, bodyCount x POSE_SIZE (deferStep's check reads them instead of interpolating there
+ * again). Leaves yTmp and the bodies' kinematics at the step's end. */
 static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ, double tOld, double t,
-                            const double *yStart, double *yTmp, double *poses)
+                            const double *yStart, double *yTmp, double *poses, double *checkPoses)
 {
 	const int n = sim->bodyCount * POSE_SIZE;
 	const double h = t - tOld;
@@ -914,6 +915,7 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 			iv->interpolate(integ, tOld + 0.125 * h, yTmp);
 			for (int b = 0; b < sim->bodyCount; ++b)
 				for (int i = 0; i < POSE_SIZE; ++i) check[b * POSE_SIZE + i] = yTmp[BODY_STATES * b + i];
+			if (checkPoses) memcpy(checkPoses, check, sizeof(double) * (size_t)n);
 			denseKinematics(sim, iv, integ, t, yTmp); /* the step's end, cached for its other uses */
 		} else {
 			iv->interpolate(integ, tOld + 0.25 * (double)k * h, yTmp);
@@ -2297,6 +2299,7 @@ typedef struct Run {
 	double *deferredPoses;
 	int deferredPosesCapacity;
 	double nodePoses[RATE_NODES * SS_MAX_BODIES * POSE_SIZE];
+	double checkPoses[SS_MAX_BODIES * POSE_SIZE]; /* the dense output's at theta = 1/8 (stepRateBound) */
 	double distanceAt[SS_MAX_REQUIREMENTS]; /* rel.distance at each min_distance requirement's time */
 } Run;
 
@@ -2613,10 +2616,11 @@ static int deferStep(Run *r, const Step *st)
 	}
 	double pose[SS_MAX_BODIES * POSE_SIZE];
 	posesAt(poses, sim->bodyCount, 0.125, pose);
-	r->iv->interpolate(r->integ, st->tOld + 0.125 * (r->t - st->tOld), r->yTmp);
+	/* the dense output there, as stepRateBound interpolated it for this step (decideSkipping
+	 * defers only a step it bounded) */
 	for (int b = 0; b < sim->bodyCount; ++b)
 		for (int i = 0; i < POSE_SIZE; ++i) {
-			double dense = r->yTmp[BODY_STATES * b + i];
+			double dense = r->checkPoses[b * POSE_SIZE + i];
 			if (!(fabs(pose[b * POSE_SIZE + i] - dense) <= 1e-12 * (1 + fabs(dense)))) return 0;
 		}
 	r->deferred[r->deferredCount] = (DeferredStep){.tOld = st->tOld,
@@ -2656,7 +2660,8 @@ static void decideSkipping(Run *r, Step *st)
 	const int mayLeaveOut = ceiling > 0 && samplesIn <= 1 &&
 	                        (ceiling >= out->minClearance || (r->deferring && ceiling >= DEFER_FRACTION * r->anchorClearance));
 	double drop = mayLeaveOut ? stepRateBound(sim, r->iv, r->integ, tOld, t, r->yStart, r->yTmp,
-	                                          r->deferring ? r->nodePoses : NULL) * (t - tOld)
+	                                          r->deferring ? r->nodePoses : NULL, r->deferring ? r->checkPoses : NULL) *
+	                                        (t - tOld)
 	                          : HUGE_VAL;
 	st->lowerBound = r->anchorClearance - r->slack - drop;
 	st->drop = drop;
