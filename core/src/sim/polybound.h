@@ -23,6 +23,20 @@ static inline void ssPoly_BernsteinFromNodes(const double v[5], double b[5])
 	b[4] = v[4];
 }
 
+/** Two doubles as one SSE2 register (a GCC/Clang vector extension): lane-wise + - * / are the
+ *  scalar IEEE operations, so each lane's values are the scalar code's bit for bit. */
+typedef double DoublePair __attribute__((vector_size(16)));
+
+/** ssPoly_BernsteinFromNodes of two polynomials at once, one a lane: the same formulas. */
+static inline void ssPoly_BernsteinFromNodesPair(const DoublePair v[5], DoublePair b[5])
+{
+	b[0] = v[0];
+	b[1] = (-13.0 / 12.0) * v[0] + 4.0 * v[1] - 3.0 * v[2] + (4.0 / 3.0) * v[3] - 0.25 * v[4];
+	b[2] = (13.0 / 18.0) * (v[0] + v[4]) - (32.0 / 9.0) * (v[1] + v[3]) + (20.0 / 3.0) * v[2];
+	b[3] = -0.25 * v[0] + (4.0 / 3.0) * v[1] - 3.0 * v[2] + 4.0 * v[3] + (-13.0 / 12.0) * v[4];
+	b[4] = v[4];
+}
+
 /** The Bernstein coefficients (degree n - 1) of the derivative in theta of a degree-n one. */
 static inline void ssPoly_BernsteinDerivative(const double *b, int n, double *d)
 {

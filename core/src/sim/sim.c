@@ -835,11 +835,6 @@ static double controlCrossMax(const double (*w)[3], int count, const double *a)
 	return sqrt(best);
 }
 
-/* Two doubles as one SSE2 register (a GCC/Clang vector extension): rotationControls works on
- * the x, y components as one and z with a lane of zeros beside it. Lane-wise + - * are the
- * scalar IEEE operations, so each lane's values are those of the scalar code bit for bit. */
-typedef double DoublePair __attribute__((vector_size(16)));
-
 /* The Bernstein control vectors (degree 7) of vec(q* (x) q') = w v' - w' v - v x v', q = (w,
  * v), from q's degree-4 coefficients and q''s degree-3 ones: the Bernstein product c_k =
  * sum_{i+j=k} C(4,i) C(3,j) a_i b_j / C(7,k), written out (it runs at every step). The
@@ -906,7 +901,10 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 {
 	const int n = sim->bodyCount * POSE_SIZE;
 	const double h = t - tOld;
-	double node[RATE_NODES][SS_MAX_BODIES * POSE_SIZE], check[SS_MAX_BODIES * POSE_SIZE];
+	/* one pad past the last body for the two-lane loop below (never used) */
+	double node[RATE_NODES][SS_MAX_BODIES * POSE_SIZE + 1], check[SS_MAX_BODIES * POSE_SIZE + 1];
+	for (int k = 0; k < RATE_NODES; ++k) node[k][n] = 0;
+	check[n] = 0;
 	for (int k = 0; k < RATE_NODES; ++k) {
 		const double *y = yTmp;
 		if (k == 0) {
@@ -930,18 +928,23 @@ static double stepRateBound(Sim *sim, const ssIntegratorVTable *iv, void *integ,
 	for (int b = 0; b < sim->bodyCount; ++b) {
 		if (sim->partStart[b] == sim->partStart[b + 1]) continue;
 		double pose[POSE_SIZE][RATE_NODES];
-		for (int i = 0; i < POSE_SIZE; ++i) {
-			double v[RATE_NODES];
-			for (int k = 0; k < RATE_NODES; ++k) v[k] = node[k][b * POSE_SIZE + i];
-			ssPoly_BernsteinFromNodes(v, pose[i]);
-			const double dense = check[b * POSE_SIZE + i];
+		/* two components at a time as vector lanes (the last one beside the next body's first
+		 * or node's zero pad, left unused): each lane the scalar formulas' operations */
+		for (int i = 0; i < POSE_SIZE; i += 2) {
+			DoublePair v[RATE_NODES], bern[RATE_NODES], dense;
+			for (int k = 0; k < RATE_NODES; ++k) memcpy(&v[k], &node[k][b * POSE_SIZE + i], sizeof v[k]);
+			memcpy(&dense, &check[b * POSE_SIZE + i], sizeof dense);
+			ssPoly_BernsteinFromNodesPair(v, bern);
 			/* the polynomial at theta = 1/8: its Lagrange weights there, exact in binary */
-			const double at8 = (70 * v[0] + 280 * v[1] - 140 * v[2] + 56 * v[3] - 10 * v[4]) / 256;
-			if (!(fabs(at8 - dense) <= RATE_DEGREE_CHECK_TOL * (1 + fabs(dense))))
-				return HUGE_VAL; /* not of degree <= 4: no bound from the nodes */
-			if (i < 3) {
-				memcpy(position[b][i], pose[i], sizeof position[b][i]);
-				for (int k = 0; k < RATE_NODES; ++k) reach = fabs(v[k]) > reach ? fabs(v[k]) : reach;
+			const DoublePair at8 = (70 * v[0] + 280 * v[1] - 140 * v[2] + 56 * v[3] - 10 * v[4]) / 256;
+			for (int l = 0; l < 2 && i + l < POSE_SIZE; ++l) {
+				if (!(fabs(at8[l] - dense[l]) <= RATE_DEGREE_CHECK_TOL * (1 + fabs(dense[l]))))
+					return HUGE_VAL; /* not of degree <= 4: no bound from the nodes */
+				for (int k = 0; k < RATE_NODES; ++k) pose[i + l][k] = bern[k][l];
+				if (i + l < 3) {
+					memcpy(position[b][i + l], pose[i + l], sizeof position[b][i + l]);
+					for (int k = 0; k < RATE_NODES; ++k) reach = fabs(v[k][l]) > reach ? fabs(v[k][l]) : reach;
+				}
 			}
 		}
 		double q[4][RATE_NODES], dq[4][RATE_NODES - 1], rot[8][3];
