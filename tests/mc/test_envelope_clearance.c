@@ -8,7 +8,8 @@
  *  - EXACT (ssSim_SetSampleClearance): an exact query at every sample, the reference (it
  *    shares the searches but not the tolerance, which is the shortcut under test);
  *  - the envelope's recorder, as a worker runs it;
- *  - a recorder without a tolerance, as history.csv's: the quadratic in queried steps (its
+ *  - a recorder without a tolerance (history.csv's until results_history_clearance): the
+ *    quadratic in queried steps (its
  *    error against EXACT is printed, not bounded: docs/montecarlo.md states what was seen).
  *
  * Tolerances:

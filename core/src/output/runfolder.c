@@ -37,7 +37,11 @@ ssRecorder ssCsvRecorder_Make(ssCsvRecorder *r, FILE *fp, int digits)
 	memset(r, 0, sizeof *r);
 	r->fp = fp;
 	r->digits = digits;
-	ssRecorder rec = {.context = r, .header = csvHeader, .row = csvRow};
+	/* history.csv's clearance column: a query certified to SS_SAMPLE_CLEARANCE_TOLERANCE at
+	 * every sample, as the envelope's (the quadratic through a step's values was off by up to
+	 * 3.3e-4 m on paper_cold, where the nearest feature changes inside a step; docs/results.md,
+	 * results_history_clearance) */
+	ssRecorder rec = {.context = r, .header = csvHeader, .row = csvRow, .clearanceTolerance = SS_SAMPLE_CLEARANCE_TOLERANCE};
 	return rec;
 }
 

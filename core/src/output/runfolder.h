@@ -45,7 +45,9 @@ void ssOutcomeToJson(ssJson *j, ssJsonNode *obj, const ssScenario *s, const ssRu
 /** The versions block: stagesep and each plugin the scenario uses (name, version, file). */
 ssJsonNode *ssPluginsToJson(ssJson *j, const ssScenario *s);
 
-/** A CSV recorder writing to fp with %.*g at `digits` significant digits. */
+/** A CSV recorder writing to fp with %.*g at `digits` significant digits (history.csv). Its
+ *  clearance column is certified: at every sample at most SS_SAMPLE_CLEARANCE_TOLERANCE above
+ *  the exact clearance and never below it (ssRecorder.clearanceTolerance). */
 typedef struct ssCsvRecorder {
 	FILE *fp;
 	int digits;

@@ -2891,8 +2891,8 @@ static double sampleClearance(Run *r, Step *st, double ts, double tol)
 
 /* Emit samples: the history rows up to the end of this (possibly truncated) step. Their
  * clearance: for a recorder with a clearance tolerance (the Monte Carlo envelope, 101
- * samples a run) a query certified to it; else (the history, thousands of samples a run) the
- * quadratic through the step's start, middle and end values, a query in a skipped step. The
+ * samples a run; history.csv, thousands) a query certified to it; else the quadratic through
+ * the step's start, middle and end values, a query in a skipped step. The
  * minimum and the first contact are located on the dense output, not from these samples.
  * 0, or -1 when the recorder or an evaluation failed. */
 static int emitSamples(Run *r, Step *st)
@@ -2901,8 +2901,8 @@ static int emitSamples(Run *r, Step *st)
 	const double t = r->t, tOld = st->tOld;
 	/* a recorder that states its clearance tolerance gets a query certified to it at every
 	 * sample (the quadratic is off by up to 8.3e-5 m where the nearest feature changes inside
-	 * a step: test_envelope_clearance.c); the history's (0) the quadratic in queried steps, an
-	 * exact query in skipped ones; with pairs recordSample queries every sample exactly */
+	 * a step: test_envelope_clearance.c); a recorder asking 0 the quadratic in queried steps,
+	 * an exact query in skipped ones; with pairs recordSample queries every sample exactly */
 	const double tol = gSampleClearance == SS_SAMPLE_CLEARANCE_EXACT || !r->rec ? 0 : fmax(0, r->rec->clearanceTolerance);
 	const int tolerant = tol > 0 || gSampleClearance == SS_SAMPLE_CLEARANCE_EXACT;
 	int interpClearance = !tolerant && sim->geom && st->haveMid && st->fired < 0 && r->sampling;

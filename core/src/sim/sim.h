@@ -132,9 +132,10 @@ typedef struct ssRecorder {
 	int skipChannels;
 	/** m, >= 0: > 0, every sample's clearance column is a query certified to be at most this
 	 *  far above the exact clearance and never below it (ssGeometry_SetSearchTolerance); the
-	 *  Monte Carlo envelope's recorder asks SS_SAMPLE_CLEARANCE_TOLERANCE. 0 (history.csv):
-	 *  in a step whose clearance was queried the quadratic through its start, middle and end
-	 *  values, in a skipped step an exact query. */
+	 *  Monte Carlo envelope's recorder and history.csv's (ssCsvRecorder_Make) ask
+	 *  SS_SAMPLE_CLEARANCE_TOLERANCE. 0: in a step whose clearance was queried the quadratic
+	 *  through its start, middle and end values (not bounded: off by 3.3e-4 m on paper_cold,
+	 *  docs/results.md), in a skipped step an exact query. */
 	double clearanceTolerance;
 	/** 1 when the recorder ignores the Euler angles and the unwrapped roll and yaw: the run then
 	 *  skips them (those columns hold NaN). The outcome's unwrapped angles do not depend on it. */
