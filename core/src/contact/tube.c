@@ -275,6 +275,23 @@ static void circEval(const Circ *q, double th, double ct, double st, CircPt *o)
 static inline double minD(double x, double y) { return x < y ? x : y; }
 static inline double maxD(double x, double y) { return x > y ? x : y; }
 
+/* The order in which a branch and bound pushes its n seed intervals: by descending least end
+ * value (lowEnd[k], interval k), so the most promising is pushed last and popped first
+ * (insertion sort; n is at most 36). Shared by the circle and meridian searches. */
+static void seedOrder(const double *lowEnd, int n, int *ord)
+{
+	for (int k = 0; k < n; ++k)
+		ord[k] = k;
+	for (int i = 1; i < n; ++i)
+		for (int j = i; j > 0; --j) {
+			if (lowEnd[ord[j]] <= lowEnd[ord[j - 1]])
+				break;
+			int t = ord[j];
+			ord[j] = ord[j - 1];
+			ord[j - 1] = t;
+		}
+}
+
 /* Lower bound of the rim circle term over [a.th, b.th]. The distance to a convex set is a
  * convex function of the point, so from each end e, for every theta,
  *   f(theta) >= f_e + n_e . (X(theta) - X_e) =: f_e + g_e(theta) - g_e(theta_e),
@@ -470,17 +487,10 @@ static double circMin(Circ *q, double bound, double *thOut)
 	/* intervals on a stack, the most promising (lowest end value) on top */
 	CircPt stk[STACK][2];
 	int ns = 0, ord[CIRC_SEEDS];
+	double lowEnd[CIRC_SEEDS];
 	for (int k = 0; k < CIRC_SEEDS; ++k)
-		ord[k] = k;
-	for (int i = 1; i < CIRC_SEEDS; ++i) /* by descending min end value */
-		for (int j = i; j > 0; --j) {
-			double fj = minD(v[ord[j]].f, v[ord[j] + 1].f), fp = minD(v[ord[j - 1]].f, v[ord[j - 1] + 1].f);
-			if (fj <= fp)
-				break;
-			int t = ord[j];
-			ord[j] = ord[j - 1];
-			ord[j - 1] = t;
-		}
+		lowEnd[k] = minD(v[k].f, v[k + 1].f);
+	seedOrder(lowEnd, CIRC_SEEDS, ord);
 	for (int i = 0; i < CIRC_SEEDS; ++i) {
 		stk[ns][0] = v[ord[i]];
 		stk[ns][1] = v[ord[i] + 1];
@@ -1330,17 +1340,10 @@ static int tubeGeneral(Ctx *c, const ssCvx *S, const Tube *T, PairRes *r)
 	/* intervals on a stack, the one with the lowest end value on top */
 	MerPt stk[STACK][2];
 	int ns = 0, ord[MER_SAMPLES];
+	double lowEnd[MER_SAMPLES];
 	for (int k = 0; k < MER_SAMPLES; ++k)
-		ord[k] = k;
-	for (int i = 1; i < MER_SAMPLES; ++i) /* by descending min end value */
-		for (int j = i; j > 0; --j) {
-			double fj = minD(v[ord[j]].f, v[ord[j] + 1].f), fp = minD(v[ord[j - 1]].f, v[ord[j - 1] + 1].f);
-			if (fj <= fp)
-				break;
-			int t = ord[j];
-			ord[j] = ord[j - 1];
-			ord[j - 1] = t;
-		}
+		lowEnd[k] = minD(v[k].f, v[k + 1].f);
+	seedOrder(lowEnd, MER_SAMPLES, ord);
 	for (int i = 0; i < MER_SAMPLES; ++i) {
 		stk[ns][0] = v[ord[i]];
 		stk[ns][1] = v[ord[i] + 1];
